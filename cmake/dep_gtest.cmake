@@ -1,0 +1,5 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+if(GPRMAP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

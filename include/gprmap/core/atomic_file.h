@@ -1,0 +1,36 @@
+#pragma once
+/// \file
+/// Atomic file writes: write to a temporary file beside the target, fsync it, then rename it over
+/// the target. A reader never sees a half-written file, and a failed write leaves nothing behind.
+
+#include <filesystem>
+#include <string>
+
+namespace gprmap {
+
+/// Owns the temporary path of one pending write. Write the content to `tempPath()` (with any
+/// library), then call `commit()`. If commit() is never reached (an exception), the destructor
+/// removes the temporary file. Not copyable.
+class AtomicFile {
+ public:
+  /// Throws IoError if the target's folder does not exist.
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::filesystem::path& tempPath() const { return temp_; }
+  const std::filesystem::path& target() const { return target_; }
+  /// fsyncs the temporary file, renames it onto the target and fsyncs the folder; throws IoError.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+/// Writes `content` to `target` atomically; throws IoError naming the file.
+void writeFileAtomically(const std::filesystem::path& target, const std::string& content);
+
+}  // namespace gprmap

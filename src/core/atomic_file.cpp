@@ -1,0 +1,74 @@
+#include "gprmap/core/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "gprmap/core/error.h"
+
+namespace gprmap {
+namespace fs = std::filesystem;
+namespace {
+
+void fsyncPath(const fs::path& path, bool directory) {
+  const int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) {
+    throw IoError(fmt::format("{}: cannot open for fsync: {}", path.string(), std::strerror(errno)));
+  }
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) {
+    throw IoError(fmt::format("{}: fsync failed: {}", path.string(), std::strerror(errno)));
+  }
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
+  fs::path folder = target_.parent_path();
+  if (folder.empty()) folder = ".";
+  if (!fs::is_directory(folder)) {
+    throw IoError(fmt::format("{}: folder '{}' does not exist", target_.string(), folder.string()));
+  }
+  std::random_device rd;
+  temp_ = folder / fmt::format(".{}.tmp-{:08x}", target_.filename().string(), rd());
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove(temp_, ec);
+  }
+}
+
+void AtomicFile::commit() {
+  fsyncPath(temp_, false);
+  std::error_code ec;
+  fs::rename(temp_, target_, ec);
+  if (ec) {
+    throw IoError(fmt::format("{}: cannot move finished file into place: {}", target_.string(),
+                              ec.message()));
+  }
+  committed_ = true;
+  fs::path folder = target_.parent_path();
+  fsyncPath(folder.empty() ? fs::path(".") : folder, true);
+}
+
+void writeFileAtomically(const fs::path& target, const std::string& content) {
+  AtomicFile file(target);
+  {
+    std::ofstream out(file.tempPath(), std::ios::binary);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (!out) throw IoError(fmt::format("{}: write failed", target.string()));
+  }
+  file.commit();
+}
+
+}  // namespace gprmap

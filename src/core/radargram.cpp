@@ -1,0 +1,41 @@
+#include "gprmap/core/radargram.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "gprmap/core/error.h"
+
+namespace gprmap {
+
+Radargram::Radargram(std::size_t samples, std::size_t traces, double dt_s)
+    : samples_(samples), traces_(traces), data_(samples * traces, 0.0f) {
+  setDt(dt_s);
+}
+
+void Radargram::setDt(double dt_s) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    throw ConfigError(fmt::format("radargram dt_s must be a positive number, got {}", dt_s));
+  }
+  dt_s_ = dt_s;
+}
+
+float Radargram::maxAbs() const {
+  float m = 0.0f;
+  for (float v : data_) m = std::max(m, std::fabs(v));
+  return m;
+}
+
+void Radargram::validate(const std::string& what) const {
+  if (data_.size() != samples_ * traces_) {
+    throw FormatError(fmt::format("{}: radargram holds {} values, expected {} samples x {} traces",
+                                  what, data_.size(), samples_, traces_));
+  }
+  if (!(dt_s_ > 0.0)) throw FormatError(fmt::format("{}: sample interval must be > 0", what));
+  if (!positions_.empty() && positions_.size() != traces_) {
+    throw FormatError(fmt::format("{}: {} trace positions for {} traces", what,
+                                  positions_.size(), traces_));
+  }
+}
+
+}  // namespace gprmap

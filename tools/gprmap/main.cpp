@@ -1,0 +1,47 @@
+// gprmap: command-line front end. Each subcommand lives in its own cmd_*.cpp file.
+
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/logging.h"
+#include "gprmap/core/version.h"
+
+namespace {
+constexpr int kExitError = 1;
+constexpr int kExitCancelled = 130;
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gprmap: ground-penetrating radar surveys to georeferenced 3D underground maps"};
+  app.name("gprmap");
+  app.set_version_flag("--version", gprmap::versionString());
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "debug, info, warning, error or off")
+      ->capture_default_str();
+  app.parse_complete_callback([&] { gprmap::log::setLevel(gprmap::log::parseLevel(log_level)); });
+
+  gprmap::cli::registerSimulate(app);
+  gprmap::cli::registerPlot(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const gprmap::CancelledError& e) {
+    fmt::print(stderr, "gprmap: {}\n", e.what());
+    return kExitCancelled;
+  } catch (const gprmap::Error& e) {
+    fmt::print(stderr, "gprmap: error: {}\n", e.what());
+    return kExitError;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "gprmap: internal error: {}\n", e.what());
+    return kExitError;
+  }
+  return 0;
+}

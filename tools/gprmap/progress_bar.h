@@ -1,0 +1,24 @@
+#pragma once
+// Progress display for long CLI work: a redrawn bar on a terminal, plain lines otherwise (CI, logs).
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+
+namespace gprmap::cli {
+
+class ProgressBar {
+ public:
+  /// `unit` names what is counted ("traces").
+  ProgressBar(std::string task, std::string unit);
+  /// Shows that `done` of `total` units are finished. Call from one thread at a time.
+  void update(std::size_t done, std::size_t total);
+
+ private:
+  std::string task_, unit_;
+  bool terminal_;
+  std::size_t last_reported_ = 0;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace gprmap::cli

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian package gprmap needs to build, test and run. Safe to run twice:
+# packages that are already installed are skipped, and apt is only called when something is missing.
+set -euo pipefail
+
+# The one list of packages. Keep it sorted by purpose; add new dependencies here only.
+PACKAGES=(
+  # toolchain
+  build-essential cmake ninja-build ccache pkg-config git
+  # core
+  libeigen3-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev
+  # io
+  libhdf5-dev hdf5-tools libpng-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # numerics for the networks to come (libtorch picks up whatever libblas.so.3 is installed)
+  libopenblas0-pthread
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install_deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y --no-install-recommends "${missing[@]}"
