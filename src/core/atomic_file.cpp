@@ -30,12 +30,17 @@ void fsyncPath(const fs::path& path, bool directory) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
-  fs::path folder = target_.parent_path();
+void requireOutputFolder(const fs::path& target) {
+  fs::path folder = target.parent_path();
   if (folder.empty()) folder = ".";
   if (!fs::is_directory(folder)) {
-    throw IoError(fmt::format("{}: folder '{}' does not exist", target_.string(), folder.string()));
+    throw IoError(fmt::format("{}: folder '{}' does not exist", target.string(), folder.string()));
   }
+}
+
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
+  requireOutputFolder(target_);
+  const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
   std::random_device rd;
   temp_ = folder / fmt::format(".{}.tmp-{:08x}", target_.filename().string(), rd());
 }

@@ -1,0 +1,2 @@
+gprmap_add_test(test_io_gprmax_output SOURCES test_gprmax_output.cpp DEPS gprmap::io)
+gprmap_add_test(test_io_radargram_image SOURCES test_radargram_image.cpp DEPS gprmap::io)

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "gprmap/core/atomic_file.h"
 #include "gprmap/io/gprmax_output.h"
 #include "gprmap/io/radargram_image.h"
 
@@ -19,6 +20,7 @@ struct PlotArgs {
 };
 
 void runPlot(const PlotArgs& a) {
+  requireOutputFolder(a.output);
   const io::GprMaxOutput out = io::readGprMaxOutput(a.input);
   const Radargram rg = io::toRadargram(out, a.input, a.component);
   io::writeRadargramPng(rg, a.output, a.image);

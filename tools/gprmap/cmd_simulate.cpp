@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "gprmap/core/atomic_file.h"
 #include "gprmap/io/gprmax_output.h"
 #include "gprmap/io/radargram_image.h"
 #include "gprmap/sim/gprmax_input.h"
@@ -23,6 +24,8 @@ struct SimulateArgs {
 };
 
 void runSimulate(const SimulateArgs& a) {
+  requireOutputFolder(a.output);
+  if (!a.png.empty()) requireOutputFolder(a.png);
   const sim::ModelSpec spec = sim::parseGprMaxInput(a.model);
   const sim::FdtdModel model = sim::FdtdModel::build(spec, a.traces);
   ProgressBar bar("simulate", "traces");

@@ -30,6 +30,10 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+/// Throws IoError("<target>: folder '<folder>' does not exist") unless the folder that will hold
+/// `target` exists; lets long jobs fail before the work rather than after it.
+void requireOutputFolder(const std::filesystem::path& target);
+
 /// Writes `content` to `target` atomically; throws IoError naming the file.
 void writeFileAtomically(const std::filesystem::path& target, const std::string& content);
 

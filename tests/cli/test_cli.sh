@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# End-to-end tests of the gprmap command line: real files in, real files out, checked with HDF5's
+# own h5dump; bad input gives one error line, a non-zero exit code and no output file.
+# usage: test_cli.sh PATH/TO/gprmap REFERENCE_DIR
+set -u
+GPRMAP="$1"
+REF="$2/gprmax"
+WORK="$(mktemp -d)"
+trap 'rm -rf "$WORK"' EXIT
+passed=0
+failed=0
+
+ok() { passed=$((passed + 1)); echo "ok: $1"; }
+bad() { failed=$((failed + 1)); echo "FAILED: $1"; }
+check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
+
+# expect_error NAME EXPECTED_SUBSTRING ARGS... : exit code 1, exactly one stderr line with the
+# substring, and no output file at $WORK/out.out
+expect_error() {
+  local name="$1" expected="$2"
+  shift 2
+  rm -f "$WORK/out.out"
+  "$GPRMAP" "$@" >"$WORK/stdout" 2>"$WORK/stderr"
+  local rc=$?
+  local lines
+  lines=$(wc -l <"$WORK/stderr")
+  if [ "$rc" -eq 1 ] && [ "$lines" -eq 1 ] && grep -qF -- "$expected" "$WORK/stderr" &&
+     [ ! -e "$WORK/out.out" ] && ! ls -A "$WORK" | grep -q '\.tmp-'; then
+    ok "$name"
+  else
+    bad "$name (rc=$rc, $lines stderr lines: $(cat "$WORK/stderr"))"
+  fi
+}
+
+model() {  # model NAME BODY: writes a model file into $WORK
+  printf '%s\n' "$2" >"$WORK/$1"
+}
+
+# --- help and version ---
+check "--version" '[ "$("$GPRMAP" --version)" = "0.1.0" ]'
+check "--help lists subcommands" '"$GPRMAP" --help | grep -q simulate'
+check "simulate --help" '"$GPRMAP" simulate --help | grep -q -- "--threads"'
+check "plot --help" '"$GPRMAP" plot --help | grep -q -- "--component"'
+check "no subcommand is an error" '! "$GPRMAP" >/dev/null 2>&1'
+
+# --- simulate: single-run layout ---
+"$GPRMAP" simulate "$REF/ascan_pipe_sand.in" -o "$WORK/a.out" >"$WORK/log" 2>&1
+check "simulate A-scan exits 0" '[ $? -eq 0 ] && [ -f "$WORK/a.out" ]'
+check "A-scan Iterations attribute" 'h5dump -a Iterations "$WORK/a.out" | grep -q "(0): 1189"'
+check "A-scan nx_ny_nz attribute" 'h5dump -a nx_ny_nz "$WORK/a.out" | grep -q "(0): 200, 140, 1"'
+check "A-scan receiver name" 'h5dump -a /rxs/rx1/Name "$WORK/a.out" | grep -q "Rx(105,112,0)"'
+check "A-scan Ez is float32 (1189)" 'h5dump -H -d /rxs/rx1/Ez "$WORK/a.out" | grep -q "H5T_IEEE_F32LE" && h5dump -H -d /rxs/rx1/Ez "$WORK/a.out" | grep -q "( 1189 )"'
+check "A-scan source position" 'h5dump -a /srcs/src1/Position "$WORK/a.out" | grep -q "(0): 0.475, 0.56, 0"'
+
+# --- simulate: merged layout with positions ---
+"$GPRMAP" simulate "$REF/bscan_pipe_sand.in" -o "$WORK/b.out" -n 3 --threads 2 --png "$WORK/b.png" >"$WORK/log" 2>&1
+check "simulate B-scan exits 0" '[ $? -eq 0 ]'
+check "B-scan Ez shape (1189, 3)" 'h5dump -H -d /rxs/rx1/Ez "$WORK/b.out" | grep -q "( 1189, 3 )"'
+check "B-scan receiver positions" 'h5dump -d /rxs/rx1/Positions "$WORK/b.out" | grep -q "0.265, 0.56, 0"'
+check "B-scan source positions" 'h5dump -d /srcs/src1/Positions "$WORK/b.out" | grep -q "0.215, 0.56, 0"'
+check "B-scan srcsteps in cells" 'h5dump -a srcsteps "$WORK/b.out" | grep -q "(0): 4, 0, 0"'
+check "B-scan picture is a PNG" '[ "$(head -c 4 "$WORK/b.png" | tail -c 3)" = "PNG" ]'
+check "simulate reports speed" 'grep -q "million cell updates/s" "$WORK/log"'
+
+# --- plot ---
+"$GPRMAP" plot "$REF/bscan_pipe_sand_merged.out" -o "$WORK/p.png" >/dev/null 2>&1
+check "plot a gprMax file" '[ $? -eq 0 ] && [ "$(head -c 4 "$WORK/p.png" | tail -c 3)" = "PNG" ]'
+expect_error "plot a missing file" "no such file" plot "$WORK/none.out" -o "$WORK/out.png"
+
+# --- bad input: one clear line, exit 1, no output ---
+base='#domain: 0.5 0.4 0.005
+#dx_dy_dz: 0.005 0.005 0.005
+#time_window: 5e-9
+#material: 6 0.01 1 0 soil
+#waveform: ricker 1 1.5e9 w1
+#rx: 0.25 0.3 0
+#rx_steps: 0.01 0 0'
+expect_error "missing model file" "no such file" simulate "$WORK/none.in" -o "$WORK/out.out"
+model unknown.in "$base
+#hertzian_dipole: z 0.2 0.3 0 w1
+#snapshot: 0 0 0 1 1 1 0.1 0.1 0.1 1e-9 snap"
+expect_error "unknown command" "unknown.in:9: #snapshot is not supported" simulate "$WORK/unknown.in" -o "$WORK/out.out"
+model negative.in "$base
+#hertzian_dipole: z 0.2 0.3 0 w1
+#box: 0 0 0 0.5 -0.25 0.005 soil"
+expect_error "negative size" "negative.in:9: #box: the upper corner" simulate "$WORK/negative.in" -o "$WORK/out.out"
+model outside.in "$base
+#hertzian_dipole: z 0.2 0.45 0 w1"
+expect_error "source outside the domain" "outside.in:8: source at node (40, 90) is outside the domain" simulate "$WORK/outside.in" -o "$WORK/out.out"
+model stepped.in "$base
+#hertzian_dipole: z 0.2 0.3 0 w1
+#src_steps: 0.001 0 0"
+expect_error "receiver stepped out" "receiver is stepped out of the domain" simulate "$WORK/stepped.in" -o "$WORK/out.out" -n 40
+model short.in "${base/5e-9/0.2e-9}
+#hertzian_dipole: z 0.2 0.3 0 w1"
+expect_error "time window too short" "is too short" simulate "$WORK/short.in" -o "$WORK/out.out"
+model undefined.in "$base
+#hertzian_dipole: z 0.2 0.3 0 w1
+#cylinder: 0.25 0.15 0 0.25 0.15 0.005 0.02 steel"
+expect_error "undefined material" "material 'steel' was never defined" simulate "$WORK/undefined.in" -o "$WORK/out.out"
+model threed.in "${base/0.4 0.005/0.4 0.1}
+#hertzian_dipole: z 0.2 0.3 0 w1"
+expect_error "3D domain" "20 cells thick in z" simulate "$WORK/threed.in" -o "$WORK/out.out"
+model fine.in "$base
+#hertzian_dipole: z 0.2 0.3 0 w1"
+expect_error "output folder missing" "does not exist" simulate "$WORK/fine.in" -o "$WORK/no/such/out.out"
+"$GPRMAP" simulate "$WORK/fine.in" -o "$WORK/out.out" -n 0 >/dev/null 2>&1
+check "impossible trace count refused" '[ $? -ne 0 ] && [ ! -e "$WORK/out.out" ]'
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

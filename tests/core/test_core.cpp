@@ -1,0 +1,85 @@
+// core: Radargram invariants, atomic writes, progress and cancellation, option checks.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/logging.h"
+#include "gprmap/core/options.h"
+#include "gprmap/core/progress.h"
+#include "gprmap/core/radargram.h"
+
+namespace gprmap {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(Radargram, StoresTracesContiguously) {
+  Radargram rg(3, 2, 2e-10);
+  rg.at(2, 1) = -4.0f;
+  EXPECT_EQ(rg.trace(1)[2], -4.0f);
+  EXPECT_EQ(rg.data()[5], -4.0f);
+  EXPECT_FLOAT_EQ(rg.maxAbs(), 4.0f);
+  EXPECT_DOUBLE_EQ(rg.timeWindow_s(), 6e-10);
+  EXPECT_NO_THROW(rg.validate("rg"));
+  rg.positions().resize(1);
+  EXPECT_THROW(rg.validate("rg"), FormatError);
+  EXPECT_THROW(Radargram(3, 2, -1.0), ConfigError);
+}
+
+TEST(AtomicFile, ReplacesTheTargetOnlyOnCommit) {
+  const fs::path dir = fs::temp_directory_path() / "gprmap_atomic_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path target = dir / "file.txt";
+  writeFileAtomically(target, "first");
+  {
+    AtomicFile pending(target);
+    std::ofstream(pending.tempPath()) << "second, never committed";
+  }  // an exception path: destructor removes the temporary
+  std::ifstream in(target);
+  std::string content((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(content, "first");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), {}), 1);
+  EXPECT_THROW(writeFileAtomically(dir / "missing_folder" / "x", "y"), IoError);
+  fs::remove_all(dir);
+}
+
+TEST(Progress, CountsFromSeveralThreadsAndCancels) {
+  std::size_t last_done = 0;
+  CancellationToken token;
+  Progress p("work", 200, [&](std::size_t done, std::size_t) { last_done = std::max(last_done, done); },
+             &token);
+  std::thread a([&] { for (int i = 0; i < 100; ++i) p.advance(); });
+  std::thread b([&] { for (int i = 0; i < 100; ++i) p.advance(); });
+  a.join();
+  b.join();
+  EXPECT_EQ(p.done(), 200u);
+  EXPECT_EQ(last_done, 200u);
+  token.cancel();
+  EXPECT_THROW(p.advance(), CancelledError);
+}
+
+TEST(Options, ChecksNameTheField) {
+  try {
+    options::requirePositive("FooOptions", "voxel_size_m", -0.5);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "FooOptions.voxel_size_m must be > 0, got -0.5");
+  }
+  EXPECT_NO_THROW(options::requireInRange("FooOptions", "threads", 4, 0, 8));
+  EXPECT_THROW(options::requireInRange("FooOptions", "threads", 9, 0, 8), ConfigError);
+  EXPECT_THROW(options::requireNonNegative("FooOptions", "x", -1), ConfigError);
+}
+
+TEST(Logging, ParsesLevels) {
+  EXPECT_EQ(log::parseLevel("debug"), log::Level::kDebug);
+  EXPECT_EQ(log::parseLevel("off"), log::Level::kOff);
+  EXPECT_THROW(log::parseLevel("loud"), ConfigError);
+}
+
+}  // namespace
+}  // namespace gprmap

@@ -1,0 +1,139 @@
+// gprMax HDF5 output files: the reference files' header facts, write/read round trips of both
+// layouts, and clear errors for files that are not gprMax output.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "gprmap/core/error.h"
+#include "gprmap/io/gprmax_output.h"
+
+namespace gprmap::io {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kReference = fs::path(GPRMAP_REFERENCE_DIR) / "gprmax";
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("gprmap_io_" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+  std::size_t entries() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path_), {}));
+  }
+
+ private:
+  fs::path path_;
+};
+
+TEST(GprMaxOutput, ReadsTheSingleRunReferenceFile) {
+  const GprMaxOutput out = readGprMaxOutput(kReference / "ascan_pipe_sand.out");
+  EXPECT_EQ(out.gprmax_version, "3.1.7");
+  EXPECT_FALSE(out.merged);
+  EXPECT_EQ(out.traces, 1);
+  EXPECT_EQ(out.iterations, 1189);
+  EXPECT_NEAR(out.dt_s, 1.17933e-11, 1e-16);
+  ASSERT_TRUE(out.nx_ny_nz.has_value());
+  EXPECT_EQ((*out.nx_ny_nz)[0], 200);
+  EXPECT_EQ((*out.nx_ny_nz)[1], 140);
+  ASSERT_EQ(out.rxs.size(), 1u);
+  EXPECT_EQ(out.rxs[0].name, "Rx(105,112,0)");
+  EXPECT_DOUBLE_EQ(out.rxs[0].position_m.x(), 0.525);
+  ASSERT_EQ(out.srcs.size(), 1u);
+  EXPECT_EQ(out.srcs[0].type, "HertzianDipole");
+  EXPECT_DOUBLE_EQ(out.srcs[0].position_m.x(), 0.475);
+  EXPECT_EQ(out.rxs[0].components.at("Ez").size(), 1189u);
+  EXPECT_EQ(out.rxs[0].components.at("Ez")[0], 0.0f);  // output before the first update
+}
+
+TEST(GprMaxOutput, ReadsTheMergedReferenceFile) {
+  const GprMaxOutput out = readGprMaxOutput(kReference / "bscan_pipe_sand_merged.out");
+  EXPECT_TRUE(out.merged);
+  EXPECT_EQ(out.traces, 30);
+  EXPECT_EQ(out.iterations, 1189);
+  EXPECT_EQ(out.rxs[0].components.at("Ez").size(), 1189u * 30u);
+  const Radargram rg = toRadargram(out, "merged.out");
+  EXPECT_EQ(rg.samples(), 1189u);
+  EXPECT_EQ(rg.traces(), 30u);
+  EXPECT_TRUE(rg.positions().empty());  // gprMax's merge keeps no positions
+  EXPECT_GT(rg.maxAbs(), 0.0f);
+}
+
+GprMaxOutput smallBscan() {
+  GprMaxOutput out;
+  out.title = "round trip";
+  out.writer = "gprmap test";
+  out.iterations = 4;
+  out.traces = 3;
+  out.merged = true;
+  out.dt_s = 1e-11;
+  out.dx_dy_dz_m = std::array<double, 3>{0.005, 0.005, 0.005};
+  out.nx_ny_nz = std::array<std::int64_t, 3>{10, 20, 1};
+  out.srcsteps = {2, 0, 0};
+  GprMaxSource src{"HertzianDipole", {0.1, 0.2, 0}, {{0.1, 0.2, 0}, {0.11, 0.2, 0}, {0.12, 0.2, 0}}};
+  GprMaxReceiver rx{"Rx(3,4,0)", {0.15, 0.2, 0}, {{0.15, 0.2, 0}, {0.16, 0.2, 0}, {0.17, 0.2, 0}}, {}};
+  std::vector<float> ez(12);
+  for (std::size_t k = 0; k < ez.size(); ++k) ez[k] = static_cast<float>(k) - 5.5f;
+  rx.components["Ez"] = ez;
+  out.srcs.push_back(src);
+  out.rxs.push_back(rx);
+  return out;
+}
+
+TEST(GprMaxOutput, MergedRoundTripKeepsTracePositions) {
+  TempDir dir;
+  const GprMaxOutput out = smallBscan();
+  writeGprMaxOutput(out, dir / "b.out");
+  EXPECT_EQ(dir.entries(), 1u);  // no temporary left behind
+  const GprMaxOutput back = readGprMaxOutput(dir / "b.out");
+  EXPECT_EQ(back.title, "round trip");
+  EXPECT_EQ(back.writer, "gprmap test");
+  EXPECT_TRUE(back.merged);
+  EXPECT_EQ(back.traces, 3);
+  EXPECT_EQ(back.srcsteps[0], 2);
+  EXPECT_EQ(back.rxs[0].components.at("Ez"), out.rxs[0].components.at("Ez"));
+  const Radargram rg = toRadargram(back, "b.out");
+  ASSERT_EQ(rg.positions().size(), 3u);
+  EXPECT_DOUBLE_EQ(rg.positions()[2].tx_m.x(), 0.12);
+  EXPECT_DOUBLE_EQ(rg.positions()[2].rx_m.x(), 0.17);
+  EXPECT_FLOAT_EQ(rg.at(1, 2), 5.0f - 5.5f);  // (iteration 1, trace 2) = element 1 * 3 + 2
+}
+
+TEST(GprMaxOutput, RejectsInconsistentDataWithoutWriting) {
+  TempDir dir;
+  GprMaxOutput out = smallBscan();
+  out.rxs[0].components["Ez"].pop_back();
+  EXPECT_THROW(writeGprMaxOutput(out, dir / "bad.out"), ConfigError);
+  EXPECT_EQ(dir.entries(), 0u);
+  EXPECT_THROW(writeGprMaxOutput(smallBscan(), "/nonexistent/folder/x.out"), IoError);
+}
+
+TEST(GprMaxOutput, ClearErrorsForBadFiles) {
+  TempDir dir;
+  EXPECT_THROW(readGprMaxOutput(dir / "missing.out"), IoError);
+  {
+    std::ofstream(dir / "text.out") << "not hdf5";
+  }
+  try {
+    readGprMaxOutput(dir / "text.out");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("text.out: not an HDF5 file"), std::string::npos);
+  }
+  // A truncated copy of a real output file.
+  {
+    std::ifstream in(kReference / "ascan_pipe_sand.out", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(dir / "trunc.out", std::ios::binary).write(bytes.data(), 3000);
+  }
+  EXPECT_THROW(readGprMaxOutput(dir / "trunc.out"), Error);
+}
+
+}  // namespace
+}  // namespace gprmap::io

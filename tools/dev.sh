@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Developer entry points. Every verb first installs missing packages, configures and builds
+# build/ (Release, ccache when present), then:
+#   demo   run the main job on the bundled example and write its outputs under out/demo/
+#   test   run every test through CTest
+#   bench  run the Google Benchmark programs
+#   build  only build
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="$ROOT/build"
+JOBS="$(nproc)"
+
+setup() {
+  "$ROOT/tools/install_deps.sh"
+  local launcher=()
+  if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+  if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+    cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
+  fi
+  cmake --build "$BUILD" -j "$JOBS"
+}
+
+demo() {
+  local out="$ROOT/out/demo"
+  local model="$ROOT/examples/models/street_crossing.in"
+  mkdir -p "$out"
+  "$BUILD/gprmap" simulate "$model" -o "$out/bscan.out" -n 45 --png "$out/bscan.png"
+  echo
+  echo "Demo finished. Outputs:"
+  echo "  $out/bscan.out  B-scan in gprMax's merged HDF5 layout (/rxs/rx1/Ez: iterations x traces)"
+  echo "  $out/bscan.png  picture of the B-scan"
+}
+
+run_tests() {
+  ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS"
+}
+
+bench() {
+  "$BUILD/tests/benchmarks/bench_fdtd" --benchmark_counters_tabular=true "$@"
+}
+
+verb="${1:-}"
+shift || true
+case "$verb" in
+  demo) setup; demo ;;
+  test) setup; run_tests ;;
+  bench) setup; bench "$@" ;;
+  build) setup ;;
+  *)
+    echo "usage: tools/dev.sh demo|test|bench|build" >&2
+    exit 2
+    ;;
+esac
