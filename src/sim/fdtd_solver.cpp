@@ -7,9 +7,41 @@
 namespace gprmap::sim {
 namespace {
 constexpr int kCancelCheckEvery = 256;
+
+// gprMax's HORIPML (order 1) correction of n field values inside a PML slab:
+//   dF = (hi - lo) / d;  field += sign * coeff * ((RA - 1) dF + RB Phi);  Phi = RE Phi - RF dF.
+// Kept out of line with restrict-qualified arguments so that GCC vectorizes it; the "graded" form
+// takes per-element profile coefficients (slabs normal to the row), the "flat" form one set for
+// the whole row (slabs across rows).
+__attribute__((noinline)) void pmlGraded(float* __restrict field, const float* __restrict hi,
+                                         const float* __restrict lo, const float* __restrict coeff,
+                                         float* __restrict phi, const float* __restrict ra1,
+                                         const float* __restrict rb, const float* __restrict re,
+                                         const float* __restrict rf, int n, float inv_d, float sign) {
+  for (int p = 0; p < n; ++p) {
+    const float d = (hi[p] - lo[p]) * inv_d;
+    field[p] += sign * coeff[p] * (ra1[p] * d + rb[p] * phi[p]);
+    phi[p] = re[p] * phi[p] - rf[p] * d;
+  }
 }
 
-FdtdSolver::FdtdSolver(const FdtdModel& model) : model_(model) {
+__attribute__((noinline)) void pmlFlat(float* __restrict field, const float* __restrict hi,
+                                       const float* __restrict lo, const float* __restrict coeff,
+                                       float* __restrict phi, float ra1, float rb, float re, float rf,
+                                       int n, float inv_d, float sign) {
+  for (int p = 0; p < n; ++p) {
+    const float d = (hi[p] - lo[p]) * inv_d;
+    field[p] += sign * coeff[p] * (ra1 * d + rb * phi[p]);
+    phi[p] = re * phi[p] - rf * d;
+  }
+}
+
+}  // namespace
+
+FdtdSolver::FdtdSolver(const FdtdModel& model)
+    : model_(model),
+      rdx_(static_cast<float>(1.0 / model.dx())),
+      rdy_(static_cast<float>(1.0 / model.dy())) {
   const std::size_t n = model.fieldSize();
   ez_.assign(n, 0.0f);
   hx_.assign(n, 0.0f);
@@ -36,141 +68,94 @@ void FdtdSolver::reset() {
   for (auto& p : phi_h_) std::fill(p.begin(), p.end(), 0.0f);
 }
 
+// One time step is a single sweep over the rows i = 0 .. nx-1: row i of Hx and Hy (which read Ez
+// rows i and i+1, still at the old time), its PML corrections, then row i of Ez (which reads the
+// new H rows i and i-1) and its PML corrections. This is the same arithmetic as separate H and E
+// passes, but every row is reused from L1 cache instead of streaming the grid twice per step.
+void FdtdSolver::step() {
+  const int nx = model_.nx();
+  for (int i = 0; i < nx; ++i) {
+    updateMagneticRow(i);
+    if (i > 0) updateElectricRow(i);
+  }
+}
+
 // Hx(i, j+1/2) for i in [1, nx), j in [0, ny);  Hy(i+1/2, j) for i in [0, nx), j in [1, ny).
-void FdtdSolver::updateMagnetic() {
-  const int nx = model_.nx(), ny = model_.ny(), s = model_.stride();
-  const float rdx = static_cast<float>(1.0 / model_.dx());
-  const float rdy = static_cast<float>(1.0 / model_.dy());
-  float* __restrict hx = hx_.data();
-  float* __restrict hy = hy_.data();
-  const float* __restrict ez = ez_.data();
+void FdtdSolver::updateMagneticRow(int i) {
+  // Locals, not members: stores through the field pointers could otherwise alias them.
+  const float rdx = rdx_, rdy = rdy_;
+  const int ny = model_.ny(), s = model_.stride();
+  const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(i) * s;
+  float* __restrict hx = hx_.data() + r;
+  float* __restrict hy = hy_.data() + r;
+  const float* __restrict ez0 = ez_.data() + r;
+  const float* __restrict ez1 = ez0 + s;
   if (model_.uniformH()) {
     const float da = model_.hxDa()[0];
     const float dbx = model_.hxDb()[0] * rdx;
     const float dby = model_.hxDb()[0] * rdy;
-    for (int i = 0; i < nx; ++i) {
-      const float* __restrict ez0 = ez + static_cast<std::ptrdiff_t>(i) * s;
-      const float* __restrict ez1 = ez0 + s;
-      float* __restrict hxr = hx + static_cast<std::ptrdiff_t>(i) * s;
-      float* __restrict hyr = hy + static_cast<std::ptrdiff_t>(i) * s;
-      if (i > 0) {
-        for (int j = 0; j < ny; ++j) hxr[j] = da * hxr[j] - dby * (ez0[j + 1] - ez0[j]);
-      }
-      for (int j = 1; j < ny; ++j) hyr[j] = da * hyr[j] + dbx * (ez1[j] - ez0[j]);
-    }
-    return;
-  }
-  const float* __restrict xda = model_.hxDa().data();
-  const float* __restrict xdb = model_.hxDb().data();
-  const float* __restrict yda = model_.hyDa().data();
-  const float* __restrict ydb = model_.hyDb().data();
-  for (int i = 0; i < nx; ++i) {
-    const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(i) * s;
     if (i > 0) {
-      for (int j = 0; j < ny; ++j) {
-        hx[r + j] = xda[r + j] * hx[r + j] - xdb[r + j] * rdy * (ez[r + j + 1] - ez[r + j]);
-      }
+      for (int j = 0; j < ny; ++j) hx[j] = da * hx[j] - dby * (ez0[j + 1] - ez0[j]);
     }
-    for (int j = 1; j < ny; ++j) {
-      hy[r + j] = yda[r + j] * hy[r + j] + ydb[r + j] * rdx * (ez[r + s + j] - ez[r + j]);
+    for (int j = 1; j < ny; ++j) hy[j] = da * hy[j] + dbx * (ez1[j] - ez0[j]);
+  } else {
+    const float* __restrict xda = model_.hxDa().data() + r;
+    const float* __restrict xdb = model_.hxDb().data() + r;
+    const float* __restrict yda = model_.hyDa().data() + r;
+    const float* __restrict ydb = model_.hyDb().data() + r;
+    if (i > 0) {
+      for (int j = 0; j < ny; ++j) hx[j] = xda[j] * hx[j] - xdb[j] * rdy * (ez0[j + 1] - ez0[j]);
+    }
+    for (int j = 1; j < ny; ++j) hy[j] = yda[j] * hy[j] + ydb[j] * rdx * (ez1[j] - ez0[j]);
+  }
+
+  for (std::size_t k = 0; k < model_.pmlSlabs().size(); ++k) {
+    const PmlSlab& slab = model_.pmlSlabs()[k];
+    if (slab.isX()) {  // Hy(i + 1/2, j), j in [1, ny), corrected with dEz/dx
+      if (i < slab.h_first || i > slab.h_last) continue;
+      const int p = i - slab.h_first;
+      pmlFlat(hy + 1, ez1 + 1, ez0 + 1, model_.hyDb().data() + r + 1,
+              phi_h_[k].data() + static_cast<std::ptrdiff_t>(p) * s + 1, slab.h_ra1[p],
+              slab.h_rb[p], slab.h_re[p], slab.h_rf[p], ny - 1, rdx, 1.0f);
+    } else if (i > 0) {  // Hx(i, j + 1/2) for j in the slab, corrected with dEz/dy
+      const int n = slab.h_last - slab.h_first + 1;
+      const int f = slab.h_first;
+      pmlGraded(hx + f, ez0 + f + 1, ez0 + f, model_.hxDb().data() + r + f,
+                phi_h_[k].data() + static_cast<std::ptrdiff_t>(i) * n, slab.h_ra1.data(),
+                slab.h_rb.data(), slab.h_re.data(), slab.h_rf.data(), n, rdy, -1.0f);
     }
   }
 }
 
 // Ez(i, j) for i in [1, nx), j in [1, ny); the outer boundary stays 0 (PEC).
-void FdtdSolver::updateElectric() {
-  const int nx = model_.nx(), ny = model_.ny(), s = model_.stride();
-  const float rdx = static_cast<float>(1.0 / model_.dx());
-  const float rdy = static_cast<float>(1.0 / model_.dy());
-  float* __restrict ez = ez_.data();
-  const float* __restrict hx = hx_.data();
-  const float* __restrict hy = hy_.data();
-  const float* __restrict ca = model_.ezCa().data();
-  const float* __restrict cb = model_.ezCb().data();
-  for (int i = 1; i < nx; ++i) {
-    const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(i) * s;
-    for (int j = 1; j < ny; ++j) {
-      ez[r + j] = ca[r + j] * ez[r + j] +
-                  cb[r + j] * (rdx * (hy[r + j] - hy[r - s + j]) - rdy * (hx[r + j] - hx[r + j - 1]));
-    }
+void FdtdSolver::updateElectricRow(int i) {
+  // Locals, not members: stores through the field pointers could otherwise alias them.
+  const float rdx = rdx_, rdy = rdy_;
+  const int ny = model_.ny(), s = model_.stride();
+  const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(i) * s;
+  float* __restrict ez = ez_.data() + r;
+  const float* __restrict hx = hx_.data() + r;
+  const float* __restrict hy = hy_.data() + r;
+  const float* __restrict hy_prev = hy - s;
+  const float* __restrict ca = model_.ezCa().data() + r;
+  const float* __restrict cb = model_.ezCb().data() + r;
+  for (int j = 1; j < ny; ++j) {
+    ez[j] = ca[j] * ez[j] + cb[j] * (rdx * (hy[j] - hy_prev[j]) - rdy * (hx[j] - hx[j - 1]));
   }
-}
-
-// gprMax's HORIPML (order 1) corrections: field += coeff * ((RA - 1) dF + RB Phi),
-// Phi = RE Phi - RF dF, with dF the spatial derivative across the slab's normal.
-void FdtdSolver::updateMagneticPml() {
-  const int nx = model_.nx(), ny = model_.ny(), s = model_.stride();
-  const float rdx = static_cast<float>(1.0 / model_.dx());
-  const float rdy = static_cast<float>(1.0 / model_.dy());
-  const float* __restrict ez = ez_.data();
   for (std::size_t k = 0; k < model_.pmlSlabs().size(); ++k) {
     const PmlSlab& slab = model_.pmlSlabs()[k];
-    float* __restrict phi = phi_h_[k].data();
-    if (slab.isX()) {  // Hy(ii + 1/2, j) += db (RA-1) dEz/dx ...
-      float* __restrict hy = hy_.data();
-      const float* __restrict db = model_.hyDb().data();
-      for (int ii = slab.h_first; ii <= slab.h_last; ++ii) {
-        const int p = ii - slab.h_first;
-        const float ra1 = slab.h_ra1[p], rb = slab.h_rb[p], re = slab.h_re[p], rf = slab.h_rf[p];
-        const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(ii) * s;
-        float* __restrict ph = phi + static_cast<std::ptrdiff_t>(p) * s;
-        for (int j = 1; j < ny; ++j) {
-          const float d = (ez[r + s + j] - ez[r + j]) * rdx;
-          hy[r + j] += db[r + j] * (ra1 * d + rb * ph[j]);
-          ph[j] = re * ph[j] - rf * d;
-        }
-      }
-    } else {  // Hx(i, jj + 1/2) -= db ((RA-1) dEz/dy + RB Phi)
-      float* __restrict hx = hx_.data();
-      const float* __restrict db = model_.hxDb().data();
-      const int n = slab.h_last - slab.h_first + 1;
-      for (int i = 1; i < nx; ++i) {
-        const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(i) * s + slab.h_first;
-        float* __restrict ph = phi + static_cast<std::ptrdiff_t>(i) * n;
-        for (int p = 0; p < n; ++p) {
-          const float d = (ez[r + p + 1] - ez[r + p]) * rdy;
-          hx[r + p] -= db[r + p] * (slab.h_ra1[p] * d + slab.h_rb[p] * ph[p]);
-          ph[p] = slab.h_re[p] * ph[p] - slab.h_rf[p] * d;
-        }
-      }
-    }
-  }
-}
-
-void FdtdSolver::updateElectricPml() {
-  const int nx = model_.nx(), ny = model_.ny(), s = model_.stride();
-  const float rdx = static_cast<float>(1.0 / model_.dx());
-  const float rdy = static_cast<float>(1.0 / model_.dy());
-  float* __restrict ez = ez_.data();
-  const float* __restrict cb = model_.ezCb().data();
-  for (std::size_t k = 0; k < model_.pmlSlabs().size(); ++k) {
-    const PmlSlab& slab = model_.pmlSlabs()[k];
-    float* __restrict phi = phi_e_[k].data();
-    if (slab.isX()) {  // Ez += cb ((RA-1) dHy/dx + RB Phi)
-      const float* __restrict hy = hy_.data();
-      for (int ii = slab.e_first; ii <= slab.e_last; ++ii) {
-        const int p = ii - slab.e_first;
-        const float ra1 = slab.e_ra1[p], rb = slab.e_rb[p], re = slab.e_re[p], rf = slab.e_rf[p];
-        const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(ii) * s;
-        float* __restrict ph = phi + static_cast<std::ptrdiff_t>(p) * s;
-        for (int j = 1; j < ny; ++j) {
-          const float d = (hy[r + j] - hy[r - s + j]) * rdx;
-          ez[r + j] += cb[r + j] * (ra1 * d + rb * ph[j]);
-          ph[j] = re * ph[j] - rf * d;
-        }
-      }
-    } else {  // Ez -= cb ((RA-1) dHx/dy + RB Phi)
-      const float* __restrict hx = hx_.data();
+    if (slab.isX()) {  // Ez(i, j), j in [1, ny), corrected with dHy/dx
+      if (i < slab.e_first || i > slab.e_last) continue;
+      const int p = i - slab.e_first;
+      pmlFlat(ez + 1, hy + 1, hy_prev + 1, cb + 1,
+              phi_e_[k].data() + static_cast<std::ptrdiff_t>(p) * s + 1, slab.e_ra1[p],
+              slab.e_rb[p], slab.e_re[p], slab.e_rf[p], ny - 1, rdx, 1.0f);
+    } else {  // Ez(i, j) for j in the slab, corrected with dHx/dy
       const int n = slab.e_last - slab.e_first + 1;
-      for (int i = 1; i < nx; ++i) {
-        const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(i) * s + slab.e_first;
-        float* __restrict ph = phi + static_cast<std::ptrdiff_t>(i) * n;
-        for (int p = 0; p < n; ++p) {
-          const float d = (hx[r + p] - hx[r + p - 1]) * rdy;
-          ez[r + p] -= cb[r + p] * (slab.e_ra1[p] * d + slab.e_rb[p] * ph[p]);
-          ph[p] = slab.e_re[p] * ph[p] - slab.e_rf[p] * d;
-        }
-      }
+      const int f = slab.e_first;
+      pmlGraded(ez + f, hx + f, hx + f - 1, cb + f,
+                phi_e_[k].data() + static_cast<std::ptrdiff_t>(i) * n, slab.e_ra1.data(),
+                slab.e_rb.data(), slab.e_re.data(), slab.e_rf.data(), n, rdy, -1.0f);
     }
   }
 }
@@ -204,10 +189,7 @@ std::vector<ReceiverRecord> FdtdSolver::run(int trace, const CancellationToken* 
       records[r].hx[n] = hx_[rx_index[r]];
       records[r].hy[n] = hy_[rx_index[r]];
     }
-    updateMagnetic();
-    updateMagneticPml();
-    updateElectric();
-    updateElectricPml();
+    step();
     for (std::size_t k = 0; k < nsrc; ++k) {
       ez_[src_index[k]] -= src_scale[k] * model_.sourceSignal(k)[n];
     }

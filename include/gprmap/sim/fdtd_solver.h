@@ -35,12 +35,12 @@ class FdtdSolver {
 
  private:
   void reset();
-  void updateMagnetic();
-  void updateElectric();
-  void updateMagneticPml();
-  void updateElectricPml();
+  void step();
+  void updateMagneticRow(int i);
+  void updateElectricRow(int i);
 
   const FdtdModel& model_;
+  float rdx_, rdy_;  ///< 1/dx, 1/dy
   std::vector<float> ez_, hx_, hy_;
   /// Per PML slab: auxiliary Phi for Ez and for the H component it corrects, laid out like the
   /// fields but only over the slab (normal index - first) * stride + tangential index.
