@@ -385,7 +385,8 @@ Radargram toRadargram(const GprMaxOutput& out, const std::string& source_path,
     rg.antenna().name = src->type;
     rg.antenna().separation_m = (rx.position_m - src->position_m).norm();
   }
-  rg.provenance() = {source_path, "gprMax HDF5", "gprMax " + out.gprmax_version, out.title};
+  const std::string software = out.writer.empty() ? "gprMax " + out.gprmax_version : out.writer;
+  rg.provenance() = {source_path, "gprMax HDF5", software, out.title};
   return rg;
 }
 
