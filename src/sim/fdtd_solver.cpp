@@ -6,7 +6,6 @@
 
 namespace gprmap::sim {
 namespace {
-constexpr int kCancelCheckEvery = 256;
 
 // gprMax's HORIPML (order 1) correction of n field values inside a PML slab:
 //   dF = (hi - lo) / d;  field += sign * coeff * ((RA - 1) dF + RB Phi);  Phi = RE Phi - RF dF.
@@ -160,7 +159,8 @@ void FdtdSolver::updateElectricRow(int i) {
   }
 }
 
-std::vector<ReceiverRecord> FdtdSolver::run(int trace, const CancellationToken* cancel) {
+std::vector<ReceiverRecord> FdtdSolver::run(int trace, const CancellationToken* cancel,
+                                            Progress* progress) {
   reset();
   const int iterations = model_.iterations();
   const std::size_t nrx = model_.spec().receivers.size();
@@ -183,6 +183,7 @@ std::vector<ReceiverRecord> FdtdSolver::run(int trace, const CancellationToken* 
     src_index[k] = static_cast<std::size_t>(p.i) * model_.stride() + p.j;
     src_scale[k] = static_cast<float>(model_.ezCb()[src_index[k]] / cell_area);
   }
+  int reported = 0;  // iterations already reported to `progress`
   for (int n = 0; n < iterations; ++n) {
     for (std::size_t r = 0; r < nrx; ++r) {
       records[r].ez[n] = ez_[rx_index[r]];
@@ -193,8 +194,10 @@ std::vector<ReceiverRecord> FdtdSolver::run(int trace, const CancellationToken* 
     for (std::size_t k = 0; k < nsrc; ++k) {
       ez_[src_index[k]] -= src_scale[k] * model_.sourceSignal(k)[n];
     }
-    if (cancel && n % kCancelCheckEvery == 0 && cancel->cancelled()) {
-      throw CancelledError("simulation cancelled");
+    if ((n + 1) % kProgressChunk == 0 || n + 1 == iterations) {
+      if (cancel && cancel->cancelled()) throw CancelledError("simulation cancelled");
+      if (progress) progress->advance(static_cast<std::size_t>(n + 1 - reported));
+      reported = n + 1;
     }
   }
   return records;

@@ -44,8 +44,7 @@ SimulationResult simulate(const FdtdModel& model, const SimulationOptions& optio
       FdtdSolver solver(model);
       solver_bytes += solver.bytes();
       for (int t = next++; t < traces; t = next++) {
-        result.records[static_cast<std::size_t>(t)] = solver.run(t, &stop);
-        if (progress) progress->advance();
+        result.records[static_cast<std::size_t>(t)] = solver.run(t, &stop, progress);
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(failure_mutex);

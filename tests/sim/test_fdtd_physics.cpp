@@ -31,10 +31,11 @@ std::string freeSpaceModel(double size_m, double time_window_s, double sx, doubl
   return text;
 }
 
-/// Ez of an infinite line current I(t) in vacuum at distance rho:
-/// Ez = -(mu0 / 2 pi) * integral_0^inf I'(t - (rho / c) cosh u) du  (2D Green's function).
-double analyticEz(const Waveform& w, double rho, double t, double delay_s) {
-  const double c = units::kSpeedOfLight_m_per_s;
+/// Ez of an infinite line current I(t) in a lossless medium of relative permittivity eps_r at
+/// distance rho: Ez = -(mu0 / 2 pi) * integral_0^inf I'(t - (rho / v) cosh u) du with
+/// v = c / sqrt(eps_r) (the 2D Green's function of the wave equation).
+double analyticEz(const Waveform& w, double rho, double t, double delay_s, double eps_r = 1.0) {
+  const double c = units::kSpeedOfLight_m_per_s / std::sqrt(eps_r);
   const double arrival = rho / c;
   if (t <= arrival) return 0.0;
   const double u_max = std::acosh(t / arrival);
@@ -79,6 +80,30 @@ TEST(FdtdPhysics, FreeSpaceLineSourceMatchesTheAnalyticField) {
     EXPECT_LE(max_err, kMaxRelativeError) << "receiver " << r;
     EXPECT_GE(corr, kMinCorrelation) << "receiver " << r;
   }
+}
+
+TEST(FdtdPhysics, LineSourceInADielectricMatchesTheAnalyticField) {
+  // The whole domain filled with eps_r = 4: half the speed, the same amplitude law. At 1 GHz the
+  // wavelength is 30 cells, so numerical dispersion is larger than in vacuum; measured 2.0 %.
+  constexpr double kEpsR = 4.0;
+  constexpr double kMaxRelativeError = 0.03;
+  constexpr double kMinCorrelation = 0.998;
+  const double cx = 0.5, cy = 0.5;
+  std::string text = freeSpaceModel(1.0, 5e-9, cx, cy, {{cx + 0.1, cy}});
+  text += fmt::format("#material: {} 0 1 0 glass\n#box: 0 0 0 1 1 {} glass\n", kEpsR, kDx);
+  const ModelSpec spec = parseGprMaxInputText(text, "dielectric.in");
+  const FdtdModel model = FdtdModel::build(spec, 1);
+  const SimulationResult result = simulate(model);
+  const std::vector<float>& sim = result.records[0][0].ez;
+  std::vector<double> exact(sim.size()), simd(sim.begin(), sim.end());
+  for (std::size_t n = 0; n < sim.size(); ++n) {
+    exact[n] = analyticEz(spec.waveforms[0], 0.1, n * model.dt_s(), 0.5 * model.dt_s(), kEpsR);
+  }
+  double max_err = 0.0, corr = 0.0;
+  test::compareTraces(simd, exact, sim.size(), 1, max_err, corr);
+  std::cout << "eps_r 4: max error " << 100 * max_err << " % of peak, correlation " << corr << "\n";
+  EXPECT_LE(max_err, kMaxRelativeError);
+  EXPECT_GE(corr, kMinCorrelation);
 }
 
 TEST(FdtdPhysics, MirrorSymmetricReceiversRecordTheSameField) {

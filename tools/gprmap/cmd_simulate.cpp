@@ -28,8 +28,8 @@ void runSimulate(const SimulateArgs& a) {
   if (!a.png.empty()) requireOutputFolder(a.png);
   const sim::ModelSpec spec = sim::parseGprMaxInput(a.model);
   const sim::FdtdModel model = sim::FdtdModel::build(spec, a.traces);
-  ProgressBar bar("simulate", "traces");
-  Progress progress("simulate", static_cast<std::size_t>(a.traces),
+  ProgressBar bar("simulate");
+  Progress progress("simulate", static_cast<std::size_t>(a.traces) * model.iterations(),
                     [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   const sim::SimulationResult result = sim::simulate(model, a.options, &progress);
   const io::GprMaxOutput out = sim::toGprMaxOutput(model, result);

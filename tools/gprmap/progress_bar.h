@@ -9,15 +9,14 @@ namespace gprmap::cli {
 
 class ProgressBar {
  public:
-  /// `unit` names what is counted ("traces").
-  ProgressBar(std::string task, std::string unit);
+  explicit ProgressBar(std::string task);
   /// Shows that `done` of `total` units are finished. Call from one thread at a time.
   void update(std::size_t done, std::size_t total);
 
  private:
-  std::string task_, unit_;
+  std::string task_;
   bool terminal_;
-  std::size_t last_reported_ = 0;
+  int last_percent_ = -1;
   std::chrono::steady_clock::time_point start_;
 };
 

@@ -23,9 +23,14 @@ class FdtdSolver {
   /// Allocates the fields for `model`, which must outlive the solver.
   explicit FdtdSolver(const FdtdModel& model);
 
-  /// Runs trace `trace` (0-based) from zero fields and returns one record per receiver. Polls
-  /// `cancel` every few hundred iterations and throws CancelledError when it is set.
-  std::vector<ReceiverRecord> run(int trace, const CancellationToken* cancel = nullptr);
+  /// Iterations between two progress reports / cancellation checks of run().
+  static constexpr int kProgressChunk = 128;
+
+  /// Runs trace `trace` (0-based) from zero fields and returns one record per receiver. Every
+  /// kProgressChunk iterations (and at the end) it advances `progress` by the iterations done,
+  /// and stops with CancelledError if `cancel` is set or `progress` was cancelled.
+  std::vector<ReceiverRecord> run(int trace, const CancellationToken* cancel = nullptr,
+                                  Progress* progress = nullptr);
 
   /// Bytes this solver allocated (fields and PML auxiliaries).
   std::size_t bytes() const;

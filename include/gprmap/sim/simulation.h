@@ -30,8 +30,8 @@ struct SimulationResult {
   std::size_t grid_bytes = 0;
 };
 
-/// Runs every trace of `model`. `progress`, if given, advances by one per finished trace and may
-/// cancel the run (CancelledError). Any worker's error is rethrown after all workers stopped.
+/// Runs every trace of `model`. `progress`, if given, counts iterations (its total should be
+/// traces * iterations) and may cancel the run (CancelledError). Any worker's error is rethrown after all workers stopped.
 SimulationResult simulate(const FdtdModel& model, const SimulationOptions& options = {},
                           Progress* progress = nullptr);
 
