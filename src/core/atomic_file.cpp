@@ -1,14 +1,13 @@
 #include "gprmap/core/atomic_file.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <random>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/error.h"
 
@@ -19,7 +18,8 @@ namespace {
 void fsyncPath(const fs::path& path, bool directory) {
   const int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
   if (fd < 0) {
-    throw IoError(fmt::format("{}: cannot open for fsync: {}", path.string(), std::strerror(errno)));
+    throw IoError(
+        fmt::format("{}: cannot open for fsync: {}", path.string(), std::strerror(errno)));
   }
   const int rc = ::fsync(fd);
   ::close(fd);

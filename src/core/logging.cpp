@@ -1,9 +1,9 @@
 #include "gprmap/core/logging.h"
 
-#include <memory>
-
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+
+#include <memory>
 
 #include "gprmap/core/error.h"
 
@@ -22,11 +22,16 @@ spdlog::logger& logger() {
 
 spdlog::level::level_enum toSpdlog(Level level) {
   switch (level) {
-    case Level::kDebug: return spdlog::level::debug;
-    case Level::kInfo: return spdlog::level::info;
-    case Level::kWarning: return spdlog::level::warn;
-    case Level::kError: return spdlog::level::err;
-    case Level::kOff: return spdlog::level::off;
+    case Level::kDebug:
+      return spdlog::level::debug;
+    case Level::kInfo:
+      return spdlog::level::info;
+    case Level::kWarning:
+      return spdlog::level::warn;
+    case Level::kError:
+      return spdlog::level::err;
+    case Level::kOff:
+      return spdlog::level::off;
   }
   return spdlog::level::info;
 }
@@ -41,8 +46,8 @@ Level parseLevel(std::string_view name) {
   if (name == "warning" || name == "warn") return Level::kWarning;
   if (name == "error") return Level::kError;
   if (name == "off") return Level::kOff;
-  throw ConfigError(fmt::format("log level must be debug, info, warning, error or off, got '{}'",
-                                name));
+  throw ConfigError(
+      fmt::format("log level must be debug, info, warning, error or off, got '{}'", name));
 }
 
 void write(Level level, std::string_view message) { logger().log(toSpdlog(level), message); }

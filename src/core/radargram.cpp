@@ -1,8 +1,8 @@
 #include "gprmap/core/radargram.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "gprmap/core/error.h"
 
@@ -33,8 +33,8 @@ void Radargram::validate(const std::string& what) const {
   }
   if (!(dt_s_ > 0.0)) throw FormatError(fmt::format("{}: sample interval must be > 0", what));
   if (!positions_.empty() && positions_.size() != traces_) {
-    throw FormatError(fmt::format("{}: {} trace positions for {} traces", what,
-                                  positions_.size(), traces_));
+    throw FormatError(
+        fmt::format("{}: {} trace positions for {} traces", what, positions_.size(), traces_));
   }
 }
 

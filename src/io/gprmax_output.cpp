@@ -1,8 +1,8 @@
 #include "gprmap/io/gprmax_output.h"
 
-#include <cstring>
-
 #include <fmt/format.h>
+
+#include <cstring>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
@@ -75,7 +75,8 @@ class Reader {
   }
 
   /// Reads a float dataset of rank 1 or 2 as row-major values; returns its dimensions.
-  std::vector<float> dataset(hid_t group, const std::string& name, std::vector<hsize_t>& dims) const {
+  std::vector<float> dataset(hid_t group, const std::string& name,
+                             std::vector<hsize_t>& dims) const {
     H5Id d(H5Dopen2(group, name.c_str(), H5P_DEFAULT));
     if (!d.valid()) fail(fmt::format("cannot open dataset '{}'", name));
     H5Id space(H5Dget_space(d.get()));
@@ -86,7 +87,8 @@ class Reader {
     std::size_t n = 1;
     for (hsize_t v : dims) n *= v;
     std::vector<float> out(n);
-    if (n > 0 && H5Dread(d.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+    if (n > 0 &&
+        H5Dread(d.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
       fail(fmt::format("cannot read dataset '{}'", name));
     }
     return out;
@@ -122,8 +124,8 @@ std::vector<std::string> datasetNames(hid_t group) {
   H5G_info_t info{};
   if (H5Gget_info(group, &info) < 0) return names;
   for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t len = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0,
-                                           H5P_DEFAULT);
+    const ssize_t len =
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
     if (len <= 0) continue;
     std::string name(static_cast<std::size_t>(len), '\0');
     H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1,
@@ -203,7 +205,8 @@ void checkConsistent(const GprMaxOutput& out, const std::string& path) {
     throw ConfigError(fmt::format("{}: iterations and traces must be > 0", path));
   }
   if (!out.merged && out.traces != 1) {
-    throw ConfigError(fmt::format("{}: a single-run file holds one trace, got {}", path, out.traces));
+    throw ConfigError(
+        fmt::format("{}: a single-run file holds one trace, got {}", path, out.traces));
   }
   const auto expected = static_cast<std::size_t>(out.iterations * out.traces);
   for (const auto& rx : out.rxs) {
@@ -263,7 +266,8 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
     H5Id g(H5Gopen2(root, gname.c_str(), H5P_DEFAULT));
     GprMaxReceiver rx;
     rx.name = r.hasAttr(g.get(), "Name") ? r.string(g.get(), "Name") : fmt::format("rx{}", i);
-    if (r.hasAttr(g.get(), "Position")) rx.position_m = vec3(r.numbers<double>(g.get(), "Position", 3));
+    if (r.hasAttr(g.get(), "Position"))
+      rx.position_m = vec3(r.numbers<double>(g.get(), "Position", 3));
     rx.positions_m = r.positions(g.get());
     for (const std::string& name : datasetNames(g.get())) {
       std::vector<hsize_t> dims;
@@ -364,8 +368,8 @@ Radargram toRadargram(const GprMaxOutput& out, const std::string& source_path,
   const GprMaxReceiver& rx = out.rxs[receiver];
   auto it = rx.components.find(component);
   if (it == rx.components.end()) {
-    throw FormatError(fmt::format("{}: receiver {} has no component {}", source_path, rx.name,
-                                  component));
+    throw FormatError(
+        fmt::format("{}: receiver {} has no component {}", source_path, rx.name, component));
   }
   const auto samples = static_cast<std::size_t>(out.iterations);
   const auto traces = static_cast<std::size_t>(out.traces);

@@ -1,5 +1,6 @@
 #include "gprmap/io/radargram_image.h"
 
+#include <fmt/format.h>
 #include <png.h>
 
 #include <algorithm>
@@ -7,8 +8,6 @@
 #include <csetjmp>
 #include <cstdio>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
@@ -22,8 +21,8 @@ float percentileAbs(const std::vector<float>& data, double percentile) {
   if (data.empty()) return 0.0f;
   std::vector<float> mags(data.size());
   std::transform(data.begin(), data.end(), mags.begin(), [](float v) { return std::fabs(v); });
-  const auto k = static_cast<std::size_t>(
-      std::clamp(percentile / 100.0, 0.0, 1.0) * static_cast<double>(mags.size() - 1));
+  const auto k = static_cast<std::size_t>(std::clamp(percentile / 100.0, 0.0, 1.0) *
+                                          static_cast<double>(mags.size() - 1));
   std::nth_element(mags.begin(), mags.begin() + static_cast<std::ptrdiff_t>(k), mags.end());
   return mags[k];
 }
@@ -45,7 +44,8 @@ void writePng(const std::string& path, const std::vector<std::uint8_t>& pixels, 
                PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (int y = 0; y < height; ++y) {
-    png_write_row(png, pixels.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width));
+    png_write_row(png,
+                  pixels.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width));
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
@@ -72,14 +72,16 @@ void writeRadargramPng(const Radargram& rg, const std::filesystem::path& path,
   float clip = percentileAbs(rg.data(), options.clip_percentile);
   if (!(clip > 0.0f)) clip = 1.0f;
 
-  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) *
+                                   static_cast<std::size_t>(height));
   for (std::size_t t = 0; t < rg.traces(); ++t) {
     const float* tr = rg.trace(t);
     for (int s = 0; s < height; ++s) {
       const float v = std::clamp(tr[s] / clip, -1.0f, 1.0f);
       const auto grey = static_cast<std::uint8_t>(std::lround(127.5f + 127.5f * v));
       for (int r = 0; r < repeat; ++r) {
-        pixels[static_cast<std::size_t>(s) * static_cast<std::size_t>(width) + t * repeat + r] = grey;
+        pixels[static_cast<std::size_t>(s) * static_cast<std::size_t>(width) + t * repeat + r] =
+            grey;
       }
     }
   }

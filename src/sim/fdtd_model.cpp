@@ -1,10 +1,10 @@
 #include "gprmap/sim/fdtd_model.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/logging.h"
@@ -119,8 +119,8 @@ class FdtdModelBuilder {
       const int j = base.j + t * step.j;
       if (i < 0 || i > m_.nx_ || j < 0 || j > m_.ny_) {
         if (t == 0) {
-          fail(line, fmt::format("{} at node ({}, {}) is outside the domain of {} x {} cells",
-                                 what, i, j, m_.nx_, m_.ny_));
+          fail(line, fmt::format("{} at node ({}, {}) is outside the domain of {} x {} cells", what,
+                                 i, j, m_.nx_, m_.ny_));
         }
         fail(line, fmt::format("{} is stepped out of the domain: trace {} would be at node "
                                "({}, {}), the domain has {} x {} cells",
@@ -128,7 +128,8 @@ class FdtdModelBuilder {
       }
     }
     const auto& pml = m_.spec_.pml_cells;
-    if (base.i < pml[0] || base.i > m_.nx_ - pml[3] || base.j < pml[1] || base.j > m_.ny_ - pml[4]) {
+    if (base.i < pml[0] || base.i > m_.nx_ - pml[3] || base.j < pml[1] ||
+        base.j > m_.ny_ - pml[4]) {
       log::warn("{}:{}: {} lies inside the PML", m_.spec_.source_path, line, what);
     }
   }
@@ -138,7 +139,8 @@ class FdtdModelBuilder {
     m_.src_step_ = toNode(s.src_steps_m);
     m_.rx_step_ = toNode(s.rx_steps_m);
     for (const SourceSpec& src : s.sources) {
-      if ((src.position_m.array() < 0.0).any()) fail(src.line, "source coordinates must not be negative");
+      if ((src.position_m.array() < 0.0).any())
+        fail(src.line, "source coordinates must not be negative");
       GridPoint n = toNode(src.position_m);
       checkInside(n, m_.src_step_, "source", src.line);
       m_.src_base_.push_back(n);
@@ -155,12 +157,14 @@ class FdtdModelBuilder {
       std::vector<float> signal(static_cast<std::size_t>(m_.iterations_), 0.0f);
       for (int n_it = 0; n_it < m_.iterations_; ++n_it) {
         const double t = n_it * m_.dt_;
-        if (t >= src.start_s && t <= stop) signal[n_it] = static_cast<float>(w->value(t - src.start_s));
+        if (t >= src.start_s && t <= stop)
+          signal[n_it] = static_cast<float>(w->value(t - src.start_s));
       }
       m_.source_signal_.push_back(std::move(signal));
     }
     for (const ReceiverSpec& rx : s.receivers) {
-      if ((rx.position_m.array() < 0.0).any()) fail(rx.line, "receiver coordinates must not be negative");
+      if ((rx.position_m.array() < 0.0).any())
+        fail(rx.line, "receiver coordinates must not be negative");
       GridPoint n = toNode(rx.position_m);
       checkInside(n, m_.rx_step_, "receiver", rx.line);
       m_.rx_base_.push_back(n);
@@ -218,11 +222,12 @@ class FdtdModelBuilder {
     const double x2 = roundHalfDown(g.p2_m.x() / m_.dx_) * m_.dx_;
     const double y2 = roundHalfDown(g.p2_m.y() / m_.dy_) * m_.dy_;
     if (x1 != x2 || y1 != y2) {
-      fail(g.line, "#cylinder: in a 2D model the axis must be along z (both face centres at the "
-                   "same x and y)");
+      fail(g.line,
+           "#cylinder: in a 2D model the axis must be along z (both face centres at the "
+           "same x and y)");
     }
-    auto [zs, zf] = span(std::min(g.p1_m.z(), g.p2_m.z()), std::max(g.p1_m.z(), g.p2_m.z()),
-                         m_.dz_, 1, g.line, 'z');
+    auto [zs, zf] = span(std::min(g.p1_m.z(), g.p2_m.z()), std::max(g.p1_m.z(), g.p2_m.z()), m_.dz_,
+                         1, g.line, 'z');
     if (zs > 0 || zf < 1) return;
     const double r = g.radius_m;
     const int xs = std::max(0, static_cast<int>(roundHalfDown((x1 - r) / m_.dx_)) - 1);
@@ -283,9 +288,9 @@ class FdtdModelBuilder {
             rigid_[cell(i, j - 1)]) {
           continue;
         }
-        m_.id_ez_[node(i, j)] = uniformOrAverage(
-            {solid_[cell(i, j)], solid_[cell(i - 1, j)], solid_[cell(i - 1, j - 1)],
-             solid_[cell(i, j - 1)]});
+        m_.id_ez_[node(i, j)] =
+            uniformOrAverage({solid_[cell(i, j)], solid_[cell(i - 1, j)],
+                              solid_[cell(i - 1, j - 1)], solid_[cell(i, j - 1)]});
       }
     }
     for (int i = 1; i < nx; ++i) {
@@ -327,10 +332,12 @@ class FdtdModelBuilder {
       if (sigma_max < 0.0) {
         double er = 0.0, mr = 0.0;
         const int count = is_x ? ny : nx;
-        const int fixed = (s.side == PmlSlab::Side::kXMax) ? nx - n
-                          : (s.side == PmlSlab::Side::kYMax) ? ny - n : 0;
+        const int fixed = (s.side == PmlSlab::Side::kXMax)   ? nx - n
+                          : (s.side == PmlSlab::Side::kYMax) ? ny - n
+                                                             : 0;
         for (int k = 0; k < count; ++k) {
-          const GridMaterial& mat = m_.materials_[is_x ? solid_[cell(fixed, k)] : solid_[cell(k, fixed)]];
+          const GridMaterial& mat =
+              m_.materials_[is_x ? solid_[cell(fixed, k)] : solid_[cell(k, fixed)]];
           er += mat.eps_r;
           mr += mat.mu_r;
         }
@@ -343,9 +350,9 @@ class FdtdModelBuilder {
       const bool minus = s.side == PmlSlab::Side::kX0 || s.side == PmlSlab::Side::kY0;
       // Profile index p counts from the inner face (0) outwards; E at depth p, H at p + 0.5.
       if (minus) {
-        slab.e_first = 1;       // nodes n - p for p = n-1..0 ... node n has p = 0
+        slab.e_first = 1;  // nodes n - p for p = n-1..0 ... node n has p = 0
         slab.e_last = n;
-        slab.h_first = 0;       // faces n-1-p
+        slab.h_first = 0;  // faces n-1-p
         slab.h_last = n - 1;
       } else {
         slab.e_first = cells_along - n;  // nodes xs + p

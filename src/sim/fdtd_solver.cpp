@@ -16,7 +16,8 @@ __attribute__((noinline)) void pmlGraded(float* __restrict field, const float* _
                                          const float* __restrict lo, const float* __restrict coeff,
                                          float* __restrict phi, const float* __restrict ra1,
                                          const float* __restrict rb, const float* __restrict re,
-                                         const float* __restrict rf, int n, float inv_d, float sign) {
+                                         const float* __restrict rf, int n, float inv_d,
+                                         float sign) {
   for (int p = 0; p < n; ++p) {
     const float d = (hi[p] - lo[p]) * inv_d;
     field[p] += sign * coeff[p] * (ra1[p] * d + rb[p] * phi[p]);
@@ -26,8 +27,8 @@ __attribute__((noinline)) void pmlGraded(float* __restrict field, const float* _
 
 __attribute__((noinline)) void pmlFlat(float* __restrict field, const float* __restrict hi,
                                        const float* __restrict lo, const float* __restrict coeff,
-                                       float* __restrict phi, float ra1, float rb, float re, float rf,
-                                       int n, float inv_d, float sign) {
+                                       float* __restrict phi, float ra1, float rb, float re,
+                                       float rf, int n, float inv_d, float sign) {
   for (int p = 0; p < n; ++p) {
     const float d = (hi[p] - lo[p]) * inv_d;
     field[p] += sign * coeff[p] * (ra1 * d + rb * phi[p]);
@@ -46,7 +47,8 @@ FdtdSolver::FdtdSolver(const FdtdModel& model)
   hx_.assign(n, 0.0f);
   hy_.assign(n, 0.0f);
   for (const PmlSlab& s : model.pmlSlabs()) {
-    const std::size_t tangential = static_cast<std::size_t>(s.isX() ? model.ny() + 1 : model.nx() + 1);
+    const std::size_t tangential =
+        static_cast<std::size_t>(s.isX() ? model.ny() + 1 : model.nx() + 1);
     phi_e_.emplace_back(static_cast<std::size_t>(s.e_last - s.e_first + 1) * tangential, 0.0f);
     phi_h_.emplace_back(static_cast<std::size_t>(s.h_last - s.h_first + 1) * tangential, 0.0f);
   }

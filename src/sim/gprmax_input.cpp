@@ -1,5 +1,7 @@
 #include "gprmap/sim/gprmax_input.h"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -8,13 +10,10 @@
 #include <set>
 #include <sstream>
 
-#include <fmt/format.h>
-
 #include "gprmap/core/error.h"
 
 namespace gprmap::sim {
 namespace {
-
 
 /// One `#command: arguments` line.
 struct Command {
@@ -82,7 +81,8 @@ class Parser {
     const std::string& s = c.args[i];
     if (s == "y") return true;
     if (s == "n") return false;
-    fail(c.line, fmt::format("#{}: dielectric smoothing flag must be 'y' or 'n', got '{}'", c.name, s));
+    fail(c.line,
+         fmt::format("#{}: dielectric smoothing flag must be 'y' or 'n', got '{}'", c.name, s));
   }
 
   const std::string& name() const { return name_; }
@@ -153,8 +153,8 @@ ModelSpec parseGprMaxInputText(const std::string& text, const std::string& name)
       }
     } else if (n == "material") {
       p.argCount(c, 5, 5);
-      MaterialSpec mat{c.args[4], p.number(c, 0), p.number(c, 1), p.number(c, 2), p.number(c, 3),
-                       true};
+      MaterialSpec mat{c.args[4],      p.number(c, 0), p.number(c, 1),
+                       p.number(c, 2), p.number(c, 3), true};
       if (isBuiltinMaterial(mat.name)) {
         p.fail(c.line, fmt::format("#material: '{}' is a built-in material and cannot be redefined",
                                    mat.name));
@@ -162,10 +162,18 @@ ModelSpec parseGprMaxInputText(const std::string& text, const std::string& name)
       if (!material_names.insert(mat.name).second) {
         p.fail(c.line, fmt::format("#material: '{}' is defined twice", mat.name));
       }
-      if (!(mat.eps_r >= 1.0)) p.fail(c.line, fmt::format("#material: relative permittivity must be >= 1, got {}", mat.eps_r));
-      if (!(mat.sigma_S_per_m >= 0.0)) p.fail(c.line, fmt::format("#material: conductivity must be >= 0, got {}", mat.sigma_S_per_m));
-      if (!(mat.mu_r >= 1.0)) p.fail(c.line, fmt::format("#material: relative permeability must be >= 1, got {}", mat.mu_r));
-      if (!(mat.sigma_m_ohm_per_m >= 0.0)) p.fail(c.line, fmt::format("#material: magnetic loss must be >= 0, got {}", mat.sigma_m_ohm_per_m));
+      if (!(mat.eps_r >= 1.0))
+        p.fail(c.line,
+               fmt::format("#material: relative permittivity must be >= 1, got {}", mat.eps_r));
+      if (!(mat.sigma_S_per_m >= 0.0))
+        p.fail(c.line,
+               fmt::format("#material: conductivity must be >= 0, got {}", mat.sigma_S_per_m));
+      if (!(mat.mu_r >= 1.0))
+        p.fail(c.line,
+               fmt::format("#material: relative permeability must be >= 1, got {}", mat.mu_r));
+      if (!(mat.sigma_m_ohm_per_m >= 0.0))
+        p.fail(c.line,
+               fmt::format("#material: magnetic loss must be >= 0, got {}", mat.sigma_m_ohm_per_m));
       if (std::isinf(mat.sigma_S_per_m)) mat.averagable = false;
       m.materials.push_back(mat);
     } else if (n == "waveform") {
@@ -179,21 +187,25 @@ ModelSpec parseGprMaxInputText(const std::string& text, const std::string& name)
       w.amplitude = p.number(c, 1);
       w.frequency_hz = p.number(c, 2);
       w.id = c.args[3];
-      if (!(w.frequency_hz > 0.0)) p.fail(c.line, fmt::format("#waveform: frequency must be > 0, got {}", w.frequency_hz));
-      if (!waveform_ids.insert(w.id).second) p.fail(c.line, fmt::format("#waveform: '{}' is defined twice", w.id));
+      if (!(w.frequency_hz > 0.0))
+        p.fail(c.line, fmt::format("#waveform: frequency must be > 0, got {}", w.frequency_hz));
+      if (!waveform_ids.insert(w.id).second)
+        p.fail(c.line, fmt::format("#waveform: '{}' is defined twice", w.id));
       m.waveforms.push_back(w);
     } else if (n == "hertzian_dipole") {
       p.argCount(c, 5, 7);
       if (c.args[0] != "z") {
         p.fail(c.line, fmt::format("#hertzian_dipole: polarisation '{}' is not supported; a 2D TMz "
-                                   "model has only z-polarised sources", c.args[0]));
+                                   "model has only z-polarised sources",
+                                   c.args[0]));
       }
       SourceSpec s;
       s.position_m = p.vec3(c, 1);
       s.waveform_id = c.args[4];
       s.line = c.line;
       if (c.args.size() >= 6) s.start_s = p.number(c, 5);
-      if (c.args.size() == 6) p.fail(c.line, "#hertzian_dipole: a start time needs a stop time too");
+      if (c.args.size() == 6)
+        p.fail(c.line, "#hertzian_dipole: a start time needs a stop time too");
       if (c.args.size() == 7) {
         s.stop_s = p.number(c, 6);
         if (s.start_s < 0.0 || *s.stop_s <= s.start_s) {
@@ -216,7 +228,8 @@ ModelSpec parseGprMaxInputText(const std::string& text, const std::string& name)
         for (std::size_t i = 4; i < c.args.size(); ++i) {
           const std::string& o = c.args[i];
           if (o != "Ex" && o != "Ey" && o != "Ez" && o != "Hx" && o != "Hy" && o != "Hz") {
-            p.fail(c.line, fmt::format("#rx: output '{}' is not a field component (Ex Ey Ez Hx Hy Hz)", o));
+            p.fail(c.line,
+                   fmt::format("#rx: output '{}' is not a field component (Ex Ey Ez Hx Hy Hz)", o));
           }
           r.outputs.push_back(o);
         }
@@ -276,9 +289,9 @@ ModelSpec parseGprMaxInputText(const std::string& text, const std::string& name)
   }
   for (const GeometrySpec& g : m.geometry) {
     if (!isBuiltinMaterial(g.material) && !material_names.count(g.material)) {
-      p.fail(g.line, fmt::format("#{}: material '{}' was never defined",
-                                 g.kind == GeometrySpec::Kind::kBox ? "box" : "cylinder",
-                                 g.material));
+      p.fail(g.line,
+             fmt::format("#{}: material '{}' was never defined",
+                         g.kind == GeometrySpec::Kind::kBox ? "box" : "cylinder", g.material));
     }
   }
   if (m.sources.empty()) p.fail(last_line, "the model has no source (#hertzian_dipole)");

@@ -1,13 +1,13 @@
 #include "gprmap/sim/simulation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <exception>
 #include <mutex>
 #include <thread>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/options.h"
@@ -23,8 +23,9 @@ SimulationResult simulate(const FdtdModel& model, const SimulationOptions& optio
                           Progress* progress) {
   options.validate();
   const int traces = model.traces();
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads = options.threads > 0
+                    ? options.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, traces);
 
   SimulationResult result;
@@ -77,7 +78,9 @@ io::GprMaxOutput toGprMaxOutput(const FdtdModel& model, const SimulationResult& 
   out.nx_ny_nz = std::array<std::int64_t, 3>{model.nx(), model.ny(), 1};
   out.srcsteps = {model.sourceStep().i, model.sourceStep().j, 0};
   out.rxsteps = {model.receiverStep().i, model.receiverStep().j, 0};
-  auto position = [&](GridPoint p) { return Eigen::Vector3d(p.i * model.dx(), p.j * model.dy(), 0.0); };
+  auto position = [&](GridPoint p) {
+    return Eigen::Vector3d(p.i * model.dx(), p.j * model.dy(), 0.0);
+  };
 
   for (std::size_t s = 0; s < spec.sources.size(); ++s) {
     io::GprMaxSource src;
@@ -97,11 +100,14 @@ io::GprMaxOutput toGprMaxOutput(const FdtdModel& model, const SimulationResult& 
     std::vector<std::string> outputs = spec.receivers[r].outputs;
     if (outputs.empty()) outputs = {"Ez", "Hx", "Hy"};
     for (const std::string& comp : outputs) {
-      std::vector<float> values(iters * static_cast<std::size_t>(traces), 0.0f);  // Ex, Ey, Hz: 0 in TMz
+      std::vector<float> values(iters * static_cast<std::size_t>(traces),
+                                0.0f);  // Ex, Ey, Hz: 0 in TMz
       for (int t = 0; t < traces; ++t) {
         const ReceiverRecord& rec = result.records[static_cast<std::size_t>(t)][r];
-        const std::vector<float>* src = comp == "Ez" ? &rec.ez : comp == "Hx" ? &rec.hx
-                                        : comp == "Hy" ? &rec.hy : nullptr;
+        const std::vector<float>* src = comp == "Ez"   ? &rec.ez
+                                        : comp == "Hx" ? &rec.hx
+                                        : comp == "Hy" ? &rec.hy
+                                                       : nullptr;
         if (!src) continue;
         for (std::size_t n = 0; n < iters; ++n) values[n * traces + t] = (*src)[n];
       }

@@ -1,8 +1,8 @@
 #include "gprmap/sim/waveform.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/units.h"
@@ -36,10 +36,10 @@ WaveformType parseWaveformType(std::string_view name) {
   for (const auto& t : kTypes) {
     if (t.name == name) return t.type;
   }
-  throw ConfigError(fmt::format(
-      "unknown waveform type '{}' (expected gaussian, gaussiandot, gaussiandotnorm, "
-      "gaussiandotdot, gaussiandotdotnorm, ricker, sine or contsine)",
-      name));
+  throw ConfigError(
+      fmt::format("unknown waveform type '{}' (expected gaussian, gaussiandot, gaussiandotnorm, "
+                  "gaussiandotdot, gaussiandotdotnorm, ricker, sine or contsine)",
+                  name));
 }
 
 std::string_view waveformTypeName(WaveformType type) {
@@ -65,16 +65,24 @@ double Waveform::value(double t) const {
   const double g = std::exp(-zeta * delay * delay);
   double v = 0.0;
   switch (type) {
-    case WaveformType::kGaussian: v = g; break;
-    case WaveformType::kGaussianDot: v = -2.0 * zeta * delay * g; break;
+    case WaveformType::kGaussian:
+      v = g;
+      break;
+    case WaveformType::kGaussianDot:
+      v = -2.0 * zeta * delay * g;
+      break;
     case WaveformType::kGaussianDotNorm:
       v = -2.0 * zeta * delay * g * std::sqrt(std::exp(1.0) / (2.0 * zeta));
       break;
-    case WaveformType::kGaussianDotDot: v = 2.0 * zeta * (2.0 * zeta * delay * delay - 1.0) * g; break;
+    case WaveformType::kGaussianDotDot:
+      v = 2.0 * zeta * (2.0 * zeta * delay * delay - 1.0) * g;
+      break;
     case WaveformType::kGaussianDotDotNorm:
       v = (2.0 * zeta * delay * delay - 1.0) * g;
       break;
-    case WaveformType::kRicker: v = -(2.0 * zeta * delay * delay - 1.0) * g; break;
+    case WaveformType::kRicker:
+      v = -(2.0 * zeta * delay * delay - 1.0) * g;
+      break;
     case WaveformType::kSine:
       v = (t * f > 1.0) ? 0.0 : std::sin(2.0 * units::kPi * f * t);
       break;

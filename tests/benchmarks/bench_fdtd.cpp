@@ -22,9 +22,10 @@ using namespace gprmap;
 constexpr double kGprMaxSeconds = 13.8;  // gprMax 3.1.7, 1 thread, bscan_pipe_sand.in, 30 traces
 
 const sim::FdtdModel& pipeSandModel() {
-  static const sim::FdtdModel model = sim::FdtdModel::build(
-      sim::parseGprMaxInput(std::filesystem::path(GPRMAP_REFERENCE_DIR) / "gprmax" / "bscan_pipe_sand.in"),
-      30);
+  static const sim::FdtdModel model =
+      sim::FdtdModel::build(sim::parseGprMaxInput(std::filesystem::path(GPRMAP_REFERENCE_DIR) /
+                                                  "gprmax" / "bscan_pipe_sand.in"),
+                            30);
   return model;
 }
 
@@ -49,11 +50,17 @@ void BM_BscanPipeSand(benchmark::State& state) {
   }
   state.counters["Mcell_updates_per_s"] = cells / seconds / 1e6;
   state.counters["bscan_s"] = seconds / static_cast<double>(state.iterations());
-  state.counters["speedup_vs_gprMax"] = kGprMaxSeconds / (seconds / static_cast<double>(state.iterations()));
+  state.counters["speedup_vs_gprMax"] =
+      kGprMaxSeconds / (seconds / static_cast<double>(state.iterations()));
   state.counters["grid_MiB"] = static_cast<double>(grid_bytes) / (1024.0 * 1024.0);
   state.counters["peak_rss_MiB"] = peakRssMiB();
 }
-BENCHMARK(BM_BscanPipeSand)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_BscanPipeSand)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 void BM_TraceKernel(benchmark::State& state) {
   const sim::FdtdModel& model = pipeSandModel();
@@ -64,8 +71,8 @@ void BM_TraceKernel(benchmark::State& state) {
     benchmark::DoNotOptimize(records.data());
   }
   const double cells = static_cast<double>(model.iterations()) * model.nx() * model.ny();
-  state.counters["Mcell_updates_per_s"] =
-      benchmark::Counter(cells * static_cast<double>(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
+  state.counters["Mcell_updates_per_s"] = benchmark::Counter(
+      cells * static_cast<double>(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TraceKernel)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
@@ -74,19 +81,17 @@ void BM_NaiveKernel(benchmark::State& state) {
   const int nx = model.nx(), ny = model.ny(), s = model.stride();
   const auto& mats = model.materials();
   std::vector<float> ca(mats.size()), cb(mats.size());
-  for (std::size_t m = 0; m < mats.size(); ++m) {
-    ca[m] = model.ezCa()[0];
-    cb[m] = model.ezCb()[0];
-  }
   const auto& id = model.ezMaterial();
   for (std::size_t k = 0; k < model.fieldSize(); ++k) {  // the model's real per-edge coefficients
     ca[id[k]] = model.ezCa()[k];
     cb[id[k]] = model.ezCb()[k];
   }
   std::vector<float> ez(model.fieldSize()), hx(model.fieldSize()), hy(model.fieldSize());
-  const float rdx = static_cast<float>(1.0 / model.dx()), rdy = static_cast<float>(1.0 / model.dy());
+  const float rdx = static_cast<float>(1.0 / model.dx()),
+              rdy = static_cast<float>(1.0 / model.dy());
   const float db = model.hxDb()[0];
-  const auto src = static_cast<std::size_t>(model.sourceNode(0, 0).i) * s + model.sourceNode(0, 0).j;
+  const auto src =
+      static_cast<std::size_t>(model.sourceNode(0, 0).i) * s + model.sourceNode(0, 0).j;
   for (auto _ : state) {
     std::fill(ez.begin(), ez.end(), 0.0f);
     std::fill(hx.begin(), hx.end(), 0.0f);
@@ -100,17 +105,18 @@ void BM_NaiveKernel(benchmark::State& state) {
       for (int i = 1; i < nx; ++i)
         for (int j = 1; j < ny; ++j) {
           const std::uint32_t m = id[i * s + j];
-          ez[i * s + j] = ca[m] * ez[i * s + j] +
-                          cb[m] * (rdx * (hy[i * s + j] - hy[(i - 1) * s + j]) -
-                                   rdy * (hx[i * s + j] - hx[i * s + j - 1]));
+          ez[i * s + j] =
+              ca[m] * ez[i * s + j] + cb[m] * (rdx * (hy[i * s + j] - hy[(i - 1) * s + j]) -
+                                               rdy * (hx[i * s + j] - hx[i * s + j - 1]));
         }
-      ez[src] -= model.sourceSignal(0)[n] * cb[id[src]] / static_cast<float>(model.dx() * model.dy());
+      ez[src] -=
+          model.sourceSignal(0)[n] * cb[id[src]] / static_cast<float>(model.dx() * model.dy());
     }
     benchmark::DoNotOptimize(ez.data());
   }
   const double cells = static_cast<double>(model.iterations()) * nx * ny;
-  state.counters["Mcell_updates_per_s"] =
-      benchmark::Counter(cells * static_cast<double>(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
+  state.counters["Mcell_updates_per_s"] = benchmark::Counter(
+      cells * static_cast<double>(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_NaiveKernel)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

@@ -51,10 +51,15 @@ TEST(AtomicFile, ReplacesTheTargetOnlyOnCommit) {
 TEST(Progress, CountsFromSeveralThreadsAndCancels) {
   std::size_t last_done = 0;
   CancellationToken token;
-  Progress p("work", 200, [&](std::size_t done, std::size_t) { last_done = std::max(last_done, done); },
-             &token);
-  std::thread a([&] { for (int i = 0; i < 100; ++i) p.advance(); });
-  std::thread b([&] { for (int i = 0; i < 100; ++i) p.advance(); });
+  Progress p(
+      "work", 200, [&](std::size_t done, std::size_t) { last_done = std::max(last_done, done); },
+      &token);
+  std::thread a([&] {
+    for (int i = 0; i < 100; ++i) p.advance();
+  });
+  std::thread b([&] {
+    for (int i = 0; i < 100; ++i) p.advance();
+  });
   a.join();
   b.join();
   EXPECT_EQ(p.done(), 200u);

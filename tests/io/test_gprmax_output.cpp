@@ -2,11 +2,10 @@
 // layouts, and clear errors for files that are not gprMax output.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-
-#include <unistd.h>
 
 #include "gprmap/core/error.h"
 #include "gprmap/io/gprmax_output.h"
@@ -76,8 +75,10 @@ GprMaxOutput smallBscan() {
   out.dx_dy_dz_m = std::array<double, 3>{0.005, 0.005, 0.005};
   out.nx_ny_nz = std::array<std::int64_t, 3>{10, 20, 1};
   out.srcsteps = {2, 0, 0};
-  GprMaxSource src{"HertzianDipole", {0.1, 0.2, 0}, {{0.1, 0.2, 0}, {0.11, 0.2, 0}, {0.12, 0.2, 0}}};
-  GprMaxReceiver rx{"Rx(3,4,0)", {0.15, 0.2, 0}, {{0.15, 0.2, 0}, {0.16, 0.2, 0}, {0.17, 0.2, 0}}, {}};
+  GprMaxSource src{
+      "HertzianDipole", {0.1, 0.2, 0}, {{0.1, 0.2, 0}, {0.11, 0.2, 0}, {0.12, 0.2, 0}}};
+  GprMaxReceiver rx{
+      "Rx(3,4,0)", {0.15, 0.2, 0}, {{0.15, 0.2, 0}, {0.16, 0.2, 0}, {0.17, 0.2, 0}}, {}};
   std::vector<float> ez(12);
   for (std::size_t k = 0; k < ez.size(); ++k) ez[k] = static_cast<float>(k) - 5.5f;
   rx.components["Ez"] = ez;
@@ -117,9 +118,7 @@ TEST(GprMaxOutput, RejectsInconsistentDataWithoutWriting) {
 TEST(GprMaxOutput, ClearErrorsForBadFiles) {
   TempDir dir;
   EXPECT_THROW(readGprMaxOutput(dir / "missing.out"), IoError);
-  {
-    std::ofstream(dir / "text.out") << "not hdf5";
-  }
+  { std::ofstream(dir / "text.out") << "not hdf5"; }
   try {
     readGprMaxOutput(dir / "text.out");
     FAIL();

@@ -1,11 +1,10 @@
 // Physics checks of the FDTD engine against known answers: the analytic field of a line source in
 // free space, mirror symmetry, PML absorption, and run-to-run determinism across threads.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "../support/trace_compare.h"
 #include "gprmap/core/error.h"
@@ -109,8 +108,8 @@ TEST(FdtdPhysics, LineSourceInADielectricMatchesTheAnalyticField) {
 TEST(FdtdPhysics, MirrorSymmetricReceiversRecordTheSameField) {
   // Source on the centre node of a square domain with a centred dielectric cylinder: receivers at
   // mirrored positions must see identical fields.
-  std::string text = freeSpaceModel(0.6, 5e-9, 0.3, 0.3,
-                                    {{0.2, 0.3}, {0.4, 0.3}, {0.3, 0.2}, {0.3, 0.4}});
+  std::string text =
+      freeSpaceModel(0.6, 5e-9, 0.3, 0.3, {{0.2, 0.3}, {0.4, 0.3}, {0.3, 0.2}, {0.3, 0.4}});
   text += "#material: 5 0.01 1 0 soil\n#cylinder: 0.3 0.3 0 0.3 0.3 0.005 0.04 soil\n";
   const FdtdModel model = FdtdModel::build(parseGprMaxInputText(text, "sym.in"), 1);
   const SimulationResult result = simulate(model);
@@ -122,7 +121,8 @@ TEST(FdtdPhysics, MirrorSymmetricReceiversRecordTheSameField) {
   constexpr float kRelativeTolerance = 1e-4f;
   for (std::size_t r = 1; r < rec.size(); ++r) {
     for (std::size_t n = 0; n < rec[0].ez.size(); ++n) {
-      ASSERT_NEAR(rec[r].ez[n], rec[0].ez[n], kRelativeTolerance * peak) << "rx " << r << " n " << n;
+      ASSERT_NEAR(rec[r].ez[n], rec[0].ez[n], kRelativeTolerance * peak)
+          << "rx " << r << " n " << n;
     }
   }
 }
@@ -149,8 +149,9 @@ TEST(FdtdPhysics, PmlAbsorbsOutgoingWaves) {
 
 TEST(FdtdPhysics, ThreadCountDoesNotChangeTheResult) {
   std::string text = freeSpaceModel(0.5, 3e-9, 0.1, 0.3, {{0.15, 0.3}});
-  text += "#src_steps: 0.02 0 0\n#rx_steps: 0.02 0 0\n#material: 4 0.01 1 0 s\n"
-          "#box: 0 0 0 0.5 0.25 0.005 s\n#cylinder: 0.25 0.15 0 0.25 0.15 0.005 0.03 pec\n";
+  text +=
+      "#src_steps: 0.02 0 0\n#rx_steps: 0.02 0 0\n#material: 4 0.01 1 0 s\n"
+      "#box: 0 0 0 0.5 0.25 0.005 s\n#cylinder: 0.25 0.15 0 0.25 0.15 0.005 0.03 pec\n";
   const FdtdModel model = FdtdModel::build(parseGprMaxInputText(text, "threads.in"), 6);
   SimulationOptions one, two;
   one.threads = 1;

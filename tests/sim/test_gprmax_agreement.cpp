@@ -35,14 +35,13 @@ void expectAgreement(const std::string& model_name, const std::string& output_na
 
   const auto samples = static_cast<std::size_t>(ref.iterations);
   const auto traces = static_cast<std::size_t>(ref.traces);
-  const test::BscanAgreement a =
-      test::agreement(out.rxs[0].components.at("Ez"), ref.rxs[0].components.at("Ez"), samples,
-                      traces);
+  const test::BscanAgreement a = test::agreement(out.rxs[0].components.at("Ez"),
+                                                 ref.rxs[0].components.at("Ez"), samples, traces);
   std::cout << model_name << ": max diff " << 100 * a.max_rel_diff << " % of peak, min corr "
             << a.min_correlation;
   if (traces > 1) {
-    std::cout << "; background removed: max diff " << 100 * a.max_rel_diff_bg
-              << " %, min corr " << a.min_correlation_bg;
+    std::cout << "; background removed: max diff " << 100 * a.max_rel_diff_bg << " %, min corr "
+              << a.min_correlation_bg;
   }
   std::cout << "\n";
   EXPECT_LE(a.max_rel_diff, kMaxRelativeDifference);
@@ -53,7 +52,9 @@ void expectAgreement(const std::string& model_name, const std::string& output_na
   }
 }
 
-TEST(GprMaxAgreement, AscanPipeSand) { expectAgreement("ascan_pipe_sand.in", "ascan_pipe_sand.out"); }
+TEST(GprMaxAgreement, AscanPipeSand) {
+  expectAgreement("ascan_pipe_sand.in", "ascan_pipe_sand.out");
+}
 
 TEST(GprMaxAgreement, BscanPipeSand) {
   expectAgreement("bscan_pipe_sand.in", "bscan_pipe_sand_merged.out");

@@ -142,7 +142,8 @@ TEST(GprMaxInput, NegativeSize) {
 }
 
 TEST(GprMaxInput, SourceOutsideTheDomain) {
-  const std::string msg = buildError(withLine("#hertzian_dipole", "#hertzian_dipole: z 0.7 0.3 0 w1"));
+  const std::string msg =
+      buildError(withLine("#hertzian_dipole", "#hertzian_dipole: z 0.7 0.3 0 w1"));
   EXPECT_THAT(msg, HasSubstr("model.in:9"));
   EXPECT_THAT(msg, HasSubstr("source at node (140, 60) is outside the domain"));
 }
@@ -187,15 +188,18 @@ TEST(GprMaxInput, MalformedCommands) {
               HasSubstr("polarisation 'x' is not supported"));
   EXPECT_THAT(parseError(withLine("#waveform", "#waveform: chirp 1 1e9 w1")),
               HasSubstr("unknown waveform type 'chirp'"));
-  EXPECT_THAT(parseError(withLine("#cylinder", "#cylinder: 0.25 0.15 0 0.25 0.15 0.005 0.02 pec x")),
-              HasSubstr("smoothing flag must be 'y' or 'n'"));
+  EXPECT_THAT(
+      parseError(withLine("#cylinder", "#cylinder: 0.25 0.15 0 0.25 0.15 0.005 0.02 pec x")),
+      HasSubstr("smoothing flag must be 'y' or 'n'"));
   EXPECT_THAT(parseError(withLine("#title", "#title test")), HasSubstr("has no ':'"));
   EXPECT_THAT(parseError(withLine("#material", "#material: 0.5 0.01 1 0 soil")),
               HasSubstr("relative permittivity must be >= 1"));
   EXPECT_THAT(parseError(withLine("#pml_cells", "#pml_cells: 8 8")),
               HasSubstr("#pml_cells takes 1 or 6 arguments"));
-  EXPECT_THAT(parseError(kValid + "#domain: 1 1 0.005\n"), HasSubstr("#domain given more than once"));
-  EXPECT_THAT(parseError(withLine("#dx_dy_dz", "")), HasSubstr("required command #dx_dy_dz is missing"));
+  EXPECT_THAT(parseError(kValid + "#domain: 1 1 0.005\n"),
+              HasSubstr("#domain given more than once"));
+  EXPECT_THAT(parseError(withLine("#dx_dy_dz", "")),
+              HasSubstr("required command #dx_dy_dz is missing"));
 }
 
 TEST(GprMaxInput, GeometryOutsideTheDomain) {

@@ -20,7 +20,7 @@ TEST(Waveform, RickerPeaksAtItsDelayWithTheAmplitude) {
   EXPECT_NEAR(w.onset_s(), std::sqrt(2.0) / kF, kTight);
   EXPECT_NEAR(w.value(std::sqrt(2.0) / kF), 2.5, kTight);
   EXPECT_LT(w.value(std::sqrt(2.0) / kF + 0.5 / kF), 0.0);  // negative side lobes
-  EXPECT_NEAR(w.value(0.0), 0.0, 1e-6);                       // starts (almost) at rest
+  EXPECT_NEAR(w.value(0.0), 0.0, 1e-6);                     // starts (almost) at rest
 }
 
 TEST(Waveform, GaussianFamily) {
@@ -48,9 +48,10 @@ TEST(Waveform, Sines) {
 }
 
 TEST(Waveform, NamesRoundTrip) {
-  for (auto t : {WaveformType::kGaussian, WaveformType::kGaussianDot, WaveformType::kGaussianDotNorm,
-                 WaveformType::kGaussianDotDot, WaveformType::kGaussianDotDotNorm,
-                 WaveformType::kRicker, WaveformType::kSine, WaveformType::kContSine}) {
+  for (auto t :
+       {WaveformType::kGaussian, WaveformType::kGaussianDot, WaveformType::kGaussianDotNorm,
+        WaveformType::kGaussianDotDot, WaveformType::kGaussianDotDotNorm, WaveformType::kRicker,
+        WaveformType::kSine, WaveformType::kContSine}) {
     EXPECT_EQ(parseWaveformType(waveformTypeName(t)), t);
   }
   EXPECT_THROW(parseWaveformType("impulse"), ConfigError);

@@ -1,8 +1,8 @@
 // gprmap plot IN.out -o OUT.png [--component Ez]
 
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"

@@ -1,8 +1,8 @@
 // gprmap simulate MODEL.in -o OUT.out [-n N] [--threads N] [--png OUT.png]
 
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -36,10 +36,11 @@ void runSimulate(const SimulateArgs& a) {
   io::writeGprMaxOutput(out, a.output);
   fmt::print("wrote {}: {} trace(s) x {} iterations, grid {} x {} cells, dt {:.5g} ps\n", a.output,
              a.traces, model.iterations(), model.nx(), model.ny(), model.dt_s() * 1e12);
-  fmt::print("solved in {:.3f} s on {} thread(s): {:.0f} million cell updates/s, grid memory "
-             "{:.1f} MiB\n",
-             result.wall_s, result.threads_used, result.cell_updates / result.wall_s / 1e6,
-             static_cast<double>(result.grid_bytes) / (1024.0 * 1024.0));
+  fmt::print(
+      "solved in {:.3f} s on {} thread(s): {:.0f} million cell updates/s, grid memory "
+      "{:.1f} MiB\n",
+      result.wall_s, result.threads_used, result.cell_updates / result.wall_s / 1e6,
+      static_cast<double>(result.grid_bytes) / (1024.0 * 1024.0));
   if (!a.png.empty()) {
     io::writeRadargramPng(io::toRadargram(out, a.output), a.png);
     fmt::print("wrote {}: picture of Ez\n", a.png);

@@ -1,10 +1,10 @@
 // gprmap: command-line front end. Each subcommand lives in its own cmd_*.cpp file.
 
-#include <cstdio>
-#include <exception>
+#include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
+#include <cstdio>
+#include <exception>
 
 #include "commands.h"
 #include "gprmap/core/error.h"

@@ -1,5 +1,6 @@
 #pragma once
-// Progress display for long CLI work: a redrawn bar on a terminal, plain lines otherwise (CI, logs).
+// Progress display for long CLI work: a redrawn bar on a terminal, plain lines otherwise (CI,
+// logs).
 
 #include <chrono>
 #include <cstddef>

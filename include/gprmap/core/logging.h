@@ -3,10 +3,10 @@
 /// The logging facade. Library code logs through these functions only; the backend (spdlog,
 /// writing to stderr) stays in src/core so that no public header depends on it. Thread safe.
 
+#include <fmt/format.h>
+
 #include <string_view>
 #include <utility>
-
-#include <fmt/format.h>
 
 namespace gprmap::log {
 

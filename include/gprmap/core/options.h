@@ -5,10 +5,10 @@
 /// gprmap::ConfigError naming the offending field and value. The same field names are used in JSON
 /// configs and CLI flags. These helpers keep those checks one line each and their messages uniform.
 
+#include <fmt/format.h>
+
 #include <string>
 #include <string_view>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/error.h"
 

@@ -3,20 +3,19 @@
 /// `Radargram`: one GPR line (a B-scan, or a single A-scan when it has one trace) as every reader,
 /// the simulator and the processing steps see it.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace gprmap {
 
 /// Facts about the antenna pair that recorded (or simulated) the line.
 struct AntennaInfo {
-  std::string name;                          ///< e.g. "400MHz", "Hertzian dipole"
-  std::optional<double> frequency_hz;        ///< centre frequency, when known
-  std::optional<double> separation_m;        ///< Tx-Rx offset, when known
+  std::string name;                    ///< e.g. "400MHz", "Hertzian dipole"
+  std::optional<double> frequency_hz;  ///< centre frequency, when known
+  std::optional<double> separation_m;  ///< Tx-Rx offset, when known
 };
 
 /// Where the data came from, so that every later product can name its sources.

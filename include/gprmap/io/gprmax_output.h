@@ -11,6 +11,7 @@
 /// (Iterations, traces) when merged. gprmap adds `/srcs/srcN/Positions` and `/rxs/rxN/Positions`
 /// of shape (traces, 3) [m] so that every trace keeps its Tx and Rx positions.
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -19,15 +20,13 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "gprmap/core/radargram.h"
 
 namespace gprmap::io {
 
 /// One receiver and its recorded field components.
 struct GprMaxReceiver {
-  std::string name;                         ///< e.g. "Rx(105,112,0)"
+  std::string name;                                      ///< e.g. "Rx(105,112,0)"
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< position of the first trace
   std::vector<Eigen::Vector3d> positions_m;  ///< per trace; empty when the file has none
   /// Component name ("Ez", "Hx", ...) -> samples, row-major (iteration, trace).
@@ -36,7 +35,7 @@ struct GprMaxReceiver {
 
 /// One source.
 struct GprMaxSource {
-  std::string type;                         ///< e.g. "HertzianDipole"
+  std::string type;                                      ///< e.g. "HertzianDipole"
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< position of the first trace
   std::vector<Eigen::Vector3d> positions_m;  ///< per trace; empty when the file has none
 };
@@ -47,8 +46,8 @@ struct GprMaxOutput {
   std::string writer;  ///< extra root attribute `Writer` ("gprmap X.Y.Z"); empty in gprMax's files
   std::string title;
   std::int64_t iterations = 0;
-  std::int64_t traces = 1;               ///< 1 for a single run, N for a merged B-scan
-  bool merged = false;                   ///< (Iterations, traces) datasets rather than (Iterations,)
+  std::int64_t traces = 1;  ///< 1 for a single run, N for a merged B-scan
+  bool merged = false;      ///< (Iterations, traces) datasets rather than (Iterations,)
   double dt_s = 0.0;
   std::optional<std::array<double, 3>> dx_dy_dz_m;
   std::optional<std::array<std::int64_t, 3>> nx_ny_nz;

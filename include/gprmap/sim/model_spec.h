@@ -4,12 +4,11 @@
 /// `FdtdModel` (the discretized grid) consumes. Positions and sizes in metres, times in seconds,
 /// conductivities in S/m (electric) and ohm/m (magnetic), as gprMax's commands define them.
 
+#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "gprmap/sim/waveform.h"
 
@@ -19,10 +18,10 @@ namespace gprmap::sim {
 struct MaterialSpec {
   std::string name;
   double eps_r = 1.0;
-  double sigma_S_per_m = 0.0;   ///< electric conductivity (infinity for pec)
+  double sigma_S_per_m = 0.0;  ///< electric conductivity (infinity for pec)
   double mu_r = 1.0;
   double sigma_m_ohm_per_m = 0.0;  ///< magnetic loss
-  bool averagable = true;       ///< false for pec: never dielectric-smoothed
+  bool averagable = true;          ///< false for pec: never dielectric-smoothed
 };
 
 /// `#hertzian_dipole: z x y z waveform [start stop]` (only z polarisation exists in 2D TMz).
@@ -48,7 +47,7 @@ struct GeometrySpec {
   Kind kind = Kind::kBox;
   Eigen::Vector3d p1_m = Eigen::Vector3d::Zero();  ///< box lower corner / first face centre
   Eigen::Vector3d p2_m = Eigen::Vector3d::Zero();  ///< box upper corner / second face centre
-  double radius_m = 0.0;                            ///< cylinders only
+  double radius_m = 0.0;                           ///< cylinders only
   std::string material;
   bool averaging = true;  ///< the optional dielectric-smoothing flag (y/n), default y
   int line = 0;

@@ -31,7 +31,8 @@ struct SimulationResult {
 };
 
 /// Runs every trace of `model`. `progress`, if given, counts iterations (its total should be
-/// traces * iterations) and may cancel the run (CancelledError). Any worker's error is rethrown after all workers stopped.
+/// traces * iterations) and may cancel the run (CancelledError). Any worker's error is rethrown
+/// after all workers stopped.
 SimulationResult simulate(const FdtdModel& model, const SimulationOptions& options = {},
                           Progress* progress = nullptr);
 
