@@ -36,6 +36,9 @@ void Radargram::validate(const std::string& what) const {
     throw FormatError(
         fmt::format("{}: {} trace positions for {} traces", what, positions_.size(), traces_));
   }
+  if (!gnss_.empty() && gnss_.size() != traces_) {
+    throw FormatError(fmt::format("{}: {} GNSS fixes for {} traces", what, gnss_.size(), traces_));
+  }
 }
 
 }  // namespace gprmap

@@ -67,6 +67,23 @@ check "simulate reports speed" 'grep -q "million cell updates/s" "$WORK/log"'
 check "plot a gprMax file" '[ $? -eq 0 ] && [ "$(head -c 4 "$WORK/p.png" | tail -c 3)" = "PNG" ]'
 expect_error "plot a missing file" "no such file" plot "$WORK/none.out" -o "$WORK/out.png"
 
+# --- info and convert on real files ---
+REAL="$2/realdata"
+"$GPRMAP" info "$REAL/GPRPy_GSSI/FILE____032.DZT" --json >"$WORK/info.json" 2>&1
+check "info --json DZT" 'grep -q "\"format\": \"DZT\"" "$WORK/info.json" && grep -q "\"traces\": 1040" "$WORK/info.json" && grep -q "\"frequency_mhz\": 400.0" "$WORK/info.json" && grep -q "\"has_gnss\": false" "$WORK/info.json"'
+"$GPRMAP" info "$REAL/GPRPy_SnS_ComOffs/XLINE00.DT1" --json >"$WORK/info.json" 2>&1
+check "info --json DT1" 'grep -q "\"samples\": 1500" "$WORK/info.json" && grep -q "\"time_window_ns\": 1200.0" "$WORK/info.json"'
+"$GPRMAP" info "$REAL/ImpDAR_MALA/ten_col.rd3" >"$WORK/info.txt" 2>&1
+check "info text RD3" 'grep -q "500_shielded_egrip" "$WORK/info.txt" && grep -q "traces *10" "$WORK/info.txt"'
+"$GPRMAP" convert "$REAL/GPRPy_GSSI/FILE____032.DZT" -o "$WORK/dzt.sgy" >/dev/null 2>&1 &&
+  "$GPRMAP" convert "$WORK/dzt.sgy" -o "$WORK/dzt.out" >/dev/null 2>&1
+check "convert DZT -> SEG-Y -> HDF5" 'h5dump -H -d /rxs/rx1/Ez "$WORK/dzt.out" | grep -q "( 512, 1040 )"'
+"$GPRMAP" plot "$REAL/ImpDAR_MALA/ten_col.rd3" -o "$WORK/rd3.png" >/dev/null 2>&1
+check "plot a MALA file" '[ "$(head -c 4 "$WORK/rd3.png" | tail -c 3)" = "PNG" ]'
+head -c 5000 /dev/urandom >"$WORK/noise.dzt"
+expect_error "info on random bytes" "noise.dzt" info "$WORK/noise.dzt"
+expect_error "convert to a format gprmap does not write" "convert writes gprMax HDF5" convert "$REAL/ImpDAR_MALA/ten_col.rd3" -o "$WORK/x.dzt"
+
 # --- bad input: one clear line, exit 1, no output ---
 base='#domain: 0.5 0.4 0.005
 #dx_dy_dz: 0.005 0.005 0.005

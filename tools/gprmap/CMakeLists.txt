@@ -1,5 +1,7 @@
-add_executable(gprmap main.cpp progress_bar.cpp cmd_simulate.cpp cmd_plot.cpp)
+add_executable(gprmap main.cpp progress_bar.cpp cmd_simulate.cpp cmd_plot.cpp cmd_info.cpp
+                      cmd_convert.cpp)
 target_link_libraries(gprmap PRIVATE gprmap::sim gprmap::io gprmap::core CLI11::CLI11
+                      nlohmann_json::nlohmann_json
                       gprmap_warnings gprmap_arch)
 # The binary is build/gprmap, as the README and the tests expect.
 set_target_properties(gprmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

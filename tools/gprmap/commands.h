@@ -7,5 +7,7 @@ namespace gprmap::cli {
 
 void registerSimulate(CLI::App& app);
 void registerPlot(CLI::App& app);
+void registerInfo(CLI::App& app);
+void registerConvert(CLI::App& app);
 
 }  // namespace gprmap::cli

@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
 
   gprmap::cli::registerSimulate(app);
   gprmap::cli::registerPlot(app);
+  gprmap::cli::registerInfo(app);
+  gprmap::cli::registerConvert(app);
 
   try {
     app.parse(argc, argv);

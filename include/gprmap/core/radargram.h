@@ -26,6 +26,14 @@ struct Provenance {
   std::string title;        ///< free-text title or description carried by the source
 };
 
+/// A GNSS fix attached to a trace (WGS84).
+struct GnssFix {
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double height_m = 0.0;  ///< as the receiver reported it (usually above mean sea level)
+  std::optional<double> time_of_day_s;  ///< UTC seconds since midnight, when known
+};
+
 /// Position of one trace in the line's own frame (metres). For simulated lines this is the model
 /// frame (x along the domain, y up); for real lines the survey frame of the file, if any.
 struct TracePosition {
@@ -64,6 +72,12 @@ class Radargram {
   /// Per-trace positions; empty when the source knows none, else one per trace.
   std::vector<TracePosition>& positions() { return positions_; }
   const std::vector<TracePosition>& positions() const { return positions_; }
+  /// Per-trace GNSS fixes; empty when the source has none, else one per trace.
+  std::vector<GnssFix>& gnss() { return gnss_; }
+  const std::vector<GnssFix>& gnss() const { return gnss_; }
+  /// Nominal distance between traces [m], when the file states it.
+  std::optional<double>& traceSpacing_m() { return trace_spacing_m_; }
+  const std::optional<double>& traceSpacing_m() const { return trace_spacing_m_; }
   AntennaInfo& antenna() { return antenna_; }
   const AntennaInfo& antenna() const { return antenna_; }
   Provenance& provenance() { return provenance_; }
@@ -71,7 +85,7 @@ class Radargram {
 
   /// Largest absolute sample value (0 for an empty radargram).
   float maxAbs() const;
-  /// Checks the invariants (data size, dt > 0, positions empty or one per trace); throws
+  /// Checks the invariants (data size, dt > 0, positions and fixes empty or one per trace); throws
   /// gprmap::FormatError naming `what` otherwise.
   void validate(const std::string& what) const;
 
@@ -82,6 +96,8 @@ class Radargram {
   double time_zero_s_ = 0.0;
   std::vector<float> data_;
   std::vector<TracePosition> positions_;
+  std::vector<GnssFix> gnss_;
+  std::optional<double> trace_spacing_m_;
   AntennaInfo antenna_;
   Provenance provenance_;
 };

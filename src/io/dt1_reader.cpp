@@ -1,0 +1,197 @@
+// Sensors & Software pulseEKKO DT1 + HD (and the GPS companions).
+//
+// HD: text, "KEY = VALUE" lines (NUMBER OF TRACES, NUMBER OF PTS/TRC, TOTAL TIME WINDOW [ns],
+// TIMEZERO AT POINT, STARTING/FINAL POSITION, STEP SIZE USED, POSITION UNITS, NOMINAL FREQUENCY
+// [MHz], ANTENNA SEPARATION [position units]).
+// DT1: per trace a 128-byte header of 25 little-endian float32 words and a 28-byte comment,
+// then the samples: int16, or float32 in the variant whose trace length says 4 bytes per point.
+// Header words used (1-based): 1 trace number, 2 position, 3 points per trace, 7 time window [ns].
+// GPS: "<stem>.GPS" (pulseEKKO: "Trace #N ..." lines each followed by NMEA $GPGGA) gives per-trace
+// fixes. A "GPS.xyz" beside the line (projected x, y, z rows of the GNSS track, as GPRPy keeps
+// them) gives trace positions: one row per trace, or else a track that the traces are spread along
+// by their distance from the line's start (its length scaled to the line's).
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "byte_reader.h"
+#include "gprmap/core/error.h"
+#include "nmea.h"
+#include "readers.h"
+
+namespace gprmap::io::detail {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr std::size_t kTraceHeaderBytes = 128;
+
+double unitToMetres(const std::string& unit, const std::string& name) {
+  std::string u;
+  for (char c : unit) u += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (u == "m" || u == "metres" || u == "meters") return 1.0;
+  if (u == "ft" || u == "feet") return 0.3048;
+  if (u == "cm") return 0.01;
+  if (u == "mm") return 0.001;
+  if (u == "in" || u == "inches") return 0.0254;
+  throw FormatError(fmt::format("{}: POSITION UNITS '{}' is not a length unit", name, unit));
+}
+
+/// Projected x, y, z per trace from a GPS.xyz beside the line (comma or blank separated).
+std::vector<Eigen::Vector3d> readXyz(const fs::path& path) {
+  std::vector<Eigen::Vector3d> out;
+  std::istringstream in(readTextFile(path));
+  for (std::string line; std::getline(in, line);) {
+    for (char& c : line) {
+      if (c == ',' || c == ';' || c == '\t') c = ' ';
+    }
+    std::istringstream fields(line);
+    double x, y, z;
+    if (fields >> x >> y >> z) out.emplace_back(x, y, z);
+  }
+  return out;
+}
+
+/// Points at the given fractions (0..1) of the track's horizontal length, linearly interpolated.
+std::vector<Eigen::Vector3d> alongTrack(const std::vector<Eigen::Vector3d>& track,
+                                        const std::vector<double>& fractions) {
+  std::vector<double> cumulative(track.size(), 0.0);
+  for (std::size_t k = 1; k < track.size(); ++k) {
+    cumulative[k] = cumulative[k - 1] + (track[k] - track[k - 1]).head<2>().norm();
+  }
+  std::vector<Eigen::Vector3d> out;
+  std::size_t k = 0;
+  for (double f : fractions) {
+    const double d = std::clamp(f, 0.0, 1.0) * cumulative.back();
+    while (k + 2 < track.size() && cumulative[k + 1] < d) ++k;
+    const double span = cumulative[k + 1] - cumulative[k];
+    const double w = span > 0.0 ? std::clamp((d - cumulative[k]) / span, 0.0, 1.0) : 0.0;
+    out.push_back(track[k] + w * (track[k + 1] - track[k]));
+  }
+  return out;
+}
+
+}  // namespace
+
+GprFile readDt1(const fs::path& path) {
+  const std::string name = path.string();
+  const fs::path hd_path = companion(path, {".HD", ".hd"});
+  if (hd_path.empty()) {
+    throw IoError(fmt::format("{}: companion header file {} is missing", name,
+                              fs::path(path).replace_extension(".HD").filename().string()));
+  }
+  const KeyValueText hd(readTextFile(hd_path), '=', hd_path.string());
+  const double n_traces_d = hd.number("NUMBER OF TRACES");
+  const double n_samples_d = hd.number("NUMBER OF PTS/TRC");
+  const double window_ns = hd.number("TOTAL TIME WINDOW");
+  if (n_traces_d < 1 || n_traces_d > 1e8 || n_samples_d < 1 || n_samples_d > 1e6 ||
+      n_traces_d != std::floor(n_traces_d) || n_samples_d != std::floor(n_samples_d)) {
+    throw FormatError(fmt::format("{}: impossible size: {} traces of {} points", hd_path.string(),
+                                  n_traces_d, n_samples_d));
+  }
+  if (!(window_ns > 0.0)) {
+    throw FormatError(fmt::format("{}: TOTAL TIME WINDOW must be > 0, got {}", hd_path.string(),
+                                  window_ns));
+  }
+  const auto traces = static_cast<std::size_t>(n_traces_d);
+  const auto samples = static_cast<std::size_t>(n_samples_d);
+
+  const std::vector<std::uint8_t> bytes = readFileBytes(path);
+  const ByteReader r(bytes, name);
+  if (bytes.size() % traces != 0 || bytes.size() / traces < kTraceHeaderBytes + 2 * samples) {
+    throw FormatError(fmt::format(
+        "{}: {} bytes cannot hold the {} traces of {} points the header {} announces", name,
+        bytes.size(), traces, samples, hd_path.filename().string()));
+  }
+  const std::size_t trace_bytes = bytes.size() / traces;
+  const std::size_t point_bytes = (trace_bytes - kTraceHeaderBytes) / samples;
+  if ((point_bytes != 2 && point_bytes != 4) ||
+      trace_bytes != kTraceHeaderBytes + point_bytes * samples) {
+    throw FormatError(fmt::format("{}: trace length of {} bytes fits neither int16 nor float32 "
+                                  "samples ({} points)",
+                                  name, trace_bytes, samples));
+  }
+
+  Radargram rg(samples, traces, window_ns * 1e-9 / static_cast<double>(samples));
+  const double unit = hd.has("POSITION UNITS") ? unitToMetres(hd.text("POSITION UNITS"), hd.name()) : 1.0;
+  std::vector<double> distance_m(traces);
+  for (std::size_t t = 0; t < traces; ++t) {
+    const std::size_t base = t * trace_bytes;
+    const auto points = r.le<float>(base + 8, "trace header");
+    if (points != static_cast<float>(samples)) {
+      throw FormatError(fmt::format("{}: trace {} header says {} points, {} says {}", name, t + 1,
+                                    points, hd_path.filename().string(), samples));
+    }
+    distance_m[t] = static_cast<double>(r.le<float>(base + 4, "trace header")) * unit;
+    float* out = rg.trace(t);
+    const std::size_t data = base + kTraceHeaderBytes;
+    if (point_bytes == 2) {
+      for (std::size_t s = 0; s < samples; ++s) out[s] = r.le<std::int16_t>(data + 2 * s, "samples");
+    } else {
+      for (std::size_t s = 0; s < samples; ++s) out[s] = r.le<float>(data + 4 * s, "samples");
+    }
+  }
+  if (const auto tz = hd.optionalNumber("TIMEZERO AT POINT")) {
+    // pulseEKKO counts points from 1: time zero at point P means sample 0 is (P - 1) dt early.
+    rg.setTimeZero(-(*tz - 1.0) * rg.dt_s());
+  }
+
+  GprFile file;
+  GprFileInfo& info = file.info;
+  info.format = GprFormat::kDt1;
+  info.samples = samples;
+  info.traces = traces;
+  info.bits = static_cast<int>(point_bytes * 8);
+  info.dt_ns = rg.dt_s() * 1e9;
+  info.time_window_ns = window_ns;
+  info.frequency_mhz = hd.optionalNumber("NOMINAL FREQUENCY");
+  if (const auto step = hd.optionalNumber("STEP SIZE USED")) info.trace_spacing_m = *step * unit;
+  {
+    std::istringstream in(readTextFile(hd_path));
+    std::string line;
+    for (int k = 0; k < 2 && std::getline(in, line); ++k) {
+      if (line.find("Data Collected with") != std::string::npos) {
+        info.instrument = line.substr(line.find("with") + 5);
+        while (!info.instrument.empty() && std::isspace(static_cast<unsigned char>(info.instrument.back()))) info.instrument.pop_back();
+      }
+    }
+  }
+  rg.traceSpacing_m() = info.trace_spacing_m;
+  if (info.frequency_mhz) rg.antenna().frequency_hz = *info.frequency_mhz * 1e6;
+  if (const auto sep = hd.optionalNumber("ANTENNA SEPARATION")) rg.antenna().separation_m = *sep * unit;
+  rg.antenna().name = info.frequency_mhz ? fmt::format("{:g} MHz", *info.frequency_mhz) : "";
+  info.antenna = rg.antenna().name;
+
+  // Positions along the line from the trace headers; projected x, y, z from GPS.xyz if present.
+  const double half_sep = rg.antenna().separation_m.value_or(0.0) / 2.0;
+  const fs::path xyz = path.parent_path() / "GPS.xyz";
+  std::vector<Eigen::Vector3d> utm;
+  if (fs::is_regular_file(xyz)) utm = readXyz(xyz);
+  const double length = distance_m.back() - distance_m.front();
+  if (utm.size() >= 2 && utm.size() != traces && length > 0.0) {
+    std::vector<double> fractions;
+    for (double d : distance_m) fractions.push_back((d - distance_m.front()) / length);
+    utm = alongTrack(utm, fractions);
+  }
+  for (std::size_t t = 0; t < traces; ++t) {
+    if (utm.size() == traces) {
+      rg.positions().push_back({utm[t], utm[t]});
+    } else {
+      rg.positions().push_back({Eigen::Vector3d(distance_m[t] - half_sep, 0, 0),
+                                Eigen::Vector3d(distance_m[t] + half_sep, 0, 0)});
+    }
+  }
+  const fs::path gps = companion(path, {".GPS", ".gps"});
+  if (!gps.empty()) {
+    rg.gnss() = fixesPerTrace(parseTracedNmea(readTextFile(gps), gps.string()), traces);
+  }
+  info.has_gnss = !rg.gnss().empty() || utm.size() == traces;
+  rg.provenance() = {name, "DT1", info.instrument.empty() ? "pulseEKKO" : info.instrument, ""};
+  file.channels.push_back(std::move(rg));
+  return file;
+}
+
+}  // namespace gprmap::io::detail
