@@ -10,9 +10,11 @@ PACKAGES=(
   # core
   libeigen3-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev
   # io
-  libhdf5-dev hdf5-tools libpng-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libhdf5-dev hdf5-tools libpng-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  # proc
+  libfftw3-dev
+  # tests, benchmarks and fuzzers (clang's libFuzzer runtime)
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   # numerics for the networks to come (libtorch picks up whatever libblas.so.3 is installed)
   libopenblas0-pthread
 )

@@ -1,6 +1,15 @@
 configure_file(version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+file(GLOB GPRMAP_SCHEMA_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schemas/*.json)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp
+  COMMAND ${CMAKE_COMMAND} -DSCHEMA_DIR=${PROJECT_SOURCE_DIR}/schemas
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_schemas.cmake
+  DEPENDS ${GPRMAP_SCHEMA_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_schemas.cmake
+  COMMENT "Embedding schemas/*.json")
 gprmap_add_module(core
-  SOURCES atomic_file.cpp logging.cpp progress.cpp radargram.cpp
-          ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
-  PUBLIC_DEPS Eigen3::Eigen fmt::fmt Threads::Threads
+  SOURCES atomic_file.cpp json_schema.cpp logging.cpp parallel.cpp progress.cpp radargram.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/version.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp
+  PUBLIC_DEPS Eigen3::Eigen fmt::fmt Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE_DEPS spdlog::spdlog)
+target_include_directories(gprmap_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -94,6 +94,23 @@ class Reader {
     return out;
   }
 
+  /// `Position` of a receiver or source: an attribute since gprMax 3.0, a dataset in the 3.0 betas.
+  std::optional<Eigen::Vector3d> position(hid_t group) const {
+    if (hasAttr(group, "Position")) {
+      const auto v = numbers<double>(group, "Position", 3);
+      return Eigen::Vector3d(v[0], v[1], v[2]);
+    }
+    if (H5Lexists(group, "Position", H5P_DEFAULT) <= 0) return std::nullopt;
+    H5Id d(H5Dopen2(group, "Position", H5P_DEFAULT));
+    H5Id space(H5Dget_space(d.get()));
+    if (H5Sget_simple_extent_npoints(space.get()) != 3) fail("'Position' must hold 3 values");
+    double v[3];
+    if (H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
+      fail("cannot read 'Position'");
+    }
+    return Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+
   std::vector<Eigen::Vector3d> positions(hid_t group) const {
     std::vector<Eigen::Vector3d> out;
     if (H5Lexists(group, "Positions", H5P_DEFAULT) <= 0) return out;
@@ -132,14 +149,13 @@ std::vector<std::string> datasetNames(hid_t group) {
                        H5P_DEFAULT);
     H5O_info_t obj{};
     if (H5Oget_info_by_name(group, name.c_str(), &obj, H5P_DEFAULT) >= 0 &&
-        obj.type == H5O_TYPE_DATASET && name != "Positions") {
+        obj.type == H5O_TYPE_DATASET && name != "Positions" && name != "Position") {
       names.push_back(name);
     }
   }
   return names;
 }
 
-Eigen::Vector3d vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
 // ----- writing -----------------------------------------------------------------------------------
 
@@ -239,15 +255,21 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
   out.dt_s = r.numbers<double>(root, "dt", 1)[0];
   if (out.iterations <= 0) r.fail(fmt::format("Iterations is {}", out.iterations));
   if (!(out.dt_s > 0)) r.fail(fmt::format("dt is {}", out.dt_s));
-  if (r.hasAttr(root, "dx_dy_dz")) {
-    auto v = r.numbers<double>(root, "dx_dy_dz", 3);
-    out.dx_dy_dz_m = std::array<double, 3>{v[0], v[1], v[2]};
+  // gprMax 3.0 named these 'dx, dy, dz' and 'nx, ny, nz'.
+  for (const char* name : {"dx_dy_dz", "dx, dy, dz"}) {
+    if (!out.dx_dy_dz_m && r.hasAttr(root, name)) {
+      auto v = r.numbers<double>(root, name, 3);
+      out.dx_dy_dz_m = std::array<double, 3>{v[0], v[1], v[2]};
+    }
   }
-  if (r.hasAttr(root, "nx_ny_nz")) {
-    auto v = r.numbers<std::int64_t>(root, "nx_ny_nz", 3);
-    out.nx_ny_nz = std::array<std::int64_t, 3>{v[0], v[1], v[2]};
+  for (const char* name : {"nx_ny_nz", "nx, ny, nz"}) {
+    if (!out.nx_ny_nz && r.hasAttr(root, name)) {
+      auto v = r.numbers<std::int64_t>(root, name, 3);
+      out.nx_ny_nz = std::array<std::int64_t, 3>{v[0], v[1], v[2]};
+    }
   }
-  for (auto [name, target] : {std::pair{"srcsteps", &out.srcsteps}, {"rxsteps", &out.rxsteps}}) {
+  for (auto [name, target] : {std::pair{"srcsteps", &out.srcsteps}, {"txsteps", &out.srcsteps},
+                              {"rxsteps", &out.rxsteps}}) {
     if (r.hasAttr(root, name)) {
       auto v = r.numbers<std::int64_t>(root, name, 3);
       *target = {v[0], v[1], v[2]};
@@ -266,8 +288,7 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
     H5Id g(H5Gopen2(root, gname.c_str(), H5P_DEFAULT));
     GprMaxReceiver rx;
     rx.name = r.hasAttr(g.get(), "Name") ? r.string(g.get(), "Name") : fmt::format("rx{}", i);
-    if (r.hasAttr(g.get(), "Position"))
-      rx.position_m = vec3(r.numbers<double>(g.get(), "Position", 3));
+    if (const auto p = r.position(g.get())) rx.position_m = *p;
     rx.positions_m = r.positions(g.get());
     for (const std::string& name : datasetNames(g.get())) {
       std::vector<hsize_t> dims;
@@ -293,16 +314,16 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
     }
     out.rxs.push_back(std::move(rx));
   }
-  if (H5Lexists(root, "srcs", H5P_DEFAULT) > 0) {
+  // Sources: /srcs/srcN, or /txs/txN in the gprMax 3.0 betas.
+  const bool old_txs = H5Lexists(root, "srcs", H5P_DEFAULT) <= 0 && H5Lexists(root, "txs", H5P_DEFAULT) > 0;
+  if (H5Lexists(root, "srcs", H5P_DEFAULT) > 0 || old_txs) {
     for (std::int64_t i = 1;; ++i) {
-      const std::string gname = fmt::format("/srcs/src{}", i);
+      const std::string gname = old_txs ? fmt::format("/txs/tx{}", i) : fmt::format("/srcs/src{}", i);
       if (H5Lexists(root, gname.c_str(), H5P_DEFAULT) <= 0) break;
       H5Id g(H5Gopen2(root, gname.c_str(), H5P_DEFAULT));
       GprMaxSource src;
       src.type = r.hasAttr(g.get(), "Type") ? r.string(g.get(), "Type") : "";
-      if (r.hasAttr(g.get(), "Position")) {
-        src.position_m = vec3(r.numbers<double>(g.get(), "Position", 3));
-      }
+      if (const auto p = r.position(g.get())) src.position_m = *p;
       src.positions_m = r.positions(g.get());
       out.srcs.push_back(std::move(src));
     }

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <hdf5.h>
+
 #include "gprmap/core/error.h"
 #include "gprmap/io/gprmax_output.h"
 
@@ -132,6 +134,66 @@ TEST(GprMaxOutput, ClearErrorsForBadFiles) {
     std::ofstream(dir / "trunc.out", std::ios::binary).write(bytes.data(), 3000);
   }
   EXPECT_THROW(readGprMaxOutput(dir / "trunc.out"), Error);
+}
+
+/// Writes a file in the layout of the gprMax 3.0 betas: no `gprMax` attribute, 'dx, dy, dz',
+/// sources under /txs/txN and `Position` stored as datasets.
+void writeGprMax30Beta(const fs::path& path) {
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  auto scalar = [&](hid_t obj, const char* name, hid_t type, const void* v) {
+    const hid_t sp = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, type, v);
+    H5Aclose(a);
+    H5Sclose(sp);
+  };
+  auto vector = [&](hid_t obj, const char* name, const double* v, bool dataset) {
+    const hsize_t n = 3;
+    const hid_t sp = H5Screate_simple(1, &n, nullptr);
+    const hid_t o = dataset ? H5Dcreate2(obj, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)
+                            : H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    dataset ? H5Dwrite(o, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : H5Awrite(o, H5T_NATIVE_DOUBLE, v);
+    dataset ? H5Dclose(o) : H5Aclose(o);
+    H5Sclose(sp);
+  };
+  const long long iterations = 5, one = 1;
+  const double dt = 2e-12, d[3] = {0.002, 0.002, 0.002}, rx[3] = {0.1, 0.2, 0}, tx[3] = {0.05, 0.2, 0};
+  scalar(f, "Iterations", H5T_NATIVE_LLONG, &iterations);
+  scalar(f, "dt", H5T_NATIVE_DOUBLE, &dt);
+  scalar(f, "nrx", H5T_NATIVE_LLONG, &one);
+  scalar(f, "ntx", H5T_NATIVE_LLONG, &one);
+  vector(f, "dx, dy, dz", d, false);
+  const hid_t rxs = H5Gcreate2(f, "rxs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t rx1 = H5Gcreate2(rxs, "rx1", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  vector(rx1, "Position", rx, true);
+  const float ez[5] = {0, 1, 2, 3, 4};
+  const hsize_t n = 5;
+  const hid_t sp = H5Screate_simple(1, &n, nullptr);
+  const hid_t ds = H5Dcreate2(rx1, "Ez", H5T_NATIVE_FLOAT, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dwrite(ds, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, ez);
+  H5Dclose(ds);
+  H5Sclose(sp);
+  const hid_t txs = H5Gcreate2(f, "txs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t tx1 = H5Gcreate2(txs, "tx1", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  vector(tx1, "Position", tx, true);
+  for (hid_t g : {tx1, txs, rx1, rxs}) H5Gclose(g);
+  H5Fclose(f);
+}
+
+TEST(GprMaxOutput, ReadsTheOlderLayoutOfGprMax30) {
+  TempDir dir;
+  writeGprMax30Beta(dir / "old.out");
+  const GprMaxOutput out = readGprMaxOutput(dir / "old.out");
+  EXPECT_EQ(out.gprmax_version, "");
+  EXPECT_EQ(out.iterations, 5);
+  ASSERT_TRUE(out.dx_dy_dz_m.has_value());
+  EXPECT_DOUBLE_EQ((*out.dx_dy_dz_m)[0], 0.002);
+  ASSERT_EQ(out.rxs.size(), 1u);
+  EXPECT_EQ(out.rxs[0].components.size(), 1u);  // Ez only; Position is not a field
+  EXPECT_DOUBLE_EQ(out.rxs[0].position_m.x(), 0.1);
+  ASSERT_EQ(out.srcs.size(), 1u);
+  EXPECT_DOUBLE_EQ(out.srcs[0].position_m.x(), 0.05);
+  EXPECT_EQ(toRadargram(out, "old.out").at(3, 0), 3.0f);
 }
 
 }  // namespace

@@ -1,0 +1,31 @@
+#pragma once
+/// \file
+/// JSON Schema validation (the draft 2020-12 keywords gprmap's schemas use) and the schemas of
+/// `schemas/`, embedded in the library at build time so that an installed binary needs no source
+/// tree. Supported keywords: type (including lists), enum, const, properties, required,
+/// additionalProperties (bool or schema), items, minItems, maxItems, minimum, maximum,
+/// exclusiveMinimum, exclusiveMaximum, minLength, pattern-free strings, oneOf, anyOf, allOf,
+/// $ref to "#/$defs/NAME", and annotations (title, description, default, $schema, $id, $comment)
+/// that are ignored. An unsupported keyword in a schema is an error, so a schema never silently
+/// checks less than it says.
+
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace gprmap {
+
+/// Checks `document` against `schema`; throws FormatError("<what>: <json pointer>: <why>") at the
+/// first violation, e.g. "chain.json: /1/low_mhz: must be >= 0, got -5".
+void validateJson(const nlohmann::json& document, const nlohmann::json& schema,
+                  const std::string& what);
+
+/// The schema `schemas/<name>` (e.g. "processing_chain.schema.json") as embedded at build time;
+/// throws ConfigError if there is none of that name.
+const nlohmann::json& embeddedSchema(const std::string& name);
+
+/// Reads a JSON file, validates it against the embedded schema `schema_name` and returns it.
+/// Throws IoError (missing), FormatError (malformed JSON, with line and column, or invalid).
+nlohmann::json readValidatedJson(const std::string& path, const std::string& schema_name);
+
+}  // namespace gprmap
