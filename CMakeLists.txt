@@ -23,6 +23,7 @@ include(dep_logging)
 include(dep_cli11)
 include(dep_hdf5)
 include(dep_png)
+include(dep_fftw)
 
 # Where the shared reference data (gprMax outputs, real GPR files) lives: beside the checkout.
 set(GPRMAP_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference"

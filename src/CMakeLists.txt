@@ -1,3 +1,4 @@
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(sim)
+add_subdirectory(proc)

@@ -1,6 +1,7 @@
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(sim)
+add_subdirectory(proc)
 add_subdirectory(cli)
 if(GPRMAP_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -9,5 +9,6 @@ void registerSimulate(CLI::App& app);
 void registerPlot(CLI::App& app);
 void registerInfo(CLI::App& app);
 void registerConvert(CLI::App& app);
+void registerProcess(CLI::App& app);
 
 }  // namespace gprmap::cli

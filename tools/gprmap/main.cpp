@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   gprmap::cli::registerPlot(app);
   gprmap::cli::registerInfo(app);
   gprmap::cli::registerConvert(app);
+  gprmap::cli::registerProcess(app);
 
   try {
     app.parse(argc, argv);

@@ -28,7 +28,8 @@ struct MigrationOptions {
 void kirchhoffMigration(Radargram& rg, const MigrationOptions& options);
 
 /// Stolt f-k migration: 2D FFT, mapping of each frequency to the vertical wavenumber of the
-/// exploding-reflector model with velocity v / 2, inverse FFT. Traces must be evenly spaced.
+/// exploding-reflector model with velocity v / 2, inverse FFT. Traces must be evenly spaced. The
+/// output has time zero at its first sample.
 void stoltMigration(Radargram& rg, const MigrationOptions& options);
 
 /// Back-projection image on a regular grid: pixel (iz, ix) at depth z0 + iz dz below time zero
