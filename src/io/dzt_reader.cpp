@@ -6,8 +6,10 @@
 // 113 u8 version (& 7) and system code (>> 3).
 // Data start: 1024 * rh_data when rh_data < 1024, else 1024 * rh_nchan. Scans follow one another,
 // each holding channel 0's samples, then channel 1's, ...; 8- and 16-bit samples are unsigned
-// (centred here by subtracting 2^(bits-1)), 32-bit ones signed. The first samples of each scan
-// may carry GSSI's trace number and marks; they are kept as they are (no other processing).
+// (centred here by subtracting 2^(bits-1)), 32-bit ones signed. The first two samples of each
+// scan hold GSSI's scan number and user marks, not radar data (readgssi, RGPR and ImpDAR agree);
+// they are replaced by the third sample, as ImpDAR does, so that they cannot pass for the
+// direct wave. Nothing else is changed.
 // dt = rhf_range / rh_nsamp. rh_zero is not used for time zero: sources disagree on its meaning.
 // DZG: NMEA with a "$GSSIS,<scan>,..." line before each $GPGGA; fixes are interpolated per trace.
 
@@ -136,6 +138,7 @@ GprFile readDzt(const fs::path& path) {
           default: out[s] = static_cast<float>(r.le<std::int32_t>(at, "samples")); break;
         }
       }
+      if (samples > 2) out[0] = out[1] = out[2];
     }
     // Channel c's own header block names its antenna.
     const std::string antenna = c == 0 ? info.antenna : r.text(c * kBlock + 98, 14, "rh_antname");

@@ -84,6 +84,19 @@ head -c 5000 /dev/urandom >"$WORK/noise.dzt"
 expect_error "info on random bytes" "noise.dzt" info "$WORK/noise.dzt"
 expect_error "convert to a format gprmap does not write" "convert writes gprMax HDF5" convert "$REAL/ImpDAR_MALA/ten_col.rd3" -o "$WORK/x.dzt"
 
+# --- process ---
+cat >"$WORK/chain.json" <<'JSON'
+[{"step": "time_zero", "method": "peak"}, {"step": "background_removal"},
+ {"step": "kirchhoff_migration", "velocity_m_per_ns": 0.173, "trace_spacing_m": 0.02}]
+JSON
+"$GPRMAP" process "$REF/bscan_pipe_sand_merged.out" --chain "$WORK/chain.json" -o "$WORK/mig.out" >"$WORK/log" 2>&1
+check "process a chain" 'grep -q "after 3 step(s): time_zero, background_removal, kirchhoff_migration" "$WORK/log" && h5dump -H -d /rxs/rx1/Ez "$WORK/mig.out" | grep -q ", 30 )"'
+check "process --list" '"$GPRMAP" process --list | grep -q stolt_migration'
+echo '[{"step": "bandpass", "low_mhz": 100}]' >"$WORK/bad_chain.json"
+expect_error "chain missing a parameter" "bad_chain.json: /0: required field 'high_mhz' is missing" process "$REF/bscan_pipe_sand_merged.out" --chain "$WORK/bad_chain.json" -o "$WORK/out.out"
+echo '[{"step": "dewow",' >"$WORK/broken.json"
+expect_error "malformed chain JSON" "broken.json: malformed JSON" process "$REF/bscan_pipe_sand_merged.out" --chain "$WORK/broken.json" -o "$WORK/out.out"
+
 # --- bad input: one clear line, exit 1, no output ---
 base='#domain: 0.5 0.4 0.005
 #dx_dy_dz: 0.005 0.005 0.005

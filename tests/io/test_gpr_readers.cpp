@@ -83,10 +83,14 @@ TEST(RealFiles, GssiDzt) {
   EXPECT_DOUBLE_EQ(*f.info.trace_spacing_m, 1.0 / 50.0);  // 50 scans per metre
   // Independent reading: 1024-byte header, then uint16 samples scan by scan, centred at 2^15.
   const auto b = bytesOf(p);
-  for (auto [s, t] : {std::pair<std::size_t, std::size_t>{100, 0}, {7, 500}, {511, 1039}, {250, 77}}) {
-    const double expected = le<std::uint16_t>(b, 1024 + 2 * (t * 512 + s)) - 32768.0;
-    EXPECT_EQ(f.channels[0].at(s, t), expected) << s << "," << t;
+  auto sample = [&](std::size_t s, std::size_t t) { return le<std::uint16_t>(b, 1024 + 2 * (t * 512 + s)) - 32768.0; };
+  for (auto [s, t] : {std::pair<std::size_t, std::size_t>{100, 0}, {7, 500}, {511, 1039}, {250, 77}, {2, 3}}) {
+    EXPECT_EQ(f.channels[0].at(s, t), sample(s, t)) << s << "," << t;
   }
+  // Samples 0 and 1 hold GSSI's scan number and marks: replaced by sample 2.
+  EXPECT_EQ(sample(0, 0), -32768.0);
+  EXPECT_EQ(f.channels[0].at(0, 0), sample(2, 0));
+  EXPECT_EQ(f.channels[0].at(1, 600), sample(2, 600));
 }
 
 TEST(RealFiles, SensorsAndSoftwareDt1) {
@@ -208,6 +212,7 @@ TEST(Synthetic, DztBitDepthsChannelsAndHeaderConventions) {
   ASSERT_EQ(a.channels.size(), 2u);
   EXPECT_EQ(a.info.bits, 8);
   EXPECT_EQ(a.channels[0].at(3, 4), 100 + 4 + 3 - 128.0f);
+  EXPECT_EQ(a.channels[0].at(0, 4), a.channels[0].at(2, 4));
   EXPECT_EQ(a.channels[1].at(3, 4), 150 + 4 + 3 - 128.0f);
   EXPECT_DOUBLE_EQ(*a.info.frequency_mhz, 1600.0);
   EXPECT_DOUBLE_EQ(*a.channels[1].antenna().frequency_hz, 800e6);
