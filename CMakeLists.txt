@@ -22,7 +22,7 @@ include(dep_json)
 include(dep_logging)
 include(dep_cli11)
 include(dep_hdf5)
-include(dep_png)
+include(dep_opencv)
 include(dep_fftw)
 
 # Where the shared reference data (gprMax outputs, real GPR files) lives: beside the checkout.

@@ -26,10 +26,14 @@ demo() {
   local model="$ROOT/examples/models/street_crossing.in"
   mkdir -p "$out"
   "$BUILD/gprmap" simulate "$model" -o "$out/bscan.out" -n 45 --png "$out/bscan.png"
+  # Time zero, background removal and Kirchhoff migration at the dry sand's velocity (eps_r 4).
+  "$BUILD/gprmap" plot "$out/bscan.out" --chain "$ROOT/examples/chains/demo_migration.json" \
+    --velocity 0.15 --title "street crossing, migrated" -o "$out/bscan_migrated.png"
   echo
   echo "Demo finished. Outputs:"
-  echo "  $out/bscan.out  B-scan in gprMax's merged HDF5 layout (/rxs/rx1/Ez: iterations x traces)"
-  echo "  $out/bscan.png  picture of the B-scan"
+  echo "  $out/bscan.out           B-scan in gprMax's merged HDF5 layout (/rxs/rx1/Ez: iterations x traces)"
+  echo "  $out/bscan.png           picture of the B-scan"
+  echo "  $out/bscan_migrated.png  the same after time zero, background removal and migration"
 }
 
 run_tests() {

@@ -10,7 +10,7 @@ PACKAGES=(
   # core
   libeigen3-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev
   # io
-  libhdf5-dev hdf5-tools libpng-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libhdf5-dev hdf5-tools libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   # proc
   libfftw3-dev
   # tests, benchmarks and fuzzers (clang's libFuzzer runtime)

@@ -17,12 +17,34 @@ std::uint32_t bigEndian(const unsigned char* p) {
          p[3];
 }
 
+std::vector<unsigned char> header(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> h(33);
+  in.read(reinterpret_cast<char*>(h.data()), 33);
+  return h;
+}
+
+TEST(RadargramImage, WithAxesTheSectionGetsMargins) {
+  Radargram rg(50, 20, 1e-10);
+  rg.traceSpacing_m() = 0.05;
+  const auto path = std::filesystem::temp_directory_path() / "gprmap_image_axes.png";
+  RadargramImageOptions opts;
+  opts.width_px = 600;
+  opts.height_px = 400;
+  opts.velocity_m_per_ns = 0.1;
+  writeRadargramPng(rg, path, opts);
+  const auto h = header(path);
+  EXPECT_EQ(bigEndian(h.data() + 16), 600u + 70 + 70);  // section + time and depth axes
+  EXPECT_EQ(bigEndian(h.data() + 20), 400u + 70 + 20);
+  std::filesystem::remove(path);
+}
+
 TEST(RadargramImage, WritesAGreyPngOfTheRightSize) {
   Radargram rg(50, 20, 1e-10);
   for (std::size_t t = 0; t < 20; ++t) rg.at(10 + t, t) = 1.0f;
   const auto path = std::filesystem::temp_directory_path() / "gprmap_image_test.png";
   RadargramImageOptions opts;
-  opts.min_width_px = 100;
+  opts.axes = false;
   writeRadargramPng(rg, path, opts);
   std::ifstream in(path, std::ios::binary);
   unsigned char header[33];
@@ -31,7 +53,7 @@ TEST(RadargramImage, WritesAGreyPngOfTheRightSize) {
   const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   EXPECT_EQ(0, std::memcmp(header, signature, 8));
   EXPECT_EQ(0, std::memcmp(header + 12, "IHDR", 4));
-  EXPECT_EQ(bigEndian(header + 16), 100u);  // 20 traces repeated 5 times
+  EXPECT_EQ(bigEndian(header + 16), 20u);   // one column per trace
   EXPECT_EQ(bigEndian(header + 20), 50u);   // one row per sample
   EXPECT_EQ(header[25], 0);                 // colour type grey
   std::filesystem::remove(path);

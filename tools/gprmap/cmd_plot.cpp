@@ -1,8 +1,8 @@
-// gprmap plot IN.out -o OUT.png [--component Ez]
-
-#include <fmt/format.h>
+// gprmap plot IN -o OUT.png [--chain CHAIN.json] [--velocity V] [--channel N] [--component Ez]
 
 #include <memory>
+
+#include <fmt/format.h>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -10,6 +10,7 @@
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/io/gprmax_output.h"
 #include "gprmap/io/radargram_image.h"
+#include "gprmap/proc/chain.h"
 
 namespace gprmap::cli {
 namespace {
@@ -17,13 +18,17 @@ namespace {
 struct PlotArgs {
   std::string input;
   std::string output;
+  std::string chain;
   std::string component = "Ez";
   std::size_t channel = 0;
+  double velocity_m_per_ns = 0.0;
   io::RadargramImageOptions image;
 };
 
-void runPlot(const PlotArgs& a) {
+void runPlot(PlotArgs a) {
   requireOutputFolder(a.output);
+  const std::optional<proc::Chain> chain =
+      a.chain.empty() ? std::nullopt : std::optional<proc::Chain>(proc::Chain::load(a.chain));
   Radargram rg;
   if (io::formatFromExtension(a.input) == io::GprFormat::kGprMax) {
     rg = io::toRadargram(io::readGprMaxOutput(a.input), a.input, a.component);
@@ -35,24 +40,29 @@ void runPlot(const PlotArgs& a) {
     }
     rg = std::move(file.channels[a.channel]);
   }
+  if (chain) chain->apply(rg);
+  if (a.velocity_m_per_ns > 0.0) a.image.velocity_m_per_ns = a.velocity_m_per_ns;
   io::writeRadargramPng(rg, a.output, a.image);
-  fmt::print("wrote {}: {} traces x {} samples\n", a.output, rg.traces(), rg.samples());
+  fmt::print("wrote {}: {} traces x {} samples{}\n", a.output, rg.traces(), rg.samples(),
+             chain ? fmt::format(" after {} processing step(s)", chain->size()) : "");
 }
 
 }  // namespace
 
 void registerPlot(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
-  CLI::App* cmd = app.add_subcommand("plot", "Draw a radargram (any readable GPR file) as a PNG");
+  CLI::App* cmd = app.add_subcommand(
+      "plot", "Draw a radargram (any readable GPR file) as a PNG with distance, time and depth axes");
   cmd->add_option("input", args->input, "GPR file: .dzt, .dt1, .rd3, .rd7, .sgy, gprMax .out")->required();
   cmd->add_option("-o,--output", args->output, "picture to write (.png)")->required();
-  cmd->add_option("--component", args->component, "field component of a gprMax file")
+  cmd->add_option("--chain", args->chain, "process with this chain (JSON) before drawing");
+  cmd->add_option("--velocity", args->velocity_m_per_ns, "velocity for a depth axis [m/ns]")
+      ->check(CLI::Range(0.0, 0.3));
+  cmd->add_option("--component", args->component, "field component of a gprMax file")->capture_default_str();
+  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")->capture_default_str();
+  cmd->add_option("--clip-percentile", args->image.clip_percentile, "clip amplitudes at this percentile of |value|")
       ->capture_default_str();
-  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
-      ->capture_default_str();
-  cmd->add_option("--clip-percentile", args->image.clip_percentile,
-                  "clip amplitudes at this percentile of |value|")
-      ->capture_default_str();
+  cmd->add_option("--title", args->image.title, "title (default: the file name)");
   cmd->callback([args] { runPlot(*args); });
 }
 

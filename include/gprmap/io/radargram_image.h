@@ -1,9 +1,13 @@
 #pragma once
 /// \file
-/// Radargram pictures: a grey-scale PNG with one column per trace (repeated to a readable width)
-/// and one row per sample, zero amplitude mid-grey, positive white, negative black.
+/// Radargram pictures as a practitioner expects them: the section in grey (zero amplitude
+/// mid-grey, positive white, negative black, clipped at a percentile), a distance axis along the
+/// top (metres when trace positions or spacing are known, else trace numbers), a two-way time
+/// axis in ns on the left and, given a velocity, a depth axis in metres on the right.
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "gprmap/core/radargram.h"
 
@@ -13,12 +17,20 @@ struct RadargramImageOptions {
   /// Amplitudes are clipped at this percentile of |value| (100 = the maximum). Default 99.5: a few
   /// strong direct-wave samples should not leave the reflections invisible.
   double clip_percentile = 99.5;
-  /// Traces are repeated so the picture is at least this wide [px].
-  int min_width_px = 480;
+  /// Size of the section itself (the axes come on top) [px]; 0 = from the data, within
+  /// [480, 1600] x [360, 900].
+  int width_px = 0;
+  int height_px = 0;
+  /// Draw the axes, tick labels and title (false: the bare section, one pixel per sample).
+  bool axes = true;
+  /// Propagation velocity for the depth axis [m/ns]; none = no depth axis.
+  std::optional<double> velocity_m_per_ns;
+  /// Title above the picture; empty = the source file's name.
+  std::string title;
   void validate() const;
 };
 
-/// Writes `radargram` as an 8-bit grey PNG, atomically. Throws IoError or ConfigError.
+/// Writes `radargram` as a PNG, atomically. Throws IoError or ConfigError.
 void writeRadargramPng(const Radargram& radargram, const std::filesystem::path& path,
                        const RadargramImageOptions& options = {});
 
