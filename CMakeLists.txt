@@ -13,6 +13,14 @@ endif()
 option(GPRMAP_BUILD_TESTS "Build the tests" ON)
 option(GPRMAP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GPRMAP_NATIVE "Optimize for the building machine's CPU (-march=native)" ON)
+option(GPRMAP_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+if(GPRMAP_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GPRMAP_BUILD_FUZZERS needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(gprmap_helpers)
@@ -31,6 +39,10 @@ set(GPRMAP_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference"
 
 add_subdirectory(src)
 add_subdirectory(tools/gprmap)
+
+if(GPRMAP_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(GPRMAP_BUILD_TESTS)
   include(dep_gtest)

@@ -1,12 +1,12 @@
 #include "gprmap/core/json_schema.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <sstream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "embedded_schemas.h"
 #include "gprmap/core/error.h"
@@ -25,7 +25,8 @@ class Validator {
       if (!schema.get<bool>()) fail(ptr, "is not allowed here");
       return;
     }
-    if (!schema.is_object()) throw ConfigError(fmt::format("{}: schema at {} is not an object", what_, ptr));
+    if (!schema.is_object())
+      throw ConfigError(fmt::format("{}: schema at {} is not an object", what_, ptr));
     for (const auto& [key, value] : schema.items()) {
       if (key == "$ref") {
         check(doc, resolve(value.get<std::string>()), ptr);
@@ -54,24 +55,31 @@ class Validator {
         const json* props = schema.contains("properties") ? &schema.at("properties") : nullptr;
         for (const auto& [name, sub] : doc.items()) {
           if (props && props->contains(name)) continue;
-          if (value.is_boolean() && !value.get<bool>()) fail(ptr, fmt::format("unknown field '{}'", name));
+          if (value.is_boolean() && !value.get<bool>())
+            fail(ptr, fmt::format("unknown field '{}'", name));
           if (value.is_object()) check(sub, value, ptr + "/" + name);
         }
       } else if (key == "items") {
         if (!doc.is_array()) continue;
-        for (std::size_t i = 0; i < doc.size(); ++i) check(doc[i], value, ptr + "/" + std::to_string(i));
+        for (std::size_t i = 0; i < doc.size(); ++i)
+          check(doc[i], value, ptr + "/" + std::to_string(i));
       } else if (key == "minItems" || key == "maxItems") {
         if (!doc.is_array()) continue;
         const auto n = value.get<std::size_t>();
-        if (key == "minItems" && doc.size() < n) fail(ptr, fmt::format("needs at least {} items, has {}", n, doc.size()));
-        if (key == "maxItems" && doc.size() > n) fail(ptr, fmt::format("takes at most {} items, has {}", n, doc.size()));
-      } else if (key == "minimum" || key == "maximum" || key == "exclusiveMinimum" || key == "exclusiveMaximum") {
+        if (key == "minItems" && doc.size() < n)
+          fail(ptr, fmt::format("needs at least {} items, has {}", n, doc.size()));
+        if (key == "maxItems" && doc.size() > n)
+          fail(ptr, fmt::format("takes at most {} items, has {}", n, doc.size()));
+      } else if (key == "minimum" || key == "maximum" || key == "exclusiveMinimum" ||
+                 key == "exclusiveMaximum") {
         if (!doc.is_number()) continue;
         const double v = doc.get<double>(), b = value.get<double>();
         if (key == "minimum" && !(v >= b)) fail(ptr, fmt::format("must be >= {}, got {}", b, v));
         if (key == "maximum" && !(v <= b)) fail(ptr, fmt::format("must be <= {}, got {}", b, v));
-        if (key == "exclusiveMinimum" && !(v > b)) fail(ptr, fmt::format("must be > {}, got {}", b, v));
-        if (key == "exclusiveMaximum" && !(v < b)) fail(ptr, fmt::format("must be < {}, got {}", b, v));
+        if (key == "exclusiveMinimum" && !(v > b))
+          fail(ptr, fmt::format("must be > {}, got {}", b, v));
+        if (key == "exclusiveMaximum" && !(v < b))
+          fail(ptr, fmt::format("must be < {}, got {}", b, v));
       } else if (key == "minLength") {
         if (doc.is_string() && doc.get<std::string>().size() < value.get<std::size_t>()) {
           fail(ptr, fmt::format("must have at least {} characters", value.get<std::size_t>()));
@@ -105,7 +113,8 @@ class Validator {
                  key == "$id" || key == "$comment" || key == "$defs" || key == "examples") {
         continue;
       } else {
-        throw ConfigError(fmt::format("{}: schema keyword '{}' at {} is not supported", what_, key, ptr));
+        throw ConfigError(
+            fmt::format("{}: schema keyword '{}' at {} is not supported", what_, key, ptr));
       }
     }
   }
@@ -123,7 +132,8 @@ class Validator {
     if (type == "null") return doc.is_null();
     if (type == "number") return doc.is_number();
     if (type == "integer") {
-      return doc.is_number_integer() || (doc.is_number_float() && std::floor(doc.get<double>()) == doc.get<double>());
+      return doc.is_number_integer() ||
+             (doc.is_number_float() && std::floor(doc.get<double>()) == doc.get<double>());
     }
     return false;
   }
@@ -143,7 +153,8 @@ class Validator {
 
   const json& resolve(const std::string& ref) const {
     const std::string prefix = "#/$defs/";
-    if (ref.rfind(prefix, 0) != 0 || !root_.contains("$defs") || !root_["$defs"].contains(ref.substr(prefix.size()))) {
+    if (ref.rfind(prefix, 0) != 0 || !root_.contains("$defs") ||
+        !root_["$defs"].contains(ref.substr(prefix.size()))) {
       throw ConfigError(fmt::format("{}: schema reference '{}' cannot be resolved", what_, ref));
     }
     return root_["$defs"][ref.substr(prefix.size())];
@@ -162,7 +173,8 @@ void validateJson(const json& document, const json& schema, const std::string& w
 const json& embeddedSchema(const std::string& name) {
   static const std::map<std::string, json> schemas = [] {
     std::map<std::string, json> m;
-    for (const auto& [file, text] : detail::embeddedSchemaTexts()) m.emplace(file, json::parse(text));
+    for (const auto& [file, text] : detail::embeddedSchemaTexts())
+      m.emplace(file, json::parse(text));
     return m;
   }();
   auto it = schemas.find(name);
@@ -179,7 +191,8 @@ json readValidatedJson(const std::string& path, const std::string& schema_name) 
   } catch (const json::parse_error& e) {
     std::string msg = e.what();
     const auto colon = msg.find("parse error");
-    throw FormatError(fmt::format("{}: malformed JSON: {}", path, colon == std::string::npos ? msg : msg.substr(colon)));
+    throw FormatError(fmt::format("{}: malformed JSON: {}", path,
+                                  colon == std::string::npos ? msg : msg.substr(colon)));
   }
   validateJson(doc, embeddedSchema(schema_name), path);
   return doc;

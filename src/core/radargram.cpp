@@ -20,6 +20,20 @@ void Radargram::setDt(double dt_s) {
   dt_s_ = dt_s;
 }
 
+std::optional<std::vector<double>> Radargram::alongLineDistances_m() const {
+  std::vector<double> d(traces_, 0.0);
+  if (!positions_.empty()) {
+    for (std::size_t t = 1; t < traces_; ++t) {
+      d[t] =
+          d[t - 1] + (positions_[t].midpoint_m() - positions_[t - 1].midpoint_m()).head<2>().norm();
+    }
+    if (traces_ < 2 || d.back() > 0.0) return d;
+  }
+  if (!trace_spacing_m_ || !(*trace_spacing_m_ > 0.0)) return std::nullopt;
+  for (std::size_t t = 0; t < traces_; ++t) d[t] = static_cast<double>(t) * *trace_spacing_m_;
+  return d;
+}
+
 float Radargram::maxAbs() const {
   float m = 0.0f;
   for (float v : data_) m = std::max(m, std::fabs(v));

@@ -2,13 +2,13 @@
 // Bounds-checked reading of little- and big-endian values from a file's bytes, private to io.
 // Every failure is a FormatError naming the file and what was being read.
 
+#include <fmt/format.h>
+
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/error.h"
 
@@ -31,9 +31,10 @@ class ByteReader {
   /// Throws unless [offset, offset + length) lies inside the file.
   void require(std::size_t offset, std::size_t length, const char* what) const {
     if (offset > bytes_.size() || length > bytes_.size() - offset) {
-      throw FormatError(fmt::format("{}: file too short for {} ({} bytes needed at offset {}, "
-                                    "file has {})",
-                                    name_, what, length, offset, bytes_.size()));
+      throw FormatError(
+          fmt::format("{}: file too short for {} ({} bytes needed at offset {}, "
+                      "file has {})",
+                      name_, what, length, offset, bytes_.size()));
     }
   }
 

@@ -11,12 +11,12 @@
 // them) gives trace positions: one row per trace, or else a track that the traces are spread along
 // by their distance from the line's start (its length scaled to the line's).
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
@@ -93,8 +93,8 @@ GprFile readDt1(const fs::path& path) {
                                   n_traces_d, n_samples_d));
   }
   if (!(window_ns > 0.0)) {
-    throw FormatError(fmt::format("{}: TOTAL TIME WINDOW must be > 0, got {}", hd_path.string(),
-                                  window_ns));
+    throw FormatError(
+        fmt::format("{}: TOTAL TIME WINDOW must be > 0, got {}", hd_path.string(), window_ns));
   }
   const auto traces = static_cast<std::size_t>(n_traces_d);
   const auto samples = static_cast<std::size_t>(n_samples_d);
@@ -102,21 +102,23 @@ GprFile readDt1(const fs::path& path) {
   const std::vector<std::uint8_t> bytes = readFileBytes(path);
   const ByteReader r(bytes, name);
   if (bytes.size() % traces != 0 || bytes.size() / traces < kTraceHeaderBytes + 2 * samples) {
-    throw FormatError(fmt::format(
-        "{}: {} bytes cannot hold the {} traces of {} points the header {} announces", name,
-        bytes.size(), traces, samples, hd_path.filename().string()));
+    throw FormatError(
+        fmt::format("{}: {} bytes cannot hold the {} traces of {} points the header {} announces",
+                    name, bytes.size(), traces, samples, hd_path.filename().string()));
   }
   const std::size_t trace_bytes = bytes.size() / traces;
   const std::size_t point_bytes = (trace_bytes - kTraceHeaderBytes) / samples;
   if ((point_bytes != 2 && point_bytes != 4) ||
       trace_bytes != kTraceHeaderBytes + point_bytes * samples) {
-    throw FormatError(fmt::format("{}: trace length of {} bytes fits neither int16 nor float32 "
-                                  "samples ({} points)",
-                                  name, trace_bytes, samples));
+    throw FormatError(
+        fmt::format("{}: trace length of {} bytes fits neither int16 nor float32 "
+                    "samples ({} points)",
+                    name, trace_bytes, samples));
   }
 
   Radargram rg(samples, traces, window_ns * 1e-9 / static_cast<double>(samples));
-  const double unit = hd.has("POSITION UNITS") ? unitToMetres(hd.text("POSITION UNITS"), hd.name()) : 1.0;
+  const double unit =
+      hd.has("POSITION UNITS") ? unitToMetres(hd.text("POSITION UNITS"), hd.name()) : 1.0;
   std::vector<double> distance_m(traces);
   for (std::size_t t = 0; t < traces; ++t) {
     const std::size_t base = t * trace_bytes;
@@ -129,7 +131,8 @@ GprFile readDt1(const fs::path& path) {
     float* out = rg.trace(t);
     const std::size_t data = base + kTraceHeaderBytes;
     if (point_bytes == 2) {
-      for (std::size_t s = 0; s < samples; ++s) out[s] = r.le<std::int16_t>(data + 2 * s, "samples");
+      for (std::size_t s = 0; s < samples; ++s)
+        out[s] = r.le<std::int16_t>(data + 2 * s, "samples");
     } else {
       for (std::size_t s = 0; s < samples; ++s) out[s] = r.le<float>(data + 4 * s, "samples");
     }
@@ -155,13 +158,16 @@ GprFile readDt1(const fs::path& path) {
     for (int k = 0; k < 2 && std::getline(in, line); ++k) {
       if (line.find("Data Collected with") != std::string::npos) {
         info.instrument = line.substr(line.find("with") + 5);
-        while (!info.instrument.empty() && std::isspace(static_cast<unsigned char>(info.instrument.back()))) info.instrument.pop_back();
+        while (!info.instrument.empty() &&
+               std::isspace(static_cast<unsigned char>(info.instrument.back())))
+          info.instrument.pop_back();
       }
     }
   }
   rg.traceSpacing_m() = info.trace_spacing_m;
   if (info.frequency_mhz) rg.antenna().frequency_hz = *info.frequency_mhz * 1e6;
-  if (const auto sep = hd.optionalNumber("ANTENNA SEPARATION")) rg.antenna().separation_m = *sep * unit;
+  if (const auto sep = hd.optionalNumber("ANTENNA SEPARATION"))
+    rg.antenna().separation_m = *sep * unit;
   rg.antenna().name = info.frequency_mhz ? fmt::format("{:g} MHz", *info.frequency_mhz) : "";
   info.antenna = rg.antenna().name;
 

@@ -13,10 +13,10 @@
 // dt = rhf_range / rh_nsamp. rh_zero is not used for time zero: sources disagree on its meaning.
 // DZG: NMEA with a "$GSSIS,<scan>,..." line before each $GPGGA; fixes are interpolated per trace.
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstring>
-
-#include <fmt/format.h>
 
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
@@ -35,14 +35,14 @@ struct AntennaModel {
 };
 // GSSI antenna model names (text before the first 'x' of rh_antname) and their centre frequency.
 constexpr AntennaModel kAntennas[] = {
-    {"3207", 100},  {"3207AP", 100}, {"5106", 200},   {"5106A", 200},   {"50300", 300},
-    {"D50300", 300}, {"350", 350},   {"350HS", 350},  {"D400HS", 350},  {"50270", 270},
-    {"50270S", 270}, {"5103", 400},  {"5103A", 400},  {"50400", 400},   {"50400S", 400},
-    {"800", 800},    {"D50800", 800}, {"3101", 900},  {"3101A", 900},   {"51600", 1600},
-    {"51600S", 1600}, {"SS MINI", 1600}, {"62000", 2000}, {"62000-003", 2000},
-    {"62300", 2300}, {"62300XT", 2300}, {"52600", 2600}, {"52600S", 2600}, {"3102", 500},
-    {"3100", 1000},  {"3105", 300},  {"3205", 300},   {"3112", 80},     {"3110", 120},
-    {"3020", 120},   {"4208", 1000}, {"4205", 2500}};
+    {"3207", 100},     {"3207AP", 100},   {"5106", 200},    {"5106A", 200},      {"50300", 300},
+    {"D50300", 300},   {"350", 350},      {"350HS", 350},   {"D400HS", 350},     {"50270", 270},
+    {"50270S", 270},   {"5103", 400},     {"5103A", 400},   {"50400", 400},      {"50400S", 400},
+    {"800", 800},      {"D50800", 800},   {"3101", 900},    {"3101A", 900},      {"51600", 1600},
+    {"51600S", 1600},  {"SS MINI", 1600}, {"62000", 2000},  {"62000-003", 2000}, {"62300", 2300},
+    {"62300XT", 2300}, {"52600", 2600},   {"52600S", 2600}, {"3102", 500},       {"3100", 1000},
+    {"3105", 300},     {"3205", 300},     {"3112", 80},     {"3110", 120},       {"3020", 120},
+    {"4208", 1000},    {"4205", 2500}};
 
 std::optional<double> antennaFrequency(const std::string& antname) {
   std::string model = antname.substr(0, antname.find('x'));
@@ -88,9 +88,10 @@ GprFile readDzt(const fs::path& path) {
   }
   const std::size_t offset = rh_data < kBlock ? kBlock * rh_data : kBlock * nchan;
   if (offset < kBlock * nchan || offset > bytes.size()) {
-    throw FormatError(fmt::format("{}: data offset {} (rh_data {}, {} channels) lies outside the "
-                                  "{}-byte file",
-                                  name, offset, rh_data, nchan, bytes.size()));
+    throw FormatError(
+        fmt::format("{}: data offset {} (rh_data {}, {} channels) lies outside the "
+                    "{}-byte file",
+                    name, offset, rh_data, nchan, bytes.size()));
   }
   const std::size_t sample_bytes = bits / 8;
   const std::size_t scan_bytes = static_cast<std::size_t>(nchan) * samples * sample_bytes;
@@ -113,9 +114,10 @@ GprFile readDzt(const fs::path& path) {
   info.frequency_mhz = antennaFrequency(info.antenna);
   if (system == 14) info.frequency_mhz = 2700.0;  // StructureScan Mini XT: fixed 2.7 GHz
   if (spm > 0.0f && std::isfinite(spm)) info.trace_spacing_m = 1.0 / spm;
-  const char* systems[] = {"", "", "SIR-2000", "SIR-3000", "TerraVision", "", "SIR-20",
-                           "StructureScan Mini", "SIR-4000", "SIR-30", "SIR-30", "",
-                           "UtilityScan DF", "UtilityScan HS", "StructureScan Mini XT"};
+  const char* systems[] = {
+      "",       "",       "SIR-2000",           "SIR-3000",       "TerraVision",
+      "",       "SIR-20", "StructureScan Mini", "SIR-4000",       "SIR-30",
+      "SIR-30", "",       "UtilityScan DF",     "UtilityScan HS", "StructureScan Mini XT"};
   info.instrument = system >= 0 && system < 15 && systems[system][0] ? systems[system] : "GSSI";
   (void)sps;
 
@@ -133,9 +135,15 @@ GprFile readDzt(const fs::path& path) {
       for (std::size_t s = 0; s < samples; ++s) {
         const std::size_t at = base + s * sample_bytes;
         switch (bits) {
-          case 8: out[s] = static_cast<float>(bytes[at]) - centre; break;
-          case 16: out[s] = static_cast<float>(r.le<std::uint16_t>(at, "samples")) - centre; break;
-          default: out[s] = static_cast<float>(r.le<std::int32_t>(at, "samples")); break;
+          case 8:
+            out[s] = static_cast<float>(bytes[at]) - centre;
+            break;
+          case 16:
+            out[s] = static_cast<float>(r.le<std::uint16_t>(at, "samples")) - centre;
+            break;
+          default:
+            out[s] = static_cast<float>(r.le<std::int32_t>(at, "samples"));
+            break;
         }
       }
       if (samples > 2) out[0] = out[1] = out[2];

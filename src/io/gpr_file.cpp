@@ -1,12 +1,12 @@
 #include "gprmap/io/gpr_file.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/error.h"
 #include "gprmap/io/gprmax_output.h"
@@ -54,12 +54,18 @@ GprFile readGprMaxFile(const fs::path& path) {
 
 std::string_view formatName(GprFormat format) {
   switch (format) {
-    case GprFormat::kGprMax: return "gprMax HDF5";
-    case GprFormat::kDzt: return "DZT";
-    case GprFormat::kDt1: return "DT1";
-    case GprFormat::kRd3: return "RD3";
-    case GprFormat::kRd7: return "RD7";
-    case GprFormat::kSegy: return "SEG-Y";
+    case GprFormat::kGprMax:
+      return "gprMax HDF5";
+    case GprFormat::kDzt:
+      return "DZT";
+    case GprFormat::kDt1:
+      return "DT1";
+    case GprFormat::kRd3:
+      return "RD3";
+    case GprFormat::kRd7:
+      return "RD7";
+    case GprFormat::kSegy:
+      return "SEG-Y";
   }
   return "unknown";
 }
@@ -80,16 +86,27 @@ GprFormat formatFromExtension(const fs::path& path) {
 
 GprFile readGprFile(const fs::path& path) {
   if (!fs::exists(path)) throw IoError(fmt::format("{}: no such file", path.string()));
-  if (fs::is_directory(path)) throw IoError(fmt::format("{}: is a folder, not a file", path.string()));
+  if (fs::is_directory(path))
+    throw IoError(fmt::format("{}: is a folder, not a file", path.string()));
   const GprFormat format = formatFromExtension(path);
   GprFile file;
   switch (format) {
-    case GprFormat::kGprMax: file = readGprMaxFile(path); break;
-    case GprFormat::kDzt: file = detail::readDzt(path); break;
-    case GprFormat::kDt1: file = detail::readDt1(path); break;
+    case GprFormat::kGprMax:
+      file = readGprMaxFile(path);
+      break;
+    case GprFormat::kDzt:
+      file = detail::readDzt(path);
+      break;
+    case GprFormat::kDt1:
+      file = detail::readDt1(path);
+      break;
     case GprFormat::kRd3:
-    case GprFormat::kRd7: file = detail::readMala(path, format); break;
-    case GprFormat::kSegy: file = detail::readSegy(path); break;
+    case GprFormat::kRd7:
+      file = detail::readMala(path, format);
+      break;
+    case GprFormat::kSegy:
+      file = detail::readSegy(path);
+      break;
   }
   for (const Radargram& rg : file.channels) rg.validate(path.string());
   return file;
@@ -150,7 +167,8 @@ KeyValueText::KeyValueText(const std::string& text, char separator, std::string 
 }
 
 bool KeyValueText::has(const std::string& key) const {
-  return std::any_of(entries_.begin(), entries_.end(), [&](const auto& e) { return e.first == key; });
+  return std::any_of(entries_.begin(), entries_.end(),
+                     [&](const auto& e) { return e.first == key; });
 }
 
 const std::string& KeyValueText::text(const std::string& key) const {

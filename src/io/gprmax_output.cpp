@@ -156,7 +156,6 @@ std::vector<std::string> datasetNames(hid_t group) {
   return names;
 }
 
-
 // ----- writing -----------------------------------------------------------------------------------
 
 class Writer {
@@ -268,7 +267,8 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
       out.nx_ny_nz = std::array<std::int64_t, 3>{v[0], v[1], v[2]};
     }
   }
-  for (auto [name, target] : {std::pair{"srcsteps", &out.srcsteps}, {"txsteps", &out.srcsteps},
+  for (auto [name, target] : {std::pair{"srcsteps", &out.srcsteps},
+                              {"txsteps", &out.srcsteps},
                               {"rxsteps", &out.rxsteps}}) {
     if (r.hasAttr(root, name)) {
       auto v = r.numbers<std::int64_t>(root, name, 3);
@@ -315,10 +315,12 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
     out.rxs.push_back(std::move(rx));
   }
   // Sources: /srcs/srcN, or /txs/txN in the gprMax 3.0 betas.
-  const bool old_txs = H5Lexists(root, "srcs", H5P_DEFAULT) <= 0 && H5Lexists(root, "txs", H5P_DEFAULT) > 0;
+  const bool old_txs =
+      H5Lexists(root, "srcs", H5P_DEFAULT) <= 0 && H5Lexists(root, "txs", H5P_DEFAULT) > 0;
   if (H5Lexists(root, "srcs", H5P_DEFAULT) > 0 || old_txs) {
     for (std::int64_t i = 1;; ++i) {
-      const std::string gname = old_txs ? fmt::format("/txs/tx{}", i) : fmt::format("/srcs/src{}", i);
+      const std::string gname =
+          old_txs ? fmt::format("/txs/tx{}", i) : fmt::format("/srcs/src{}", i);
       if (H5Lexists(root, gname.c_str(), H5P_DEFAULT) <= 0) break;
       H5Id g(H5Gopen2(root, gname.c_str(), H5P_DEFAULT));
       GprMaxSource src;

@@ -6,11 +6,11 @@
 // COR: one line per fix: trace number (from 1), date, time, latitude, N/S, longitude, E/W,
 // altitude, unit, HDOP; tab or blank separated.
 
+#include <fmt/format.h>
+
 #include <cctype>
 #include <cmath>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
@@ -92,7 +92,8 @@ GprFile readMala(const fs::path& path, GprFormat format) {
                                   name, bytes.size(), samples));
   }
   const std::size_t traces = bytes.size() / trace_bytes;
-  if (const auto last = rad.optionalNumber("LAST TRACE"); last && *last > static_cast<double>(traces)) {
+  if (const auto last = rad.optionalNumber("LAST TRACE");
+      last && *last > static_cast<double>(traces)) {
     throw FormatError(fmt::format("{}: header claims {} traces (LAST TRACE) but the file holds {}",
                                   name, *last, traces));
   }
@@ -102,7 +103,8 @@ GprFile readMala(const fs::path& path, GprFormat format) {
     float* out = rg.trace(t);
     const std::size_t base = t * trace_bytes;
     if (bytes_per_sample == 2) {
-      for (std::size_t s = 0; s < samples; ++s) out[s] = r.le<std::int16_t>(base + 2 * s, "samples");
+      for (std::size_t s = 0; s < samples; ++s)
+        out[s] = r.le<std::int16_t>(base + 2 * s, "samples");
     } else {
       for (std::size_t s = 0; s < samples; ++s) {
         out[s] = static_cast<float>(r.le<std::int32_t>(base + 4 * s, "samples"));

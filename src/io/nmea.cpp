@@ -23,7 +23,8 @@ bool checksumOk(const std::string& sentence, std::string& body) {
   if (star == std::string::npos) return true;  // no checksum given
   unsigned sum = 0;
   for (char c : body) sum ^= static_cast<unsigned char>(c);
-  const unsigned given = static_cast<unsigned>(std::strtoul(sentence.substr(star + 1, 2).c_str(), nullptr, 16));
+  const unsigned given =
+      static_cast<unsigned>(std::strtoul(sentence.substr(star + 1, 2).c_str(), nullptr, 16));
   return sum == given;
 }
 
@@ -43,7 +44,8 @@ std::optional<double> degrees(const std::string& value, const std::string& hemis
 
 std::optional<GnssFix> parseGga(const std::string& raw) {
   std::string sentence = raw;
-  while (!sentence.empty() && (sentence.back() == '\r' || sentence.back() == '\n' || sentence.back() == ' ')) {
+  while (!sentence.empty() &&
+         (sentence.back() == '\r' || sentence.back() == '\n' || sentence.back() == ' ')) {
     sentence.pop_back();
   }
   const auto dollar = sentence.find('$');
@@ -93,7 +95,8 @@ std::vector<TracedFix> parseTracedNmea(const std::string& text, const std::strin
       }
     }
   }
-  std::sort(out.begin(), out.end(), [](const TracedFix& a, const TracedFix& b) { return a.trace < b.trace; });
+  std::sort(out.begin(), out.end(),
+            [](const TracedFix& a, const TracedFix& b) { return a.trace < b.trace; });
   return out;
 }
 
@@ -116,7 +119,8 @@ std::vector<GnssFix> fixesPerTrace(const std::vector<TracedFix>& fixes, std::siz
     out[t].longitude_deg = a.fix.longitude_deg + w * (b.fix.longitude_deg - a.fix.longitude_deg);
     out[t].height_m = a.fix.height_m + w * (b.fix.height_m - a.fix.height_m);
     if (a.fix.time_of_day_s && b.fix.time_of_day_s) {
-      out[t].time_of_day_s = *a.fix.time_of_day_s + w * (*b.fix.time_of_day_s - *a.fix.time_of_day_s);
+      out[t].time_of_day_s =
+          *a.fix.time_of_day_s + w * (*b.fix.time_of_day_s - *a.fix.time_of_day_s);
     }
   }
   return out;

@@ -1,13 +1,13 @@
 #include "gprmap/io/radargram_image.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
-#include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
@@ -42,26 +42,12 @@ std::string tickLabel(double v, double step) {
   return fmt::format("{:.{}f}", std::fabs(v) < 1e-12 ? 0.0 : v, decimals);
 }
 
-/// Distance of every trace along the line, or nothing when the line does not say.
-std::optional<std::vector<double>> distances(const Radargram& rg) {
-  std::vector<double> d(rg.traces(), 0.0);
-  if (!rg.positions().empty()) {
-    for (std::size_t t = 1; t < rg.traces(); ++t) {
-      d[t] = d[t - 1] + (rg.positions()[t].midpoint_m() - rg.positions()[t - 1].midpoint_m()).head<2>().norm();
-    }
-    if (rg.traces() < 2 || d.back() > 0.0) return d;
-  }
-  if (!rg.traceSpacing_m()) return std::nullopt;
-  for (std::size_t t = 0; t < rg.traces(); ++t) d[t] = static_cast<double>(t) * *rg.traceSpacing_m();
-  return d;
-}
-
 const cv::Scalar kInk(0), kPaper(255);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kFontScale = 0.42;
 
-void text(cv::Mat& img, const std::string& s, cv::Point at, int align /*-1 left, 0 centre, 1 right*/,
-          double scale = kFontScale) {
+void text(cv::Mat& img, const std::string& s, cv::Point at,
+          int align /*-1 left, 0 centre, 1 right*/, double scale = kFontScale) {
   int base = 0;
   const cv::Size size = cv::getTextSize(s, kFont, scale, 1, &base);
   const int x = align < 0 ? at.x : align == 0 ? at.x - size.width / 2 : at.x - size.width;
@@ -74,7 +60,8 @@ void RadargramImageOptions::validate() const {
   options::requireInRange("RadargramImageOptions", "clip_percentile", clip_percentile, 1.0, 100.0);
   options::requireInRange("RadargramImageOptions", "width_px", width_px, 0, 20000);
   options::requireInRange("RadargramImageOptions", "height_px", height_px, 0, 20000);
-  if (velocity_m_per_ns) options::requirePositive("RadargramImageOptions", "velocity_m_per_ns", *velocity_m_per_ns);
+  if (velocity_m_per_ns)
+    options::requirePositive("RadargramImageOptions", "velocity_m_per_ns", *velocity_m_per_ns);
 }
 
 void writeRadargramPng(const Radargram& rg, const std::filesystem::path& path,
@@ -113,7 +100,7 @@ void writeRadargramPng(const Radargram& rg, const std::filesystem::path& path,
     cv::rectangle(picture, cv::Rect(left - 1, top - 1, w + 2, h + 2), kInk, 1);
 
     // Distance axis along the top.
-    const auto d = distances(rg);
+    const auto d = rg.alongLineDistances_m();
     const double x_first = d ? d->front() : 1.0;
     const double x_last = d ? d->back() : static_cast<double>(rg.traces());
     const double x_range = std::max(1e-9, x_last - x_first);
@@ -144,15 +131,18 @@ void writeRadargramPng(const Radargram& rg, const std::filesystem::path& path,
         cv::line(picture, {left + w, py}, {left + w + 5, py}, kInk, 1);
         text(picture, tickLabel(z, zs), {left + w + 9, py}, -1);
       }
-      text(picture, fmt::format("depth [m], v = {:g} m/ns", v), {left + w + right - 4, top - 32}, 1);
+      text(picture, fmt::format("depth [m], v = {:g} m/ns", v), {left + w + right - 4, top - 32},
+           1);
     }
-    const std::string title = options.title.empty()
-                                  ? std::filesystem::path(rg.provenance().source_path).filename().string()
-                                  : options.title;
+    const std::string title =
+        options.title.empty()
+            ? std::filesystem::path(rg.provenance().source_path).filename().string()
+            : options.title;
     text(picture, title, {left + w / 2, 14}, 0, 0.5);
   }
   std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", picture, png)) throw IoError(fmt::format("{}: PNG encoding failed", path.string()));
+  if (!cv::imencode(".png", picture, png))
+    throw IoError(fmt::format("{}: PNG encoding failed", path.string()));
   writeFileAtomically(path, std::string(png.begin(), png.end()));
 }
 

@@ -10,7 +10,10 @@
 // Samples: written IEEE float32 (format 5); read: 1 (IBM float), 2 (int32), 3 (int16),
 // 5 (IEEE float), 8 (int8); little-endian files are recognized by their format code.
 // Coordinates: source x/y (73-80) = Tx, group x/y (81-88) = Rx, scalar (71-72), units (89-90):
-// 1 = metres (trace positions), 2 = arc seconds (lon/lat of GNSS fixes when there are no positions).
+// 1 = metres (trace positions), 2 = arc seconds (lon/lat of GNSS fixes when there are no
+// positions).
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,8 +21,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "byte_reader.h"
 #include "gprmap/core/atomic_file.h"
@@ -55,7 +56,8 @@ std::string decodeText(const std::uint8_t* p) {
   const bool ebcdic = p[0] == 0xC3 || (p[0] != 0x43 && p[0] >= 0x80);
   std::string out(kTextBytes, ' ');
   for (std::size_t k = 0; k < kTextBytes; ++k) {
-    out[k] = ebcdic ? ebcdicToAscii(p[k]) : (p[k] >= 0x20 && p[k] < 0x7f ? static_cast<char>(p[k]) : ' ');
+    out[k] = ebcdic ? ebcdicToAscii(p[k])
+                    : (p[k] >= 0x20 && p[k] < 0x7f ? static_cast<char>(p[k]) : ' ');
   }
   return out;
 }
@@ -137,8 +139,8 @@ GprFile readSegy(const fs::path& path) {
   if (!validFormat(code)) {
     const int le_code = r.le<std::int16_t>(3224, "binary header");
     if (!validFormat(le_code)) {
-      throw FormatError(fmt::format("{}: unsupported SEG-Y sample format code {} (bytes 3225-3226)",
-                                    name, code));
+      throw FormatError(
+          fmt::format("{}: unsupported SEG-Y sample format code {} (bytes 3225-3226)", name, code));
     }
     big = false;
     code = le_code;
@@ -152,14 +154,17 @@ GprFile readSegy(const fs::path& path) {
   r.require(offset, kTraceHeaderBytes, "the first trace header");
   const int samples_tr = e.get<std::uint16_t>(offset + 114, "trace header");
   const int samples = samples_bin > 0 ? samples_bin : samples_tr;
-  if (samples <= 0) throw FormatError(fmt::format("{}: SEG-Y file gives 0 samples per trace", name));
+  if (samples <= 0)
+    throw FormatError(fmt::format("{}: SEG-Y file gives 0 samples per trace", name));
   const std::size_t sample_bytes = formatBytes(code);
-  const std::size_t trace_bytes = kTraceHeaderBytes + static_cast<std::size_t>(samples) * sample_bytes;
+  const std::size_t trace_bytes =
+      kTraceHeaderBytes + static_cast<std::size_t>(samples) * sample_bytes;
   const std::size_t payload = bytes.size() - offset;
   if (payload % trace_bytes != 0) {
-    throw FormatError(fmt::format("{}: {} bytes of traces are not a whole number of {}-byte traces "
-                                  "({} samples): truncated or not fixed-length",
-                                  name, payload, trace_bytes, samples));
+    throw FormatError(
+        fmt::format("{}: {} bytes of traces are not a whole number of {}-byte traces "
+                    "({} samples): truncated or not fixed-length",
+                    name, payload, trace_bytes, samples));
   }
   const std::size_t traces = payload / trace_bytes;
   if (traces == 0) throw FormatError(fmt::format("{}: SEG-Y file holds no traces", name));
@@ -184,7 +189,9 @@ GprFile readSegy(const fs::path& path) {
     const std::size_t h = offset + t * trace_bytes;
     const auto scalar = e.get<std::int16_t>(h + 70, "trace header");
     const double f = scalar == 0 ? 1.0 : scalar > 0 ? scalar : -1.0 / scalar;
-    const auto coord = [&](std::size_t at) { return e.get<std::int32_t>(h + at, "trace header") * f; };
+    const auto coord = [&](std::size_t at) {
+      return e.get<std::int32_t>(h + at, "trace header") * f;
+    };
     positions[t].tx_m = {coord(72), coord(76), 0.0};
     positions[t].rx_m = {coord(80), coord(84), 0.0};
     if (positions[t].tx_m.squaredNorm() + positions[t].rx_m.squaredNorm() > 0) any_position = true;
@@ -194,11 +201,21 @@ GprFile readSegy(const fs::path& path) {
     for (int s = 0; s < samples; ++s) {
       const std::size_t at = d + static_cast<std::size_t>(s) * sample_bytes;
       switch (code) {
-        case 1: out[s] = static_cast<float>(ibmToDouble(e.get<std::uint32_t>(at, "samples"))); break;
-        case 2: out[s] = static_cast<float>(e.get<std::int32_t>(at, "samples")); break;
-        case 3: out[s] = e.get<std::int16_t>(at, "samples"); break;
-        case 5: out[s] = e.get<float>(at, "samples"); break;
-        default: out[s] = static_cast<std::int8_t>(bytes[at]); break;
+        case 1:
+          out[s] = static_cast<float>(ibmToDouble(e.get<std::uint32_t>(at, "samples")));
+          break;
+        case 2:
+          out[s] = static_cast<float>(e.get<std::int32_t>(at, "samples"));
+          break;
+        case 3:
+          out[s] = e.get<std::int16_t>(at, "samples");
+          break;
+        case 5:
+          out[s] = e.get<float>(at, "samples");
+          break;
+        default:
+          out[s] = static_cast<std::int8_t>(bytes[at]);
+          break;
       }
     }
   }
@@ -245,7 +262,8 @@ void writeSegy(const Radargram& rg, const fs::path& path) {
   if (rg.antenna().frequency_hz) {
     lines.push_back(fmt::format("GPRMAP FREQUENCY_HZ {:.17g}", *rg.antenna().frequency_hz));
   }
-  if (rg.traceSpacing_m()) lines.push_back(fmt::format("GPRMAP TRACE_SPACING_M {:.17g}", *rg.traceSpacing_m()));
+  if (rg.traceSpacing_m())
+    lines.push_back(fmt::format("GPRMAP TRACE_SPACING_M {:.17g}", *rg.traceSpacing_m()));
   lines.push_back("END TEXTUAL HEADER");
   BigEndianBuffer head(kDataStart);
   for (std::size_t k = 0; k < kTextBytes; ++k) head.bytes()[k] = 0x40;  // EBCDIC blank
@@ -258,33 +276,36 @@ void writeSegy(const Radargram& rg, const fs::path& path) {
   }
   const double ps = std::round(rg.dt_s() * 1e12);
   const auto interval = static_cast<std::uint16_t>(std::clamp(ps, 1.0, 65535.0));
-  head.put<std::int32_t>(3200, 1);   // job id
-  head.put<std::int32_t>(3204, 1);   // line number
-  head.put<std::int16_t>(3212, 1);   // traces per ensemble
+  head.put<std::int32_t>(3200, 1);  // job id
+  head.put<std::int32_t>(3204, 1);  // line number
+  head.put<std::int16_t>(3212, 1);  // traces per ensemble
   head.put<std::uint16_t>(3216, interval);
   head.put<std::uint16_t>(3218, interval);
   head.put<std::uint16_t>(3220, static_cast<std::uint16_t>(rg.samples()));
   head.put<std::uint16_t>(3222, static_cast<std::uint16_t>(rg.samples()));
-  head.put<std::int16_t>(3224, 5);   // IEEE float32
-  head.put<std::int16_t>(3226, 1);   // ensemble fold
-  head.put<std::int16_t>(3228, 1);   // sorted as recorded
-  head.put<std::int16_t>(3254, 1);   // metres
+  head.put<std::int16_t>(3224, 5);        // IEEE float32
+  head.put<std::int16_t>(3226, 1);        // ensemble fold
+  head.put<std::int16_t>(3228, 1);        // sorted as recorded
+  head.put<std::int16_t>(3254, 1);        // metres
   head.put<std::uint16_t>(3500, 0x0100);  // revision 1.0
-  head.put<std::int16_t>(3502, 1);   // fixed-length traces
-  head.put<std::int16_t>(3504, 0);   // no extended textual headers
+  head.put<std::int16_t>(3502, 1);        // fixed-length traces
+  head.put<std::int16_t>(3504, 0);        // no extended textual headers
 
   const bool positions = !rg.positions().empty();
   const bool geographic = !positions && !rg.gnss().empty();
   std::vector<double> coords;
-  for (const TracePosition& p : rg.positions()) coords.insert(coords.end(), {p.tx_m.x(), p.tx_m.y(), p.rx_m.x(), p.rx_m.y()});
-  for (const GnssFix& g : rg.gnss()) coords.insert(coords.end(), {g.longitude_deg * 3600.0, g.latitude_deg * 3600.0});
+  for (const TracePosition& p : rg.positions())
+    coords.insert(coords.end(), {p.tx_m.x(), p.tx_m.y(), p.rx_m.x(), p.rx_m.y()});
+  for (const GnssFix& g : rg.gnss())
+    coords.insert(coords.end(), {g.longitude_deg * 3600.0, g.latitude_deg * 3600.0});
   const std::int16_t scalar = coordinateScalar(coords);
   const double factor = scalar < 0 ? -scalar : 1.0 / scalar;
 
   AtomicFile atomic(path);
   {
     std::ofstream out(atomic.tempPath(), std::ios::binary);
-    out.write(reinterpret_cast<const char*>(head.bytes().data()), static_cast<std::streamsize>(kDataStart));
+    out.write(reinterpret_cast<const char*>(head.bytes().data()),
+              static_cast<std::streamsize>(kDataStart));
     BigEndianBuffer trace(kTraceHeaderBytes + 4 * rg.samples());
     for (std::size_t t = 0; t < rg.traces(); ++t) {
       std::fill(trace.bytes().begin(), trace.bytes().begin() + kTraceHeaderBytes, 0);
@@ -296,7 +317,9 @@ void writeSegy(const Radargram& rg, const fs::path& path) {
       trace.put<std::int32_t>(20, n);  // CDP
       trace.put<std::int16_t>(28, 1);  // seismic (here: radar) data
       trace.put<std::int16_t>(70, scalar);
-      auto put = [&](std::size_t at, double v) { trace.put<std::int32_t>(at, static_cast<std::int32_t>(std::lround(v * factor))); };
+      auto put = [&](std::size_t at, double v) {
+        trace.put<std::int32_t>(at, static_cast<std::int32_t>(std::lround(v * factor)));
+      };
       if (positions) {
         const TracePosition& p = rg.positions()[t];
         put(72, p.tx_m.x());
@@ -315,8 +338,10 @@ void writeSegy(const Radargram& rg, const fs::path& path) {
       trace.put<std::uint16_t>(114, static_cast<std::uint16_t>(rg.samples()));
       trace.put<std::uint16_t>(116, interval);
       const float* v = rg.trace(t);
-      for (std::size_t s = 0; s < rg.samples(); ++s) trace.put<float>(kTraceHeaderBytes + 4 * s, v[s]);
-      out.write(reinterpret_cast<const char*>(trace.bytes().data()), static_cast<std::streamsize>(trace.bytes().size()));
+      for (std::size_t s = 0; s < rg.samples(); ++s)
+        trace.put<float>(kTraceHeaderBytes + 4 * s, v[s]);
+      out.write(reinterpret_cast<const char*>(trace.bytes().data()),
+                static_cast<std::streamsize>(trace.bytes().size()));
     }
     out.close();
     if (!out) throw IoError(fmt::format("{}: write failed", path.string()));

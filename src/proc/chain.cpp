@@ -35,7 +35,8 @@ void Chain::apply(Radargram& rg, Progress* progress) const {
     try {
       steps_[k].info->run(rg, steps_[k].params);
     } catch (const ConfigError& e) {
-      throw ConfigError(fmt::format("{}: step {} ({}): {}", what_, k + 1, steps_[k].info->name, e.what()));
+      throw ConfigError(
+          fmt::format("{}: step {} ({}): {}", what_, k + 1, steps_[k].info->name, e.what()));
     }
     if (progress) progress->advance();
   }

@@ -3,11 +3,11 @@
 
 #include "gprmap/proc/filters.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/options.h"
@@ -27,7 +27,8 @@ double timeNs(const Radargram& rg, std::size_t s) {
 
 void applyGain(Radargram& rg, const std::function<double(double)>& gain_of_t_ns) {
   std::vector<float> gain(rg.samples());
-  for (std::size_t s = 0; s < rg.samples(); ++s) gain[s] = static_cast<float>(gain_of_t_ns(timeNs(rg, s)));
+  for (std::size_t s = 0; s < rg.samples(); ++s)
+    gain[s] = static_cast<float>(gain_of_t_ns(timeNs(rg, s)));
   for (std::size_t t = 0; t < rg.traces(); ++t) {
     float* tr = rg.trace(t);
     for (std::size_t s = 0; s < rg.samples(); ++s) tr[s] *= gain[s];
@@ -48,7 +49,8 @@ std::vector<double> meanTrace(const Radargram& rg) {
 
 void TimeZeroOptions::validate() const {
   if (method != "first_break" && method != "peak") {
-    throw ConfigError(fmt::format("time_zero.method must be 'first_break' or 'peak', got '{}'", method));
+    throw ConfigError(
+        fmt::format("time_zero.method must be 'first_break' or 'peak', got '{}'", method));
   }
   if (!(threshold > 0.0 && threshold <= 1.0)) {
     throw ConfigError(fmt::format("time_zero.threshold must be in (0, 1], got {}", threshold));
@@ -85,13 +87,16 @@ std::size_t correctTimeZero(Radargram& rg, const TimeZeroOptions& o) {
   return pick;
 }
 
-void DewowOptions::validate() const { options::requireNonNegative("dewow", "window_ns", window_ns); }
+void DewowOptions::validate() const {
+  options::requireNonNegative("dewow", "window_ns", window_ns);
+}
 
 void dewow(Radargram& rg, const DewowOptions& o) {
   o.validate();
   double window_ns = o.window_ns;
   if (window_ns == 0.0) {
-    window_ns = rg.antenna().frequency_hz ? 2e9 / *rg.antenna().frequency_hz : rg.timeWindow_s() * 1e8;
+    window_ns =
+        rg.antenna().frequency_hz ? 2e9 / *rg.antenna().frequency_hz : rg.timeWindow_s() * 1e8;
   }
   const int half = samplesFor(rg, window_ns) / 2;
   const auto n = static_cast<int>(rg.samples());
@@ -110,7 +115,8 @@ void dewow(Radargram& rg, const DewowOptions& o) {
 void removeDc(Radargram& rg) {
   for (std::size_t t = 0; t < rg.traces(); ++t) {
     float* tr = rg.trace(t);
-    const double mean = std::accumulate(tr, tr + rg.samples(), 0.0) / static_cast<double>(rg.samples());
+    const double mean =
+        std::accumulate(tr, tr + rg.samples(), 0.0) / static_cast<double>(rg.samples());
     for (std::size_t s = 0; s < rg.samples(); ++s) tr[s] -= static_cast<float>(mean);
   }
 }
@@ -187,7 +193,9 @@ void secGain(Radargram& rg, const SecOptions& o) {
   });
 }
 
-void TpowOptions::validate() const { options::requireInRange("tpow_gain", "power", power, 0.0, 10.0); }
+void TpowOptions::validate() const {
+  options::requireInRange("tpow_gain", "power", power, 0.0, 10.0);
+}
 
 void tpowGain(Radargram& rg, const TpowOptions& o) {
   o.validate();
@@ -195,19 +203,14 @@ void tpowGain(Radargram& rg, const TpowOptions& o) {
 }
 
 std::vector<double> traceDistances_m(const Radargram& rg, std::optional<double> fallback) {
-  std::vector<double> d(rg.traces(), 0.0);
-  if (!rg.positions().empty()) {
-    for (std::size_t t = 1; t < rg.traces(); ++t) {
-      d[t] = d[t - 1] + (rg.positions()[t].midpoint_m() - rg.positions()[t - 1].midpoint_m()).head<2>().norm();
-    }
-    if (rg.traces() < 2 || d.back() > 0.0) return d;
+  if (auto d = rg.alongLineDistances_m()) return *d;
+  if (!fallback || !(*fallback > 0.0)) {
+    throw ConfigError(
+        fmt::format("{}: the line has no trace positions or spacing; give trace_spacing_m",
+                    rg.provenance().source_path));
   }
-  const std::optional<double> spacing = rg.traceSpacing_m() ? rg.traceSpacing_m() : fallback;
-  if (!spacing || !(*spacing > 0.0)) {
-    throw ConfigError(fmt::format("{}: the line has no trace positions or spacing; give trace_spacing_m",
-                                  rg.provenance().source_path));
-  }
-  for (std::size_t t = 0; t < rg.traces(); ++t) d[t] = static_cast<double>(t) * *spacing;
+  std::vector<double> d(rg.traces());
+  for (std::size_t t = 0; t < rg.traces(); ++t) d[t] = static_cast<double>(t) * *fallback;
   return d;
 }
 
@@ -221,7 +224,8 @@ void interpolateTraces(Radargram& rg, const InterpolationOptions& o) {
   if (rg.traces() < 2) return;
   const double length = d.back() - d.front();
   const auto count = static_cast<std::size_t>(std::floor(length / o.spacing_m + 1e-9)) + 1;
-  if (count > 10'000'000) throw ConfigError(fmt::format("interpolate_traces: {} traces is too many", count));
+  if (count > 10'000'000)
+    throw ConfigError(fmt::format("interpolate_traces: {} traces is too many", count));
   Radargram out(rg.samples(), count, rg.dt_s());
   out.setTimeZero(rg.timeZero_s());
   std::size_t k = 0;
@@ -233,11 +237,13 @@ void interpolateTraces(Radargram& rg, const InterpolationOptions& o) {
     const float* a = rg.trace(k);
     const float* b = rg.trace(k + 1);
     float* dst = out.trace(j);
-    for (std::size_t s = 0; s < rg.samples(); ++s) dst[s] = static_cast<float>((1.0 - w) * a[s] + w * b[s]);
+    for (std::size_t s = 0; s < rg.samples(); ++s)
+      dst[s] = static_cast<float>((1.0 - w) * a[s] + w * b[s]);
     if (!rg.positions().empty()) {
       const TracePosition& pa = rg.positions()[k];
       const TracePosition& pb = rg.positions()[k + 1];
-      out.positions().push_back({pa.tx_m + w * (pb.tx_m - pa.tx_m), pa.rx_m + w * (pb.rx_m - pa.rx_m)});
+      out.positions().push_back(
+          {pa.tx_m + w * (pb.tx_m - pa.tx_m), pa.rx_m + w * (pb.rx_m - pa.rx_m)});
     }
     if (!rg.gnss().empty()) {
       GnssFix f = rg.gnss()[k];

@@ -2,10 +2,10 @@
 
 #include "gprmap/proc/migration.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "fft.h"
 #include "gprmap/core/error.h"
@@ -49,27 +49,35 @@ void diffractionSum(Radargram& rg, const MigrationOptions& o, bool weighted) {
       dst[0] = dst[n - 1] = 0.0f;
     }
   }
+  // For each output trace, loop over the input traces inside the largest aperture and, for each,
+  // over the output samples whose aperture reaches it: the hyperbola's time grows with t0, so
+  // the samples it reads run forwards through the input trace.
+  const double t_last = t_first + (n - 1) * dt;
   parallelFor(traces, 0, [&](int out_trace) {
-    float* out = rg.trace(out_trace);
+    std::vector<double> acc(static_cast<std::size_t>(n), 0.0);
     const double x0 = x[out_trace];
-    for (int s = 0; s < n; ++s) {
-      const double t0 = t_first + s * dt;  // two-way time from time zero
-      if (t0 <= 0.0) {
-        out[s] = 0.0f;
-        continue;
+    const double reach = 0.5 * v * std::max(0.0, t_last) * tan_max;
+    const auto lo = static_cast<int>(std::lower_bound(x.begin(), x.end(), x0 - reach) - x.begin());
+    const auto hi = static_cast<int>(std::upper_bound(x.begin(), x.end(), x0 + reach) - x.begin());
+    const int s_positive = std::max(0, static_cast<int>(std::floor(-t_first / dt)) + 1);
+    for (int i = lo; i < hi; ++i) {
+      const double dx = x[i] - x0;
+      const double c = 4.0 * dx * dx / (v * v);
+      const double t0_min = 2.0 * std::fabs(dx) / (v * tan_max);  // inside the aperture from here
+      const int s0 = std::max(s_positive, static_cast<int>(std::ceil((t0_min - t_first) / dt)));
+      const float* tr = in.trace(i);
+      for (int s = s0; s < n; ++s) {
+        const double t0 = t_first + s * dt;
+        const double t = std::sqrt(t0 * t0 + c);
+        const double idx = (t - t_first) / dt;
+        if (idx >= n - 1) break;  // later samples read further still
+        const int k = static_cast<int>(idx);
+        const double a = tr[k] + (idx - k) * (tr[k + 1] - tr[k]);
+        acc[static_cast<std::size_t>(s)] += weighted ? a * t0 / (t * std::sqrt(t * 1e9)) : a;
       }
-      const double half_aperture = 0.5 * v * t0 * tan_max;
-      const auto lo = static_cast<int>(std::lower_bound(x.begin(), x.end(), x0 - half_aperture) - x.begin());
-      const auto hi = static_cast<int>(std::upper_bound(x.begin(), x.end(), x0 + half_aperture) - x.begin());
-      double sum = 0.0;
-      for (int i = lo; i < hi; ++i) {
-        const double dx = x[i] - x0;
-        const double t = std::sqrt(t0 * t0 + 4.0 * dx * dx / (v * v));
-        const float a = sampleAt(in.trace(i), n, (t - t_first) / dt);
-        sum += weighted ? a * (t0 / t) / std::sqrt(t * 1e9) : a;
-      }
-      out[s] = static_cast<float>(sum);
     }
+    float* out = rg.trace(out_trace);
+    for (int s = 0; s < n; ++s) out[s] = static_cast<float>(acc[static_cast<std::size_t>(s)]);
   });
 }
 
@@ -78,9 +86,10 @@ void diffractionSum(Radargram& rg, const MigrationOptions& o, bool weighted) {
 void MigrationOptions::validate() const {
   options::requirePositive("migration", "velocity_m_per_ns", velocity_m_per_ns);
   if (!(velocity_m_per_ns <= 0.3)) {
-    throw ConfigError(fmt::format("migration.velocity_m_per_ns must not exceed the speed of light "
-                                  "(0.3 m/ns), got {}",
-                                  velocity_m_per_ns));
+    throw ConfigError(
+        fmt::format("migration.velocity_m_per_ns must not exceed the speed of light "
+                    "(0.3 m/ns), got {}",
+                    velocity_m_per_ns));
   }
   options::requireInRange("migration", "max_angle_deg", max_angle_deg, 1.0, 89.0);
   options::requireNonNegative("migration", "trace_spacing_m", trace_spacing_m);
@@ -97,10 +106,11 @@ void stoltMigration(Radargram& rg, const MigrationOptions& o) {
   const double dx = nx > 1 ? (x.back() - x.front()) / (nx - 1) : 1.0;
   for (int i = 1; i < nx; ++i) {
     if (std::fabs((x[i] - x[i - 1]) - dx) > 0.01 * dx) {
-      throw ConfigError(fmt::format("{}: Stolt migration needs evenly spaced traces (trace {} is "
-                                    "{:.4g} m from its neighbour, the mean spacing is {:.4g} m); "
-                                    "run interpolate_traces first",
-                                    rg.provenance().source_path, i, x[i] - x[i - 1], dx));
+      throw ConfigError(
+          fmt::format("{}: Stolt migration needs evenly spaced traces (trace {} is "
+                      "{:.4g} m from its neighbour, the mean spacing is {:.4g} m); "
+                      "run interpolate_traces first",
+                      rg.provenance().source_path, i, x[i] - x[i - 1], dx));
     }
   }
   const int ft = detail::fastFftSize(2 * nt), fx = detail::fastFftSize(2 * nx);
@@ -141,7 +151,8 @@ void stoltMigration(Radargram& rg, const MigrationOptions& o) {
       const int k0 = static_cast<int>(std::floor(pos));
       const float f = static_cast<float>(pos - k0);
       const std::complex<float> value = row[k0 % ft] * (1.0f - f) + row[(k0 + 1) % ft] * f;
-      const std::complex<double> shift = std::polar(w / w_in / (static_cast<double>(fx) * ft), -w_in * tz);
+      const std::complex<double> shift =
+          std::polar(w / w_in / (static_cast<double>(fx) * ft), -w_in * tz);
       dst[iw] = value * std::complex<float>(shift);
     }
   }

@@ -1,9 +1,9 @@
 // Frequency-domain steps: zero-phase band-pass and the Hilbert envelope.
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "fft.h"
 #include "gprmap/core/error.h"
@@ -12,12 +12,23 @@
 #include "gprmap/proc/filters.h"
 
 namespace gprmap::proc {
+namespace {
+
+/// Copies trace `tr` (n samples) into the transform's buffer, zero-padded, and transforms it.
+void forwardPadded(detail::Fft1d& fft, const float* tr, int n) {
+  std::complex<float>* a = fft.data();
+  for (int s = 0; s < fft.size(); ++s) a[s] = s < n ? tr[s] : 0.0f;
+  fft.execute();
+}
+
+}  // namespace
 
 void BandpassOptions::validate() const {
   options::requireNonNegative("bandpass", "low_mhz", low_mhz);
   options::requirePositive("bandpass", "high_mhz", high_mhz);
   if (!(high_mhz > low_mhz)) {
-    throw ConfigError(fmt::format("bandpass.high_mhz ({}) must be above low_mhz ({})", high_mhz, low_mhz));
+    throw ConfigError(
+        fmt::format("bandpass.high_mhz ({}) must be above low_mhz ({})", high_mhz, low_mhz));
   }
   options::requireInRange("bandpass", "taper", taper, 0.0, 1.0);
 }
@@ -44,9 +55,8 @@ void bandpass(Radargram& rg, const BandpassOptions& o) {
   detail::Fft1d forward(nfft, FFTW_FORWARD), backward(nfft, FFTW_BACKWARD);
   for (std::size_t t = 0; t < rg.traces(); ++t) {
     float* tr = rg.trace(t);
-    std::complex<float>* a = forward.data();
-    for (int s = 0; s < nfft; ++s) a[s] = s < n ? tr[s] : 0.0f;
-    forward.execute();
+    forwardPadded(forward, tr, n);
+    const std::complex<float>* a = forward.data();
     std::complex<float>* b = backward.data();
     for (int k = 0; k < nfft; ++k) b[k] = a[k] * window[static_cast<std::size_t>(k)];
     backward.execute();
@@ -60,9 +70,8 @@ void envelope(Radargram& rg) {
   detail::Fft1d forward(nfft, FFTW_FORWARD), backward(nfft, FFTW_BACKWARD);
   for (std::size_t t = 0; t < rg.traces(); ++t) {
     float* tr = rg.trace(t);
-    std::complex<float>* a = forward.data();
-    for (int s = 0; s < nfft; ++s) a[s] = s < n ? tr[s] : 0.0f;
-    forward.execute();
+    forwardPadded(forward, tr, n);
+    const std::complex<float>* a = forward.data();
     // Analytic signal: keep DC and Nyquist, double positive frequencies, drop negative ones.
     std::complex<float>* b = backward.data();
     for (int k = 0; k < nfft; ++k) {

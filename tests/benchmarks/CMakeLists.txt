@@ -1,3 +1,6 @@
 add_executable(bench_fdtd bench_fdtd.cpp)
 target_link_libraries(bench_fdtd PRIVATE gprmap::sim benchmark::benchmark gprmap_warnings gprmap_arch)
 target_compile_definitions(bench_fdtd PRIVATE GPRMAP_REFERENCE_DIR="${GPRMAP_REFERENCE_DIR}")
+add_executable(bench_io_proc bench_io_proc.cpp)
+target_link_libraries(bench_io_proc PRIVATE gprmap::proc gprmap::io benchmark::benchmark gprmap_warnings gprmap_arch)
+target_compile_definitions(bench_io_proc PRIVATE GPRMAP_REFERENCE_DIR="${GPRMAP_REFERENCE_DIR}")

@@ -11,8 +11,8 @@
 namespace gprmap {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 const json kSchema = json::parse(R"({
   "type": "object",
@@ -43,25 +43,38 @@ std::string errorOf(const json& doc) {
 
 TEST(JsonSchema, AcceptsValidDocuments) {
   EXPECT_EQ(errorOf({{"name", "a"}, {"radius_m", 0.2}}), "valid");
-  EXPECT_EQ(errorOf({{"name", "a"}, {"radius_m", 1}, {"count", 3}, {"kind", "pipe"},
-                     {"tags", {"x", "y"}}, {"where", {1, 2, 3}}, {"shape", "round"}}),
+  EXPECT_EQ(errorOf({{"name", "a"},
+                     {"radius_m", 1},
+                     {"count", 3},
+                     {"kind", "pipe"},
+                     {"tags", {"x", "y"}},
+                     {"where", {1, 2, 3}},
+                     {"shape", "round"}}),
             "valid");
   EXPECT_EQ(errorOf({{"name", "a"}, {"radius_m", 1}, {"count", 2.0}}), "valid");  // integral number
 }
 
 TEST(JsonSchema, NamesThePointerAndTheRule) {
   EXPECT_THAT(errorOf({{"radius_m", 1}}), HasSubstr("x.json: /: required field 'name' is missing"));
-  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 0}}), HasSubstr("/radius_m: must be > 0, got 0"));
+  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 0}}),
+              HasSubstr("/radius_m: must be > 0, got 0"));
   EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 11}}), HasSubstr("/radius_m: must be <= 10"));
-  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"extra", 1}}), HasSubstr("unknown field 'extra'"));
+  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"extra", 1}}),
+              HasSubstr("unknown field 'extra'"));
   EXPECT_THAT(errorOf({{"name", ""}, {"radius_m", 1}}), HasSubstr("/name: must have at least 1"));
-  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"count", 1.5}}), HasSubstr("/count: must be of type integer"));
-  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"kind", "rope"}}), HasSubstr("/kind: must be one of"));
-  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"tags", {"a", 2}}}), HasSubstr("/tags/1: must be of type string"));
-  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"tags", {"a", "b", "c"}}}), HasSubstr("at most 2 items"));
-  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"where", {1, 2}}}), HasSubstr("/where: needs at least 3"));
+  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"count", 1.5}}),
+              HasSubstr("/count: must be of type integer"));
+  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"kind", "rope"}}),
+              HasSubstr("/kind: must be one of"));
+  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"tags", {"a", 2}}}),
+              HasSubstr("/tags/1: must be of type string"));
+  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"tags", {"a", "b", "c"}}}),
+              HasSubstr("at most 2 items"));
+  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"where", {1, 2}}}),
+              HasSubstr("/where: needs at least 3"));
   EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"shape", "square"}}), HasSubstr("/shape"));
-  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"kind", "cable"}}), HasSubstr("/radius_m: must be <= 0.05"));
+  EXPECT_THAT(errorOf({{"name", "a"}, {"radius_m", 1}, {"kind", "cable"}}),
+              HasSubstr("/radius_m: must be <= 0.05"));
 }
 
 TEST(JsonSchema, RefusesKeywordsItDoesNotImplement) {

@@ -28,8 +28,8 @@ std::vector<std::uint8_t> bytesOf(const fs::path& p) {
 }
 
 void writeBytes(const fs::path& p, const std::vector<std::uint8_t>& b) {
-  std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(b.data()),
-                                           static_cast<std::streamsize>(b.size()));
+  std::ofstream(p, std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
 }
 
 template <typename T>
@@ -83,8 +83,11 @@ TEST(RealFiles, GssiDzt) {
   EXPECT_DOUBLE_EQ(*f.info.trace_spacing_m, 1.0 / 50.0);  // 50 scans per metre
   // Independent reading: 1024-byte header, then uint16 samples scan by scan, centred at 2^15.
   const auto b = bytesOf(p);
-  auto sample = [&](std::size_t s, std::size_t t) { return le<std::uint16_t>(b, 1024 + 2 * (t * 512 + s)) - 32768.0; };
-  for (auto [s, t] : {std::pair<std::size_t, std::size_t>{100, 0}, {7, 500}, {511, 1039}, {250, 77}, {2, 3}}) {
+  auto sample = [&](std::size_t s, std::size_t t) {
+    return le<std::uint16_t>(b, 1024 + 2 * (t * 512 + s)) - 32768.0;
+  };
+  for (auto [s, t] :
+       {std::pair<std::size_t, std::size_t>{100, 0}, {7, 500}, {511, 1039}, {250, 77}, {2, 3}}) {
     EXPECT_EQ(f.channels[0].at(s, t), sample(s, t)) << s << "," << t;
   }
   // Samples 0 and 1 hold GSSI's scan number and marks: replaced by sample 2.
@@ -110,9 +113,10 @@ TEST(RealFiles, SensorsAndSoftwareDt1) {
   EXPECT_TRUE(f.info.has_gnss);  // GPS.xyz track
   ASSERT_EQ(rg.positions().size(), 531u);
   EXPECT_NEAR(rg.positions().front().rx_m.x(), 267918.654, 1e-6);  // track start
-  EXPECT_NEAR(rg.positions().back().rx_m.y(), 4178786.927, 1e-6);   // track end
+  EXPECT_NEAR(rg.positions().back().rx_m.y(), 4178786.927, 1e-6);  // track end
   const auto b = bytesOf(p);
-  for (auto [s, t] : {std::pair<std::size_t, std::size_t>{0, 0}, {700, 3}, {1499, 530}, {42, 250}}) {
+  for (auto [s, t] :
+       {std::pair<std::size_t, std::size_t>{0, 0}, {700, 3}, {1499, 530}, {42, 250}}) {
     const std::size_t trace = t * (128 + 2 * 1500);
     EXPECT_EQ(rg.at(s, t), le<std::int16_t>(b, trace + 128 + 2 * s)) << s << "," << t;
   }
@@ -157,9 +161,9 @@ void expectSameLine(const Radargram& a, const Radargram& b, bool exact_positions
 
 TEST(RoundTrip, EveryRealFileThroughSegyAndHdf5) {
   TempDir dir;
-  for (const fs::path& p : {kReal / "GPRPy_GSSI" / "FILE____032.DZT",
-                            kReal / "GPRPy_SnS_ComOffs" / "XLINE00.DT1",
-                            kReal / "ImpDAR_MALA" / "ten_col.rd3"}) {
+  for (const fs::path& p :
+       {kReal / "GPRPy_GSSI" / "FILE____032.DZT", kReal / "GPRPy_SnS_ComOffs" / "XLINE00.DT1",
+        kReal / "ImpDAR_MALA" / "ten_col.rd3"}) {
     SCOPED_TRACE(p.string());
     const Radargram original = readGprFile(p).channels[0];
     writeGprFile(original, dir / "line.sgy", GprFormat::kSegy);
@@ -177,10 +181,12 @@ TEST(RoundTrip, EveryRealFileThroughSegyAndHdf5) {
 // ----- synthetic variants --------------------------------------------------------------------
 
 /// A DZT file: `nchan` header blocks, then scans of nchan * samples values of `bits` bits.
-std::vector<std::uint8_t> makeDzt(int bits, int nchan, int samples, int traces, std::uint16_t rh_data,
+std::vector<std::uint8_t> makeDzt(int bits, int nchan, int samples, int traces,
+                                  std::uint16_t rh_data,
                                   const std::function<std::uint32_t(int, int, int)>& value) {
   const std::size_t offset = rh_data < 1024 ? 1024u * rh_data : 1024u * nchan;
-  std::vector<std::uint8_t> b(offset + static_cast<std::size_t>(nchan) * samples * traces * bits / 8, 0);
+  std::vector<std::uint8_t> b(
+      offset + static_cast<std::size_t>(nchan) * samples * traces * bits / 8, 0);
   for (int c = 0; c < nchan; ++c) {
     const std::size_t h = 1024u * c;
     putLe<std::uint16_t>(b, h, static_cast<std::uint16_t>(0x00ff | (c << 8)));
@@ -195,7 +201,8 @@ std::vector<std::uint8_t> makeDzt(int bits, int nchan, int samples, int traces, 
   for (int t = 0; t < traces; ++t)
     for (int c = 0; c < nchan; ++c)
       for (int s = 0; s < samples; ++s) {
-        const std::size_t at = offset + (((static_cast<std::size_t>(t) * nchan + c) * samples + s) * bits / 8);
+        const std::size_t at =
+            offset + (((static_cast<std::size_t>(t) * nchan + c) * samples + s) * bits / 8);
         const std::uint32_t v = value(c, t, s);
         if (bits == 8) b[at] = static_cast<std::uint8_t>(v);
         if (bits == 16) putLe<std::uint16_t>(b, at, static_cast<std::uint16_t>(v));
@@ -207,7 +214,8 @@ std::vector<std::uint8_t> makeDzt(int bits, int nchan, int samples, int traces, 
 TEST(Synthetic, DztBitDepthsChannelsAndHeaderConventions) {
   TempDir dir;
   // 8-bit unsigned, two channels, rh_data given in 1024-byte blocks (rh_data < 1024).
-  writeBytes(dir / "a.dzt", makeDzt(8, 2, 16, 5, 2, [](int c, int t, int s) { return 100 + c * 50 + t + s; }));
+  writeBytes(dir / "a.dzt",
+             makeDzt(8, 2, 16, 5, 2, [](int c, int t, int s) { return 100 + c * 50 + t + s; }));
   const GprFile a = readGprFile(dir / "a.dzt");
   ASSERT_EQ(a.channels.size(), 2u);
   EXPECT_EQ(a.info.bits, 8);
@@ -229,8 +237,9 @@ TEST(Synthetic, DztBitDepthsChannelsAndHeaderConventions) {
 TEST(Synthetic, Dt1FloatVariantAndRd7) {
   TempDir dir;
   {
-    std::ofstream(dir / "f.HD") << "1234\nNUMBER OF TRACES = 2\nNUMBER OF PTS/TRC = 4\n"
-                                   "TOTAL TIME WINDOW = 10\nPOSITION UNITS = m\nSTEP SIZE USED = 0.25\n";
+    std::ofstream(dir / "f.HD")
+        << "1234\nNUMBER OF TRACES = 2\nNUMBER OF PTS/TRC = 4\n"
+           "TOTAL TIME WINDOW = 10\nPOSITION UNITS = m\nSTEP SIZE USED = 0.25\n";
     std::vector<std::uint8_t> b(2 * (128 + 16), 0);
     for (int t = 0; t < 2; ++t) {
       putLe<float>(b, t * 144 + 0, t + 1.0f);
@@ -260,7 +269,8 @@ TEST(Synthetic, Dt1FloatVariantAndRd7) {
 }
 
 /// A minimal SEG-Y: ASCII text header, given byte order, format code and dt field.
-std::vector<std::uint8_t> makeSegy(bool big, int code, std::uint16_t dt_field, int samples, int traces) {
+std::vector<std::uint8_t> makeSegy(bool big, int code, std::uint16_t dt_field, int samples,
+                                   int traces) {
   const std::size_t sb = code == 3 ? 2 : 4;
   std::vector<std::uint8_t> b(3600 + traces * (240 + samples * sb), 0);
   std::memset(b.data(), ' ', 3200);
@@ -270,7 +280,8 @@ std::vector<std::uint8_t> makeSegy(bool big, int code, std::uint16_t dt_field, i
     b[at + 1] = big ? v & 0xff : v >> 8;
   };
   auto put32 = [&](std::size_t at, std::uint32_t v) {
-    for (int k = 0; k < 4; ++k) b[at + (big ? k : 3 - k)] = static_cast<std::uint8_t>(v >> (24 - 8 * k));
+    for (int k = 0; k < 4; ++k)
+      b[at + (big ? k : 3 - k)] = static_cast<std::uint8_t>(v >> (24 - 8 * k));
   };
   put16(3216, dt_field);
   put16(3220, static_cast<std::uint16_t>(samples));
@@ -305,8 +316,9 @@ TEST(BadInput, ClearErrorsNeverCrashes) {
   TempDir dir;
   const auto dzt = bytesOf(kReal / "GPRPy_GSSI" / "FILE____032.DZT");
   writeBytes(dir / "short.dzt", std::vector<std::uint8_t>(dzt.begin(), dzt.begin() + 600));
-  EXPECT_NE(errorOf([&] { readGprFile(dir / "short.dzt"); }).find("file too short for the DZT header"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { readGprFile(dir / "short.dzt"); }).find("file too short for the DZT header"),
+      std::string::npos);
   writeBytes(dir / "noscan.dzt", std::vector<std::uint8_t>(dzt.begin(), dzt.begin() + 1500));
   EXPECT_NE(errorOf([&] { readGprFile(dir / "noscan.dzt"); }).find("holds no complete trace"),
             std::string::npos);
@@ -326,15 +338,16 @@ TEST(BadInput, ClearErrorsNeverCrashes) {
   EXPECT_NE(errorOf([&] { readGprFile(dir / "cut.DT1"); }).find("cannot hold the 531 traces"),
             std::string::npos);
   writeBytes(dir / "alone.DT1", std::vector<std::uint8_t>(dt1.begin(), dt1.begin() + 3128));
-  EXPECT_NE(errorOf([&] { readGprFile(dir / "alone.DT1"); }).find("companion header file alone.HD is missing"),
+  EXPECT_NE(errorOf([&] {
+              readGprFile(dir / "alone.DT1");
+            }).find("companion header file alone.HD is missing"),
             std::string::npos);
 
   // RD3 whose RAD claims 20 traces.
   fs::copy_file(kReal / "ImpDAR_MALA" / "ten_col.rd3", dir / "claim.rd3");
-  {
-    std::ofstream(dir / "claim.rad") << "SAMPLES:512\nTIMEWINDOW:422.06\nLAST TRACE:20\n";
-  }
-  EXPECT_NE(errorOf([&] { readGprFile(dir / "claim.rd3"); }).find("claims 20 traces"), std::string::npos);
+  { std::ofstream(dir / "claim.rad") << "SAMPLES:512\nTIMEWINDOW:422.06\nLAST TRACE:20\n"; }
+  EXPECT_NE(errorOf([&] { readGprFile(dir / "claim.rd3"); }).find("claims 20 traces"),
+            std::string::npos);
 
   // Random bytes in every format: an error, never a crash.
   std::mt19937 rng(7);
@@ -344,10 +357,13 @@ TEST(BadInput, ClearErrorsNeverCrashes) {
     writeBytes(dir / (std::string("noise") + ext), noise);
     EXPECT_NE(errorOf([&] { readGprFile(dir / (std::string("noise") + ext)); }), "no error") << ext;
   }
-  EXPECT_NE(errorOf([&] { readGprFile(dir / "missing.dzt"); }).find("no such file"), std::string::npos);
-  EXPECT_NE(errorOf([&] { readGprFile(dir / "line.xyz"); }).find("no such file"), std::string::npos);
+  EXPECT_NE(errorOf([&] { readGprFile(dir / "missing.dzt"); }).find("no such file"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { readGprFile(dir / "line.xyz"); }).find("no such file"),
+            std::string::npos);
   writeBytes(dir / "line.xyz", noise);
-  EXPECT_NE(errorOf([&] { readGprFile(dir / "line.xyz"); }).find("unknown GPR file type"), std::string::npos);
+  EXPECT_NE(errorOf([&] { readGprFile(dir / "line.xyz"); }).find("unknown GPR file type"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -2,12 +2,11 @@
 // layouts, and clear errors for files that are not gprMax output.
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-
-#include <hdf5.h>
 
 #include "gprmap/core/error.h"
 #include "gprmap/io/gprmax_output.h"
@@ -150,14 +149,18 @@ void writeGprMax30Beta(const fs::path& path) {
   auto vector = [&](hid_t obj, const char* name, const double* v, bool dataset) {
     const hsize_t n = 3;
     const hid_t sp = H5Screate_simple(1, &n, nullptr);
-    const hid_t o = dataset ? H5Dcreate2(obj, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)
-                            : H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
-    dataset ? H5Dwrite(o, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : H5Awrite(o, H5T_NATIVE_DOUBLE, v);
+    const hid_t o =
+        dataset
+            ? H5Dcreate2(obj, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)
+            : H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    dataset ? H5Dwrite(o, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v)
+            : H5Awrite(o, H5T_NATIVE_DOUBLE, v);
     dataset ? H5Dclose(o) : H5Aclose(o);
     H5Sclose(sp);
   };
   const long long iterations = 5, one = 1;
-  const double dt = 2e-12, d[3] = {0.002, 0.002, 0.002}, rx[3] = {0.1, 0.2, 0}, tx[3] = {0.05, 0.2, 0};
+  const double dt = 2e-12, d[3] = {0.002, 0.002, 0.002}, rx[3] = {0.1, 0.2, 0},
+               tx[3] = {0.05, 0.2, 0};
   scalar(f, "Iterations", H5T_NATIVE_LLONG, &iterations);
   scalar(f, "dt", H5T_NATIVE_DOUBLE, &dt);
   scalar(f, "nrx", H5T_NATIVE_LLONG, &one);
@@ -169,7 +172,8 @@ void writeGprMax30Beta(const fs::path& path) {
   const float ez[5] = {0, 1, 2, 3, 4};
   const hsize_t n = 5;
   const hid_t sp = H5Screate_simple(1, &n, nullptr);
-  const hid_t ds = H5Dcreate2(rx1, "Ez", H5T_NATIVE_FLOAT, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t ds =
+      H5Dcreate2(rx1, "Ez", H5T_NATIVE_FLOAT, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Dwrite(ds, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, ez);
   H5Dclose(ds);
   H5Sclose(sp);

@@ -53,9 +53,9 @@ TEST(RadargramImage, WritesAGreyPngOfTheRightSize) {
   const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   EXPECT_EQ(0, std::memcmp(header, signature, 8));
   EXPECT_EQ(0, std::memcmp(header + 12, "IHDR", 4));
-  EXPECT_EQ(bigEndian(header + 16), 20u);   // one column per trace
-  EXPECT_EQ(bigEndian(header + 20), 50u);   // one row per sample
-  EXPECT_EQ(header[25], 0);                 // colour type grey
+  EXPECT_EQ(bigEndian(header + 16), 20u);  // one column per trace
+  EXPECT_EQ(bigEndian(header + 20), 50u);  // one row per sample
+  EXPECT_EQ(header[25], 0);                // colour type grey
   std::filesystem::remove(path);
 }
 

@@ -15,8 +15,8 @@
 namespace gprmap::proc {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 std::string errorOf(const json& doc) {
   try {
@@ -28,9 +28,11 @@ std::string errorOf(const json& doc) {
 }
 
 TEST(Chain, SchemaFileIsTheRegistrysSchema) {
-  std::ifstream in(std::filesystem::path(GPRMAP_SOURCE_DIR) / "schemas" / "processing_chain.schema.json");
+  std::ifstream in(std::filesystem::path(GPRMAP_SOURCE_DIR) / "schemas" /
+                   "processing_chain.schema.json");
   const json file = json::parse(in);
-  EXPECT_EQ(file, chainSchema()) << "regenerate with: build/gprmap process --schema > schemas/processing_chain.schema.json";
+  EXPECT_EQ(file, chainSchema())
+      << "regenerate with: build/gprmap process --schema > schemas/processing_chain.schema.json";
   EXPECT_EQ(embeddedSchema("processing_chain.schema.json"), chainSchema());
 }
 
@@ -38,7 +40,8 @@ TEST(Chain, EveryRegisteredStepRunsWithItsDefaults) {
   for (const StepInfo& step : registeredSteps()) {
     json item = {{"step", step.name}};
     for (const OptionSpec& o : step.options) {
-      if (o.default_value.is_null()) item[o.name] = o.name == "high_mhz" ? 800.0 : o.name == "low_mhz" ? 100.0 : 0.1;
+      if (o.default_value.is_null())
+        item[o.name] = o.name == "high_mhz" ? 800.0 : o.name == "low_mhz" ? 100.0 : 0.1;
     }
     Radargram rg(64, 8, 0.1e-9);
     for (std::size_t t = 0; t < 8; ++t) rg.at(20 + t, t) = 1.0f;
@@ -50,12 +53,14 @@ TEST(Chain, EveryRegisteredStepRunsWithItsDefaults) {
 }
 
 TEST(Chain, ValidationErrorsNameTheStepAndField) {
-  EXPECT_THAT(errorOf(json::array({{{"step", "sharpen"}}})), HasSubstr("chain.json: /0/step: must be one of"));
+  EXPECT_THAT(errorOf(json::array({{{"step", "sharpen"}}})),
+              HasSubstr("chain.json: /0/step: must be one of"));
   EXPECT_THAT(errorOf(json::array({{{"step", "dewow"}, {"window_ns", -1}}})),
               HasSubstr("/0/window_ns: must be >= 0, got -1"));
   EXPECT_THAT(errorOf(json::array({{{"step", "dewow"}}, {{"step", "bandpass"}, {"low_mhz", 100}}})),
               HasSubstr("/1: required field 'high_mhz' is missing"));
-  EXPECT_THAT(errorOf(json::array({{{"step", "agc"}, {"window", 3}}})), HasSubstr("unknown field 'window'"));
+  EXPECT_THAT(errorOf(json::array({{{"step", "agc"}, {"window", 3}}})),
+              HasSubstr("unknown field 'window'"));
   EXPECT_THAT(errorOf(json::array({{{"step", "time_zero"}, {"method", "guess"}}})),
               HasSubstr("/0/method: must be one of"));
   EXPECT_THAT(errorOf(json::array({{{"step", "agc"}, {"window_ns", "ten"}}})),
@@ -63,13 +68,17 @@ TEST(Chain, ValidationErrorsNameTheStepAndField) {
   EXPECT_THAT(errorOf(json::array()), HasSubstr("needs at least 1 items"));
   EXPECT_THAT(errorOf(json::object()), HasSubstr("must be of type array"));
   // Consistency beyond the schema: ConfigError naming the step when it runs.
-  const Chain chain = Chain::fromJson(json::array({{{"step", "bandpass"}, {"low_mhz", 500}, {"high_mhz", 100}}}), "c.json");
+  const Chain chain = Chain::fromJson(
+      json::array({{{"step", "bandpass"}, {"low_mhz", 500}, {"high_mhz", 100}}}), "c.json");
   Radargram rg(16, 2, 1e-10);
   try {
     chain.apply(rg);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("c.json: step 1 (bandpass): bandpass.high_mhz (100) must be above low_mhz (500)"));
+    EXPECT_THAT(
+        e.what(),
+        HasSubstr(
+            "c.json: step 1 (bandpass): bandpass.high_mhz (100) must be above low_mhz (500)"));
   }
 }
 
@@ -87,8 +96,8 @@ TEST(Chain, MalformedJsonFile) {
 }
 
 TEST(Chain, RunsOnARealGssiLine) {
-  Radargram rg = io::readGprFile(std::filesystem::path(GPRMAP_REFERENCE_DIR) / "realdata" / "GPRPy_GSSI" /
-                                 "FILE____032.DZT")
+  Radargram rg = io::readGprFile(std::filesystem::path(GPRMAP_REFERENCE_DIR) / "realdata" /
+                                 "GPRPy_GSSI" / "FILE____032.DZT")
                      .channels[0];
   const json doc = json::parse(R"([
     {"step": "time_zero", "method": "first_break", "threshold": 0.2},

@@ -30,7 +30,8 @@ double rms(const Radargram& rg, std::size_t trace, std::size_t from, std::size_t
 
 TEST(Filters, TimeZeroPicksTheDirectWaveAndCutsBeforeIt) {
   // A pulse peaking at 3.0 ns on every trace.
-  Radargram rg = filled(400, 4, [](double t, std::size_t) { return std::exp(-std::pow((t - 3.0) / 0.2, 2)); });
+  Radargram rg =
+      filled(400, 4, [](double t, std::size_t) { return std::exp(-std::pow((t - 3.0) / 0.2, 2)); });
   TimeZeroOptions peak;
   peak.method = "peak";
   Radargram a = rg;
@@ -43,7 +44,8 @@ TEST(Filters, TimeZeroPicksTheDirectWaveAndCutsBeforeIt) {
   Radargram b = rg;
   EXPECT_EQ(correctTimeZero(b, first), 29u);
   TimeZeroOptions offset = peak;
-  offset.offset_ns = 0.25;  // zero 2.5 samples before the peak: keeps samples from 27, t0 = -0.05 ns
+  offset.offset_ns =
+      0.25;  // zero 2.5 samples before the peak: keeps samples from 27, t0 = -0.05 ns
   Radargram c = rg;
   correctTimeZero(c, offset);
   EXPECT_EQ(c.samples(), 373u);
@@ -75,12 +77,13 @@ TEST(Filters, BackgroundRemovalKeepsPointReflectorsAndDropsFlatLayers) {
   // A flat layer on every trace at 2 ns, a point reflector on trace 10 only at 5 ns.
   auto make = [] {
     return filled(100, 21, [](double t, std::size_t tr) {
-      return std::exp(-std::pow((t - 2.0) / 0.3, 2)) + (tr == 10 ? std::exp(-std::pow((t - 5.0) / 0.3, 2)) : 0.0);
+      return std::exp(-std::pow((t - 2.0) / 0.3, 2)) +
+             (tr == 10 ? std::exp(-std::pow((t - 5.0) / 0.3, 2)) : 0.0);
     });
   };
   Radargram rg = make();
   removeBackground(rg);
-  EXPECT_NEAR(rg.at(20, 3), 0.0f, kTight);          // layer gone
+  EXPECT_NEAR(rg.at(20, 3), 0.0f, kTight);               // layer gone
   EXPECT_NEAR(rg.at(50, 10), 1.0f - 1.0f / 21, kTight);  // point kept (minus its share of the mean)
   Radargram moving = make();
   BackgroundOptions window;
@@ -88,7 +91,7 @@ TEST(Filters, BackgroundRemovalKeepsPointReflectorsAndDropsFlatLayers) {
   removeBackground(moving, window);
   EXPECT_NEAR(moving.at(20, 0), 0.0f, kTight);
   EXPECT_NEAR(moving.at(50, 10), 1.0f - 1.0f / 5, kTight);  // window of 5 around trace 10
-  EXPECT_NEAR(moving.at(50, 3), 0.0f, kTight);               // outside the point's windows
+  EXPECT_NEAR(moving.at(50, 3), 0.0f, kTight);              // outside the point's windows
 }
 
 TEST(Filters, GainsFollowTheirFormulas) {
@@ -110,7 +113,9 @@ TEST(Filters, GainsFollowTheirFormulas) {
   secGain(c, sec);
   EXPECT_FLOAT_EQ(c.at(100, 0), 3.0f);
   // AGC levels a decaying sine to unit RMS.
-  Radargram d = filled(2000, 1, [](double t, std::size_t) { return 100.0 * std::exp(-t / 40.0) * std::sin(2 * units::kPi * t); });
+  Radargram d = filled(2000, 1, [](double t, std::size_t) {
+    return 100.0 * std::exp(-t / 40.0) * std::sin(2 * units::kPi * t);
+  });
   AgcOptions ao;
   ao.window_ns = 10.0;
   agc(d, ao);

@@ -66,7 +66,8 @@ Focus focus(const Radargram& rg, std::size_t first_sample) {
 /// Traces whose per-trace maximum reaches half the overall maximum (full width at half maximum).
 int widthTraces(const std::vector<float>& profile) {
   const float peak = *std::max_element(profile.begin(), profile.end());
-  return static_cast<int>(std::count_if(profile.begin(), profile.end(), [&](float v) { return v >= 0.5f * peak; }));
+  return static_cast<int>(
+      std::count_if(profile.begin(), profile.end(), [&](float v) { return v >= 0.5f * peak; }));
 }
 
 void expectFocused(void (*migrate)(Radargram&, const MigrationOptions&), const char* name) {
@@ -87,9 +88,9 @@ void expectFocused(void (*migrate)(Radargram&, const MigrationOptions&), const c
   const double t = migrated.timeZero_s() + spot.sample * migrated.dt_s();
   const double depth = 0.5 * kVelocity_m_per_ns * 1e9 * t;
   const int w_before = widthTraces(unmigrated.per_trace), w_after = widthTraces(spot.per_trace);
-  std::cout << name << ": peak at x " << x << " m, depth " << depth << " m below the antenna (pipe top "
-            << kPipeTopBelowAntenna_m << " m); width " << w_after << " traces vs " << w_before
-            << " unmigrated\n";
+  std::cout << name << ": peak at x " << x << " m, depth " << depth
+            << " m below the antenna (pipe top " << kPipeTopBelowAntenna_m << " m); width "
+            << w_after << " traces vs " << w_before << " unmigrated\n";
   EXPECT_LE(std::hypot(x - kPipeX_m, depth - kPipeTopBelowAntenna_m), kMaxPeakError_m);
   EXPECT_LE(w_after, kMaxWidthRatio * w_before);
 }

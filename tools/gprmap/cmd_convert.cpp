@@ -1,8 +1,8 @@
 // gprmap convert IN -o OUT [--channel N]: any readable GPR file to gprMax HDF5 or SEG-Y.
 
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -21,29 +21,30 @@ struct ConvertArgs {
 void runConvert(const ConvertArgs& a) {
   const io::GprFormat out_format = io::formatFromExtension(a.output);
   if (out_format != io::GprFormat::kGprMax && out_format != io::GprFormat::kSegy) {
-    throw ConfigError(fmt::format("{}: convert writes gprMax HDF5 (.out, .h5) or SEG-Y (.sgy), not {}",
-                                  a.output, io::formatName(out_format)));
+    throw ConfigError(
+        fmt::format("{}: convert writes gprMax HDF5 (.out, .h5) or SEG-Y (.sgy), not {}", a.output,
+                    io::formatName(out_format)));
   }
   requireOutputFolder(a.output);
-  const io::GprFile file = io::readGprFile(a.input);
-  if (a.channel >= file.channels.size()) {
-    throw ConfigError(fmt::format("{}: has {} channel(s), --channel {} requested", a.input,
-                                  file.channels.size(), a.channel));
-  }
-  const Radargram& rg = file.channels[a.channel];
+  io::GprFile file = io::readGprFile(a.input);
+  const io::GprFormat in_format = file.info.format;
+  Radargram rg = takeChannel(file, a.channel, a.input);
   io::writeGprFile(rg, a.output, out_format);
   fmt::print("wrote {}: {} traces x {} samples, {} -> {}\n", a.output, rg.traces(), rg.samples(),
-             io::formatName(file.info.format), io::formatName(out_format));
+             io::formatName(in_format), io::formatName(out_format));
 }
 
 }  // namespace
 
 void registerConvert(CLI::App& app) {
   auto args = std::make_shared<ConvertArgs>();
-  CLI::App* cmd = app.add_subcommand("convert", "Convert a GPR file to gprMax HDF5 (.out) or SEG-Y (.sgy)");
+  CLI::App* cmd =
+      app.add_subcommand("convert", "Convert a GPR file to gprMax HDF5 (.out) or SEG-Y (.sgy)");
   cmd->add_option("input", args->input, "GPR file in any readable format")->required();
-  cmd->add_option("-o,--output", args->output, "output: .out/.h5 (gprMax HDF5) or .sgy/.segy")->required();
-  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "output: .out/.h5 (gprMax HDF5) or .sgy/.segy")
+      ->required();
+  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
+      ->capture_default_str();
   cmd->callback([args] { runConvert(*args); });
 }
 

@@ -1,8 +1,8 @@
 // gprmap info FILE [--json]: the header facts of any readable GPR file.
 
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -45,12 +45,14 @@ void runInfo(const InfoArgs& a) {
   fmt::print("format           {}\n", io::formatName(i.format));
   fmt::print("instrument       {}\n", i.instrument.empty() ? "-" : i.instrument);
   fmt::print("antenna          {}\n", i.antenna.empty() ? "-" : i.antenna);
-  fmt::print("frequency        {}\n", i.frequency_mhz ? fmt::format("{:g} MHz", *i.frequency_mhz) : "unknown");
+  fmt::print("frequency        {}\n",
+             i.frequency_mhz ? fmt::format("{:g} MHz", *i.frequency_mhz) : "unknown");
   fmt::print("channels         {}\n", i.channels);
   fmt::print("samples          {} ({} bits)\n", i.samples, i.bits);
   fmt::print("traces           {}\n", i.traces);
   fmt::print("time window      {:g} ns (dt {:g} ns)\n", i.time_window_ns, i.dt_ns);
-  fmt::print("trace spacing    {}\n", i.trace_spacing_m ? fmt::format("{:g} m", *i.trace_spacing_m) : "unknown");
+  fmt::print("trace spacing    {}\n",
+             i.trace_spacing_m ? fmt::format("{:g} m", *i.trace_spacing_m) : "unknown");
   fmt::print("GNSS             {}\n", i.has_gnss ? "yes" : "no");
 }
 
@@ -58,8 +60,10 @@ void runInfo(const InfoArgs& a) {
 
 void registerInfo(CLI::App& app) {
   auto args = std::make_shared<InfoArgs>();
-  CLI::App* cmd = app.add_subcommand("info", "Print the header facts of a GPR file (any readable format)");
-  cmd->add_option("file", args->input, "GPR file: .dzt, .dt1, .rd3, .rd7, .sgy, gprMax .out")->required();
+  CLI::App* cmd =
+      app.add_subcommand("info", "Print the header facts of a GPR file (any readable format)");
+  cmd->add_option("file", args->input, "GPR file: .dzt, .dt1, .rd3, .rd7, .sgy, gprMax .out")
+      ->required();
   cmd->add_flag("--json", args->json, "print a JSON object");
   cmd->callback([args] { runInfo(*args); });
 }

@@ -1,8 +1,8 @@
 // gprmap plot IN -o OUT.png [--chain CHAIN.json] [--velocity V] [--channel N] [--component Ez]
 
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -34,11 +34,7 @@ void runPlot(PlotArgs a) {
     rg = io::toRadargram(io::readGprMaxOutput(a.input), a.input, a.component);
   } else {
     io::GprFile file = io::readGprFile(a.input);
-    if (a.channel >= file.channels.size()) {
-      throw ConfigError(fmt::format("{}: has {} channel(s), --channel {} requested", a.input,
-                                    file.channels.size(), a.channel));
-    }
-    rg = std::move(file.channels[a.channel]);
+    rg = takeChannel(file, a.channel, a.input);
   }
   if (chain) chain->apply(rg);
   if (a.velocity_m_per_ns > 0.0) a.image.velocity_m_per_ns = a.velocity_m_per_ns;
@@ -52,15 +48,20 @@ void runPlot(PlotArgs a) {
 void registerPlot(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "plot", "Draw a radargram (any readable GPR file) as a PNG with distance, time and depth axes");
-  cmd->add_option("input", args->input, "GPR file: .dzt, .dt1, .rd3, .rd7, .sgy, gprMax .out")->required();
+      "plot",
+      "Draw a radargram (any readable GPR file) as a PNG with distance, time and depth axes");
+  cmd->add_option("input", args->input, "GPR file: .dzt, .dt1, .rd3, .rd7, .sgy, gprMax .out")
+      ->required();
   cmd->add_option("-o,--output", args->output, "picture to write (.png)")->required();
   cmd->add_option("--chain", args->chain, "process with this chain (JSON) before drawing");
   cmd->add_option("--velocity", args->velocity_m_per_ns, "velocity for a depth axis [m/ns]")
       ->check(CLI::Range(0.0, 0.3));
-  cmd->add_option("--component", args->component, "field component of a gprMax file")->capture_default_str();
-  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")->capture_default_str();
-  cmd->add_option("--clip-percentile", args->image.clip_percentile, "clip amplitudes at this percentile of |value|")
+  cmd->add_option("--component", args->component, "field component of a gprMax file")
+      ->capture_default_str();
+  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
+      ->capture_default_str();
+  cmd->add_option("--clip-percentile", args->image.clip_percentile,
+                  "clip amplitudes at this percentile of |value|")
       ->capture_default_str();
   cmd->add_option("--title", args->image.title, "title (default: the file name)");
   cmd->callback([args] { runPlot(*args); });

@@ -1,9 +1,9 @@
 // gprmap process IN --chain CHAIN.json -o OUT   (also --list, --schema)
 
-#include <memory>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include <memory>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -27,8 +27,9 @@ void listSteps() {
   for (const proc::StepInfo& s : proc::registeredSteps()) {
     fmt::print("{}\n    {}\n", s.name, s.description);
     for (const proc::OptionSpec& o : s.options) {
-      fmt::print("    {:<18} {}{}\n", o.name, o.description,
-                 o.default_value.is_null() ? " (required)" : " (default " + o.default_value.dump() + ")");
+      fmt::print(
+          "    {:<18} {}{}\n", o.name, o.description,
+          o.default_value.is_null() ? " (required)" : " (default " + o.default_value.dump() + ")");
     }
   }
 }
@@ -41,16 +42,13 @@ void runProcess(const ProcessArgs& a) {
   }
   const io::GprFormat out_format = io::formatFromExtension(a.output);
   if (out_format != io::GprFormat::kGprMax && out_format != io::GprFormat::kSegy) {
-    throw ConfigError(fmt::format("{}: process writes gprMax HDF5 (.out, .h5) or SEG-Y (.sgy)", a.output));
+    throw ConfigError(
+        fmt::format("{}: process writes gprMax HDF5 (.out, .h5) or SEG-Y (.sgy)", a.output));
   }
   requireOutputFolder(a.output);
   const proc::Chain chain = proc::Chain::load(a.chain);
   io::GprFile file = io::readGprFile(a.input);
-  if (a.channel >= file.channels.size()) {
-    throw ConfigError(fmt::format("{}: has {} channel(s), --channel {} requested", a.input,
-                                  file.channels.size(), a.channel));
-  }
-  Radargram& rg = file.channels[a.channel];
+  Radargram rg = takeChannel(file, a.channel, a.input);
   chain.apply(rg);
   io::writeGprFile(rg, a.output, out_format);
   fmt::print("wrote {}: {} traces x {} samples after {} step(s): {}\n", a.output, rg.traces(),
@@ -65,7 +63,8 @@ void registerProcess(CLI::App& app) {
   cmd->add_option("input", args->input, "GPR file in any readable format");
   cmd->add_option("--chain", args->chain, "processing chain (JSON list of steps)");
   cmd->add_option("-o,--output", args->output, "output: .out/.h5 (gprMax HDF5) or .sgy/.segy");
-  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")->capture_default_str();
+  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
+      ->capture_default_str();
   cmd->add_flag("--list", args->list, "list the steps and their options");
   cmd->add_flag("--schema", args->schema, "print the JSON Schema of chain files");
   cmd->callback([args] { runProcess(*args); });

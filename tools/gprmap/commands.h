@@ -2,8 +2,15 @@
 // The subcommands of the gprmap CLI: each registers itself on the app and runs library calls.
 
 #include <CLI/CLI.hpp>
+#include <cstddef>
+#include <string>
+
+#include "gprmap/io/gpr_file.h"
 
 namespace gprmap::cli {
+
+/// The radargram of `channel` in a file read from `path`; ConfigError if there is no such channel.
+Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string& path);
 
 void registerSimulate(CLI::App& app);
 void registerPlot(CLI::App& app);

@@ -9,9 +9,8 @@
 /// that are ignored. An unsupported keyword in a schema is an error, so a schema never silently
 /// checks less than it says.
 
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 namespace gprmap {
 

@@ -83,6 +83,11 @@ class Radargram {
   Provenance& provenance() { return provenance_; }
   const Provenance& provenance() const { return provenance_; }
 
+  /// Distance of every trace along the line [m]: the cumulative horizontal distance between trace
+  /// midpoints when there are positions (that are not all equal), else the trace index times the
+  /// stated trace spacing; nothing when the line knows neither.
+  std::optional<std::vector<double>> alongLineDistances_m() const;
+
   /// Largest absolute sample value (0 for an empty radargram).
   float maxAbs() const;
   /// Checks the invariants (data size, dt > 0, positions and fixes empty or one per trace); throws

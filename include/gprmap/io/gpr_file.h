@@ -34,14 +34,14 @@ struct GprFileInfo {
   std::size_t samples = 0;
   std::size_t traces = 0;
   std::size_t channels = 1;
-  int bits = 32;                 ///< bits per stored sample
-  double time_window_ns = 0.0;   ///< samples * dt
+  int bits = 32;                ///< bits per stored sample
+  double time_window_ns = 0.0;  ///< samples * dt
   double dt_ns = 0.0;
-  std::optional<double> frequency_mhz;    ///< antenna centre frequency
+  std::optional<double> frequency_mhz;  ///< antenna centre frequency
   std::optional<double> trace_spacing_m;
   bool has_gnss = false;
-  std::string antenna;           ///< antenna name as the file gives it
-  std::string instrument;        ///< recording system, when stated
+  std::string antenna;     ///< antenna name as the file gives it
+  std::string instrument;  ///< recording system, when stated
 };
 
 /// A file's content: its header facts and one Radargram per channel.

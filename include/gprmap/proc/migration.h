@@ -5,9 +5,8 @@
 /// t from time zero), and back-projection images on a depth grid (the basis of the localization
 /// descriptors). Zero-offset geometry: apply time-zero correction first.
 
-#include <optional>
-
 #include <Eigen/Core>
+#include <optional>
 
 #include "gprmap/core/radargram.h"
 
