@@ -119,7 +119,7 @@ GprFile readDzt(const fs::path& path) {
       "",       "SIR-20", "StructureScan Mini", "SIR-4000",       "SIR-30",
       "SIR-30", "",       "UtilityScan DF",     "UtilityScan HS", "StructureScan Mini XT"};
   info.instrument = system >= 0 && system < 15 && systems[system][0] ? systems[system] : "GSSI";
-  (void)sps;
+  if (sps > 0.0f && std::isfinite(sps)) info.scans_per_second = sps;
 
   std::vector<GnssFix> fixes;
   const fs::path dzg = companion(path, {".DZG", ".dzg"});

@@ -37,6 +37,9 @@ std::vector<TracedFix> readCor(const fs::path& path) {
   std::vector<TracedFix> out;
   std::istringstream in(readTextFile(path));
   for (std::string line; std::getline(in, line);) {
+    for (char& ch : line) {
+      if (ch == ',' || ch == ';') ch = ' ';  // some systems separate with commas
+    }
     std::istringstream f(line);
     double trace, lat, lon, alt;
     std::string date, time, ns, ew;

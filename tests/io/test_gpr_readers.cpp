@@ -81,6 +81,7 @@ TEST(RealFiles, GssiDzt) {
   EXPECT_EQ(f.info.traces, 1040u);
   EXPECT_DOUBLE_EQ(f.info.time_window_ns, 48.0);
   EXPECT_DOUBLE_EQ(*f.info.trace_spacing_m, 1.0 / 50.0);  // 50 scans per metre
+  EXPECT_DOUBLE_EQ(*f.info.scans_per_second, 100.0);
   // Independent reading: 1024-byte header, then uint16 samples scan by scan, centred at 2^15.
   const auto b = bytesOf(p);
   auto sample = [&](std::size_t s, std::size_t t) {

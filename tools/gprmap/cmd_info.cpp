@@ -35,6 +35,7 @@ void runInfo(const InfoArgs& a) {
                               {"dt_ns", i.dt_ns},
                               {"frequency_mhz", orNull(i.frequency_mhz)},
                               {"trace_spacing_m", orNull(i.trace_spacing_m)},
+                              {"scans_per_second", orNull(i.scans_per_second)},
                               {"has_gnss", i.has_gnss},
                               {"antenna", i.antenna},
                               {"instrument", i.instrument}};
@@ -53,6 +54,7 @@ void runInfo(const InfoArgs& a) {
   fmt::print("time window      {:g} ns (dt {:g} ns)\n", i.time_window_ns, i.dt_ns);
   fmt::print("trace spacing    {}\n",
              i.trace_spacing_m ? fmt::format("{:g} m", *i.trace_spacing_m) : "unknown");
+  if (i.scans_per_second) fmt::print("scans per second {:g}\n", *i.scans_per_second);
   fmt::print("GNSS             {}\n", i.has_gnss ? "yes" : "no");
 }
 

@@ -39,6 +39,7 @@ struct GprFileInfo {
   double dt_ns = 0.0;
   std::optional<double> frequency_mhz;  ///< antenna centre frequency
   std::optional<double> trace_spacing_m;
+  std::optional<double> scans_per_second;  ///< time-triggered recording rate, when stated
   bool has_gnss = false;
   std::string antenna;     ///< antenna name as the file gives it
   std::string instrument;  ///< recording system, when stated
