@@ -4,7 +4,7 @@
 // 2 u16 rh_data, 4 u16 rh_nsamp, 6 u16 rh_bits, 10 f32 rhf_sps (scans/s), 14 f32 rhf_spm
 // (scans/m), 26 f32 rhf_range (ns), 52 u16 rh_nchan, 54 f32 rhf_epsr, 98 char[14] rh_antname,
 // 113 u8 version (& 7) and system code (>> 3).
-// Data start: 1024 * rh_data when rh_data < 1024, else 1024 * rh_nchan. Scans follow one another,
+// Data start: 1024 * rh_data when 0 < rh_data < 1024, else 1024 * rh_nchan. Scans follow one another,
 // each holding channel 0's samples, then channel 1's, ...; 8- and 16-bit samples are unsigned
 // (centred here by subtracting 2^(bits-1)), 32-bit ones signed. The first two samples of each
 // scan hold GSSI's scan number and user marks, not radar data (readgssi, RGPR and ImpDAR agree);
@@ -86,7 +86,8 @@ GprFile readDzt(const fs::path& path) {
   if (!(range_ns > 0.0f) || !std::isfinite(range_ns) || range_ns > 1e6f) {
     throw FormatError(fmt::format("{}: time range of {} ns is impossible", name, range_ns));
   }
-  const std::size_t offset = rh_data < kBlock ? kBlock * rh_data : kBlock * nchan;
+  // rh_data counts 1024-byte blocks when below 1024 (0 in some files: the header blocks alone).
+  const std::size_t offset = rh_data == 0 || rh_data >= kBlock ? kBlock * nchan : kBlock * rh_data;
   if (offset < kBlock * nchan || offset > bytes.size()) {
     throw FormatError(
         fmt::format("{}: data offset {} (rh_data {}, {} channels) lies outside the "
