@@ -25,7 +25,7 @@ constexpr std::uint32_t kFreeSpaceId = 1;
 /// Builds an FdtdModel step by step; keeps the intermediate cell arrays (solid, rigid flags).
 class FdtdModelBuilder {
  public:
-  FdtdModelBuilder(const ModelSpec& spec, int traces) : m_() {
+  FdtdModelBuilder(const ModelSpec& spec, int traces, const CellGrid* cells) : m_(), cells_(cells) {
     m_.spec_ = spec;
     m_.traces_ = traces;
   }
@@ -34,6 +34,12 @@ class FdtdModelBuilder {
     discretize();
     addMaterials();
     placeSourcesAndReceivers();
+    if (cells_) {
+      checkCells();
+      buildPml();
+      fillCellCoefficients();
+      return std::move(m_);
+    }
     rasterizeGeometry();
     buildPml();  // uses `solid_` before smoothing, as gprMax does
     smoothEdges();
@@ -336,10 +342,15 @@ class FdtdModelBuilder {
                           : (s.side == PmlSlab::Side::kYMax) ? ny - n
                                                              : 0;
         for (int k = 0; k < count; ++k) {
-          const GridMaterial& mat =
-              m_.materials_[is_x ? solid_[cell(fixed, k)] : solid_[cell(k, fixed)]];
-          er += mat.eps_r;
-          mr += mat.mu_r;
+          const std::size_t c = is_x ? cell(fixed, k) : cell(k, fixed);
+          if (cells_) {
+            er += cells_->pec[c] ? 1.0 : cells_->eps_r[c];
+            mr += 1.0;
+          } else {
+            const GridMaterial& mat = m_.materials_[solid_[c]];
+            er += mat.eps_r;
+            mr += mat.mu_r;
+          }
         }
         er /= count;
         mr /= count;
@@ -386,19 +397,62 @@ class FdtdModelBuilder {
     }
   }
 
+  /// gprMax's electric update coefficients CA = EB / EA and 1 / EA (0 and 0 for PEC).
+  std::pair<float, float> electricCoefficients(double eps_r, double sigma, bool pec) const {
+    if (pec) return {0.0f, 0.0f};
+    const double e0 = units::kEps0_F_per_m, dt = m_.dt_;
+    const double ea = e0 * eps_r / dt + 0.5 * sigma;
+    const double eb = e0 * eps_r / dt - 0.5 * sigma;
+    return {static_cast<float>(eb / ea), static_cast<float>(1.0 / ea)};
+  }
+
+  void checkCells() const {
+    const CellGrid& c = *cells_;
+    const auto n = static_cast<std::size_t>(c.nx) * static_cast<std::size_t>(c.ny);
+    if (c.nx != m_.nx_ || c.ny != m_.ny_ || c.eps_r.size() != n || c.sigma_S_per_m.size() != n ||
+        c.pec.size() != n) {
+      fail(0, fmt::format("cell grid of {} x {} cells does not match the domain of {} x {} cells",
+                          c.nx, c.ny, m_.nx_, m_.ny_));
+    }
+  }
+
+  void fillCellCoefficients() {
+    const CellGrid& c = *cells_;
+    const int nx = m_.nx_, ny = m_.ny_;
+    const std::size_t n = m_.fieldSize();
+    m_.id_ez_.assign(n, kFreeSpaceId);
+    m_.id_hx_ = m_.id_ez_;
+    m_.id_hy_ = m_.id_ez_;
+    m_.ez_ca_.assign(n, 0.0f);
+    m_.ez_cb_.assign(n, 0.0f);
+    for (int i = 1; i < nx; ++i) {
+      for (int j = 1; j < ny; ++j) {
+        const std::size_t around[4] = {cell(i, j), cell(i - 1, j), cell(i - 1, j - 1), cell(i, j - 1)};
+        bool pec = false;
+        double eps = 0.0, sigma = 0.0;
+        for (std::size_t k : around) {
+          pec = pec || c.pec[k];
+          eps += 0.25 * c.eps_r[k];
+          sigma += 0.25 * c.sigma_S_per_m[k];
+        }
+        std::tie(m_.ez_ca_[node(i, j)], m_.ez_cb_[node(i, j)]) = electricCoefficients(eps, sigma, pec);
+      }
+    }
+    const double mu0 = units::kMu0_H_per_m, dt = m_.dt_;
+    m_.hx_da_.assign(n, 1.0f);
+    m_.hx_db_.assign(n, static_cast<float>(dt / mu0));
+    m_.hy_da_ = m_.hx_da_;
+    m_.hy_db_ = m_.hx_db_;
+    m_.uniform_h_ = true;
+  }
+
   void fillCoefficients() {
-    const double e0 = units::kEps0_F_per_m, mu0 = units::kMu0_H_per_m, dt = m_.dt_;
+    const double mu0 = units::kMu0_H_per_m, dt = m_.dt_;
     std::vector<float> ca, cb, da, db;
     for (const GridMaterial& mat : m_.materials_) {
-      if (mat.pec) {
-        ca.push_back(0.0f);
-        cb.push_back(0.0f);
-      } else {
-        const double ea = e0 * mat.eps_r / dt + 0.5 * mat.sigma_S_per_m;
-        const double eb = e0 * mat.eps_r / dt - 0.5 * mat.sigma_S_per_m;
-        ca.push_back(static_cast<float>(eb / ea));
-        cb.push_back(static_cast<float>(1.0 / ea));
-      }
+      const auto [a, b] = electricCoefficients(mat.eps_r, mat.sigma_S_per_m, mat.pec);
+      ca.push_back(a);
+      cb.push_back(b);
       const double ha = mu0 * mat.mu_r / dt + 0.5 * mat.sigma_m_ohm_per_m;
       const double hb = mu0 * mat.mu_r / dt - 0.5 * mat.sigma_m_ohm_per_m;
       da.push_back(static_cast<float>(hb / ha));
@@ -427,13 +481,21 @@ class FdtdModelBuilder {
   }
 
   FdtdModel m_;
+  const CellGrid* cells_;
   std::vector<std::uint32_t> solid_;
   std::vector<std::uint8_t> rigid_;
   std::map<std::vector<std::uint32_t>, std::uint32_t> averages_;
 };
 
 FdtdModel FdtdModel::build(const ModelSpec& spec, int traces) {
-  return FdtdModelBuilder(spec, traces).build();
+  return FdtdModelBuilder(spec, traces, nullptr).build();
+}
+
+FdtdModel FdtdModel::build(const ModelSpec& spec, int traces, const CellGrid& cells) {
+  if (!spec.geometry.empty()) {
+    throw ConfigError(fmt::format("{}: a model given cell by cell has no geometry commands", spec.source_path));
+  }
+  return FdtdModelBuilder(spec, traces, &cells).build();
 }
 
 GridPoint FdtdModel::sourceNode(std::size_t s, int trace) const {

@@ -17,5 +17,6 @@ void registerPlot(CLI::App& app);
 void registerInfo(CLI::App& app);
 void registerConvert(CLI::App& app);
 void registerProcess(CLI::App& app);
+void registerScene(CLI::App& app);
 
 }  // namespace gprmap::cli

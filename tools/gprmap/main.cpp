@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   gprmap::cli::registerInfo(app);
   gprmap::cli::registerConvert(app);
   gprmap::cli::registerProcess(app);
+  gprmap::cli::registerScene(app);
 
   try {
     app.parse(argc, argv);

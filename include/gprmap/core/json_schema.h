@@ -19,8 +19,9 @@ namespace gprmap {
 void validateJson(const nlohmann::json& document, const nlohmann::json& schema,
                   const std::string& what);
 
-/// The schema `schemas/<name>` (e.g. "processing_chain.schema.json") as embedded at build time;
-/// throws ConfigError if there is none of that name.
+/// The JSON document `schemas/<name>` (a schema such as "processing_chain.schema.json", or a data
+/// file kept there such as "classes.json") as embedded at build time; throws ConfigError if there
+/// is none of that name.
 const nlohmann::json& embeddedSchema(const std::string& name);
 
 /// Reads a JSON file, validates it against the embedded schema `schema_name` and returns it.

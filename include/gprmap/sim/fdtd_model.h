@@ -51,6 +51,17 @@ struct PmlSlab {
   bool isX() const { return side == Side::kX0 || side == Side::kXMax; }
 };
 
+/// A 2D model given cell by cell, as slices of 3D scenes are (rather than by gprMax's geometry
+/// commands). Cell (i, j) spans [i dx, (i+1) dx] x [j dy, (j+1) dy]; index i * ny + j. Every Ez
+/// edge takes the mean eps_r and sigma of its four cells (dielectric smoothing everywhere), or is
+/// PEC when any of them is.
+struct CellGrid {
+  int nx = 0, ny = 0;
+  std::vector<float> eps_r;
+  std::vector<float> sigma_S_per_m;
+  std::vector<std::uint8_t> pec;
+};
+
 /// Grid node of a source or receiver for one trace.
 struct GridPoint {
   int i = 0, j = 0;
@@ -62,6 +73,10 @@ class FdtdModel {
   /// file and line for a 3D domain, positions outside the domain (including stepped ones), a time
   /// window too short for the source, or geometry that does not fit the grid.
   static FdtdModel build(const ModelSpec& spec, int traces);
+  /// The same for a model given cell by cell: `spec` supplies the domain (which must be
+  /// cells.nx x cells.ny cells), time window, waveforms, sources, receivers, steps and PML and
+  /// has no geometry. Throws ConfigError as build() does, or when the grid does not match.
+  static FdtdModel build(const ModelSpec& spec, int traces, const CellGrid& cells);
 
   const ModelSpec& spec() const { return spec_; }
   int nx() const { return nx_; }
@@ -78,7 +93,8 @@ class FdtdModel {
   int traces() const { return traces_; }
 
   const std::vector<GridMaterial>& materials() const { return materials_; }
-  /// Material index of each Ez edge / Hx / Hy face (field-array layout).
+  /// Material index of each Ez edge / Hx / Hy face (field-array layout); for a model built from a
+  /// CellGrid every entry is free space, the cells' own values being in the coefficients.
   const std::vector<std::uint32_t>& ezMaterial() const { return id_ez_; }
 
   // Update coefficients per field-array entry, float32 as gprMax computes.

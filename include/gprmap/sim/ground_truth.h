@@ -1,0 +1,47 @@
+#pragma once
+/// \file
+/// Ground truth of a simulated line, from geometry (never from the radar data): for every object
+/// the line's plane cuts, the hyperbola its reflection draws in the B-scan.
+///
+/// Travel times follow straight rays from the antennas to the object's cross-section in the line
+/// plane (the part the 2D simulation sees), with the air part at c and the soil part at the soil's
+/// velocity at the object, c / sqrt(eps_r). Times are two-way travel times from the moment the
+/// pulse leaves the Tx (the Ricker peak, at sqrt(2) / f after the simulation's time zero).
+/// The apex is the trace of shortest time (fractional: a parabola through the minimum and its
+/// neighbours). The ends are where the reflection leaves the time window or its amplitude, modelled
+/// by 2D spreading 1 / sqrt(path) and the soil's attenuation, falls below `kEndAmplitude` of the
+/// apex's, or the line ends.
+
+#include <string>
+#include <vector>
+
+#include "gprmap/sim/scene.h"
+#include "gprmap/sim/survey_line.h"
+
+namespace gprmap::sim {
+
+/// Relative amplitude at which a hyperbola's ends are placed.
+inline constexpr double kEndAmplitude = 0.1;
+
+struct HyperbolaTruth {
+  int object = -1;          ///< index into Scene::objects
+  std::string object_id;
+  int class_id = 0;
+  double apex_trace = 0.0;  ///< fractional trace index
+  double apex_time_ns = 0.0;
+  double left_trace = 0.0, left_time_ns = 0.0;
+  double right_trace = 0.0, right_time_ns = 0.0;
+  /// Bounding box in (trace, time): [left, right] x [apex time, latest end time].
+  double box_trace_min = 0.0, box_trace_max = 0.0, box_time_min_ns = 0.0, box_time_max_ns = 0.0;
+  /// Two-way time of the reflection at every trace of the line [ns] (also outside the ends).
+  std::vector<double> curve_time_ns;
+  double velocity_m_per_ns = 0.0;  ///< of the soil at the object
+  Eigen::Vector3d apex_point_m = Eigen::Vector3d::Zero();  ///< scene point of the reflection at the apex
+};
+
+/// Hyperbolas of every object the line model's plane cuts.
+std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& line, double time_window_ns);
+
+nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth);
+
+}  // namespace gprmap::sim

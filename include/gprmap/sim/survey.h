@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// Simulated surveys: a plan (`schemas/survey_plan.schema.json`) of lines over a scene, each line
+/// simulated as a 2D model (survey_line.h), written as a survey folder:
+///
+///   SURVEY_DIR/manifest.json          what is here (lines, files, plan, scene, gprmap version)
+///   SURVEY_DIR/scene.json, plan.json  the inputs, as used
+///   SURVEY_DIR/line_NNN.out           B-scan, gprMax merged HDF5 layout, Tx/Rx positions per trace
+///                                     in the scene frame (/srcs/src1/Positions, /rxs/rx1/Positions)
+///   SURVEY_DIR/line_NNN.csv           trajectory: trace, time_s, x_m, y_m, z_m (scene frame, the
+///                                     Tx-Rx midpoint), latitude_deg, longitude_deg, height_m,
+///                                     heading_deg
+///   SURVEY_DIR/line_NNN_truth.json    ground truth hyperbolas of the line (ground_truth.h)
+///
+/// Every file is written atomically; the manifest last.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gprmap/core/geodesy.h"
+#include "gprmap/core/progress.h"
+#include "gprmap/sim/scene.h"
+#include "gprmap/sim/survey_line.h"
+
+namespace gprmap::sim {
+
+struct SurveyPlan {
+  std::vector<LineSpec> lines;  ///< explicit lines and the expanded grid
+  AntennaSpec antenna;
+  LineModelOptions model;
+  double trace_spacing_m = 0.02;
+  int samples = 0;  ///< samples per trace after resampling; 0 = keep the FDTD time step
+  Geodetic anchor;
+  double heading_deg = 0.0;  ///< azimuth of the scene's +x axis
+
+  /// Reads and validates a plan (schema, then lines against the scene).
+  static SurveyPlan load(const std::filesystem::path& path, const Scene& scene);
+  static SurveyPlan fromJson(const nlohmann::json& doc, const Scene& scene, const std::string& what);
+  /// The default plan covering a scene: lines both ways every `spacing_m`, 0.2 m inside the edges.
+  static nlohmann::json defaultPlanJson(const Scene& scene, double spacing_m = 1.0);
+
+  /// Geodetic position of a scene-frame point.
+  Geodetic toGeodetic(const Eigen::Vector3d& scene_point) const;
+};
+
+struct SurveySimulationOptions {
+  int threads = 0;  ///< per line, the traces run in parallel
+};
+
+/// Simulates every line of `plan` and writes the survey folder (created if missing; an existing
+/// manifest is replaced only after all lines are written). `progress`, if given, counts traces
+/// (its total should be the plan's traces) and may cancel. Returns the number of traces.
+std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const nlohmann::json& plan_json,
+                           const std::filesystem::path& folder, const SurveySimulationOptions& options,
+                           Progress* progress = nullptr);
+
+}  // namespace gprmap::sim

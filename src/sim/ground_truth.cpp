@@ -1,0 +1,158 @@
+#include "gprmap/sim/ground_truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "gprmap/core/classes.h"
+#include "gprmap/core/units.h"
+#include "gprmap/sim/fdtd_model.h"
+
+namespace gprmap::sim {
+namespace {
+
+struct Cell {
+  double x, y;  // model coordinates of the cell centre
+};
+
+/// Boundary cells of object `k` in the line plane (cells of k with a neighbour that is not k).
+std::vector<Cell> boundary(const LineModel& lm, int k) {
+  std::vector<Cell> out;
+  const int nx = lm.cells.nx, ny = lm.cells.ny;
+  auto obj = [&](int i, int j) { return lm.object_of_cell[static_cast<std::size_t>(i) * ny + j]; };
+  for (int i = 1; i + 1 < nx; ++i) {
+    for (int j = 1; j + 1 < ny; ++j) {
+      if (obj(i, j) != k) continue;
+      if (obj(i - 1, j) != k || obj(i + 1, j) != k || obj(i, j - 1) != k || obj(i, j + 1) != k) {
+        out.push_back({(i + 0.5) * lm.cell_m, (j + 0.5) * lm.cell_m});
+      }
+    }
+  }
+  return out;
+}
+
+struct PathTime {
+  double time_s = std::numeric_limits<double>::infinity();
+  double soil_path_m = 0.0, total_path_m = 0.0;
+  Cell point{0, 0};
+};
+
+}  // namespace
+
+std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& lm, double window_ns) {
+  std::vector<HyperbolaTruth> out;
+  const double c = units::kSpeedOfLight_m_per_s;
+  const double d = lm.cell_m;
+  // Antenna nodes exactly as FdtdModel places them.
+  const long tx0 = roundHalfDown(lm.spec.sources[0].position_m.x() / d);
+  const long rx0 = roundHalfDown(lm.spec.receivers[0].position_m.x() / d);
+  const long step = roundHalfDown(lm.spec.src_steps_m.x() / d);
+  const double y_antenna = roundHalfDown(lm.spec.sources[0].position_m.y() / d) * d;
+  const int ny = lm.cells.ny;
+
+  for (int k = 0; k < static_cast<int>(scene.objects.size()); ++k) {
+    const std::vector<Cell> cells = boundary(lm, k);
+    if (cells.empty()) continue;
+    // The soil's slowness averaged over the column above the object's top.
+    const Cell top = *std::max_element(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) { return a.y < b.y; });
+    const int ci = static_cast<int>(top.x / d);
+    double slowness = 0.0, sigma = 0.0;
+    int count = 0;
+    for (int j = static_cast<int>(top.y / d) + 1; j < ny; ++j) {
+      const std::size_t idx = static_cast<std::size_t>(ci) * ny + j;
+      if (lm.object_of_cell[idx] >= 0 || lm.cells.eps_r[idx] <= 1.0f) {
+        if (lm.cells.eps_r[idx] <= 1.0f) break;  // reached the air
+        continue;
+      }
+      slowness += std::sqrt(lm.cells.eps_r[idx]);
+      sigma += lm.cells.sigma_S_per_m[idx];
+      ++count;
+    }
+    const double n_soil = count ? slowness / count : std::sqrt(scene.soil.medium.eps_r);
+    const double sigma_soil = count ? sigma / count : scene.soil.medium.sigma_S_per_m;
+    const double v = c / n_soil;
+    const double alpha = 0.5 * sigma_soil * units::kZ0_ohm / n_soil;  // low-loss attenuation [Np/m]
+
+    std::vector<PathTime> per_trace(static_cast<std::size_t>(lm.traces));
+    for (int t = 0; t < lm.traces; ++t) {
+      const double xa = (tx0 + t * step) * d, xb = (rx0 + t * step) * d;
+      const double y_ground = lm.y_ground_m + scene.groundHeight_m(lm.scenePoint(0.5 * (xa + xb), 0).x(),
+                                                                   lm.scenePoint(0.5 * (xa + xb), 0).y());
+      PathTime best;
+      for (const Cell& p : cells) {
+        double time = 0.0, soil = 0.0, total = 0.0;
+        for (const double xant : {xa, xb}) {
+          const double len = std::hypot(p.x - xant, p.y - y_antenna);
+          const double air_fraction = std::clamp((y_antenna - y_ground) / std::max(1e-9, y_antenna - p.y), 0.0, 1.0);
+          time += len * air_fraction / c + len * (1.0 - air_fraction) / v;
+          soil += len * (1.0 - air_fraction);
+          total += len;
+        }
+        if (time < best.time_s) best = {time, soil, total, p};
+      }
+      per_trace[static_cast<std::size_t>(t)] = best;
+    }
+    const auto apex_it = std::min_element(per_trace.begin(), per_trace.end(),
+                                          [](const PathTime& a, const PathTime& b) { return a.time_s < b.time_s; });
+    const int apex = static_cast<int>(apex_it - per_trace.begin());
+    if (apex_it->time_s * 1e9 > window_ns) continue;  // the reflection never enters the window
+    HyperbolaTruth h;
+    h.object = k;
+    h.object_id = scene.objects[static_cast<std::size_t>(k)].id;
+    h.class_id = scene.objects[static_cast<std::size_t>(k)].class_id;
+    h.velocity_m_per_ns = v * 1e-9;
+    h.apex_time_ns = apex_it->time_s * 1e9;
+    h.apex_trace = apex;
+    if (apex > 0 && apex + 1 < lm.traces) {  // parabola through the minimum and its neighbours
+      const double a = per_trace[apex - 1].time_s, b = per_trace[apex].time_s, e = per_trace[apex + 1].time_s;
+      const double denom = a - 2 * b + e;
+      if (denom > 0) h.apex_trace = apex + 0.5 * (a - e) / denom;
+    }
+    h.apex_point_m = lm.scenePoint(apex_it->point.x, apex_it->point.y);
+    auto amplitude = [&](const PathTime& p) { return std::exp(-alpha * p.soil_path_m) / std::sqrt(p.total_path_m); };
+    const double a_apex = amplitude(*apex_it);
+    auto visible = [&](int t) {
+      const PathTime& p = per_trace[static_cast<std::size_t>(t)];
+      return p.time_s * 1e9 <= window_ns && amplitude(p) >= kEndAmplitude * a_apex;
+    };
+    int left = apex, right = apex;
+    while (left > 0 && visible(left - 1)) --left;
+    while (right + 1 < lm.traces && visible(right + 1)) ++right;
+    h.left_trace = left;
+    h.left_time_ns = per_trace[static_cast<std::size_t>(left)].time_s * 1e9;
+    h.right_trace = right;
+    h.right_time_ns = per_trace[static_cast<std::size_t>(right)].time_s * 1e9;
+    h.box_trace_min = left;
+    h.box_trace_max = right;
+    h.box_time_min_ns = h.apex_time_ns;
+    h.box_time_max_ns = std::max(h.left_time_ns, h.right_time_ns);
+    for (const PathTime& p : per_trace) h.curve_time_ns.push_back(p.time_s * 1e9);
+    out.push_back(h);
+  }
+  return out;
+}
+
+nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const HyperbolaTruth& h : truth) {
+    list.push_back({{"object", h.object_id},
+                    {"class", className(h.class_id)},
+                    {"apex", {{"trace", h.apex_trace}, {"time_ns", h.apex_time_ns}}},
+                    {"left", {{"trace", h.left_trace}, {"time_ns", h.left_time_ns}}},
+                    {"right", {{"trace", h.right_trace}, {"time_ns", h.right_time_ns}}},
+                    {"box", {{"trace_min", h.box_trace_min}, {"trace_max", h.box_trace_max},
+                             {"time_min_ns", h.box_time_min_ns}, {"time_max_ns", h.box_time_max_ns}}},
+                    {"curve", [&] {
+                       nlohmann::json c = nlohmann::json::array();
+                       for (int t = static_cast<int>(h.left_trace); t <= static_cast<int>(h.right_trace); ++t) {
+                         c.push_back({t, h.curve_time_ns[static_cast<std::size_t>(t)]});
+                       }
+                       return c;
+                     }()},
+                    {"velocity_m_per_ns", h.velocity_m_per_ns},
+                    {"apex_point_m", {h.apex_point_m.x(), h.apex_point_m.y(), h.apex_point_m.z()}}});
+  }
+  return list;
+}
+
+}  // namespace gprmap::sim

@@ -1,0 +1,208 @@
+#include "gprmap/sim/survey.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/json_schema.h"
+#include "gprmap/core/units.h"
+#include "gprmap/core/version.h"
+#include "gprmap/io/gprmax_output.h"
+#include "gprmap/sim/ground_truth.h"
+#include "gprmap/sim/simulation.h"
+#include "gprmap/sim/waveform.h"
+
+namespace gprmap::sim {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kWalkingSpeed_m_per_s = 1.0;  // trajectory times of simulated surveys
+
+/// Resamples every component to `samples` samples over the same window (linear interpolation of
+/// the oversampled FDTD output).
+void resample(io::GprMaxOutput& out, int samples, double window_s) {
+  const auto old_n = static_cast<std::size_t>(out.iterations);
+  const auto traces = static_cast<std::size_t>(out.traces);
+  const double new_dt = window_s / samples;
+  for (auto& rx : out.rxs) {
+    for (auto& [name, values] : rx.components) {
+      std::vector<float> v(static_cast<std::size_t>(samples) * traces);
+      for (int s = 0; s < samples; ++s) {
+        const double x = s * new_dt / out.dt_s;
+        const auto i = std::min(static_cast<std::size_t>(x), old_n - 2);
+        const double w = std::min(1.0, x - static_cast<double>(i));
+        for (std::size_t t = 0; t < traces; ++t) {
+          v[static_cast<std::size_t>(s) * traces + t] =
+              static_cast<float>((1.0 - w) * values[i * traces + t] + w * values[(i + 1) * traces + t]);
+        }
+      }
+      values = std::move(v);
+    }
+  }
+  out.iterations = samples;
+  out.dt_s = new_dt;
+}
+
+}  // namespace
+
+Geodetic SurveyPlan::toGeodetic(const Eigen::Vector3d& p) const {
+  const double h = heading_deg * units::kPi / 180.0;
+  const Eigen::Vector3d enu(p.x() * std::sin(h) - p.y() * std::cos(h), p.x() * std::cos(h) + p.y() * std::sin(h), p.z());
+  return enuToGeodetic(anchor, enu);
+}
+
+SurveyPlan SurveyPlan::fromJson(const json& doc, const Scene& scene, const std::string& what) {
+  validateJson(doc, embeddedSchema("survey_plan.schema.json"), what);
+  SurveyPlan plan;
+  plan.trace_spacing_m = doc.at("trace_spacing_m");
+  plan.antenna.frequency_hz = doc.at("frequency_mhz").get<double>() * 1e6;
+  plan.antenna.offset_m = doc.value("offset_m", plan.antenna.offset_m);
+  plan.antenna.height_m = doc.value("height_m", plan.antenna.height_m);
+  plan.model.time_window_s = doc.at("time_window_ns").get<double>() * 1e-9;
+  plan.model.cell_m = doc.value("cell_m", 0.0);
+  plan.samples = doc.value("samples", 0);
+  const json& a = doc.at("anchor");
+  plan.anchor = {a.at("latitude_deg").get<double>(), a.at("longitude_deg").get<double>(), a.value("height_m", 0.0)};
+  plan.heading_deg = a.value("heading_deg", 0.0);
+  if (doc.contains("lines")) {
+    for (const json& l : doc.at("lines")) {
+      const auto xy = [](const json& v) { return Eigen::Vector2d(v[0].get<double>(), v[1].get<double>()); };
+      plan.lines.push_back({xy(l.at("start_m")), xy(l.at("end_m")), plan.trace_spacing_m});
+    }
+  }
+  if (doc.contains("grid")) {
+    const json& g = doc.at("grid");
+    const double spacing = g.at("spacing_m"), margin = g.value("margin_m", 0.2);
+    const json dirs = g.value("directions", json::array({"x", "y"}));
+    const double ex = scene.extent_m.x(), ey = scene.extent_m.y();
+    for (const json& dir : dirs) {
+      const bool along_x = dir == "x";
+      const double across = along_x ? ey : ex;
+      for (double c = margin; c <= across - margin + 1e-9; c += spacing) {
+        if (along_x) {
+          plan.lines.push_back({Eigen::Vector2d(margin, c), Eigen::Vector2d(ex - margin, c), plan.trace_spacing_m});
+        } else {
+          plan.lines.push_back({Eigen::Vector2d(c, margin), Eigen::Vector2d(c, ey - margin), plan.trace_spacing_m});
+        }
+      }
+    }
+  }
+  if (plan.lines.empty()) throw ConfigError(fmt::format("{}: the plan has no lines (give lines or grid)", what));
+  plan.antenna.validate();
+  plan.model.validate();
+  for (std::size_t i = 0; i < plan.lines.size(); ++i) {
+    try {
+      plan.lines[i].validate(scene);
+    } catch (const ConfigError& e) {
+      throw ConfigError(fmt::format("{}: /lines/{}: {}", what, i, e.what()));
+    }
+  }
+  return plan;
+}
+
+SurveyPlan SurveyPlan::load(const fs::path& path, const Scene& scene) {
+  return fromJson(readValidatedJson(path.string(), "survey_plan.schema.json"), scene, path.string());
+}
+
+json SurveyPlan::defaultPlanJson(const Scene& scene, double spacing_m) {
+  (void)scene;
+  return {{"grid", {{"spacing_m", spacing_m}, {"directions", {"x", "y"}}, {"margin_m", 0.2}}},
+          {"trace_spacing_m", 0.02},
+          {"frequency_mhz", 800},
+          {"offset_m", 0.05},
+          {"height_m", 0.02},
+          {"time_window_ns", 25},
+          {"samples", 512},
+          {"anchor", {{"latitude_deg", 52.0}, {"longitude_deg", 4.37}, {"height_m", 45.0}, {"heading_deg", 90.0}}}};
+}
+
+std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const json& plan_json, const fs::path& folder,
+                           const SurveySimulationOptions& options, Progress* progress) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec || !fs::is_directory(folder)) {
+    throw IoError(fmt::format("{}: cannot create the survey folder: {}", folder.string(), ec.message()));
+  }
+  json manifest = {{"format", "gprmap simulated survey"},
+                   {"version", 1},
+                   {"writer", fmt::format("gprmap {}", versionString())},
+                   {"scene", "scene.json"},
+                   {"plan", "plan.json"},
+                   {"lines", json::array()}};
+  std::size_t total = 0;
+  for (std::size_t l = 0; l < plan.lines.size(); ++l) {
+    const LineSpec& line = plan.lines[l];
+    const LineModel lm = buildLineModel(scene, line, plan.antenna, plan.model);
+    const FdtdModel model = FdtdModel::build(lm.spec, lm.traces, lm.cells);
+    SimulationOptions sim_options;
+    sim_options.threads = options.threads;
+    // Report whole traces to the caller's progress as the line's iterations complete.
+    std::size_t reported = 0;
+    Progress line_progress("simulate", static_cast<std::size_t>(lm.traces) * model.iterations(),
+                           [&](std::size_t done, std::size_t) {
+                             const std::size_t traces_done = done / static_cast<std::size_t>(model.iterations());
+                             if (progress && traces_done > reported) {
+                               progress->advance(traces_done - reported);
+                               reported = traces_done;
+                             }
+                           });
+    const SimulationResult result = simulate(model, sim_options, &line_progress);
+    io::GprMaxOutput out = toGprMaxOutput(model, result);
+    // Scene-frame positions of the nodes the antennas really sit on.
+    auto scenePosition = [&](GridPoint p) { return lm.scenePoint(p.i * model.dx(), p.j * model.dy()); };
+    for (int t = 0; t < lm.traces; ++t) {
+      out.srcs[0].positions_m[static_cast<std::size_t>(t)] = scenePosition(model.sourceNode(0, t));
+      out.rxs[0].positions_m[static_cast<std::size_t>(t)] = scenePosition(model.receiverNode(0, t));
+    }
+    out.srcs[0].position_m = out.srcs[0].positions_m.front();
+    out.rxs[0].position_m = out.rxs[0].positions_m.front();
+    // Time zero of the data is the simulation's start; the pulse peaks sqrt(2) / f later.
+    if (plan.samples > 0) resample(out, plan.samples, model.timeWindow_s());
+    const std::string stem = fmt::format("line_{:03d}", l);
+    io::writeGprMaxOutput(out, folder / (stem + ".out"));
+
+    std::string csv = "trace,time_s,x_m,y_m,z_m,latitude_deg,longitude_deg,height_m,heading_deg\n";
+    const Eigen::Vector2d dir = lm.direction;
+    const double h = plan.heading_deg * units::kPi / 180.0;
+    const double east = dir.x() * std::sin(h) - dir.y() * std::cos(h), north = dir.x() * std::cos(h) + dir.y() * std::sin(h);
+    double azimuth = std::atan2(east, north) * 180.0 / units::kPi;
+    if (azimuth < 0) azimuth += 360.0;
+    for (int t = 0; t < lm.traces; ++t) {
+      const Eigen::Vector3d mid = 0.5 * (out.srcs[0].positions_m[static_cast<std::size_t>(t)] +
+                                         out.rxs[0].positions_m[static_cast<std::size_t>(t)]);
+      const Geodetic g = plan.toGeodetic(mid);
+      csv += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.10f},{:.10f},{:.4f},{:.4f}\n", t,
+                         t * plan.trace_spacing_m / kWalkingSpeed_m_per_s, mid.x(), mid.y(), mid.z(), g.latitude_deg,
+                         g.longitude_deg, g.height_m, azimuth);
+    }
+    writeFileAtomically(folder / (stem + ".csv"), csv);
+    const auto truth = lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9);
+    const double pulse_delay_ns = Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
+    writeFileAtomically(folder / (stem + "_truth.json"),
+                        json{{"line", l},
+                             {"time_zero_ns", pulse_delay_ns},
+                             {"note", "times are two-way travel times from the pulse's departure; in the B-scan "
+                                      "they lie time_zero_ns later"},
+                             {"hyperbolas", toJson(truth)}}
+                                .dump(2) + "\n");
+    manifest["lines"].push_back({{"id", l},
+                                 {"bscan", stem + ".out"},
+                                 {"trajectory", stem + ".csv"},
+                                 {"ground_truth", stem + "_truth.json"},
+                                 {"traces", lm.traces},
+                                 {"start_m", {line.start_m.x(), line.start_m.y()}},
+                                 {"end_m", {line.end_m.x(), line.end_m.y()}},
+                                 {"cell_m", lm.cell_m}});
+    total += static_cast<std::size_t>(lm.traces);
+  }
+  scene.save(folder / "scene.json");
+  writeFileAtomically(folder / "plan.json", plan_json.dump(2) + "\n");
+  writeFileAtomically(folder / "manifest.json", manifest.dump(2) + "\n");
+  return total;
+}
+
+}  // namespace gprmap::sim

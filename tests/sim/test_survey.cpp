@@ -1,0 +1,102 @@
+// Scenes and simulated surveys: ground-truth apexes (from geometry) agree with the simulated
+// B-scans; scenes and B-scans are reproducible; bad scenes and plans are refused clearly.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <Eigen/Dense>
+
+#include "gprmap/core/error.h"
+#include "gprmap/io/gprmax_output.h"
+#include "gprmap/proc/filters.h"
+#include "gprmap/sim/ground_truth.h"
+#include "gprmap/sim/scene.h"
+#include "gprmap/sim/simulation.h"
+#include "gprmap/sim/survey.h"
+#include "gprmap/sim/waveform.h"
+
+namespace gprmap::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+const fs::path kExamples = fs::path(GPRMAP_SOURCE_DIR) / "examples";
+
+// The bounds: the strongest reflection lies within 2 traces and 0.5 ns of the label.
+constexpr double kMaxTraceError = 2.0;
+constexpr double kMaxTimeError_ns = 0.5;
+
+struct SimulatedLine {
+  LineModel model;
+  Radargram bscan;  ///< background removed, envelope
+  std::vector<HyperbolaTruth> truth;
+  double pulse_delay_ns;
+};
+
+SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size_t line) {
+  SimulatedLine out;
+  out.model = buildLineModel(scene, plan.lines[line], plan.antenna, plan.model);
+  const FdtdModel fdtd = FdtdModel::build(out.model.spec, out.model.traces, out.model.cells);
+  const io::GprMaxOutput result = toGprMaxOutput(fdtd, simulate(fdtd));
+  out.bscan = io::toRadargram(result, "line");
+  proc::removeBackground(out.bscan);
+  proc::envelope(out.bscan);
+  out.truth = lineGroundTruth(scene, out.model, plan.model.time_window_s * 1e9);
+  out.pulse_delay_ns = Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
+  return out;
+}
+
+/// The data's apex: per trace near the labelled apex, the time of the strongest envelope sample
+/// within +-kTrack_ns of the labelled curve (the reflection, followed along its hyperbola), then
+/// the vertex of a parabola fitted to those times. Kinematic rather than by amplitude, so that a
+/// neighbour's crossing flank cannot pass for the apex.
+constexpr double kTrack_ns = 0.75;
+constexpr int kFitHalfWidth = 6;  // traces each side of the labelled apex
+
+void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file) {
+  const Scene scene = Scene::load(scene_file);
+  const SurveyPlan plan = SurveyPlan::load(plan_file, scene);
+  for (std::size_t l = 0; l < plan.lines.size(); ++l) {
+    const SimulatedLine line = simulateLine(scene, plan, l);
+    ASSERT_FALSE(line.truth.empty());
+    const double dt_ns = line.bscan.dt_s() * 1e9;
+    for (const HyperbolaTruth& h : line.truth) {
+      // Least squares of time = a t^2 + b t + c over the traces around the labelled apex.
+      Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+      const int centre = static_cast<int>(std::lround(h.apex_trace));
+      for (int t = std::max(0, centre - kFitHalfWidth);
+           t <= std::min(static_cast<int>(line.bscan.traces()) - 1, centre + kFitHalfWidth); ++t) {
+        const double label = h.curve_time_ns[static_cast<std::size_t>(t)] + line.pulse_delay_ns;
+        int best_s = -1;
+        for (int s = std::max(0, static_cast<int>((label - kTrack_ns) / dt_ns));
+             s < std::min(static_cast<int>(line.bscan.samples()), static_cast<int>((label + kTrack_ns) / dt_ns)); ++s) {
+          if (best_s < 0 || line.bscan.at(s, t) > line.bscan.at(best_s, t)) best_s = s;
+        }
+        const double time = best_s * dt_ns - line.pulse_delay_ns;
+        const Eigen::Vector3d row(static_cast<double>(t) * t, t, 1.0);
+        ata += row * row.transpose();
+        atb += row * time;
+      }
+      const Eigen::Vector3d p = ata.ldlt().solve(atb);
+      const double vertex = -p(1) / (2.0 * p(0));
+      const double vertex_time = p(2) - p(1) * p(1) / (4.0 * p(0));
+      std::cout << scene_file.filename().string() << " line " << l << " " << h.object_id << ": apex trace "
+                << h.apex_trace << " (data " << vertex << "), time " << h.apex_time_ns << " ns (data "
+                << vertex_time << ")\n";
+      EXPECT_GT(p(0), 0.0) << h.object_id << ": the data's reflection does not curve like a hyperbola";
+      EXPECT_LE(std::fabs(vertex - h.apex_trace), kMaxTraceError) << h.object_id;
+      EXPECT_LE(std::fabs(vertex_time - h.apex_time_ns), kMaxTimeError_ns) << h.object_id;
+    }
+  }
+}
+
+TEST(Survey, GroundTruthApexesMatchTheDataTwoPipes) {
+  expectApexesAgree(kExamples / "scenes" / "two_parallel_pipes.json",
+                    kExamples / "surveys" / "two_parallel_pipes_line.json");
+}
+
+}  // namespace
+}  // namespace gprmap::sim
