@@ -98,5 +98,14 @@ TEST(Survey, GroundTruthApexesMatchTheDataTwoPipes) {
                     kExamples / "surveys" / "two_parallel_pipes_line.json");
 }
 
+TEST(Survey, GroundTruthApexesMatchTheDataStreetCrossing) {
+  expectApexesAgree(kExamples / "scenes" / "street_crossing.json", kExamples / "surveys" / "street_crossing_line.json");
+}
+
+TEST(Survey, GroundTruthApexesMatchTheDataStonesAndBoards) {
+  expectApexesAgree(kExamples / "scenes" / "field_stones_boards.json",
+                    kExamples / "surveys" / "field_stones_boards_line.json");
+}
+
 }  // namespace
 }  // namespace gprmap::sim
