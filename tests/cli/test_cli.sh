@@ -97,6 +97,28 @@ expect_error "chain missing a parameter" "bad_chain.json: /0: required field 'hi
 echo '[{"step": "dewow",' >"$WORK/broken.json"
 expect_error "malformed chain JSON" "broken.json: malformed JSON" process "$REF/bscan_pipe_sand_merged.out" --chain "$WORK/broken.json" -o "$WORK/out.out"
 
+# --- scenes and surveys ---
+EX="$(dirname "$0")/../../examples"
+"$GPRMAP" scene random --seed 7 --soil wet_clay --objects 2:4 -o "$WORK/s1.json" --plan-out "$WORK/p1.json" >/dev/null 2>&1
+"$GPRMAP" scene random --seed 7 --soil wet_clay --objects 2:4 -o "$WORK/s2.json" >/dev/null 2>&1
+check "scene random is reproducible" 'cmp -s "$WORK/s1.json" "$WORK/s2.json" && grep -q "wet_clay" "$WORK/s1.json" && grep -q "grid" "$WORK/p1.json"'
+"$GPRMAP" simulate "$EX/scenes/two_parallel_pipes.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/survey" >"$WORK/log" 2>&1
+check "simulate a scene along a plan" 'grep -q "traces/s" "$WORK/log" && [ -f "$WORK/survey/manifest.json" ] && h5dump -H -d /rxs/rx1/Ez "$WORK/survey/line_000.out" | grep -q ", 41 )"'
+cp "$EX/scenes/two_parallel_pipes.json" "$WORK/scene_ok.json"
+sed 's/"radius_m": 0.05, "material": "steel"/"radius_m": -0.05, "material": "steel"/' "$WORK/scene_ok.json" >"$WORK/neg.json"
+expect_error "scene with a negative radius" "neg.json: /objects/0/radius_m: must be > 0" simulate "$WORK/neg.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
+sed 's/"preset": "dry_sand"/"preset": "bog"/' "$WORK/scene_ok.json" >"$WORK/soil.json"
+expect_error "scene with an unknown soil" "unknown soil 'bog'" simulate "$WORK/soil.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
+sed 's/"class": "pipe"/"class": "tunnel"/' "$WORK/scene_ok.json" >"$WORK/cls.json"
+expect_error "scene with an unknown class" "unknown class 'tunnel'" simulate "$WORK/cls.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
+sed 's/\[0.8, 1.0, -0.35\]/[0.8, 1.5, -0.35]/' "$WORK/scene_ok.json" >"$WORK/out_of.json"
+expect_error "scene object outside the extent" "outside the scene's extent" simulate "$WORK/out_of.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
+sed 's/"end_m": \[1.8, 0.5\]/"end_m": [2.5, 0.5]/' "$EX/surveys/two_parallel_pipes_line.json" >"$WORK/plan_out.json"
+expect_error "plan line outside the scene" "plan_out.json: /lines/0: line from" simulate "$WORK/scene_ok.json" --plan "$WORK/plan_out.json" -o "$WORK/out.out"
+echo '{"extent": ' >"$WORK/broken_scene.json"
+expect_error "malformed scene JSON" "broken_scene.json: malformed JSON" simulate "$WORK/broken_scene.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
+expect_error "scene without a plan" "needs --plan" simulate "$WORK/scene_ok.json" -o "$WORK/out.out"
+
 # --- bad input: one clear line, exit 1, no output ---
 base='#domain: 0.5 0.4 0.005
 #dx_dy_dz: 0.005 0.005 0.005

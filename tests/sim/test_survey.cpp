@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include <Eigen/Dense>
 
@@ -105,6 +106,39 @@ TEST(Survey, GroundTruthApexesMatchTheDataStreetCrossing) {
 TEST(Survey, GroundTruthApexesMatchTheDataStonesAndBoards) {
   expectApexesAgree(kExamples / "scenes" / "field_stones_boards.json",
                     kExamples / "surveys" / "field_stones_boards_line.json");
+}
+
+TEST(Survey, FolderHoldsLinesTrajectoriesAndTruthAndIsReproducible) {
+  const Scene scene = Scene::load(kExamples / "scenes" / "two_parallel_pipes.json");
+  const fs::path plan_file = kExamples / "surveys" / "two_parallel_pipes_line.json";
+  const SurveyPlan plan = SurveyPlan::load(plan_file, scene);
+  const nlohmann::json plan_json = nlohmann::json::parse(std::ifstream(plan_file));
+  const fs::path a = fs::temp_directory_path() / "gprmap_survey_a", b = fs::temp_directory_path() / "gprmap_survey_b";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  SurveySimulationOptions options;
+  options.threads = 2;
+  EXPECT_EQ(simulateSurvey(scene, plan, plan_json, a, options), 41u);
+  EXPECT_EQ(simulateSurvey(scene, plan, plan_json, b, options), 41u);
+  for (const char* f : {"manifest.json", "scene.json", "plan.json", "line_000.out", "line_000.csv", "line_000_truth.json"}) {
+    EXPECT_TRUE(fs::exists(a / f)) << f;
+  }
+  const io::GprMaxOutput out_a = io::readGprMaxOutput(a / "line_000.out"), out_b = io::readGprMaxOutput(b / "line_000.out");
+  EXPECT_EQ(out_a.rxs[0].components.at("Ez"), out_b.rxs[0].components.at("Ez"));  // identical B-scans
+  ASSERT_EQ(out_a.rxs[0].positions_m.size(), 41u);
+  EXPECT_NEAR(out_a.rxs[0].positions_m[0].x(), 0.2 + 0.025, 0.004);  // Rx ahead of the midpoint, scene frame
+  EXPECT_NEAR(out_a.rxs[0].positions_m[0].z(), 0.02, 0.004);         // antenna height
+  std::ifstream csv(a / "line_000.csv");
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  EXPECT_EQ(header, "trace,time_s,x_m,y_m,z_m,latitude_deg,longitude_deg,height_m,heading_deg");
+  EXPECT_THAT(first, HasSubstr(",52.0116"));  // the anchor's latitude
+  const nlohmann::json truth = nlohmann::json::parse(std::ifstream(a / "line_000_truth.json"));
+  EXPECT_EQ(truth["hyperbolas"].size(), 2u);
+  EXPECT_EQ(truth["hyperbolas"][0]["class"], "pipe");
+  fs::remove_all(a);
+  fs::remove_all(b);
 }
 
 }  // namespace
