@@ -134,6 +134,34 @@ void writeRadargramPng(const Radargram& rg, const std::filesystem::path& path,
       text(picture, fmt::format("depth [m], v = {:g} m/ns", v), {left + w + right - 4, top - 32},
            1);
     }
+    if (!options.markers.empty()) {
+      cv::Mat colour;
+      cv::cvtColor(picture, colour, cv::COLOR_GRAY2BGR);
+      picture = colour;
+      const double t_first = rg.timeZero_s();
+      const double t_span = (rg.samples() - 1) * rg.dt_s();
+      const double x_span = std::max(1.0, static_cast<double>(rg.traces() - 1));
+      for (const ImageMarker& m : options.markers) {
+        const cv::Point p(left + static_cast<int>(std::lround(m.trace / x_span * (w - 1))),
+                          top + static_cast<int>(std::lround((m.time_s - t_first) / t_span * (h - 1))));
+        if (p.x < left || p.x >= left + w || p.y < top || p.y >= top + h) continue;  // off the section
+        switch (m.kind) {
+          case ImageMarker::Kind::kCurve:
+            cv::circle(picture, p, 1, cv::Scalar(0, 200, 255), cv::FILLED);
+            break;
+          case ImageMarker::Kind::kEnd:
+            cv::drawMarker(picture, p, cv::Scalar(255, 120, 0), cv::MARKER_TILTED_CROSS, 10, 2);
+            break;
+          case ImageMarker::Kind::kApex:
+            cv::drawMarker(picture, p, cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 14, 2);
+            if (!m.label.empty()) {
+              cv::putText(picture, m.label, p + cv::Point(8, -8), kFont, kFontScale,
+                          cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+            }
+            break;
+        }
+      }
+    }
     const std::string title =
         options.title.empty()
             ? std::filesystem::path(rg.provenance().source_path).filename().string()

@@ -180,8 +180,9 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                          g.longitude_deg, g.height_m, azimuth);
     }
     writeFileAtomically(folder / (stem + ".csv"), csv);
-    const auto truth = lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9);
     const double pulse_delay_ns = Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
+    // A reflection is recorded while its travel time plus the pulse's delay fits the window.
+    const auto truth = lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9 - pulse_delay_ns);
     writeFileAtomically(folder / (stem + "_truth.json"),
                         json{{"line", l},
                              {"time_zero_ns", pulse_delay_ns},

@@ -44,8 +44,8 @@ SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size
   out.bscan = io::toRadargram(result, "line");
   proc::removeBackground(out.bscan);
   proc::envelope(out.bscan);
-  out.truth = lineGroundTruth(scene, out.model, plan.model.time_window_s * 1e9);
   out.pulse_delay_ns = Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
+  out.truth = lineGroundTruth(scene, out.model, plan.model.time_window_s * 1e9 - out.pulse_delay_ns);
   return out;
 }
 

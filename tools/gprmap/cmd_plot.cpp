@@ -1,4 +1,5 @@
-// gprmap plot IN -o OUT.png [--chain CHAIN.json] [--velocity V] [--channel N] [--component Ez]
+// gprmap plot IN -o OUT.png [--chain CHAIN.json] [--velocity V] [--truth TRUTH.json] [--channel N]
+//             [--component Ez]
 
 #include <fmt/format.h>
 
@@ -7,6 +8,7 @@
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/json_schema.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/io/gprmax_output.h"
 #include "gprmap/io/radargram_image.h"
@@ -19,11 +21,30 @@ struct PlotArgs {
   std::string input;
   std::string output;
   std::string chain;
+  std::string truth;
   std::string component = "Ez";
   std::size_t channel = 0;
   double velocity_m_per_ns = 0.0;
   io::RadargramImageOptions image;
 };
+
+/// Ground-truth keypoints and curves of a survey line (line_NNN_truth.json) as picture markers, on
+/// the B-scan's own time axis (the truth's times plus its time_zero_ns).
+std::vector<io::ImageMarker> truthMarkers(const std::string& path) {
+  const nlohmann::json doc = readValidatedJson(path, "ground_truth.schema.json");
+  const double zero_ns = doc.at("time_zero_ns");
+  std::vector<io::ImageMarker> markers;
+  auto at = [&](const nlohmann::json& p, io::ImageMarker::Kind kind, std::string label = "") {
+    markers.push_back({p.at(0).get<double>(), (p.at(1).get<double>() + zero_ns) * 1e-9, kind, std::move(label)});
+  };
+  for (const nlohmann::json& h : doc.at("hyperbolas")) {
+    for (const nlohmann::json& c : h.at("curve")) at(c, io::ImageMarker::Kind::kCurve);
+    at({h["left"]["trace"], h["left"]["time_ns"]}, io::ImageMarker::Kind::kEnd);
+    at({h["right"]["trace"], h["right"]["time_ns"]}, io::ImageMarker::Kind::kEnd);
+    at({h["apex"]["trace"], h["apex"]["time_ns"]}, io::ImageMarker::Kind::kApex, h.at("object").get<std::string>());
+  }
+  return markers;
+}
 
 void runPlot(PlotArgs a) {
   requireOutputFolder(a.output);
@@ -37,6 +58,7 @@ void runPlot(PlotArgs a) {
     rg = takeChannel(file, a.channel, a.input);
   }
   if (chain) chain->apply(rg);
+  if (!a.truth.empty()) a.image.markers = truthMarkers(a.truth);
   if (a.velocity_m_per_ns > 0.0) a.image.velocity_m_per_ns = a.velocity_m_per_ns;
   io::writeRadargramPng(rg, a.output, a.image);
   fmt::print("wrote {}: {} traces x {} samples{}\n", a.output, rg.traces(), rg.samples(),
@@ -64,6 +86,8 @@ void registerPlot(CLI::App& app) {
                   "clip amplitudes at this percentile of |value|")
       ->capture_default_str();
   cmd->add_option("--title", args->image.title, "title (default: the file name)");
+  cmd->add_option("--truth", args->truth,
+                  "draw the ground-truth hyperbolas of a simulated line (line_NNN_truth.json)");
   cmd->callback([args] { runPlot(*args); });
 }
 

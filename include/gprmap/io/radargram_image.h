@@ -8,10 +8,20 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gprmap/core/radargram.h"
 
 namespace gprmap::io {
+
+/// A point drawn over the section, in the radargram's own coordinates.
+struct ImageMarker {
+  enum class Kind { kApex, kEnd, kCurve };
+  double trace = 0.0;   ///< fractional trace index
+  double time_s = 0.0;  ///< on the radargram's time axis (timeZero_s() + sample * dt)
+  Kind kind = Kind::kCurve;
+  std::string label;    ///< written beside apexes
+};
 
 struct RadargramImageOptions {
   /// Amplitudes are clipped at this percentile of |value| (100 = the maximum). Default 99.5: a few
@@ -27,6 +37,8 @@ struct RadargramImageOptions {
   std::optional<double> velocity_m_per_ns;
   /// Title above the picture; empty = the source file's name.
   std::string title;
+  /// Keypoints and curves to draw (e.g. ground-truth hyperbolas); needs axes.
+  std::vector<ImageMarker> markers;
   void validate() const;
 };
 

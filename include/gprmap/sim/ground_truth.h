@@ -39,7 +39,8 @@ struct HyperbolaTruth {
   Eigen::Vector3d apex_point_m = Eigen::Vector3d::Zero();  ///< scene point of the reflection at the apex
 };
 
-/// Hyperbolas of every object the line model's plane cuts.
+/// Hyperbolas of every object the line model's plane cuts; `time_window_ns` is the longest travel
+/// time recorded (the B-scan's window less the pulse's delay).
 std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& line, double time_window_ns);
 
 nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth);
