@@ -43,6 +43,7 @@ run_tests() {
 bench() {
   "$BUILD/tests/benchmarks/bench_fdtd" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_io_proc" --benchmark_counters_tabular=true "$@"
+  "$BUILD/tests/benchmarks/bench_survey" --benchmark_counters_tabular=true "$@"
 }
 
 verb="${1:-}"

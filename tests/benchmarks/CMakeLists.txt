@@ -4,3 +4,5 @@ target_compile_definitions(bench_fdtd PRIVATE GPRMAP_REFERENCE_DIR="${GPRMAP_REF
 add_executable(bench_io_proc bench_io_proc.cpp)
 target_link_libraries(bench_io_proc PRIVATE gprmap::proc gprmap::io benchmark::benchmark gprmap_warnings gprmap_arch)
 target_compile_definitions(bench_io_proc PRIVATE GPRMAP_REFERENCE_DIR="${GPRMAP_REFERENCE_DIR}")
+add_executable(bench_survey bench_survey.cpp)
+target_link_libraries(bench_survey PRIVATE gprmap::sim benchmark::benchmark gprmap_warnings gprmap_arch)

@@ -18,5 +18,6 @@ void registerInfo(CLI::App& app);
 void registerConvert(CLI::App& app);
 void registerProcess(CLI::App& app);
 void registerScene(CLI::App& app);
+void registerDataset(CLI::App& app);
 
 }  // namespace gprmap::cli

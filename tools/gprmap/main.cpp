@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   gprmap::cli::registerConvert(app);
   gprmap::cli::registerProcess(app);
   gprmap::cli::registerScene(app);
+  gprmap::cli::registerDataset(app);
 
   try {
     app.parse(argc, argv);
