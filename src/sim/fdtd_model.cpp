@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/logging.h"
@@ -144,6 +145,7 @@ class FdtdModelBuilder {
     const ModelSpec& s = m_.spec_;
     m_.src_step_ = toNode(s.src_steps_m);
     m_.rx_step_ = toNode(s.rx_steps_m);
+    std::map<std::tuple<std::string, double, double>, std::size_t> signals;  // shared signals
     for (const SourceSpec& src : s.sources) {
       if ((src.position_m.array() < 0.0).any())
         fail(src.line, "source coordinates must not be negative");
@@ -160,12 +162,20 @@ class FdtdModelBuilder {
                                    "peaks at {:.4g} ns",
                                    m_.time_window_s_ * 1e9, (src.start_s + w->onset_s()) * 1e9));
       }
+      m_.source_amplitude_.push_back(src.amplitude);
+      const auto key = std::make_tuple(src.waveform_id, src.start_s, stop);
+      if (auto it = signals.find(key); it != signals.end()) {
+        m_.source_signal_index_.push_back(it->second);
+        continue;
+      }
       std::vector<float> signal(static_cast<std::size_t>(m_.iterations_), 0.0f);
       for (int n_it = 0; n_it < m_.iterations_; ++n_it) {
         const double t = n_it * m_.dt_;
         if (t >= src.start_s && t <= stop)
           signal[n_it] = static_cast<float>(w->value(t - src.start_s));
       }
+      signals.emplace(key, m_.source_signal_.size());
+      m_.source_signal_index_.push_back(m_.source_signal_.size());
       m_.source_signal_.push_back(std::move(signal));
     }
     for (const ReceiverSpec& rx : s.receivers) {

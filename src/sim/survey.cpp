@@ -47,6 +47,72 @@ void resample(io::GprMaxOutput& out, int samples, double window_s) {
   out.dt_s = new_dt;
 }
 
+/// One FDTD run per trace; positions of the nodes the antennas really sit on, in the scene frame.
+io::GprMaxOutput simulateFull(const LineModel& lm, const SurveySimulationOptions& options, Progress* progress) {
+  const FdtdModel model = FdtdModel::build(lm.spec, lm.traces, lm.cells);
+  SimulationOptions sim_options;
+  sim_options.threads = options.threads;
+  // Report whole traces to the caller's progress as the line's iterations complete.
+  std::size_t reported = 0;
+  Progress line_progress("simulate", static_cast<std::size_t>(lm.traces) * model.iterations(),
+                         [&](std::size_t done, std::size_t) {
+                           const std::size_t traces_done = done / static_cast<std::size_t>(model.iterations());
+                           if (progress && traces_done > reported) {
+                             progress->advance(traces_done - reported);
+                             reported = traces_done;
+                           }
+                         });
+  const SimulationResult result = simulate(model, sim_options, &line_progress);
+  io::GprMaxOutput out = toGprMaxOutput(model, result);
+  auto scenePosition = [&](GridPoint p) { return lm.scenePoint(p.i * model.dx(), p.j * model.dy()); };
+  for (int t = 0; t < lm.traces; ++t) {
+    out.srcs[0].positions_m[static_cast<std::size_t>(t)] = scenePosition(model.sourceNode(0, t));
+    out.rxs[0].positions_m[static_cast<std::size_t>(t)] = scenePosition(model.receiverNode(0, t));
+  }
+  out.srcs[0].position_m = out.srcs[0].positions_m.front();
+  out.rxs[0].position_m = out.rxs[0].positions_m.front();
+  return out;
+}
+
+/// The exploding-reflector run: one receiver per trace, assembled into a merged B-scan whose Tx
+/// and Rx both sit at the receiver (zero offset).
+io::GprMaxOutput simulateFast(const LineModel& lm, Progress* progress) {
+  const LineModel erm = explodingReflectorModel(lm);
+  const FdtdModel model = FdtdModel::build(erm.spec, 1, erm.cells);
+  const SimulationResult result = simulate(model);
+  io::GprMaxOutput out;
+  out.writer = fmt::format("gprmap {} (exploding-reflector fast mode)", versionString());
+  out.title = lm.spec.title + " [fast mode]";
+  out.iterations = model.iterations();
+  out.traces = lm.traces;
+  out.merged = true;
+  out.dt_s = model.dt_s();
+  out.dx_dy_dz_m = std::array<double, 3>{model.dx(), model.dy(), model.dz()};
+  out.nx_ny_nz = std::array<std::int64_t, 3>{model.nx(), model.ny(), 1};
+  io::GprMaxSource src;
+  src.type = "ExplodingReflector";
+  io::GprMaxReceiver rx;
+  rx.name = "rx1";
+  const auto iters = static_cast<std::size_t>(model.iterations());
+  const auto traces = static_cast<std::size_t>(lm.traces);
+  std::vector<float> ez(iters * traces);
+  for (std::size_t t = 0; t < traces; ++t) {
+    const std::vector<float>& rec = result.records[0][t].ez;
+    for (std::size_t n = 0; n < iters; ++n) ez[n * traces + t] = rec[n];
+    const GridPoint p = model.receiverNode(t, 0);
+    const Eigen::Vector3d pos = lm.scenePoint(p.i * model.dx(), p.j * model.dy());
+    src.positions_m.push_back(pos);
+    rx.positions_m.push_back(pos);
+  }
+  src.position_m = src.positions_m.front();
+  rx.position_m = rx.positions_m.front();
+  rx.components.emplace("Ez", std::move(ez));
+  out.srcs.push_back(std::move(src));
+  out.rxs.push_back(std::move(rx));
+  if (progress) progress->advance(traces);
+  return out;
+}
+
 }  // namespace
 
 Geodetic SurveyPlan::toGeodetic(const Eigen::Vector3d& p) const {
@@ -137,31 +203,11 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
   for (std::size_t l = 0; l < plan.lines.size(); ++l) {
     const LineSpec& line = plan.lines[l];
     const LineModel lm = buildLineModel(scene, line, plan.antenna, plan.model);
-    const FdtdModel model = FdtdModel::build(lm.spec, lm.traces, lm.cells);
-    SimulationOptions sim_options;
-    sim_options.threads = options.threads;
-    // Report whole traces to the caller's progress as the line's iterations complete.
-    std::size_t reported = 0;
-    Progress line_progress("simulate", static_cast<std::size_t>(lm.traces) * model.iterations(),
-                           [&](std::size_t done, std::size_t) {
-                             const std::size_t traces_done = done / static_cast<std::size_t>(model.iterations());
-                             if (progress && traces_done > reported) {
-                               progress->advance(traces_done - reported);
-                               reported = traces_done;
-                             }
-                           });
-    const SimulationResult result = simulate(model, sim_options, &line_progress);
-    io::GprMaxOutput out = toGprMaxOutput(model, result);
-    // Scene-frame positions of the nodes the antennas really sit on.
-    auto scenePosition = [&](GridPoint p) { return lm.scenePoint(p.i * model.dx(), p.j * model.dy()); };
-    for (int t = 0; t < lm.traces; ++t) {
-      out.srcs[0].positions_m[static_cast<std::size_t>(t)] = scenePosition(model.sourceNode(0, t));
-      out.rxs[0].positions_m[static_cast<std::size_t>(t)] = scenePosition(model.receiverNode(0, t));
-    }
-    out.srcs[0].position_m = out.srcs[0].positions_m.front();
-    out.rxs[0].position_m = out.rxs[0].positions_m.front();
+    io::GprMaxOutput out = options.mode == SurveySimulationOptions::Mode::kFast
+                               ? simulateFast(lm, progress)
+                               : simulateFull(lm, options, progress);
     // Time zero of the data is the simulation's start; the pulse peaks sqrt(2) / f later.
-    if (plan.samples > 0) resample(out, plan.samples, model.timeWindow_s());
+    if (plan.samples > 0) resample(out, plan.samples, (out.iterations - 1) * out.dt_s);
     const std::string stem = fmt::format("line_{:03d}", l);
     io::writeGprMaxOutput(out, folder / (stem + ".out"));
 
@@ -197,7 +243,8 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                                  {"traces", lm.traces},
                                  {"start_m", {line.start_m.x(), line.start_m.y()}},
                                  {"end_m", {line.end_m.x(), line.end_m.y()}},
-                                 {"cell_m", lm.cell_m}});
+                                 {"cell_m", lm.cell_m},
+                                 {"mode", options.mode == SurveySimulationOptions::Mode::kFast ? "fast" : "full"}});
     total += static_cast<std::size_t>(lm.traces);
   }
   scene.save(folder / "scene.json");

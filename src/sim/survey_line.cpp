@@ -152,4 +152,59 @@ LineModel buildLineModel(const Scene& scene, const LineSpec& line, const Antenna
   return lm;
 }
 
+LineModel explodingReflectorModel(const LineModel& full) {
+  constexpr double kMinReflection = 1e-3;  // weaker interfaces are left out
+  constexpr double kVelocityFactor = 2.0;  // half the velocity: eps_r x 4
+  LineModel erm = full;
+  const CellGrid& c = full.cells;
+  const int nx = c.nx, ny = c.ny;
+  const double d = full.cell_m;
+  const int pml = full.spec.pml_cells[0];
+  ModelSpec& s = erm.spec;
+  s.sources.clear();
+  s.receivers.clear();
+  s.src_steps_m.setZero();
+  s.rx_steps_m.setZero();
+  auto index = [&](int i, int j) { return static_cast<std::size_t>(i) * ny + j; };
+  for (int i = pml + 2; i < nx - pml - 2; ++i) {
+    for (int j = pml + 2; j + 1 < ny - pml - 2; ++j) {
+      const std::size_t here = index(i, j), above = index(i, j + 1);
+      if (c.eps_r[above] <= 1.0f && !c.pec[above]) continue;  // the ground surface: the direct wave
+      if (c.pec[here] && c.pec[above]) continue;
+      double r = 0.0;
+      if (c.pec[here]) {
+        r = -1.0;
+      } else if (!c.pec[above]) {
+        const double n1 = std::sqrt(c.eps_r[above]), n2 = std::sqrt(c.eps_r[here]);
+        r = (n1 - n2) / (n1 + n2);
+      }
+      if (std::fabs(r) < kMinReflection) continue;
+      SourceSpec src;
+      // On the interface; one node higher above metal, whose own edges carry no field.
+      src.position_m = {(i + 0.5) * d, (j + (c.pec[here] ? 2 : 1)) * d, 0.0};
+      src.waveform_id = "pulse";
+      src.amplitude = r;
+      s.sources.push_back(src);
+    }
+  }
+  if (s.sources.empty()) {  // nothing reflects: keep one silent source so that the model is valid
+    SourceSpec src;
+    src.position_m = full.spec.sources[0].position_m;
+    src.waveform_id = "pulse";
+    src.amplitude = 0.0;
+    s.sources.push_back(src);
+  }
+  const double y = full.spec.receivers[0].position_m.y();
+  for (int t = 0; t < full.traces; ++t) {
+    const double mid = full.u_offset_m + t * full.traceSpacing_m;
+    s.receivers.push_back({{mid, y, 0.0}, fmt::format("trace{}", t), {}, 0});
+  }
+  const float scale = static_cast<float>(kVelocityFactor * kVelocityFactor);
+  for (std::size_t k = 0; k < erm.cells.eps_r.size(); ++k) {
+    erm.cells.eps_r[k] *= scale;
+    erm.cells.sigma_S_per_m[k] *= scale;
+  }
+  return erm;
+}
+
 }  // namespace gprmap::sim

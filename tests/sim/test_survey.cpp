@@ -36,12 +36,23 @@ struct SimulatedLine {
   double pulse_delay_ns;
 };
 
-SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size_t line) {
+/// Background-removed envelope of a line: full mode (one FDTD run per trace) or fast mode (the
+/// exploding-reflector run with one receiver per trace).
+SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size_t line, bool fast = false) {
   SimulatedLine out;
   out.model = buildLineModel(scene, plan.lines[line], plan.antenna, plan.model);
-  const FdtdModel fdtd = FdtdModel::build(out.model.spec, out.model.traces, out.model.cells);
-  const io::GprMaxOutput result = toGprMaxOutput(fdtd, simulate(fdtd));
-  out.bscan = io::toRadargram(result, "line");
+  if (fast) {
+    const LineModel erm = explodingReflectorModel(out.model);
+    const FdtdModel fdtd = FdtdModel::build(erm.spec, 1, erm.cells);
+    const SimulationResult r = simulate(fdtd);
+    out.bscan = Radargram(static_cast<std::size_t>(fdtd.iterations()), r.records[0].size(), fdtd.dt_s());
+    for (std::size_t t = 0; t < r.records[0].size(); ++t) {
+      std::copy(r.records[0][t].ez.begin(), r.records[0][t].ez.end(), out.bscan.trace(t));
+    }
+  } else {
+    const FdtdModel fdtd = FdtdModel::build(out.model.spec, out.model.traces, out.model.cells);
+    out.bscan = io::toRadargram(toGprMaxOutput(fdtd, simulate(fdtd)), "line");
+  }
   proc::removeBackground(out.bscan);
   proc::envelope(out.bscan);
   out.pulse_delay_ns = Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
@@ -56,11 +67,11 @@ SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size
 constexpr double kTrack_ns = 0.75;
 constexpr int kFitHalfWidth = 6;  // traces each side of the labelled apex
 
-void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file) {
+void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bool fast = false) {
   const Scene scene = Scene::load(scene_file);
   const SurveyPlan plan = SurveyPlan::load(plan_file, scene);
   for (std::size_t l = 0; l < plan.lines.size(); ++l) {
-    const SimulatedLine line = simulateLine(scene, plan, l);
+    const SimulatedLine line = simulateLine(scene, plan, l, fast);
     ASSERT_FALSE(line.truth.empty());
     const double dt_ns = line.bscan.dt_s() * 1e9;
     for (const HyperbolaTruth& h : line.truth) {
@@ -84,7 +95,7 @@ void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file) {
       const Eigen::Vector3d p = ata.ldlt().solve(atb);
       const double vertex = -p(1) / (2.0 * p(0));
       const double vertex_time = p(2) - p(1) * p(1) / (4.0 * p(0));
-      std::cout << scene_file.filename().string() << " line " << l << " " << h.object_id << ": apex trace "
+      std::cout << (fast ? "[fast] " : "") << scene_file.filename().string() << " line " << l << " " << h.object_id << ": apex trace "
                 << h.apex_trace << " (data " << vertex << "), time " << h.apex_time_ns << " ns (data "
                 << vertex_time << ")\n";
       EXPECT_GT(p(0), 0.0) << h.object_id << ": the data's reflection does not curve like a hyperbola";
@@ -106,6 +117,15 @@ TEST(Survey, GroundTruthApexesMatchTheDataStreetCrossing) {
 TEST(Survey, GroundTruthApexesMatchTheDataStonesAndBoards) {
   expectApexesAgree(kExamples / "scenes" / "field_stones_boards.json",
                     kExamples / "surveys" / "field_stones_boards_line.json");
+}
+
+TEST(Survey, FastModeKeepsTheKinematics) {
+  // The exploding-reflector B-scan puts every hyperbola where the geometry says (the same bounds
+  // as the full mode), at a fraction of the cost.
+  expectApexesAgree(kExamples / "scenes" / "two_parallel_pipes.json",
+                    kExamples / "surveys" / "two_parallel_pipes_line.json", true);
+  expectApexesAgree(kExamples / "scenes" / "field_stones_boards.json",
+                    kExamples / "surveys" / "field_stones_boards_line.json", true);
 }
 
 TEST(Survey, FolderHoldsLinesTrajectoriesAndTruthAndIsReproducible) {

@@ -27,6 +27,7 @@ namespace {
 struct SimulateArgs {
   std::string model;
   std::string plan;
+  std::string mode = "full";
   std::string output;
   std::string png;
   int traces = 1;
@@ -44,6 +45,11 @@ void runSurvey(const SimulateArgs& a) {
   Progress progress("simulate", planned, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   sim::SurveySimulationOptions options;
   options.threads = a.options.threads;
+  if (a.mode == "fast") {
+    options.mode = sim::SurveySimulationOptions::Mode::kFast;
+  } else if (a.mode != "full") {
+    throw ConfigError(fmt::format("--mode must be full or fast, got '{}'", a.mode));
+  }
   const auto start = std::chrono::steady_clock::now();
   const std::size_t traces = sim::simulateSurvey(scene, plan, plan_json, a.output, options, &progress);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -87,6 +93,9 @@ void registerSimulate(CLI::App& app) {
       "into a survey folder");
   cmd->add_option("model", args->model, "gprMax input file (.in) or scene (.json)")->required();
   cmd->add_option("--plan", args->plan, "survey plan (JSON), for scenes");
+  cmd->add_option("--mode", args->mode,
+                  "scenes: full (one FDTD run per trace) or fast (exploding reflector, one run per line)")
+      ->capture_default_str();
   cmd->add_option("-o,--output", args->output, "output file (.out, HDF5), or folder for a survey")->required();
   cmd->add_option("-n,--traces", args->traces,
                   "number of model runs, as gprMax's -n: a B-scan with #src_steps/#rx_steps")

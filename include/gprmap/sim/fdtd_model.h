@@ -117,8 +117,12 @@ class FdtdModel {
   GridPoint sourceStep() const { return src_step_; }
   GridPoint receiverStep() const { return rx_step_; }
   /// Current-source term per iteration for source `s`: waveform(n dt - start) where the source is
-  /// on, else 0; float32 as in gprMax.
-  const std::vector<float>& sourceSignal(std::size_t s) const { return source_signal_[s]; }
+  /// on, else 0; float32 as in gprMax. Sources with the same waveform and timing share one signal.
+  const std::vector<float>& sourceSignal(std::size_t s) const {
+    return source_signal_[source_signal_index_[s]];
+  }
+  /// The source's amplitude (SourceSpec::amplitude).
+  double sourceAmplitude(std::size_t s) const { return source_amplitude_[s]; }
 
   /// Bytes of the shared tables (coefficients, materials); a solver adds its own fields.
   std::size_t sharedBytes() const;
@@ -135,6 +139,8 @@ class FdtdModel {
   std::vector<GridPoint> src_base_, rx_base_;
   GridPoint src_step_, rx_step_;
   std::vector<std::vector<float>> source_signal_;
+  std::vector<std::size_t> source_signal_index_;
+  std::vector<double> source_amplitude_;
 
   friend class FdtdModelBuilder;
 };

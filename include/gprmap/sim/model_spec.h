@@ -30,6 +30,7 @@ struct SourceSpec {
   std::string waveform_id;
   double start_s = 0.0;
   std::optional<double> stop_s;  ///< unset: until the end of the time window
+  double amplitude = 1.0;        ///< scale of the waveform (programmatic models; gprMax input: 1)
   int line = 0;                  ///< line in the input file, for messages
 };
 

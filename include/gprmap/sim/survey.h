@@ -45,7 +45,11 @@ struct SurveyPlan {
 };
 
 struct SurveySimulationOptions {
-  int threads = 0;  ///< per line, the traces run in parallel
+  /// kFull: one 2D FDTD run per trace. kFast: the exploding-reflector model, one run per line
+  /// (explodingReflectorModel; its departure from kFull is measured in BENCHMARKS.md).
+  enum class Mode { kFull, kFast };
+  Mode mode = Mode::kFull;
+  int threads = 0;  ///< full mode: the traces of a line run in parallel
 };
 
 /// Simulates every line of `plan` and writes the survey folder (created if missing; an existing

@@ -72,4 +72,15 @@ struct LineModel {
 LineModel buildLineModel(const Scene& scene, const LineSpec& line, const AntennaSpec& antenna,
                          const LineModelOptions& options);
 
+/// Fast mode: the exploding-reflector model of a line, one FDTD run for all traces. Every
+/// interface below the ground surface (object surfaces, layer boundaries, the soil's
+/// heterogeneity) becomes a line source firing the Ricker pulse at time zero with the
+/// normal-incidence reflection coefficient (n_above - n_here) / (n_above + n_here) as amplitude
+/// (-1 for metal), in a medium of half the velocity (eps_r and sigma times 4, which keeps the
+/// two-way attenuation); one receiver per trace at the Tx-Rx midpoint records the zero-offset
+/// section. No direct wave, no multiples, no antenna offset, amplitudes only relative: a
+/// kinematically right and much cheaper B-scan. `full` is the line's per-trace model (for the
+/// geometry); the result has one trace and `traces` receivers.
+LineModel explodingReflectorModel(const LineModel& full);
+
 }  // namespace gprmap::sim
