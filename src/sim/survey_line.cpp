@@ -125,7 +125,10 @@ LineModel buildLineModel(const Scene& scene, const LineSpec& line, const Antenna
   s.time_window_s = options.time_window_s;
   s.waveforms.push_back({"pulse", WaveformType::kRicker, 1.0, antenna.frequency_hz});
   const double y_antenna = lm.y_ground_m + lm.antenna_z_m;
-  s.sources.push_back({{lm.u_offset_m - 0.5 * antenna.offset_m, y_antenna, 0.0}, "pulse", 0.0, std::nullopt, 0});
+  SourceSpec tx;
+  tx.position_m = {lm.u_offset_m - 0.5 * antenna.offset_m, y_antenna, 0.0};
+  tx.waveform_id = "pulse";
+  s.sources.push_back(tx);
   s.receivers.push_back({{lm.u_offset_m + 0.5 * antenna.offset_m, y_antenna, 0.0}, "", {}, 0});
   s.src_steps_m = {line.trace_spacing_m, 0.0, 0.0};
   s.rx_steps_m = {line.trace_spacing_m, 0.0, 0.0};
