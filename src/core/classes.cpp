@@ -1,8 +1,8 @@
 #include "gprmap/core/classes.h"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "gprmap/core/error.h"
@@ -15,8 +15,10 @@ const std::vector<ClassInfo>& classList() {
     const nlohmann::json& doc = embeddedSchema("classes.json");
     validateJson(doc, embeddedSchema("classes.schema.json"), "schemas/classes.json");
     std::vector<ClassInfo> out;
-    for (const auto& c : doc.at("classes")) out.push_back({c.at("id"), c.at("name"), c.at("description")});
-    std::sort(out.begin(), out.end(), [](const ClassInfo& a, const ClassInfo& b) { return a.id < b.id; });
+    for (const auto& c : doc.at("classes"))
+      out.push_back({c.at("id"), c.at("name"), c.at("description")});
+    std::sort(out.begin(), out.end(),
+              [](const ClassInfo& a, const ClassInfo& b) { return a.id < b.id; });
     return out;
   }();
   return list;

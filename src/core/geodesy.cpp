@@ -1,22 +1,21 @@
 #include "gprmap/core/geodesy.h"
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace gprmap {
 namespace {
 
-constexpr double kA = 6378137.0;                 // WGS84 semi-major axis [m]
-constexpr double kF = 1.0 / 298.257223563;       // flattening
-constexpr double kE2 = kF * (2.0 - kF);          // first eccentricity squared
+constexpr double kA = 6378137.0;            // WGS84 semi-major axis [m]
+constexpr double kF = 1.0 / 298.257223563;  // flattening
+constexpr double kE2 = kF * (2.0 - kF);     // first eccentricity squared
 constexpr double kB = kA * (1.0 - kF);
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 Eigen::Matrix3d ecefToEnuRotation(const Geodetic& o) {
   const double lat = o.latitude_deg * kDeg, lon = o.longitude_deg * kDeg;
   Eigen::Matrix3d r;
-  r << -std::sin(lon), std::cos(lon), 0.0,  //
+  r << -std::sin(lon), std::cos(lon), 0.0,                                            //
       -std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat),  //
       std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat);
   return r;
@@ -27,7 +26,8 @@ Eigen::Matrix3d ecefToEnuRotation(const Geodetic& o) {
 Eigen::Vector3d geodeticToEcef(const Geodetic& g) {
   const double lat = g.latitude_deg * kDeg, lon = g.longitude_deg * kDeg;
   const double n = kA / std::sqrt(1.0 - kE2 * std::sin(lat) * std::sin(lat));
-  return {(n + g.height_m) * std::cos(lat) * std::cos(lon), (n + g.height_m) * std::cos(lat) * std::sin(lon),
+  return {(n + g.height_m) * std::cos(lat) * std::cos(lon),
+          (n + g.height_m) * std::cos(lat) * std::sin(lon),
           (n * (1.0 - kE2) + g.height_m) * std::sin(lat)};
 }
 
@@ -39,7 +39,8 @@ Geodetic ecefToGeodetic(const Eigen::Vector3d& p) {
   double lat = 0.0;
   const double ep2 = (kA * kA - kB * kB) / (kB * kB);
   for (int k = 0; k < 5; ++k) {
-    lat = std::atan2(p.z() + ep2 * kB * std::pow(std::sin(beta), 3), r - kE2 * kA * std::pow(std::cos(beta), 3));
+    lat = std::atan2(p.z() + ep2 * kB * std::pow(std::sin(beta), 3),
+                     r - kE2 * kA * std::pow(std::cos(beta), 3));
     beta = std::atan2((1.0 - kF) * std::sin(lat), std::cos(lat));
   }
   const double n = kA / std::sqrt(1.0 - kE2 * std::sin(lat) * std::sin(lat));

@@ -4,11 +4,11 @@
 // 2 u16 rh_data, 4 u16 rh_nsamp, 6 u16 rh_bits, 10 f32 rhf_sps (scans/s), 14 f32 rhf_spm
 // (scans/m), 26 f32 rhf_range (ns), 52 u16 rh_nchan, 54 f32 rhf_epsr, 98 char[14] rh_antname,
 // 113 u8 version (& 7) and system code (>> 3).
-// Data start: 1024 * rh_data when 0 < rh_data < 1024, else 1024 * rh_nchan. Scans follow one another,
-// each holding channel 0's samples, then channel 1's, ...; 8- and 16-bit samples are unsigned
-// (centred here by subtracting 2^(bits-1)), 32-bit ones signed. The first two samples of each
-// scan hold GSSI's scan number and user marks, not radar data (readgssi, RGPR and ImpDAR agree);
-// they are replaced by the third sample, as ImpDAR does, so that they cannot pass for the
+// Data start: 1024 * rh_data when 0 < rh_data < 1024, else 1024 * rh_nchan. Scans follow one
+// another, each holding channel 0's samples, then channel 1's, ...; 8- and 16-bit samples are
+// unsigned (centred here by subtracting 2^(bits-1)), 32-bit ones signed. The first two samples of
+// each scan hold GSSI's scan number and user marks, not radar data (readgssi, RGPR and ImpDAR
+// agree); they are replaced by the third sample, as ImpDAR does, so that they cannot pass for the
 // direct wave. Nothing else is changed.
 // dt = rhf_range / rh_nsamp. rh_zero is not used for time zero: sources disagree on its meaning.
 // DZG: NMEA with a "$GSSIS,<scan>,..." line before each $GPGGA; fixes are interpolated per trace.

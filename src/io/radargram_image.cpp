@@ -142,9 +142,11 @@ void writeRadargramPng(const Radargram& rg, const std::filesystem::path& path,
       const double t_span = (rg.samples() - 1) * rg.dt_s();
       const double x_span = std::max(1.0, static_cast<double>(rg.traces() - 1));
       for (const ImageMarker& m : options.markers) {
-        const cv::Point p(left + static_cast<int>(std::lround(m.trace / x_span * (w - 1))),
-                          top + static_cast<int>(std::lround((m.time_s - t_first) / t_span * (h - 1))));
-        if (p.x < left || p.x >= left + w || p.y < top || p.y >= top + h) continue;  // off the section
+        const cv::Point p(
+            left + static_cast<int>(std::lround(m.trace / x_span * (w - 1))),
+            top + static_cast<int>(std::lround((m.time_s - t_first) / t_span * (h - 1))));
+        if (p.x < left || p.x >= left + w || p.y < top || p.y >= top + h)
+          continue;  // off the section
         switch (m.kind) {
           case ImageMarker::Kind::kCurve:
             cv::circle(picture, p, 1, cv::Scalar(0, 200, 255), cv::FILLED);

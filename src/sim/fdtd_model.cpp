@@ -437,7 +437,8 @@ class FdtdModelBuilder {
     m_.ez_cb_.assign(n, 0.0f);
     for (int i = 1; i < nx; ++i) {
       for (int j = 1; j < ny; ++j) {
-        const std::size_t around[4] = {cell(i, j), cell(i - 1, j), cell(i - 1, j - 1), cell(i, j - 1)};
+        const std::size_t around[4] = {cell(i, j), cell(i - 1, j), cell(i - 1, j - 1),
+                                       cell(i, j - 1)};
         bool pec = false;
         double eps = 0.0, sigma = 0.0;
         for (std::size_t k : around) {
@@ -445,7 +446,8 @@ class FdtdModelBuilder {
           eps += 0.25 * c.eps_r[k];
           sigma += 0.25 * c.sigma_S_per_m[k];
         }
-        std::tie(m_.ez_ca_[node(i, j)], m_.ez_cb_[node(i, j)]) = electricCoefficients(eps, sigma, pec);
+        std::tie(m_.ez_ca_[node(i, j)], m_.ez_cb_[node(i, j)]) =
+            electricCoefficients(eps, sigma, pec);
       }
     }
     const double mu0 = units::kMu0_H_per_m, dt = m_.dt_;
@@ -503,7 +505,8 @@ FdtdModel FdtdModel::build(const ModelSpec& spec, int traces) {
 
 FdtdModel FdtdModel::build(const ModelSpec& spec, int traces, const CellGrid& cells) {
   if (!spec.geometry.empty()) {
-    throw ConfigError(fmt::format("{}: a model given cell by cell has no geometry commands", spec.source_path));
+    throw ConfigError(
+        fmt::format("{}: a model given cell by cell has no geometry commands", spec.source_path));
   }
   return FdtdModelBuilder(spec, traces, &cells).build();
 }

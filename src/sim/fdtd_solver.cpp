@@ -183,7 +183,8 @@ std::vector<ReceiverRecord> FdtdSolver::run(int trace, const CancellationToken* 
   for (std::size_t k = 0; k < nsrc; ++k) {
     const GridPoint p = model_.sourceNode(k, trace);
     src_index[k] = static_cast<std::size_t>(p.i) * model_.stride() + p.j;
-    src_scale[k] = static_cast<float>(model_.ezCb()[src_index[k]] / cell_area * model_.sourceAmplitude(k));
+    src_scale[k] =
+        static_cast<float>(model_.ezCb()[src_index[k]] / cell_area * model_.sourceAmplitude(k));
   }
   int reported = 0;  // iterations already reported to `progress`
   for (int n = 0; n < iterations; ++n) {

@@ -39,7 +39,8 @@ struct PathTime {
 
 }  // namespace
 
-std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& lm, double window_ns) {
+std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& lm,
+                                            double window_ns) {
   std::vector<HyperbolaTruth> out;
   const double c = units::kSpeedOfLight_m_per_s;
   const double d = lm.cell_m;
@@ -54,7 +55,8 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     const std::vector<Cell> cells = boundary(lm, k);
     if (cells.empty()) continue;
     // The soil's slowness averaged over the column above the object's top.
-    const Cell top = *std::max_element(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) { return a.y < b.y; });
+    const Cell top = *std::max_element(cells.begin(), cells.end(),
+                                       [](const Cell& a, const Cell& b) { return a.y < b.y; });
     const int ci = static_cast<int>(top.x / d);
     double slowness = 0.0, sigma = 0.0;
     int count = 0;
@@ -76,14 +78,16 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     std::vector<PathTime> per_trace(static_cast<std::size_t>(lm.traces));
     for (int t = 0; t < lm.traces; ++t) {
       const double xa = (tx0 + t * step) * d, xb = (rx0 + t * step) * d;
-      const double y_ground = lm.y_ground_m + scene.groundHeight_m(lm.scenePoint(0.5 * (xa + xb), 0).x(),
-                                                                   lm.scenePoint(0.5 * (xa + xb), 0).y());
+      const double y_ground =
+          lm.y_ground_m + scene.groundHeight_m(lm.scenePoint(0.5 * (xa + xb), 0).x(),
+                                               lm.scenePoint(0.5 * (xa + xb), 0).y());
       PathTime best;
       for (const Cell& p : cells) {
         double time = 0.0, soil = 0.0, total = 0.0;
         for (const double xant : {xa, xb}) {
           const double len = std::hypot(p.x - xant, p.y - y_antenna);
-          const double air_fraction = std::clamp((y_antenna - y_ground) / std::max(1e-9, y_antenna - p.y), 0.0, 1.0);
+          const double air_fraction =
+              std::clamp((y_antenna - y_ground) / std::max(1e-9, y_antenna - p.y), 0.0, 1.0);
           time += len * air_fraction / c + len * (1.0 - air_fraction) / v;
           soil += len * (1.0 - air_fraction);
           total += len;
@@ -92,8 +96,9 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
       }
       per_trace[static_cast<std::size_t>(t)] = best;
     }
-    const auto apex_it = std::min_element(per_trace.begin(), per_trace.end(),
-                                          [](const PathTime& a, const PathTime& b) { return a.time_s < b.time_s; });
+    const auto apex_it =
+        std::min_element(per_trace.begin(), per_trace.end(),
+                         [](const PathTime& a, const PathTime& b) { return a.time_s < b.time_s; });
     const int apex = static_cast<int>(apex_it - per_trace.begin());
     if (apex_it->time_s * 1e9 > window_ns) continue;  // the reflection never enters the window
     HyperbolaTruth h;
@@ -104,12 +109,15 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     h.apex_time_ns = apex_it->time_s * 1e9;
     h.apex_trace = apex;
     if (apex > 0 && apex + 1 < lm.traces) {  // parabola through the minimum and its neighbours
-      const double a = per_trace[apex - 1].time_s, b = per_trace[apex].time_s, e = per_trace[apex + 1].time_s;
+      const double a = per_trace[apex - 1].time_s, b = per_trace[apex].time_s,
+                   e = per_trace[apex + 1].time_s;
       const double denom = a - 2 * b + e;
       if (denom > 0) h.apex_trace = apex + 0.5 * (a - e) / denom;
     }
     h.apex_point_m = lm.scenePoint(apex_it->point.x, apex_it->point.y);
-    auto amplitude = [&](const PathTime& p) { return std::exp(-alpha * p.soil_path_m) / std::sqrt(p.total_path_m); };
+    auto amplitude = [&](const PathTime& p) {
+      return std::exp(-alpha * p.soil_path_m) / std::sqrt(p.total_path_m);
+    };
     const double a_apex = amplitude(*apex_it);
     auto visible = [&](int t) {
       const PathTime& p = per_trace[static_cast<std::size_t>(t)];
@@ -135,22 +143,28 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
 nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth) {
   nlohmann::json list = nlohmann::json::array();
   for (const HyperbolaTruth& h : truth) {
-    list.push_back({{"object", h.object_id},
-                    {"class", className(h.class_id)},
-                    {"apex", {{"trace", h.apex_trace}, {"time_ns", h.apex_time_ns}}},
-                    {"left", {{"trace", h.left_trace}, {"time_ns", h.left_time_ns}}},
-                    {"right", {{"trace", h.right_trace}, {"time_ns", h.right_time_ns}}},
-                    {"box", {{"trace_min", h.box_trace_min}, {"trace_max", h.box_trace_max},
-                             {"time_min_ns", h.box_time_min_ns}, {"time_max_ns", h.box_time_max_ns}}},
-                    {"curve", [&] {
-                       nlohmann::json c = nlohmann::json::array();
-                       for (int t = static_cast<int>(h.left_trace); t <= static_cast<int>(h.right_trace); ++t) {
-                         c.push_back({t, h.curve_time_ns[static_cast<std::size_t>(t)]});
-                       }
-                       return c;
-                     }()},
-                    {"velocity_m_per_ns", h.velocity_m_per_ns},
-                    {"apex_point_m", {h.apex_point_m.x(), h.apex_point_m.y(), h.apex_point_m.z()}}});
+    list.push_back(
+        {{"object", h.object_id},
+         {"class", className(h.class_id)},
+         {"apex", {{"trace", h.apex_trace}, {"time_ns", h.apex_time_ns}}},
+         {"left", {{"trace", h.left_trace}, {"time_ns", h.left_time_ns}}},
+         {"right", {{"trace", h.right_trace}, {"time_ns", h.right_time_ns}}},
+         {"box",
+          {{"trace_min", h.box_trace_min},
+           {"trace_max", h.box_trace_max},
+           {"time_min_ns", h.box_time_min_ns},
+           {"time_max_ns", h.box_time_max_ns}}},
+         {"curve",
+          [&] {
+            nlohmann::json c = nlohmann::json::array();
+            for (int t = static_cast<int>(h.left_trace); t <= static_cast<int>(h.right_trace);
+                 ++t) {
+              c.push_back({t, h.curve_time_ns[static_cast<std::size_t>(t)]});
+            }
+            return c;
+          }()},
+         {"velocity_m_per_ns", h.velocity_m_per_ns},
+         {"apex_point_m", {h.apex_point_m.x(), h.apex_point_m.y(), h.apex_point_m.z()}}});
   }
   return list;
 }

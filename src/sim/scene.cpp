@@ -1,10 +1,10 @@
 #include "gprmap/sim/scene.h"
 
-#include <algorithm>
-#include <cmath>
+#include <fmt/format.h>
 
 #include <Eigen/Geometry>
-#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
@@ -21,7 +21,9 @@ using nlohmann::json;
 constexpr int kSoilModes = 96;     // random Fourier modes of a fractal soil field
 constexpr int kSurfaceModes = 48;  // of a rough ground surface
 
-Eigen::Vector3d vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Eigen::Vector3d vec3(const json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
 json toJsonVec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 Eigen::Matrix3d boxRotation(const SceneObject& o) {
@@ -33,7 +35,8 @@ Eigen::Matrix3d boxRotation(const SceneObject& o) {
 }
 
 /// True when p lies in the cylinder of radius r around the segment [a, b], flat ends.
-bool inCylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+bool inCylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                double r) {
   const Eigen::Vector3d ab = b - a;
   const double t = (p - a).dot(ab) / ab.squaredNorm();
   return t >= 0.0 && t <= 1.0 && (p - (a + t * ab)).norm() <= r;
@@ -41,8 +44,10 @@ bool inCylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen:
 
 bool insideShape(const SceneObject& o, const Eigen::Vector3d& p, double shrink) {
   switch (o.shape) {
-    case SceneObject::Shape::kSphere: return (p - o.centre_m).norm() <= o.radius_m - shrink;
-    case SceneObject::Shape::kCylinder: return inCylinder(p, o.p1_m, o.p2_m, o.radius_m - shrink);
+    case SceneObject::Shape::kSphere:
+      return (p - o.centre_m).norm() <= o.radius_m - shrink;
+    case SceneObject::Shape::kCylinder:
+      return inCylinder(p, o.p1_m, o.p2_m, o.radius_m - shrink);
     case SceneObject::Shape::kBox: {
       const Eigen::Vector3d local = boxRotation(o).transpose() * (p - o.centre_m);
       return (local.cwiseAbs().array() <= (0.5 * o.size_m.array() - shrink)).all();
@@ -67,7 +72,8 @@ Soil soilFromJson(const json& j, const std::string& where) {
     throw ConfigError(fmt::format("{}: give a preset or both eps_r and sigma_S_per_m", where));
   }
   if (j.contains("eps_r") && j.contains("preset")) s.medium.eps_r = j.at("eps_r");
-  if (j.contains("sigma_S_per_m") && j.contains("preset")) s.medium.sigma_S_per_m = j.at("sigma_S_per_m");
+  if (j.contains("sigma_S_per_m") && j.contains("preset"))
+    s.medium.sigma_S_per_m = j.at("sigma_S_per_m");
   if (j.contains("heterogeneity")) {
     const json& h = j.at("heterogeneity");
     Heterogeneity het;
@@ -78,7 +84,8 @@ Soil soilFromJson(const json& j, const std::string& where) {
     het.max_wavelength_m = h.value("max_wavelength_m", het.max_wavelength_m);
     het.seed = h.value("seed", het.seed);
     if (!(het.max_wavelength_m > het.min_wavelength_m)) {
-      throw ConfigError(fmt::format("{}/heterogeneity: max_wavelength_m must exceed min_wavelength_m", where));
+      throw ConfigError(
+          fmt::format("{}/heterogeneity: max_wavelength_m must exceed min_wavelength_m", where));
     }
     s.heterogeneity = het;
   }
@@ -95,9 +102,11 @@ json soilToJson(const Soil& s) {
   }
   if (s.heterogeneity) {
     const Heterogeneity& h = *s.heterogeneity;
-    j["heterogeneity"] = {{"eps_r_std", h.eps_r_std},           {"sigma_std", h.sigma_std},
+    j["heterogeneity"] = {{"eps_r_std", h.eps_r_std},
+                          {"sigma_std", h.sigma_std},
                           {"spectral_exponent", h.spectral_exponent},
-                          {"min_wavelength_m", h.min_wavelength_m}, {"max_wavelength_m", h.max_wavelength_m},
+                          {"min_wavelength_m", h.min_wavelength_m},
+                          {"max_wavelength_m", h.max_wavelength_m},
                           {"seed", h.seed}};
   }
   return j;
@@ -111,16 +120,19 @@ Medium objectMaterial(const std::string& name) {
     Medium medium;
   };
   static const Named kMaterials[] = {
-      {"pec", {1.0, 0.0, true}},       {"steel", {1.0, 0.0, true}},   {"iron", {1.0, 0.0, true}},
-      {"pvc", {3.0, 0.0, false}},      {"concrete", {6.5, 0.01, false}}, {"wood", {2.0, 0.0005, false}},
-      {"stone", {6.0, 0.001, false}},  {"water", {80.0, 0.05, false}}, {"air", {1.0, 0.0, false}},
+      {"pec", {1.0, 0.0, true}},        {"steel", {1.0, 0.0, true}},
+      {"iron", {1.0, 0.0, true}},       {"pvc", {3.0, 0.0, false}},
+      {"concrete", {6.5, 0.01, false}}, {"wood", {2.0, 0.0005, false}},
+      {"stone", {6.0, 0.001, false}},   {"water", {80.0, 0.05, false}},
+      {"air", {1.0, 0.0, false}},
   };
   std::string known;
   for (const Named& m : kMaterials) {
     if (name == m.name) return m.medium;
     known += (known.empty() ? "" : ", ") + std::string(m.name);
   }
-  throw ConfigError(fmt::format("unknown material '{}' (known: {}, or give eps_r and sigma_S_per_m)", name, known));
+  throw ConfigError(fmt::format(
+      "unknown material '{}' (known: {}, or give eps_r and sigma_S_per_m)", name, known));
 }
 
 bool SceneObject::contains(const Eigen::Vector3d& p) const { return insideShape(*this, p, 0.0); }
@@ -131,10 +143,12 @@ bool SceneObject::inInterior(const Eigen::Vector3d& p) const {
 
 std::pair<Eigen::Vector3d, Eigen::Vector3d> SceneObject::bounds() const {
   switch (shape) {
-    case Shape::kSphere: return {centre_m.array() - radius_m, centre_m.array() + radius_m};
+    case Shape::kSphere:
+      return {centre_m.array() - radius_m, centre_m.array() + radius_m};
     case Shape::kCylinder: {  // the end discs reach r sqrt(1 - a_i^2) along axis i
       const Eigen::Vector3d a = (p2_m - p1_m).normalized();
-      const Eigen::Vector3d reach = radius_m * (Eigen::Vector3d::Ones() - a.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+      const Eigen::Vector3d reach =
+          radius_m * (Eigen::Vector3d::Ones() - a.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
       return {p1_m.cwiseMin(p2_m) - reach, p1_m.cwiseMax(p2_m) + reach};
     }
     case Shape::kBox: {
@@ -157,7 +171,8 @@ Scene::Field Scene::makeField(const Heterogeneity& h) {
   // to unit variance.
   Rng rng(h.seed);
   Field f;
-  const double k_lo = 2.0 * units::kPi / h.max_wavelength_m, k_hi = 2.0 * units::kPi / h.min_wavelength_m;
+  const double k_lo = 2.0 * units::kPi / h.max_wavelength_m,
+               k_hi = 2.0 * units::kPi / h.min_wavelength_m;
   double variance = 0.0;
   for (int i = 0; i < kSoilModes; ++i) {
     const double k = k_lo * std::pow(k_hi / k_lo, rng.uniform());
@@ -181,16 +196,19 @@ Scene::Field Scene::makeSurface(const Ground& g) {
   for (int i = 0; i < kSurfaceModes; ++i) {
     const Eigen::Vector3d k(rng.normal() * std::sqrt(2.0) / g.correlation_length_m,
                             rng.normal() * std::sqrt(2.0) / g.correlation_length_m, 0.0);
-    f.modes.push_back({k, g.rms_height_m * std::sqrt(2.0 / kSurfaceModes), rng.uniform(0.0, 2.0 * units::kPi)});
+    f.modes.push_back(
+        {k, g.rms_height_m * std::sqrt(2.0 / kSurfaceModes), rng.uniform(0.0, 2.0 * units::kPi)});
   }
   return f;
 }
 
 void Scene::prepare() {
-  std::sort(layers.begin(), layers.end(), [](const SoilLayer& a, const SoilLayer& b) { return a.top_depth_m < b.top_depth_m; });
+  std::sort(layers.begin(), layers.end(),
+            [](const SoilLayer& a, const SoilLayer& b) { return a.top_depth_m < b.top_depth_m; });
   soil_fields_.clear();
   soil_fields_.push_back(soil.heterogeneity ? makeField(*soil.heterogeneity) : Field{});
-  for (const SoilLayer& l : layers) soil_fields_.push_back(l.soil.heterogeneity ? makeField(*l.soil.heterogeneity) : Field{});
+  for (const SoilLayer& l : layers)
+    soil_fields_.push_back(l.soil.heterogeneity ? makeField(*l.soil.heterogeneity) : Field{});
   surface_ = makeSurface(ground);
 }
 
@@ -238,10 +256,11 @@ void Scene::validate(const std::string& what) const {
     const std::string where = fmt::format("{}: /objects/{}", what, i);
     const auto [a, b] = o.bounds();
     if ((a.array() < lo.array() - 1e-9).any() || (b.array() > hi.array() + 1e-9).any()) {
-      throw ConfigError(fmt::format("{}: object '{}' reaches ({:.3g}, {:.3g}, {:.3g}) to ({:.3g}, {:.3g}, "
-                                    "{:.3g}) m, outside the scene's extent (0..{:g}, 0..{:g}, -{:g}..0)",
-                                    where, o.id, a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), extent_m.x(),
-                                    extent_m.y(), extent_m.z()));
+      throw ConfigError(
+          fmt::format("{}: object '{}' reaches ({:.3g}, {:.3g}, {:.3g}) to ({:.3g}, {:.3g}, "
+                      "{:.3g}) m, outside the scene's extent (0..{:g}, 0..{:g}, -{:g}..0)",
+                      where, o.id, a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), extent_m.x(),
+                      extent_m.y(), extent_m.z()));
     }
     if (o.shape == SceneObject::Shape::kCylinder && (o.p2_m - o.p1_m).norm() < 1e-9) {
       throw ConfigError(fmt::format("{}/p2_m: the cylinder's axis has zero length", where));
@@ -250,16 +269,19 @@ void Scene::validate(const std::string& what) const {
       throw ConfigError(fmt::format("{}/size_m: box sizes must be > 0", where));
     }
     if (o.wall_m) {
-      const double limit = o.shape == SceneObject::Shape::kBox ? 0.5 * o.size_m.minCoeff() : o.radius_m;
+      const double limit =
+          o.shape == SceneObject::Shape::kBox ? 0.5 * o.size_m.minCoeff() : o.radius_m;
       if (*o.wall_m >= limit) {
-        throw ConfigError(fmt::format("{}/hollow/wall_m: a wall of {} m leaves no interior", where, *o.wall_m));
+        throw ConfigError(
+            fmt::format("{}/hollow/wall_m: a wall of {} m leaves no interior", where, *o.wall_m));
       }
     }
   }
   for (std::size_t l = 0; l < layers.size(); ++l) {
     if (layers[l].top_depth_m >= extent_m.z()) {
-      throw ConfigError(fmt::format("{}: /layers/{}/top_depth_m: {} m is below the scene's depth of {} m", what, l,
-                                    layers[l].top_depth_m, extent_m.z()));
+      throw ConfigError(
+          fmt::format("{}: /layers/{}/top_depth_m: {} m is below the scene's depth of {} m", what,
+                      l, layers[l].top_depth_m, extent_m.z()));
     }
   }
 }
@@ -269,7 +291,8 @@ Scene Scene::fromJson(const json& doc, const std::string& what) {
   Scene s;
   s.name = doc.value("name", "");
   const json& e = doc.at("extent");
-  s.extent_m = Eigen::Vector3d(e.at("x_m").get<double>(), e.at("y_m").get<double>(), e.at("depth_m").get<double>());
+  s.extent_m = Eigen::Vector3d(e.at("x_m").get<double>(), e.at("y_m").get<double>(),
+                               e.at("depth_m").get<double>());
   if (doc.contains("ground")) {
     const json& g = doc.at("ground");
     s.ground.rough = g.at("type") == "rough";
@@ -308,8 +331,8 @@ Scene Scene::fromJson(const json& doc, const std::string& what) {
         throw ConfigError(fmt::format("{}/material: {}", where, err.what()));
       }
     } else {
-      o.material = {j.at("material").at("eps_r").get<double>(), j.at("material").at("sigma_S_per_m").get<double>(),
-                    false};
+      o.material = {j.at("material").at("eps_r").get<double>(),
+                    j.at("material").at("sigma_S_per_m").get<double>(), false};
     }
     if (j.contains("centre_m")) o.centre_m = vec3(j.at("centre_m"));
     if (j.contains("size_m")) o.size_m = vec3(j.at("size_m"));
@@ -334,18 +357,22 @@ json Scene::toJson() const {
   json doc;
   if (!name.empty()) doc["name"] = name;
   doc["extent"] = {{"x_m", extent_m.x()}, {"y_m", extent_m.y()}, {"depth_m", extent_m.z()}};
-  doc["ground"] = ground.rough ? json{{"type", "rough"}, {"rms_height_m", ground.rms_height_m},
-                                      {"correlation_length_m", ground.correlation_length_m}, {"seed", ground.seed}}
+  doc["ground"] = ground.rough ? json{{"type", "rough"},
+                                      {"rms_height_m", ground.rms_height_m},
+                                      {"correlation_length_m", ground.correlation_length_m},
+                                      {"seed", ground.seed}}
                                : json{{"type", "flat"}};
   doc["soil"] = soilToJson(soil);
   if (!layers.empty()) {
     doc["layers"] = json::array();
-    for (const SoilLayer& l : layers) doc["layers"].push_back({{"top_depth_m", l.top_depth_m}, {"soil", soilToJson(l.soil)}});
+    for (const SoilLayer& l : layers)
+      doc["layers"].push_back({{"top_depth_m", l.top_depth_m}, {"soil", soilToJson(l.soil)}});
   }
   doc["objects"] = json::array();
   for (const SceneObject& o : objects) {
     json j = {{"id", o.id}, {"class", className(o.class_id)}};
-    j["material"] = o.material_name.empty() ? json{{"eps_r", o.material.eps_r}, {"sigma_S_per_m", o.material.sigma_S_per_m}}
+    j["material"] = o.material_name.empty() ? json{{"eps_r", o.material.eps_r},
+                                                   {"sigma_S_per_m", o.material.sigma_S_per_m}}
                                             : json(o.material_name);
     switch (o.shape) {
       case SceneObject::Shape::kSphere:
@@ -378,6 +405,8 @@ Scene Scene::load(const std::filesystem::path& path) {
   return fromJson(readValidatedJson(path.string(), "scene.schema.json"), path.string());
 }
 
-void Scene::save(const std::filesystem::path& path) const { writeFileAtomically(path, toJson().dump(2) + "\n"); }
+void Scene::save(const std::filesystem::path& path) const {
+  writeFileAtomically(path, toJson().dump(2) + "\n");
+}
 
 }  // namespace gprmap::sim

@@ -1,9 +1,9 @@
 // Random scenes for training and tests: reproducible from the seed alone (gprmap::Rng).
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
@@ -39,8 +39,9 @@ Soil randomSoil(Rng& rng, const std::string& preset_name) {
 
 /// A horizontal-ish segment through (cx, cy) at height z with direction `yaw`, clipped to the
 /// extent inset by `inset`.
-std::pair<Eigen::Vector3d, Eigen::Vector3d> crossingSegment(const Eigen::Vector3d& extent, double cx, double cy,
-                                                            double z, double yaw, double inset) {
+std::pair<Eigen::Vector3d, Eigen::Vector3d> crossingSegment(const Eigen::Vector3d& extent,
+                                                            double cx, double cy, double z,
+                                                            double yaw, double inset) {
   const Eigen::Vector2d d(std::cos(yaw), std::sin(yaw));
   double t_lo = -1e9, t_hi = 1e9;
   for (int a = 0; a < 2; ++a) {
@@ -64,7 +65,8 @@ SceneObject randomObject(Rng& rng, const Eigen::Vector3d& extent, int index) {
     o.shape = SceneObject::Shape::kCylinder;
     o.radius_m = rng.uniform(0.03, 0.15);
     const double z = -rng.uniform(0.3 + o.radius_m, std::max(0.35 + o.radius_m, 0.7 * depth));
-    std::tie(o.p1_m, o.p2_m) = crossingSegment(extent, cx, cy, z, rng.uniform(0.0, units::kPi), o.radius_m + 0.01);
+    std::tie(o.p1_m, o.p2_m) =
+        crossingSegment(extent, cx, cy, z, rng.uniform(0.0, units::kPi), o.radius_m + 0.01);
     const int kind = rng.integer(0, 3);
     o.material_name = kind == 0 ? "steel" : kind == 3 ? "concrete" : "pvc";
     if (kind != 0) {
@@ -76,13 +78,16 @@ SceneObject randomObject(Rng& rng, const Eigen::Vector3d& extent, int index) {
     o.shape = SceneObject::Shape::kCylinder;
     o.radius_m = rng.uniform(0.006, 0.02);
     const double z = -rng.uniform(0.2, std::max(0.25, 0.5 * depth));
-    std::tie(o.p1_m, o.p2_m) = crossingSegment(extent, cx, cy, z, rng.uniform(0.0, units::kPi), o.radius_m + 0.01);
+    std::tie(o.p1_m, o.p2_m) =
+        crossingSegment(extent, cx, cy, z, rng.uniform(0.0, units::kPi), o.radius_m + 0.01);
     o.material_name = "steel";
   } else if (u < 0.7) {  // stone
     o.class_id = classId("stone");
     o.shape = SceneObject::Shape::kSphere;
     o.radius_m = rng.uniform(0.03, 0.15);
-    o.centre_m = {cx, cy, -rng.uniform(0.15 + o.radius_m, std::max(0.2 + o.radius_m, depth - o.radius_m - 0.1))};
+    o.centre_m = {
+        cx, cy,
+        -rng.uniform(0.15 + o.radius_m, std::max(0.2 + o.radius_m, depth - o.radius_m - 0.1))};
     o.material_name = "stone";
   } else if (u < 0.85) {  // board
     o.class_id = classId("board");
@@ -96,7 +101,9 @@ SceneObject randomObject(Rng& rng, const Eigen::Vector3d& extent, int index) {
     o.class_id = classId("void");
     o.shape = SceneObject::Shape::kSphere;
     o.radius_m = rng.uniform(0.05, 0.2);
-    o.centre_m = {cx, cy, -rng.uniform(0.2 + o.radius_m, std::max(0.25 + o.radius_m, depth - o.radius_m - 0.1))};
+    o.centre_m = {
+        cx, cy,
+        -rng.uniform(0.2 + o.radius_m, std::max(0.25 + o.radius_m, depth - o.radius_m - 0.1))};
     o.material_name = rng.uniform() < 0.7 ? "air" : "water";
   }
   o.material = objectMaterial(o.material_name);
@@ -108,7 +115,9 @@ bool separated(const SceneObject& o, const std::vector<SceneObject>& others) {
   const auto [a, b] = o.bounds();
   for (const SceneObject& other : others) {
     const auto [c, d] = other.bounds();
-    if ((a.array() < d.array() + kClearance_m).all() && (c.array() < b.array() + kClearance_m).all()) return false;
+    if ((a.array() < d.array() + kClearance_m).all() &&
+        (c.array() < b.array() + kClearance_m).all())
+      return false;
   }
   return true;
 }

@@ -1,8 +1,8 @@
 #include "gprmap/sim/survey.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
@@ -36,8 +36,8 @@ void resample(io::GprMaxOutput& out, int samples, double window_s) {
         const auto i = std::min(static_cast<std::size_t>(x), old_n - 2);
         const double w = std::min(1.0, x - static_cast<double>(i));
         for (std::size_t t = 0; t < traces; ++t) {
-          v[static_cast<std::size_t>(s) * traces + t] =
-              static_cast<float>((1.0 - w) * values[i * traces + t] + w * values[(i + 1) * traces + t]);
+          v[static_cast<std::size_t>(s) * traces + t] = static_cast<float>(
+              (1.0 - w) * values[i * traces + t] + w * values[(i + 1) * traces + t]);
         }
       }
       values = std::move(v);
@@ -48,7 +48,8 @@ void resample(io::GprMaxOutput& out, int samples, double window_s) {
 }
 
 /// One FDTD run per trace; positions of the nodes the antennas really sit on, in the scene frame.
-io::GprMaxOutput simulateFull(const LineModel& lm, const SurveySimulationOptions& options, Progress* progress) {
+io::GprMaxOutput simulateFull(const LineModel& lm, const SurveySimulationOptions& options,
+                              Progress* progress) {
   const FdtdModel model = FdtdModel::build(lm.spec, lm.traces, lm.cells);
   SimulationOptions sim_options;
   sim_options.threads = options.threads;
@@ -56,7 +57,8 @@ io::GprMaxOutput simulateFull(const LineModel& lm, const SurveySimulationOptions
   std::size_t reported = 0;
   Progress line_progress("simulate", static_cast<std::size_t>(lm.traces) * model.iterations(),
                          [&](std::size_t done, std::size_t) {
-                           const std::size_t traces_done = done / static_cast<std::size_t>(model.iterations());
+                           const std::size_t traces_done =
+                               done / static_cast<std::size_t>(model.iterations());
                            if (progress && traces_done > reported) {
                              progress->advance(traces_done - reported);
                              reported = traces_done;
@@ -64,7 +66,9 @@ io::GprMaxOutput simulateFull(const LineModel& lm, const SurveySimulationOptions
                          });
   const SimulationResult result = simulate(model, sim_options, &line_progress);
   io::GprMaxOutput out = toGprMaxOutput(model, result);
-  auto scenePosition = [&](GridPoint p) { return lm.scenePoint(p.i * model.dx(), p.j * model.dy()); };
+  auto scenePosition = [&](GridPoint p) {
+    return lm.scenePoint(p.i * model.dx(), p.j * model.dy());
+  };
   for (int t = 0; t < lm.traces; ++t) {
     out.srcs[0].positions_m[static_cast<std::size_t>(t)] = scenePosition(model.sourceNode(0, t));
     out.rxs[0].positions_m[static_cast<std::size_t>(t)] = scenePosition(model.receiverNode(0, t));
@@ -117,7 +121,8 @@ io::GprMaxOutput simulateFast(const LineModel& lm, Progress* progress) {
 
 Geodetic SurveyPlan::toGeodetic(const Eigen::Vector3d& p) const {
   const double h = heading_deg * units::kPi / 180.0;
-  const Eigen::Vector3d enu(p.x() * std::sin(h) - p.y() * std::cos(h), p.x() * std::cos(h) + p.y() * std::sin(h), p.z());
+  const Eigen::Vector3d enu(p.x() * std::sin(h) - p.y() * std::cos(h),
+                            p.x() * std::cos(h) + p.y() * std::sin(h), p.z());
   return enuToGeodetic(anchor, enu);
 }
 
@@ -132,11 +137,14 @@ SurveyPlan SurveyPlan::fromJson(const json& doc, const Scene& scene, const std::
   plan.model.cell_m = doc.value("cell_m", 0.0);
   plan.samples = doc.value("samples", 0);
   const json& a = doc.at("anchor");
-  plan.anchor = {a.at("latitude_deg").get<double>(), a.at("longitude_deg").get<double>(), a.value("height_m", 0.0)};
+  plan.anchor = {a.at("latitude_deg").get<double>(), a.at("longitude_deg").get<double>(),
+                 a.value("height_m", 0.0)};
   plan.heading_deg = a.value("heading_deg", 0.0);
   if (doc.contains("lines")) {
     for (const json& l : doc.at("lines")) {
-      const auto xy = [](const json& v) { return Eigen::Vector2d(v[0].get<double>(), v[1].get<double>()); };
+      const auto xy = [](const json& v) {
+        return Eigen::Vector2d(v[0].get<double>(), v[1].get<double>());
+      };
       plan.lines.push_back({xy(l.at("start_m")), xy(l.at("end_m")), plan.trace_spacing_m});
     }
   }
@@ -150,14 +158,17 @@ SurveyPlan SurveyPlan::fromJson(const json& doc, const Scene& scene, const std::
       const double across = along_x ? ey : ex;
       for (double c = margin; c <= across - margin + 1e-9; c += spacing) {
         if (along_x) {
-          plan.lines.push_back({Eigen::Vector2d(margin, c), Eigen::Vector2d(ex - margin, c), plan.trace_spacing_m});
+          plan.lines.push_back(
+              {Eigen::Vector2d(margin, c), Eigen::Vector2d(ex - margin, c), plan.trace_spacing_m});
         } else {
-          plan.lines.push_back({Eigen::Vector2d(c, margin), Eigen::Vector2d(c, ey - margin), plan.trace_spacing_m});
+          plan.lines.push_back(
+              {Eigen::Vector2d(c, margin), Eigen::Vector2d(c, ey - margin), plan.trace_spacing_m});
         }
       }
     }
   }
-  if (plan.lines.empty()) throw ConfigError(fmt::format("{}: the plan has no lines (give lines or grid)", what));
+  if (plan.lines.empty())
+    throw ConfigError(fmt::format("{}: the plan has no lines (give lines or grid)", what));
   plan.antenna.validate();
   plan.model.validate();
   for (std::size_t i = 0; i < plan.lines.size(); ++i) {
@@ -171,7 +182,8 @@ SurveyPlan SurveyPlan::fromJson(const json& doc, const Scene& scene, const std::
 }
 
 SurveyPlan SurveyPlan::load(const fs::path& path, const Scene& scene) {
-  return fromJson(readValidatedJson(path.string(), "survey_plan.schema.json"), scene, path.string());
+  return fromJson(readValidatedJson(path.string(), "survey_plan.schema.json"), scene,
+                  path.string());
 }
 
 json SurveyPlan::defaultPlanJson(const Scene& scene, double spacing_m) {
@@ -183,15 +195,21 @@ json SurveyPlan::defaultPlanJson(const Scene& scene, double spacing_m) {
           {"height_m", 0.02},
           {"time_window_ns", 25},
           {"samples", 512},
-          {"anchor", {{"latitude_deg", 52.0}, {"longitude_deg", 4.37}, {"height_m", 45.0}, {"heading_deg", 90.0}}}};
+          {"anchor",
+           {{"latitude_deg", 52.0},
+            {"longitude_deg", 4.37},
+            {"height_m", 45.0},
+            {"heading_deg", 90.0}}}};
 }
 
-std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const json& plan_json, const fs::path& folder,
-                           const SurveySimulationOptions& options, Progress* progress) {
+std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const json& plan_json,
+                           const fs::path& folder, const SurveySimulationOptions& options,
+                           Progress* progress) {
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec || !fs::is_directory(folder)) {
-    throw IoError(fmt::format("{}: cannot create the survey folder: {}", folder.string(), ec.message()));
+    throw IoError(
+        fmt::format("{}: cannot create the survey folder: {}", folder.string(), ec.message()));
   }
   json manifest = {{"format", "gprmap simulated survey"},
                    {"version", 1},
@@ -214,7 +232,8 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
     std::string csv = "trace,time_s,x_m,y_m,z_m,latitude_deg,longitude_deg,height_m,heading_deg\n";
     const Eigen::Vector2d dir = lm.direction;
     const double h = plan.heading_deg * units::kPi / 180.0;
-    const double east = dir.x() * std::sin(h) - dir.y() * std::cos(h), north = dir.x() * std::cos(h) + dir.y() * std::sin(h);
+    const double east = dir.x() * std::sin(h) - dir.y() * std::cos(h),
+                 north = dir.x() * std::cos(h) + dir.y() * std::sin(h);
     double azimuth = std::atan2(east, north) * 180.0 / units::kPi;
     if (azimuth < 0) azimuth += 360.0;
     for (int t = 0; t < lm.traces; ++t) {
@@ -222,29 +241,34 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                                          out.rxs[0].positions_m[static_cast<std::size_t>(t)]);
       const Geodetic g = plan.toGeodetic(mid);
       csv += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.10f},{:.10f},{:.4f},{:.4f}\n", t,
-                         t * plan.trace_spacing_m / kWalkingSpeed_m_per_s, mid.x(), mid.y(), mid.z(), g.latitude_deg,
-                         g.longitude_deg, g.height_m, azimuth);
+                         t * plan.trace_spacing_m / kWalkingSpeed_m_per_s, mid.x(), mid.y(),
+                         mid.z(), g.latitude_deg, g.longitude_deg, g.height_m, azimuth);
     }
     writeFileAtomically(folder / (stem + ".csv"), csv);
-    const double pulse_delay_ns = Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
+    const double pulse_delay_ns =
+        Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
     // A reflection is recorded while its travel time plus the pulse's delay fits the window.
     const auto truth = lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9 - pulse_delay_ns);
-    writeFileAtomically(folder / (stem + "_truth.json"),
-                        json{{"line", l},
-                             {"time_zero_ns", pulse_delay_ns},
-                             {"note", "times are two-way travel times from the pulse's departure; in the B-scan "
-                                      "they lie time_zero_ns later"},
-                             {"hyperbolas", toJson(truth)}}
-                                .dump(2) + "\n");
-    manifest["lines"].push_back({{"id", l},
-                                 {"bscan", stem + ".out"},
-                                 {"trajectory", stem + ".csv"},
-                                 {"ground_truth", stem + "_truth.json"},
-                                 {"traces", lm.traces},
-                                 {"start_m", {line.start_m.x(), line.start_m.y()}},
-                                 {"end_m", {line.end_m.x(), line.end_m.y()}},
-                                 {"cell_m", lm.cell_m},
-                                 {"mode", options.mode == SurveySimulationOptions::Mode::kFast ? "fast" : "full"}});
+    writeFileAtomically(
+        folder / (stem + "_truth.json"),
+        json{{"line", l},
+             {"time_zero_ns", pulse_delay_ns},
+             {"note",
+              "times are two-way travel times from the pulse's departure; in the B-scan "
+              "they lie time_zero_ns later"},
+             {"hyperbolas", toJson(truth)}}
+                .dump(2) +
+            "\n");
+    manifest["lines"].push_back(
+        {{"id", l},
+         {"bscan", stem + ".out"},
+         {"trajectory", stem + ".csv"},
+         {"ground_truth", stem + "_truth.json"},
+         {"traces", lm.traces},
+         {"start_m", {line.start_m.x(), line.start_m.y()}},
+         {"end_m", {line.end_m.x(), line.end_m.y()}},
+         {"cell_m", lm.cell_m},
+         {"mode", options.mode == SurveySimulationOptions::Mode::kFast ? "fast" : "full"}});
     total += static_cast<std::size_t>(lm.traces);
   }
   scene.save(folder / "scene.json");

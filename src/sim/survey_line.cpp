@@ -1,9 +1,9 @@
 #include "gprmap/sim/survey_line.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/options.h"
@@ -55,15 +55,17 @@ int LineSpec::traces() const {
 void LineSpec::validate(const Scene& scene) const {
   options::requirePositive("line", "trace_spacing_m", trace_spacing_m);
   for (const Eigen::Vector2d& p : {start_m, end_m}) {
-    if (p.x() < -1e-9 || p.y() < -1e-9 || p.x() > scene.extent_m.x() + 1e-9 || p.y() > scene.extent_m.y() + 1e-9) {
-      throw ConfigError(fmt::format("line from ({}, {}) to ({}, {}) m leaves the scene's extent (0..{}, 0..{})",
-                                    start_m.x(), start_m.y(), end_m.x(), end_m.y(), scene.extent_m.x(),
-                                    scene.extent_m.y()));
+    if (p.x() < -1e-9 || p.y() < -1e-9 || p.x() > scene.extent_m.x() + 1e-9 ||
+        p.y() > scene.extent_m.y() + 1e-9) {
+      throw ConfigError(fmt::format(
+          "line from ({}, {}) to ({}, {}) m leaves the scene's extent (0..{}, 0..{})", start_m.x(),
+          start_m.y(), end_m.x(), end_m.y(), scene.extent_m.x(), scene.extent_m.y()));
     }
   }
   if ((end_m - start_m).norm() < trace_spacing_m) {
-    throw ConfigError(fmt::format("line from ({}, {}) to ({}, {}) m is shorter than one trace spacing",
-                                  start_m.x(), start_m.y(), end_m.x(), end_m.y()));
+    throw ConfigError(
+        fmt::format("line from ({}, {}) to ({}, {}) m is shorter than one trace spacing",
+                    start_m.x(), start_m.y(), end_m.x(), end_m.y()));
   }
 }
 
@@ -95,8 +97,9 @@ LineModel buildLineModel(const Scene& scene, const LineSpec& line, const Antenna
   lm.direction = (line.end_m - line.start_m).normalized();
   double cell = options.cell_m;
   if (cell == 0.0) {
-    const double lambda = units::kSpeedOfLight_m_per_s /
-                          (kHighestFrequencyFactor * antenna.frequency_hz * std::sqrt(maxEpsOnLine(scene, line)));
+    const double lambda =
+        units::kSpeedOfLight_m_per_s /
+        (kHighestFrequencyFactor * antenna.frequency_hz * std::sqrt(maxEpsOnLine(scene, line)));
     cell = lambda / kCellsPerWavelength;
   }
   // A whole number of cells per trace step, so that the traces are exactly trace_spacing_m apart.
@@ -117,9 +120,10 @@ LineModel buildLineModel(const Scene& scene, const LineSpec& line, const Antenna
 
   ModelSpec& s = lm.spec;
   s.source_path = "scene line";
-  s.title = fmt::format("{}: line ({:.3g}, {:.3g}) to ({:.3g}, {:.3g}) m", scene.name, line.start_m.x(),
-                        line.start_m.y(), line.end_m.x(), line.end_m.y());
-  const int nx = static_cast<int>(std::ceil(width / cell)), ny = static_cast<int>(std::ceil(height / cell));
+  s.title = fmt::format("{}: line ({:.3g}, {:.3g}) to ({:.3g}, {:.3g}) m", scene.name,
+                        line.start_m.x(), line.start_m.y(), line.end_m.x(), line.end_m.y());
+  const int nx = static_cast<int>(std::ceil(width / cell)),
+            ny = static_cast<int>(std::ceil(height / cell));
   s.domain_m = {nx * cell, ny * cell, cell};
   s.spacing_m = {cell, cell, cell};
   s.time_window_s = options.time_window_s;

@@ -27,7 +27,8 @@ Scene typicalScene() {
     "soil": {"preset": "dry_sand", "heterogeneity": {"eps_r_std": 0.1, "seed": 3}},
     "objects": [{"class": "pipe", "shape": "cylinder", "p1_m": [2.0, 0.0, -0.6], "p2_m": [2.0, 2.0, -0.6],
                  "radius_m": 0.08, "material": "steel"}]
-  })"), "typical scene");
+  })"),
+                         "typical scene");
 }
 
 void BM_TypicalLine(benchmark::State& state) {
@@ -72,7 +73,8 @@ void BM_FastLine(benchmark::State& state) {
     const LineModel erm = explodingReflectorModel(lm);
     const FdtdModel model = FdtdModel::build(erm.spec, 1, erm.cells);
     const SimulationResult r = simulate(model);
-    fast = gprmap::Radargram(static_cast<std::size_t>(model.iterations()), r.records[0].size(), model.dt_s());
+    fast = gprmap::Radargram(static_cast<std::size_t>(model.iterations()), r.records[0].size(),
+                             model.dt_s());
     for (std::size_t t = 0; t < r.records[0].size(); ++t) {
       std::copy(r.records[0][t].ez.begin(), r.records[0][t].ez.end(), fast.trace(t));
     }
@@ -82,7 +84,8 @@ void BM_FastLine(benchmark::State& state) {
   // Departure from the full mode, once, outside the timing: correlation of the two envelope
   // sections after background removal (the direct wave and the offset removed from the picture).
   const FdtdModel full_model = FdtdModel::build(lm.spec, lm.traces, lm.cells);
-  const gprmap::Radargram full = envelopeSection(gprmap::io::toRadargram(toGprMaxOutput(full_model, simulate(full_model)), "full"));
+  const gprmap::Radargram full = envelopeSection(
+      gprmap::io::toRadargram(toGprMaxOutput(full_model, simulate(full_model)), "full"));
   const gprmap::Radargram f = envelopeSection(fast);
   const std::size_t skip = static_cast<std::size_t>(3e-9 / full.dt_s());  // past the direct wave
   double sxy = 0, sxx = 0, syy = 0;

@@ -117,6 +117,8 @@ sed 's/"end_m": \[1.8, 0.5\]/"end_m": [2.5, 0.5]/' "$EX/surveys/two_parallel_pip
 expect_error "plan line outside the scene" "plan_out.json: /lines/0: line from" simulate "$WORK/scene_ok.json" --plan "$WORK/plan_out.json" -o "$WORK/out.out"
 echo '{"extent": ' >"$WORK/broken_scene.json"
 expect_error "malformed scene JSON" "broken_scene.json: malformed JSON" simulate "$WORK/broken_scene.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
+"$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast -o "$WORK/ds" >"$WORK/log" 2>&1
+check "dataset make (fast mode)" 'grep -q "traces/s" "$WORK/log" && [ -f "$WORK/ds/dataset.json" ] && [ -f "$WORK/ds/scene_0000/manifest.json" ]'
 expect_error "scene without a plan" "needs --plan" simulate "$WORK/scene_ok.json" -o "$WORK/out.out"
 
 # --- bad input: one clear line, exit 1, no output ---

@@ -239,10 +239,11 @@ TEST(Synthetic, GnssCompanionsGiveAFixPerTrace) {
   TempDir dir;
   // A DZT with a DZG: fixes at scans 0 and 4, interpolated in between.
   writeBytes(dir / "g.dzt", makeDzt(16, 1, 8, 5, 0, [](int, int, int) { return 32768u; }));
-  std::ofstream(dir / "g.DZG") << "$GSSIS,0,1234\n"
-                                  "$GPGGA,120000.00,4807.000,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*6C\n"
-                                  "$GSSIS,4,1235\n"
-                                  "$GPGGA,120004.00,4807.004,N,01131.000,E,1,08,0.9,549.4,M,46.9,M,,*60\n";
+  std::ofstream(dir / "g.DZG")
+      << "$GSSIS,0,1234\n"
+         "$GPGGA,120000.00,4807.000,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*6C\n"
+         "$GSSIS,4,1235\n"
+         "$GPGGA,120004.00,4807.004,N,01131.000,E,1,08,0.9,549.4,M,46.9,M,,*60\n";
   const GprFile g = readGprFile(dir / "g.dzt");
   EXPECT_TRUE(g.info.has_gnss);
   ASSERT_EQ(g.channels[0].gnss().size(), 5u);
@@ -252,14 +253,16 @@ TEST(Synthetic, GnssCompanionsGiveAFixPerTrace) {
   EXPECT_NEAR(g.channels[0].gnss()[2].height_m, 547.4, 1e-9);
   EXPECT_NEAR(*g.channels[0].gnss()[4].time_of_day_s, 12 * 3600.0 + 4.0, 1e-9);
   // A DT1 with a pulseEKKO .GPS (trace numbers from 1); a sentence with a bad checksum is skipped.
-  std::ofstream(dir / "p.HD") << "NUMBER OF TRACES = 3\nNUMBER OF PTS/TRC = 2\nTOTAL TIME WINDOW = 4\n";
+  std::ofstream(dir / "p.HD")
+      << "NUMBER OF TRACES = 3\nNUMBER OF PTS/TRC = 2\nTOTAL TIME WINDOW = 4\n";
   std::vector<std::uint8_t> b(3 * (128 + 4), 0);
   for (int t = 0; t < 3; ++t) putLe<float>(b, t * 132 + 8, 2.0f);
   writeBytes(dir / "p.DT1", b);
-  std::ofstream(dir / "p.GPS") << "Trace #1 at position 0.0\n"
-                                  "$GPGGA,120000.00,4807.000,S,01131.000,W,1,08,0.9,10.0,M,46.9,M,,*52\n"
-                                  "Trace #3 at position 2.0\n"
-                                  "$GPGGA,120002.00,4807.000,S,01131.000,W,1,08,0.9,12.0,M,46.9,M,,*00\n";
+  std::ofstream(dir / "p.GPS")
+      << "Trace #1 at position 0.0\n"
+         "$GPGGA,120000.00,4807.000,S,01131.000,W,1,08,0.9,10.0,M,46.9,M,,*52\n"
+         "Trace #3 at position 2.0\n"
+         "$GPGGA,120002.00,4807.000,S,01131.000,W,1,08,0.9,12.0,M,46.9,M,,*00\n";
   const GprFile p = readGprFile(dir / "p.DT1");
   ASSERT_EQ(p.channels[0].gnss().size(), 3u);
   EXPECT_NEAR(p.channels[0].gnss()[2].latitude_deg, -(48.0 + 7.0 / 60.0), 1e-9);

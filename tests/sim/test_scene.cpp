@@ -16,8 +16,8 @@
 namespace gprmap::sim {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 json baseScene() {
   return json::parse(R"({
@@ -74,7 +74,8 @@ TEST(Scene, ClearErrorsNamingTheField) {
   EXPECT_THAT(errorOf(negative), HasSubstr("/objects/1/radius_m: must be > 0, got -0.05"));
   json soil = baseScene();
   soil["soil"]["preset"] = "peat";
-  EXPECT_THAT(errorOf(soil), HasSubstr("scene.json: /soil/preset: unknown soil 'peat' (known: dry_sand"));
+  EXPECT_THAT(errorOf(soil),
+              HasSubstr("scene.json: /soil/preset: unknown soil 'peat' (known: dry_sand"));
   json cls = baseScene();
   cls["objects"][0]["class"] = "treasure";
   EXPECT_THAT(errorOf(cls), HasSubstr("/objects/0/class: unknown class 'treasure'"));
@@ -83,7 +84,8 @@ TEST(Scene, ClearErrorsNamingTheField) {
   EXPECT_THAT(errorOf(material), HasSubstr("/objects/2/material: unknown material 'gold'"));
   json wall = baseScene();
   wall["objects"][0]["hollow"]["wall_m"] = 0.2;
-  EXPECT_THAT(errorOf(wall), HasSubstr("/objects/0/hollow/wall_m: a wall of 0.2 m leaves no interior"));
+  EXPECT_THAT(errorOf(wall),
+              HasSubstr("/objects/0/hollow/wall_m: a wall of 0.2 m leaves no interior"));
   json missing = baseScene();
   missing["objects"][1].erase("radius_m");
   EXPECT_THAT(errorOf(missing), HasSubstr("/objects/1: required field 'radius_m' is missing"));
@@ -131,7 +133,8 @@ TEST(Scene, RandomScenesAreReproducibleAndValid) {
     o.seed = seed;
     const Scene s = randomScene(o);
     EXPECT_GE(s.objects.size(), 1u) << seed;
-    EXPECT_NO_THROW(Scene::fromJson(s.toJson(), "random.json")) << seed;  // inside the extent, valid
+    EXPECT_NO_THROW(Scene::fromJson(s.toJson(), "random.json"))
+        << seed;  // inside the extent, valid
   }
   o.soil = "wet_clay";
   EXPECT_EQ(randomScene(o).soil.preset, "wet_clay");
@@ -151,7 +154,9 @@ TEST(Scene, PlansExpandGridsAndRefuseLinesOutside) {
     SurveyPlan::fromJson(bad, s, "plan.json");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("plan.json: /lines/0: line from (0.1, 0.5) to (2.5, 0.5) m leaves the scene"));
+    EXPECT_THAT(
+        e.what(),
+        HasSubstr("plan.json: /lines/0: line from (0.1, 0.5) to (2.5, 0.5) m leaves the scene"));
   }
 }
 

@@ -4,10 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <filesystem>
 #include <fstream>
-
-#include <Eigen/Dense>
 
 #include "gprmap/core/error.h"
 #include "gprmap/io/gprmax_output.h"
@@ -38,14 +37,16 @@ struct SimulatedLine {
 
 /// Background-removed envelope of a line: full mode (one FDTD run per trace) or fast mode (the
 /// exploding-reflector run with one receiver per trace).
-SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size_t line, bool fast = false) {
+SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size_t line,
+                           bool fast = false) {
   SimulatedLine out;
   out.model = buildLineModel(scene, plan.lines[line], plan.antenna, plan.model);
   if (fast) {
     const LineModel erm = explodingReflectorModel(out.model);
     const FdtdModel fdtd = FdtdModel::build(erm.spec, 1, erm.cells);
     const SimulationResult r = simulate(fdtd);
-    out.bscan = Radargram(static_cast<std::size_t>(fdtd.iterations()), r.records[0].size(), fdtd.dt_s());
+    out.bscan =
+        Radargram(static_cast<std::size_t>(fdtd.iterations()), r.records[0].size(), fdtd.dt_s());
     for (std::size_t t = 0; t < r.records[0].size(); ++t) {
       std::copy(r.records[0][t].ez.begin(), r.records[0][t].ez.end(), out.bscan.trace(t));
     }
@@ -55,8 +56,10 @@ SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size
   }
   proc::removeBackground(out.bscan);
   proc::envelope(out.bscan);
-  out.pulse_delay_ns = Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
-  out.truth = lineGroundTruth(scene, out.model, plan.model.time_window_s * 1e9 - out.pulse_delay_ns);
+  out.pulse_delay_ns =
+      Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
+  out.truth =
+      lineGroundTruth(scene, out.model, plan.model.time_window_s * 1e9 - out.pulse_delay_ns);
   return out;
 }
 
@@ -84,7 +87,9 @@ void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bo
         const double label = h.curve_time_ns[static_cast<std::size_t>(t)] + line.pulse_delay_ns;
         int best_s = -1;
         for (int s = std::max(0, static_cast<int>((label - kTrack_ns) / dt_ns));
-             s < std::min(static_cast<int>(line.bscan.samples()), static_cast<int>((label + kTrack_ns) / dt_ns)); ++s) {
+             s < std::min(static_cast<int>(line.bscan.samples()),
+                          static_cast<int>((label + kTrack_ns) / dt_ns));
+             ++s) {
           if (best_s < 0 || line.bscan.at(s, t) > line.bscan.at(best_s, t)) best_s = s;
         }
         const double time = best_s * dt_ns - line.pulse_delay_ns;
@@ -95,10 +100,11 @@ void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bo
       const Eigen::Vector3d p = ata.ldlt().solve(atb);
       const double vertex = -p(1) / (2.0 * p(0));
       const double vertex_time = p(2) - p(1) * p(1) / (4.0 * p(0));
-      std::cout << (fast ? "[fast] " : "") << scene_file.filename().string() << " line " << l << " " << h.object_id << ": apex trace "
-                << h.apex_trace << " (data " << vertex << "), time " << h.apex_time_ns << " ns (data "
-                << vertex_time << ")\n";
-      EXPECT_GT(p(0), 0.0) << h.object_id << ": the data's reflection does not curve like a hyperbola";
+      std::cout << (fast ? "[fast] " : "") << scene_file.filename().string() << " line " << l << " "
+                << h.object_id << ": apex trace " << h.apex_trace << " (data " << vertex
+                << "), time " << h.apex_time_ns << " ns (data " << vertex_time << ")\n";
+      EXPECT_GT(p(0), 0.0) << h.object_id
+                           << ": the data's reflection does not curve like a hyperbola";
       EXPECT_LE(std::fabs(vertex - h.apex_trace), kMaxTraceError) << h.object_id;
       EXPECT_LE(std::fabs(vertex_time - h.apex_time_ns), kMaxTimeError_ns) << h.object_id;
     }
@@ -111,7 +117,8 @@ TEST(Survey, GroundTruthApexesMatchTheDataTwoPipes) {
 }
 
 TEST(Survey, GroundTruthApexesMatchTheDataStreetCrossing) {
-  expectApexesAgree(kExamples / "scenes" / "street_crossing.json", kExamples / "surveys" / "street_crossing_line.json");
+  expectApexesAgree(kExamples / "scenes" / "street_crossing.json",
+                    kExamples / "surveys" / "street_crossing_line.json");
 }
 
 TEST(Survey, GroundTruthApexesMatchTheDataStonesAndBoards) {
@@ -133,21 +140,26 @@ TEST(Survey, FolderHoldsLinesTrajectoriesAndTruthAndIsReproducible) {
   const fs::path plan_file = kExamples / "surveys" / "two_parallel_pipes_line.json";
   const SurveyPlan plan = SurveyPlan::load(plan_file, scene);
   const nlohmann::json plan_json = nlohmann::json::parse(std::ifstream(plan_file));
-  const fs::path a = fs::temp_directory_path() / "gprmap_survey_a", b = fs::temp_directory_path() / "gprmap_survey_b";
+  const fs::path a = fs::temp_directory_path() / "gprmap_survey_a",
+                 b = fs::temp_directory_path() / "gprmap_survey_b";
   fs::remove_all(a);
   fs::remove_all(b);
   SurveySimulationOptions options;
   options.threads = 2;
   EXPECT_EQ(simulateSurvey(scene, plan, plan_json, a, options), 41u);
   EXPECT_EQ(simulateSurvey(scene, plan, plan_json, b, options), 41u);
-  for (const char* f : {"manifest.json", "scene.json", "plan.json", "line_000.out", "line_000.csv", "line_000_truth.json"}) {
+  for (const char* f : {"manifest.json", "scene.json", "plan.json", "line_000.out", "line_000.csv",
+                        "line_000_truth.json"}) {
     EXPECT_TRUE(fs::exists(a / f)) << f;
   }
-  const io::GprMaxOutput out_a = io::readGprMaxOutput(a / "line_000.out"), out_b = io::readGprMaxOutput(b / "line_000.out");
-  EXPECT_EQ(out_a.rxs[0].components.at("Ez"), out_b.rxs[0].components.at("Ez"));  // identical B-scans
+  const io::GprMaxOutput out_a = io::readGprMaxOutput(a / "line_000.out"),
+                         out_b = io::readGprMaxOutput(b / "line_000.out");
+  EXPECT_EQ(out_a.rxs[0].components.at("Ez"),
+            out_b.rxs[0].components.at("Ez"));  // identical B-scans
   ASSERT_EQ(out_a.rxs[0].positions_m.size(), 41u);
-  EXPECT_NEAR(out_a.rxs[0].positions_m[0].x(), 0.2 + 0.025, 0.004);  // Rx ahead of the midpoint, scene frame
-  EXPECT_NEAR(out_a.rxs[0].positions_m[0].z(), 0.02, 0.004);         // antenna height
+  EXPECT_NEAR(out_a.rxs[0].positions_m[0].x(), 0.2 + 0.025,
+              0.004);  // Rx ahead of the midpoint, scene frame
+  EXPECT_NEAR(out_a.rxs[0].positions_m[0].z(), 0.02, 0.004);  // antenna height
   std::ifstream csv(a / "line_000.csv");
   std::string header, first;
   std::getline(csv, header);

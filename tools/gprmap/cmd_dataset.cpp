@@ -3,10 +3,10 @@
 // Random scenes and their simulated surveys for training: DIR/scene_NNNN/ holds each survey folder
 // (survey.h), DIR/dataset.json lists them with the seeds that reproduce them.
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <memory>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -30,6 +30,7 @@ struct DatasetArgs {
   double frequency_mhz = 800.0;
   double extent_m = 3.0;
   int threads = 0;
+  std::string mode = "full";
   std::string output;
 };
 
@@ -37,13 +38,16 @@ void runDataset(const DatasetArgs& a) {
   options::requireInRange("dataset", "scenes", a.scenes, 1, 1000000);
   options::requireInRange("dataset", "lines", a.lines_per_direction, 2, 100);
   options::requireInRange("dataset", "extent", a.extent_m, 1.0, 100.0);
+  if (a.mode != "full" && a.mode != "fast")
+    throw ConfigError(fmt::format("--mode must be full or fast, got '{}'", a.mode));
   sim::RandomSceneOptions scene_options;
   scene_options.soil = a.soil;
   scene_options.extent_m = {a.extent_m, a.extent_m, 1.0};
   const auto colon = a.objects.find(':');
   try {
     scene_options.min_objects = std::stoi(a.objects.substr(0, colon));
-    scene_options.max_objects = colon == std::string::npos ? scene_options.min_objects : std::stoi(a.objects.substr(colon + 1));
+    scene_options.max_objects = colon == std::string::npos ? scene_options.min_objects
+                                                           : std::stoi(a.objects.substr(colon + 1));
   } catch (const std::exception&) {
     throw ConfigError(fmt::format("--objects must be MIN:MAX, got '{}'", a.objects));
   }
@@ -53,29 +57,39 @@ void runDataset(const DatasetArgs& a) {
   if (ec) throw IoError(fmt::format("{}: cannot create folder: {}", a.output, ec.message()));
 
   ProgressBar bar("dataset");
-  nlohmann::json index = {{"writer", fmt::format("gprmap {}", versionString())}, {"seed", a.seed}, {"scenes", nlohmann::json::array()}};
+  nlohmann::json index = {{"writer", fmt::format("gprmap {}", versionString())},
+                          {"seed", a.seed},
+                          {"mode", a.mode},
+                          {"scenes", nlohmann::json::array()}};
   std::size_t traces = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < a.scenes; ++k) {
     scene_options.seed = a.seed * 1000003ull + static_cast<std::uint64_t>(k);  // one seed per scene
     const sim::Scene scene = sim::randomScene(scene_options);
-    nlohmann::json plan_json = sim::SurveyPlan::defaultPlanJson(scene, (a.extent_m - 0.4) / (a.lines_per_direction - 1));
+    nlohmann::json plan_json =
+        sim::SurveyPlan::defaultPlanJson(scene, (a.extent_m - 0.4) / (a.lines_per_direction - 1));
     plan_json["frequency_mhz"] = a.frequency_mhz;
     const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "default plan");
     sim::SurveySimulationOptions sim_options;
     sim_options.threads = a.threads;
+    sim_options.mode = a.mode == "fast" ? sim::SurveySimulationOptions::Mode::kFast
+                                        : sim::SurveySimulationOptions::Mode::kFull;
     const std::string name = fmt::format("scene_{:04d}", k);
-    traces += sim::simulateSurvey(scene, plan, plan_json, std::filesystem::path(a.output) / name, sim_options);
-    index["scenes"].push_back({{"folder", name}, {"seed", scene_options.seed}, {"objects", scene.objects.size()},
+    traces += sim::simulateSurvey(scene, plan, plan_json, std::filesystem::path(a.output) / name,
+                                  sim_options);
+    index["scenes"].push_back({{"folder", name},
+                               {"seed", scene_options.seed},
+                               {"objects", scene.objects.size()},
                                {"soil", scene.soil.preset}});
     bar.update(static_cast<std::size_t>(k + 1), static_cast<std::size_t>(a.scenes));
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   index["traces"] = traces;
   index["seconds"] = seconds;
   writeFileAtomically(std::filesystem::path(a.output) / "dataset.json", index.dump(2) + "\n");
-  fmt::print("wrote {}: {} scene(s), {} traces in {:.1f} s ({:.1f} traces/s)\n", a.output, a.scenes, traces,
-             seconds, traces / seconds);
+  fmt::print("wrote {}: {} scene(s), {} traces in {:.1f} s ({:.1f} traces/s)\n", a.output, a.scenes,
+             traces, seconds, traces / seconds);
 }
 
 }  // namespace
@@ -84,17 +98,26 @@ void registerDataset(CLI::App& app) {
   CLI::App* dataset = app.add_subcommand("dataset", "Make training data sets of simulated surveys");
   dataset->require_subcommand(1);
   auto args = std::make_shared<DatasetArgs>();
-  CLI::App* make = dataset->add_subcommand("make", "Random scenes and their simulated surveys with ground truth");
+  CLI::App* make = dataset->add_subcommand(
+      "make", "Random scenes and their simulated surveys with ground truth");
   make->add_option("--scenes", args->scenes, "number of scenes")->required();
   make->add_option("--seed", args->seed, "seed of the whole data set")->required();
   make->add_option("-o,--output", args->output, "folder to write")->required();
   make->add_option("--soil", args->soil, "soil preset (default: drawn per scene)");
   make->add_option("--objects", args->objects, "objects per scene, MIN:MAX")->capture_default_str();
-  make->add_option("--lines", args->lines_per_direction, "lines each way, evenly from 0.2 m inside one edge to 0.2 m inside the other (>= 2)")
+  make->add_option(
+          "--lines", args->lines_per_direction,
+          "lines each way, evenly from 0.2 m inside one edge to 0.2 m inside the other (>= 2)")
       ->capture_default_str();
-  make->add_option("--frequency-mhz", args->frequency_mhz, "antenna centre frequency")->capture_default_str();
-  make->add_option("--extent-m", args->extent_m, "scene size (square, 1 m deep)")->capture_default_str();
-  make->add_option("--threads", args->threads, "worker threads (0 = all cores)")->capture_default_str();
+  make->add_option("--frequency-mhz", args->frequency_mhz, "antenna centre frequency")
+      ->capture_default_str();
+  make->add_option("--extent-m", args->extent_m, "scene size (square, 1 m deep)")
+      ->capture_default_str();
+  make->add_option("--threads", args->threads, "worker threads (0 = all cores)")
+      ->capture_default_str();
+  make->add_option("--mode", args->mode,
+                   "full (one FDTD run per trace) or fast (exploding reflector)")
+      ->capture_default_str();
   make->callback([args] { runDataset(*args); });
 }
 

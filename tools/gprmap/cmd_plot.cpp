@@ -35,13 +35,15 @@ std::vector<io::ImageMarker> truthMarkers(const std::string& path) {
   const double zero_ns = doc.at("time_zero_ns");
   std::vector<io::ImageMarker> markers;
   auto at = [&](const nlohmann::json& p, io::ImageMarker::Kind kind, std::string label = "") {
-    markers.push_back({p.at(0).get<double>(), (p.at(1).get<double>() + zero_ns) * 1e-9, kind, std::move(label)});
+    markers.push_back(
+        {p.at(0).get<double>(), (p.at(1).get<double>() + zero_ns) * 1e-9, kind, std::move(label)});
   };
   for (const nlohmann::json& h : doc.at("hyperbolas")) {
     for (const nlohmann::json& c : h.at("curve")) at(c, io::ImageMarker::Kind::kCurve);
     at({h["left"]["trace"], h["left"]["time_ns"]}, io::ImageMarker::Kind::kEnd);
     at({h["right"]["trace"], h["right"]["time_ns"]}, io::ImageMarker::Kind::kEnd);
-    at({h["apex"]["trace"], h["apex"]["time_ns"]}, io::ImageMarker::Kind::kApex, h.at("object").get<std::string>());
+    at({h["apex"]["trace"], h["apex"]["time_ns"]}, io::ImageMarker::Kind::kApex,
+       h.at("object").get<std::string>());
   }
   return markers;
 }

@@ -1,9 +1,9 @@
 // gprmap scene random --seed S [--soil NAME] [--objects MIN:MAX] [--extent X,Y,DEPTH] -o scene.json
 //                     [--plan-out PLAN.json]
 
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -26,7 +26,8 @@ void runRandom(SceneArgs a) {
   const auto colon = a.objects.find(':');
   try {
     a.options.min_objects = std::stoi(a.objects.substr(0, colon));
-    a.options.max_objects = colon == std::string::npos ? a.options.min_objects : std::stoi(a.objects.substr(colon + 1));
+    a.options.max_objects =
+        colon == std::string::npos ? a.options.min_objects : std::stoi(a.objects.substr(colon + 1));
   } catch (const std::exception&) {
     throw ConfigError(fmt::format("--objects must be MIN:MAX, got '{}'", a.objects));
   }
@@ -38,8 +39,9 @@ void runRandom(SceneArgs a) {
   if (!a.plan_out.empty()) requireOutputFolder(a.plan_out);
   const sim::Scene scene = sim::randomScene(a.options);
   scene.save(a.output);
-  fmt::print("wrote {}: {} object(s) in {} ({:g} x {:g} m, {:g} m deep)\n", a.output, scene.objects.size(),
-             scene.soil.preset, scene.extent_m.x(), scene.extent_m.y(), scene.extent_m.z());
+  fmt::print("wrote {}: {} object(s) in {} ({:g} x {:g} m, {:g} m deep)\n", a.output,
+             scene.objects.size(), scene.soil.preset, scene.extent_m.x(), scene.extent_m.y(),
+             scene.extent_m.z());
   if (!a.plan_out.empty()) {
     writeFileAtomically(a.plan_out, sim::SurveyPlan::defaultPlanJson(scene).dump(2) + "\n");
     fmt::print("wrote {}: a grid of lines both ways\n", a.plan_out);
@@ -54,12 +56,16 @@ void registerScene(CLI::App& app) {
   auto args = std::make_shared<SceneArgs>();
   CLI::App* random = scene->add_subcommand("random", "Draw a reproducible random scene");
   random->add_option("--seed", args->options.seed, "random seed")->required();
-  random->add_option("--soil", args->options.soil,
-                     "dry_sand, wet_sand, dry_clay, wet_clay, loamy_sand or wet_loamy_sand (default: drawn)");
-  random->add_option("--objects", args->objects, "number of objects, MIN:MAX")->capture_default_str();
-  random->add_option("--extent", args->extent, "X,Y,DEPTH in metres (default 4,4,1.5)")->delimiter(',');
+  random->add_option(
+      "--soil", args->options.soil,
+      "dry_sand, wet_sand, dry_clay, wet_clay, loamy_sand or wet_loamy_sand (default: drawn)");
+  random->add_option("--objects", args->objects, "number of objects, MIN:MAX")
+      ->capture_default_str();
+  random->add_option("--extent", args->extent, "X,Y,DEPTH in metres (default 4,4,1.5)")
+      ->delimiter(',');
   random->add_option("-o,--output", args->output, "scene file to write")->required();
-  random->add_option("--plan-out", args->plan_out, "also write a default survey plan covering the scene");
+  random->add_option("--plan-out", args->plan_out,
+                     "also write a default survey plan covering the scene");
   random->callback([args] { runRandom(*args); });
 }
 

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -35,14 +34,16 @@ struct SimulateArgs {
 };
 
 void runSurvey(const SimulateArgs& a) {
-  if (a.plan.empty()) throw ConfigError(fmt::format("{}: simulating a scene needs --plan PLAN.json", a.model));
+  if (a.plan.empty())
+    throw ConfigError(fmt::format("{}: simulating a scene needs --plan PLAN.json", a.model));
   const sim::Scene scene = sim::Scene::load(a.model);
   const sim::SurveyPlan plan = sim::SurveyPlan::load(a.plan, scene);
   const nlohmann::json plan_json = nlohmann::json::parse(std::ifstream(a.plan));
   ProgressBar bar("simulate");
   std::size_t planned = 0;
   for (const auto& line : plan.lines) planned += static_cast<std::size_t>(line.traces());
-  Progress progress("simulate", planned, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+  Progress progress("simulate", planned,
+                    [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   sim::SurveySimulationOptions options;
   options.threads = a.options.threads;
   if (a.mode == "fast") {
@@ -51,15 +52,18 @@ void runSurvey(const SimulateArgs& a) {
     throw ConfigError(fmt::format("--mode must be full or fast, got '{}'", a.mode));
   }
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t traces = sim::simulateSurvey(scene, plan, plan_json, a.output, options, &progress);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  fmt::print("wrote {}: {} line(s), {} traces in {:.1f} s ({:.1f} traces/s)\n", a.output, plan.lines.size(),
-             traces, seconds, traces / seconds);
+  const std::size_t traces =
+      sim::simulateSurvey(scene, plan, plan_json, a.output, options, &progress);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("wrote {}: {} line(s), {} traces in {:.1f} s ({:.1f} traces/s)\n", a.output,
+             plan.lines.size(), traces, seconds, traces / seconds);
 }
 
 void runSimulate(const SimulateArgs& a) {
   if (std::filesystem::path(a.model).extension() == ".json") return runSurvey(a);
-  if (!a.plan.empty()) throw ConfigError("--plan is for scenes (scene.json), not gprMax input files");
+  if (!a.plan.empty())
+    throw ConfigError("--plan is for scenes (scene.json), not gprMax input files");
   requireOutputFolder(a.output);
   if (!a.png.empty()) requireOutputFolder(a.png);
   const sim::ModelSpec spec = sim::parseGprMaxInput(a.model);
@@ -87,16 +91,18 @@ void runSimulate(const SimulateArgs& a) {
 
 void registerSimulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "simulate",
-      "Simulate a gprMax input file (2D TMz) into gprMax's HDF5 layout, or a scene along a survey plan "
-      "into a survey folder");
+  CLI::App* cmd = app.add_subcommand("simulate",
+                                     "Simulate a gprMax input file (2D TMz) into gprMax's HDF5 "
+                                     "layout, or a scene along a survey plan "
+                                     "into a survey folder");
   cmd->add_option("model", args->model, "gprMax input file (.in) or scene (.json)")->required();
   cmd->add_option("--plan", args->plan, "survey plan (JSON), for scenes");
-  cmd->add_option("--mode", args->mode,
-                  "scenes: full (one FDTD run per trace) or fast (exploding reflector, one run per line)")
+  cmd->add_option(
+         "--mode", args->mode,
+         "scenes: full (one FDTD run per trace) or fast (exploding reflector, one run per line)")
       ->capture_default_str();
-  cmd->add_option("-o,--output", args->output, "output file (.out, HDF5), or folder for a survey")->required();
+  cmd->add_option("-o,--output", args->output, "output file (.out, HDF5), or folder for a survey")
+      ->required();
   cmd->add_option("-n,--traces", args->traces,
                   "number of model runs, as gprMax's -n: a B-scan with #src_steps/#rx_steps")
       ->check(CLI::Range(1, 100000))

@@ -20,7 +20,7 @@ struct ImageMarker {
   double trace = 0.0;   ///< fractional trace index
   double time_s = 0.0;  ///< on the radargram's time axis (timeZero_s() + sample * dt)
   Kind kind = Kind::kCurve;
-  std::string label;    ///< written beside apexes
+  std::string label;  ///< written beside apexes
 };
 
 struct RadargramImageOptions {

@@ -24,7 +24,7 @@ namespace gprmap::sim {
 inline constexpr double kEndAmplitude = 0.1;
 
 struct HyperbolaTruth {
-  int object = -1;          ///< index into Scene::objects
+  int object = -1;  ///< index into Scene::objects
   std::string object_id;
   int class_id = 0;
   double apex_trace = 0.0;  ///< fractional trace index
@@ -36,12 +36,14 @@ struct HyperbolaTruth {
   /// Two-way time of the reflection at every trace of the line [ns] (also outside the ends).
   std::vector<double> curve_time_ns;
   double velocity_m_per_ns = 0.0;  ///< of the soil at the object
-  Eigen::Vector3d apex_point_m = Eigen::Vector3d::Zero();  ///< scene point of the reflection at the apex
+  Eigen::Vector3d apex_point_m =
+      Eigen::Vector3d::Zero();  ///< scene point of the reflection at the apex
 };
 
 /// Hyperbolas of every object the line model's plane cuts; `time_window_ns` is the longest travel
 /// time recorded (the B-scan's window less the pulse's delay).
-std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& line, double time_window_ns);
+std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& line,
+                                            double time_window_ns);
 
 nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth);
 

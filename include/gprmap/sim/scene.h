@@ -9,14 +9,13 @@
 /// covers 0 <= x <= extent.x_m, 0 <= y <= extent.y_m, -extent.depth_m <= z. Later objects are
 /// drawn over earlier ones.
 
+#include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 namespace gprmap::sim {
 
@@ -36,8 +35,8 @@ Medium objectMaterial(const std::string& name);
 /// unit variance, scaling eps_r by (1 + eps_r_std g) and sigma by (1 + sigma_std g) so that
 /// wetter spots are both slower and lossier, as in Peplinski's mixing model.
 struct Heterogeneity {
-  double eps_r_std = 0.1;    ///< relative standard deviation of eps_r
-  double sigma_std = 0.2;    ///< relative standard deviation of sigma
+  double eps_r_std = 0.1;  ///< relative standard deviation of eps_r
+  double sigma_std = 0.2;  ///< relative standard deviation of sigma
   double spectral_exponent = 3.0;
   double min_wavelength_m = 0.05;
   double max_wavelength_m = 2.0;
@@ -70,8 +69,8 @@ struct SceneObject {
   Shape shape = Shape::kSphere;
   std::string material_name;  ///< as given ("pvc"), or empty for explicit values
   Medium material;
-  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();  ///< sphere, box
-  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();    ///< box: full lengths along its axes
+  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();     ///< sphere, box
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();       ///< box: full lengths along its axes
   double yaw_deg = 0.0, pitch_deg = 0.0, roll_deg = 0.0;  ///< box orientation (z, y, x)
   Eigen::Vector3d p1_m = Eigen::Vector3d::Zero(), p2_m = Eigen::Vector3d::Zero();  ///< cylinder
   double radius_m = 0.0;  ///< sphere, cylinder
@@ -90,9 +89,9 @@ struct SceneObject {
 /// What a point of the scene is made of.
 struct PointMaterial {
   Medium medium;
-  int class_id = 0;     ///< 0 (soil) in soil and air
-  int object = -1;      ///< index into Scene::objects, -1 for soil and air
-  bool air = false;     ///< above the ground surface
+  int class_id = 0;  ///< 0 (soil) in soil and air
+  int object = -1;   ///< index into Scene::objects, -1 for soil and air
+  bool air = false;  ///< above the ground surface
 };
 
 class Scene {

@@ -6,7 +6,8 @@
 ///   SURVEY_DIR/manifest.json          what is here (lines, files, plan, scene, gprmap version)
 ///   SURVEY_DIR/scene.json, plan.json  the inputs, as used
 ///   SURVEY_DIR/line_NNN.out           B-scan, gprMax merged HDF5 layout, Tx/Rx positions per trace
-///                                     in the scene frame (/srcs/src1/Positions, /rxs/rx1/Positions)
+///                                     in the scene frame (/srcs/src1/Positions,
+///                                     /rxs/rx1/Positions)
 ///   SURVEY_DIR/line_NNN.csv           trajectory: trace, time_s, x_m, y_m, z_m (scene frame, the
 ///                                     Tx-Rx midpoint), latitude_deg, longitude_deg, height_m,
 ///                                     heading_deg
@@ -36,7 +37,8 @@ struct SurveyPlan {
 
   /// Reads and validates a plan (schema, then lines against the scene).
   static SurveyPlan load(const std::filesystem::path& path, const Scene& scene);
-  static SurveyPlan fromJson(const nlohmann::json& doc, const Scene& scene, const std::string& what);
+  static SurveyPlan fromJson(const nlohmann::json& doc, const Scene& scene,
+                             const std::string& what);
   /// The default plan covering a scene: lines both ways every `spacing_m`, 0.2 m inside the edges.
   static nlohmann::json defaultPlanJson(const Scene& scene, double spacing_m = 1.0);
 
@@ -55,8 +57,8 @@ struct SurveySimulationOptions {
 /// Simulates every line of `plan` and writes the survey folder (created if missing; an existing
 /// manifest is replaced only after all lines are written). `progress`, if given, counts traces
 /// (its total should be the plan's traces) and may cancel. Returns the number of traces.
-std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const nlohmann::json& plan_json,
-                           const std::filesystem::path& folder, const SurveySimulationOptions& options,
-                           Progress* progress = nullptr);
+std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan,
+                           const nlohmann::json& plan_json, const std::filesystem::path& folder,
+                           const SurveySimulationOptions& options, Progress* progress = nullptr);
 
 }  // namespace gprmap::sim
