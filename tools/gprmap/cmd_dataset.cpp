@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <memory>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -43,14 +44,7 @@ void runDataset(const DatasetArgs& a) {
   sim::RandomSceneOptions scene_options;
   scene_options.soil = a.soil;
   scene_options.extent_m = {a.extent_m, a.extent_m, 1.0};
-  const auto colon = a.objects.find(':');
-  try {
-    scene_options.min_objects = std::stoi(a.objects.substr(0, colon));
-    scene_options.max_objects = colon == std::string::npos ? scene_options.min_objects
-                                                           : std::stoi(a.objects.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw ConfigError(fmt::format("--objects must be MIN:MAX, got '{}'", a.objects));
-  }
+  std::tie(scene_options.min_objects, scene_options.max_objects) = parseMinMax(a.objects, "--objects");
   scene_options.validate();
   std::error_code ec;
   std::filesystem::create_directories(a.output, ec);

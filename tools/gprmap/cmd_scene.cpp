@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <memory>
+#include <tuple>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -23,14 +24,7 @@ struct SceneArgs {
 };
 
 void runRandom(SceneArgs a) {
-  const auto colon = a.objects.find(':');
-  try {
-    a.options.min_objects = std::stoi(a.objects.substr(0, colon));
-    a.options.max_objects =
-        colon == std::string::npos ? a.options.min_objects : std::stoi(a.objects.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw ConfigError(fmt::format("--objects must be MIN:MAX, got '{}'", a.objects));
-  }
+  std::tie(a.options.min_objects, a.options.max_objects) = parseMinMax(a.objects, "--objects");
   if (!a.extent.empty()) {
     if (a.extent.size() != 3) throw ConfigError("--extent takes X,Y,DEPTH in metres");
     a.options.extent_m = {a.extent[0], a.extent[1], a.extent[2]};

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <string>
+#include <utility>
 
 #include "gprmap/io/gpr_file.h"
 
@@ -11,6 +12,8 @@ namespace gprmap::cli {
 
 /// The radargram of `channel` in a file read from `path`; ConfigError if there is no such channel.
 Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string& path);
+/// "MIN:MAX" (or "N" for N:N) of option `flag`; ConfigError naming the flag otherwise.
+std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag);
 
 void registerSimulate(CLI::App& app);
 void registerPlot(CLI::App& app);
