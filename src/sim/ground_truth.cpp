@@ -1,5 +1,6 @@
 #include "gprmap/sim/ground_truth.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -167,6 +168,72 @@ nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth) {
          {"apex_point_m", {h.apex_point_m.x(), h.apex_point_m.y(), h.apex_point_m.z()}}});
   }
   return list;
+}
+
+std::vector<io::LabelledPoint> objectSurfacePoints(const Scene& scene, double spacing) {
+  std::vector<io::LabelledPoint> out;
+  const double pi = units::kPi;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    const SceneObject& o = scene.objects[k];
+    auto add = [&](const Eigen::Vector3d& p) {
+      out.push_back({p.cast<float>(), static_cast<std::uint8_t>(o.class_id), 1.0f,
+                     static_cast<std::int32_t>(k)});
+    };
+    switch (o.shape) {
+      case SceneObject::Shape::kSphere: {  // Fibonacci lattice
+        const int n = std::max(
+            12, static_cast<int>(4.0 * pi * o.radius_m * o.radius_m / (spacing * spacing)));
+        const double golden = pi * (3.0 - std::sqrt(5.0));
+        for (int i = 0; i < n; ++i) {
+          const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), phi = golden * i;
+          add(o.centre_m + o.radius_m * Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), z));
+        }
+        break;
+      }
+      case SceneObject::Shape::kCylinder: {
+        const Eigen::Vector3d axis = o.p2_m - o.p1_m;
+        const Eigen::Vector3d a = axis.normalized();
+        const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
+        const int nl = std::max(2, static_cast<int>(axis.norm() / spacing) + 1);
+        const int na = std::max(8, static_cast<int>(2.0 * pi * o.radius_m / spacing));
+        for (int i = 0; i < nl; ++i) {
+          const Eigen::Vector3d c = o.p1_m + axis * (static_cast<double>(i) / (nl - 1));
+          for (int j = 0; j < na; ++j) {
+            const double t = 2.0 * pi * j / na;
+            add(c + o.radius_m * (std::cos(t) * u + std::sin(t) * v));
+          }
+        }
+        break;
+      }
+      case SceneObject::Shape::kBox: {
+        const double d2r = pi / 180.0;
+        const Eigen::Matrix3d rot =
+            (Eigen::AngleAxisd(o.yaw_deg * d2r, Eigen::Vector3d::UnitZ()) *
+             Eigen::AngleAxisd(o.pitch_deg * d2r, Eigen::Vector3d::UnitY()) *
+             Eigen::AngleAxisd(o.roll_deg * d2r, Eigen::Vector3d::UnitX()))
+                .toRotationMatrix();
+        const Eigen::Vector3d h = 0.5 * o.size_m;
+        for (int axis = 0; axis < 3; ++axis) {
+          const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+          const int nb = std::max(2, static_cast<int>(o.size_m[b] / spacing) + 1);
+          const int nc = std::max(2, static_cast<int>(o.size_m[c] / spacing) + 1);
+          for (double side : {-1.0, 1.0}) {
+            for (int i = 0; i < nb; ++i) {
+              for (int j = 0; j < nc; ++j) {
+                Eigen::Vector3d local;
+                local[axis] = side * h[axis];
+                local[b] = -h[b] + o.size_m[b] * i / (nb - 1);
+                local[c] = -h[c] + o.size_m[c] * j / (nc - 1);
+                add(o.centre_m + rot * local);
+              }
+            }
+          }
+        }
+        break;
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace gprmap::sim

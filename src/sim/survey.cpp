@@ -21,6 +21,7 @@ using nlohmann::json;
 namespace {
 
 constexpr double kWalkingSpeed_m_per_s = 1.0;  // trajectory times of simulated surveys
+constexpr double kSurfaceSpacing_m = 0.01;     // of the dense ground-truth clouds
 
 /// Resamples every component to `samples` samples over the same window (linear interpolation of
 /// the oversampled FDTD output).
@@ -218,6 +219,7 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                    {"plan", "plan.json"},
                    {"lines", json::array()}};
   std::size_t total = 0;
+  std::vector<io::LabelledPoint> sparse;  // the reflection points at the apexes, all lines
   for (std::size_t l = 0; l < plan.lines.size(); ++l) {
     const LineSpec& line = plan.lines[l];
     const LineModel lm = buildLineModel(scene, line, plan.antenna, plan.model);
@@ -259,6 +261,10 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
              {"hyperbolas", toJson(truth)}}
                 .dump(2) +
             "\n");
+    for (const HyperbolaTruth& h : truth) {
+      sparse.push_back({h.apex_point_m.cast<float>(), static_cast<std::uint8_t>(h.class_id), 1.0f,
+                        static_cast<std::int32_t>(h.object)});
+    }
     manifest["lines"].push_back(
         {{"id", l},
          {"bscan", stem + ".out"},
@@ -271,8 +277,17 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
          {"mode", options.mode == SurveySimulationOptions::Mode::kFast ? "fast" : "full"}});
     total += static_cast<std::size_t>(lm.traces);
   }
+  io::writePly(objectSurfacePoints(scene, kSurfaceSpacing_m), folder / "objects_dense.ply",
+               "gprmap ground truth: object surfaces, scene frame (m)");
+  io::writePly(sparse, folder / "apexes_sparse.ply",
+               "gprmap ground truth: reflection points at the hyperbola apexes of every line, "
+               "scene frame (m)");
+  manifest["dense_truth"] = "objects_dense.ply";
+  manifest["sparse_truth"] = "apexes_sparse.ply";
   scene.save(folder / "scene.json");
   writeFileAtomically(folder / "plan.json", plan_json.dump(2) + "\n");
+  validateJson(manifest, embeddedSchema("survey_manifest.schema.json"),
+               (folder / "manifest.json").string());
   writeFileAtomically(folder / "manifest.json", manifest.dump(2) + "\n");
   return total;
 }

@@ -10,6 +10,7 @@
 
 #include "gprmap/core/error.h"
 #include "gprmap/io/gprmax_output.h"
+#include "gprmap/io/point_cloud.h"
 #include "gprmap/proc/filters.h"
 #include "gprmap/sim/ground_truth.h"
 #include "gprmap/sim/scene.h"
@@ -166,6 +167,20 @@ TEST(Survey, FolderHoldsLinesTrajectoriesAndTruthAndIsReproducible) {
   std::getline(csv, first);
   EXPECT_EQ(header, "trace,time_s,x_m,y_m,z_m,latitude_deg,longitude_deg,height_m,heading_deg");
   EXPECT_THAT(first, HasSubstr(",52.0116"));  // the anchor's latitude
+  // Dense truth: points on the two pipes' surfaces (radius 5 cm around their axes at z = -0.35).
+  const std::vector<io::LabelledPoint> dense = io::readPly(a / "objects_dense.ply");
+  ASSERT_GT(dense.size(), 1000u);
+  for (const io::LabelledPoint& p : dense) {
+    const double axis_x = p.instance == 0 ? 0.8 : 1.15;
+    ASSERT_NEAR(std::hypot(p.position_m.x() - axis_x, p.position_m.z() + 0.35), 0.05, 1e-5);
+    ASSERT_EQ(p.class_id, 1);  // pipe
+  }
+  // Sparse truth: one reflection point per hyperbola, on the pipe tops (a cell of 6.7 mm).
+  const std::vector<io::LabelledPoint> sparse = io::readPly(a / "apexes_sparse.ply");
+  ASSERT_EQ(sparse.size(), 2u);
+  EXPECT_NEAR(sparse[0].position_m.x(), 0.8, 0.01);
+  EXPECT_NEAR(sparse[0].position_m.z(), -0.30, 0.01);
+  EXPECT_NEAR(sparse[1].position_m.x(), 1.15, 0.01);
   const nlohmann::json truth = nlohmann::json::parse(std::ifstream(a / "line_000_truth.json"));
   EXPECT_EQ(truth["hyperbolas"].size(), 2u);
   EXPECT_EQ(truth["hyperbolas"][0]["class"], "pipe");

@@ -7,12 +7,13 @@
 
 #include <chrono>
 #include <memory>
-#include <tuple>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
 #include "gprmap/core/version.h"
 #include "gprmap/sim/scene.h"
@@ -44,7 +45,8 @@ void runDataset(const DatasetArgs& a) {
   sim::RandomSceneOptions scene_options;
   scene_options.soil = a.soil;
   scene_options.extent_m = {a.extent_m, a.extent_m, 1.0};
-  std::tie(scene_options.min_objects, scene_options.max_objects) = parseMinMax(a.objects, "--objects");
+  std::tie(scene_options.min_objects, scene_options.max_objects) =
+      parseMinMax(a.objects, "--objects");
   scene_options.validate();
   std::error_code ec;
   std::filesystem::create_directories(a.output, ec);
@@ -81,6 +83,7 @@ void runDataset(const DatasetArgs& a) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   index["traces"] = traces;
   index["seconds"] = seconds;
+  validateJson(index, embeddedSchema("dataset.schema.json"), a.output + "/dataset.json");
   writeFileAtomically(std::filesystem::path(a.output) / "dataset.json", index.dump(2) + "\n");
   fmt::print("wrote {}: {} scene(s), {} traces in {:.1f} s ({:.1f} traces/s)\n", a.output, a.scenes,
              traces, seconds, traces / seconds);

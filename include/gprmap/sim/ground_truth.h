@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "gprmap/io/point_cloud.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/survey_line.h"
 
@@ -46,5 +47,9 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
                                             double time_window_ns);
 
 nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth);
+
+/// The dense ground truth of a scene: points on every object's outer surface about `spacing_m`
+/// apart, in the scene frame, labelled with the object's class and index (instance).
+std::vector<io::LabelledPoint> objectSurfacePoints(const Scene& scene, double spacing_m);
 
 }  // namespace gprmap::sim

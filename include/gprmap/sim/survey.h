@@ -12,6 +12,9 @@
 ///                                     Tx-Rx midpoint), latitude_deg, longitude_deg, height_m,
 ///                                     heading_deg
 ///   SURVEY_DIR/line_NNN_truth.json    ground truth hyperbolas of the line (ground_truth.h)
+///   SURVEY_DIR/objects_dense.ply      every object's surface, points 1 cm apart, class + instance
+///   SURVEY_DIR/apexes_sparse.ply      the reflection points at the apexes of all lines: the
+///                                     sparse cloud a perfect detector would give
 ///
 /// Every file is written atomically; the manifest last.
 
