@@ -57,8 +57,11 @@ struct GprMaxOutput {
   std::vector<GprMaxReceiver> rxs;
 };
 
-/// Reads a single-run or merged gprMax output file. Throws IoError when the file cannot be opened
-/// and FormatError (naming the file and the missing or malformed item) when it is not gprMax HDF5.
+/// Reads a single-run or merged gprMax output file (also the older layout of gprMax 3.0). Throws
+/// IoError when the file cannot be opened and FormatError (naming the file and the missing or
+/// malformed item) when it is not gprMax HDF5. libhdf5 1.10 can crash on corrupted files (found by
+/// fuzzing), so the library reads in a forked child process and a crash there becomes a
+/// FormatError here.
 GprMaxOutput readGprMaxOutput(const std::filesystem::path& path);
 
 /// Writes `output` atomically: the single-run layout when `merged` is false (requires traces == 1),
