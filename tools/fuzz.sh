@@ -38,7 +38,7 @@ for t in "${TARGETS[@]}"; do
   mkdir -p "$B/crashes/$t"
   log="$B/fuzz_$t.log"
   ASAN_OPTIONS=detect_leaks=0 "$B/tests/fuzz/fuzz_$t" "$corpus" -max_total_time="$SECONDS_EACH" \
-    -max_len=262144 -rss_limit_mb=4096 -artifact_prefix="$B/crashes/$t/" -print_final_stats=1 \
+    -max_len=262144 -rss_limit_mb=4096 -timeout=30 -artifact_prefix="$B/crashes/$t/" -print_final_stats=1 \
     >"$log" 2>&1 || true
   execs=$(grep -m1 'stat::number_of_executed_units' "$log" | awk '{print $2}')
   crashes=$(ls "$B/crashes/$t" | wc -l)

@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstring>
 
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -565,9 +568,23 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
     ::_exit(ok ? 0 : 3);
   }
   ::close(fds[1]);
+  // libhdf5 can also loop forever on a corrupted file: the child gets a deadline that no sound
+  // file comes near (10 s plus 1 s per 10 MB).
+  const auto limit = std::chrono::milliseconds(10000 + static_cast<long>(fs::file_size(path) / 10000));
+  const auto deadline = std::chrono::steady_clock::now() + limit;
   std::string data;
   char chunk[1 << 16];
+  bool timed_out = false;
   for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd pfd{fds[0], POLLIN, 0};
+    const int ready = ::poll(&pfd, 1, static_cast<int>(std::max<long>(0, left.count())));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0) {
+      timed_out = true;
+      ::kill(pid, SIGKILL);
+      break;
+    }
     const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
@@ -576,6 +593,10 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
   ::close(fds[0]);
   int wstatus = 0;
   while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    throw FormatError(fmt::format("{}: corrupted HDF5 file: the HDF5 library did not finish reading it in {} s", p,
+                                  limit.count() / 1000));
   }
   if (WIFSIGNALED(wstatus)) {
     throw FormatError(fmt::format("{}: corrupted HDF5 file: the HDF5 library crashed reading it (signal {})", p,
