@@ -184,6 +184,19 @@ void writeGprMax30Beta(const fs::path& path) {
   H5Fclose(f);
 }
 
+TEST(GprMaxOutput, CorruptedFilesThatBreakLibhdf5GiveErrors) {
+  // Inputs found by fuzzing: libhdf5 overflows a buffer on one and never returns on the other. The
+  // library runs in a child process with a deadline, so both end as FormatError.
+  const fs::path data = fs::path(GPRMAP_SOURCE_DIR) / "tests" / "io" / "data";
+  EXPECT_THROW(readGprMaxOutput(data / "fuzz_hdf5_overflow.out"), FormatError);
+  try {
+    readGprMaxOutput(data / "fuzz_hdf5_hang.out");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupted HDF5 file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GprMaxOutput, ReadsTheOlderLayoutOfGprMax30) {
   TempDir dir;
   writeGprMax30Beta(dir / "old.out");
