@@ -31,16 +31,20 @@ Scene typicalScene() {
                          "typical scene");
 }
 
-void BM_TypicalLine(benchmark::State& state) {
-  const Scene scene = typicalScene();
-  LineSpec line{{0.2, 1.0}, {4.2, 1.0}, 0.02};
+/// The typical line's model: 4 m at 400 MHz with a 25 ns window, traces 2 cm apart.
+LineModel typicalLineModel(const Scene& scene) {
   AntennaSpec antenna;
   antenna.frequency_hz = 400e6;
   LineModelOptions options;
   options.time_window_s = 25e-9;
+  return buildLineModel(scene, LineSpec{{0.2, 1.0}, {4.2, 1.0}, 0.02}, antenna, options);
+}
+
+void BM_TypicalLine(benchmark::State& state) {
+  const Scene scene = typicalScene();
   double traces = 0.0;
   for (auto _ : state) {
-    const LineModel lm = buildLineModel(scene, line, antenna, options);
+    const LineModel lm = typicalLineModel(scene);
     const gprmap::sim::FdtdModel model = FdtdModel::build(lm.spec, lm.traces, lm.cells);
     const SimulationResult r = simulate(model);
     traces += lm.traces;
@@ -60,16 +64,11 @@ gprmap::Radargram envelopeSection(gprmap::Radargram rg) {
 
 void BM_FastLine(benchmark::State& state) {
   const Scene scene = typicalScene();
-  LineSpec line{{0.2, 1.0}, {4.2, 1.0}, 0.02};
-  AntennaSpec antenna;
-  antenna.frequency_hz = 400e6;
-  LineModelOptions options;
-  options.time_window_s = 25e-9;
   double traces = 0.0;
   gprmap::Radargram fast;
   LineModel lm;
   for (auto _ : state) {
-    lm = buildLineModel(scene, line, antenna, options);
+    lm = typicalLineModel(scene);
     const LineModel erm = explodingReflectorModel(lm);
     const FdtdModel model = FdtdModel::build(erm.spec, 1, erm.cells);
     const SimulationResult r = simulate(model);
@@ -101,11 +100,8 @@ BENCHMARK(BM_FastLine)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 void BM_LineModelOnly(benchmark::State& state) {
   const Scene scene = typicalScene();
-  LineSpec line{{0.2, 1.0}, {4.2, 1.0}, 0.02};
-  AntennaSpec antenna;
-  antenna.frequency_hz = 400e6;
   for (auto _ : state) {
-    const LineModel lm = buildLineModel(scene, line, antenna, {});
+    const LineModel lm = typicalLineModel(scene);
     benchmark::DoNotOptimize(lm.cells.eps_r.data());
   }
 }
