@@ -29,11 +29,18 @@ demo() {
   # Time zero, background removal and Kirchhoff migration at the dry sand's velocity (eps_r 4).
   "$BUILD/gprmap" plot "$out/bscan.out" --chain "$ROOT/examples/chains/demo_migration.json" \
     --velocity 0.15 --title "street crossing, migrated" -o "$out/bscan_migrated.png"
+  # A survey of the 3D street-crossing scene (fast mode) with its ground truth drawn on the line.
+  "$BUILD/gprmap" simulate "$ROOT/examples/scenes/street_crossing.json" \
+    --plan "$ROOT/examples/surveys/street_crossing_line.json" --mode fast -o "$out/survey"
+  "$BUILD/gprmap" plot "$out/survey/line_000.out" --truth "$out/survey/line_000_truth.json" \
+    --title "street crossing survey, ground truth" -o "$out/survey_line_000.png"
   echo
   echo "Demo finished. Outputs:"
   echo "  $out/bscan.out           B-scan in gprMax's merged HDF5 layout (/rxs/rx1/Ez: iterations x traces)"
   echo "  $out/bscan.png           picture of the B-scan"
   echo "  $out/bscan_migrated.png  the same after time zero, background removal and migration"
+  echo "  $out/survey/             a simulated survey of examples/scenes/street_crossing.json (manifest.json)"
+  echo "  $out/survey_line_000.png its line with the ground-truth hyperbolas drawn on it"
 }
 
 run_tests() {
