@@ -188,7 +188,7 @@ SurveyPlan SurveyPlan::load(const fs::path& path, const Scene& scene) {
 }
 
 json SurveyPlan::defaultPlanJson(const Scene& scene, double spacing_m) {
-  (void)scene;
+  if (!(spacing_m > 0.0)) spacing_m = std::max(0.25, 0.25 * std::min(scene.extent_m.x(), scene.extent_m.y()));
   return {{"grid", {{"spacing_m", spacing_m}, {"directions", {"x", "y"}}, {"margin_m", 0.2}}},
           {"trace_spacing_m", 0.02},
           {"frequency_mhz", 800},

@@ -5,13 +5,13 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/json_schema.h"
 #include "gprmap/io/gprmax_output.h"
 #include "gprmap/io/radargram_image.h"
 #include "gprmap/sim/gprmax_input.h"
@@ -37,8 +37,8 @@ void runSurvey(const SimulateArgs& a) {
   if (a.plan.empty())
     throw ConfigError(fmt::format("{}: simulating a scene needs --plan PLAN.json", a.model));
   const sim::Scene scene = sim::Scene::load(a.model);
-  const sim::SurveyPlan plan = sim::SurveyPlan::load(a.plan, scene);
-  const nlohmann::json plan_json = nlohmann::json::parse(std::ifstream(a.plan));
+  const nlohmann::json plan_json = readValidatedJson(a.plan, "survey_plan.schema.json");
+  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, a.plan);
   ProgressBar bar("simulate");
   std::size_t planned = 0;
   for (const auto& line : plan.lines) planned += static_cast<std::size_t>(line.traces());

@@ -42,8 +42,9 @@ struct SurveyPlan {
   static SurveyPlan load(const std::filesystem::path& path, const Scene& scene);
   static SurveyPlan fromJson(const nlohmann::json& doc, const Scene& scene,
                              const std::string& what);
-  /// The default plan covering a scene: lines both ways every `spacing_m`, 0.2 m inside the edges.
-  static nlohmann::json defaultPlanJson(const Scene& scene, double spacing_m = 1.0);
+  /// The default plan covering a scene: lines both ways every `spacing_m` (0: a quarter of the
+  /// scene's shorter side, at least 0.25 m), from 0.2 m inside the edges; 800 MHz, 25 ns.
+  static nlohmann::json defaultPlanJson(const Scene& scene, double spacing_m = 0.0);
 
   /// Geodetic position of a scene-frame point.
   Geodetic toGeodetic(const Eigen::Vector3d& scene_point) const;
