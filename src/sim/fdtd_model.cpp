@@ -19,7 +19,6 @@ long roundHalfDown(double value) {
 }
 
 namespace {
-constexpr std::uint32_t kPecId = 0;
 constexpr std::uint32_t kFreeSpaceId = 1;
 }  // namespace
 

@@ -74,16 +74,6 @@ Eigen::Vector3d LineModel::scenePoint(double model_x, double model_y) const {
   return {xy.x(), xy.y(), model_y - y_ground_m};
 }
 
-Eigen::Vector3d LineModel::txPosition(int t) const {
-  const Eigen::Vector2d xy = origin_m + direction * (t * traceSpacing_m - 0.5 * offset_m);
-  return {xy.x(), xy.y(), antenna_z_m};
-}
-
-Eigen::Vector3d LineModel::rxPosition(int t) const {
-  const Eigen::Vector2d xy = origin_m + direction * (t * traceSpacing_m + 0.5 * offset_m);
-  return {xy.x(), xy.y(), antenna_z_m};
-}
-
 LineModel buildLineModel(const Scene& scene, const LineSpec& line, const AntennaSpec& antenna,
                          const LineModelOptions& options) {
   antenna.validate();
@@ -91,8 +81,7 @@ LineModel buildLineModel(const Scene& scene, const LineSpec& line, const Antenna
   line.validate(scene);
   LineModel lm;
   lm.traces = line.traces();
-  lm.traceSpacing_m = line.trace_spacing_m;
-  lm.offset_m = antenna.offset_m;
+  lm.trace_spacing_m = line.trace_spacing_m;
   lm.origin_m = line.start_m;
   lm.direction = (line.end_m - line.start_m).normalized();
   double cell = options.cell_m;
@@ -203,7 +192,7 @@ LineModel explodingReflectorModel(const LineModel& full) {
   }
   const double y = full.spec.receivers[0].position_m.y();
   for (int t = 0; t < full.traces; ++t) {
-    const double mid = full.u_offset_m + t * full.traceSpacing_m;
+    const double mid = full.u_offset_m + t * full.trace_spacing_m;
     s.receivers.push_back({{mid, y, 0.0}, fmt::format("trace{}", t), {}, 0});
   }
   const float scale = static_cast<float>(kVelocityFactor * kVelocityFactor);

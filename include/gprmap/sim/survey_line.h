@@ -56,15 +56,11 @@ struct LineModel {
 
   /// Scene-frame point of model coordinates (x along the plane, y up).
   Eigen::Vector3d scenePoint(double model_x, double model_y) const;
-  /// Scene-frame Tx and Rx of trace `t`.
-  Eigen::Vector3d txPosition(int t) const;
-  Eigen::Vector3d rxPosition(int t) const;
   /// What the scene holds at model coordinates (x, y).
   PointMaterial scenePointMaterial(const Scene& scene, double model_x, double model_y) const {
     return scene.materialAt(scenePoint(model_x, model_y));
   }
-  double traceSpacing_m = 0.0;
-  double offset_m = 0.0;
+  double trace_spacing_m = 0.0;
 };
 
 /// Samples the scene on the line's plane. Throws ConfigError for a line outside the scene or
