@@ -1,0 +1,60 @@
+// The physical hyperbola fit against known answers (the start of the detect module).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gprmap/core/error.h"
+#include "gprmap/core/units.h"
+#include "gprmap/detect/hyperbola_fit.h"
+
+namespace gprmap::detect {
+namespace {
+
+TEST(HyperbolaFit, RecoversTheParametersOfAnExactHyperbola) {
+  HyperbolaFitOptions o;
+  o.offset_m = 0.05;
+  o.time_zero_s = 1.5e-9;
+  const HyperbolaFit truth{0.8, 0.3, 0.12, 0.0};
+  std::vector<HyperbolaPoint> pts;
+  for (int i = 0; i < 30; ++i) {
+    const double x = 0.4 + 0.03 * i;
+    pts.push_back({x, truth.timeAt(x, o)});
+  }
+  const HyperbolaFit fit = fitHyperbola(pts, o);
+  EXPECT_TRUE(fit.converged);
+  EXPECT_NEAR(fit.x0_m, 0.8, 1e-4);
+  EXPECT_NEAR(fit.depth_m, 0.3, 1e-4);
+  EXPECT_NEAR(fit.velocity_m_per_ns, 0.12, 1e-5);
+  EXPECT_LT(fit.rms_residual_s, 1e-13);
+  EXPECT_THROW(fitHyperbola({pts.begin(), pts.begin() + 3}, o), ConfigError);
+}
+
+TEST(HyperbolaFit, RadiusAndAGivenVelocityWithNoise) {
+  HyperbolaFitOptions o;
+  o.offset_m = 0.0;
+  o.time_zero_s = 0.0;
+  o.fit_radius = true;
+  const HyperbolaFit truth{1.0, 0.5, 0.1, 0.08};
+  std::vector<HyperbolaPoint> pts;
+  for (int i = 0; i <= 60; ++i) {
+    const double x = 0.4 + 0.02 * i;
+    const double noise = 2e-12 * std::sin(12.9898 * i);  // +-2 ps, deterministic
+    pts.push_back({x, truth.timeAt(x, o) + noise});
+  }
+  const HyperbolaFit fit = fitHyperbola(pts, o);
+  EXPECT_NEAR(fit.x0_m, 1.0, 1e-3);
+  EXPECT_NEAR(fit.depth_m, 0.5, 0.01);
+  EXPECT_NEAR(fit.velocity_m_per_ns, 0.1, 0.002);
+  EXPECT_NEAR(fit.radius_m, 0.08, 0.03);
+  EXPECT_GT(fit.depth_sigma_m, 0.0);
+  HyperbolaFitOptions fixed = o;
+  fixed.fit_radius = false;
+  fixed.velocity_m_per_ns = 0.1;
+  const HyperbolaFit point = fitHyperbola(pts, fixed);
+  EXPECT_DOUBLE_EQ(point.velocity_m_per_ns, 0.1);
+  EXPECT_NEAR(point.x0_m, 1.0, 2e-3);
+}
+
+}  // namespace
+}  // namespace gprmap::detect
