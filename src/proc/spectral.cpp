@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "fft.h"
 #include "gprmap/core/error.h"
@@ -14,11 +15,22 @@
 namespace gprmap::proc {
 namespace {
 
-/// Copies trace `tr` (n samples) into the transform's buffer, zero-padded, and transforms it.
-void forwardPadded(detail::Fft1d& fft, const float* tr, int n) {
-  std::complex<float>* a = fft.data();
-  for (int s = 0; s < fft.size(); ++s) a[s] = s < n ? tr[s] : 0.0f;
-  fft.execute();
+/// Every trace, zero-padded to `gain.size()`, through the FFT, times a real gain per frequency
+/// bin, and back: the real part (or the magnitude, for the analytic signal) replaces the trace.
+void applySpectralGain(Radargram& rg, const std::vector<float>& gain, bool magnitude) {
+  const int n = static_cast<int>(rg.samples());
+  const int nfft = static_cast<int>(gain.size());
+  detail::Fft1d forward(nfft, FFTW_FORWARD), backward(nfft, FFTW_BACKWARD);
+  for (std::size_t t = 0; t < rg.traces(); ++t) {
+    float* tr = rg.trace(t);
+    std::complex<float>* a = forward.data();
+    for (int s = 0; s < nfft; ++s) a[s] = s < n ? tr[s] : 0.0f;
+    forward.execute();
+    std::complex<float>* b = backward.data();
+    for (int k = 0; k < nfft; ++k) b[k] = a[k] * gain[static_cast<std::size_t>(k)];
+    backward.execute();
+    for (int s = 0; s < n; ++s) tr[s] = magnitude ? std::abs(b[s]) : b[s].real();
+  }
 }
 
 }  // namespace
@@ -52,36 +64,20 @@ void bandpass(Radargram& rg, const BandpassOptions& o) {
     }
     window[static_cast<std::size_t>(k)] = static_cast<float>(w / nfft);
   }
-  detail::Fft1d forward(nfft, FFTW_FORWARD), backward(nfft, FFTW_BACKWARD);
-  for (std::size_t t = 0; t < rg.traces(); ++t) {
-    float* tr = rg.trace(t);
-    forwardPadded(forward, tr, n);
-    const std::complex<float>* a = forward.data();
-    std::complex<float>* b = backward.data();
-    for (int k = 0; k < nfft; ++k) b[k] = a[k] * window[static_cast<std::size_t>(k)];
-    backward.execute();
-    for (int s = 0; s < n; ++s) tr[s] = b[s].real();
-  }
+  applySpectralGain(rg, window, false);
 }
 
 void envelope(Radargram& rg) {
   const int n = static_cast<int>(rg.samples());
   const int nfft = detail::fastFftSize(2 * n);
-  detail::Fft1d forward(nfft, FFTW_FORWARD), backward(nfft, FFTW_BACKWARD);
-  for (std::size_t t = 0; t < rg.traces(); ++t) {
-    float* tr = rg.trace(t);
-    forwardPadded(forward, tr, n);
-    const std::complex<float>* a = forward.data();
-    // Analytic signal: keep DC and Nyquist, double positive frequencies, drop negative ones.
-    std::complex<float>* b = backward.data();
-    for (int k = 0; k < nfft; ++k) {
-      const int sk = detail::signedBin(k, nfft);
-      const float gain = (k == 0 || 2 * k == nfft) ? 1.0f : (sk > 0 ? 2.0f : 0.0f);
-      b[k] = a[k] * (gain / static_cast<float>(nfft));
-    }
-    backward.execute();
-    for (int s = 0; s < n; ++s) tr[s] = std::abs(b[s]);
+  // Analytic signal: keep DC and Nyquist, double positive frequencies, drop negative ones.
+  std::vector<float> gain(static_cast<std::size_t>(nfft));
+  for (int k = 0; k < nfft; ++k) {
+    const int sk = detail::signedBin(k, nfft);
+    gain[static_cast<std::size_t>(k)] =
+        ((k == 0 || 2 * k == nfft) ? 1.0f : (sk > 0 ? 2.0f : 0.0f)) / static_cast<float>(nfft);
   }
+  applySpectralGain(rg, gain, true);
 }
 
 }  // namespace gprmap::proc
