@@ -172,7 +172,6 @@ GprFile readDt1(const fs::path& path) {
   info.antenna = rg.antenna().name;
 
   // Positions along the line from the trace headers; projected x, y, z from GPS.xyz if present.
-  const double half_sep = rg.antenna().separation_m.value_or(0.0) / 2.0;
   const fs::path xyz = path.parent_path() / "GPS.xyz";
   std::vector<Eigen::Vector3d> utm;
   if (fs::is_regular_file(xyz)) utm = readXyz(xyz);
@@ -182,13 +181,9 @@ GprFile readDt1(const fs::path& path) {
     for (double d : distance_m) fractions.push_back((d - distance_m.front()) / length);
     utm = alongTrack(utm, fractions);
   }
-  for (std::size_t t = 0; t < traces; ++t) {
-    if (utm.size() == traces) {
-      rg.positions().push_back({utm[t], utm[t]});
-    } else {
-      rg.positions().push_back({Eigen::Vector3d(distance_m[t] - half_sep, 0, 0),
-                                Eigen::Vector3d(distance_m[t] + half_sep, 0, 0)});
-    }
+  rg.positions() = positionsAlongLine(distance_m, rg.antenna().separation_m.value_or(0.0));
+  if (utm.size() == traces) {
+    for (std::size_t t = 0; t < traces; ++t) rg.positions()[t] = {utm[t], utm[t]};
   }
   const fs::path gps = companion(path, {".GPS", ".gps"});
   if (!gps.empty()) {

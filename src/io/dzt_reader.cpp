@@ -155,12 +155,7 @@ GprFile readDzt(const fs::path& path) {
     if (const auto f = antennaFrequency(antenna)) rg.antenna().frequency_hz = *f * 1e6;
     if (c == 0 && info.frequency_mhz) rg.antenna().frequency_hz = *info.frequency_mhz * 1e6;
     rg.traceSpacing_m() = info.trace_spacing_m;
-    if (info.trace_spacing_m) {
-      for (std::size_t t = 0; t < traces; ++t) {
-        const double x = static_cast<double>(t) * *info.trace_spacing_m;
-        rg.positions().push_back({Eigen::Vector3d(x, 0, 0), Eigen::Vector3d(x, 0, 0)});
-      }
-    }
+    if (info.trace_spacing_m) rg.positions() = positionsAlongLine(*rg.alongLineDistances_m(), 0.0);
     rg.gnss() = fixes;
     rg.provenance() = {name, "DZT", info.instrument, fmt::format("channel {}", c)};
     file.channels.push_back(std::move(rg));

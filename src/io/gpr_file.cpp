@@ -195,6 +195,17 @@ double KeyValueText::number(const std::string& key) const {
   return v;
 }
 
+std::vector<TracePosition> positionsAlongLine(const std::vector<double>& distances_m,
+                                              double separation_m) {
+  std::vector<TracePosition> out;
+  out.reserve(distances_m.size());
+  for (double d : distances_m) {
+    out.push_back({Eigen::Vector3d(d - 0.5 * separation_m, 0, 0),
+                   Eigen::Vector3d(d + 0.5 * separation_m, 0, 0)});
+  }
+  return out;
+}
+
 fs::path companion(const fs::path& path, std::initializer_list<const char*> extensions) {
   for (const char* ext : extensions) {
     for (const std::string& e : {std::string(ext), lower(ext), [&] {

@@ -1,15 +1,14 @@
 #include "gprmap/io/gprmax_output.h"
 
 #include <fmt/format.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
-
-#include <poll.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
@@ -422,7 +421,8 @@ class Source {
   Source(const std::string& b, const std::string& name) : b_(b), name_(name) {}
   template <typename T>
   T get() {
-    if (pos_ + sizeof(T) > b_.size()) throw FormatError(fmt::format("{}: incomplete result from the reader process", name_));
+    if (pos_ + sizeof(T) > b_.size())
+      throw FormatError(fmt::format("{}: incomplete result from the reader process", name_));
     T v;
     std::memcpy(&v, b_.data() + pos_, sizeof(T));
     pos_ += sizeof(T);
@@ -430,7 +430,8 @@ class Source {
   }
   std::string string() {
     const auto n = get<std::uint64_t>();
-    if (pos_ + n > b_.size()) throw FormatError(fmt::format("{}: incomplete result from the reader process", name_));
+    if (pos_ + n > b_.size())
+      throw FormatError(fmt::format("{}: incomplete result from the reader process", name_));
     std::string s = b_.substr(pos_, n);
     pos_ += n;
     return s;
@@ -542,7 +543,8 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
     if (H5Fis_hdf5(p.c_str()) <= 0) throw FormatError(fmt::format("{}: not an HDF5 file", p));
   }
   int fds[2];
-  if (::pipe(fds) != 0) throw IoError(fmt::format("{}: cannot create a pipe: {}", p, std::strerror(errno)));
+  if (::pipe(fds) != 0)
+    throw IoError(fmt::format("{}: cannot create a pipe: {}", p, std::strerror(errno)));
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
@@ -570,13 +572,15 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
   ::close(fds[1]);
   // libhdf5 can also loop forever on a corrupted file: the child gets a deadline that no sound
   // file comes near (10 s plus 1 s per 10 MB).
-  const auto limit = std::chrono::milliseconds(10000 + static_cast<long>(fs::file_size(path) / 10000));
+  const auto limit =
+      std::chrono::milliseconds(10000 + static_cast<long>(fs::file_size(path) / 10000));
   const auto deadline = std::chrono::steady_clock::now() + limit;
   std::string data;
   char chunk[1 << 16];
   bool timed_out = false;
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
     pollfd pfd{fds[0], POLLIN, 0};
     const int ready = ::poll(&pfd, 1, static_cast<int>(std::max<long>(0, left.count())));
     if (ready < 0 && errno == EINTR) continue;
@@ -595,12 +599,14 @@ GprMaxOutput readGprMaxOutput(const fs::path& path) {
   while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
   }
   if (timed_out) {
-    throw FormatError(fmt::format("{}: corrupted HDF5 file: the HDF5 library did not finish reading it in {} s", p,
-                                  limit.count() / 1000));
+    throw FormatError(
+        fmt::format("{}: corrupted HDF5 file: the HDF5 library did not finish reading it in {} s",
+                    p, limit.count() / 1000));
   }
   if (WIFSIGNALED(wstatus)) {
-    throw FormatError(fmt::format("{}: corrupted HDF5 file: the HDF5 library crashed reading it (signal {})", p,
-                                  WTERMSIG(wstatus)));
+    throw FormatError(
+        fmt::format("{}: corrupted HDF5 file: the HDF5 library crashed reading it (signal {})", p,
+                    WTERMSIG(wstatus)));
   }
   if (data.empty() || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) {
     throw FormatError(fmt::format("{}: corrupted HDF5 file: the reader process failed", p));

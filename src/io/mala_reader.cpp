@@ -133,11 +133,8 @@ GprFile readMala(const fs::path& path, GprFormat format) {
   if (info.frequency_mhz) rg.antenna().frequency_hz = *info.frequency_mhz * 1e6;
   rg.antenna().separation_m = rad.optionalNumber("ANTENNA SEPARATION");
   if (info.trace_spacing_m) {
-    const double half = rg.antenna().separation_m.value_or(0.0) / 2.0;
-    for (std::size_t t = 0; t < traces; ++t) {
-      const double x = static_cast<double>(t) * *info.trace_spacing_m;
-      rg.positions().push_back({Eigen::Vector3d(x - half, 0, 0), Eigen::Vector3d(x + half, 0, 0)});
-    }
+    rg.positions() =
+        positionsAlongLine(*rg.alongLineDistances_m(), rg.antenna().separation_m.value_or(0.0));
   }
   const fs::path cor = companion(path, {".cor", ".COR"});
   if (!cor.empty()) rg.gnss() = fixesPerTrace(readCor(cor), traces);

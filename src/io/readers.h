@@ -29,6 +29,11 @@ class KeyValueText {
   std::string name_;
 };
 
+/// Tx and Rx of traces at the given distances along the line (x axis of the line's own frame),
+/// the Tx `separation_m` / 2 behind and the Rx as far ahead.
+std::vector<TracePosition> positionsAlongLine(const std::vector<double>& distances_m,
+                                              double separation_m);
+
 /// Companion file beside `path` with the same stem and one of the extensions (tried in both
 /// cases), or an empty path.
 std::filesystem::path companion(const std::filesystem::path& path,
