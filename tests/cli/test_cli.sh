@@ -119,6 +119,8 @@ echo '{"extent": ' >"$WORK/broken_scene.json"
 expect_error "malformed scene JSON" "broken_scene.json: malformed JSON" simulate "$WORK/broken_scene.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
 "$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast -o "$WORK/ds" >"$WORK/log" 2>&1
 check "dataset make (fast mode)" 'grep -q "traces/s" "$WORK/log" && [ -f "$WORK/ds/dataset.json" ] && [ -f "$WORK/ds/scene_0000/manifest.json" ]'
+"$GPRMAP" simulate "$WORK/scene_ok.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out" --mode slow >/dev/null 2>&1
+check "unknown survey mode refused" '[ $? -ne 0 ] && [ ! -e "$WORK/out.out" ]'
 expect_error "scene without a plan" "needs --plan" simulate "$WORK/scene_ok.json" -o "$WORK/out.out"
 
 # --- bad input: one clear line, exit 1, no output ---

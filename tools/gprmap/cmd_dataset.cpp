@@ -40,8 +40,6 @@ void runDataset(const DatasetArgs& a) {
   options::requireInRange("dataset", "scenes", a.scenes, 1, 1000000);
   options::requireInRange("dataset", "lines", a.lines_per_direction, 2, 100);
   options::requireInRange("dataset", "extent", a.extent_m, 1.0, 100.0);
-  if (a.mode != "full" && a.mode != "fast")
-    throw ConfigError(fmt::format("--mode must be full or fast, got '{}'", a.mode));
   sim::RandomSceneOptions scene_options;
   scene_options.soil = a.soil;
   scene_options.extent_m = {a.extent_m, a.extent_m, 1.0};
@@ -114,6 +112,7 @@ void registerDataset(CLI::App& app) {
       ->capture_default_str();
   make->add_option("--mode", args->mode,
                    "full (one FDTD run per trace) or fast (exploding reflector)")
+      ->check(CLI::IsMember({"full", "fast"}))
       ->capture_default_str();
   make->callback([args] { runDataset(*args); });
 }

@@ -46,11 +46,7 @@ void runSurvey(const SimulateArgs& a) {
                     [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   sim::SurveySimulationOptions options;
   options.threads = a.options.threads;
-  if (a.mode == "fast") {
-    options.mode = sim::SurveySimulationOptions::Mode::kFast;
-  } else if (a.mode != "full") {
-    throw ConfigError(fmt::format("--mode must be full or fast, got '{}'", a.mode));
-  }
+  if (a.mode == "fast") options.mode = sim::SurveySimulationOptions::Mode::kFast;
   const auto start = std::chrono::steady_clock::now();
   const std::size_t traces =
       sim::simulateSurvey(scene, plan, plan_json, a.output, options, &progress);
@@ -100,6 +96,7 @@ void registerSimulate(CLI::App& app) {
   cmd->add_option(
          "--mode", args->mode,
          "scenes: full (one FDTD run per trace) or fast (exploding reflector, one run per line)")
+      ->check(CLI::IsMember({"full", "fast"}))
       ->capture_default_str();
   cmd->add_option("-o,--output", args->output, "output file (.out, HDF5), or folder for a survey")
       ->required();
