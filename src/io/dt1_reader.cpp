@@ -20,6 +20,7 @@
 
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/text.h"
 #include "nmea.h"
 #include "readers.h"
 
@@ -30,8 +31,7 @@ namespace {
 constexpr std::size_t kTraceHeaderBytes = 128;
 
 double unitToMetres(const std::string& unit, const std::string& name) {
-  std::string u;
-  for (char c : unit) u += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string u = text::toLower(unit);
   if (u == "m" || u == "metres" || u == "meters") return 1.0;
   if (u == "ft" || u == "feet") return 0.3048;
   if (u == "cm") return 0.01;
@@ -83,7 +83,8 @@ GprFile readDt1(const fs::path& path) {
     throw IoError(fmt::format("{}: companion header file {} is missing", name,
                               fs::path(path).replace_extension(".HD").filename().string()));
   }
-  const KeyValueText hd(readTextFile(hd_path), '=', hd_path.string());
+  const std::string hd_text = readTextFile(hd_path);
+  const KeyValueText hd(hd_text, '=', hd_path.string());
   const double n_traces_d = hd.number("NUMBER OF TRACES");
   const double n_samples_d = hd.number("NUMBER OF PTS/TRC");
   const double window_ns = hd.number("TOTAL TIME WINDOW");
@@ -153,14 +154,11 @@ GprFile readDt1(const fs::path& path) {
   info.frequency_mhz = hd.optionalNumber("NOMINAL FREQUENCY");
   if (const auto step = hd.optionalNumber("STEP SIZE USED")) info.trace_spacing_m = *step * unit;
   {
-    std::istringstream in(readTextFile(hd_path));
+    std::istringstream in(hd_text);
     std::string line;
     for (int k = 0; k < 2 && std::getline(in, line); ++k) {
       if (line.find("Data Collected with") != std::string::npos) {
-        info.instrument = line.substr(line.find("with") + 5);
-        while (!info.instrument.empty() &&
-               std::isspace(static_cast<unsigned char>(info.instrument.back())))
-          info.instrument.pop_back();
+        info.instrument = text::trim(line.substr(line.find("with") + 5));
       }
     }
   }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/text.h"
 #include "gprmap/io/gprmax_output.h"
 #include "readers.h"
 
@@ -16,18 +17,6 @@ namespace gprmap::io {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r\n");
-  if (a == std::string::npos) return "";
-  const auto b = s.find_last_not_of(" \t\r\n");
-  return s.substr(a, b - a + 1);
-}
 
 GprFile readGprMaxFile(const fs::path& path) {
   const GprMaxOutput out = readGprMaxOutput(path);
@@ -71,7 +60,7 @@ std::string_view formatName(GprFormat format) {
 }
 
 GprFormat formatFromExtension(const fs::path& path) {
-  const std::string ext = lower(path.extension().string());
+  const std::string ext = text::toLower(path.extension().string());
   if (ext == ".out" || ext == ".h5" || ext == ".hdf5") return GprFormat::kGprMax;
   if (ext == ".dzt") return GprFormat::kDzt;
   if (ext == ".dt1") return GprFormat::kDt1;
@@ -159,10 +148,8 @@ KeyValueText::KeyValueText(const std::string& text, char separator, std::string 
   for (std::string line; std::getline(in, line);) {
     const auto pos = line.find(separator);
     if (pos == std::string::npos) continue;
-    std::string key = trim(line.substr(0, pos));
-    std::transform(key.begin(), key.end(), key.begin(),
-                   [](unsigned char c) { return std::toupper(c); });
-    if (!key.empty()) entries_.emplace_back(key, trim(line.substr(pos + 1)));
+    const std::string key = text::toUpper(text::trim(line.substr(0, pos)));
+    if (!key.empty()) entries_.emplace_back(key, text::trim(line.substr(pos + 1)));
   }
 }
 
@@ -208,11 +195,7 @@ std::vector<TracePosition> positionsAlongLine(const std::vector<double>& distanc
 
 fs::path companion(const fs::path& path, std::initializer_list<const char*> extensions) {
   for (const char* ext : extensions) {
-    for (const std::string& e : {std::string(ext), lower(ext), [&] {
-                                   std::string u = ext;
-                                   std::transform(u.begin(), u.end(), u.begin(), ::toupper);
-                                   return u;
-                                 }()}) {
+    for (const std::string& e : {std::string(ext), text::toLower(ext), text::toUpper(ext)}) {
       fs::path candidate = path;
       candidate.replace_extension(e);
       if (fs::is_regular_file(candidate)) return candidate;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/text.h"
 
 namespace gprmap::sim {
 namespace {
@@ -42,10 +43,10 @@ class Parser {
       const std::string body = raw.substr(first + 1);
       const auto colon = body.find(':');
       if (colon == std::string::npos) {
-        fail(line, fmt::format("command '#{}' has no ':' after its name", trim(body)));
+        fail(line, fmt::format("command '#{}' has no ':' after its name", text::trim(body)));
       }
       Command c;
-      c.name = trim(body.substr(0, colon));
+      c.name = text::trim(body.substr(0, colon));
       c.line = line;
       std::istringstream args(body.substr(colon + 1));
       for (std::string a; args >> a;) c.args.push_back(a);
@@ -88,13 +89,6 @@ class Parser {
   const std::string& name() const { return name_; }
 
  private:
-  static std::string trim(const std::string& s) {
-    const auto a = s.find_first_not_of(" \t\r");
-    if (a == std::string::npos) return "";
-    const auto b = s.find_last_not_of(" \t\r");
-    return s.substr(a, b - a + 1);
-  }
-
   std::string name_;
 };
 
