@@ -79,9 +79,8 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     std::vector<PathTime> per_trace(static_cast<std::size_t>(lm.traces));
     for (int t = 0; t < lm.traces; ++t) {
       const double xa = (tx0 + t * step) * d, xb = (rx0 + t * step) * d;
-      const double y_ground =
-          lm.y_ground_m + scene.groundHeight_m(lm.scenePoint(0.5 * (xa + xb), 0).x(),
-                                               lm.scenePoint(0.5 * (xa + xb), 0).y());
+      const Eigen::Vector3d mid = lm.scenePoint(0.5 * (xa + xb), 0);
+      const double y_ground = lm.y_ground_m + scene.groundHeight_m(mid.x(), mid.y());
       PathTime best;
       for (const Cell& p : cells) {
         double time = 0.0, soil = 0.0, total = 0.0;
