@@ -32,6 +32,7 @@ include(dep_cli11)
 include(dep_hdf5)
 include(dep_opencv)
 include(dep_fftw)
+include(dep_torch)
 
 # Where the shared reference data (gprMax outputs, real GPR files) lives: beside the checkout.
 set(GPRMAP_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference"

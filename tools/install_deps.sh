@@ -15,8 +15,8 @@ PACKAGES=(
   libfftw3-dev
   # tests, benchmarks and fuzzers (clang's libFuzzer runtime)
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
-  # numerics for the networks to come (libtorch picks up whatever libblas.so.3 is installed)
-  libopenblas0-pthread
+  # networks: libtorch (CPU) and the BLAS it should pick up as libblas.so.3 (27x faster matmuls)
+  libtorch-dev libopenblas0-pthread
 )
 
 missing=()

@@ -8,6 +8,7 @@
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/options.h"
+#include "gprmap/core/units.h"
 
 namespace gprmap::detect {
 namespace {
@@ -15,12 +16,31 @@ namespace {
 constexpr int kMaxIterations = 100;
 constexpr double kMinVelocity = 0.01e9, kMaxVelocity = 0.3e9;  // m/s
 
+/// Travel time from an antenna `height` above a flat ground to a point `depth` below it and
+/// `distance` away horizontally, the ray refracting at the ground (Fermat: the air part's
+/// horizontal length u minimizes sqrt(u^2 + height^2) / c + sqrt((distance - u)^2 + depth^2) / v;
+/// the derivative is increasing in u, so bisection finds it).
+double refractedLeg_s(double distance, double depth, double height, double v) {
+  distance = std::abs(distance);
+  if (height <= 0.0) return std::hypot(distance, depth) / v;
+  constexpr double c = units::kSpeedOfLight_m_per_s;
+  double lo = 0.0, hi = distance;
+  for (int i = 0; i < 48 && hi - lo > 1e-12; ++i) {
+    const double u = 0.5 * (lo + hi);
+    const double slope = u / (c * std::hypot(u, height)) -
+                         (distance - u) / (v * std::hypot(distance - u, depth));
+    (slope > 0 ? hi : lo) = u;
+  }
+  const double u = 0.5 * (lo + hi);
+  return std::hypot(u, height) / c + std::hypot(distance - u, depth) / v;
+}
+
 /// Parameters: x0 [m], z [m], v [m/s], r [m].
 double model(const Eigen::Vector4d& p, double x, const HyperbolaFitOptions& o) {
   const double h = p(1) + p(3);
-  const double a = std::hypot(x - 0.5 * o.offset_m - p(0), h),
-               b = std::hypot(x + 0.5 * o.offset_m - p(0), h);
-  return (a + b - 2.0 * p(3)) / p(2) + o.time_zero_s;
+  const double a = refractedLeg_s(x - 0.5 * o.offset_m - p(0), h, o.antenna_height_m, p(2));
+  const double b = refractedLeg_s(x + 0.5 * o.offset_m - p(0), h, o.antenna_height_m, p(2));
+  return a + b - 2.0 * p(3) / p(2) + o.time_zero_s;
 }
 
 Eigen::Vector4d clampParameters(Eigen::Vector4d p) {
@@ -34,6 +54,7 @@ Eigen::Vector4d clampParameters(Eigen::Vector4d p) {
 
 void HyperbolaFitOptions::validate() const {
   options::requireNonNegative("hyperbola fit", "offset_m", offset_m);
+  options::requireNonNegative("hyperbola fit", "antenna_height_m", antenna_height_m);
   if (velocity_m_per_ns)
     options::requireInRange("hyperbola fit", "velocity_m_per_ns", *velocity_m_per_ns, 0.01, 0.3);
 }
@@ -50,11 +71,22 @@ HyperbolaFit fitHyperbola(const std::vector<HyperbolaPoint>& pts, const Hyperbol
   std::vector<int> free = {0, 1};
   if (!o.velocity_m_per_ns) free.push_back(2);
   if (o.fit_radius) free.push_back(3);
-  const auto apex = std::min_element(pts.begin(), pts.end(),
-                                     [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
-  const double v0 = o.velocity_m_per_ns ? *o.velocity_m_per_ns * 1e9 : 0.1e9;
-  Eigen::Vector4d p(apex->x_m, std::max(0.01, 0.5 * v0 * (apex->t_s - o.time_zero_s)), v0,
-                    o.fit_radius ? 0.02 : 0.0);
+  Eigen::Vector4d p;
+  if (o.antenna_height_m > 0.0) {
+    // Start from the straight-ray fit: the refracted model has a spurious minimum at very low
+    // velocities (rays running through the air, then straight down) that a cold start can reach.
+    HyperbolaFitOptions straight = o;
+    straight.antenna_height_m = 0.0;
+    const HyperbolaFit start = fitHyperbola(pts, straight);
+    p = Eigen::Vector4d(start.x0_m, start.depth_m, start.velocity_m_per_ns * 1e9,
+                        o.fit_radius ? std::max(start.radius_m, 0.02) : 0.0);
+  } else {
+    const auto apex = std::min_element(pts.begin(), pts.end(),
+                                       [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
+    const double v0 = o.velocity_m_per_ns ? *o.velocity_m_per_ns * 1e9 : 0.1e9;
+    p = Eigen::Vector4d(apex->x_m, std::max(0.01, 0.5 * v0 * (apex->t_s - o.time_zero_s)), v0,
+                        o.fit_radius ? 0.02 : 0.0);
+  }
   const int n = static_cast<int>(pts.size()), m = static_cast<int>(free.size());
   auto residuals = [&](const Eigen::Vector4d& q) {
     Eigen::VectorXd r(n);

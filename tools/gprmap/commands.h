@@ -22,5 +22,8 @@ void registerConvert(CLI::App& app);
 void registerProcess(CLI::App& app);
 void registerScene(CLI::App& app);
 void registerDataset(CLI::App& app);
+void registerDetect(CLI::App& app);
+void registerTrain(CLI::App& app);
+void registerEval(CLI::App& app);
 
 }  // namespace gprmap::cli

@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   gprmap::cli::registerProcess(app);
   gprmap::cli::registerScene(app);
   gprmap::cli::registerDataset(app);
+  gprmap::cli::registerDetect(app);
+  gprmap::cli::registerTrain(app);
+  gprmap::cli::registerEval(app);
 
   try {
     app.parse(argc, argv);

@@ -6,6 +6,9 @@
 ///   t(x) = (sqrt((x - s/2 - x0)^2 + (z + r)^2) + sqrt((x + s/2 - x0)^2 + (z + r)^2) - 2 r) / v +
 ///   t0
 /// (exact for s = 0, the usual approximation for a small offset); r = 0 is a point diffractor.
+/// With antennas above the ground each square root becomes the refracted ray's length in time
+/// (see `antenna_height_m`): beyond the critical angle the first arrival runs mostly in the air,
+/// which a straight-ray model would read as a too high velocity.
 /// Time zero t0 comes from the processing (the moment the pulse leaves the Tx).
 
 #include <optional>
@@ -21,6 +24,9 @@ struct HyperbolaPoint {
 struct HyperbolaFitOptions {
   double offset_m = 0.0;                    ///< Tx-Rx separation s
   double time_zero_s = 0.0;                 ///< t0
+  /// Antennas this high above a flat ground [m]: each leg is the refracted ray through the air
+  /// gap (Fermat), so that z is the depth below the ground. 0 = ground-coupled.
+  double antenna_height_m = 0.0;
   bool fit_radius = false;                  ///< fit r as well (needs a wide aperture); else r = 0
   std::optional<double> velocity_m_per_ns;  ///< given velocity: fit x0, z (and r) only
   void validate() const;

@@ -1,0 +1,70 @@
+#pragma once
+/// \file
+/// What both detectors and the physical fit work on: a B-scan conditioned for finding hyperbolas,
+/// with its geometry (trace distances, Tx-Rx offset, time zero) and the network's image.
+///
+/// Conditioning, in order: DC removal, dewow, subtraction of the interquartile mean trace (the
+/// direct wave and flat banding go; unlike the mean it is not pulled by a hyperbola that spans
+/// much of a short line, and unlike the median it stays smooth in time). The envelope is that of the conditioned data; reflection times are picked on
+/// it. A time gain `row_gain` brings every time row to unit RMS across the line (smoothed over two
+/// periods, at most 60 dB); the image and the classical detector's threshold use it.
+///
+/// The image resamples time to `rows_per_period` rows per period of the dominant frequency, so
+/// that wavelets look alike whatever the antenna; columns are traces. Two channels: the
+/// conditioned amplitude and its envelope, both scaled by 1/4 and clipped to [-1, 1].
+
+#include <optional>
+#include <vector>
+
+#include "gprmap/core/radargram.h"
+
+namespace gprmap::detect {
+
+struct BscanPrepOptions {
+  std::optional<double> trace_spacing_m;  ///< used where the file has no positions or spacing
+  std::optional<double> frequency_hz;     ///< else the antenna's, else the spectrum's peak
+  std::optional<double> offset_m;         ///< Tx-Rx separation; else the antenna's, else positions
+  /// Time of the pulse's departure on the data's time axis [ns]; else picked on the direct wave:
+  /// its envelope peak on the mean trace less the offset's air time.
+  std::optional<double> time_zero_ns;
+  /// Antenna height above the ground [m]: the air time 2 h / c is taken out of the fit, so that
+  /// depths are below the ground surface.
+  double antenna_height_m = 0.0;
+  double rows_per_period = 6.0;
+  void validate() const;
+};
+
+struct PreparedBscan {
+  Radargram conditioned;        ///< see the file comment; same axes as the input
+  std::vector<float> envelope;  ///< samples x traces, trace-major like Radargram
+  std::vector<float> row_gain;  ///< per sample
+  std::vector<double> x_m;      ///< distance of every trace along the line
+  double offset_m = 0.0;
+  double time_zero_s = 0.0;  ///< pulse departure on the data's time axis
+  double frequency_hz = 0.0;
+  double antenna_height_m = 0.0;
+  double trace_spacing_m = 0.0;  ///< median spacing of x_m
+
+  // The network image: rows x cols per channel, row-major, channel-major.
+  int rows = 0, cols = 0;
+  double row_dt_s = 0.0;
+  std::vector<float> image;
+
+  float envelopeAt(std::size_t sample, std::size_t trace) const {
+    return envelope[trace * conditioned.samples() + sample];
+  }
+  double sampleTime_s(double sample) const { return sample * conditioned.dt_s(); }
+  /// Image row of a data time [s] and back.
+  double rowOfTime(double t_s) const { return t_s / row_dt_s; }
+  double timeOfRow(double row) const { return row * row_dt_s; }
+};
+
+/// Conditions `raw`. Throws FormatError naming `what` for data a detector cannot use: fewer than 8
+/// traces or 16 samples, non-finite samples, or all zeros (no signal at all).
+PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options,
+                           const std::string& what);
+
+/// Dominant frequency of the line [Hz]: the peak of the mean amplitude spectrum of its traces.
+double dominantFrequency_hz(const Radargram& rg);
+
+}  // namespace gprmap::detect

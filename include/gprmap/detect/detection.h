@@ -1,0 +1,63 @@
+#pragma once
+/// \file
+/// A detected reflection hyperbola. Traces are fractional indices from 0; times are on the data's
+/// time axis (sample index times dt) in ns; distances along the line in metres.
+
+#include <array>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <vector>
+
+namespace gprmap::detect {
+
+struct ImagePoint {
+  double trace = 0.0;
+  double time_ns = 0.0;
+};
+
+struct TraceTimeBox {
+  double trace_min = 0.0, trace_max = 0.0, time_min_ns = 0.0, time_max_ns = 0.0;
+  double iou(const TraceTimeBox& other) const;
+};
+
+/// What a detector proposes before the physical fit: a box, three keypoints (left end, apex,
+/// right end) and a score in [0, 1].
+struct Candidate {
+  TraceTimeBox box;
+  std::array<ImagePoint, 3> keypoints;
+  double score = 0.0;
+  const ImagePoint& apex() const { return keypoints[1]; }
+};
+
+/// Where a detection's velocity (and hence its depth) comes from.
+enum class VelocitySource {
+  kOwnFit,  ///< its own hyperbola's fit
+  kLine,    ///< the line's velocity from all its hyperbolas (physical_fit.h, lineVelocity)
+  kGiven,   ///< given by the user
+};
+const char* velocitySourceName(VelocitySource source);
+
+/// A candidate after the physical fit (physical_fit.h).
+struct Detection {
+  Candidate candidate;
+  double apex_trace = 0.0;  ///< of the fitted curve
+  double apex_time_ns = 0.0;
+  double x_m = 0.0;      ///< apex position along the line
+  double depth_m = 0.0;  ///< of the object's top below the antennas
+  double velocity_m_per_ns = 0.0;           ///< used for the depth
+  double apparent_velocity_m_per_ns = 0.0;  ///< of its own fit (higher for oblique pipes)
+  VelocitySource velocity_source = VelocitySource::kOwnFit;
+  std::optional<double> radius_m;  ///< where the fit could resolve it
+  double depth_sigma_m = 0.0, velocity_sigma_m_per_ns = 0.0;
+  int picked_traces = 0;  ///< traces whose reflection time entered the fit
+  std::vector<ImagePoint> curve;  ///< the fitted curve over the picked traces
+};
+
+/// Non-maximum suppression: keeps the best-scoring candidates whose boxes overlap no better one
+/// by more than `iou_threshold`.
+std::vector<Candidate> suppressOverlaps(std::vector<Candidate> candidates, double iou_threshold);
+
+nlohmann::json toJson(const Detection& d);
+nlohmann::json toJson(const std::vector<Detection>& detections);
+
+}  // namespace gprmap::detect

@@ -1,0 +1,57 @@
+#pragma once
+/// \file
+/// Hyperbola detection from end to end: prepare the B-scan (bscan_prep.h), propose candidates
+/// with ParNet or the classical detector, fit each physically (physical_fit.h) and keep the best
+/// of detections that describe the same reflection.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gprmap/detect/bscan_prep.h"
+#include "gprmap/detect/classical_detector.h"
+#include "gprmap/detect/detection.h"
+#include "gprmap/detect/parnet.h"
+#include "gprmap/detect/physical_fit.h"
+
+namespace gprmap::detect {
+
+enum class DetectMethod { kParNet, kClassical };
+DetectMethod detectMethodFromName(const std::string& name);  ///< "parnet" | "classical"
+const char* detectMethodName(DetectMethod method);
+
+struct DetectorOptions {
+  DetectMethod method = DetectMethod::kParNet;
+  std::filesystem::path parnet_weights;  ///< empty = defaultParNetWeights()
+  ParNetOptions parnet;
+  ClassicalOptions classical;
+  PhysicalFitOptions fit;
+  /// Fitted detections closer than this many traces and half a period are the same reflection.
+  double duplicate_traces = 3.0;
+  /// Depths from the line's velocity (lineVelocity) rather than each hyperbola's own fit.
+  bool use_line_velocity = true;
+};
+
+struct DetectionResult {
+  PreparedBscan bscan;
+  std::vector<Candidate> candidates;  ///< before the fit
+  std::vector<Detection> detections;  ///< by apex trace
+};
+
+class HyperbolaDetector {
+ public:
+  explicit HyperbolaDetector(const DetectorOptions& options);
+  ~HyperbolaDetector();
+  HyperbolaDetector(HyperbolaDetector&&) noexcept;
+
+  DetectionResult detect(const Radargram& radargram, const BscanPrepOptions& prep,
+                         const std::string& what) const;
+  const DetectorOptions& options() const { return options_; }
+
+ private:
+  DetectorOptions options_;
+  std::unique_ptr<ParNetDetector> parnet_;
+};
+
+}  // namespace gprmap::detect

@@ -1,0 +1,44 @@
+#pragma once
+/// \file
+/// Scoring a detector on labelled lines (`gprmap eval detect`). A hit is a detection whose apex
+/// lies within `max_trace_error` traces and `max_time_error_ns` of a labelled apex, matched one to
+/// one (closest pairs first). Errors are taken over the hits.
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "gprmap/detect/detector.h"
+#include "gprmap/detect/labelled_lines.h"
+
+namespace gprmap::detect {
+
+struct EvaluationOptions {
+  double max_trace_error = 3.0;
+  double max_time_error_ns = 1.0;
+  /// Score the physical fit alone: the candidates are the labels' own keypoints and boxes
+  /// (method "fit-only"), so that its errors are seen apart from the detector's.
+  bool labelled_candidates = false;
+};
+
+struct DetectionScores {
+  std::string method;
+  std::size_t lines = 0, labels = 0, detections = 0, hits = 0;
+  double precision = 0, recall = 0, f1 = 0;
+  double median_horizontal_error_cm = 0, median_depth_error_cm = 0;
+  double p95_depth_error_cm = 0;
+  double p95_relative_depth_error = 0;  ///< 95th percentile of |error| / true depth
+  double fraction_within_15_percent = 0;  ///< of hits with depth error within 15 % of depth
+  double median_velocity_error = 0;       ///< relative, |v - v_true| / v_true
+  double p95_velocity_error = 0;
+  double seconds_per_bscan = 0;
+};
+
+/// Runs `detector` on every line (with the line's known time zero and antenna height).
+DetectionScores evaluateDetector(const HyperbolaDetector& detector,
+                                 const std::vector<LabelledLine>& lines,
+                                 const EvaluationOptions& options = {});
+
+nlohmann::json toJson(const DetectionScores& scores);
+
+}  // namespace gprmap::detect

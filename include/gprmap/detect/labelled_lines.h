@@ -1,0 +1,38 @@
+#pragma once
+/// \file
+/// Simulated lines with their ground-truth hyperbolas, for training and evaluating detectors:
+/// every line of a survey folder (sim/survey.h), or of every survey of a data set folder
+/// (`gprmap dataset make`, dataset.json).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gprmap/core/radargram.h"
+#include "gprmap/detect/detection.h"
+
+namespace gprmap::detect {
+
+struct HyperbolaLabel {
+  ImagePoint left, apex, right;  ///< on the data's time axis
+  TraceTimeBox box;
+  int class_id = 0;
+  double velocity_m_per_ns = 0.0;  ///< of the soil at the object
+  double depth_m = 0.0;            ///< of the reflection point below the ground surface
+  double x_m = 0.0;                ///< apex position along the line
+};
+
+struct LabelledLine {
+  std::filesystem::path bscan;
+  Radargram radargram;
+  double time_zero_ns = 0.0;      ///< the pulse's departure on the data's time axis
+  double antenna_height_m = 0.0;  ///< above the ground surface
+  std::string soil;
+  std::vector<HyperbolaLabel> hyperbolas;
+};
+
+/// Lines of a survey folder (manifest.json) or of a data set folder (dataset.json). Throws
+/// IoError / FormatError naming the file for anything missing or malformed.
+std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder);
+
+}  // namespace gprmap::detect

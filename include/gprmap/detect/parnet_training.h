@@ -1,0 +1,45 @@
+#pragma once
+/// \file
+/// Training ParNet on labelled simulated lines (`gprmap train parnet`). Every step draws a batch
+/// of lines (seeded), augments them (augmentation.h), prepares them as detection does, crops a
+/// window of `crop_traces` traces x 128 rows and takes an Adam step on the loss of
+/// src/detect/parnet_loss.h; the learning rate follows a cosine from `learning_rate` to 5 % of it.
+/// The weights are written atomically after every epoch and at the end.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace gprmap::detect {
+
+struct ParNetTrainingOptions {
+  std::vector<std::filesystem::path> data;  ///< data set or survey folders
+  std::filesystem::path output;             ///< weights file to write
+  std::filesystem::path initial_weights;    ///< optional: continue from these
+  int epochs = 20;
+  int steps_per_epoch = 0;  ///< 0 = lines / batch
+  int max_steps = 0;        ///< 0 = no limit
+  int batch = 16;
+  int crop_traces = 128;
+  double learning_rate = 2e-3;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  bool augment = true;
+  void validate() const;
+};
+
+struct ParNetTrainingReport {
+  std::size_t lines = 0, hyperbolas = 0;
+  int steps = 0;
+  std::vector<double> step_loss;   ///< total loss of every step
+  std::vector<double> epoch_loss;  ///< mean total loss of every epoch
+  double seconds = 0.0;
+};
+
+/// `log`, if given, receives one line per epoch.
+ParNetTrainingReport trainParNet(const ParNetTrainingOptions& options,
+                                 const std::function<void(const std::string&)>& log = {});
+
+}  // namespace gprmap::detect

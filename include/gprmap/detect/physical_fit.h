@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// From a candidate (box and keypoints) to a physical detection: the reflection's time is picked
+/// on the envelope at every trace near the candidate's curve, and hyperbola_fit.h's model is
+/// fitted to the picks (twice: the second pass re-picks around the first fit's curve). The radius
+/// is kept where it is resolvable (a fit with r converges to 0 < r < depth with sigma below r / 2);
+/// otherwise the point-diffractor fit (r = 0) stands.
+
+#include <optional>
+#include <vector>
+
+#include "gprmap/detect/bscan_prep.h"
+#include "gprmap/detect/detection.h"
+
+namespace gprmap::detect {
+
+struct PhysicalFitOptions {
+  std::optional<double> velocity_m_per_ns;  ///< given: only x0, depth (and r) are fitted
+  double min_relative_amplitude = 0.15;     ///< picks weaker than this times the apex's are dropped
+  int min_picks = 5;
+  void validate() const;
+};
+
+/// The line's velocity from its detections' own fits: the `quantile` of the apparent velocities
+/// of well-determined fits. A pipe crossed at an angle theta draws a hyperbola of apparent
+/// velocity v / sin(theta), never slower than the soil, so a low quantile, not the mean, is the
+/// soil's; point-like objects (stones) give v itself.
+struct LineVelocityOptions {
+  double quantile = 0.25;
+  int min_picks = 9;
+  double max_relative_sigma = 0.15;
+};
+std::optional<double> lineVelocity(const std::vector<Detection>& detections,
+                                   const LineVelocityOptions& options = {});
+
+/// Depth of the top (below the ground) that an apex time implies at a velocity, on the fit's
+/// geometry (offset, antenna height, time zero).
+double depthFromApexTime(const PreparedBscan& bscan, double x_m, double apex_time_s,
+                         double velocity_m_per_ns);
+
+/// Gives every detection whose velocity was not given the line's velocity and the depth its apex
+/// time implies at it (its own fit stays in apparent_velocity_m_per_ns).
+void applyLineVelocity(const PreparedBscan& bscan, double velocity_m_per_ns,
+                       std::vector<Detection>& detections);
+
+/// nullopt when the reflection cannot be picked on enough traces or the fit fails or lands
+/// outside the data (no velocity in (0.01, 0.3) m/ns, apex outside the line).
+std::optional<Detection> fitDetection(const PreparedBscan& bscan, const Candidate& candidate,
+                                      const PhysicalFitOptions& options);
+
+}  // namespace gprmap::detect

@@ -1,0 +1,120 @@
+#include "gprmap/detect/evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace gprmap::detect {
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const std::size_t k = static_cast<std::size_t>(pos);
+  const std::size_t k1 = std::min(v.size() - 1, k + 1);
+  return v[k] + (pos - double(k)) * (v[k1] - v[k]);
+}
+
+}  // namespace
+
+DetectionScores evaluateDetector(const HyperbolaDetector& detector,
+                                 const std::vector<LabelledLine>& lines,
+                                 const EvaluationOptions& options) {
+  DetectionScores s;
+  s.method = options.labelled_candidates ? "fit-only" : detectMethodName(detector.options().method);
+  std::vector<double> horizontal, depth, relative_depth, velocity;
+  double seconds = 0.0;
+  for (const LabelledLine& line : lines) {
+    BscanPrepOptions prep;
+    prep.time_zero_ns = line.time_zero_ns;
+    prep.trace_spacing_m = line.radargram.traceSpacing_m().value_or(0.02);
+    prep.antenna_height_m = line.antenna_height_m;
+    const auto start = std::chrono::steady_clock::now();
+    DetectionResult r;
+    if (options.labelled_candidates) {
+      r.bscan = prepareBscan(line.radargram, prep, line.bscan.string());
+      for (const HyperbolaLabel& h : line.hyperbolas) {
+        Candidate c;
+        c.keypoints = {h.left, h.apex, h.right};
+        c.box = h.box;
+        c.score = 1.0;
+        if (auto d = fitDetection(r.bscan, c, detector.options().fit)) r.detections.push_back(*d);
+      }
+      if (detector.options().use_line_velocity)
+        if (const auto v = lineVelocity(r.detections)) applyLineVelocity(r.bscan, *v, r.detections);
+    } else {
+      r = detector.detect(line.radargram, prep, line.bscan.string());
+    }
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++s.lines;
+    s.labels += line.hyperbolas.size();
+    s.detections += r.detections.size();
+    // Closest pairs first, one to one.
+    struct Pair {
+      double distance;
+      std::size_t label, detection;
+    };
+    std::vector<Pair> pairs;
+    for (std::size_t i = 0; i < line.hyperbolas.size(); ++i)
+      for (std::size_t j = 0; j < r.detections.size(); ++j) {
+        const double dtr = std::abs(r.detections[j].apex_trace - line.hyperbolas[i].apex.trace);
+        const double dti = std::abs(r.detections[j].apex_time_ns - line.hyperbolas[i].apex.time_ns);
+        if (dtr <= options.max_trace_error && dti <= options.max_time_error_ns)
+          pairs.push_back({dtr / options.max_trace_error + dti / options.max_time_error_ns, i, j});
+      }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const Pair& a, const Pair& b) { return a.distance < b.distance; });
+    std::vector<bool> label_used(line.hyperbolas.size()), detection_used(r.detections.size());
+    for (const Pair& p : pairs) {
+      if (label_used[p.label] || detection_used[p.detection]) continue;
+      label_used[p.label] = detection_used[p.detection] = true;
+      ++s.hits;
+      const HyperbolaLabel& h = line.hyperbolas[p.label];
+      const Detection& d = r.detections[p.detection];
+      horizontal.push_back(std::abs(d.x_m - h.x_m) * 100.0);
+      depth.push_back(std::abs(d.depth_m - h.depth_m) * 100.0);
+      relative_depth.push_back(std::abs(d.depth_m - h.depth_m) / std::max(h.depth_m, 1e-3));
+      velocity.push_back(std::abs(d.velocity_m_per_ns - h.velocity_m_per_ns) /
+                         h.velocity_m_per_ns);
+    }
+  }
+  s.precision = s.detections ? double(s.hits) / double(s.detections) : 0.0;
+  s.recall = s.labels ? double(s.hits) / double(s.labels) : 0.0;
+  s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+  s.median_horizontal_error_cm = percentile(horizontal, 0.5);
+  s.median_depth_error_cm = percentile(depth, 0.5);
+  s.p95_depth_error_cm = percentile(depth, 0.95);
+  s.p95_relative_depth_error = percentile(relative_depth, 0.95);
+  s.fraction_within_15_percent =
+      relative_depth.empty() ? 0.0
+                             : double(std::count_if(relative_depth.begin(), relative_depth.end(),
+                                                    [](double e) { return e <= 0.15; })) /
+                                   double(relative_depth.size());
+  s.median_velocity_error = percentile(velocity, 0.5);
+  s.p95_velocity_error = percentile(velocity, 0.95);
+  s.seconds_per_bscan = s.lines ? seconds / double(s.lines) : 0.0;
+  return s;
+}
+
+nlohmann::json toJson(const DetectionScores& s) {
+  return {{"method", s.method},
+          {"lines", s.lines},
+          {"labels", s.labels},
+          {"detections", s.detections},
+          {"hits", s.hits},
+          {"precision", s.precision},
+          {"recall", s.recall},
+          {"f1", s.f1},
+          {"median_horizontal_error_cm", s.median_horizontal_error_cm},
+          {"median_depth_error_cm", s.median_depth_error_cm},
+          {"p95_depth_error_cm", s.p95_depth_error_cm},
+          {"p95_relative_depth_error", s.p95_relative_depth_error},
+          {"fraction_depth_within_15_percent", s.fraction_within_15_percent},
+          {"median_velocity_error", s.median_velocity_error},
+          {"p95_velocity_error", s.p95_velocity_error},
+          {"seconds_per_bscan", s.seconds_per_bscan}};
+}
+
+}  // namespace gprmap::detect

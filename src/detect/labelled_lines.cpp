@@ -1,0 +1,113 @@
+#include "gprmap/detect/labelled_lines.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/json_schema.h"
+#include "gprmap/io/gpr_file.h"
+#include "gprmap/proc/filters.h"
+
+namespace gprmap::detect {
+namespace {
+
+nlohmann::json readJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(fmt::format("{}: cannot open", path.string()));
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
+  }
+}
+
+ImagePoint keypoint(const nlohmann::json& k, double time_zero_ns) {
+  return {k.at("trace").get<double>(), k.at("time_ns").get<double>() + time_zero_ns};
+}
+
+/// z of the trajectory's antenna midpoint at every trace (scene frame), from line_NNN.csv.
+std::vector<double> trajectoryHeights(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw IoError(fmt::format("{}: cannot open", csv.string()));
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<double> z;
+  while (std::getline(in, line)) {
+    std::size_t pos = 0;
+    for (int field = 0; field < 4 && pos != std::string::npos; ++field)
+      pos = line.find(',', pos) + 1;
+    if (pos == 0 || pos >= line.size())
+      throw FormatError(fmt::format("{}: malformed row '{}'", csv.string(), line));
+    z.push_back(std::stod(line.substr(pos)));
+  }
+  return z;
+}
+
+void loadSurvey(const std::filesystem::path& folder, const std::string& soil,
+                std::vector<LabelledLine>& out) {
+  const nlohmann::json manifest =
+      readValidatedJson((folder / "manifest.json").string(), "survey_manifest.schema.json");
+  const nlohmann::json plan = readJson(folder / manifest.at("plan").get<std::string>());
+  const double height_m = plan.value("antenna", nlohmann::json::object()).value("height_m", 0.02);
+  for (const nlohmann::json& entry : manifest.at("lines")) {
+    LabelledLine line;
+    line.bscan = folder / entry.at("bscan").get<std::string>();
+    io::GprFile file = io::readGprFile(line.bscan);
+    line.radargram = std::move(file.channels.at(0));
+    line.antenna_height_m = height_m;
+    line.soil = soil;
+    const auto truth_path = folder / entry.at("ground_truth").get<std::string>();
+    const nlohmann::json truth = readValidatedJson(truth_path.string(), "ground_truth.schema.json");
+    const std::vector<double> z =
+        trajectoryHeights(folder / entry.at("trajectory").get<std::string>());
+    if (z.size() != line.radargram.traces())
+      throw FormatError(fmt::format("{}: {} rows for {} traces", entry.at("trajectory").dump(),
+                                    z.size(), line.radargram.traces()));
+    line.time_zero_ns = truth.at("time_zero_ns").get<double>();
+    const std::vector<double> x_m = proc::traceDistances_m(line.radargram, 0.02);
+    for (const nlohmann::json& h : truth.at("hyperbolas")) {
+      HyperbolaLabel label;
+      label.left = keypoint(h.at("left"), line.time_zero_ns);
+      label.apex = keypoint(h.at("apex"), line.time_zero_ns);
+      label.right = keypoint(h.at("right"), line.time_zero_ns);
+      const nlohmann::json& box = h.at("box");
+      label.box = {box.at("trace_min").get<double>(), box.at("trace_max").get<double>(),
+                   box.at("time_min_ns").get<double>() + line.time_zero_ns,
+                   box.at("time_max_ns").get<double>() + line.time_zero_ns};
+      label.class_id = classId(h.at("class").get<std::string>());
+      label.velocity_m_per_ns = h.at("velocity_m_per_ns").get<double>();
+      const std::size_t apex_trace = static_cast<std::size_t>(
+          std::clamp(std::lround(label.apex.trace), 0l, static_cast<long>(z.size()) - 1));
+      label.depth_m = z[apex_trace] - height_m - h.at("apex_point_m").at(2).get<double>();
+      const double i = std::clamp(label.apex.trace, 0.0, double(x_m.size() - 1));
+      const std::size_t k = std::min(x_m.size() - 2, static_cast<std::size_t>(i));
+      label.x_m = x_m[k] + (i - double(k)) * (x_m[k + 1] - x_m[k]);
+      line.hyperbolas.push_back(label);
+    }
+    out.push_back(std::move(line));
+  }
+}
+
+}  // namespace
+
+std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder) {
+  std::vector<LabelledLine> out;
+  if (std::filesystem::exists(folder / "dataset.json")) {
+    const nlohmann::json index =
+        readValidatedJson((folder / "dataset.json").string(), "dataset.schema.json");
+    for (const nlohmann::json& scene : index.at("scenes"))
+      loadSurvey(folder / scene.at("folder").get<std::string>(), scene.at("soil"), out);
+  } else if (std::filesystem::exists(folder / "manifest.json")) {
+    loadSurvey(folder, "", out);
+  } else {
+    throw IoError(fmt::format("{}: neither a data set (dataset.json) nor a survey (manifest.json)",
+                              folder.string()));
+  }
+  return out;
+}
+
+}  // namespace gprmap::detect

@@ -1,0 +1,63 @@
+#include "gprmap/detect/parnet.h"
+
+#include <cstdlib>
+
+#include "gprmap/core/options.h"
+#include "gprmap/core/units.h"
+#include "gprmap/nn/checkpoint.h"
+#include "gprmap/nn/threads.h"
+#include "parnet_image.h"
+#include "parnet_model.h"
+
+namespace gprmap::detect {
+
+void ParNetOptions::validate() const {
+  options::requireInRange("parnet", "score_threshold", score_threshold, 0.0, 1.0);
+  options::requireInRange("parnet", "nms_iou", nms_iou, 0.0, 1.0);
+  options::requireInRange("parnet", "threads", threads, 0, 1024);
+}
+
+std::filesystem::path defaultParNetWeights() {
+  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR")) return std::filesystem::path(dir) / "parnet.pt";
+  return std::filesystem::path(GPRMAP_MODELS_DIR) / "parnet.pt";
+}
+
+struct ParNetDetector::Impl {
+  parnet::ParNet net;
+  ParNetOptions options;
+};
+
+ParNetDetector::ParNetDetector(const std::filesystem::path& weights, const ParNetOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  options.validate();
+  impl_->options = options;
+  nn::setThreads(options.threads);
+  nn::loadModule(*impl_->net, weights);
+  impl_->net->eval();
+}
+
+ParNetDetector::~ParNetDetector() = default;
+ParNetDetector::ParNetDetector(ParNetDetector&&) noexcept = default;
+ParNetDetector& ParNetDetector::operator=(ParNetDetector&&) noexcept = default;
+
+std::vector<Candidate> ParNetDetector::detect(const PreparedBscan& b) const {
+  torch::NoGradGuard no_grad;
+  const parnet::PaddedImage padded = parnet::padImage(b, 0, b.rows, 0, b.cols);
+  const std::vector<torch::Tensor> outputs = impl_->net->forward(padded.tensor.unsqueeze(0));
+  std::vector<Candidate> candidates;
+  for (const parnet::PixelCandidate& p :
+       parnet::decode(outputs, 0, impl_->options.score_threshold)) {
+    Candidate c;
+    c.score = p.score;
+    const auto trace = [](double u) { return u - 0.5; };
+    const auto time_ns = [&](double v) { return units::sToNs(b.timeOfRow(v - 0.5)); };
+    c.box = {std::max(0.0, trace(p.cu - p.w / 2)), std::min(b.cols - 1.0, trace(p.cu + p.w / 2)),
+             time_ns(p.cv - p.h / 2), time_ns(p.cv + p.h / 2)};
+    for (int k = 0; k < 3; ++k) c.keypoints[k] = {trace(p.keypoints[k][0]), time_ns(p.keypoints[k][1])};
+    if (c.apex().trace < -0.5 || c.apex().trace > b.cols - 0.5) continue;
+    candidates.push_back(c);
+  }
+  return suppressOverlaps(std::move(candidates), impl_->options.nms_iou);
+}
+
+}  // namespace gprmap::detect

@@ -1,0 +1,138 @@
+// gprmap detect FILE [--method parnet|classical] [--weights W] [--trace-spacing-m D]
+//               [--velocity V] [--time-zero-ns T] [--antenna-height-m H] [--frequency-mhz F]
+//               [--channel N] [--json] [--overlay OUT.png]
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/classes.h"
+#include "gprmap/core/units.h"
+#include "gprmap/detect/detector.h"
+#include "gprmap/io/gpr_file.h"
+#include "gprmap/io/radargram_image.h"
+
+namespace gprmap::cli {
+namespace {
+
+struct DetectArgs {
+  std::string input;
+  std::string method = "parnet";
+  std::string weights;
+  std::string overlay;
+  std::size_t channel = 0;
+  bool json = false;
+  int threads = 1;
+  double score_threshold = 0.3;
+  std::optional<double> trace_spacing_m, velocity_m_per_ns, time_zero_ns, frequency_mhz, offset_m;
+  double antenna_height_m = 0.0;
+};
+
+std::vector<io::ImageMarker> detectionMarkers(const detect::DetectionResult& r,
+                                              const Radargram& rg) {
+  std::vector<io::ImageMarker> markers;
+  const double zero = rg.timeZero_s();
+  for (std::size_t k = 0; k < r.detections.size(); ++k) {
+    const detect::Detection& d = r.detections[k];
+    for (const detect::ImagePoint& p : d.curve)
+      markers.push_back(
+          {p.trace, zero + units::nsToS(p.time_ns), io::ImageMarker::Kind::kCurve, ""});
+    for (const detect::ImagePoint& p : d.candidate.keypoints)
+      markers.push_back({p.trace, zero + units::nsToS(p.time_ns), io::ImageMarker::Kind::kEnd, ""});
+    markers.push_back({d.apex_trace, zero + units::nsToS(d.apex_time_ns),
+                       io::ImageMarker::Kind::kApex,
+                       fmt::format("{} {:.2f} m", k + 1, d.depth_m)});
+  }
+  return markers;
+}
+
+void runDetect(const DetectArgs& a) {
+  if (!a.overlay.empty()) requireOutputFolder(a.overlay);
+  io::GprFile file = io::readGprFile(a.input);
+  const Radargram rg = takeChannel(file, a.channel, a.input);
+  detect::DetectorOptions options;
+  options.method = detect::detectMethodFromName(a.method);
+  options.parnet_weights = a.weights;
+  options.parnet.threads = a.threads;
+  options.parnet.score_threshold = a.score_threshold;
+  options.fit.velocity_m_per_ns = a.velocity_m_per_ns;
+  const detect::HyperbolaDetector detector(options);
+  detect::BscanPrepOptions prep;
+  prep.trace_spacing_m = a.trace_spacing_m;
+  prep.time_zero_ns = a.time_zero_ns;
+  prep.offset_m = a.offset_m;
+  prep.antenna_height_m = a.antenna_height_m;
+  if (a.frequency_mhz) prep.frequency_hz = units::mhzToHz(*a.frequency_mhz);
+  const detect::DetectionResult r = detector.detect(rg, prep, a.input);
+  if (!a.overlay.empty()) {
+    io::RadargramImageOptions image;
+    image.markers = detectionMarkers(r, rg);
+    image.title = fmt::format("{}: {} hyperbola(s), {}", std::filesystem::path(a.input).filename().string(),
+                              r.detections.size(), a.method);
+    io::writeRadargramPng(rg, a.overlay, image);
+  }
+  if (a.json) {
+    fmt::print("{}\n", detect::toJson(r.detections).dump(2));
+    return;
+  }
+  fmt::print("{}: {} hyperbola(s) by {} (time zero {:.3f} ns, {:.0f} MHz, offset {:.3f} m)\n",
+             a.input, r.detections.size(), a.method, units::sToNs(r.bscan.time_zero_s),
+             units::hzToMhz(r.bscan.frequency_hz), r.bscan.offset_m);
+  if (!r.detections.empty())
+    fmt::print("  #  apex trace  time ns     x m  depth m  v m/ns  radius m  score\n");
+  for (std::size_t k = 0; k < r.detections.size(); ++k) {
+    const detect::Detection& d = r.detections[k];
+    fmt::print("{:3d}  {:10.2f}  {:7.3f}  {:6.3f}  {:7.3f}  {:6.4f}  {:>8}  {:5.2f}\n", k + 1,
+               d.apex_trace, d.apex_time_ns, d.x_m, d.depth_m, d.velocity_m_per_ns,
+               d.radius_m ? fmt::format("{:.3f}", *d.radius_m) : "-", d.candidate.score);
+  }
+  if (!a.overlay.empty()) fmt::print("wrote {}\n", a.overlay);
+}
+
+}  // namespace
+
+void registerDetect(CLI::App& app) {
+  auto args = std::make_shared<DetectArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "detect", "Find reflection hyperbolas in a B-scan and fit depth, velocity and radius");
+  cmd->add_option("input", args->input, "GPR file: .dzt, .dt1, .rd3, .rd7, .sgy, gprMax .out")
+      ->required();
+  cmd->add_option("--method", args->method, "detector")
+      ->check(CLI::IsMember({"parnet", "classical"}))
+      ->capture_default_str();
+  cmd->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");
+  cmd->add_option("--trace-spacing-m", args->trace_spacing_m,
+                  "trace spacing where the file has none (gprMax merged outputs)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--velocity", args->velocity_m_per_ns,
+                  "known velocity [m/ns]: fit only position and depth")
+      ->check(CLI::Range(0.01, 0.3));
+  cmd->add_option("--time-zero-ns", args->time_zero_ns,
+                  "time of the pulse's departure on the data's axis (default: from the direct wave)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--offset-m", args->offset_m,
+                  "Tx-Rx separation (default: the file's antenna or positions, else 0)")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--antenna-height-m", args->antenna_height_m, "antenna height above the ground")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--frequency-mhz", args->frequency_mhz,
+                  "dominant frequency (default: the file's antenna, else the spectrum's peak)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
+      ->capture_default_str();
+  cmd->add_option("--threads", args->threads, "ParNet threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json, "print the detections as JSON");
+  cmd->add_option("--overlay", args->overlay, "draw the detections over the B-scan (.png)");
+  cmd->callback([args] { runDetect(*args); });
+}
+
+}  // namespace gprmap::cli

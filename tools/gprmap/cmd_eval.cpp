@@ -1,0 +1,82 @@
+// gprmap eval detect --data DIR [--method parnet|classical|both] [--weights W] [--json]
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "gprmap/detect/evaluation.h"
+
+namespace gprmap::cli {
+namespace {
+
+struct EvalArgs {
+  std::string data;
+  std::string method = "both";
+  std::string weights;
+  bool json = false;
+  int threads = 1;
+};
+
+void runEvalDetect(const EvalArgs& a) {
+  const std::vector<detect::LabelledLine> lines = detect::loadLabelledLines(a.data);
+  std::vector<detect::DetectMethod> methods;
+  if (a.method == "both" || a.method == "parnet") methods.push_back(detect::DetectMethod::kParNet);
+  if (a.method == "both" || a.method == "classical")
+    methods.push_back(detect::DetectMethod::kClassical);
+  nlohmann::json out = {{"data", a.data}, {"lines", lines.size()}, {"methods", nlohmann::json::object()}};
+  std::vector<detect::DetectionScores> scores;
+  if (a.method == "fit-only") {
+    detect::DetectorOptions options;
+    options.method = detect::DetectMethod::kClassical;
+    detect::EvaluationOptions eval;
+    eval.labelled_candidates = true;
+    scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
+    out["methods"]["fit-only"] = detect::toJson(scores.back());
+  }
+  for (detect::DetectMethod m : methods) {
+    detect::DetectorOptions options;
+    options.method = m;
+    options.parnet_weights = a.weights;
+    options.parnet.threads = a.threads;
+    scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines));
+    out["methods"][scores.back().method] = detect::toJson(scores.back());
+  }
+  if (a.json) {
+    fmt::print("{}\n", out.dump(2));
+    return;
+  }
+  std::size_t labels = scores.empty() ? 0 : scores.front().labels;
+  fmt::print("{}: {} lines, {} labelled hyperbolas\n", a.data, lines.size(), labels);
+  fmt::print("{:<10} {:>6} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}\n", "method",
+             "prec", "recall", "F1", "dx50 cm", "dz50 cm", "dz95 cm", "dz95 rel", "dv50",
+             "ms/bscan");
+  for (const detect::DetectionScores& s : scores)
+    fmt::print("{:<10} {:6.3f} {:6.3f} {:6.3f} {:9.2f} {:9.2f} {:9.2f} {:9.3f} {:8.3f} {:9.1f}\n",
+               s.method, s.precision, s.recall, s.f1, s.median_horizontal_error_cm,
+               s.median_depth_error_cm, s.p95_depth_error_cm, s.p95_relative_depth_error,
+               s.median_velocity_error, s.seconds_per_bscan * 1e3);
+}
+
+}  // namespace
+
+void registerEval(CLI::App& app) {
+  CLI::App* eval = app.add_subcommand("eval", "Score gprmap's methods on labelled data");
+  eval->require_subcommand(1);
+  auto args = std::make_shared<EvalArgs>();
+  CLI::App* detect = eval->add_subcommand("detect", "Score the hyperbola detectors");
+  detect->add_option("--data", args->data, "data set or survey folder with ground truth")
+      ->required();
+  detect->add_option("--method", args->method,
+                     "detector(s) to score; fit-only: the physical fit alone, from the labelled keypoints")
+      ->check(CLI::IsMember({"parnet", "classical", "both", "fit-only"}))
+      ->capture_default_str();
+  detect->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");
+  detect->add_option("--threads", args->threads, "ParNet threads (0 = all cores)")
+      ->capture_default_str();
+  detect->add_flag("--json", args->json, "print the scores as JSON");
+  detect->callback([args] { runEvalDetect(*args); });
+}
+
+}  // namespace gprmap::cli

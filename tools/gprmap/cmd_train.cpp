@@ -1,0 +1,78 @@
+// gprmap train parnet --data DIR [--data DIR ...] -o WEIGHTS [--epochs N] [--steps-per-epoch N]
+//                     [--max-steps N] [--batch N] [--lr R] [--seed S] [--threads N]
+//                     [--init WEIGHTS] [--no-augment] [--report REPORT.json]
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/version.h"
+#include "gprmap/detect/parnet_training.h"
+
+namespace gprmap::cli {
+namespace {
+
+struct TrainArgs {
+  std::vector<std::string> data;
+  std::string report;
+  detect::ParNetTrainingOptions options;
+  bool no_augment = false;
+};
+
+void runTrainParNet(TrainArgs a) {
+  for (const std::string& d : a.data) a.options.data.emplace_back(d);
+  a.options.augment = !a.no_augment;
+  if (!a.report.empty()) requireOutputFolder(a.report);
+  const detect::ParNetTrainingReport r = detect::trainParNet(
+      a.options, [](const std::string& line) { fmt::print("{}\n", line); std::fflush(stdout); });
+  fmt::print("wrote {}: {} steps on {} lines ({} hyperbolas) in {:.0f} s\n",
+             a.options.output.string(), r.steps, r.lines, r.hyperbolas, r.seconds);
+  if (!a.report.empty()) {
+    nlohmann::json doc = {{"writer", fmt::format("gprmap {}", versionString())},
+                          {"data", a.data},
+                          {"seed", a.options.seed},
+                          {"epochs", a.options.epochs},
+                          {"batch", a.options.batch},
+                          {"learning_rate", a.options.learning_rate},
+                          {"steps", r.steps},
+                          {"lines", r.lines},
+                          {"hyperbolas", r.hyperbolas},
+                          {"seconds", r.seconds},
+                          {"epoch_loss", r.epoch_loss}};
+    writeFileAtomically(a.report, doc.dump(2) + "\n");
+  }
+}
+
+}  // namespace
+
+void registerTrain(CLI::App& app) {
+  CLI::App* train = app.add_subcommand("train", "Train gprmap's networks");
+  train->require_subcommand(1);
+  auto args = std::make_shared<TrainArgs>();
+  detect::ParNetTrainingOptions& o = args->options;
+  CLI::App* parnet = train->add_subcommand("parnet", "Train the hyperbola keypoint network");
+  parnet->add_option("--data", args->data, "data set or survey folder (repeatable)")->required();
+  parnet->add_option("-o,--output", o.output, "weights file to write")->required();
+  parnet->add_option("--init", o.initial_weights, "start from these weights");
+  parnet->add_option("--epochs", o.epochs, "epochs")->capture_default_str();
+  parnet->add_option("--steps-per-epoch", o.steps_per_epoch, "steps per epoch (0 = lines / batch)")
+      ->capture_default_str();
+  parnet->add_option("--max-steps", o.max_steps, "stop after this many steps (0 = no limit)")
+      ->capture_default_str();
+  parnet->add_option("--batch", o.batch, "lines per step")->capture_default_str();
+  parnet->add_option("--crop-traces", o.crop_traces, "traces per training window")
+      ->capture_default_str();
+  parnet->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")->capture_default_str();
+  parnet->add_option("--seed", o.seed, "seed of batches, augmentation and initial weights")
+      ->capture_default_str();
+  parnet->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
+      ->capture_default_str();
+  parnet->add_flag("--no-augment", args->no_augment, "train on the lines as simulated");
+  parnet->add_option("--report", args->report, "write the loss per epoch as JSON");
+  parnet->callback([args] { runTrainParNet(*args); });
+}
+
+}  // namespace gprmap::cli
