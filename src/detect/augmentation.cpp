@@ -86,8 +86,9 @@ LabelledLine augmentLine(const LabelledLine& line, double frequency_hz,
       const double slope = rng.uniform(-1.0, 1.0) * rg.timeWindow_s() / double(rg.traces());
       const double amplitude = rng.uniform(0.5, 3.0) * rms * (rng.uniform() < 0.5 ? -1 : 1);
       const std::size_t first = static_cast<std::size_t>(rng.integer(0, int(rg.traces()) / 2));
-      const std::size_t last = std::min(rg.traces(), first + rg.traces() / 2 +
-                                                         static_cast<std::size_t>(rng.integer(0, int(rg.traces()) / 2)));
+      const std::size_t last =
+          std::min(rg.traces(), first + rg.traces() / 2 +
+                                    static_cast<std::size_t>(rng.integer(0, int(rg.traces()) / 2)));
       for (std::size_t t = first; t < last; ++t) {
         const double tc = t0 + slope * double(t - first);
         for (std::size_t s = 0; s < rg.samples(); ++s) {

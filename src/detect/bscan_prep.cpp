@@ -134,8 +134,8 @@ double dominantFrequency_hz(const Radargram& rg) {
       spectrum[k] += std::abs(sum);
     }
   }
-  const int best = static_cast<int>(std::max_element(spectrum.begin() + 1, spectrum.end()) -
-                                    spectrum.begin());
+  const int best =
+      static_cast<int>(std::max_element(spectrum.begin() + 1, spectrum.end()) - spectrum.begin());
   return nyquist * best / kBins;
 }
 
@@ -144,7 +144,7 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   options.validate();
   checkUsable(raw, what);
   PreparedBscan out;
-  out.frequency_hz = options.frequency_hz   ? *options.frequency_hz
+  out.frequency_hz = options.frequency_hz         ? *options.frequency_hz
                      : raw.antenna().frequency_hz ? *raw.antenna().frequency_hz
                                                   : dominantFrequency_hz(raw);
   if (options.offset_m) {
@@ -193,8 +193,7 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
     for (int c = 0; c < out.cols; ++c) {
       const std::size_t t = static_cast<std::size_t>(c);
       const float g0 = out.row_gain[s0], g1 = out.row_gain[s1];
-      const float a =
-          (1 - w) * g0 * out.conditioned.at(s0, t) + w * g1 * out.conditioned.at(s1, t);
+      const float a = (1 - w) * g0 * out.conditioned.at(s0, t) + w * g1 * out.conditioned.at(s1, t);
       const float e = (1 - w) * g0 * out.envelopeAt(s0, t) + w * g1 * out.envelopeAt(s1, t);
       const std::size_t i = static_cast<std::size_t>(r) * out.cols + t;
       out.image[i] = std::clamp(a * kImageScale, -1.0f, 1.0f);

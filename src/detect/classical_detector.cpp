@@ -46,13 +46,20 @@ std::vector<std::vector<Peak>> splitAtApexes(const std::vector<Peak>& chain, dou
     bool left = i == 0, right = i + 1 == chain.size();
     for (std::size_t j = i; j-- > 0;) {
       if (chain[j].sample < t) break;
-      if (chain[j].sample >= t + depth) { left = true; break; }
+      if (chain[j].sample >= t + depth) {
+        left = true;
+        break;
+      }
     }
     for (std::size_t j = i + 1; j < chain.size(); ++j) {
       if (chain[j].sample < t) break;
-      if (chain[j].sample >= t + depth) { right = true; break; }
+      if (chain[j].sample >= t + depth) {
+        right = true;
+        break;
+      }
     }
-    if (left && right && (minima.empty() || chain[minima.back()].sample != t || i > minima.back() + 1))
+    if (left && right &&
+        (minima.empty() || chain[minima.back()].sample != t || i > minima.back() + 1))
       minima.push_back(i);
   }
   std::vector<std::vector<Peak>> parts;
@@ -121,9 +128,9 @@ std::vector<Candidate> detectClassical(const PreparedBscan& b, const ClassicalOp
         if (!fit.converged || fit.velocity_m_per_ns <= 0.01 || fit.velocity_m_per_ns >= 0.3 ||
             fit.rms_residual_s > options.max_rms_periods * period_samples * dt)
           continue;
-        const auto apex = std::min_element(part.begin(), part.end(), [](const Peak& a, const Peak& c) {
-          return a.sample < c.sample;
-        });
+        const auto apex =
+            std::min_element(part.begin(), part.end(),
+                             [](const Peak& a, const Peak& c) { return a.sample < c.sample; });
         Candidate c;
         double mean = 0.0, latest = 0.0;
         for (const Peak& p : part) {

@@ -30,9 +30,12 @@ std::vector<Candidate> suppressOverlaps(std::vector<Candidate> candidates, doubl
 
 const char* velocitySourceName(VelocitySource source) {
   switch (source) {
-    case VelocitySource::kOwnFit: return "own_fit";
-    case VelocitySource::kLine: return "line";
-    case VelocitySource::kGiven: return "given";
+    case VelocitySource::kOwnFit:
+      return "own_fit";
+    case VelocitySource::kLine:
+      return "line";
+    case VelocitySource::kGiven:
+      return "given";
   }
   return "own_fit";
 }

@@ -36,8 +36,8 @@ DetectionResult HyperbolaDetector::detect(const Radargram& radargram, const Bsca
                                           const std::string& what) const {
   DetectionResult result;
   result.bscan = prepareBscan(radargram, prep, what);
-  result.candidates = parnet_ ? parnet_->detect(result.bscan)
-                              : detectClassical(result.bscan, options_.classical);
+  result.candidates =
+      parnet_ ? parnet_->detect(result.bscan) : detectClassical(result.bscan, options_.classical);
   std::vector<Detection> fitted;
   for (const Candidate& c : result.candidates)
     if (auto d = fitDetection(result.bscan, c, options_.fit)) fitted.push_back(*d);

@@ -76,8 +76,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       horizontal.push_back(std::abs(d.x_m - h.x_m) * 100.0);
       depth.push_back(std::abs(d.depth_m - h.depth_m) * 100.0);
       relative_depth.push_back(std::abs(d.depth_m - h.depth_m) / std::max(h.depth_m, 1e-3));
-      velocity.push_back(std::abs(d.velocity_m_per_ns - h.velocity_m_per_ns) /
-                         h.velocity_m_per_ns);
+      velocity.push_back(std::abs(d.velocity_m_per_ns - h.velocity_m_per_ns) / h.velocity_m_per_ns);
     }
   }
   s.precision = s.detections ? double(s.hits) / double(s.detections) : 0.0;

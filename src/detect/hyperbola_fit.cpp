@@ -18,20 +18,28 @@ constexpr double kMinVelocity = 0.01e9, kMaxVelocity = 0.3e9;  // m/s
 
 /// Travel time from an antenna `height` above a flat ground to a point `depth` below it and
 /// `distance` away horizontally, the ray refracting at the ground (Fermat: the air part's
-/// horizontal length u minimizes sqrt(u^2 + height^2) / c + sqrt((distance - u)^2 + depth^2) / v;
-/// the derivative is increasing in u, so bisection finds it).
+/// horizontal length u minimizes sqrt(u^2 + height^2) / c + sqrt((distance - u)^2 + depth^2) / v.
+/// The derivative is increasing in u: Newton's method from the straight ray's crossing, kept
+/// inside a shrinking bracket, converges in a few steps).
 double refractedLeg_s(double distance, double depth, double height, double v) {
   distance = std::abs(distance);
   if (height <= 0.0) return std::hypot(distance, depth) / v;
   constexpr double c = units::kSpeedOfLight_m_per_s;
   double lo = 0.0, hi = distance;
-  for (int i = 0; i < 48 && hi - lo > 1e-12; ++i) {
-    const double u = 0.5 * (lo + hi);
-    const double slope = u / (c * std::hypot(u, height)) -
-                         (distance - u) / (v * std::hypot(distance - u, depth));
+  double u = distance * height / (height + depth);
+  for (int i = 0; i < 50; ++i) {
+    const double a = std::hypot(u, height), b = std::hypot(distance - u, depth);
+    const double slope = u / (c * a) - (distance - u) / (v * b);
     (slope > 0 ? hi : lo) = u;
+    const double curvature = height * height / (c * a * a * a) + depth * depth / (v * b * b * b);
+    double next = u - slope / curvature;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - u) < 1e-13 || hi - lo < 1e-13) {
+      u = next;
+      break;
+    }
+    u = next;
   }
-  const double u = 0.5 * (lo + hi);
   return std::hypot(u, height) / c + std::hypot(distance - u, depth) / v;
 }
 

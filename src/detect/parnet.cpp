@@ -18,7 +18,8 @@ void ParNetOptions::validate() const {
 }
 
 std::filesystem::path defaultParNetWeights() {
-  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR")) return std::filesystem::path(dir) / "parnet.pt";
+  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR"))
+    return std::filesystem::path(dir) / "parnet.pt";
   return std::filesystem::path(GPRMAP_MODELS_DIR) / "parnet.pt";
 }
 
@@ -53,7 +54,8 @@ std::vector<Candidate> ParNetDetector::detect(const PreparedBscan& b) const {
     const auto time_ns = [&](double v) { return units::sToNs(b.timeOfRow(v - 0.5)); };
     c.box = {std::max(0.0, trace(p.cu - p.w / 2)), std::min(b.cols - 1.0, trace(p.cu + p.w / 2)),
              time_ns(p.cv - p.h / 2), time_ns(p.cv + p.h / 2)};
-    for (int k = 0; k < 3; ++k) c.keypoints[k] = {trace(p.keypoints[k][0]), time_ns(p.keypoints[k][1])};
+    for (int k = 0; k < 3; ++k)
+      c.keypoints[k] = {trace(p.keypoints[k][0]), time_ns(p.keypoints[k][1])};
     if (c.apex().trace < -0.5 || c.apex().trace > b.cols - 0.5) continue;
     candidates.push_back(c);
   }

@@ -7,7 +7,9 @@
 namespace gprmap::detect::parnet {
 
 PaddedImage padImage(const PreparedBscan& b, int row0, int rows, int col0, int cols) {
-  const auto round_up = [](int v) { return (std::max(v, 1) + kSizeMultiple - 1) / kSizeMultiple * kSizeMultiple; };
+  const auto round_up = [](int v) {
+    return (std::max(v, 1) + kSizeMultiple - 1) / kSizeMultiple * kSizeMultiple;
+  };
   const int h = round_up(rows), w = round_up(cols);
   torch::Tensor t = torch::zeros({kInputChannels, h, w});
   auto a = t.accessor<float, 3>();

@@ -60,9 +60,8 @@ LevelTargets assign(int level, int64_t rows, int64_t cols,
         const int64_t ci = static_cast<int64_t>(std::floor(gu));
         const int64_t cj = static_cast<int64_t>(std::floor(gv));
         const float fu = gu - float(ci), fv = gv - float(cj);
-        const std::array<std::array<int64_t, 2>, 3> cells = {{{ci, cj},
-                                                              {fu < 0.5f ? ci - 1 : ci + 1, cj},
-                                                              {ci, fv < 0.5f ? cj - 1 : cj + 1}}};
+        const std::array<std::array<int64_t, 2>, 3> cells = {
+            {{ci, cj}, {fu < 0.5f ? ci - 1 : ci + 1, cj}, {ci, fv < 0.5f ? cj - 1 : cj + 1}}};
         for (const auto& [i, j] : cells) {
           if (i < 0 || j < 0 || i >= cols || j >= rows) continue;
           out.image.push_back(static_cast<int64_t>(b));

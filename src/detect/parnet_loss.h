@@ -4,9 +4,9 @@
 //
 // Assignment as YOLOv5: a target matches every anchor whose width and height ratios to it are
 // within 4 either way, in the cell holding its box centre and the two nearest neighbour cells.
-// Losses, as the paper: objectness BCE against the (detached) IoU of the predicted box, box 1 - IoU,
-// keypoint L2 in anchor units with visibility flags, and L1 on the coefficients (a, b, c) of the
-// parabola through the three keypoints (in anchor units, relative to the labelled apex).
+// Losses, as the paper: objectness BCE against the (detached) IoU of the predicted box, box 1 -
+// IoU, keypoint L2 in anchor units with visibility flags, and L1 on the coefficients (a, b, c) of
+// the parabola through the three keypoints (in anchor units, relative to the labelled apex).
 
 #include <torch/torch.h>
 

@@ -5,11 +5,10 @@
 namespace gprmap::detect::parnet {
 
 ConvBnActImpl::ConvBnActImpl(int in, int out, int kernel, int stride) {
-  conv_ = register_module(
-      "conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, kernel)
-                                    .stride(stride)
-                                    .padding(kernel / 2)
-                                    .bias(false)));
+  conv_ = register_module("conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, kernel)
+                                                        .stride(stride)
+                                                        .padding(kernel / 2)
+                                                        .bias(false)));
   bn_ = register_module("bn", torch::nn::BatchNorm2d(out));
 }
 
@@ -27,9 +26,9 @@ torch::Tensor ResidualImpl::forward(const torch::Tensor& x) {
 }
 
 ParNetImpl::ParNetImpl() : torch::nn::Module("ParNet") {
-  stem_ = register_module("stem", torch::nn::Sequential(ConvBnAct(kInputChannels, 16, 3, 1),
-                                                        ConvBnAct(16, 24, 3, 2),
-                                                        ConvBnAct(24, 32, 3, 2), Residual(32)));
+  stem_ = register_module(
+      "stem", torch::nn::Sequential(ConvBnAct(kInputChannels, 16, 3, 1), ConvBnAct(16, 24, 3, 2),
+                                    ConvBnAct(24, 32, 3, 2), Residual(32)));
   stage3_ = register_module("stage3", torch::nn::Sequential(ConvBnAct(32, 48, 3, 2), Residual(48)));
   stage4_ = register_module("stage4", torch::nn::Sequential(ConvBnAct(48, 64, 3, 2), Residual(64)));
   stage5_ = register_module("stage5", torch::nn::Sequential(ConvBnAct(64, 96, 3, 2), Residual(96),
@@ -69,7 +68,8 @@ std::vector<torch::Tensor> ParNetImpl::forward(const torch::Tensor& image) {
   for (int l = 0; l < kLevels; ++l) {
     torch::Tensor y = heads_[l]->forward(features[l]);  // N x (A*K) x H x W
     const auto n = y.size(0), h = y.size(2), w = y.size(3);
-    out.push_back(y.view({n, kAnchorsPerLevel, kOutputs, h, w}).permute({0, 1, 3, 4, 2}).contiguous());
+    out.push_back(
+        y.view({n, kAnchorsPerLevel, kOutputs, h, w}).permute({0, 1, 3, 4, 2}).contiguous());
   }
   return out;
 }

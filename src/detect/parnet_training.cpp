@@ -103,9 +103,9 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
   net->train();
   torch::optim::Adam optimizer(net->parameters(),
                                torch::optim::AdamOptions(o.learning_rate).weight_decay(1e-5));
-  const int steps_per_epoch =
-      o.steps_per_epoch > 0 ? o.steps_per_epoch
-                            : std::max(1, static_cast<int>(lines.size()) / o.batch);
+  const int steps_per_epoch = o.steps_per_epoch > 0
+                                  ? o.steps_per_epoch
+                                  : std::max(1, static_cast<int>(lines.size()) / o.batch);
   int total_steps = steps_per_epoch * o.epochs;
   if (o.max_steps > 0) total_steps = std::min(total_steps, o.max_steps);
   AugmentationOptions augmentation;
@@ -115,14 +115,16 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
     int epoch_steps = 0;
     for (int step = 0; step < steps_per_epoch && report.steps < total_steps; ++step) {
       const double progress = double(report.steps) / double(std::max(1, total_steps - 1));
-      const double lr = o.learning_rate * (0.05 + 0.95 * 0.5 * (1 + std::cos(units::kPi * progress)));
+      const double lr =
+          o.learning_rate * (0.05 + 0.95 * 0.5 * (1 + std::cos(units::kPi * progress)));
       for (auto& group : optimizer.param_groups())
         static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
 
       std::vector<torch::Tensor> images;
       std::vector<std::vector<parnet::Target>> targets;
       for (int k = 0; k < o.batch; ++k) {
-        const TrainingLine& t = lines[static_cast<std::size_t>(rng.integer(0, int(lines.size()) - 1))];
+        const TrainingLine& t =
+            lines[static_cast<std::size_t>(rng.integer(0, int(lines.size()) - 1))];
         const LabelledLine line =
             o.augment ? augmentLine(t.line, t.frequency_hz, augmentation, rng) : t.line;
         BscanPrepOptions prep;
@@ -150,9 +152,10 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
     report.epoch_loss.push_back(epoch_sum / std::max(1, epoch_steps));
     nn::saveModule(*net, o.output);
     if (log)
-      log(fmt::format("epoch {}/{}: loss {:.4f} ({} steps, {:.0f} s)", epoch + 1, o.epochs,
-                      report.epoch_loss.back(), report.steps,
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+      log(fmt::format(
+          "epoch {}/{}: loss {:.4f} ({} steps, {:.0f} s)", epoch + 1, o.epochs,
+          report.epoch_loss.back(), report.steps,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

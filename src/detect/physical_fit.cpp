@@ -62,8 +62,8 @@ std::optional<Pick> correlateNear(const PreparedBscan& b, std::size_t trace, dou
     }
     score[static_cast<std::size_t>(c - lo)] = dot / std::sqrt(std::max(norm * templ_norm, 1e-300));
   }
-  const std::size_t best = static_cast<std::size_t>(
-      std::max_element(score.begin(), score.end()) - score.begin());
+  const std::size_t best =
+      static_cast<std::size_t>(std::max_element(score.begin(), score.end()) - score.begin());
   if (best == 0 || best + 1 == score.size() || score[best] < 0.5) return std::nullopt;
   const double a = score[best - 1], m = score[best], c = score[best + 1];
   const double denom = a - 2 * m + c;
@@ -80,8 +80,8 @@ std::vector<Pick> pickAlong(const PreparedBscan& b, double apex_trace, double fi
                             double half_window_s, const PhysicalFitOptions& options) {
   const long traces = static_cast<long>(b.conditioned.traces());
   const long apex = std::clamp(std::lround(apex_trace), 0l, traces - 1);
-  const auto centre = pickNear(b, static_cast<std::size_t>(apex), guess(double(apex)),
-                               half_window_s);
+  const auto centre =
+      pickNear(b, static_cast<std::size_t>(apex), guess(double(apex)), half_window_s);
   if (!centre) return {};
   std::vector<Pick> picks = {*centre};
   const double dt = b.conditioned.dt_s();

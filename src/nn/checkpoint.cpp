@@ -15,8 +15,8 @@ void saveModule(const torch::nn::Module& module, const std::filesystem::path& pa
     module.save(archive);
     archive.save_to(file.tempPath().string());
   } catch (const c10::Error& e) {
-    throw IoError(fmt::format("{}: cannot write the network: {}", path.string(),
-                              e.what_without_backtrace()));
+    throw IoError(
+        fmt::format("{}: cannot write the network: {}", path.string(), e.what_without_backtrace()));
   }
   file.commit();
 }

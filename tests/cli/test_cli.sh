@@ -5,36 +5,7 @@
 set -u
 GPRMAP="$1"
 REF="$2/gprmax"
-WORK="$(mktemp -d)"
-trap 'rm -rf "$WORK"' EXIT
-passed=0
-failed=0
-
-ok() { passed=$((passed + 1)); echo "ok: $1"; }
-bad() { failed=$((failed + 1)); echo "FAILED: $1"; }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
-
-# expect_error NAME EXPECTED_SUBSTRING ARGS... : exit code 1, exactly one stderr line with the
-# substring, and no output file at $WORK/out.out
-expect_error() {
-  local name="$1" expected="$2"
-  shift 2
-  rm -f "$WORK/out.out"
-  "$GPRMAP" "$@" >"$WORK/stdout" 2>"$WORK/stderr"
-  local rc=$?
-  local lines
-  lines=$(wc -l <"$WORK/stderr")
-  if [ "$rc" -eq 1 ] && [ "$lines" -eq 1 ] && grep -qF -- "$expected" "$WORK/stderr" &&
-     [ ! -e "$WORK/out.out" ] && ! ls -A "$WORK" | grep -q '\.tmp-'; then
-    ok "$name"
-  else
-    bad "$name (rc=$rc, $lines stderr lines: $(cat "$WORK/stderr"))"
-  fi
-}
-
-model() {  # model NAME BODY: writes a model file into $WORK
-  printf '%s\n' "$2" >"$WORK/$1"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
 
 # --- help and version ---
 check "--version" '[ "$("$GPRMAP" --version)" = "0.1.0" ]'

@@ -1,1 +1,3 @@
-gprmap_add_test(test_detect SOURCES test_detect.cpp DEPS gprmap::detect)
+gprmap_add_test(test_detect
+  SOURCES test_detect.cpp test_refracted_fit.cpp test_bscan_prep.cpp test_detectors.cpp
+  DEPS gprmap::detect gprmap::sim gprmap::io)

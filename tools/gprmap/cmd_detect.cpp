@@ -43,8 +43,7 @@ std::vector<io::ImageMarker> detectionMarkers(const detect::DetectionResult& r,
     for (const detect::ImagePoint& p : d.candidate.keypoints)
       markers.push_back({p.trace, zero + units::nsToS(p.time_ns), io::ImageMarker::Kind::kEnd, ""});
     markers.push_back({d.apex_trace, zero + units::nsToS(d.apex_time_ns),
-                       io::ImageMarker::Kind::kApex,
-                       fmt::format("{} {:.2f} m", k + 1, d.depth_m)});
+                       io::ImageMarker::Kind::kApex, fmt::format("{} {:.2f} m", k + 1, d.depth_m)});
   }
   return markers;
 }
@@ -70,8 +69,9 @@ void runDetect(const DetectArgs& a) {
   if (!a.overlay.empty()) {
     io::RadargramImageOptions image;
     image.markers = detectionMarkers(r, rg);
-    image.title = fmt::format("{}: {} hyperbola(s), {}", std::filesystem::path(a.input).filename().string(),
-                              r.detections.size(), a.method);
+    image.title =
+        fmt::format("{}: {} hyperbola(s), {}", std::filesystem::path(a.input).filename().string(),
+                    r.detections.size(), a.method);
     io::writeRadargramPng(rg, a.overlay, image);
   }
   if (a.json) {
@@ -110,8 +110,9 @@ void registerDetect(CLI::App& app) {
   cmd->add_option("--velocity", args->velocity_m_per_ns,
                   "known velocity [m/ns]: fit only position and depth")
       ->check(CLI::Range(0.01, 0.3));
-  cmd->add_option("--time-zero-ns", args->time_zero_ns,
-                  "time of the pulse's departure on the data's axis (default: from the direct wave)")
+  cmd->add_option(
+         "--time-zero-ns", args->time_zero_ns,
+         "time of the pulse's departure on the data's axis (default: from the direct wave)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--offset-m", args->offset_m,
                   "Tx-Rx separation (default: the file's antenna or positions, else 0)")

@@ -25,7 +25,8 @@ void runEvalDetect(const EvalArgs& a) {
   if (a.method == "both" || a.method == "parnet") methods.push_back(detect::DetectMethod::kParNet);
   if (a.method == "both" || a.method == "classical")
     methods.push_back(detect::DetectMethod::kClassical);
-  nlohmann::json out = {{"data", a.data}, {"lines", lines.size()}, {"methods", nlohmann::json::object()}};
+  nlohmann::json out = {
+      {"data", a.data}, {"lines", lines.size()}, {"methods", nlohmann::json::object()}};
   std::vector<detect::DetectionScores> scores;
   if (a.method == "fit-only") {
     detect::DetectorOptions options;
@@ -49,9 +50,8 @@ void runEvalDetect(const EvalArgs& a) {
   }
   std::size_t labels = scores.empty() ? 0 : scores.front().labels;
   fmt::print("{}: {} lines, {} labelled hyperbolas\n", a.data, lines.size(), labels);
-  fmt::print("{:<10} {:>6} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}\n", "method",
-             "prec", "recall", "F1", "dx50 cm", "dz50 cm", "dz95 cm", "dz95 rel", "dv50",
-             "ms/bscan");
+  fmt::print("{:<10} {:>6} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}\n", "method", "prec",
+             "recall", "F1", "dx50 cm", "dz50 cm", "dz95 cm", "dz95 rel", "dv50", "ms/bscan");
   for (const detect::DetectionScores& s : scores)
     fmt::print("{:<10} {:6.3f} {:6.3f} {:6.3f} {:9.2f} {:9.2f} {:9.2f} {:9.3f} {:8.3f} {:9.1f}\n",
                s.method, s.precision, s.recall, s.f1, s.median_horizontal_error_cm,
@@ -68,8 +68,10 @@ void registerEval(CLI::App& app) {
   CLI::App* detect = eval->add_subcommand("detect", "Score the hyperbola detectors");
   detect->add_option("--data", args->data, "data set or survey folder with ground truth")
       ->required();
-  detect->add_option("--method", args->method,
-                     "detector(s) to score; fit-only: the physical fit alone, from the labelled keypoints")
+  detect
+      ->add_option(
+          "--method", args->method,
+          "detector(s) to score; fit-only: the physical fit alone, from the labelled keypoints")
       ->check(CLI::IsMember({"parnet", "classical", "both", "fit-only"}))
       ->capture_default_str();
   detect->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");

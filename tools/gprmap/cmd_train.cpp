@@ -26,8 +26,11 @@ void runTrainParNet(TrainArgs a) {
   for (const std::string& d : a.data) a.options.data.emplace_back(d);
   a.options.augment = !a.no_augment;
   if (!a.report.empty()) requireOutputFolder(a.report);
-  const detect::ParNetTrainingReport r = detect::trainParNet(
-      a.options, [](const std::string& line) { fmt::print("{}\n", line); std::fflush(stdout); });
+  const detect::ParNetTrainingReport r =
+      detect::trainParNet(a.options, [](const std::string& line) {
+        fmt::print("{}\n", line);
+        std::fflush(stdout);
+      });
   fmt::print("wrote {}: {} steps on {} lines ({} hyperbolas) in {:.0f} s\n",
              a.options.output.string(), r.steps, r.lines, r.hyperbolas, r.seconds);
   if (!a.report.empty()) {
@@ -65,7 +68,8 @@ void registerTrain(CLI::App& app) {
   parnet->add_option("--batch", o.batch, "lines per step")->capture_default_str();
   parnet->add_option("--crop-traces", o.crop_traces, "traces per training window")
       ->capture_default_str();
-  parnet->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")->capture_default_str();
+  parnet->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")
+      ->capture_default_str();
   parnet->add_option("--seed", o.seed, "seed of batches, augmentation and initial weights")
       ->capture_default_str();
   parnet->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")

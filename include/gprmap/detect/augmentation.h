@@ -15,7 +15,7 @@ struct AugmentationOptions {
   double gain_probability = 0.5;
   double max_gain_power = 1.0;  ///< time gain (t / T)^p, |p| up to this
   double clutter_probability = 0.5;
-  int max_clutter_events = 4;  ///< dipping linear reflectors (not hyperbolas)
+  int max_clutter_events = 4;          ///< dipping linear reflectors (not hyperbolas)
   double decimate_probability = 0.25;  ///< keep every second trace (twice the spacing)
   double max_shift_periods = 3.0;      ///< time-zero jitter, either way
 };

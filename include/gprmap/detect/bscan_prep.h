@@ -5,9 +5,10 @@
 ///
 /// Conditioning, in order: DC removal, dewow, subtraction of the interquartile mean trace (the
 /// direct wave and flat banding go; unlike the mean it is not pulled by a hyperbola that spans
-/// much of a short line, and unlike the median it stays smooth in time). The envelope is that of the conditioned data; reflection times are picked on
-/// it. A time gain `row_gain` brings every time row to unit RMS across the line (smoothed over two
-/// periods, at most 60 dB); the image and the classical detector's threshold use it.
+/// much of a short line, and unlike the median it stays smooth in time). The envelope is that of
+/// the conditioned data; reflection times are picked on it. A time gain `row_gain` brings every
+/// time row to unit RMS across the line (smoothed over two periods, at most 60 dB); the image and
+/// the classical detector's threshold use it.
 ///
 /// The image resamples time to `rows_per_period` rows per period of the dominant frequency, so
 /// that wavelets look alike whatever the antenna; columns are traces. Two channels: the

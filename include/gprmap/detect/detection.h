@@ -42,14 +42,14 @@ struct Detection {
   Candidate candidate;
   double apex_trace = 0.0;  ///< of the fitted curve
   double apex_time_ns = 0.0;
-  double x_m = 0.0;      ///< apex position along the line
-  double depth_m = 0.0;  ///< of the object's top below the antennas
+  double x_m = 0.0;                         ///< apex position along the line
+  double depth_m = 0.0;                     ///< of the object's top below the antennas
   double velocity_m_per_ns = 0.0;           ///< used for the depth
   double apparent_velocity_m_per_ns = 0.0;  ///< of its own fit (higher for oblique pipes)
   VelocitySource velocity_source = VelocitySource::kOwnFit;
   std::optional<double> radius_m;  ///< where the fit could resolve it
   double depth_sigma_m = 0.0, velocity_sigma_m_per_ns = 0.0;
-  int picked_traces = 0;  ///< traces whose reflection time entered the fit
+  int picked_traces = 0;          ///< traces whose reflection time entered the fit
   std::vector<ImagePoint> curve;  ///< the fitted curve over the picked traces
 };
 

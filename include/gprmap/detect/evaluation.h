@@ -27,7 +27,7 @@ struct DetectionScores {
   double precision = 0, recall = 0, f1 = 0;
   double median_horizontal_error_cm = 0, median_depth_error_cm = 0;
   double p95_depth_error_cm = 0;
-  double p95_relative_depth_error = 0;  ///< 95th percentile of |error| / true depth
+  double p95_relative_depth_error = 0;    ///< 95th percentile of |error| / true depth
   double fraction_within_15_percent = 0;  ///< of hits with depth error within 15 % of depth
   double median_velocity_error = 0;       ///< relative, |v - v_true| / v_true
   double p95_velocity_error = 0;

@@ -22,8 +22,8 @@ struct HyperbolaPoint {
 };
 
 struct HyperbolaFitOptions {
-  double offset_m = 0.0;                    ///< Tx-Rx separation s
-  double time_zero_s = 0.0;                 ///< t0
+  double offset_m = 0.0;     ///< Tx-Rx separation s
+  double time_zero_s = 0.0;  ///< t0
   /// Antennas this high above a flat ground [m]: each leg is the refracted ray through the air
   /// gap (Fermat), so that z is the depth below the ground. 0 = ground-coupled.
   double antenna_height_m = 0.0;

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# End-to-end tests of detect, eval detect and train parnet: gprMax's reference B-scan in, JSON
+# and pictures out; bad input gives one error line and a non-zero exit code.
+# usage: test_cli_detect.sh PATH/TO/gprmap REFERENCE_DIR
+set -u
+GPRMAP="$1"
+REF="$2/gprmax"
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
+PIPE="$REF/bscan_pipe_sand_merged.out"
+JSON_PY=/usr/bin/python3
+
+# --- detect on gprMax's pipe in dry sand (geometry from bscan_pipe_sand.in) ---
+for method in parnet classical; do
+  "$GPRMAP" detect "$PIPE" --method $method --trace-spacing-m 0.02 --offset-m 0.05 \
+    --antenna-height-m 0.01 --json >"$WORK/$method.json" 2>"$WORK/stderr"
+  check "detect --method $method exits 0" '[ $? -eq 0 ]'
+  check "detect $method: one pipe, fields as documented" "$JSON_PY - '$WORK/$method.json' <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert len(d) == 1, d
+h = d[0]
+for k in ['apex_trace', 'apex_time_ns', 'x_m', 'depth_m', 'velocity_m_per_ns', 'radius_m', 'score', 'box', 'keypoints']:
+    assert k in h, k
+assert len(h['box']) == 4 and len(h['keypoints']) == 3 and all(len(k) == 2 for k in h['keypoints'])
+assert abs(h['x_m'] - 0.30) < 0.01, h['x_m']
+assert abs(h['depth_m'] - 0.21) < 0.02, h['depth_m']
+assert abs(h['velocity_m_per_ns'] - 0.1731) < 0.0174, h['velocity_m_per_ns']
+PY"
+done
+"$GPRMAP" detect "$PIPE" --trace-spacing-m 0.02 --overlay "$WORK/overlay.png" >"$WORK/stdout" 2>&1
+check "detect --overlay writes a PNG" '[ "$(head -c 4 "$WORK/overlay.png" | tail -c 3)" = "PNG" ]'
+check "detect prints a table" 'grep -q "1 hyperbola(s) by parnet" "$WORK/stdout"'
+
+# --- bad input ---
+expect_error "detect: merged gprMax file needs a spacing" "give --trace-spacing-m" detect "$PIPE"
+expect_error "detect: missing file" "no_such.out" detect "$WORK/no_such.out" --trace-spacing-m 0.02
+head -c 5000 "$PIPE" >"$WORK/truncated.out"
+expect_error "detect: truncated file" "truncated.out" detect "$WORK/truncated.out" --trace-spacing-m 0.02
+expect_error "detect: foreign weights" "not weights of the ParNet network" detect "$PIPE" --trace-spacing-m 0.02 --weights "$PIPE"
+# Flag values CLI11 checks itself: non-zero exit, the flag named.
+check "detect: unknown method" '! "$GPRMAP" detect "$PIPE" --method hough 2>&1 | grep -q "^--method: hough not in"; [ ${PIPESTATUS[0]} -ne 0 ] && "$GPRMAP" detect "$PIPE" --method hough 2>&1 | grep -q -- "--method"'
+check "detect: impossible velocity" '! "$GPRMAP" detect "$PIPE" --trace-spacing-m 0.02 --velocity 3 >/dev/null 2>&1 && "$GPRMAP" detect "$PIPE" --velocity 3 2>&1 | grep -q -- "--velocity"' 
+
+# --- a tiny simulated survey: eval detect and train parnet ---
+printf '%s\n' '{"name": "one pipe", "extent": {"x_m": 1.2, "y_m": 1.2, "depth_m": 0.8},
+  "ground": {"type": "flat"}, "soil": {"preset": "dry_sand"}, "objects": [
+  {"id": "pipe0", "class": "pipe", "shape": "cylinder", "material": "steel", "radius_m": 0.03,
+   "p1_m": [0.6, 0.0, -0.3], "p2_m": [0.6, 1.2, -0.3]}]}' >"$WORK/scene.json"
+printf '%s\n' '{"lines": [{"start_m": [0.1, 0.6], "end_m": [1.1, 0.6]}], "trace_spacing_m": 0.02,
+  "frequency_mhz": 800, "offset_m": 0.05, "height_m": 0.02, "time_window_ns": 16,
+  "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0, "heading_deg": 0.0}}' >"$WORK/plan.json"
+"$GPRMAP" simulate "$WORK/scene.json" --plan "$WORK/plan.json" --mode fast -o "$WORK/survey" >/dev/null 2>&1
+check "simulate a one-line survey" '[ -f "$WORK/survey/manifest.json" ]'
+"$GPRMAP" eval detect --data "$WORK/survey" --json >"$WORK/eval.json" 2>"$WORK/stderr"
+check "eval detect --json: both methods score the pipe" "$JSON_PY - '$WORK/eval.json' <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+for m in ['parnet', 'classical']:
+    s = d['methods'][m]
+    assert s['labels'] == 1 and s['hits'] == 1, (m, s)
+    assert s['median_depth_error_cm'] < 3, (m, s)
+PY"
+"$GPRMAP" train parnet --data "$WORK/survey" -o "$WORK/p.pt" --epochs 2 --steps-per-epoch 3 \
+  --batch 2 --threads 1 --report "$WORK/train.json" >"$WORK/stdout" 2>&1
+check "train parnet writes weights and a report" '[ -s "$WORK/p.pt" ] && grep -q epoch_loss "$WORK/train.json"'
+"$GPRMAP" detect "$WORK/survey/line_000.out" --weights "$WORK/p.pt" >/dev/null 2>&1
+check "freshly trained weights load" '[ $? -eq 0 ]'
+expect_error "train: no data" "neither a data set" train parnet --data "$WORK" -o "$WORK/q.pt"
+expect_error "eval: not a survey" "neither a data set" eval detect --data "$WORK"
+check "train: no weights written on error" '[ ! -e "$WORK/q.pt" ]'
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,67 @@
+// Conditioning B-scans for detection: bad input, time zero and frequency on gprMax's output.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "gprmap/core/error.h"
+#include "gprmap/core/units.h"
+#include "gprmap/detect/bscan_prep.h"
+#include "gprmap/io/gpr_file.h"
+
+namespace gprmap::detect {
+namespace {
+
+const std::string kPipeSand =
+    std::string(GPRMAP_REFERENCE_DIR) + "/gprmax/bscan_pipe_sand_merged.out";
+
+Radargram ripple(std::size_t samples, std::size_t traces) {
+  Radargram rg(samples, traces, 1e-10);
+  for (std::size_t t = 0; t < traces; ++t)
+    for (std::size_t s = 0; s < samples; ++s)
+      rg.at(s, t) = static_cast<float>(std::sin(0.3 * s + t));
+  return rg;
+}
+
+void expectFormatError(const Radargram& rg, const std::string& fragment) {
+  BscanPrepOptions o;
+  o.trace_spacing_m = 0.02;
+  try {
+    prepareBscan(rg, o, "line.dzt");
+    FAIL() << "no error for " << fragment;
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("line.dzt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(BscanPrep, RejectsTooSmallNonFiniteAndSilentData) {
+  expectFormatError(ripple(100, 3), "too small");
+  expectFormatError(ripple(8, 50), "too small");
+  Radargram nan = ripple(100, 20);
+  nan.at(5, 7) = std::numeric_limits<float>::quiet_NaN();
+  expectFormatError(nan, "not a finite number");
+  expectFormatError(Radargram(100, 20, 1e-10), "every sample is zero");
+  BscanPrepOptions no_spacing;
+  EXPECT_THROW(prepareBscan(ripple(100, 20), no_spacing, "line.out"), ConfigError);
+}
+
+TEST(BscanPrep, TimeZeroAndFrequencyOfTheGprMaxReference) {
+  io::GprFile file = io::readGprFile(kPipeSand);
+  BscanPrepOptions o;
+  o.trace_spacing_m = 0.02;
+  o.offset_m = 0.05;  // Tx 0.175, Rx 0.225 in the .in file
+  const PreparedBscan b = prepareBscan(file.channels.at(0), o, kPipeSand);
+  // The 1 GHz Ricker peaks at sqrt(2) / f = 1.414 ns; the direct wave's envelope peak less the
+  // offset's air time should find it within a few time steps.
+  EXPECT_NEAR(units::sToNs(b.time_zero_s), std::sqrt(2.0), 0.05);
+  EXPECT_NEAR(b.frequency_hz, 1e9, 0.1e9);
+  EXPECT_EQ(b.x_m.size(), 30u);
+  EXPECT_NEAR(b.x_m.back(), 0.58, 1e-9);
+  EXPECT_EQ(b.cols, 30);
+  EXPECT_NEAR(b.row_dt_s, 1.0 / (6.0 * b.frequency_hz), 1e-15);
+}
+
+}  // namespace
+}  // namespace gprmap::detect

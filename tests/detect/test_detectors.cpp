@@ -1,0 +1,143 @@
+// Both detectors end to end: on gprMax's own B-scans (another simulator's data, geometry from the
+// .in files), on simulated surveys with ground truth, and ParNet's training.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "gprmap/core/error.h"
+#include "gprmap/detect/detector.h"
+#include "gprmap/detect/evaluation.h"
+#include "gprmap/detect/labelled_lines.h"
+#include "gprmap/detect/parnet_training.h"
+#include "gprmap/io/gpr_file.h"
+#include "simulated_survey.h"
+
+namespace gprmap::detect {
+namespace {
+
+const std::string kReference = std::string(GPRMAP_REFERENCE_DIR) + "/gprmax/";
+
+DetectionResult detectReference(const std::string& file, DetectMethod method, double spacing_m,
+                                double offset_m) {
+  io::GprFile gpr = io::readGprFile(kReference + file);
+  DetectorOptions options;
+  options.method = method;
+  BscanPrepOptions prep;
+  prep.trace_spacing_m = spacing_m;
+  prep.offset_m = offset_m;
+  prep.antenna_height_m = 0.01;  // antennas at y 0.56 (0.66), ground at 0.55 (0.65)
+  return HyperbolaDetector(options).detect(gpr.channels.at(0), prep, file);
+}
+
+// bscan_pipe_sand.in: PEC pipe r 4 cm, centre x 0.5, y 0.30; ground 0.55; dry sand eps_r 3.
+// First trace midpoint at x 0.2, 2 cm steps: the pipe is at 0.30 m along the line; its top is
+// 0.21 m below the ground; v = c / sqrt(3) = 0.1731 m/ns.
+void expectThePipe(const DetectionResult& r) {
+  ASSERT_EQ(r.detections.size(), 1u);
+  const Detection& d = r.detections[0];
+  EXPECT_NEAR(d.x_m, 0.30, 0.01);
+  EXPECT_NEAR(d.apex_trace, 15.0, 0.5);
+  EXPECT_NEAR(d.depth_m, 0.21, 0.02);
+  EXPECT_NEAR(d.velocity_m_per_ns, 0.1731, 0.1 * 0.1731);
+}
+
+TEST(GprMaxReference, ClassicalFindsThePipeInDrySand) {
+  expectThePipe(
+      detectReference("bscan_pipe_sand_merged.out", DetectMethod::kClassical, 0.02, 0.05));
+}
+
+TEST(GprMaxReference, ParNetFindsThePipeInDrySand) {
+  expectThePipe(detectReference("bscan_pipe_sand_merged.out", DetectMethod::kParNet, 0.02, 0.05));
+}
+
+TEST(Detectors, EmptyResultOnALineWithoutObjects) {
+  // Layer-free, object-free noise: a clear "nothing here", not an error.
+  Radargram rg(256, 64, 5e-11);
+  std::uint64_t state = 12345;
+  for (float& v : rg.data()) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    v = static_cast<float>((state >> 40) % 2001) / 1000.0f - 1.0f;
+  }
+  BscanPrepOptions prep;
+  prep.trace_spacing_m = 0.02;
+  prep.frequency_hz = 800e6;
+  for (DetectMethod m : {DetectMethod::kClassical, DetectMethod::kParNet}) {
+    DetectorOptions options;
+    options.method = m;
+    EXPECT_TRUE(HyperbolaDetector(options).detect(rg, prep, "noise").detections.empty())
+        << detectMethodName(m);
+  }
+}
+
+TEST(Detectors, MissingOrForeignWeightsAreOneLineErrors) {
+  DetectorOptions options;
+  options.parnet_weights = "/nonexistent/parnet.pt";
+  EXPECT_THROW(HyperbolaDetector{options}, IoError);
+  const auto bogus = std::filesystem::temp_directory_path() / "gprmap_bogus_weights.pt";
+  { std::ofstream(bogus) << "not a checkpoint"; }
+  options.parnet_weights = bogus;
+  EXPECT_THROW(HyperbolaDetector{options}, FormatError);
+  std::filesystem::remove(bogus);
+}
+
+// A fixed held-out survey (seed and soil not in the training data) on which the shipped weights
+// are scored; the thresholds sit just under what the shipped weights measured (model card).
+TEST(ShippedParNet, HeldOutSurveyScoresAndBeatsTheClassicalDetector) {
+  const auto folder = testing::simulatedSurvey("heldout", 777001, "loamy_sand");
+  const std::vector<LabelledLine> lines = loadLabelledLines(folder);
+  ASSERT_FALSE(lines.empty());
+  DetectorOptions parnet_options, classical_options;
+  classical_options.method = DetectMethod::kClassical;
+  const DetectionScores parnet = evaluateDetector(HyperbolaDetector(parnet_options), lines);
+  const DetectionScores classical = evaluateDetector(HyperbolaDetector(classical_options), lines);
+  std::cout << toJson(parnet).dump() << "\n" << toJson(classical).dump() << "\n";
+  EXPECT_GE(parnet.labels, 4u);
+  EXPECT_GE(parnet.f1, 0.5);
+  EXPECT_GE(parnet.f1, classical.f1);
+}
+
+TEST(ParNetTraining, LossFallsInAFewSteps) {
+  const auto folder = testing::simulatedSurvey("train", 424242, "dry_sand");
+  ParNetTrainingOptions o;
+  o.data = {folder};
+  o.output = std::filesystem::temp_directory_path() /
+             ("gprmap_parnet_smoke_" + std::to_string(::getpid()) + ".pt");
+  o.epochs = 1;
+  o.steps_per_epoch = 40;
+  o.batch = 4;
+  o.threads = 1;
+  o.seed = 3;
+  const ParNetTrainingReport r = trainParNet(o);
+  ASSERT_EQ(r.step_loss.size(), 40u);
+  double first = 0, last = 0;
+  for (int i = 0; i < 10; ++i) {
+    first += r.step_loss[static_cast<std::size_t>(i)];
+    last += r.step_loss[r.step_loss.size() - 1 - static_cast<std::size_t>(i)];
+  }
+  EXPECT_LT(last, 0.8 * first);
+  EXPECT_TRUE(std::filesystem::exists(o.output));
+  // The weights it wrote load back into a detector.
+  DetectorOptions options;
+  options.parnet_weights = o.output;
+  EXPECT_NO_THROW(HyperbolaDetector{options});
+  std::filesystem::remove(o.output);
+}
+
+TEST(ParNetTraining, ImpossibleOptionsAreRejectedBeforeAnyWork) {
+  ParNetTrainingOptions o;
+  EXPECT_THROW(trainParNet(o), ConfigError);
+  o.data = {"/nonexistent"};
+  o.output = "/tmp/x.pt";
+  o.batch = 0;
+  EXPECT_THROW(trainParNet(o), ConfigError);
+  o.batch = 4;
+  EXPECT_THROW(trainParNet(o), IoError);
+}
+
+}  // namespace
+}  // namespace gprmap::detect
