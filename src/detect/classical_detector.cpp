@@ -18,8 +18,10 @@ struct Peak {
   bool has_previous = false;
 };
 
+/// Local maxima of the gained envelope per trace, each the largest within half a period
+/// (`separation` samples) either way, so that envelope ripple gives one peak per reflection.
 std::vector<std::vector<Peak>> peaksPerTrace(const PreparedBscan& b, double threshold,
-                                             double min_relative) {
+                                             double min_relative, double separation) {
   const std::size_t n = b.conditioned.samples();
   const float floor =
       static_cast<float>(min_relative) * *std::max_element(b.envelope.begin(), b.envelope.end());
@@ -32,13 +34,23 @@ std::vector<std::vector<Peak>> peaksPerTrace(const PreparedBscan& b, double thre
           v > b.envelopeAt(s + 1, t) * b.row_gain[s + 1])
         peaks[t].push_back({t, double(s), v});
     }
+    std::vector<Peak> kept;
+    for (const Peak& p : peaks[t]) {
+      const bool dominated = std::any_of(peaks[t].begin(), peaks[t].end(), [&](const Peak& q) {
+        return std::abs(q.sample - p.sample) < separation &&
+               (q.value > p.value || (q.value == p.value && q.sample < p.sample));
+      });
+      if (!dominated) kept.push_back(p);
+    }
+    peaks[t] = std::move(kept);
   }
   return peaks;
 }
 
 /// Splits a chain (one point per trace, in trace order) at the latest point between any two
-/// apexes that are more than `depth` samples deep.
-std::vector<std::vector<Peak>> splitAtApexes(const std::vector<Peak>& chain, double depth) {
+/// apexes that are more than `depth` samples deep and `min_separation` traces apart.
+std::vector<std::vector<Peak>> splitAtApexes(const std::vector<Peak>& chain, double depth,
+                                             std::size_t min_separation) {
   std::vector<std::size_t> minima;
   for (std::size_t i = 0; i < chain.size(); ++i) {
     // A local minimum of time whose rise on both sides reaches `depth` before any earlier point.
@@ -62,6 +74,16 @@ std::vector<std::vector<Peak>> splitAtApexes(const std::vector<Peak>& chain, dou
         (minima.empty() || chain[minima.back()].sample != t || i > minima.back() + 1))
       minima.push_back(i);
   }
+  // Apexes closer than `min_separation` traces are one apex with jittery picks: keep the earlier.
+  std::vector<std::size_t> kept;
+  for (std::size_t m : minima) {
+    if (!kept.empty() && m - kept.back() < min_separation) {
+      if (chain[m].sample < chain[kept.back()].sample) kept.back() = m;
+      continue;
+    }
+    kept.push_back(m);
+  }
+  minima = kept;
   std::vector<std::vector<Peak>> parts;
   std::size_t start = 0;
   for (std::size_t k = 0; k + 1 < minima.size(); ++k) {
@@ -90,7 +112,8 @@ std::vector<Candidate> detectClassical(const PreparedBscan& b, const ClassicalOp
   options.validate();
   const double dt = b.conditioned.dt_s();
   const double period_samples = 1.0 / (b.frequency_hz * dt);
-  std::vector<std::vector<Peak>> peaks = peaksPerTrace(b, options.threshold, options.min_relative);
+  std::vector<std::vector<Peak>> peaks =
+      peaksPerTrace(b, options.threshold, options.min_relative, 0.5 * period_samples);
   // Column connection: every peak links to the nearest free peak of the next trace.
   const double link = options.link_periods * period_samples;
   for (std::size_t t = 0; t + 1 < peaks.size(); ++t) {
@@ -120,7 +143,8 @@ std::vector<Candidate> detectClassical(const PreparedBscan& b, const ClassicalOp
       std::vector<Peak> chain = {head};
       while (chain.back().next >= 0)
         chain.push_back(peaks[chain.back().trace + 1][static_cast<std::size_t>(chain.back().next)]);
-      for (const std::vector<Peak>& part : splitAtApexes(chain, 0.5 * period_samples)) {
+      for (const std::vector<Peak>& part : splitAtApexes(
+               chain, 0.5 * period_samples, static_cast<std::size_t>(options.min_traces))) {
         if (static_cast<int>(part.size()) < options.min_traces) continue;
         std::vector<HyperbolaPoint> points;
         for (const Peak& p : part) points.push_back({b.x_m[p.trace], p.sample * dt});
@@ -131,6 +155,14 @@ std::vector<Candidate> detectClassical(const PreparedBscan& b, const ClassicalOp
         const auto apex =
             std::min_element(part.begin(), part.end(),
                              [](const Peak& a, const Peak& c) { return a.sample < c.sample; });
+        // A hyperbola rises on both sides of its apex (a dipping layer only on one), unless the
+        // line cuts one flank off.
+        const double rise = 0.2 * period_samples;
+        const bool left_open = part.front().trace == 0;
+        const bool right_open = part.back().trace + 1 == b.conditioned.traces();
+        if ((!left_open && part.front().sample < apex->sample + rise) ||
+            (!right_open && part.back().sample < apex->sample + rise))
+          continue;
         Candidate c;
         double mean = 0.0, latest = 0.0;
         for (const Peak& p : part) {

@@ -10,8 +10,10 @@
 ///    connected; each chain of connected points is a cluster.
 /// 3. A cluster with several apexes (local minima of time, more than half a period deep) is split
 ///    at the latest point between them: crossing hyperbolas become separate clusters.
-/// 4. A cluster spanning at least `min_traces` traces whose points a hyperbola fits (free
-///    velocity, RMS residual under `max_rms_periods` periods) becomes a candidate, with the
+/// 4. A cluster spanning at least `min_traces` traces, rising by a fifth of a period or more on
+/// both
+///    sides of its earliest point (one side where the line ends), whose points a hyperbola fits
+///    (free velocity, RMS residual under `max_rms_periods` periods) becomes a candidate, with the
 ///    cluster's ends and its earliest point as keypoints.
 
 #include <vector>
