@@ -8,6 +8,9 @@ namespace gprmap::detect::parnet {
 namespace {
 
 constexpr float kAnchorRatio = 4.0f;
+/// Objectness target of a positive: (1 - share) + share * IoU (YOLOv5's "gr"). With the whole
+/// target on the IoU, early boxes' small IoUs teach the network low objectness everywhere.
+constexpr double kIouShare = 0.5;
 constexpr std::array<double, kLevels> kObjectnessBalance = {4.0, 1.0, 0.4};
 
 /// IoU of boxes given as centre and size (n x 2 each).
@@ -112,7 +115,8 @@ Loss computeLoss(const std::vector<torch::Tensor>& outputs,
       const torch::Tensor pwh = (torch::sigmoid(p.slice(1, 3, 5)) * 2).pow(2) * anchor;
       const torch::Tensor iou = iouCentreSize(pxy, pwh, tbox.slice(1, 0, 2), tbox.slice(1, 2, 4));
       loss.box = loss.box + (1 - iou).mean();
-      objectness_target.index_put_({bi, ai, ri, ci}, iou.detach().clamp_min(0));
+      objectness_target.index_put_(
+          {bi, ai, ri, ci}, (1.0 - kIouShare) + kIouShare * iou.detach().clamp_min(0));
 
       const torch::Tensor tk = fromVector(lt.keypoints, {n, 3, 2});
       const torch::Tensor vis = fromVector(lt.visible, {n, 3});

@@ -4,8 +4,8 @@
 //
 // Assignment as YOLOv5: a target matches every anchor whose width and height ratios to it are
 // within 4 either way, in the cell holding its box centre and the two nearest neighbour cells.
-// Losses, as the paper: objectness BCE against the (detached) IoU of the predicted box, box 1 -
-// IoU, keypoint L2 in anchor units with visibility flags, and L1 on the coefficients (a, b, c) of
+// Losses, as the paper: objectness BCE against the (detached) IoU of the predicted box (half and
+// half with 1, YOLOv5's "gr"), box 1 - IoU, keypoint L2 in anchor units with visibility flags, and L1 on the coefficients (a, b, c) of
 // the parabola through the three keypoints (in anchor units, relative to the labelled apex).
 
 #include <torch/torch.h>
