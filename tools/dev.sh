@@ -51,6 +51,7 @@ bench() {
   "$BUILD/tests/benchmarks/bench_fdtd" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_io_proc" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_survey" --benchmark_counters_tabular=true "$@"
+  "$BUILD/tests/benchmarks/bench_detect" --benchmark_counters_tabular=true "$@"
 }
 
 verb="${1:-}"

@@ -6,3 +6,7 @@ target_link_libraries(bench_io_proc PRIVATE gprmap::proc gprmap::io benchmark::b
 target_compile_definitions(bench_io_proc PRIVATE GPRMAP_REFERENCE_DIR="${GPRMAP_REFERENCE_DIR}")
 add_executable(bench_survey bench_survey.cpp)
 target_link_libraries(bench_survey PRIVATE gprmap::sim gprmap::proc benchmark::benchmark gprmap_warnings gprmap_arch)
+add_executable(bench_detect bench_detect.cpp)
+target_link_libraries(bench_detect PRIVATE gprmap::detect gprmap::sim gprmap::io benchmark::benchmark gprmap_warnings gprmap_arch)
+target_compile_definitions(bench_detect PRIVATE GPRMAP_REFERENCE_DIR="${GPRMAP_REFERENCE_DIR}"
+                           GPRMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
