@@ -55,6 +55,7 @@ nlohmann::json toJson(const Detection& d) {
           {"velocity_source", velocitySourceName(d.velocity_source)},
           {"radius_m", d.radius_m ? nlohmann::json(*d.radius_m) : nlohmann::json(nullptr)},
           {"score", c.score},
+          {"fitted", d.fitted},
           {"picked_traces", d.picked_traces},
           {"box", {c.box.trace_min, c.box.trace_max, c.box.time_min_ns, c.box.time_max_ns}},
           {"keypoints", keypoints}};

@@ -38,28 +38,58 @@ DetectionResult HyperbolaDetector::detect(const Radargram& radargram, const Bsca
   result.bscan = prepareBscan(radargram, prep, what);
   result.candidates =
       parnet_ ? parnet_->detect(result.bscan) : detectClassical(result.bscan, options_.classical);
-  std::vector<Detection> fitted;
-  for (const Candidate& c : result.candidates)
-    if (auto d = fitDetection(result.bscan, c, options_.fit)) fitted.push_back(*d);
-  // Candidates of one reflection fit to the same apex: keep the best-scoring one.
-  std::stable_sort(fitted.begin(), fitted.end(), [](const Detection& a, const Detection& b) {
+  result.detections = fitCandidates(result.bscan, result.candidates);
+  return result;
+}
+
+std::vector<Detection> HyperbolaDetector::fitCandidates(
+    const PreparedBscan& bscan, const std::vector<Candidate>& candidates) const {
+  std::vector<Detection> all;
+  for (const Candidate& c : candidates) {
+    if (auto d = fitDetection(bscan, c, options_.fit)) {
+      all.push_back(*d);
+    } else if (options_.keep_unfitted) {
+      Detection u;
+      u.candidate = c;
+      u.fitted = false;
+      u.apex_trace = c.apex().trace;
+      u.apex_time_ns = c.apex().time_ns;
+      const double i = std::clamp(u.apex_trace, 0.0, double(bscan.x_m.size() - 1));
+      const std::size_t k = std::min(bscan.x_m.size() - 2, static_cast<std::size_t>(i));
+      u.x_m = bscan.x_m[k] + (i - double(k)) * (bscan.x_m[k + 1] - bscan.x_m[k]);
+      all.push_back(u);
+    }
+  }
+  // Candidates of one reflection fit to the same apex: keep the best one, fitted first.
+  std::stable_sort(all.begin(), all.end(), [](const Detection& a, const Detection& b) {
+    if (a.fitted != b.fitted) return a.fitted;
     return a.candidate.score > b.candidate.score;
   });
-  const double half_period_ns = units::sToNs(0.5 / result.bscan.frequency_hz);
-  for (const Detection& d : fitted) {
-    const bool duplicate =
-        std::any_of(result.detections.begin(), result.detections.end(), [&](const Detection& k) {
-          return std::abs(k.apex_trace - d.apex_trace) < options_.duplicate_traces &&
-                 std::abs(k.apex_time_ns - d.apex_time_ns) < half_period_ns;
-        });
-    if (!duplicate) result.detections.push_back(d);
+  std::vector<Detection> kept;
+  const double half_period_ns = units::sToNs(0.5 / bscan.frequency_hz);
+  for (const Detection& d : all) {
+    const bool duplicate = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
+      return std::abs(k.apex_trace - d.apex_trace) < options_.duplicate_traces &&
+             std::abs(k.apex_time_ns - d.apex_time_ns) < half_period_ns;
+    });
+    if (!duplicate) kept.push_back(d);
   }
-  if (!options_.fit.velocity_m_per_ns && options_.use_line_velocity)
-    if (const auto v = lineVelocity(result.detections))
-      applyLineVelocity(result.bscan, *v, result.detections);
-  std::sort(result.detections.begin(), result.detections.end(),
+  // Depths from one velocity: the given one, else the line's, else each fit's own (unfitted
+  // candidates then have no depth and are dropped).
+  std::optional<double> velocity = options_.fit.velocity_m_per_ns;
+  if (!velocity && options_.use_line_velocity) velocity = lineVelocity(kept);
+  if (velocity) {
+    applyVelocity(bscan, *velocity,
+                  options_.fit.velocity_m_per_ns ? VelocitySource::kGiven : VelocitySource::kLine,
+                  kept);
+  } else {
+    kept.erase(
+        std::remove_if(kept.begin(), kept.end(), [](const Detection& d) { return !d.fitted; }),
+        kept.end());
+  }
+  std::sort(kept.begin(), kept.end(),
             [](const Detection& a, const Detection& b) { return a.apex_trace < b.apex_trace; });
-  return result;
+  return kept;
 }
 
 }  // namespace gprmap::detect

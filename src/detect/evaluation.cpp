@@ -40,10 +40,9 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
         c.keypoints = {h.left, h.apex, h.right};
         c.box = h.box;
         c.score = 1.0;
-        if (auto d = fitDetection(r.bscan, c, detector.options().fit)) r.detections.push_back(*d);
+        r.candidates.push_back(c);
       }
-      if (detector.options().use_line_velocity)
-        if (const auto v = lineVelocity(r.detections)) applyLineVelocity(r.bscan, *v, r.detections);
+      r.detections = detector.fitCandidates(r.bscan, r.candidates);
     } else {
       r = detector.detect(line.radargram, prep, line.bscan.string());
     }

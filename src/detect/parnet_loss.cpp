@@ -115,8 +115,8 @@ Loss computeLoss(const std::vector<torch::Tensor>& outputs,
       const torch::Tensor pwh = (torch::sigmoid(p.slice(1, 3, 5)) * 2).pow(2) * anchor;
       const torch::Tensor iou = iouCentreSize(pxy, pwh, tbox.slice(1, 0, 2), tbox.slice(1, 2, 4));
       loss.box = loss.box + (1 - iou).mean();
-      objectness_target.index_put_(
-          {bi, ai, ri, ci}, (1.0 - kIouShare) + kIouShare * iou.detach().clamp_min(0));
+      objectness_target.index_put_({bi, ai, ri, ci},
+                                   (1.0 - kIouShare) + kIouShare * iou.detach().clamp_min(0));
 
       const torch::Tensor tk = fromVector(lt.keypoints, {n, 3, 2});
       const torch::Tensor vis = fromVector(lt.visible, {n, 3});

@@ -250,15 +250,14 @@ std::optional<double> lineVelocity(const std::vector<Detection>& detections,
   return v[k] + (pos - double(k)) * (v[std::min(v.size() - 1, k + 1)] - v[k]);
 }
 
-void applyLineVelocity(const PreparedBscan& b, double velocity_m_per_ns,
-                       std::vector<Detection>& detections) {
+void applyVelocity(const PreparedBscan& b, double velocity_m_per_ns, VelocitySource source,
+                   std::vector<Detection>& detections) {
   for (Detection& d : detections) {
-    if (d.velocity_source == VelocitySource::kGiven) continue;
-    const double scale = velocity_m_per_ns / d.apparent_velocity_m_per_ns;
+    if (d.apparent_velocity_m_per_ns > 0)
+      d.depth_sigma_m *= velocity_m_per_ns / d.apparent_velocity_m_per_ns;
     d.depth_m = depthFromApexTime(b, d.x_m, units::nsToS(d.apex_time_ns), velocity_m_per_ns);
-    d.depth_sigma_m *= scale;
     d.velocity_m_per_ns = velocity_m_per_ns;
-    d.velocity_source = VelocitySource::kLine;
+    d.velocity_source = source;
   }
 }
 

@@ -31,6 +31,9 @@ struct DetectorOptions {
   double duplicate_traces = 3.0;
   /// Depths from the line's velocity (lineVelocity) rather than each hyperbola's own fit.
   bool use_line_velocity = true;
+  /// Keep candidates the physical fit rejects (apex from the keypoints, depth from the line's
+  /// or the given velocity); `fitted` tells them apart.
+  bool keep_unfitted = false;
 };
 
 struct DetectionResult {
@@ -47,6 +50,10 @@ class HyperbolaDetector {
 
   DetectionResult detect(const Radargram& radargram, const BscanPrepOptions& prep,
                          const std::string& what) const;
+  /// The physical fits of `candidates` (physical_fit.h), one detection per reflection, depths from
+  /// one velocity (see DetectorOptions), sorted by apex trace.
+  std::vector<Detection> fitCandidates(const PreparedBscan& bscan,
+                                       const std::vector<Candidate>& candidates) const;
   const DetectorOptions& options() const { return options_; }
 
  private:
