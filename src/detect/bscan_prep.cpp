@@ -112,6 +112,12 @@ void BscanPrepOptions::validate() const {
   options::requireInRange("detect", "rows_per_period", rows_per_period, 2.0, 64.0);
 }
 
+double distanceAtTrace(const std::vector<double>& x_m, double trace) {
+  const double i = std::clamp(trace, 0.0, double(x_m.size() - 1));
+  const std::size_t k = std::min(x_m.size() - 2, static_cast<std::size_t>(i));
+  return x_m[k] + (i - double(k)) * (x_m[k + 1] - x_m[k]);
+}
+
 double dominantFrequency_hz(const Radargram& rg) {
   const std::size_t n = rg.samples();
   const double nyquist = 0.5 / rg.dt_s();

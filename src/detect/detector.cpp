@@ -54,9 +54,7 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
       u.fitted = false;
       u.apex_trace = c.apex().trace;
       u.apex_time_ns = c.apex().time_ns;
-      const double i = std::clamp(u.apex_trace, 0.0, double(bscan.x_m.size() - 1));
-      const std::size_t k = std::min(bscan.x_m.size() - 2, static_cast<std::size_t>(i));
-      u.x_m = bscan.x_m[k] + (i - double(k)) * (bscan.x_m[k + 1] - bscan.x_m[k]);
+      u.x_m = distanceAtTrace(bscan.x_m, u.apex_trace);
       all.push_back(u);
     }
   }

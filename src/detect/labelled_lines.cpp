@@ -9,6 +9,7 @@
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/detect/bscan_prep.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/proc/filters.h"
 
@@ -83,9 +84,7 @@ void loadSurvey(const std::filesystem::path& folder, const std::string& soil,
       const std::size_t apex_trace = static_cast<std::size_t>(
           std::clamp(std::lround(label.apex.trace), 0l, static_cast<long>(z.size()) - 1));
       label.depth_m = z[apex_trace] - height_m - h.at("apex_point_m").at(2).get<double>();
-      const double i = std::clamp(label.apex.trace, 0.0, double(x_m.size() - 1));
-      const std::size_t k = std::min(x_m.size() - 2, static_cast<std::size_t>(i));
-      label.x_m = x_m[k] + (i - double(k)) * (x_m[k + 1] - x_m[k]);
+      label.x_m = distanceAtTrace(x_m, label.apex.trace);
       line.hyperbolas.push_back(label);
     }
     out.push_back(std::move(line));

@@ -115,12 +115,6 @@ std::vector<Pick> pickAlong(const PreparedBscan& b, double apex_trace, double fi
   return picks;
 }
 
-double interpolate(const std::vector<double>& values, double index) {
-  const double i = std::clamp(index, 0.0, double(values.size() - 1));
-  const std::size_t k = std::min(values.size() - 2, static_cast<std::size_t>(i));
-  return values[k] + (i - double(k)) * (values[k + 1] - values[k]);
-}
-
 /// Fractional trace index of along-line distance `x` (x_m increasing or decreasing).
 double traceOfDistance(const std::vector<double>& x_m, double x) {
   const bool increasing = x_m.back() >= x_m.front();
@@ -176,7 +170,7 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
     if (!plausible(fit)) return std::nullopt;
     if (pass == 0) {
       const auto fitted = [&](double trace) {
-        return fit.timeAt(interpolate(b.x_m, trace), fit_options);
+        return fit.timeAt(distanceAtTrace(b.x_m, trace), fit_options);
       };
       const double apex_trace = traceOfDistance(b.x_m, fit.x0_m);
       picks = pickAlong(b, apex_trace, first, last, fitted, 0.35 * period_s, options);

@@ -65,6 +65,10 @@ struct PreparedBscan {
 PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options,
                            const std::string& what);
 
+/// Distance along the line at a fractional trace index (linear between traces, clamped to the
+/// line's ends); `x_m` holds one distance per trace, at least two.
+double distanceAtTrace(const std::vector<double>& x_m, double trace);
+
 /// Dominant frequency of the line [Hz]: the peak of the mean amplitude spectrum of its traces.
 double dominantFrequency_hz(const Radargram& rg);
 
