@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -15,6 +16,10 @@
 #include "gprmap/detect/labelled_lines.h"
 #include "gprmap/detect/parnet_training.h"
 #include "gprmap/io/gpr_file.h"
+#include "gprmap/io/gprmax_output.h"
+#include "gprmap/sim/fdtd_model.h"
+#include "gprmap/sim/gprmax_input.h"
+#include "gprmap/sim/simulation.h"
 #include "simulated_survey.h"
 
 namespace gprmap::detect {
@@ -53,6 +58,53 @@ TEST(GprMaxReference, ClassicalFindsThePipeInDrySand) {
 
 TEST(GprMaxReference, ParNetFindsThePipeInDrySand) {
   expectThePipe(detectReference("bscan_pipe_sand_merged.out", DetectMethod::kParNet, 0.02, 0.05));
+}
+
+// A gprMax model no detector has seen: examples/models/street_crossing.in, run by gprmap's FDTD
+// engine (which agrees with gprMax 3.1.7 to 0.0007 % on the reference models). Dry sand eps_r 4
+// (v = 0.1499 m/ns) over wet sand, antennas 5 mm above the ground at y 0.70, first midpoint at
+// x 0.175, 3 cm steps: steel main r 6 cm at x 0.45 (0.275 m along the line, top 0.22 m deep),
+// water-filled PVC pipe r 4.5 cm at x 0.95 (0.775 m, 0.175 m), cable r 1.2 cm at x 1.30
+// (1.125 m, 0.128 m).
+struct Expected {
+  const char* name;
+  double x_m, depth_m;
+};
+const Expected kStreetCrossing[] = {
+    {"steel main", 0.275, 0.22}, {"water-filled PVC pipe", 0.775, 0.175}, {"cable", 1.125, 0.128}};
+
+DetectionResult detectStreetCrossing(DetectMethod method) {
+  static const Radargram rg = [] {
+    const auto path =
+        std::filesystem::path(GPRMAP_SOURCE_DIR) / "examples/models/street_crossing.in";
+    const sim::FdtdModel model = sim::FdtdModel::build(sim::parseGprMaxInput(path), 45);
+    return io::toRadargram(sim::toGprMaxOutput(model, sim::simulate(model)), path.string(), "Ez");
+  }();
+  DetectorOptions options;
+  options.method = method;
+  BscanPrepOptions prep;
+  prep.antenna_height_m = 0.005;
+  return HyperbolaDetector(options).detect(rg, prep, "street_crossing.in");
+}
+
+std::vector<std::string> expectObjects(const DetectionResult& r,
+                                       std::vector<std::string> required) {
+  std::vector<std::string> found;
+  for (const Expected& e : kStreetCrossing) {
+    for (const Detection& d : r.detections) {
+      if (std::abs(d.x_m - e.x_m) > 0.03) continue;
+      found.push_back(e.name);
+      EXPECT_NEAR(d.depth_m, e.depth_m, 0.02) << e.name;
+      EXPECT_NEAR(d.velocity_m_per_ns, 0.1499, 0.1 * 0.1499) << e.name;
+    }
+  }
+  for (const std::string& name : required)
+    EXPECT_NE(std::find(found.begin(), found.end(), name), found.end()) << name << " not found";
+  return found;
+}
+
+TEST(UnseenGprMaxModel, ClassicalFindsTheMainAndTheCable) {
+  expectObjects(detectStreetCrossing(DetectMethod::kClassical), {"steel main", "cable"});
 }
 
 TEST(Detectors, EmptyResultOnALineWithoutObjects) {
