@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Reproduces models/parnet.pt: the training and held-out data sets, the training run and the
+# evaluation recorded in models/parnet.md. Takes about 2 h on 2 cores (35 min of data, 55 min of
+# training, a few minutes of evaluation).
+# usage: tools/train_parnet.sh [WORK_DIR]   (default: /tmp/gprmap_parnet)
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+G="$ROOT/build/gprmap"
+WORK="${1:-/tmp/gprmap_parnet}"
+mkdir -p "$WORK"
+
+# Training data: 60 random 3 m scenes (soil drawn per scene from the six presets, 3 to 10 objects),
+# 4 lines each way, 800 MHz, fast mode.
+"$G" dataset make --scenes 60 --seed 101 --mode fast --lines 4 --objects 3:10 --frequency-mhz 800 \
+  -o "$WORK/train_800"
+# Held out (other seeds): 12 scenes at 800 MHz and 24 at 400 MHz; together all six soils.
+"$G" dataset make --scenes 12 --seed 901 --mode fast --lines 4 --objects 3:10 --frequency-mhz 800 \
+  -o "$WORK/heldout_800"
+"$G" dataset make --scenes 24 --seed 102 --mode fast --lines 4 --objects 3:10 --frequency-mhz 400 \
+  -o "$WORK/heldout_400"
+
+"$G" train parnet --data "$WORK/train_800" -o "$WORK/parnet.pt" --epochs 30 --steps-per-epoch 300 \
+  --batch 16 --lr 2e-3 --seed 1 --threads 1 --report "$WORK/parnet_training.json"
+
+for set in heldout_800 heldout_400; do
+  "$G" eval detect --data "$WORK/$set" --weights "$WORK/parnet.pt" --json >"$WORK/eval_$set.json"
+  "$G" eval detect --data "$WORK/$set" --weights "$WORK/parnet.pt"
+done
+echo "weights: $WORK/parnet.pt (copy to $ROOT/models/parnet.pt to ship them)"
