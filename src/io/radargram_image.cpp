@@ -101,8 +101,9 @@ void writeRadargramPng(const Radargram& rg, const std::filesystem::path& path,
 
     // Distance axis along the top.
     const auto d = rg.alongLineDistances_m();
-    const double x_first = d ? d->front() : 1.0;
-    const double x_last = d ? d->back() : static_cast<double>(rg.traces());
+    // Trace indices from 0, as detections and ground truth give them.
+    const double x_first = d ? d->front() : 0.0;
+    const double x_last = d ? d->back() : static_cast<double>(rg.traces() - 1);
     const double x_range = std::max(1e-9, x_last - x_first);
     const double xs = niceStep(x_range, 8);
     for (double v = std::ceil(x_first / xs) * xs; v <= x_last + 1e-9 * xs; v += xs) {

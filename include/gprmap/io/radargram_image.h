@@ -2,7 +2,7 @@
 /// \file
 /// Radargram pictures as a practitioner expects them: the section in grey (zero amplitude
 /// mid-grey, positive white, negative black, clipped at a percentile), a distance axis along the
-/// top (metres when trace positions or spacing are known, else trace numbers), a two-way time
+/// top (metres when trace positions or spacing are known, else trace indices from 0), a two-way time
 /// axis in ns on the left and, given a velocity, a depth axis in metres on the right.
 
 #include <filesystem>
