@@ -106,15 +106,16 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
   const int steps_per_epoch = o.steps_per_epoch > 0
                                   ? o.steps_per_epoch
                                   : std::max(1, static_cast<int>(lines.size()) / o.batch);
-  int total_steps = steps_per_epoch * o.epochs;
-  if (o.max_steps > 0) total_steps = std::min(total_steps, o.max_steps);
+  // The learning-rate schedule spans all epochs; max_steps only stops the run early.
+  const int schedule_steps = steps_per_epoch * o.epochs;
+  const int total_steps = o.max_steps > 0 ? std::min(schedule_steps, o.max_steps) : schedule_steps;
   AugmentationOptions augmentation;
 
   for (int epoch = 0; epoch < o.epochs && report.steps < total_steps; ++epoch) {
     double epoch_sum = 0.0;
     int epoch_steps = 0;
     for (int step = 0; step < steps_per_epoch && report.steps < total_steps; ++step) {
-      const double progress = double(report.steps) / double(std::max(1, total_steps - 1));
+      const double progress = double(report.steps) / double(std::max(1, schedule_steps - 1));
       const double lr =
           o.learning_rate * (0.05 + 0.95 * 0.5 * (1 + std::cos(units::kPi * progress)));
       for (auto& group : optimizer.param_groups())

@@ -17,6 +17,7 @@ struct EvalArgs {
   std::string weights;
   bool json = false;
   int threads = 1;
+  double score_threshold = 0.3;
 };
 
 void runEvalDetect(const EvalArgs& a) {
@@ -41,6 +42,7 @@ void runEvalDetect(const EvalArgs& a) {
     options.method = m;
     options.parnet_weights = a.weights;
     options.parnet.threads = a.threads;
+    options.parnet.score_threshold = a.score_threshold;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines));
     out["methods"][scores.back().method] = detect::toJson(scores.back());
   }
@@ -76,6 +78,9 @@ void registerEval(CLI::App& app) {
       ->capture_default_str();
   detect->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");
   detect->add_option("--threads", args->threads, "ParNet threads (0 = all cores)")
+      ->capture_default_str();
+  detect->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   detect->add_flag("--json", args->json, "print the scores as JSON");
   detect->callback([args] { runEvalDetect(*args); });

@@ -63,7 +63,7 @@ void registerTrain(CLI::App& app) {
   parnet->add_option("--epochs", o.epochs, "epochs")->capture_default_str();
   parnet->add_option("--steps-per-epoch", o.steps_per_epoch, "steps per epoch (0 = lines / batch)")
       ->capture_default_str();
-  parnet->add_option("--max-steps", o.max_steps, "stop after this many steps (0 = no limit)")
+  parnet->add_option("--max-steps", o.max_steps, "stop after this many steps, the learning-rate schedule unchanged (0 = no limit)")
       ->capture_default_str();
   parnet->add_option("--batch", o.batch, "lines per step")->capture_default_str();
   parnet->add_option("--crop-traces", o.crop_traces, "traces per training window")

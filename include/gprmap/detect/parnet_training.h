@@ -20,7 +20,7 @@ struct ParNetTrainingOptions {
   std::filesystem::path initial_weights;    ///< optional: continue from these
   int epochs = 20;
   int steps_per_epoch = 0;  ///< 0 = lines / batch
-  int max_steps = 0;        ///< 0 = no limit
+  int max_steps = 0;        ///< stop after this many steps (the schedule still spans all epochs)
   int batch = 16;
   int crop_traces = 128;
   double learning_rate = 2e-3;
