@@ -75,7 +75,7 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
   // Depths from one velocity: the given one, else the line's, else each fit's own (unfitted
   // candidates then have no depth and are dropped).
   std::optional<double> velocity = options_.fit.velocity_m_per_ns;
-  if (!velocity && options_.use_line_velocity) velocity = lineVelocity(kept);
+  if (!velocity && options_.use_line_velocity) velocity = lineVelocity(bscan, kept);
   if (velocity) {
     applyVelocity(bscan, *velocity,
                   options_.fit.velocity_m_per_ns ? VelocitySource::kGiven : VelocitySource::kLine,

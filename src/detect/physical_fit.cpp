@@ -230,13 +230,19 @@ double depthFromApexTime(const PreparedBscan& b, double x_m, double apex_time_s,
   return 0.5 * (lo + hi);
 }
 
-std::optional<double> lineVelocity(const std::vector<Detection>& detections,
+std::optional<double> lineVelocity(const PreparedBscan& b, const std::vector<Detection>& detections,
                                    const LineVelocityOptions& options) {
+  const double period_ns = units::sToNs(1.0 / b.frequency_hz);
   std::vector<double> v;
-  for (const Detection& d : detections)
-    if (d.picked_traces >= options.min_picks &&
-        d.velocity_sigma_m_per_ns <= options.max_relative_sigma * d.apparent_velocity_m_per_ns)
+  for (const Detection& d : detections) {
+    if (!d.fitted || d.picked_traces < options.min_picks ||
+        d.velocity_sigma_m_per_ns > options.max_relative_sigma * d.apparent_velocity_m_per_ns)
+      continue;
+    double latest = d.apex_time_ns;
+    for (const ImagePoint& p : d.curve) latest = std::max(latest, p.time_ns);
+    if (latest - d.apex_time_ns >= options.min_moveout_periods * period_ns)
       v.push_back(d.apparent_velocity_m_per_ns);
+  }
   if (v.empty()) return std::nullopt;
   std::sort(v.begin(), v.end());
   const double pos = options.quantile * double(v.size() - 1);

@@ -29,8 +29,12 @@ struct LineVelocityOptions {
   double quantile = 0.25;
   int min_picks = 9;
   double max_relative_sigma = 0.15;
+  /// The fitted curve must fall this many periods below its apex over the picks: a flat
+  /// reflection (a board's top) carries no velocity.
+  double min_moveout_periods = 1.0;
 };
-std::optional<double> lineVelocity(const std::vector<Detection>& detections,
+std::optional<double> lineVelocity(const PreparedBscan& bscan,
+                                   const std::vector<Detection>& detections,
                                    const LineVelocityOptions& options = {});
 
 /// Depth of the top (below the ground) that an apex time implies at a velocity, on the fit's
