@@ -24,6 +24,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
                                  const EvaluationOptions& options) {
   DetectionScores s;
   s.method = options.labelled_candidates ? "fit-only" : detectMethodName(detector.options().method);
+  if (options.raw_candidates) s.method += "-candidates";
   std::vector<double> horizontal, depth, relative_depth, velocity;
   double seconds = 0.0;
   for (const LabelledLine& line : lines) {
@@ -45,6 +46,18 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       r.detections = detector.fitCandidates(r.bscan, r.candidates);
     } else {
       r = detector.detect(line.radargram, prep, line.bscan.string());
+      if (options.raw_candidates) {
+        r.detections.clear();
+        for (const Candidate& c : r.candidates) {
+          Detection d;
+          d.candidate = c;
+          d.fitted = false;
+          d.apex_trace = c.apex().trace;
+          d.apex_time_ns = c.apex().time_ns;
+          d.x_m = distanceAtTrace(r.bscan.x_m, d.apex_trace);
+          r.detections.push_back(d);
+        }
+      }
     }
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++s.lines;
@@ -73,6 +86,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       const HyperbolaLabel& h = line.hyperbolas[p.label];
       const Detection& d = r.detections[p.detection];
       horizontal.push_back(std::abs(d.x_m - h.x_m) * 100.0);
+      if (!d.fitted) continue;
       depth.push_back(std::abs(d.depth_m - h.depth_m) * 100.0);
       relative_depth.push_back(std::abs(d.depth_m - h.depth_m) / std::max(h.depth_m, 1e-3));
       velocity.push_back(std::abs(d.velocity_m_per_ns - h.velocity_m_per_ns) / h.velocity_m_per_ns);

@@ -18,6 +18,7 @@ struct EvalArgs {
   bool json = false;
   int threads = 1;
   double score_threshold = 0.3;
+  bool candidates = false;
 };
 
 void runEvalDetect(const EvalArgs& a) {
@@ -43,7 +44,9 @@ void runEvalDetect(const EvalArgs& a) {
     options.parnet_weights = a.weights;
     options.parnet.threads = a.threads;
     options.parnet.score_threshold = a.score_threshold;
-    scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines));
+    detect::EvaluationOptions eval;
+    eval.raw_candidates = a.candidates;
+    scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
     out["methods"][scores.back().method] = detect::toJson(scores.back());
   }
   if (a.json) {
@@ -82,6 +85,8 @@ void registerEval(CLI::App& app) {
   detect->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  detect->add_flag("--candidates", args->candidates,
+                   "score the detectors' candidates before the physical fit (apexes only)");
   detect->add_flag("--json", args->json, "print the scores as JSON");
   detect->callback([args] { runEvalDetect(*args); });
 }

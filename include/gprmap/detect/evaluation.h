@@ -19,6 +19,9 @@ struct EvaluationOptions {
   /// Score the physical fit alone: the candidates are the labels' own keypoints and boxes
   /// (method "fit-only"), so that its errors are seen apart from the detector's.
   bool labelled_candidates = false;
+  /// Score the detector's candidates before the physical fit (apex = the candidate's apex
+  /// keypoint; no depth or velocity), so that the detector is seen apart from the fit.
+  bool raw_candidates = false;
 };
 
 struct DetectionScores {
