@@ -25,7 +25,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   DetectionScores s;
   s.method = options.labelled_candidates ? "fit-only" : detectMethodName(detector.options().method);
   if (options.raw_candidates) s.method += "-candidates";
-  std::vector<double> horizontal, depth, relative_depth, velocity;
+  std::vector<double> horizontal, depth, relative_depth, velocity, time_bias;
   double seconds = 0.0;
   for (const LabelledLine& line : lines) {
     BscanPrepOptions prep;
@@ -86,6 +86,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       const HyperbolaLabel& h = line.hyperbolas[p.label];
       const Detection& d = r.detections[p.detection];
       horizontal.push_back(std::abs(d.x_m - h.x_m) * 100.0);
+      time_bias.push_back(d.apex_time_ns - h.apex.time_ns);
       if (!d.fitted) continue;
       depth.push_back(std::abs(d.depth_m - h.depth_m) * 100.0);
       relative_depth.push_back(std::abs(d.depth_m - h.depth_m) / std::max(h.depth_m, 1e-3));
@@ -97,6 +98,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
   s.median_horizontal_error_cm = percentile(horizontal, 0.5);
   s.median_depth_error_cm = percentile(depth, 0.5);
+  s.median_apex_time_bias_ns = percentile(time_bias, 0.5);
   s.p95_depth_error_cm = percentile(depth, 0.95);
   s.p95_relative_depth_error = percentile(relative_depth, 0.95);
   s.fraction_within_15_percent =
@@ -121,6 +123,7 @@ nlohmann::json toJson(const DetectionScores& s) {
           {"f1", s.f1},
           {"median_horizontal_error_cm", s.median_horizontal_error_cm},
           {"median_depth_error_cm", s.median_depth_error_cm},
+          {"median_apex_time_bias_ns", s.median_apex_time_bias_ns},
           {"p95_depth_error_cm", s.p95_depth_error_cm},
           {"p95_relative_depth_error", s.p95_relative_depth_error},
           {"fraction_depth_within_15_percent", s.fraction_within_15_percent},

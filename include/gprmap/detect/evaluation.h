@@ -29,6 +29,7 @@ struct DetectionScores {
   std::size_t lines = 0, labels = 0, detections = 0, hits = 0;
   double precision = 0, recall = 0, f1 = 0;
   double median_horizontal_error_cm = 0, median_depth_error_cm = 0;
+  double median_apex_time_bias_ns = 0;  ///< signed: detection minus label
   double p95_depth_error_cm = 0;
   double p95_relative_depth_error = 0;    ///< 95th percentile of |error| / true depth
   double fraction_within_15_percent = 0;  ///< of hits with depth error within 15 % of depth
