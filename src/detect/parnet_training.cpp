@@ -30,8 +30,20 @@ struct TrainingLine {
 };
 
 /// Targets of a crop, in the crop's pixels: hyperbolas whose apex lies inside it.
+/// Largest envelope value of the network image (gained, scaled) near a pixel: +-2 columns,
+/// +-half a period in rows.
+float imageEnvelopeNear(const PreparedBscan& b, double trace, double row) {
+  const std::size_t plane = static_cast<std::size_t>(b.rows) * b.cols;
+  float best = 0.0f;
+  const int c0 = static_cast<int>(std::lround(trace)), r0 = static_cast<int>(std::lround(row));
+  for (int c = std::max(0, c0 - 2); c <= std::min(b.cols - 1, c0 + 2); ++c)
+    for (int r = std::max(0, r0 - 3); r <= std::min(b.rows - 1, r0 + 3); ++r)
+      best = std::max(best, b.image[plane + static_cast<std::size_t>(r) * b.cols + c]);
+  return best;
+}
+
 std::vector<parnet::Target> cropTargets(const PreparedBscan& b, const LabelledLine& line, int row0,
-                                        int col0, int rows, int cols) {
+                                        int col0, int rows, int cols, double min_contrast) {
   std::vector<parnet::Target> out;
   const auto u = [&](double trace) { return static_cast<float>(trace - col0 + 0.5); };
   const auto v = [&](double time_ns) {
@@ -40,6 +52,10 @@ std::vector<parnet::Target> cropTargets(const PreparedBscan& b, const LabelledLi
   for (const HyperbolaLabel& h : line.hyperbolas) {
     const float au = u(h.apex.trace), av = v(h.apex.time_ns);
     if (au < 0 || au >= cols || av < 0 || av >= rows) continue;
+    if (min_contrast > 0 &&
+        imageEnvelopeNear(b, h.apex.trace, b.rowOfTime(units::nsToS(h.apex.time_ns))) <
+            min_contrast)
+      continue;  // below the clutter: not a target, and not a positive the network must find
     const float u0 = std::max(0.0f, u(h.box.trace_min - 0.5)),
                 u1 = std::min(float(cols), u(h.box.trace_max + 0.5));
     const float v0 = std::max(0.0f, v(h.box.time_min_ns) - 1.0f),
@@ -74,6 +90,7 @@ void ParNetTrainingOptions::validate() const {
   options::requireInRange("train parnet", "crop_traces", crop_traces, 32, 4096);
   options::requireInRange("train parnet", "learning_rate", learning_rate, 1e-6, 1.0);
   options::requireInRange("train parnet", "threads", threads, 0, 1024);
+  options::requireInRange("train parnet", "min_label_contrast", min_label_contrast, 0.0, 1.0);
 }
 
 ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
@@ -137,7 +154,8 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
         const int col0 = b.cols > o.crop_traces ? rng.integer(0, b.cols - o.crop_traces) : 0;
         const int row0 = b.rows > kCropRows ? rng.integer(0, b.rows - kCropRows) : 0;
         images.push_back(parnet::padImage(b, row0, kCropRows, col0, o.crop_traces).tensor);
-        targets.push_back(cropTargets(b, line, row0, col0, kCropRows, o.crop_traces));
+        targets.push_back(
+            cropTargets(b, line, row0, col0, kCropRows, o.crop_traces, o.min_label_contrast));
       }
       const parnet::Loss loss = parnet::computeLoss(net->forward(torch::stack(images)), targets);
       optimizer.zero_grad();

@@ -63,7 +63,10 @@ void registerTrain(CLI::App& app) {
   parnet->add_option("--epochs", o.epochs, "epochs")->capture_default_str();
   parnet->add_option("--steps-per-epoch", o.steps_per_epoch, "steps per epoch (0 = lines / batch)")
       ->capture_default_str();
-  parnet->add_option("--max-steps", o.max_steps, "stop after this many steps, the learning-rate schedule unchanged (0 = no limit)")
+  parnet
+      ->add_option(
+          "--max-steps", o.max_steps,
+          "stop after this many steps, the learning-rate schedule unchanged (0 = no limit)")
       ->capture_default_str();
   parnet->add_option("--batch", o.batch, "lines per step")->capture_default_str();
   parnet->add_option("--crop-traces", o.crop_traces, "traces per training window")
@@ -75,6 +78,11 @@ void registerTrain(CLI::App& app) {
   parnet->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
       ->capture_default_str();
   parnet->add_flag("--no-augment", args->no_augment, "train on the lines as simulated");
+  parnet
+      ->add_option("--min-label-contrast", o.min_label_contrast,
+                   "leave out labels fainter than this in the network image (0 = keep all)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   parnet->add_option("--report", args->report, "write the loss per epoch as JSON");
   parnet->callback([args] { runTrainParNet(*args); });
 }
