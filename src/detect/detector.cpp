@@ -45,22 +45,10 @@ DetectionResult HyperbolaDetector::detect(const Radargram& radargram, const Bsca
 std::vector<Detection> HyperbolaDetector::fitCandidates(
     const PreparedBscan& bscan, const std::vector<Candidate>& candidates) const {
   std::vector<Detection> all;
-  for (const Candidate& c : candidates) {
-    if (auto d = fitDetection(bscan, c, options_.fit)) {
-      all.push_back(*d);
-    } else if (options_.keep_unfitted) {
-      Detection u;
-      u.candidate = c;
-      u.fitted = false;
-      u.apex_trace = c.apex().trace;
-      u.apex_time_ns = c.apex().time_ns;
-      u.x_m = distanceAtTrace(bscan.x_m, u.apex_trace);
-      all.push_back(u);
-    }
-  }
-  // Candidates of one reflection fit to the same apex: keep the best one, fitted first.
+  for (const Candidate& c : candidates)
+    if (auto d = fitDetection(bscan, c, options_.fit)) all.push_back(*d);
+  // Candidates of one reflection fit to the same apex: keep the best-scoring one.
   std::stable_sort(all.begin(), all.end(), [](const Detection& a, const Detection& b) {
-    if (a.fitted != b.fitted) return a.fitted;
     return a.candidate.score > b.candidate.score;
   });
   std::vector<Detection> kept;
@@ -72,19 +60,13 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
     });
     if (!duplicate) kept.push_back(d);
   }
-  // Depths from one velocity: the given one, else the line's, else each fit's own (unfitted
-  // candidates then have no depth and are dropped).
+  // Depths from one velocity: the given one, else the line's, else each fit's own.
   std::optional<double> velocity = options_.fit.velocity_m_per_ns;
   if (!velocity && options_.use_line_velocity) velocity = lineVelocity(bscan, kept);
-  if (velocity) {
+  if (velocity)
     applyVelocity(bscan, *velocity,
                   options_.fit.velocity_m_per_ns ? VelocitySource::kGiven : VelocitySource::kLine,
                   kept);
-  } else {
-    kept.erase(
-        std::remove_if(kept.begin(), kept.end(), [](const Detection& d) { return !d.fitted; }),
-        kept.end());
-  }
   std::sort(kept.begin(), kept.end(),
             [](const Detection& a, const Detection& b) { return a.apex_trace < b.apex_trace; });
   return kept;

@@ -54,7 +54,6 @@ struct PreparedBscan {
   float envelopeAt(std::size_t sample, std::size_t trace) const {
     return envelope[trace * conditioned.samples() + sample];
   }
-  double sampleTime_s(double sample) const { return sample * conditioned.dt_s(); }
   /// Image row of a data time [s] and back.
   double rowOfTime(double t_s) const { return t_s / row_dt_s; }
   double timeOfRow(double row) const { return row * row_dt_s; }

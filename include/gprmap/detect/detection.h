@@ -49,8 +49,8 @@ struct Detection {
   VelocitySource velocity_source = VelocitySource::kOwnFit;
   std::optional<double> radius_m;  ///< where the fit could resolve it
   double depth_sigma_m = 0.0, velocity_sigma_m_per_ns = 0.0;
-  bool fitted = true;             ///< false: the fit failed; apex from the candidate\'s keypoints
-  int picked_traces = 0;          ///< traces whose reflection time entered the fit
+  bool fitted = true;     ///< false: a candidate scored without the fit (eval detect --candidates)
+  int picked_traces = 0;  ///< traces whose reflection time entered the fit
   std::vector<ImagePoint> curve;  ///< the fitted curve over the picked traces
 };
 

@@ -31,9 +31,6 @@ struct DetectorOptions {
   double duplicate_traces = 3.0;
   /// Depths from the line's velocity (lineVelocity) rather than each hyperbola's own fit.
   bool use_line_velocity = true;
-  /// Keep candidates the physical fit rejects (apex from the keypoints, depth from the line's
-  /// or the given velocity); `fitted` tells them apart.
-  bool keep_unfitted = false;
 };
 
 struct DetectionResult {
