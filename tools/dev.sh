@@ -34,10 +34,11 @@ demo() {
     --plan "$ROOT/examples/surveys/street_crossing_line.json" --mode fast -o "$out/survey"
   "$BUILD/gprmap" plot "$out/survey/line_000.out" --truth "$out/survey/line_000_truth.json" \
     --title "street crossing survey, ground truth" -o "$out/survey_line_000.png"
-  # ParNet's hyperbolas on that line, fitted for depth and velocity (antennas 2 cm above the
-  # ground; the 500 MHz Ricker leaves at sqrt(2) / f = 2.828 ns: fast mode has no direct wave).
-  "$BUILD/gprmap" detect "$out/survey/line_000.out" --antenna-height-m 0.02 --time-zero-ns 2.828 \
-    --overlay "$out/survey_line_000_detect.png" | tee "$out/survey_line_000_detect.txt"
+  # Hyperbolas of the B-scan, fitted for position, depth and velocity (antennas 5 mm above the
+  # ground in the .in file). The classical detector: the shipped ParNet is not yet as good
+  # (models/parnet.md).
+  "$BUILD/gprmap" detect "$out/bscan.out" --method classical --antenna-height-m 0.005 \
+    --overlay "$out/bscan_detect.png" | tee "$out/bscan_detect.txt"
   echo
   echo "Demo finished. Outputs:"
   echo "  $out/bscan.out           B-scan in gprMax's merged HDF5 layout (/rxs/rx1/Ez: iterations x traces)"
@@ -45,7 +46,7 @@ demo() {
   echo "  $out/bscan_migrated.png  the same after time zero, background removal and migration"
   echo "  $out/survey/             a simulated survey of examples/scenes/street_crossing.json (manifest.json)"
   echo "  $out/survey_line_000.png its line with the ground-truth hyperbolas drawn on it"
-  echo "  $out/survey_line_000_detect.png  the hyperbolas ParNet found there, with depths"
+  echo "  $out/bscan_detect.png    the hyperbolas found in the B-scan, with depths (bscan_detect.txt)"
 }
 
 run_tests() {
