@@ -30,7 +30,7 @@ assert abs(h['x_m'] - 0.30) < 0.01, h['x_m']
 assert abs(h['depth_m'] - 0.21) < 0.02, h['depth_m']
 assert abs(h['velocity_m_per_ns'] - 0.1731) < 0.0174, h['velocity_m_per_ns']
 PY"
-"$GPRMAP" detect "$PIPE" --trace-spacing-m 0.02 --overlay "$WORK/overlay.png" >"$WORK/stdout" 2>&1
+"$GPRMAP" detect "$PIPE" --method parnet --trace-spacing-m 0.02 --overlay "$WORK/overlay.png" >"$WORK/stdout" 2>&1
 check "detect --overlay writes a PNG" '[ "$(head -c 4 "$WORK/overlay.png" | tail -c 3)" = "PNG" ]'
 check "detect prints a summary" 'grep -q "hyperbola(s) by parnet (time zero" "$WORK/stdout"'
 
@@ -39,7 +39,7 @@ expect_error "detect: merged gprMax file needs a spacing" "give --trace-spacing-
 expect_error "detect: missing file" "no_such.out" detect "$WORK/no_such.out" --trace-spacing-m 0.02
 head -c 5000 "$PIPE" >"$WORK/truncated.out"
 expect_error "detect: truncated file" "truncated.out" detect "$WORK/truncated.out" --trace-spacing-m 0.02
-expect_error "detect: foreign weights" "not weights of the ParNet network" detect "$PIPE" --trace-spacing-m 0.02 --weights "$PIPE"
+expect_error "detect: foreign weights" "not weights of the ParNet network" detect "$PIPE" --method parnet --trace-spacing-m 0.02 --weights "$PIPE"
 # Flag values CLI11 checks itself: non-zero exit, the flag named.
 check "detect: unknown method" '! "$GPRMAP" detect "$PIPE" --method hough 2>&1 | grep -q "^--method: hough not in"; [ ${PIPESTATUS[0]} -ne 0 ] && "$GPRMAP" detect "$PIPE" --method hough 2>&1 | grep -q -- "--method"'
 check "detect: impossible velocity" '! "$GPRMAP" detect "$PIPE" --trace-spacing-m 0.02 --velocity 3 >/dev/null 2>&1 && "$GPRMAP" detect "$PIPE" --velocity 3 2>&1 | grep -q -- "--velocity"' 

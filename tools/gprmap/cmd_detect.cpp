@@ -1,4 +1,4 @@
-// gprmap detect FILE [--method parnet|classical] [--weights W] [--trace-spacing-m D]
+// gprmap detect FILE [--method classical|parnet] [--weights W] [--trace-spacing-m D]
 //               [--velocity V] [--time-zero-ns T] [--antenna-height-m H] [--frequency-mhz F]
 //               [--channel N] [--json] [--overlay OUT.png]
 
@@ -20,7 +20,7 @@ namespace {
 
 struct DetectArgs {
   std::string input;
-  std::string method = "parnet";
+  std::string method = "classical";  // the better of the two until ParNet is (models/parnet.md)
   std::string weights;
   std::string overlay;
   std::size_t channel = 0;
@@ -100,7 +100,8 @@ void registerDetect(CLI::App& app) {
       "detect", "Find reflection hyperbolas in a B-scan and fit depth, velocity and radius");
   cmd->add_option("input", args->input, "GPR file: .dzt, .dt1, .rd3, .rd7, .sgy, gprMax .out")
       ->required();
-  cmd->add_option("--method", args->method, "detector")
+  cmd->add_option("--method", args->method,
+                  "detector (classical is the default while it beats the shipped ParNet)")
       ->check(CLI::IsMember({"parnet", "classical"}))
       ->capture_default_str();
   cmd->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");
