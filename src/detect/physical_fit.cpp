@@ -143,7 +143,31 @@ void PhysicalFitOptions::validate() const {
 std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c,
                                       const PhysicalFitOptions& options) {
   const double period_s = 1.0 / b.frequency_hz;
-  const auto& [left, apex, right] = c.keypoints;
+  const auto& [left, candidate_apex, right] = c.keypoints;
+  // The candidate's apex, moved to the strongest gained envelope within a few traces and a
+  // period: keypoints regressed at coarse strides miss the apex by several traces.
+  ImagePoint apex = candidate_apex;
+  {
+    const double half_traces = std::max(3.0, 0.15 * (c.box.trace_max - c.box.trace_min));
+    const long t0 = std::max(0l, std::lround(candidate_apex.trace - half_traces));
+    const long t1 =
+        std::min(long(b.conditioned.traces()) - 1, std::lround(candidate_apex.trace + half_traces));
+    const double dt = b.conditioned.dt_s();
+    const long s0 =
+        std::max(0l, std::lround((units::nsToS(candidate_apex.time_ns) - period_s) / dt));
+    const long s1 = std::min(long(b.conditioned.samples()) - 1,
+                             std::lround((units::nsToS(candidate_apex.time_ns) + period_s) / dt));
+    float best = -1.0f;
+    for (long t = t0; t <= t1; ++t)
+      for (long s = s0; s <= s1; ++s) {
+        const float v = b.envelopeAt(static_cast<std::size_t>(s), static_cast<std::size_t>(t)) *
+                        b.row_gain[static_cast<std::size_t>(s)];
+        if (v > best) {
+          best = v;
+          apex = {double(t), units::sToNs(double(s) * dt)};
+        }
+      }
+  }
   // First guess: straight lines from the apex to either end keypoint.
   const auto keypoint_guess = [&](double trace) {
     const ImagePoint& end = trace < apex.trace ? left : right;

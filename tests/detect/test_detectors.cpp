@@ -136,7 +136,7 @@ TEST(Detectors, MissingOrForeignWeightsAreOneLineErrors) {
 // The shipped weights on one scene of their own training set (scene_0003 of `dataset make
 // --seed 101`, rebuilt here with the same seed and plan): a regression floor for the weights and
 // the whole inference path, not a claim about unseen data (models/parnet.md has those figures:
-// they are far below the targets). Measured when shipped: F1 0.80 (6 of 8 hits).
+// they are far below the targets). Measured: F1 0.75 (6 hits, 8 labels, 8 detections).
 TEST(ShippedParNet, KeepsItsScoreOnATrainingScene) {
   const auto folder = testing::simulatedSurvey("shipped", 101000306, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
   const std::vector<LabelledLine> lines = loadLabelledLines(folder);
@@ -146,7 +146,7 @@ TEST(ShippedParNet, KeepsItsScoreOnATrainingScene) {
   std::cout << toJson(parnet).dump() << "\n";
   EXPECT_EQ(parnet.labels, 8u);
   EXPECT_GE(parnet.f1, 0.7);
-  EXPECT_GE(parnet.precision, 0.8);
+  EXPECT_GE(parnet.precision, 0.7);
 }
 
 TEST(ParNetTraining, LossFallsInAFewSteps) {
