@@ -10,6 +10,7 @@
 #include "gprmap/core/options.h"
 #include "gprmap/core/units.h"
 #include "gprmap/proc/filters.h"
+#include "numeric.h"
 
 namespace gprmap::detect {
 namespace {
@@ -85,12 +86,8 @@ double pickTimeZero_s(const Radargram& raw, double offset_m) {
   while (s + 1 < mean.samples() && e[s] < 0.5f * peak) ++s;
   while (s + 1 < mean.samples() && e[s + 1] > e[s]) ++s;
   // Sub-sample peak by a parabola through the neighbours.
-  double frac = 0.0;
-  if (s > 0 && s + 1 < mean.samples()) {
-    const double a = e[s - 1], b = e[s], c = e[s + 1];
-    const double denom = a - 2 * b + c;
-    if (denom < 0) frac = 0.5 * (a - c) / denom;
-  }
+  const double frac =
+      s > 0 && s + 1 < mean.samples() ? parabolicPeakOffset(e[s - 1], e[s], e[s + 1]) : 0.0;
   return (s + frac) * raw.dt_s() - offset_m / units::kSpeedOfLight_m_per_s;
 }
 

@@ -60,13 +60,10 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
     });
     if (!duplicate) kept.push_back(d);
   }
-  // Depths from one velocity: the given one, else the line's, else each fit's own.
-  std::optional<double> velocity = options_.fit.velocity_m_per_ns;
-  if (!velocity && options_.use_line_velocity) velocity = lineVelocity(bscan, kept);
-  if (velocity)
-    applyVelocity(bscan, *velocity,
-                  options_.fit.velocity_m_per_ns ? VelocitySource::kGiven : VelocitySource::kLine,
-                  kept);
+  // Depths from one velocity: a given one is in every fit already; else the line's, else each
+  // fit's own.
+  if (!options_.fit.velocity_m_per_ns && options_.use_line_velocity)
+    if (const auto velocity = lineVelocity(bscan, kept)) applyLineVelocity(bscan, *velocity, kept);
   std::sort(kept.begin(), kept.end(),
             [](const Detection& a, const Detection& b) { return a.apex_trace < b.apex_trace; });
   return kept;

@@ -5,19 +5,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "numeric.h"
+
 namespace gprmap::detect {
-namespace {
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * double(v.size() - 1);
-  const std::size_t k = static_cast<std::size_t>(pos);
-  const std::size_t k1 = std::min(v.size() - 1, k + 1);
-  return v[k] + (pos - double(k)) * (v[k1] - v[k]);
-}
-
-}  // namespace
 
 DetectionScores evaluateDetector(const HyperbolaDetector& detector,
                                  const std::vector<LabelledLine>& lines,
@@ -96,18 +86,18 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   s.precision = s.detections ? double(s.hits) / double(s.detections) : 0.0;
   s.recall = s.labels ? double(s.hits) / double(s.labels) : 0.0;
   s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
-  s.median_horizontal_error_cm = percentile(horizontal, 0.5);
-  s.median_depth_error_cm = percentile(depth, 0.5);
-  s.median_apex_time_bias_ns = percentile(time_bias, 0.5);
-  s.p95_depth_error_cm = percentile(depth, 0.95);
-  s.p95_relative_depth_error = percentile(relative_depth, 0.95);
+  s.median_horizontal_error_cm = quantile(horizontal, 0.5);
+  s.median_depth_error_cm = quantile(depth, 0.5);
+  s.median_apex_time_bias_ns = quantile(time_bias, 0.5);
+  s.p95_depth_error_cm = quantile(depth, 0.95);
+  s.p95_relative_depth_error = quantile(relative_depth, 0.95);
   s.fraction_within_15_percent =
       relative_depth.empty() ? 0.0
                              : double(std::count_if(relative_depth.begin(), relative_depth.end(),
                                                     [](double e) { return e <= 0.15; })) /
                                    double(relative_depth.size());
-  s.median_velocity_error = percentile(velocity, 0.5);
-  s.p95_velocity_error = percentile(velocity, 0.95);
+  s.median_velocity_error = quantile(velocity, 0.5);
+  s.p95_velocity_error = quantile(velocity, 0.95);
   s.seconds_per_bscan = s.lines ? seconds / double(s.lines) : 0.0;
   return s;
 }

@@ -7,6 +7,7 @@
 #include "gprmap/core/options.h"
 #include "gprmap/core/units.h"
 #include "gprmap/detect/hyperbola_fit.h"
+#include "numeric.h"
 
 namespace gprmap::detect {
 namespace {
@@ -30,10 +31,8 @@ std::optional<Pick> pickNear(const PreparedBscan& b, std::size_t trace, double g
   for (long s = lo; s <= hi; ++s)
     if (b.envelopeAt(s, trace) > b.envelopeAt(best, trace)) best = s;
   if (best == lo || best == hi) return std::nullopt;
-  const double a = b.envelopeAt(best - 1, trace), c = b.envelopeAt(best + 1, trace);
-  const double m = b.envelopeAt(best, trace);
-  const double denom = a - 2 * m + c;
-  const double frac = denom < 0 ? std::clamp(0.5 * (a - c) / denom, -0.5, 0.5) : 0.0;
+  const double frac = parabolicPeakOffset(b.envelopeAt(best - 1, trace), b.envelopeAt(best, trace),
+                                          b.envelopeAt(best + 1, trace));
   return Pick{trace, (double(best) + frac) * dt, b.envelopeAt(best, trace)};
 }
 
@@ -65,9 +64,7 @@ std::optional<Pick> correlateNear(const PreparedBscan& b, std::size_t trace, dou
   const std::size_t best =
       static_cast<std::size_t>(std::max_element(score.begin(), score.end()) - score.begin());
   if (best == 0 || best + 1 == score.size() || score[best] < 0.5) return std::nullopt;
-  const double a = score[best - 1], m = score[best], c = score[best + 1];
-  const double denom = a - 2 * m + c;
-  const double frac = denom < 0 ? std::clamp(0.5 * (a - c) / denom, -0.5, 0.5) : 0.0;
+  const double frac = parabolicPeakOffset(score[best - 1], score[best], score[best + 1]);
   const long sample = lo + static_cast<long>(best);
   return Pick{trace, (double(sample) + frac) * dt, b.envelopeAt(sample, trace)};
 }
@@ -125,6 +122,12 @@ double traceOfDistance(const std::vector<double>& x_m, double x) {
   }
   const bool before = increasing ? x < x_m.front() : x > x_m.front();
   return before ? 0.0 : double(x_m.size() - 1);
+}
+
+std::vector<HyperbolaPoint> fitPoints(const PreparedBscan& b, const std::vector<Pick>& picks) {
+  std::vector<HyperbolaPoint> points;
+  for (const Pick& p : picks) points.push_back({b.x_m[p.trace], p.time_s});
+  return points;
 }
 
 bool plausible(const HyperbolaFit& f) {
@@ -188,9 +191,7 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
   HyperbolaFit fit;
   for (int pass = 0; pass < 2; ++pass) {
     if (static_cast<int>(picks.size()) < options.min_picks) return std::nullopt;
-    std::vector<HyperbolaPoint> points;
-    for (const Pick& p : picks) points.push_back({b.x_m[p.trace], p.time_s});
-    fit = fitHyperbola(points, fit_options);
+    fit = fitHyperbola(fitPoints(b, picks), fit_options);
     if (!plausible(fit)) return std::nullopt;
     if (pass == 0) {
       const auto fitted = [&](double trace) {
@@ -200,9 +201,7 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
       picks = pickAlong(b, apex_trace, first, last, fitted, 0.35 * period_s, options);
     }
   }
-  std::vector<HyperbolaPoint> points;
-  for (const Pick& p : picks) points.push_back({b.x_m[p.trace], p.time_s});
-
+  const std::vector<HyperbolaPoint> points = fitPoints(b, picks);
   Detection d;
   d.candidate = c;
   HyperbolaFitOptions radius_options = fit_options;
@@ -268,20 +267,17 @@ std::optional<double> lineVelocity(const PreparedBscan& b, const std::vector<Det
       v.push_back(d.apparent_velocity_m_per_ns);
   }
   if (v.empty()) return std::nullopt;
-  std::sort(v.begin(), v.end());
-  const double pos = options.quantile * double(v.size() - 1);
-  const std::size_t k = static_cast<std::size_t>(pos);
-  return v[k] + (pos - double(k)) * (v[std::min(v.size() - 1, k + 1)] - v[k]);
+  return quantile(std::move(v), options.quantile);
 }
 
-void applyVelocity(const PreparedBscan& b, double velocity_m_per_ns, VelocitySource source,
-                   std::vector<Detection>& detections) {
+void applyLineVelocity(const PreparedBscan& b, double velocity_m_per_ns,
+                       std::vector<Detection>& detections) {
   for (Detection& d : detections) {
     if (d.apparent_velocity_m_per_ns > 0)
       d.depth_sigma_m *= velocity_m_per_ns / d.apparent_velocity_m_per_ns;
     d.depth_m = depthFromApexTime(b, d.x_m, units::nsToS(d.apex_time_ns), velocity_m_per_ns);
     d.velocity_m_per_ns = velocity_m_per_ns;
-    d.velocity_source = source;
+    d.velocity_source = VelocitySource::kLine;
   }
 }
 

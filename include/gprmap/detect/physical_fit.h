@@ -42,10 +42,10 @@ std::optional<double> lineVelocity(const PreparedBscan& bscan,
 double depthFromApexTime(const PreparedBscan& bscan, double x_m, double apex_time_s,
                          double velocity_m_per_ns);
 
-/// Gives every detection `velocity_m_per_ns` (from `source`) and the depth its apex time implies
-/// at it; its own fit stays in apparent_velocity_m_per_ns.
-void applyVelocity(const PreparedBscan& bscan, double velocity_m_per_ns, VelocitySource source,
-                   std::vector<Detection>& detections);
+/// Gives every detection the line's velocity and the depth its apex time implies at it; its own
+/// fit stays in apparent_velocity_m_per_ns.
+void applyLineVelocity(const PreparedBscan& bscan, double velocity_m_per_ns,
+                       std::vector<Detection>& detections);
 
 /// nullopt when the reflection cannot be picked on enough traces or the fit fails or lands
 /// outside the data (no velocity in (0.01, 0.3) m/ns, apex outside the line).
