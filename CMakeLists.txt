@@ -33,6 +33,10 @@ include(dep_hdf5)
 include(dep_opencv)
 include(dep_fftw)
 include(dep_torch)
+include(dep_geographiclib)
+include(dep_openvdb)
+include(dep_octomap)
+include(dep_draco)
 
 # Where the shared reference data (gprMax outputs, real GPR files) lives: beside the checkout.
 set(GPRMAP_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference"

@@ -17,6 +17,11 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   # networks: libtorch (CPU) and the BLAS it should pick up as libblas.so.3 (27x faster matmuls)
   libtorch-dev libopenblas0-pthread
+  # survey and tiles: projections, tile files and their validators (vdb_print, OctoMap's tools)
+  libgeographiclib-dev geographiclib-tools libopenvdb-dev libopenvdb-tools liboctomap-dev octomap-tools
+  libboost-iostreams-dev libtbb-dev libblosc-dev
+  # export: Draco (and its command-line tools)
+  libdraco-dev draco
 )
 
 missing=()
@@ -26,14 +31,30 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install_deps: all ${#PACKAGES[@]} packages present"
-  exit 0
+# Node.js (for the draco3d decoder the export tests run) counts as present when `node` and `npm`
+# work, whichever package brought them.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  missing+=(nodejs npm)
 fi
 
-echo "install_deps: installing ${missing[*]}"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#PACKAGES[@]} packages present"
+else
+  echo "install_deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+# The reference Draco decoder in JavaScript (npm's draco3d), pinned, beside the checkout in
+# .cache/ (git-ignored); the export tests decode our .drc files with it.
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+NODE_PREFIX="$ROOT/.cache/node"
+if [ ! -f "$NODE_PREFIX/node_modules/draco3d/package.json" ]; then
+  echo "install_deps: installing draco3d (npm) into $NODE_PREFIX"
+  mkdir -p "$NODE_PREFIX"
+  npm install --prefix "$NODE_PREFIX" --no-audit --no-fund --loglevel=error draco3d@1.5.7
+fi
+

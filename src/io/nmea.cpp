@@ -1,11 +1,11 @@
 #include "nmea.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
 namespace gprmap::io::detail {
-namespace {
 
 std::vector<std::string> splitFields(const std::string& s) {
   std::vector<std::string> out;
@@ -40,9 +40,13 @@ std::optional<double> degrees(const std::string& value, const std::string& hemis
   return std::nullopt;
 }
 
-}  // namespace
+}  // namespace gprmap::io::detail
 
-std::optional<GnssFix> parseGga(const std::string& raw) {
+namespace gprmap::io {
+namespace {
+
+/// The body of a sentence of type `type` ("GGA", "RMC") split into fields, or nothing.
+std::optional<std::vector<std::string>> sentenceFields(const std::string& raw, const char* type) {
   std::string sentence = raw;
   while (!sentence.empty() &&
          (sentence.back() == '\r' || sentence.back() == '\n' || sentence.back() == ' ')) {
@@ -52,26 +56,68 @@ std::optional<GnssFix> parseGga(const std::string& raw) {
   if (dollar == std::string::npos) return std::nullopt;
   sentence = sentence.substr(dollar);
   std::string body;
-  if (sentence.size() < 7 || sentence.compare(3, 3, "GGA") != 0 || !checksumOk(sentence, body)) {
+  if (sentence.size() < 7 || sentence.compare(3, 3, type) != 0 ||
+      !detail::checksumOk(sentence, body)) {
     return std::nullopt;
   }
-  const std::vector<std::string> f = splitFields(body);
-  if (f.size() < 10 || f[6].empty() || f[6] == "0") return std::nullopt;  // quality 0: no fix
-  const auto lat = degrees(f[2], f[3]);
-  const auto lon = degrees(f[4], f[5]);
-  if (!lat || !lon || std::abs(*lat) > 90.0 || std::abs(*lon) > 180.0) return std::nullopt;
-  GnssFix fix;
-  fix.latitude_deg = *lat;
-  fix.longitude_deg = *lon;
-  fix.height_m = f[9].empty() ? 0.0 : std::strtod(f[9].c_str(), nullptr);
-  if (f[1].size() >= 6) {
-    const double hhmmss = std::strtod(f[1].c_str(), nullptr);
-    const int hh = static_cast<int>(hhmmss / 10000.0);
-    const int mm = static_cast<int>(hhmmss / 100.0) % 100;
-    fix.time_of_day_s = hh * 3600.0 + mm * 60.0 + (hhmmss - hh * 10000.0 - mm * 100.0);
-  }
-  return fix;
+  return detail::splitFields(body);
 }
+
+double timeOfDay_s(const std::string& hhmmss_text) {
+  const double hhmmss = std::strtod(hhmmss_text.c_str(), nullptr);
+  const int hh = static_cast<int>(hhmmss / 10000.0);
+  const int mm = static_cast<int>(hhmmss / 100.0) % 100;
+  return hh * 3600.0 + mm * 60.0 + (hhmmss - hh * 10000.0 - mm * 100.0);
+}
+
+}  // namespace
+
+std::optional<GgaFix> parseGgaSentence(const std::string& raw) {
+  const auto fields = sentenceFields(raw, "GGA");
+  if (!fields) return std::nullopt;
+  const std::vector<std::string>& f = *fields;
+  if (f.size() < 10 || f[6].empty() || f[6] == "0") return std::nullopt;  // quality 0: no fix
+  const auto lat = detail::degrees(f[2], f[3]);
+  const auto lon = detail::degrees(f[4], f[5]);
+  if (!lat || !lon || std::abs(*lat) > 90.0 || std::abs(*lon) > 180.0) return std::nullopt;
+  GgaFix gga;
+  gga.fix.latitude_deg = *lat;
+  gga.fix.longitude_deg = *lon;
+  gga.fix.height_m = f[9].empty() ? 0.0 : std::strtod(f[9].c_str(), nullptr);
+  gga.quality = std::atoi(f[6].c_str());
+  gga.satellites = f[7].empty() ? 0 : std::atoi(f[7].c_str());
+  if (f.size() > 11 && !f[11].empty()) gga.geoid_separation_m = std::strtod(f[11].c_str(), nullptr);
+  if (f[1].size() >= 6) gga.fix.time_of_day_s = timeOfDay_s(f[1]);
+  return gga;
+}
+
+std::optional<GnssFix> parseGga(const std::string& sentence) {
+  if (auto gga = parseGgaSentence(sentence)) return gga->fix;
+  return std::nullopt;
+}
+
+std::optional<RmcFix> parseRmcSentence(const std::string& raw) {
+  const auto fields = sentenceFields(raw, "RMC");
+  if (!fields) return std::nullopt;
+  const std::vector<std::string>& f = *fields;
+  if (f.size() < 9 || f[2] != "A" || f[1].size() < 6) return std::nullopt;
+  const auto lat = detail::degrees(f[3], f[4]);
+  const auto lon = detail::degrees(f[5], f[6]);
+  if (!lat || !lon || std::abs(*lat) > 90.0 || std::abs(*lon) > 180.0) return std::nullopt;
+  RmcFix rmc;
+  rmc.time_of_day_s = timeOfDay_s(f[1]);
+  rmc.latitude_deg = *lat;
+  rmc.longitude_deg = *lon;
+  constexpr double kMetresPerSecondPerKnot = 1852.0 / 3600.0;
+  if (!f[7].empty())
+    rmc.speed_m_per_s = std::strtod(f[7].c_str(), nullptr) * kMetresPerSecondPerKnot;
+  if (!f[8].empty()) rmc.course_deg = std::strtod(f[8].c_str(), nullptr);
+  return rmc;
+}
+
+}  // namespace gprmap::io
+
+namespace gprmap::io::detail {
 
 std::vector<TracedFix> parseTracedNmea(const std::string& text, const std::string& /*name*/) {
   std::vector<TracedFix> out;

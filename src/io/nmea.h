@@ -8,18 +8,22 @@
 #include <vector>
 
 #include "gprmap/core/radargram.h"
+#include "gprmap/io/nmea.h"
 
 namespace gprmap::io::detail {
+
+/// The comma-separated fields of a sentence (an empty last field kept).
+std::vector<std::string> splitFields(const std::string& s);
+/// Whether the sentence's *hh checksum (if any) matches; `body` gets the text between $ and *.
+bool checksumOk(const std::string& sentence, std::string& body);
+/// ddmm.mmmm (or dddmm.mmmm) with its hemisphere letter as signed degrees.
+std::optional<double> degrees(const std::string& value, const std::string& hemisphere);
 
 /// A fix recorded at a (fractional) trace index, 0-based.
 struct TracedFix {
   double trace = 0.0;
   GnssFix fix;
 };
-
-/// Parses one $xxGGA sentence (any talker); nullopt if it is not GGA, has a bad checksum or no
-/// fix. Height is the antenna altitude above mean sea level.
-std::optional<GnssFix> parseGga(const std::string& sentence);
 
 /// Fixes of a trace-marked NMEA log: lines naming the trace ("Trace #12 ..." of pulseEKKO,
 /// "$GSSIS,12,..." of GSSI) each followed by the GGA sentence recorded there. Lines that are not

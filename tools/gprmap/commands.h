@@ -25,5 +25,8 @@ void registerDataset(CLI::App& app);
 void registerDetect(CLI::App& app);
 void registerTrain(CLI::App& app);
 void registerEval(CLI::App& app);
+void registerRun(CLI::App& app);
+/// merge, export and query.
+void registerStoreCommands(CLI::App& app);
 
 }  // namespace gprmap::cli

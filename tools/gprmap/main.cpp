@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   gprmap::cli::registerDetect(app);
   gprmap::cli::registerTrain(app);
   gprmap::cli::registerEval(app);
+  gprmap::cli::registerRun(app);
+  gprmap::cli::registerStoreCommands(app);
 
   try {
     app.parse(argc, argv);

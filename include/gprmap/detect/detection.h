@@ -43,7 +43,9 @@ struct Detection {
   double apex_trace = 0.0;  ///< of the fitted curve
   double apex_time_ns = 0.0;
   double x_m = 0.0;                         ///< apex position along the line
-  double depth_m = 0.0;                     ///< of the object's top below the antennas
+  /// Of the object's top below the ground surface; below the antennas when the B-scan's antenna
+  /// height (BscanPrepOptions::antenna_height_m) is 0.
+  double depth_m = 0.0;
   double velocity_m_per_ns = 0.0;           ///< used for the depth
   double apparent_velocity_m_per_ns = 0.0;  ///< of its own fit (higher for oblique pipes)
   VelocitySource velocity_source = VelocitySource::kOwnFit;

@@ -1,0 +1,62 @@
+#pragma once
+/// \file
+/// The main job: a survey folder in, a fused tile store out. Every line is read, prepared and
+/// searched for hyperbolas (detect), every apex placed in the project CRS with the line's poses
+/// (survey: (x, y, z) = R_t (0, 0, -d) + P_t), the points classified by linking them across lines,
+/// and the survey fused into the store (tiles), replacing an earlier ingest of the same survey.
+/// Everything is read and checked before the store is touched: bad input leaves it unchanged.
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+
+#include "gprmap/core/crs.h"
+#include "gprmap/core/progress.h"
+#include "gprmap/detect/detector.h"
+#include "gprmap/survey/classify.h"
+#include "gprmap/survey/poses.h"
+#include "gprmap/tiles/tile_store.h"
+
+namespace gprmap::pipeline {
+
+struct RunOptions {
+  /// "classical" | "parnet" | "truth" (a simulated survey's ground-truth hyperbolas: an oracle
+  /// detector, to measure the mapping apart from detection).
+  std::string method = "classical";
+  detect::DetectorOptions detector;
+  std::string survey_id;            ///< empty: the survey folder's name
+  std::optional<ProjectedCrs> crs;  ///< for a new store; empty: the UTM zone of the first position
+  tiles::TilingScheme tiling;
+  tiles::FusionOptions fusion;
+  survey::PoseOptions poses;
+  survey::LinkClassifierOptions classify;
+  /// Override what the survey folder says (survey_folder.h).
+  std::optional<double> antenna_height_m, time_zero_ns, offset_m, trace_spacing_m;
+  std::filesystem::path output_folder;  ///< report.json and sparse.ply; empty: STORE/runs/<id>
+  void validate() const;                ///< throws ConfigError
+};
+
+struct StageTimes {
+  double read_s = 0, detect_s = 0, georeference_s = 0, classify_s = 0, fuse_s = 0;
+};
+
+struct RunReport {
+  std::string survey_id;
+  std::string crs;
+  std::size_t lines = 0, traces = 0, detections = 0;
+  std::map<std::string, int> objects_per_class;        ///< linked objects by class name
+  std::map<std::string, std::size_t> cells_per_class;  ///< the store's occupied cells afterwards
+  tiles::IngestReport ingest;
+  StageTimes times;
+  std::filesystem::path sparse_cloud, report_file;
+  nlohmann::json toJson() const;
+};
+
+/// Runs the job. `progress` (if given) counts lines and may cancel before the store is written.
+/// Throws IoError, FormatError (naming the file), ConfigError, StoreLockedError.
+RunReport runSurvey(const std::filesystem::path& survey_folder, const std::filesystem::path& store,
+                    const RunOptions& options, Progress* progress = nullptr);
+
+}  // namespace gprmap::pipeline

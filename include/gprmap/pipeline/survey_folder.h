@@ -1,0 +1,41 @@
+#pragma once
+/// \file
+/// What a survey folder holds, as the main job reads it:
+/// - a simulated survey (`manifest.json` of `gprmap simulate`, sim/survey.h): its lines, their
+///   trajectories and ground truth, and the plan's antenna facts (height above the ground, Tx-Rx
+///   offset, frequency; time zero at the Ricker pulse's onset, which the simulator delays by
+///   sqrt(2)/f);
+/// - any other folder: every GPR file in it (.dzt, .dt1, .rd3, .rd7, .sgy, .segy, .out), in name
+///   order, each with the trajectory beside it of the same stem (.csv, .nmea or .gps, in that
+///   order of preference) or else the GNSS fixes the file carries (a GSSI line's DZG, which io
+///   ties to traces).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gprmap::pipeline {
+
+struct SurveyLineInput {
+  int id = 0;
+  std::filesystem::path bscan;
+  std::filesystem::path trajectory;    ///< empty: the line's own GNSS fixes
+  std::filesystem::path ground_truth;  ///< simulated surveys only
+};
+
+struct SurveyInput {
+  std::filesystem::path folder;
+  bool simulated = false;
+  std::vector<SurveyLineInput> lines;
+  std::optional<double> antenna_height_m;
+  std::optional<double> offset_m;
+  std::optional<double> frequency_hz;
+  std::optional<double> time_zero_ns;
+};
+
+/// Throws IoError (no such folder), FormatError (a malformed manifest or plan, a survey without
+/// lines, a listed file missing), naming the file.
+SurveyInput readSurveyFolder(const std::filesystem::path& folder);
+
+}  // namespace gprmap::pipeline

@@ -1,0 +1,31 @@
+#pragma once
+/// \file
+/// Classes for sparse apex points before GPRNet segments them (complete module): the way a GPR
+/// interpreter traces utilities, by linking the hyperbolas of neighbouring lines. Points of
+/// different lines that are mutual nearest neighbours within `link_distance_m` (and at similar
+/// depth) are linked; a linked group whose points lie along a straight run is a utility (a cable
+/// when its fitted radius is small, else a pipe), anything else a stone.
+
+#include <vector>
+
+#include "gprmap/survey/sparse_cloud.h"
+
+namespace gprmap::survey {
+
+struct LinkClassifierOptions {
+  double link_distance_m = 1.0;     ///< farthest horizontal link between lines
+  double depth_tolerance_m = 0.15;  ///< plus 10 % of the link's length
+  int min_points_for_run = 3;       ///< points (of distinct lines) a utility run needs
+  double min_run_length_m = 0.2;    ///< horizontal extent of a run
+  /// Largest ratio of a run's spread across to its length along (principal axes).
+  double max_run_width_ratio = 0.25;
+  /// Runs whose median fitted radius is below this are cables [m].
+  double cable_radius_m = 0.03;
+  void validate() const;  ///< throws ConfigError
+};
+
+/// Sets class_id (pipe, cable or stone) and object (the linked group, numbered from 0) of every
+/// point. Returns the number of utility runs found.
+int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOptions& options);
+
+}  // namespace gprmap::survey

@@ -1,0 +1,32 @@
+#pragma once
+/// \file
+/// Tiles as OctoMap octrees, readable by OctoMap's own tools (octovis, convert_octree, bt2vrml).
+/// One tree per tile at the store's voxel size, holding the fused occupancy as log-odds. OctoMap
+/// keys span +-32768 cells around the tree's origin (+-655 m at 2 cm), too little for ellipsoidal
+/// heights, so each tree's origin is its tile's origin raised to `z_reference_m` (the lowest
+/// occupied cell's height rounded down to a metre); `octomap_index.json` lists the tiles with
+/// their CRS, origin and reference height so a reader can put them back in place.
+
+#include <filesystem>
+#include <string>
+
+#include "gprmap/tiles/tile_store.h"
+
+namespace gprmap::tiles {
+
+enum class OctomapFormat {
+  kBinary,  ///< .bt: occupancy only, maximum-likelihood (free / occupied), compact
+  kFull,    ///< .ot: the full tree with each node's log-odds
+};
+
+struct OctomapExportReport {
+  std::size_t tiles = 0;
+  std::size_t cells = 0;
+};
+
+/// Writes one file per tile of the store into `folder` (created if missing), each atomically,
+/// then `octomap_index.json`. Throws IoError.
+OctomapExportReport exportOctomap(const TileStore& store, const std::filesystem::path& folder,
+                                  OctomapFormat format);
+
+}  // namespace gprmap::tiles

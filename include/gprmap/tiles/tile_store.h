@@ -1,0 +1,155 @@
+#pragma once
+/// \file
+/// The tile store: a folder with `tileset.json` (schemas/tileset.schema.json) and one OpenVDB
+/// file per tile (tiles/README.md specifies the format). A store has one projected CRS and one
+/// tiling scheme, fixed when it is created.
+///
+/// Writes (ingest, removeSurvey, merge, putDescriptors) take an exclusive lock on STORE/.lock,
+/// write every changed tile as a new versioned file (atomically), then the manifest (atomically),
+/// and only then delete the superseded files: a writer killed at any point leaves the store as it
+/// was before, readable, and the next writer removes its leftovers. A reader sees either the old or
+/// the new manifest, and the files it names are never modified in place.
+///
+/// Thread safety: one TileStore object per thread; several processes may read while one writes.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gprmap/core/crs.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/progress.h"
+#include "gprmap/tiles/fusion.h"
+#include "gprmap/tiles/tiling.h"
+
+namespace gprmap::tiles {
+
+struct StoreOptions {
+  ProjectedCrs crs{31, true};
+  TilingScheme tiling;
+  FusionOptions fusion;
+  void validate() const;  ///< throws ConfigError
+};
+
+/// A fused cell as queries return it.
+struct Cell {
+  TileKey tile;
+  CellIndex index;
+  Eigen::Vector3d centre_P = Eigen::Vector3d::Zero();  ///< in the store's CRS
+  float log_odds = 0.0f;
+  int class_id = 0;
+  float confidence = 0.0f;  ///< share of the cell's class evidence that names its class, 0..1
+  float depth_m = 0.0f;     ///< evidence-weighted depth below the ground surface
+};
+
+/// An A-scan descriptor record kept with the tile holding its position (localize fills them).
+struct DescriptorRecord {
+  Eigen::Vector3d position_P = Eigen::Vector3d::Zero();
+  std::string survey;
+  std::int32_t line = 0;
+  std::int32_t trace = 0;
+  std::vector<float> vector;
+};
+
+struct TileInfo {
+  TileKey key;
+  std::string file;  ///< relative to the store
+  std::int64_t version = 0;
+  std::size_t cells = 0;  ///< occupied cells
+  std::string checksum;   ///< "crc32:xxxxxxxx" of the file
+  std::vector<std::string> surveys;
+  std::string descriptor_file;  ///< empty: none
+  std::size_t descriptors = 0;
+  std::string descriptor_checksum;
+};
+
+struct SurveyInfo {
+  std::string id;
+  std::string source;  ///< where it came from (a survey folder, another store)
+  std::size_t observations = 0;
+  std::string ingested_utc;  ///< ISO 8601
+};
+
+struct IngestReport {
+  std::size_t observations = 0;
+  std::size_t outside_vertical_range = 0;  ///< dropped
+  std::size_t tiles_written = 0;
+  std::size_t tiles_removed = 0;
+  bool replaced = false;  ///< the survey was in the store already
+};
+
+class TileStore {
+ public:
+  /// Creates a store in `folder` (created if missing; must not hold a store already). Throws
+  /// ConfigError for invalid options or an existing store, IoError when it cannot write.
+  static TileStore create(const std::filesystem::path& folder, const StoreOptions& options);
+  /// Opens a store; throws IoError (no store there) or FormatError (manifest malformed or
+  /// invalid, naming the file).
+  static TileStore open(const std::filesystem::path& folder);
+  /// Opens the store in `folder`, or creates it with `options` when there is none. An existing
+  /// store whose CRS or tiling differs from `options` is a ConfigError.
+  static TileStore openOrCreate(const std::filesystem::path& folder, const StoreOptions& options);
+
+  ~TileStore();
+  TileStore(TileStore&&) noexcept;
+  TileStore& operator=(TileStore&&) noexcept;
+
+  const std::filesystem::path& folder() const;
+  const StoreOptions& options() const;
+  std::vector<TileInfo> tiles() const;
+  std::vector<SurveyInfo> surveys() const;
+  std::int64_t revision() const;  ///< +1 per committed write
+
+  /// Fuses the observations of survey `survey_id` (positions in the store's CRS) into the tiles,
+  /// replacing what that survey contributed before. `progress` (if given) counts tiles written
+  /// and may cancel (nothing is committed then). Throws ConfigError (empty id), IoError, and
+  /// StoreLockedError when another writer holds the lock.
+  IngestReport ingest(const std::string& survey_id, const std::string& source,
+                      const std::vector<Observation>& observations, Progress* progress = nullptr);
+  /// Removes a survey's contribution (cells, descriptors, record); false if it was not there.
+  bool removeSurvey(const std::string& survey_id);
+  /// Brings every survey of `other` into this store (a survey present in both takes `other`'s
+  /// contribution, as a re-ingest would). Same CRS and tiling required (ConfigError).
+  IngestReport merge(const TileStore& other, Progress* progress = nullptr);
+  /// Replaces the descriptor records of `survey_id` with `records` (each kept in the tile that
+  /// holds its position). All vectors must have the same length.
+  void putDescriptors(const std::string& survey_id, const std::vector<DescriptorRecord>& records);
+
+  /// Occupied cells inside the box [min_P, max_P] (store CRS).
+  std::vector<Cell> cellsInBox(const Eigen::Vector3d& min_P, const Eigen::Vector3d& max_P) const;
+  /// Occupied cells within `radius_m` (3D) of a position.
+  std::vector<Cell> cellsInRadius(const Eigen::Vector3d& centre_P, double radius_m) const;
+  std::vector<Cell> cellsInRadius(const Geodetic& centre, double radius_m) const;
+  /// Occupied cells of a class, over the whole store.
+  std::vector<Cell> cellsOfClass(int class_id) const;
+  /// Every occupied cell of one tile (empty for a tile the store does not have).
+  std::vector<Cell> cellsOfTile(const TileKey& key) const;
+  /// Tiles whose square meets the horizontal box [min_P, max_P] (store CRS; heights ignored).
+  std::vector<TileKey> tilesInBox(const Eigen::Vector2d& min_P, const Eigen::Vector2d& max_P) const;
+  /// Tiles within `radius_m` (horizontally) of a position.
+  std::vector<TileKey> tilesNear(const Eigen::Vector3d& centre_P, double radius_m) const;
+  /// Descriptor records of the tiles within `radius_m` of a position (all of those tiles'
+  /// records; the localizer ranks them).
+  std::vector<DescriptorRecord> descriptorsNear(const Eigen::Vector3d& centre_P,
+                                                double radius_m) const;
+
+  /// Path of a tile's current OpenVDB file (for exporters and validators).
+  std::filesystem::path tilePath(const TileKey& key) const;
+
+  struct Impl;
+
+ private:
+  explicit TileStore(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Thrown when another process holds the store's write lock.
+class StoreLockedError : public IoError {
+ public:
+  using IoError::IoError;
+};
+
+}  // namespace gprmap::tiles

@@ -1,0 +1,235 @@
+#include "gprmap/pipeline/run_survey.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/json_schema.h"
+#include "gprmap/io/gpr_file.h"
+#include "gprmap/pipeline/survey_folder.h"
+#include "gprmap/survey/sparse_cloud.h"
+#include "gprmap/survey/trajectory.h"
+
+namespace gprmap::pipeline {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+class Stopwatch {
+ public:
+  double lap_s() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+/// The ground-truth hyperbolas of a simulated line as detections (the oracle detector): apex trace
+/// and the depth of the reflection point below the mean ground surface.
+std::vector<detect::Detection> truthDetections(const fs::path& truth_path) {
+  const json doc = readValidatedJson(truth_path.string(), "ground_truth.schema.json");
+  std::vector<detect::Detection> out;
+  for (const json& h : doc.at("hyperbolas")) {
+    detect::Detection d;
+    d.apex_trace = h.at("apex").at("trace");
+    d.apex_time_ns = h.at("apex").at("time_ns");
+    d.depth_m = -h.at("apex_point_m").at(2).get<double>();
+    d.candidate.score = 1.0;
+    out.push_back(d);
+  }
+  return out;
+}
+
+/// The CRS for a new store: the UTM zone where the survey starts.
+ProjectedCrs crsForSurvey(const SurveyInput& in) {
+  const SurveyLineInput& first = in.lines.front();
+  if (!first.trajectory.empty()) {
+    if (auto g = survey::firstGeodeticPosition(first.trajectory)) return ProjectedCrs::utmFor(*g);
+    throw FormatError(
+        fmt::format("{}: positions are projected; give the store's CRS (--crs EPSG:326zz)",
+                    first.trajectory.string()));
+  }
+  io::GprFile file = io::readGprFile(first.bscan);
+  if (file.channels.empty() || file.channels[0].gnss().empty()) {
+    throw FormatError(fmt::format("{}: the line has no trajectory beside it and no GNSS fixes",
+                                  first.bscan.string()));
+  }
+  const GnssFix& f = file.channels[0].gnss().front();
+  return ProjectedCrs::utmFor({f.latitude_deg, f.longitude_deg, f.height_m});
+}
+
+}  // namespace
+
+void RunOptions::validate() const {
+  if (method != "classical" && method != "parnet" && method != "truth") {
+    throw ConfigError(fmt::format("method must be classical, parnet or truth, got '{}'", method));
+  }
+  tiling.validate();
+  fusion.validate();
+  poses.validate();
+  classify.validate();
+  if (antenna_height_m && !(*antenna_height_m >= 0.0)) {
+    throw ConfigError(fmt::format("antenna height must be >= 0 m, got {}", *antenna_height_m));
+  }
+}
+
+json RunReport::toJson() const {
+  return {{"survey", survey_id},
+          {"crs", crs},
+          {"lines", lines},
+          {"traces", traces},
+          {"detections", detections},
+          {"objects_per_class", objects_per_class},
+          {"store_cells_per_class", cells_per_class},
+          {"tiles_written", ingest.tiles_written},
+          {"tiles_removed", ingest.tiles_removed},
+          {"observations_fused", ingest.observations},
+          {"observations_outside_vertical_range", ingest.outside_vertical_range},
+          {"replaced_earlier_ingest", ingest.replaced},
+          {"sparse_cloud", sparse_cloud.string()},
+          {"seconds",
+           {{"read", times.read_s},
+            {"detect", times.detect_s},
+            {"georeference", times.georeference_s},
+            {"classify", times.classify_s},
+            {"fuse", times.fuse_s}}}};
+}
+
+RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
+                    const RunOptions& options, Progress* progress) {
+  options.validate();
+  RunReport report;
+  Stopwatch clock;
+  const SurveyInput in = readSurveyFolder(survey_folder);
+  if (options.method == "truth" && !in.simulated) {
+    throw ConfigError(fmt::format("{}: --method truth needs a simulated survey (its ground truth)",
+                                  survey_folder.string()));
+  }
+  report.survey_id = options.survey_id;
+  if (report.survey_id.empty()) {
+    report.survey_id = fs::absolute(survey_folder).lexically_normal().filename().string();
+    if (report.survey_id.empty())
+      report.survey_id = fs::absolute(survey_folder).parent_path().filename().string();
+  }
+  // The store's CRS wins; a new store takes the requested one or the survey's UTM zone.
+  const bool store_exists = fs::exists(store_folder / "tileset.json");
+  std::optional<tiles::TileStore> existing;
+  if (store_exists) existing.emplace(tiles::TileStore::open(store_folder));
+  const ProjectedCrs crs =
+      existing ? existing->options().crs : (options.crs ? *options.crs : crsForSurvey(in));
+  if (existing && options.crs && *options.crs != crs) {
+    throw ConfigError(fmt::format("{}: the store is in {}, not {}", store_folder.string(),
+                                  crs.name(), options.crs->name()));
+  }
+  report.crs = crs.name();
+  report.times.read_s += clock.lap_s();
+
+  detect::DetectorOptions detector_options = options.detector;
+  if (options.method != "truth")
+    detector_options.method = detect::detectMethodFromName(options.method);
+  std::optional<detect::HyperbolaDetector> detector;
+  if (options.method != "truth") detector.emplace(detector_options);
+  const double antenna_height_m =
+      options.antenna_height_m.value_or(in.antenna_height_m.value_or(0.0));
+
+  std::vector<survey::SparsePoint> points;
+  for (const SurveyLineInput& line : in.lines) {
+    if (progress) progress->checkCancelled();
+    const std::string what = line.bscan.string();
+    io::GprFile file = io::readGprFile(line.bscan);
+    if (file.channels.empty()) throw FormatError(fmt::format("{}: no channels", what));
+    const Radargram& rg = file.channels[0];
+    const survey::Trajectory trajectory = line.trajectory.empty()
+                                              ? survey::trajectoryFromGnss(rg, crs, what)
+                                              : survey::readTrajectory(line.trajectory, crs);
+    const std::vector<survey::Pose> poses =
+        survey::posesPerTrace(trajectory, rg.traces(), options.poses, what);
+    report.times.read_s += clock.lap_s();
+
+    std::vector<detect::Detection> detections;
+    if (options.method == "truth") {
+      detections = truthDetections(line.ground_truth);
+    } else {
+      detect::BscanPrepOptions prep;
+      prep.trace_spacing_m = options.trace_spacing_m;
+      prep.time_zero_ns = options.time_zero_ns ? options.time_zero_ns : in.time_zero_ns;
+      prep.offset_m = options.offset_m ? options.offset_m : in.offset_m;
+      prep.frequency_hz = in.frequency_hz;
+      prep.antenna_height_m = antenna_height_m;
+      detections = detector->detect(rg, prep, what).detections;
+    }
+    report.detections += detections.size();
+    report.times.detect_s += clock.lap_s();
+
+    const auto line_points =
+        survey::pointsFromDetections(detections, poses, line.id, antenna_height_m);
+    points.insert(points.end(), line_points.begin(), line_points.end());
+    report.times.georeference_s += clock.lap_s();
+    ++report.lines;
+    report.traces += rg.traces();
+    if (progress) progress->advance();
+  }
+
+  survey::classifyByLinking(points, options.classify);
+  std::map<std::string, std::set<int>> objects;
+  for (const survey::SparsePoint& p : points) objects[className(p.class_id)].insert(p.object);
+  for (const auto& [name, ids] : objects)
+    report.objects_per_class[name] = static_cast<int>(ids.size());
+  report.times.classify_s += clock.lap_s();
+
+  const fs::path out_folder = options.output_folder.empty()
+                                  ? store_folder / "runs" / report.survey_id
+                                  : options.output_folder;
+  std::error_code ec;
+  fs::create_directories(out_folder, ec);
+  if (ec)
+    throw IoError(fmt::format("{}: cannot create folder: {}", out_folder.string(), ec.message()));
+  if (progress) progress->checkCancelled();
+
+  std::vector<tiles::Observation> observations;
+  for (const survey::SparsePoint& p : points) {
+    tiles::Observation o;
+    o.position_P = p.position_P;
+    o.class_id = p.class_id;
+    o.confidence = p.confidence;
+    o.depth_m = static_cast<float>(p.depth_m);
+    o.line = p.line;
+    observations.push_back(o);
+  }
+  tiles::StoreOptions store_options;
+  store_options.crs = crs;
+  store_options.tiling = options.tiling;
+  store_options.fusion = options.fusion;
+  tiles::TileStore store =
+      existing ? std::move(*existing) : tiles::TileStore::openOrCreate(store_folder, store_options);
+  report.ingest = store.ingest(
+      report.survey_id, fs::absolute(survey_folder).lexically_normal().string(), observations);
+  for (const tiles::TileInfo& t : store.tiles()) {
+    for (const tiles::Cell& c : store.cellsOfTile(t.key))
+      ++report.cells_per_class[className(c.class_id)];
+  }
+  report.times.fuse_s += clock.lap_s();
+
+  survey::SparseCloud cloud;
+  cloud.crs = crs;
+  cloud.survey_id = report.survey_id;
+  cloud.points = points;
+  report.sparse_cloud = out_folder / "sparse.ply";
+  survey::writeSparseCloud(cloud, report.sparse_cloud);
+  report.report_file = out_folder / "report.json";
+  writeFileAtomically(report.report_file, report.toJson().dump(2) + "\n");
+  return report;
+}
+
+}  // namespace gprmap::pipeline

@@ -1,0 +1,108 @@
+#include "gprmap/survey/classify.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+
+namespace gprmap::survey {
+namespace {
+
+struct DisjointSets {
+  std::vector<std::size_t> parent;
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  std::size_t find(std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
+};
+
+double horizontalDistance(const SparsePoint& a, const SparsePoint& b) {
+  return (a.position_P - b.position_P).head<2>().norm();
+}
+
+}  // namespace
+
+void LinkClassifierOptions::validate() const {
+  if (!(link_distance_m > 0.0)) throw ConfigError("link distance must be > 0 m");
+  if (!(depth_tolerance_m >= 0.0)) throw ConfigError("depth tolerance must be >= 0 m");
+  if (min_points_for_run < 2) throw ConfigError("a utility run needs at least 2 points");
+  if (!(max_run_width_ratio > 0.0 && max_run_width_ratio < 1.0)) {
+    throw ConfigError("run width ratio must be in (0, 1)");
+  }
+}
+
+int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOptions& options) {
+  options.validate();
+  const int stone = classId("stone"), pipe = classId("pipe"), cable = classId("cable");
+  const std::size_t n = points.size();
+  // For every point, its nearest point on each other line (within the link distance and the
+  // depth tolerance); mutual nearest neighbours are linked.
+  std::vector<std::map<int, std::pair<std::size_t, double>>> nearest(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (points[j].line == points[i].line) continue;
+      const double d = horizontalDistance(points[i], points[j]);
+      const double dz = std::abs(points[i].position_P.z() - points[j].position_P.z());
+      if (d > options.link_distance_m || dz > options.depth_tolerance_m + 0.1 * d) continue;
+      auto it = nearest[i].find(points[j].line);
+      if (it == nearest[i].end() || d < it->second.second) nearest[i][points[j].line] = {j, d};
+    }
+  }
+  DisjointSets sets(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto& [line, best] : nearest[i]) {
+      const auto back = nearest[best.first].find(points[i].line);
+      if (back != nearest[best.first].end() && back->second.first == i) sets.unite(i, best.first);
+    }
+  }
+  std::map<std::size_t, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < n; ++i) groups[sets.find(i)].push_back(i);
+  int runs = 0, object = 0;
+  for (const auto& [root, members] : groups) {
+    int cls = stone;
+    if (static_cast<int>(members.size()) >= options.min_points_for_run) {
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (std::size_t i : members) mean += points[i].position_P.head<2>();
+      mean /= static_cast<double>(members.size());
+      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+      for (std::size_t i : members) {
+        const Eigen::Vector2d d = points[i].position_P.head<2>() - mean;
+        cov += d * d.transpose();
+      }
+      cov /= static_cast<double>(members.size());
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+      const double along = std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
+      const double across = std::sqrt(std::max(eig.eigenvalues()(0), 0.0));
+      // The extent along the run: a uniform spread of length L has a standard deviation L/sqrt(12).
+      const double length_m = along * std::sqrt(12.0);
+      if (length_m >= options.min_run_length_m && across <= options.max_run_width_ratio * along) {
+        std::vector<double> radii;
+        for (std::size_t i : members)
+          if (points[i].radius_m) radii.push_back(*points[i].radius_m);
+        double median_radius = options.cable_radius_m;  // unknown radius: a pipe
+        if (!radii.empty()) {
+          std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+          median_radius = radii[radii.size() / 2];
+        }
+        cls = median_radius < options.cable_radius_m ? cable : pipe;
+        ++runs;
+      }
+    }
+    for (std::size_t i : members) {
+      points[i].class_id = cls;
+      points[i].object = object;
+    }
+    ++object;
+  }
+  return runs;
+}
+
+}  // namespace gprmap::survey

@@ -1,0 +1,134 @@
+#include "descriptor_file.h"
+
+#include <fmt/format.h>
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/error.h"
+
+namespace gprmap::tiles::detail {
+namespace {
+
+constexpr char kMagic[8] = {'G', 'P', 'R', 'M', 'D', 'S', 'C', '1'};
+constexpr std::uint32_t kVersion = 1;
+
+template <typename T>
+void put(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));  // little-endian hosts only (x86-64, aarch64)
+  out.append(b, sizeof(T));
+}
+
+class Reader {
+ public:
+  Reader(std::string bytes, std::string name) : bytes_(std::move(bytes)), name_(std::move(name)) {}
+  template <typename T>
+  T get() {
+    T v;
+    need(sizeof(T));
+    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  std::string string(std::size_t n) {
+    need(n);
+    std::string s = bytes_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  bool atEnd() const { return pos_ == bytes_.size(); }
+
+ private:
+  void need(std::size_t n) const {
+    if (pos_ + n > bytes_.size()) {
+      throw FormatError(fmt::format("{}: descriptor file truncated at byte {}", name_, pos_));
+    }
+  }
+  std::string bytes_, name_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+void writeDescriptorFile(const std::vector<DescriptorRecord>& records,
+                         const Eigen::Vector3d& origin_P, const std::filesystem::path& path) {
+  const std::uint32_t dim =
+      records.empty() ? 0 : static_cast<std::uint32_t>(records[0].vector.size());
+  std::map<std::string, std::uint32_t> survey_index;
+  std::vector<std::string> surveys;
+  for (const DescriptorRecord& r : records) {
+    if (r.vector.size() != dim) {
+      throw ConfigError(fmt::format("{}: descriptors of lengths {} and {} in one tile",
+                                    path.string(), dim, r.vector.size()));
+    }
+    if (survey_index.emplace(r.survey, static_cast<std::uint32_t>(surveys.size())).second) {
+      surveys.push_back(r.survey);
+    }
+  }
+  std::string out(kMagic, sizeof(kMagic));
+  put(out, kVersion);
+  put(out, dim);
+  put(out, static_cast<std::uint64_t>(records.size()));
+  put(out, static_cast<std::uint32_t>(surveys.size()));
+  for (const std::string& s : surveys) {
+    put(out, static_cast<std::uint16_t>(s.size()));
+    out += s;
+  }
+  for (const DescriptorRecord& r : records) {
+    const Eigen::Vector3f offset = (r.position_P - origin_P).cast<float>();
+    put(out, offset.x());
+    put(out, offset.y());
+    put(out, offset.z());
+    put(out, survey_index.at(r.survey));
+    put(out, r.line);
+    put(out, r.trace);
+    for (float v : r.vector) put(out, v);
+  }
+  writeFileAtomically(path, out);
+}
+
+std::vector<DescriptorRecord> readDescriptorFile(const std::filesystem::path& path,
+                                                 const Eigen::Vector3d& origin_P) {
+  const std::string name = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(fmt::format("{}: cannot open descriptor file", name));
+  std::ostringstream s;
+  s << in.rdbuf();
+  Reader r(s.str(), name);
+  if (r.string(sizeof(kMagic)) != std::string(kMagic, sizeof(kMagic))) {
+    throw FormatError(fmt::format("{}: not a gprmap descriptor file (bad magic)", name));
+  }
+  const auto version = r.get<std::uint32_t>();
+  if (version != kVersion) {
+    throw FormatError(fmt::format("{}: descriptor format version {} (this gprmap reads {})", name,
+                                  version, kVersion));
+  }
+  const auto dim = r.get<std::uint32_t>();
+  const auto count = r.get<std::uint64_t>();
+  const auto n_surveys = r.get<std::uint32_t>();
+  std::vector<std::string> surveys;
+  for (std::uint32_t i = 0; i < n_surveys; ++i) surveys.push_back(r.string(r.get<std::uint16_t>()));
+  std::vector<DescriptorRecord> records;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    DescriptorRecord d;
+    const float x = r.get<float>(), y = r.get<float>(), z = r.get<float>();
+    d.position_P = origin_P + Eigen::Vector3d(x, y, z);
+    const auto si = r.get<std::uint32_t>();
+    if (si >= surveys.size())
+      throw FormatError(fmt::format("{}: record {} names survey {}", name, i, si));
+    d.survey = surveys[si];
+    d.line = r.get<std::int32_t>();
+    d.trace = r.get<std::int32_t>();
+    d.vector.resize(dim);
+    for (float& v : d.vector) v = r.get<float>();
+    records.push_back(std::move(d));
+  }
+  if (!r.atEnd()) throw FormatError(fmt::format("{}: bytes after the last record", name));
+  return records;
+}
+
+}  // namespace gprmap::tiles::detail

@@ -1,0 +1,65 @@
+#include "gprmap/tiles/octomap_export.h"
+
+#include <fmt/format.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/version.h"
+
+namespace gprmap::tiles {
+
+OctomapExportReport exportOctomap(const TileStore& store, const std::filesystem::path& folder,
+                                  OctomapFormat format) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw IoError(fmt::format("{}: cannot create folder: {}", folder.string(), ec.message()));
+  const TilingScheme& tiling = store.options().tiling;
+  const char* ext = format == OctomapFormat::kBinary ? "bt" : "ot";
+  OctomapExportReport report;
+  nlohmann::json tiles = nlohmann::json::array();
+  for (const TileInfo& info : store.tiles()) {
+    const std::vector<Cell> cells = store.cellsOfTile(info.key);
+    if (cells.empty()) continue;
+    double z_min = cells.front().centre_P.z();
+    for (const Cell& c : cells) z_min = std::min(z_min, c.centre_P.z());
+    const double z_reference_m = std::floor(z_min);
+    const Eigen::Vector3d origin = tiling.origin(info.key) + Eigen::Vector3d(0, 0, z_reference_m);
+    octomap::OcTree tree(tiling.voxel_size_m);
+    for (const Cell& c : cells) {
+      const Eigen::Vector3d local = c.centre_P - origin;
+      tree.setNodeValue(
+          octomap::point3d(static_cast<float>(local.x()), static_cast<float>(local.y()),
+                           static_cast<float>(local.z())),
+          c.log_odds, true);
+    }
+    tree.updateInnerOccupancy();
+    const std::string name = fmt::format("{}.{}", info.key.name(), ext);
+    AtomicFile out(folder / name);
+    const bool ok = format == OctomapFormat::kBinary ? tree.writeBinary(out.tempPath().string())
+                                                     : tree.write(out.tempPath().string());
+    if (!ok)
+      throw IoError(fmt::format("{}: OctoMap could not write the tree", (folder / name).string()));
+    out.commit();
+    tiles.push_back({{"key", {info.key.x, info.key.y}},
+                     {"file", name},
+                     {"origin_m", {origin.x(), origin.y(), origin.z()}},
+                     {"z_reference_m", z_reference_m},
+                     {"cells", cells.size()}});
+    ++report.tiles;
+    report.cells += cells.size();
+  }
+  const nlohmann::json index = {{"format", "gprmap octomap export"},
+                                {"writer", std::string("gprmap ") + versionString()},
+                                {"crs", store.options().crs.name()},
+                                {"resolution_m", tiling.voxel_size_m},
+                                {"octree_format", ext},
+                                {"coordinates", "metres from each tile's origin_m (store CRS)"},
+                                {"tiles", tiles}};
+  writeFileAtomically(folder / "octomap_index.json", index.dump(1) + "\n");
+  return report;
+}
+
+}  // namespace gprmap::tiles

@@ -1,0 +1,26 @@
+#pragma once
+// File-level helpers of the store: the writer's lock and file checksums. Private to tiles.
+
+#include <filesystem>
+#include <string>
+
+namespace gprmap::tiles::detail {
+
+/// An exclusive advisory lock (flock) on STORE/.lock, released when destroyed (or when the process
+/// dies, so a killed writer never leaves a stale lock). Throws StoreLockedError if another
+/// process holds it.
+class StoreLock {
+ public:
+  explicit StoreLock(const std::filesystem::path& store);
+  ~StoreLock();
+  StoreLock(const StoreLock&) = delete;
+  StoreLock& operator=(const StoreLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+/// "crc32:xxxxxxxx" of a file's bytes (zlib's CRC-32); throws IoError.
+std::string fileChecksum(const std::filesystem::path& path);
+
+}  // namespace gprmap::tiles::detail

@@ -1,0 +1,660 @@
+#include "gprmap/tiles/tile_store.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+
+#include "descriptor_file.h"
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/classes.h"
+#include "gprmap/core/json_schema.h"
+#include "gprmap/core/version.h"
+#include "store_files.h"
+#include "tile_content.h"
+#include "tile_vdb.h"
+
+namespace gprmap::tiles {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kManifest = "tileset.json";
+constexpr const char* kTileFolder = "tiles";
+
+/// Drops the records of one survey; returns how many there were.
+std::size_t eraseSurveyRecords(std::vector<DescriptorRecord>& records, const std::string& survey) {
+  const auto end = std::remove_if(records.begin(), records.end(),
+                                  [&](const DescriptorRecord& r) { return r.survey == survey; });
+  const auto n = static_cast<std::size_t>(records.end() - end);
+  records.erase(end, records.end());
+  return n;
+}
+
+std::string utcNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+json fusionJson(const FusionOptions& f) {
+  return {{"hit_log_odds", f.hit_log_odds},
+          {"min_log_odds", f.min_log_odds},
+          {"max_log_odds", f.max_log_odds},
+          {"occupied_log_odds", f.occupied_log_odds}};
+}
+
+}  // namespace
+
+void FusionOptions::validate() const {
+  if (!(hit_log_odds > 0.0)) throw ConfigError("hit log-odds must be > 0");
+  if (!(min_log_odds < occupied_log_odds && occupied_log_odds < max_log_odds)) {
+    throw ConfigError(fmt::format("log-odds must satisfy min {} < occupied {} < max {}",
+                                  min_log_odds, occupied_log_odds, max_log_odds));
+  }
+}
+
+void StoreOptions::validate() const {
+  tiling.validate();
+  fusion.validate();
+}
+
+struct TileStore::Impl {
+  fs::path folder;
+  StoreOptions options;
+  std::int64_t revision = 0;
+  std::map<TileKey, TileInfo> tiles;
+  std::map<std::string, SurveyInfo> surveys;
+  mutable std::map<TileKey, detail::TileContent> content_cache;
+  mutable std::map<TileKey, std::vector<DescriptorRecord>> descriptor_cache;
+
+  fs::path manifestPath() const { return folder / kManifest; }
+
+  // ---- manifest ----
+  void readManifest() {
+    const fs::path path = manifestPath();
+    if (!fs::exists(path))
+      throw IoError(fmt::format("{}: no tile store here (no {})", folder.string(), kManifest));
+    const json doc = readValidatedJson(path.string(), "tileset.schema.json");
+    const std::string name = path.string();
+    try {
+      options.crs = ProjectedCrs::fromEpsg(doc.at("crs").get<std::string>());
+      options.tiling.tile_size_m = doc.at("tile_size_m");
+      options.tiling.voxel_size_m = doc.at("voxel_size_m");
+      options.tiling.z_min_m = doc.at("vertical_range_m").at(0);
+      options.tiling.z_max_m = doc.at("vertical_range_m").at(1);
+      const json& f = doc.at("fusion");
+      options.fusion.hit_log_odds = f.at("hit_log_odds");
+      options.fusion.min_log_odds = f.at("min_log_odds");
+      options.fusion.max_log_odds = f.at("max_log_odds");
+      options.fusion.occupied_log_odds = f.at("occupied_log_odds");
+      options.validate();
+    } catch (const ConfigError& e) {
+      throw FormatError(fmt::format("{}: {}", name, e.what()));
+    }
+    for (const json& c : doc.at("classes")) {
+      const int id = c.at("id");
+      if (id >= static_cast<int>(classList().size()) ||
+          className(id) != c.at("name").get<std::string>()) {
+        throw FormatError(fmt::format("{}: class {} '{}' differs from this gprmap's classes", name,
+                                      id, c.at("name").get<std::string>()));
+      }
+    }
+    revision = doc.at("revision");
+    tiles.clear();
+    surveys.clear();
+    for (const json& t : doc.at("tiles")) {
+      TileInfo info;
+      info.key = {t.at("key").at(0).get<std::int32_t>(), t.at("key").at(1).get<std::int32_t>()};
+      info.file = t.at("file");
+      info.version = t.at("version");
+      info.cells = t.at("cells");
+      info.checksum = t.at("checksum");
+      info.surveys = t.at("surveys").get<std::vector<std::string>>();
+      if (t.contains("descriptors")) {
+        info.descriptor_file = t["descriptors"].at("file");
+        info.descriptors = t["descriptors"].at("count");
+        info.descriptor_checksum = t["descriptors"].at("checksum");
+      }
+      if (!tiles.emplace(info.key, info).second) {
+        throw FormatError(fmt::format("{}: tile {} listed twice", name, info.key.name()));
+      }
+    }
+    for (const json& s : doc.at("surveys")) {
+      SurveyInfo info{s.at("id"), s.at("source"), s.at("observations"), s.at("ingested_utc")};
+      surveys[info.id] = info;
+    }
+  }
+
+  json manifestJson() const {
+    json classes = json::array();
+    for (const ClassInfo& c : classList()) classes.push_back({{"id", c.id}, {"name", c.name}});
+    json tile_list = json::array();
+    for (const auto& [key, t] : tiles) {
+      const Eigen::Vector3d o = options.tiling.origin(key);
+      const double size = options.tiling.tile_size_m;
+      const Geodetic sw = options.crs.toGeodetic({o.x(), o.y(), 0.0});
+      const Geodetic ne = options.crs.toGeodetic({o.x() + size, o.y() + size, 0.0});
+      const Geodetic nw = options.crs.toGeodetic({o.x(), o.y() + size, 0.0});
+      const Geodetic se = options.crs.toGeodetic({o.x() + size, o.y(), 0.0});
+      json entry = {{"key", {key.x, key.y}},
+                    {"file", t.file},
+                    {"version", t.version},
+                    {"cells", t.cells},
+                    {"checksum", t.checksum},
+                    {"bounds_m",
+                     {{"min", {o.x(), o.y(), options.tiling.z_min_m}},
+                      {"max", {o.x() + size, o.y() + size, options.tiling.z_max_m}}}},
+                    {"bounds_wgs84_deg",
+                     {{"west", std::min(sw.longitude_deg, nw.longitude_deg)},
+                      {"south", std::min(sw.latitude_deg, se.latitude_deg)},
+                      {"east", std::max(se.longitude_deg, ne.longitude_deg)},
+                      {"north", std::max(nw.latitude_deg, ne.latitude_deg)}}},
+                    {"surveys", t.surveys}};
+      if (!t.descriptor_file.empty()) {
+        entry["descriptors"] = {{"file", t.descriptor_file},
+                                {"count", t.descriptors},
+                                {"checksum", t.descriptor_checksum}};
+      }
+      tile_list.push_back(entry);
+    }
+    json survey_list = json::array();
+    for (const auto& [id, s] : surveys) {
+      survey_list.push_back({{"id", s.id},
+                             {"source", s.source},
+                             {"observations", s.observations},
+                             {"ingested_utc", s.ingested_utc}});
+    }
+    return {{"format", "gprmap tile store"},
+            {"format_version", 1},
+            {"writer", std::string("gprmap ") + versionString()},
+            {"revision", revision},
+            {"crs", options.crs.name()},
+            {"tile_size_m", options.tiling.tile_size_m},
+            {"voxel_size_m", options.tiling.voxel_size_m},
+            {"vertical_range_m", {options.tiling.z_min_m, options.tiling.z_max_m}},
+            {"heights", "ellipsoidal"},
+            {"fusion", fusionJson(options.fusion)},
+            {"classes", classes},
+            {"tiles", tile_list},
+            {"surveys", survey_list}};
+  }
+
+  // ---- tiles ----
+  const detail::TileContent& content(const TileKey& key) const {
+    auto cached = content_cache.find(key);
+    if (cached != content_cache.end()) return cached->second;
+    detail::TileContent c;
+    c.key = key;
+    const auto it = tiles.find(key);
+    if (it != tiles.end()) {
+      const fs::path path = folder / it->second.file;
+      if (!fs::exists(path)) {
+        throw FormatError(fmt::format("{}: tile {} is missing", path.string(), key.name()));
+      }
+      if (detail::fileChecksum(path) != it->second.checksum) {
+        throw FormatError(fmt::format("{}: tile file is corrupted (checksum differs from {})",
+                                      path.string(), manifestPath().string()));
+      }
+      c = detail::readTileVdb(path, options, key);
+    }
+    return content_cache.emplace(key, std::move(c)).first->second;
+  }
+
+  const std::vector<DescriptorRecord>& descriptors(const TileKey& key) const {
+    auto cached = descriptor_cache.find(key);
+    if (cached != descriptor_cache.end()) return cached->second;
+    std::vector<DescriptorRecord> records;
+    const auto it = tiles.find(key);
+    if (it != tiles.end() && !it->second.descriptor_file.empty()) {
+      const fs::path path = folder / it->second.descriptor_file;
+      if (!fs::exists(path) || detail::fileChecksum(path) != it->second.descriptor_checksum) {
+        throw FormatError(
+            fmt::format("{}: descriptor file is missing or corrupted", path.string()));
+      }
+      records = detail::readDescriptorFile(path, options.tiling.origin(key));
+    }
+    return descriptor_cache.emplace(key, std::move(records)).first->second;
+  }
+
+  /// Files under tiles/ that the manifest does not name: leftovers of a writer that died.
+  void removeLeftovers() const {
+    const fs::path dir = folder / kTileFolder;
+    if (!fs::exists(dir)) return;
+    std::set<std::string> named;
+    for (const auto& [key, t] : tiles) {
+      named.insert(t.file);
+      if (!t.descriptor_file.empty()) named.insert(t.descriptor_file);
+    }
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string rel = std::string(kTileFolder) + "/" + entry.path().filename().string();
+      if (!named.count(rel)) fs::remove(entry.path());
+    }
+  }
+
+  /// A pending write: new contents and descriptor lists of some tiles, and the survey records.
+  struct Change {
+    std::map<TileKey, detail::TileContent> contents;
+    std::map<TileKey, std::vector<DescriptorRecord>> descriptors;
+    std::map<std::string, std::optional<SurveyInfo>> surveys;  ///< nullopt: remove
+  };
+
+  /// Writes the changed tiles as new files, then the manifest, then removes what they replace.
+  IngestReport commit(Change& change, Progress* progress) {
+    IngestReport report;
+    const std::int64_t next = revision + 1;
+    std::map<TileKey, TileInfo> new_tiles = tiles;
+    std::vector<fs::path> written, superseded;
+    std::set<TileKey> keys;
+    for (const auto& [k, c] : change.contents) keys.insert(k);
+    for (const auto& [k, d] : change.descriptors) keys.insert(k);
+    fs::create_directories(folder / kTileFolder);
+    try {
+      for (const TileKey& key : keys) {
+        if (progress) progress->checkCancelled();
+        const detail::TileContent& c =
+            change.contents.count(key) ? change.contents.at(key) : content(key);
+        const std::vector<DescriptorRecord>& d =
+            change.descriptors.count(key) ? change.descriptors.at(key) : descriptors(key);
+        const auto old = tiles.find(key);
+        if (old != tiles.end()) {
+          if (change.contents.count(key)) superseded.push_back(folder / old->second.file);
+          if (change.descriptors.count(key) && !old->second.descriptor_file.empty()) {
+            superseded.push_back(folder / old->second.descriptor_file);
+          }
+        }
+        if (c.empty() && d.empty()) {
+          if (old != tiles.end()) {
+            superseded.push_back(folder / old->second.file);
+            if (!old->second.descriptor_file.empty())
+              superseded.push_back(folder / old->second.descriptor_file);
+            new_tiles.erase(key);
+            ++report.tiles_removed;
+          }
+          continue;
+        }
+        TileInfo info = old != tiles.end() ? old->second : TileInfo{};
+        info.key = key;
+        if (change.contents.count(key) || old == tiles.end()) {
+          info.file = fmt::format("{}/{}.v{}.vdb", kTileFolder, key.name(), next);
+          const fs::path path = folder / info.file;
+          written.push_back(path);
+          detail::writeTileVdb(c, options, path);
+          info.version = next;
+          info.checksum = detail::fileChecksum(path);
+          info.cells = detail::fusedCells(c, options.tiling, options.fusion).size();
+          info.surveys.clear();
+          for (const auto& [id, cells] : c.surveys)
+            if (!cells.empty()) info.surveys.push_back(id);
+          ++report.tiles_written;
+        }
+        if (change.descriptors.count(key)) {
+          if (d.empty()) {
+            info.descriptor_file.clear();
+            info.descriptors = 0;
+            info.descriptor_checksum.clear();
+          } else {
+            info.descriptor_file = fmt::format("{}/{}.v{}.desc", kTileFolder, key.name(), next);
+            const fs::path path = folder / info.descriptor_file;
+            written.push_back(path);
+            detail::writeDescriptorFile(d, options.tiling.origin(key), path);
+            info.descriptors = d.size();
+            info.descriptor_checksum = detail::fileChecksum(path);
+          }
+        }
+        new_tiles[key] = info;
+        if (progress) progress->advance();
+      }
+      std::map<TileKey, TileInfo> old_tiles = std::move(tiles);
+      std::map<std::string, SurveyInfo> old_surveys = surveys;
+      tiles = std::move(new_tiles);
+      for (const auto& [id, s] : change.surveys) {
+        if (s)
+          surveys[id] = *s;
+        else
+          surveys.erase(id);
+      }
+      revision = next;
+      try {
+        writeFileAtomically(manifestPath(), manifestJson().dump(1) + "\n");
+      } catch (...) {
+        tiles = std::move(old_tiles);
+        surveys = std::move(old_surveys);
+        revision = next - 1;
+        throw;
+      }
+    } catch (...) {
+      for (const fs::path& p : written) {
+        std::error_code ec;
+        fs::remove(p, ec);
+      }
+      throw;
+    }
+    for (auto& [k, c] : change.contents) content_cache[k] = std::move(c);
+    for (auto& [k, d] : change.descriptors) descriptor_cache[k] = std::move(d);
+    for (const fs::path& p : superseded) {
+      std::error_code ec;
+      fs::remove(p, ec);
+    }
+    return report;
+  }
+
+  /// Tiles that hold a contribution or descriptors of a survey.
+  std::vector<TileKey> tilesOfSurvey(const std::string& id) const {
+    std::vector<TileKey> out;
+    for (const auto& [key, t] : tiles) {
+      bool has = std::find(t.surveys.begin(), t.surveys.end(), id) != t.surveys.end();
+      if (!has && !t.descriptor_file.empty()) {
+        for (const DescriptorRecord& r : descriptors(key))
+          if (r.survey == id) {
+            has = true;
+            break;
+          }
+      }
+      if (has) out.push_back(key);
+    }
+    return out;
+  }
+
+  /// Takes the writer's lock and re-reads the manifest, which another writer may have changed
+  /// since this store was opened.
+  std::unique_ptr<detail::StoreLock> beginWrite() {
+    auto lock = std::make_unique<detail::StoreLock>(folder);
+    readManifest();
+    content_cache.clear();
+    descriptor_cache.clear();
+    removeLeftovers();
+    return lock;
+  }
+};
+
+TileStore::TileStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TileStore::~TileStore() = default;
+TileStore::TileStore(TileStore&&) noexcept = default;
+TileStore& TileStore::operator=(TileStore&&) noexcept = default;
+
+TileStore TileStore::create(const fs::path& folder, const StoreOptions& options) {
+  options.validate();
+  if (fs::exists(folder / kManifest)) {
+    throw ConfigError(fmt::format("{}: a tile store exists here already", folder.string()));
+  }
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec)
+    throw IoError(
+        fmt::format("{}: cannot create the store folder: {}", folder.string(), ec.message()));
+  auto impl = std::make_unique<Impl>();
+  impl->folder = folder;
+  impl->options = options;
+  detail::StoreLock lock(folder);
+  if (fs::exists(folder / kManifest)) {
+    throw ConfigError(fmt::format("{}: a tile store exists here already", folder.string()));
+  }
+  writeFileAtomically(impl->manifestPath(), impl->manifestJson().dump(1) + "\n");
+  return TileStore(std::move(impl));
+}
+
+TileStore TileStore::open(const fs::path& folder) {
+  auto impl = std::make_unique<Impl>();
+  impl->folder = folder;
+  impl->readManifest();
+  return TileStore(std::move(impl));
+}
+
+TileStore TileStore::openOrCreate(const fs::path& folder, const StoreOptions& options) {
+  if (!fs::exists(folder / kManifest)) return create(folder, options);
+  TileStore store = open(folder);
+  if (store.options().crs != options.crs || !(store.options().tiling == options.tiling)) {
+    throw ConfigError(fmt::format(
+        "{}: the store is {} with {} m tiles of {} m cells; asked for {} with {} m tiles of {} m",
+        folder.string(), store.options().crs.name(), store.options().tiling.tile_size_m,
+        store.options().tiling.voxel_size_m, options.crs.name(), options.tiling.tile_size_m,
+        options.tiling.voxel_size_m));
+  }
+  return store;
+}
+
+const fs::path& TileStore::folder() const { return impl_->folder; }
+const StoreOptions& TileStore::options() const { return impl_->options; }
+std::int64_t TileStore::revision() const { return impl_->revision; }
+
+std::vector<TileInfo> TileStore::tiles() const {
+  std::vector<TileInfo> out;
+  for (const auto& [k, t] : impl_->tiles) out.push_back(t);
+  return out;
+}
+
+std::vector<SurveyInfo> TileStore::surveys() const {
+  std::vector<SurveyInfo> out;
+  for (const auto& [k, s] : impl_->surveys) out.push_back(s);
+  return out;
+}
+
+IngestReport TileStore::ingest(const std::string& survey_id, const std::string& source,
+                               const std::vector<Observation>& observations, Progress* progress) {
+  if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
+  const auto lock = impl_->beginWrite();
+  const StoreOptions& o = impl_->options;
+  Impl::Change change;
+  IngestReport counts;
+  counts.replaced = impl_->surveys.count(survey_id) > 0;
+  for (const TileKey& key : impl_->tilesOfSurvey(survey_id)) {
+    detail::TileContent c = impl_->content(key);
+    c.surveys.erase(survey_id);
+    change.contents[key] = std::move(c);
+    std::vector<DescriptorRecord> d = impl_->descriptors(key);
+    if (eraseSurveyRecords(d, survey_id) > 0) change.descriptors[key] = std::move(d);
+  }
+  for (const Observation& obs : observations) {
+    if (!obs.position_P.allFinite() || !o.tiling.inVerticalRange(obs.position_P.z())) {
+      ++counts.outside_vertical_range;
+      continue;
+    }
+    if (obs.class_id < 0 || obs.class_id >= static_cast<int>(classList().size())) {
+      throw ConfigError(fmt::format("survey {}: class id {} is not in schemas/classes.json",
+                                    survey_id, obs.class_id));
+    }
+    const TileKey key = o.tiling.tileOf(obs.position_P);
+    auto it = change.contents.find(key);
+    if (it == change.contents.end()) it = change.contents.emplace(key, impl_->content(key)).first;
+    detail::addObservation(it->second.surveys[survey_id], o.tiling.cellOf(key, obs.position_P), obs,
+                           o.fusion);
+    ++counts.observations;
+  }
+  change.surveys[survey_id] = SurveyInfo{survey_id, source, counts.observations, utcNow()};
+  IngestReport report = impl_->commit(change, progress);
+  report.observations = counts.observations;
+  report.outside_vertical_range = counts.outside_vertical_range;
+  report.replaced = counts.replaced;
+  return report;
+}
+
+bool TileStore::removeSurvey(const std::string& survey_id) {
+  const auto lock = impl_->beginWrite();
+  if (!impl_->surveys.count(survey_id)) return false;
+  Impl::Change change;
+  for (const TileKey& key : impl_->tilesOfSurvey(survey_id)) {
+    detail::TileContent c = impl_->content(key);
+    c.surveys.erase(survey_id);
+    change.contents[key] = std::move(c);
+    std::vector<DescriptorRecord> d = impl_->descriptors(key);
+    eraseSurveyRecords(d, survey_id);
+    change.descriptors[key] = std::move(d);
+  }
+  change.surveys[survey_id] = std::nullopt;
+  impl_->commit(change, nullptr);
+  return true;
+}
+
+IngestReport TileStore::merge(const TileStore& other, Progress* progress) {
+  const StoreOptions& o = impl_->options;
+  if (other.options().crs != o.crs || !(other.options().tiling == o.tiling)) {
+    throw ConfigError(fmt::format("{} ({}, {} m cells) and {} ({}, {} m cells) cannot be merged",
+                                  other.folder().string(), other.options().crs.name(),
+                                  other.options().tiling.voxel_size_m, impl_->folder.string(),
+                                  o.crs.name(), o.tiling.voxel_size_m));
+  }
+  const auto lock = impl_->beginWrite();
+  Impl::Change change;
+  IngestReport counts;
+  auto contentFor = [&](const TileKey& key) -> detail::TileContent& {
+    auto it = change.contents.find(key);
+    if (it == change.contents.end()) it = change.contents.emplace(key, impl_->content(key)).first;
+    return it->second;
+  };
+  auto descriptorsFor = [&](const TileKey& key) -> std::vector<DescriptorRecord>& {
+    auto it = change.descriptors.find(key);
+    if (it == change.descriptors.end())
+      it = change.descriptors.emplace(key, impl_->descriptors(key)).first;
+    return it->second;
+  };
+  for (const SurveyInfo& s : other.surveys()) {
+    if (impl_->surveys.count(s.id)) counts.replaced = true;
+    for (const TileKey& key : impl_->tilesOfSurvey(s.id)) {
+      contentFor(key).surveys.erase(s.id);
+      eraseSurveyRecords(descriptorsFor(key), s.id);
+    }
+    change.surveys[s.id] = s;
+    counts.observations += s.observations;
+  }
+  for (const auto& [key, info] : other.impl_->tiles) {
+    const detail::TileContent& theirs = other.impl_->content(key);
+    for (const auto& [id, cells] : theirs.surveys) contentFor(key).surveys[id] = cells;
+    const auto& their_descriptors = other.impl_->descriptors(key);
+    if (!their_descriptors.empty()) {
+      auto& mine = descriptorsFor(key);
+      mine.insert(mine.end(), their_descriptors.begin(), their_descriptors.end());
+    }
+  }
+  IngestReport report = impl_->commit(change, progress);
+  report.observations = counts.observations;
+  report.replaced = counts.replaced;
+  return report;
+}
+
+void TileStore::putDescriptors(const std::string& survey_id,
+                               const std::vector<DescriptorRecord>& records) {
+  if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
+  const auto lock = impl_->beginWrite();
+  if (!impl_->surveys.count(survey_id)) {
+    throw ConfigError(fmt::format("{}: survey '{}' is not in the store; ingest it first",
+                                  impl_->folder.string(), survey_id));
+  }
+  Impl::Change change;
+  for (const TileKey& key : impl_->tilesOfSurvey(survey_id)) {
+    std::vector<DescriptorRecord> d = impl_->descriptors(key);
+    eraseSurveyRecords(d, survey_id);
+    change.descriptors[key] = std::move(d);
+  }
+  for (const DescriptorRecord& r : records) {
+    if (!r.position_P.allFinite()) throw ConfigError("descriptor position is not finite");
+    const TileKey key = impl_->options.tiling.tileOf(r.position_P);
+    auto it = change.descriptors.find(key);
+    if (it == change.descriptors.end())
+      it = change.descriptors.emplace(key, impl_->descriptors(key)).first;
+    DescriptorRecord copy = r;
+    copy.survey = survey_id;
+    it->second.push_back(std::move(copy));
+  }
+  impl_->commit(change, nullptr);
+}
+
+std::vector<Cell> TileStore::cellsOfTile(const TileKey& key) const {
+  if (!impl_->tiles.count(key)) return {};
+  return detail::fusedCells(impl_->content(key), impl_->options.tiling, impl_->options.fusion);
+}
+
+std::vector<TileKey> TileStore::tilesInBox(const Eigen::Vector2d& min_P,
+                                           const Eigen::Vector2d& max_P) const {
+  std::vector<TileKey> out;
+  const double size = impl_->options.tiling.tile_size_m;
+  for (const auto& [key, t] : impl_->tiles) {
+    const double x0 = key.x * size, y0 = key.y * size;
+    if (x0 <= max_P.x() && x0 + size >= min_P.x() && y0 <= max_P.y() && y0 + size >= min_P.y()) {
+      out.push_back(key);
+    }
+  }
+  return out;
+}
+
+std::vector<TileKey> TileStore::tilesNear(const Eigen::Vector3d& centre_P, double radius_m) const {
+  std::vector<TileKey> out;
+  const double size = impl_->options.tiling.tile_size_m;
+  for (const TileKey& key :
+       tilesInBox(centre_P.head<2>().array() - radius_m, centre_P.head<2>().array() + radius_m)) {
+    // Distance from the centre to the tile's square.
+    const double dx =
+        std::max({key.x * size - centre_P.x(), 0.0, centre_P.x() - (key.x + 1) * size});
+    const double dy =
+        std::max({key.y * size - centre_P.y(), 0.0, centre_P.y() - (key.y + 1) * size});
+    if (std::hypot(dx, dy) <= radius_m) out.push_back(key);
+  }
+  return out;
+}
+
+std::vector<Cell> TileStore::cellsInBox(const Eigen::Vector3d& min_P,
+                                        const Eigen::Vector3d& max_P) const {
+  std::vector<Cell> out;
+  for (const TileKey& key : tilesInBox(min_P.head<2>(), max_P.head<2>())) {
+    for (const Cell& c : cellsOfTile(key)) {
+      if ((c.centre_P.array() >= min_P.array()).all() &&
+          (c.centre_P.array() <= max_P.array()).all()) {
+        out.push_back(c);
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<Cell> TileStore::cellsInRadius(const Eigen::Vector3d& centre_P, double radius_m) const {
+  std::vector<Cell> out;
+  for (const TileKey& key : tilesNear(centre_P, radius_m)) {
+    for (const Cell& c : cellsOfTile(key)) {
+      if ((c.centre_P - centre_P).norm() <= radius_m) out.push_back(c);
+    }
+  }
+  return out;
+}
+
+std::vector<Cell> TileStore::cellsInRadius(const Geodetic& centre, double radius_m) const {
+  return cellsInRadius(impl_->options.crs.toProjected(centre), radius_m);
+}
+
+std::vector<Cell> TileStore::cellsOfClass(int class_id) const {
+  std::vector<Cell> out;
+  for (const auto& [key, t] : impl_->tiles) {
+    for (const Cell& c : cellsOfTile(key))
+      if (c.class_id == class_id) out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<DescriptorRecord> TileStore::descriptorsNear(const Eigen::Vector3d& centre_P,
+                                                         double radius_m) const {
+  std::vector<DescriptorRecord> out;
+  for (const TileKey& key : tilesNear(centre_P, radius_m)) {
+    const auto& d = impl_->descriptors(key);
+    out.insert(out.end(), d.begin(), d.end());
+  }
+  return out;
+}
+
+fs::path TileStore::tilePath(const TileKey& key) const {
+  const auto it = impl_->tiles.find(key);
+  if (it == impl_->tiles.end()) {
+    throw ConfigError(fmt::format("{}: no tile {}", impl_->folder.string(), key.name()));
+  }
+  return impl_->folder / it->second.file;
+}
+
+}  // namespace gprmap::tiles

@@ -1,0 +1,110 @@
+// gprmap run SURVEY_DIR --store STORE [--method classical|parnet|truth] [--survey-id ID]
+//            [--crs EPSG:326zz] [--tile-size-m S] [--voxel-size-m V] [--antenna-height-m H]
+//            [--time-zero-ns T] [--offset-m S] [--trace-spacing-m D] [--trace-interval-s T]
+//            [--lever-arm-m F,L,U] [--velocity V] [--weights W] [--out DIR] [--json]
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "gprmap/core/error.h"
+#include "gprmap/pipeline/run_survey.h"
+
+namespace gprmap::cli {
+namespace {
+
+struct RunArgs {
+  std::string survey, store, crs, out, weights, lever_arm;
+  std::optional<double> trace_interval_s, velocity_m_per_ns;
+  bool json = false;
+  pipeline::RunOptions options;
+};
+
+Eigen::Vector3d parseVector3(const std::string& text, const std::string& flag) {
+  Eigen::Vector3d v;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &v.x(), &v.y(), &v.z()) != 3 || !v.allFinite()) {
+    throw ConfigError(fmt::format("{} must be three numbers F,L,U, got '{}'", flag, text));
+  }
+  return v;
+}
+
+void runRun(RunArgs& a) {
+  pipeline::RunOptions& o = a.options;
+  if (!a.crs.empty()) o.crs = ProjectedCrs::fromEpsg(a.crs);
+  if (!a.lever_arm.empty()) o.poses.lever_arm_B_m = parseVector3(a.lever_arm, "--lever-arm-m");
+  o.poses.trace_interval_s = a.trace_interval_s;
+  o.detector.parnet_weights = a.weights;
+  o.detector.fit.velocity_m_per_ns = a.velocity_m_per_ns;
+  o.output_folder = a.out;
+  const pipeline::RunReport r = pipeline::runSurvey(a.survey, a.store, o, nullptr);
+  if (a.json) {
+    fmt::print("{}\n", r.toJson().dump(2));
+    return;
+  }
+  fmt::print("survey {} ({} line(s), {} traces, {}): {} hyperbola(s)\n", r.survey_id, r.lines,
+             r.traces, r.crs, r.detections);
+  for (const auto& [name, n] : r.objects_per_class) fmt::print("  {:6s} {} object(s)\n", name, n);
+  fmt::print("store {}: {} tile(s) written, {} observation(s) fused{}\n", a.store,
+             r.ingest.tiles_written, r.ingest.observations,
+             r.ingest.replaced ? " (replacing the survey's earlier ingest)" : "");
+  for (const auto& [name, n] : r.cells_per_class) fmt::print("  {:6s} {} cell(s)\n", name, n);
+  fmt::print(
+      "seconds: read {:.2f}, detect {:.2f}, georeference {:.3f}, classify {:.3f}, fuse {:.2f}\n",
+      r.times.read_s, r.times.detect_s, r.times.georeference_s, r.times.classify_s, r.times.fuse_s);
+  fmt::print("wrote {} and {}\n", r.sparse_cloud.string(), r.report_file.string());
+}
+
+}  // namespace
+
+void registerRun(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "The main job: detect every line of a survey, georeference and fuse it into a tile store");
+  cmd->add_option("survey", a->survey,
+                  "survey folder (gprmap simulate's, or GPR files + trajectories)")
+      ->required();
+  cmd->add_option("--store", a->store, "tile store folder (created if missing)")->required();
+  cmd->add_option(
+         "--method", a->options.method,
+         "detector; truth = a simulated survey's ground truth (to measure the mapping alone)")
+      ->check(CLI::IsMember({"classical", "parnet", "truth"}))
+      ->capture_default_str();
+  cmd->add_option("--weights", a->weights, "ParNet weights (default: models/parnet.pt)");
+  cmd->add_option("--survey-id", a->options.survey_id,
+                  "the survey's id in the store (default: folder name)");
+  cmd->add_option("--crs", a->crs,
+                  "CRS of a new store, EPSG:326zz / EPSG:327zz (default: UTM zone of the survey)");
+  cmd->add_option("--tile-size-m", a->options.tiling.tile_size_m, "tile side of a new store")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--voxel-size-m", a->options.tiling.voxel_size_m, "cell side of a new store")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--antenna-height-m", a->options.antenna_height_m,
+                  "antenna height above the ground (default: the survey plan's, else 0)")
+      ->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--time-zero-ns", a->options.time_zero_ns,
+                  "time of the pulse's departure (default: the plan's pulse, else the direct wave)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--offset-m", a->options.offset_m, "Tx-Rx separation")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--trace-spacing-m", a->options.trace_spacing_m,
+                  "trace spacing where files have none")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--trace-interval-s", a->trace_interval_s,
+                  "time between traces, for trajectories keyed by time only")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--lever-arm-m", a->lever_arm,
+                  "GNSS antenna to GPR antennas in the cart frame: forward,left,up [m]");
+  cmd->add_option("--velocity", a->velocity_m_per_ns, "known soil velocity [m/ns]")
+      ->check(CLI::Range(0.01, 0.3));
+  cmd->add_option("--out", a->out,
+                  "folder for report.json and sparse.ply (default: STORE/runs/ID)");
+  cmd->add_flag("--json", a->json, "print the report as JSON");
+  cmd->callback([a] { runRun(*a); });
+}
+
+}  // namespace gprmap::cli

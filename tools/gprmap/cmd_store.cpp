@@ -1,0 +1,231 @@
+// Commands on tile stores:
+//   gprmap merge A B [-o C]            bring B's surveys into A (or into a new store C)
+//   gprmap export STORE --format draco|octomap -o DIR [--stream] [--quantization-bits N]
+//                 [--speed S] [--octomap-format bt|ot]
+//   gprmap query STORE [--box E0,N0,Z0,E1,N1,Z1] [--at E,N,Z | --at-wgs84 LAT,LON,H --radius R]
+//                 [--class NAME] [--json]     (no filter: a summary of the store)
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+#include "gprmap/export/draco_export.h"
+#include "gprmap/tiles/octomap_export.h"
+#include "gprmap/tiles/tile_store.h"
+
+namespace gprmap::cli {
+namespace {
+
+std::vector<double> parseNumbers(const std::string& text, std::size_t n, const std::string& flag) {
+  std::vector<double> v;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string part =
+        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw ConfigError(fmt::format("{}: '{}' is not a number", flag, part));
+    }
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (v.size() != n)
+    throw ConfigError(fmt::format("{} needs {} comma-separated numbers, got '{}'", flag, n, text));
+  return v;
+}
+
+// ---- merge ----
+struct MergeArgs {
+  std::string a, b, out;
+};
+
+void runMerge(const MergeArgs& m) {
+  tiles::TileStore b = tiles::TileStore::open(m.b);
+  tiles::TileStore a = tiles::TileStore::open(m.a);
+  tiles::IngestReport r;
+  if (m.out.empty()) {
+    r = a.merge(b);
+  } else {
+    tiles::TileStore c = tiles::TileStore::create(m.out, a.options());
+    c.merge(a);
+    r = c.merge(b);
+  }
+  fmt::print("merged {} survey(s) of {} into {}: {} tile(s) written\n", b.surveys().size(), m.b,
+             m.out.empty() ? m.a : m.out, r.tiles_written);
+}
+
+// ---- export ----
+struct ExportArgs {
+  std::string store, format, out, octomap_format = "bt";
+  bool stream = false;
+  exporting::DracoOptions draco;
+};
+
+void runExport(const ExportArgs& e) {
+  const tiles::TileStore store = tiles::TileStore::open(e.store);
+  if (e.format == "draco") {
+    if (e.stream) {
+      std::ios::sync_with_stdio(false);
+      const auto r = exporting::streamDraco(store, std::cout, e.draco);
+      fmt::print(stderr, "streamed {} tile(s), {} point(s), {} bytes\n", r.tiles, r.points,
+                 r.bytes);
+      return;
+    }
+    if (e.out.empty()) throw ConfigError("export: give -o DIR or --stream");
+    const auto r = exporting::exportDraco(store, e.out, e.draco);
+    fmt::print(
+        "wrote {} Draco tile(s) to {}: {} point(s), {} bytes ({:.1f}x smaller than raw float32)\n",
+        r.tiles, e.out, r.points, r.bytes,
+        r.bytes ? static_cast<double>(r.raw_bytes) / static_cast<double>(r.bytes) : 0.0);
+    return;
+  }
+  if (e.stream) throw ConfigError("export: --stream is for --format draco");
+  if (e.out.empty()) throw ConfigError("export: give -o DIR");
+  const auto r = tiles::exportOctomap(
+      store, e.out,
+      e.octomap_format == "ot" ? tiles::OctomapFormat::kFull : tiles::OctomapFormat::kBinary);
+  fmt::print("wrote {} OctoMap tree(s) (.{}) to {}: {} cell(s)\n", r.tiles, e.octomap_format, e.out,
+             r.cells);
+}
+
+// ---- query ----
+struct QueryArgs {
+  std::string store, box, at, at_wgs84, cls;
+  std::optional<double> radius_m;
+  bool json = false;
+};
+
+void printSummary(const tiles::TileStore& store, bool as_json) {
+  std::map<std::string, std::size_t> per_class;
+  for (const tiles::TileInfo& t : store.tiles())
+    for (const tiles::Cell& c : store.cellsOfTile(t.key)) ++per_class[className(c.class_id)];
+  if (as_json) {
+    nlohmann::json surveys = nlohmann::json::array();
+    for (const auto& s : store.surveys()) surveys.push_back(s.id);
+    fmt::print("{}\n", nlohmann::json{{"crs", store.options().crs.name()},
+                                      {"revision", store.revision()},
+                                      {"tiles", store.tiles().size()},
+                                      {"surveys", surveys},
+                                      {"cells_per_class", per_class}}
+                           .dump(2));
+    return;
+  }
+  fmt::print("store {} ({}, {} m tiles, {} m cells, revision {}): {} tile(s)\n",
+             store.folder().string(), store.options().crs.name(),
+             store.options().tiling.tile_size_m, store.options().tiling.voxel_size_m,
+             store.revision(), store.tiles().size());
+  for (const auto& s : store.surveys())
+    fmt::print("  survey {}: {} observation(s), {} from {}\n", s.id, s.observations, s.ingested_utc,
+               s.source);
+  for (const auto& [name, n] : per_class) fmt::print("  {:6s} {} cell(s)\n", name, n);
+}
+
+void runQuery(const QueryArgs& q) {
+  const tiles::TileStore store = tiles::TileStore::open(q.store);
+  const bool spatial = !q.box.empty() || !q.at.empty() || !q.at_wgs84.empty();
+  if (!spatial && q.cls.empty()) {
+    printSummary(store, q.json);
+    return;
+  }
+  std::vector<tiles::Cell> cells;
+  if (!q.box.empty()) {
+    const auto v = parseNumbers(q.box, 6, "--box");
+    cells = store.cellsInBox({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
+  } else if (!q.at.empty() || !q.at_wgs84.empty()) {
+    if (!q.radius_m) throw ConfigError("query: --at and --at-wgs84 need --radius");
+    if (!q.at.empty()) {
+      const auto v = parseNumbers(q.at, 3, "--at");
+      cells = store.cellsInRadius(Eigen::Vector3d(v[0], v[1], v[2]), *q.radius_m);
+    } else {
+      const auto v = parseNumbers(q.at_wgs84, 3, "--at-wgs84");
+      cells = store.cellsInRadius(Geodetic{v[0], v[1], v[2]}, *q.radius_m);
+    }
+  } else {
+    cells = store.cellsOfClass(classId(q.cls));
+  }
+  if (spatial && !q.cls.empty()) {
+    const int id = classId(q.cls);
+    cells.erase(std::remove_if(cells.begin(), cells.end(),
+                               [&](const tiles::Cell& c) { return c.class_id != id; }),
+                cells.end());
+  }
+  nlohmann::json list = nlohmann::json::array();
+  for (const tiles::Cell& c : cells) {
+    const Geodetic g = store.options().crs.toGeodetic(c.centre_P);
+    list.push_back({{"tile", {c.tile.x, c.tile.y}},
+                    {"cell", {c.index.i, c.index.j, c.index.k}},
+                    {"position_m", {c.centre_P.x(), c.centre_P.y(), c.centre_P.z()}},
+                    {"latitude_deg", g.latitude_deg},
+                    {"longitude_deg", g.longitude_deg},
+                    {"class", className(c.class_id)},
+                    {"confidence", c.confidence},
+                    {"occupancy_log_odds", c.log_odds},
+                    {"depth_m", c.depth_m}});
+  }
+  if (q.json) {
+    fmt::print("{}\n", list.dump(2));
+    return;
+  }
+  fmt::print("{} cell(s)\n", cells.size());
+  for (const tiles::Cell& c : cells) {
+    fmt::print("  {:.3f} {:.3f} {:.3f}  {:6s} conf {:.2f}  depth {:.3f} m\n", c.centre_P.x(),
+               c.centre_P.y(), c.centre_P.z(), className(c.class_id), c.confidence, c.depth_m);
+  }
+}
+
+}  // namespace
+
+void registerStoreCommands(CLI::App& app) {
+  auto m = std::make_shared<MergeArgs>();
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Merge the surveys of tile store B into A (or into a new store C)");
+  merge->add_option("a", m->a, "store A (receives B's surveys unless -o is given)")->required();
+  merge->add_option("b", m->b, "store B")->required();
+  merge->add_option("-o,--output", m->out, "new store C = A + B (A and B stay as they are)");
+  merge->callback([m] { runMerge(*m); });
+
+  auto e = std::make_shared<ExportArgs>();
+  CLI::App* exp =
+      app.add_subcommand("export", "Export a tile store: Draco point tiles or OctoMap trees");
+  exp->add_option("store", e->store, "tile store folder")->required();
+  exp->add_option("--format", e->format, "draco or octomap")
+      ->required()
+      ->check(CLI::IsMember({"draco", "octomap"}));
+  exp->add_option("-o,--output", e->out, "output folder");
+  exp->add_flag("--stream", e->stream,
+                "Draco: write the length-prefixed stream to standard output");
+  exp->add_option("--quantization-bits", e->draco.position_quantization_bits, "Draco position bits")
+      ->check(CLI::Range(1, 30))
+      ->capture_default_str();
+  exp->add_option("--speed", e->draco.speed, "Draco speed: 0 smallest .. 10 fastest")
+      ->check(CLI::Range(0, 10))
+      ->capture_default_str();
+  exp->add_option("--octomap-format", e->octomap_format, "bt (occupancy) or ot (full tree)")
+      ->check(CLI::IsMember({"bt", "ot"}))
+      ->capture_default_str();
+  exp->callback([e] { runExport(*e); });
+
+  auto q = std::make_shared<QueryArgs>();
+  CLI::App* query =
+      app.add_subcommand("query", "Cells of a tile store in a box, near a position or of a class");
+  query->add_option("store", q->store, "tile store folder")->required();
+  query->add_option("--box", q->box, "E0,N0,Z0,E1,N1,Z1 in the store's CRS [m]");
+  query->add_option("--at", q->at, "E,N,Z in the store's CRS [m] (with --radius)");
+  query->add_option("--at-wgs84", q->at_wgs84, "LAT,LON,H (degrees, ellipsoidal m; with --radius)");
+  query->add_option("--radius", q->radius_m, "search radius [m]")->check(CLI::PositiveNumber);
+  query->add_option("--class", q->cls, "only cells of this class (pipe, cable, stone, ...)");
+  query->add_flag("--json", q->json, "print JSON");
+  query->callback([q] { runQuery(*q); });
+}
+
+}  // namespace gprmap::cli
