@@ -35,9 +35,21 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-/// The ground-truth hyperbolas of a simulated line as detections (the oracle detector): apex trace
-/// and the depth of the reflection point below the mean ground surface.
-std::vector<detect::Detection> truthDetections(const fs::path& truth_path) {
+/// Radii of a simulated scene's cylinders and spheres by object id (what the oracle detector
+/// knows of each reflector).
+std::map<std::string, double> objectRadii(const fs::path& scene_path) {
+  const json scene = readValidatedJson(scene_path.string(), "scene.schema.json");
+  std::map<std::string, double> radii;
+  for (const json& o : scene.at("objects")) {
+    if (o.contains("id") && o.contains("radius_m")) radii[o.at("id")] = o.at("radius_m");
+  }
+  return radii;
+}
+
+/// The ground-truth hyperbolas of a simulated line as detections (the oracle detector): apex trace,
+/// the depth of the reflection point below the mean ground surface and the object's radius.
+std::vector<detect::Detection> truthDetections(const fs::path& truth_path,
+                                               const std::map<std::string, double>& radii) {
   const json doc = readValidatedJson(truth_path.string(), "ground_truth.schema.json");
   std::vector<detect::Detection> out;
   for (const json& h : doc.at("hyperbolas")) {
@@ -45,6 +57,8 @@ std::vector<detect::Detection> truthDetections(const fs::path& truth_path) {
     d.apex_trace = h.at("apex").at("trace");
     d.apex_time_ns = h.at("apex").at("time_ns");
     d.depth_m = -h.at("apex_point_m").at(2).get<double>();
+    const auto r = radii.find(h.value("object", std::string()));
+    if (r != radii.end()) d.radius_m = r->second;
     d.candidate.score = 1.0;
     out.push_back(d);
   }
@@ -143,6 +157,8 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   const double antenna_height_m =
       options.antenna_height_m.value_or(in.antenna_height_m.value_or(0.0));
 
+  const std::map<std::string, double> radii =
+      options.method == "truth" ? objectRadii(in.scene) : std::map<std::string, double>{};
   std::vector<survey::SparsePoint> points;
   for (const SurveyLineInput& line : in.lines) {
     if (progress) progress->checkCancelled();
@@ -159,7 +175,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
 
     std::vector<detect::Detection> detections;
     if (options.method == "truth") {
-      detections = truthDetections(line.ground_truth);
+      detections = truthDetections(line.ground_truth, radii);
     } else {
       detect::BscanPrepOptions prep;
       prep.trace_spacing_m = options.trace_spacing_m;

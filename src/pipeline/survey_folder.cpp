@@ -39,6 +39,7 @@ SurveyInput readSimulated(const fs::path& folder) {
   SurveyInput in;
   in.folder = folder;
   in.simulated = true;
+  in.scene = requireFile(folder, manifest.at("scene"), manifest_path);
   const fs::path plan_path = requireFile(folder, manifest.at("plan"), manifest_path);
   const nlohmann::json plan = readValidatedJson(plan_path.string(), "survey_plan.schema.json");
   const sim::AntennaSpec defaults;

@@ -27,6 +27,7 @@ struct SurveyLineInput {
 struct SurveyInput {
   std::filesystem::path folder;
   bool simulated = false;
+  std::filesystem::path scene;  ///< simulated surveys: the scene.json simulated
   std::vector<SurveyLineInput> lines;
   std::optional<double> antenna_height_m;
   std::optional<double> offset_m;

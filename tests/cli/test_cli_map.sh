@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# End-to-end tests of the mapping commands: run (the main job) on a simulated survey of the
+# street-crossing example, query, merge, export (Draco files and stream, OctoMap), with the
+# validators of the formats (vdb_print, OctoMap's convert_octree); bad input gives one error line,
+# a non-zero exit code and an unchanged store.
+# usage: test_cli_map.sh PATH/TO/gprmap SOURCE_DIR
+set -u
+GPRMAP="$1"
+SRC="$2"
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
+JSON_PY=/usr/bin/python3
+
+"$GPRMAP" simulate "$SRC/examples/scenes/street_crossing.json" \
+  --plan "$SRC/examples/surveys/street_crossing_grid.json" --mode fast -o "$WORK/survey" >/dev/null
+check "simulate the four-line survey" '[ -f "$WORK/survey/manifest.json" ]'
+
+# --- run ---
+"$GPRMAP" run "$WORK/survey" --store "$WORK/store" --method truth --survey-id grid \
+  --out "$WORK/run" >"$WORK/run.txt" 2>"$WORK/stderr"
+check "run exits 0" '[ $? -eq 0 ]'
+check "run reports objects per class" 'grep -q "pipe   2 object(s)" "$WORK/run.txt" && grep -q "cable  1 object(s)" "$WORK/run.txt"'
+check "run writes report.json and sparse.ply" '[ -s "$WORK/run/report.json" ] && head -c 3 "$WORK/run/sparse.ply" | grep -q ply'
+check "the store has its manifest and tiles" '[ -f "$WORK/store/tileset.json" ] && ls "$WORK/store/tiles/"*.vdb >/dev/null'
+check "vdb_print reads every tile" 'for f in "$WORK/store/tiles/"*.vdb; do vdb_print -l "$f" | grep -q "Name: class" || exit 1; done'
+"$GPRMAP" run "$WORK/survey" --store "$WORK/store" --method truth --survey-id grid --out "$WORK/run" >"$WORK/rerun.txt"
+check "running again replaces the survey" 'grep -q "replacing the survey" "$WORK/rerun.txt"'
+"$GPRMAP" run "$WORK/survey" --store "$WORK/classical" --out "$WORK/run_c" --json >"$WORK/classical.json"
+check "run --json with the classical detector" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"detections\"] >= 4 and r[\"crs\"] == \"EPSG:32631\"' '$WORK/classical.json'"
+
+# --- query ---
+"$GPRMAP" query "$WORK/store" --json >"$WORK/summary.json"
+check "query: a summary" "$JSON_PY -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s[\"surveys\"] == [\"grid\"] and s[\"cells_per_class\"][\"pipe\"] == 8 and s[\"cells_per_class\"][\"cable\"] == 4' '$WORK/summary.json'"
+# The steel main's top, 0.37 m below the ground at scene (0.9, 1.2): WGS84 from the plan's anchor.
+LATLON=$($JSON_PY -c "
+import math
+lat0, lon0, h0 = 52.0116, 4.3571, 45.0
+# heading 90: scene +x is east, +y north (ENU, small offsets)
+R = 6378137.0
+lat = lat0 + math.degrees(1.2 / R)
+lon = lon0 + math.degrees(0.9 / (R * math.cos(math.radians(lat0))))
+print(f'{lat:.9f},{lon:.9f},{h0 - 0.371:.3f}')")
+"$GPRMAP" query "$WORK/store" --at-wgs84 "$LATLON" --radius 0.1 --json >"$WORK/near.json"
+check "query --at-wgs84 finds the main as pipe" "$JSON_PY -c 'import json,sys; c=json.load(open(sys.argv[1])); assert len(c) == 1 and c[0][\"class\"] == \"pipe\" and abs(c[0][\"depth_m\"] - 0.371) < 0.01' '$WORK/near.json'"
+"$GPRMAP" query "$WORK/store" --class cable >"$WORK/cable.txt"
+check "query --class cable" 'grep -q "^4 cell(s)" "$WORK/cable.txt"'
+
+# --- merge ---
+"$GPRMAP" run "$WORK/survey" --store "$WORK/other" --method truth --survey-id repeat --out "$WORK/run2" >/dev/null
+"$GPRMAP" merge "$WORK/store" "$WORK/other" -o "$WORK/merged" >/dev/null
+check "merge -o: a new store with both surveys" "[ \"\$('$GPRMAP' query '$WORK/merged' --json | $JSON_PY -c 'import json,sys; print(len(json.load(sys.stdin)[\"surveys\"]))')\" = 2 ]"
+"$GPRMAP" query "$WORK/merged" --class pipe --json >"$WORK/merged_pipe.json"
+check "merged: the same cells, more evidence" "$JSON_PY -c 'import json,sys; c=json.load(open(sys.argv[1])); assert len(c) == 8 and all(x[\"occupancy_log_odds\"] > 1.6 for x in c)' '$WORK/merged_pipe.json'"
+
+# --- export ---
+"$GPRMAP" export "$WORK/store" --format draco -o "$WORK/drc" >"$WORK/export.txt"
+check "export draco: files and index" '[ -f "$WORK/drc/draco_index.json" ] && ls "$WORK/drc/"*.drc >/dev/null && grep -q "smaller than raw" "$WORK/export.txt"'
+check "draco_decoder (Debian's draco) decodes the tiles" 'for f in "$WORK/drc/"*.drc; do draco_decoder -i "$f" -o "$WORK/x.ply" >/dev/null || exit 1; done'
+"$GPRMAP" export "$WORK/store" --format draco --stream >"$WORK/stream.bin" 2>"$WORK/stream.err"
+check "export --stream: framed tiles on stdout" '[ "$(head -c 8 "$WORK/stream.bin")" = "GPRMDRC1" ] && grep -q "streamed" "$WORK/stream.err"'
+"$GPRMAP" export "$WORK/store" --format octomap -o "$WORK/octo" >/dev/null
+check "export octomap: convert_octree reads the .bt files" 'for f in "$WORK/octo/"*.bt; do convert_octree "$f" "$WORK/x.ot" >/dev/null 2>&1 || exit 1; done'
+
+# --- bad input: one error line, the store unchanged ---
+cp "$WORK/store/tileset.json" "$WORK/manifest.before"
+mkdir -p "$WORK/empty"
+expect_error "run: a survey with no lines" "has no lines" run "$WORK/empty" --store "$WORK/store"
+cp -r "$WORK/survey" "$WORK/cut"
+head -20 "$WORK/survey/line_002.csv" >"$WORK/cut/line_002.csv"
+expect_error "run: a trajectory shorter than the line" "shorter than the line" run "$WORK/cut" --store "$WORK/store"
+$JSON_PY - "$WORK/survey/line_001.csv" "$WORK/cut/line_001.csv" <<'PY'
+import sys
+rows = open(sys.argv[1]).read().splitlines()
+rows[5], rows[6] = rows[6], rows[5]
+open(sys.argv[2], 'w').write('\n'.join(rows) + '\n')
+PY
+cp "$WORK/survey/line_002.csv" "$WORK/cut/line_002.csv"
+expect_error "run: trajectory out of order" "out of order" run "$WORK/cut" --store "$WORK/store"
+check "the store is unchanged after the failed runs" 'cmp -s "$WORK/store/tileset.json" "$WORK/manifest.before"'
+expect_error "run: a new store in an impossible CRS" "not a WGS84 / UTM code" run "$WORK/survey" --store "$WORK/s2" --crs EPSG:4326
+cp -r "$WORK/store" "$WORK/broken"
+printf '{"format": "gprmap tile store",' >"$WORK/broken/tileset.json"
+expect_error "query: malformed manifest" "tileset.json" query "$WORK/broken"
+cp -r "$WORK/store" "$WORK/corrupt"
+for f in "$WORK/corrupt/tiles/"*.vdb; do printf 'XXXX' | dd of="$f" bs=1 seek=300 conv=notrunc 2>/dev/null; done
+expect_error "export: corrupted tile" "corrupted" export "$WORK/corrupt" --format draco -o "$WORK/drc2"
+check "no export index after the failure" '[ ! -e "$WORK/drc2/draco_index.json" ]'
+"$GPRMAP" run "$WORK/survey" --store "$WORK/s3" --method truth --crs EPSG:32632 --out "$WORK/run3" >/dev/null
+expect_error "merge: stores in different CRS" "cannot be merged" merge "$WORK/store" "$WORK/s3"
+expect_error "query: no store" "no tile store here" query "$WORK/nowhere"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

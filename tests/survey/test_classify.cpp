@@ -1,0 +1,62 @@
+// The link classifier on synthetic sparse clouds whose answer is known.
+
+#include <gtest/gtest.h>
+
+#include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+#include "gprmap/survey/classify.h"
+
+namespace gprmap::survey {
+namespace {
+
+SparsePoint at(double x, double y, double z, int line, std::optional<double> radius = {}) {
+  SparsePoint p;
+  p.position_P = {x, y, z};
+  p.line = line;
+  p.radius_m = radius;
+  return p;
+}
+
+TEST(LinkClassifier, RunsAcrossLinesAndIsolatedStones) {
+  std::vector<SparsePoint> pts;
+  // Four lines along x at y = 0.4, 0.8, 1.2, 1.6; a pipe along y at x ~ 0.9 (radius 8 cm), a
+  // cable at x ~ 2.7 (1.5 cm), both slightly oblique; a stone seen by line 2 only.
+  for (int l = 0; l < 4; ++l) {
+    const double y = 0.4 + 0.4 * l;
+    pts.push_back(at(0.9 + 0.01 * l, y, -0.37, l, 0.08));
+    pts.push_back(at(2.74 - 0.01 * l, y, -0.24, l, 0.015));
+  }
+  pts.push_back(at(1.5, 1.2, -0.6, 2));
+  const int runs = classifyByLinking(pts, {});
+  EXPECT_EQ(runs, 2);
+  for (int l = 0; l < 4; ++l) {
+    EXPECT_EQ(pts[2 * l].class_id, classId("pipe"));
+    EXPECT_EQ(pts[2 * l + 1].class_id, classId("cable"));
+    EXPECT_EQ(pts[2 * l].object, pts[0].object);
+    EXPECT_EQ(pts[2 * l + 1].object, pts[1].object);
+  }
+  EXPECT_NE(pts[0].object, pts[1].object);
+  EXPECT_EQ(pts.back().class_id, classId("stone"));
+}
+
+TEST(LinkClassifier, ParallelPipesStayApartAndCompactGroupsAreStones) {
+  std::vector<SparsePoint> pts;
+  for (int l = 0; l < 3; ++l) {
+    pts.push_back(at(1.0, 0.5 * l, -0.5, l));
+    pts.push_back(at(1.6, 0.5 * l, -0.5, l));  // a second pipe 0.6 m away
+  }
+  // Two lines crossing one boulder: a compact pair, not a run.
+  pts.push_back(at(3.0, 0.0, -0.4, 0));
+  pts.push_back(at(3.05, 0.1, -0.42, 5));
+  EXPECT_EQ(classifyByLinking(pts, {}), 2);
+  EXPECT_NE(pts[0].object, pts[1].object);
+  EXPECT_EQ(pts[0].object, pts[4].object);
+  EXPECT_EQ(pts[6].class_id, classId("stone"));
+  EXPECT_EQ(pts[7].class_id, classId("stone"));
+  LinkClassifierOptions bad;
+  bad.link_distance_m = 0;
+  EXPECT_THROW(classifyByLinking(pts, bad), ConfigError);
+}
+
+}  // namespace
+}  // namespace gprmap::survey

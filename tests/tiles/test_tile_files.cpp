@@ -1,0 +1,139 @@
+// Tile files as other tools see them: OpenVDB's vdb_print, OctoMap's library and tools, and the
+// golden store of tiles/golden/ that keeps the format stable.
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "../support/temp_folder.h"
+#include "gprmap/core/json_schema.h"
+#include "gprmap/tiles/octomap_export.h"
+#include "store_fixtures.h"
+
+namespace gprmap::tiles {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kGolden = fs::path(GPRMAP_SOURCE_DIR) / "tiles" / "golden" / "v1";
+
+std::string run(const std::string& command, int* status) {
+  std::string out;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return out;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
+  *status = ::pclose(pipe);
+  return out;
+}
+
+/// The golden store's content: two surveys, a short pipe, a stone and descriptors.
+void fillGolden(TileStore& s) {
+  auto obs = testing::pipeAndStone();
+  obs.erase(obs.begin() + 100, obs.end() - 1);  // 1 m of pipe and the stone
+  s.ingest("golden-1", "tests/tiles/test_tile_files.cpp", obs);
+  s.ingest("golden-2", "tests/tiles/test_tile_files.cpp", {obs.back()});
+  DescriptorRecord r;
+  r.position_P = obs.front().position_P;
+  r.line = 1;
+  r.trace = 7;
+  r.vector = {0.25f, -1.0f, 4.0f, 0.0f};
+  s.putDescriptors("golden-1", {r});
+}
+
+TEST(TileFiles, VdbPrintListsTheGridsAndMetadata) {
+  const auto dir = gprmap::testing::freshTempFolder("vdb");
+  TileStore s = TileStore::create(dir / "s", testing::delftStore());
+  s.ingest("s1", "test", testing::pipeAndStone());
+  for (const TileInfo& t : s.tiles()) {
+    int status = -1;
+    const std::string out = run("vdb_print -l " + s.tilePath(t.key).string(), &status);
+    ASSERT_EQ(status, 0) << out;
+    for (const char* needle : {"Name: occupancy", "Name: class", "Name: confidence",
+                               "Name: depth_m", "crs: EPSG:32631", "gprmap_tile_format: 1"}) {
+      EXPECT_NE(out.find(needle), std::string::npos) << needle << "\n" << out;
+    }
+    EXPECT_NE(out.find("tile_key: " + t.key.name()), std::string::npos);
+    std::smatch m;
+    const std::regex active("Name: occupancy[\\s\\S]*?Number of active voxels:\\s+([\\d,]+)");
+    ASSERT_TRUE(std::regex_search(out, m, active)) << out;
+    std::string count = m[1];
+    count.erase(std::remove(count.begin(), count.end(), ','), count.end());  // "1,280"
+    EXPECT_EQ(std::stoul(count), t.cells);
+  }
+}
+
+TEST(TileFiles, OctomapTreesReadBackInOctomap) {
+  const auto dir = gprmap::testing::freshTempFolder("octomap");
+  TileStore s = TileStore::create(dir / "s", testing::delftStore());
+  s.ingest("s1", "test", testing::pipeAndStone());
+  const OctomapExportReport r = exportOctomap(s, dir / "bt", OctomapFormat::kBinary);
+  EXPECT_EQ(r.tiles, s.tiles().size());
+  std::size_t occupied = 0;
+  for (const TileInfo& t : s.tiles()) {
+    const fs::path bt = dir / "bt" / (t.key.name() + ".bt");
+    octomap::OcTree tree(bt.string());
+    EXPECT_DOUBLE_EQ(tree.getResolution(), 0.02);
+    for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it)
+      occupied += tree.isNodeOccupied(*it);
+    int status = -1;
+    const std::string out =
+        run("convert_octree " + bt.string() + " " + (dir / "x.ot").string(), &status);
+    EXPECT_EQ(status, 0) << out;
+  }
+  EXPECT_EQ(occupied, r.cells);
+  readValidatedJson((dir / "bt" / "octomap_index.json").string(), "octomap_index.schema.json");
+  const OctomapExportReport full = exportOctomap(s, dir / "ot", OctomapFormat::kFull);
+  EXPECT_EQ(full.cells, r.cells);
+}
+
+TEST(TileFiles, GoldenStoreReadsBack) {
+  if (std::getenv("GPRMAP_WRITE_GOLDEN")) {
+    fs::remove_all(kGolden);
+    TileStore s = TileStore::create(kGolden, testing::delftStore());
+    fillGolden(s);
+    fs::remove(kGolden / ".lock");
+  }
+  ASSERT_TRUE(fs::exists(kGolden / "tileset.json")) << "run with GPRMAP_WRITE_GOLDEN=1 once";
+  // A copy: opening for reading never writes, but the test must not depend on that.
+  const auto dir = gprmap::testing::freshTempFolder("golden");
+  fs::copy(kGolden, dir / "g", fs::copy_options::recursive);
+  const TileStore g = TileStore::open(dir / "g");
+  EXPECT_EQ(g.options().crs.name(), "EPSG:32631");
+  EXPECT_DOUBLE_EQ(g.options().tiling.tile_size_m, 25.6);
+  EXPECT_DOUBLE_EQ(g.options().tiling.voxel_size_m, 0.02);
+  ASSERT_EQ(g.surveys().size(), 2u);
+  EXPECT_EQ(g.surveys()[0].id, "golden-1");
+  const auto obs = testing::pipeAndStone();
+  EXPECT_EQ(g.cellsOfClass(classId("pipe")).size(), 51u);  // 1 m in 1 cm steps, not cell-aligned
+  const auto stone = g.cellsInRadius(obs.back().position_P, 0.03);
+  ASSERT_EQ(stone.size(), 1u);
+  EXPECT_EQ(stone[0].class_id, classId("stone"));
+  // Seen by both surveys: twice the hit (0.85 * 0.6 each).
+  EXPECT_NEAR(stone[0].log_odds, 2 * 0.85 * 0.6, 1e-6);
+  const auto d = g.descriptorsNear(obs.front().position_P, 1.0);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].trace, 7);
+  EXPECT_EQ(d[0].vector, std::vector<float>({0.25f, -1.0f, 4.0f, 0.0f}));
+  // What this version writes today holds the same cells as the golden files.
+  TileStore now = TileStore::create(dir / "now", testing::delftStore());
+  fillGolden(now);
+  for (const TileInfo& t : g.tiles()) {
+    const auto a = g.cellsOfTile(t.key);
+    const auto b = now.cellsOfTile(t.key);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].index, b[i].index);
+      EXPECT_FLOAT_EQ(a[i].log_odds, b[i].log_odds);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gprmap::tiles

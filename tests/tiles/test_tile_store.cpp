@@ -1,0 +1,277 @@
+// The tile store against known answers: GeographicLib's own projection for where an object must
+// land, exact equality for re-ingest and merge, a SIGKILLed writer, corrupted files.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <GeographicLib/UTMUPS.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../support/temp_folder.h"
+#include "gprmap/core/json_schema.h"
+#include "store_fixtures.h"
+
+namespace gprmap::tiles {
+namespace {
+
+using testing::delftStore;
+using testing::pipeAndStone;
+namespace fs = std::filesystem;
+
+std::vector<Cell> allCells(const TileStore& s) {
+  std::vector<Cell> out;
+  for (const TileInfo& t : s.tiles()) {
+    const auto c = s.cellsOfTile(t.key);
+    out.insert(out.end(), c.begin(), c.end());
+  }
+  return out;
+}
+
+void expectSameCells(const std::vector<Cell>& a, const std::vector<Cell>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].tile, b[i].tile);
+    EXPECT_EQ(a[i].index, b[i].index);
+    EXPECT_EQ(a[i].class_id, b[i].class_id);
+    EXPECT_FLOAT_EQ(a[i].log_odds, b[i].log_odds);
+    EXPECT_FLOAT_EQ(a[i].confidence, b[i].confidence);
+    EXPECT_FLOAT_EQ(a[i].depth_m, b[i].depth_m);
+  }
+}
+
+TEST(TileStore, ObjectLandsInTheTileAndCellGeographicLibPredicts) {
+  const auto dir = gprmap::testing::freshTempFolder("geo");
+  TileStore store = TileStore::create(dir / "store", delftStore());
+  // A valve 0.6 m below the ground at a surveyed WGS84 position.
+  const double lat = 52.01163, lon = 4.35712, h = 44.4;
+  Observation o;
+  o.position_P = store.options().crs.toProjected({lat, lon, h});
+  o.class_id = classId("pipe");
+  store.ingest("survey-a", "test", {o});
+  // Independently: GeographicLib's UTM in zone 31 and the tiling arithmetic by hand.
+  int zone = 0;
+  bool north = false;
+  double e = 0, n = 0;
+  GeographicLib::UTMUPS::Forward(lat, lon, zone, north, e, n);
+  ASSERT_EQ(zone, 31);
+  const TileKey key{static_cast<int>(std::floor(e / 25.6)), static_cast<int>(std::floor(n / 25.6))};
+  const CellIndex cell{static_cast<int>(std::floor((e - key.x * 25.6) / 0.02)),
+                       static_cast<int>(std::floor((n - key.y * 25.6) / 0.02)),
+                       static_cast<int>(std::floor(h / 0.02))};
+  const auto found = store.cellsInRadius(Geodetic{lat, lon, h}, 0.05);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].tile, key);
+  EXPECT_EQ(found[0].index, cell);
+  EXPECT_EQ(found[0].class_id, classId("pipe"));
+  // The manifest: valid against its schema, the CRS, and tile bounds that hold the object.
+  const auto doc =
+      readValidatedJson((dir / "store" / "tileset.json").string(), "tileset.schema.json");
+  EXPECT_EQ(doc.at("crs"), "EPSG:32631");
+  ASSERT_EQ(doc.at("tiles").size(), 1u);
+  const auto& t = doc.at("tiles").at(0);
+  EXPECT_EQ(t.at("key"), nlohmann::json({key.x, key.y}));
+  EXPECT_LE(t.at("bounds_m").at("min").at(0).get<double>(), e);
+  EXPECT_GT(t.at("bounds_m").at("max").at(0).get<double>(), e);
+  EXPECT_LE(t.at("bounds_m").at("min").at(1).get<double>(), n);
+  EXPECT_GT(t.at("bounds_m").at("max").at(1).get<double>(), n);
+  const auto& g = t.at("bounds_wgs84_deg");
+  EXPECT_LT(g.at("west").get<double>(), lon);
+  EXPECT_GT(g.at("east").get<double>(), lon);
+  EXPECT_LT(g.at("south").get<double>(), lat);
+  EXPECT_GT(g.at("north").get<double>(), lat);
+  EXPECT_NEAR(g.at("east").get<double>() - g.at("west").get<double>(), 25.6 / 68560.0, 2e-5);
+}
+
+TEST(TileStore, ReingestReplacesAndMergeEqualsIngestingBoth) {
+  const auto dir = gprmap::testing::freshTempFolder("merge");
+  TileStore a = TileStore::create(dir / "a", delftStore());
+  a.ingest("s1", "test", pipeAndStone(0.0));
+  const auto once = allCells(a);
+  ASSERT_GT(once.size(), 1000u);
+  EXPECT_EQ(a.tiles().size(), 3u);  // the 30 m run crosses two tile borders
+  const IngestReport again = a.ingest("s1", "test", pipeAndStone(0.0));
+  EXPECT_TRUE(again.replaced);
+  expectSameCells(allCells(a), once);
+  EXPECT_EQ(a.surveys().size(), 1u);
+
+  TileStore b = TileStore::create(dir / "b", delftStore());
+  b.ingest("s2", "test", pipeAndStone(0.01));  // one cell east: overlapping cells on the border
+  TileStore both = TileStore::create(dir / "both", delftStore());
+  both.ingest("s1", "test", pipeAndStone(0.0));
+  both.ingest("s2", "test", pipeAndStone(0.01));
+  a.merge(b);
+  expectSameCells(allCells(a), allCells(both));
+  EXPECT_EQ(a.surveys().size(), 2u);
+  // Merging again changes nothing; reopening reads the same cells from disk.
+  a.merge(b);
+  expectSameCells(allCells(TileStore::open(dir / "a")), allCells(both));
+  // Evidence accumulates where surveys agree: cells seen by both are more certain.
+  const auto fused = allCells(both);
+  const auto single = allCells(b);
+  EXPECT_GT(std::max_element(fused.begin(), fused.end(),
+                             [](const Cell& x, const Cell& y) { return x.log_odds < y.log_odds; })
+                ->log_odds,
+            single.front().log_odds);
+  // Removing a survey leaves the other's contribution.
+  ASSERT_TRUE(both.removeSurvey("s1"));
+  expectSameCells(allCells(both), single);
+  EXPECT_FALSE(both.removeSurvey("s1"));
+}
+
+TEST(TileStore, QueriesByBoxRadiusAndClass) {
+  const auto dir = gprmap::testing::freshTempFolder("query");
+  TileStore s = TileStore::create(dir / "s", delftStore());
+  const auto obs = pipeAndStone();
+  s.ingest("s1", "test", obs);
+  const Eigen::Vector3d stone = obs.back().position_P;
+  const auto near = s.cellsInRadius(stone, 0.05);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_EQ(near[0].class_id, classId("stone"));
+  EXPECT_FLOAT_EQ(near[0].depth_m, 0.7f);
+  EXPECT_EQ(s.cellsOfClass(classId("stone")).size(), 1u);
+  // 30 m in 1 cm steps fills 1500 or 1501 cells of 2 cm, as the start falls in its cell.
+  EXPECT_NEAR(static_cast<double>(s.cellsOfClass(classId("pipe")).size()), 1500.0, 1.0);
+  const Eigen::Vector3d p0 = obs.front().position_P;
+  const auto box =
+      s.cellsInBox(p0 - Eigen::Vector3d(0.5, 0.001, 0.5), p0 + Eigen::Vector3d(0.5, 0.999, 0.5));
+  EXPECT_EQ(box.size(), 50u);
+  EXPECT_TRUE(s.cellsInRadius(p0 + Eigen::Vector3d(100, 0, 0), 1.0).empty());
+  EXPECT_EQ(s.tilesNear(p0, 1.0).size(), 1u);
+}
+
+TEST(TileStore, DescriptorsNearAPosition) {
+  const auto dir = gprmap::testing::freshTempFolder("desc");
+  TileStore s = TileStore::create(dir / "s", delftStore());
+  const auto obs = pipeAndStone();
+  s.ingest("s1", "test", obs);
+  std::vector<DescriptorRecord> records;
+  for (int i = 0; i < 40; ++i) {
+    DescriptorRecord r;
+    r.position_P = obs.front().position_P + Eigen::Vector3d(0, 1.0 * i, 0);
+    r.line = 2;
+    r.trace = i;
+    r.vector = {float(i), 1.0f, -2.5f};
+    records.push_back(r);
+  }
+  s.putDescriptors("s1", records);
+  const auto near = TileStore::open(dir / "s").descriptorsNear(obs.front().position_P, 0.5);
+  ASSERT_FALSE(near.empty());
+  bool found_first = false;
+  for (const auto& r : near) {
+    EXPECT_EQ(r.survey, "s1");
+    if (r.trace == 0) {
+      found_first = true;
+      EXPECT_NEAR((r.position_P - obs.front().position_P).norm(), 0.0, 1e-3);  // float32 offsets
+      EXPECT_EQ(r.vector, std::vector<float>({0.0f, 1.0f, -2.5f}));
+    }
+  }
+  EXPECT_TRUE(found_first);
+  EXPECT_THROW(s.putDescriptors("unknown", records), ConfigError);
+  s.removeSurvey("s1");
+  EXPECT_TRUE(s.descriptorsNear(obs.front().position_P, 0.5).empty());
+}
+
+TEST(TileStore, KilledWriterLeavesThePreviousStore) {
+  const auto dir = gprmap::testing::freshTempFolder("kill");
+  {
+    TileStore s = TileStore::create(dir / "s", delftStore());
+    s.ingest("s1", "test", pipeAndStone(0.0));
+  }
+  const auto before = allCells(TileStore::open(dir / "s"));
+  const auto revision = TileStore::open(dir / "s").revision();
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // The writer dies by SIGKILL after its first new tile file, before the manifest.
+    TileStore s = TileStore::open(dir / "s");
+    Progress progress("tiles", 2, [](std::size_t done, std::size_t) {
+      if (done == 1) ::raise(SIGKILL);
+    });
+    s.ingest("s1", "test", pipeAndStone(0.5), &progress);
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGKILL);
+  // A leftover tile file is there, but the store reads as before.
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir / "s" / "tiles")) files += e.is_regular_file();
+  EXPECT_EQ(files, 4u);  // three tiles and one new file
+  TileStore s = TileStore::open(dir / "s");
+  EXPECT_EQ(s.revision(), revision);
+  expectSameCells(allCells(s), before);
+  // The next writer clears the leftovers (the lock died with the killed process).
+  s.ingest("s2", "test", {});
+  files = 0;
+  for (const auto& e : fs::directory_iterator(dir / "s" / "tiles")) files += e.is_regular_file();
+  EXPECT_EQ(files, 3u);
+}
+
+TEST(TileStore, SecondWriterIsRefused) {
+  const auto dir = gprmap::testing::freshTempFolder("lock");
+  TileStore s = TileStore::create(dir / "s", delftStore());
+  const int fd = ::open((dir / "s" / ".lock").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // another writer
+  EXPECT_THROW(s.ingest("s1", "test", pipeAndStone()), StoreLockedError);
+  ::close(fd);
+  EXPECT_NO_THROW(s.ingest("s1", "test", pipeAndStone()));
+}
+
+TEST(TileStore, CorruptedFilesAreClearErrors) {
+  const auto dir = gprmap::testing::freshTempFolder("corrupt");
+  {
+    TileStore s = TileStore::create(dir / "s", delftStore());
+    s.ingest("s1", "test", pipeAndStone());
+  }
+  TileStore s = TileStore::open(dir / "s");
+  const fs::path tile = s.tilePath(s.tiles().front().key);
+  {
+    std::fstream f(tile, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x5a');
+  }
+  try {
+    TileStore::open(dir / "s").cellsOfTile(s.tiles().front().key);
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find(tile.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("corrupted"), std::string::npos) << e.what();
+  }
+  // An ingest touching the corrupted tile fails and leaves the manifest as it was.
+  std::ifstream m0(dir / "s" / "tileset.json");
+  const std::string manifest((std::istreambuf_iterator<char>(m0)), {});
+  EXPECT_THROW(TileStore::open(dir / "s").ingest("s1", "test", pipeAndStone()), FormatError);
+  std::ifstream m1(dir / "s" / "tileset.json");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(m1)), {}), manifest);
+  // A malformed or invalid manifest.
+  std::ofstream(dir / "s" / "tileset.json") << "{\"format\": \"gprmap tile store\",";
+  EXPECT_THROW(TileStore::open(dir / "s"), FormatError);
+  std::ofstream(dir / "s" / "tileset.json") << "{\"format\": \"something else\"}";
+  EXPECT_THROW(TileStore::open(dir / "s"), FormatError);
+  EXPECT_THROW(TileStore::open(dir / "nowhere"), IoError);
+}
+
+TEST(TileStore, OptionsAreChecked) {
+  const auto dir = gprmap::testing::freshTempFolder("options");
+  StoreOptions o = delftStore();
+  o.tiling.voxel_size_m = 0.03;  // 25.6 m is not a whole number of 3 cm cells
+  EXPECT_THROW(TileStore::create(dir / "s", o), ConfigError);
+  TileStore::create(dir / "s", delftStore());
+  EXPECT_THROW(TileStore::create(dir / "s", delftStore()), ConfigError);
+  StoreOptions other = delftStore();
+  other.crs = ProjectedCrs(32, true);
+  EXPECT_THROW(TileStore::openOrCreate(dir / "s", other), ConfigError);
+  TileStore b = TileStore::create(dir / "b", other);
+  EXPECT_THROW(TileStore::open(dir / "s").merge(b), ConfigError);
+}
+
+}  // namespace
+}  // namespace gprmap::tiles
