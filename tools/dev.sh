@@ -29,9 +29,10 @@ demo() {
   # Time zero, background removal and Kirchhoff migration at the dry sand's velocity (eps_r 4).
   "$BUILD/gprmap" plot "$out/bscan.out" --chain "$ROOT/examples/chains/demo_migration.json" \
     --velocity 0.15 --title "street crossing, migrated" -o "$out/bscan_migrated.png"
-  # A survey of the 3D street-crossing scene (fast mode) with its ground truth drawn on the line.
+  # A survey of the 3D street-crossing scene (four lines across the pipes, fast mode), the first
+  # line drawn with its ground truth.
   "$BUILD/gprmap" simulate "$ROOT/examples/scenes/street_crossing.json" \
-    --plan "$ROOT/examples/surveys/street_crossing_line.json" --mode fast -o "$out/survey"
+    --plan "$ROOT/examples/surveys/street_crossing_grid.json" --mode fast -o "$out/survey"
   "$BUILD/gprmap" plot "$out/survey/line_000.out" --truth "$out/survey/line_000_truth.json" \
     --title "street crossing survey, ground truth" -o "$out/survey_line_000.png"
   # Hyperbolas of the B-scan, fitted for position, depth and velocity (antennas 5 mm above the
@@ -39,14 +40,25 @@ demo() {
   # (models/parnet.md).
   "$BUILD/gprmap" detect "$out/bscan.out" --method classical --antenna-height-m 0.005 \
     --overlay "$out/bscan_detect.png" | tee "$out/bscan_detect.txt"
+  # The main job: every line detected, georeferenced (EPSG:32631 from the plan's anchor in Delft)
+  # and fused into the local tile store; then the store as Draco tiles and OctoMap trees.
+  "$BUILD/gprmap" run "$out/survey" --store "$out/store" --survey-id street_crossing \
+    --out "$out/run" | tee "$out/run.txt"
+  "$BUILD/gprmap" export "$out/store" --format draco -o "$out/export/draco"
+  "$BUILD/gprmap" export "$out/store" --format octomap -o "$out/export/octomap"
+  "$BUILD/gprmap" query "$out/store"
   echo
   echo "Demo finished. Outputs:"
   echo "  $out/bscan.out           B-scan in gprMax's merged HDF5 layout (/rxs/rx1/Ez: iterations x traces)"
   echo "  $out/bscan.png           picture of the B-scan"
   echo "  $out/bscan_migrated.png  the same after time zero, background removal and migration"
-  echo "  $out/survey/             a simulated survey of examples/scenes/street_crossing.json (manifest.json)"
-  echo "  $out/survey_line_000.png its line with the ground-truth hyperbolas drawn on it"
+  echo "  $out/survey/             a simulated four-line survey of examples/scenes/street_crossing.json"
+  echo "  $out/survey_line_000.png its first line with the ground-truth hyperbolas drawn on it"
   echo "  $out/bscan_detect.png    the hyperbolas found in the B-scan, with depths (bscan_detect.txt)"
+  echo "  $out/store/              the tile store (tileset.json + OpenVDB tiles; tiles/README.md)"
+  echo "  $out/run/                the run's report.json and sparse.ply (the georeferenced apexes)"
+  echo "  $out/export/draco/       Draco point tiles + draco_index.json"
+  echo "  $out/export/octomap/     OctoMap .bt trees + octomap_index.json"
 }
 
 run_tests() {
@@ -58,6 +70,7 @@ bench() {
   "$BUILD/tests/benchmarks/bench_io_proc" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_survey" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_detect" --benchmark_counters_tabular=true "$@"
+  "$BUILD/tests/benchmarks/bench_tiles" --benchmark_counters_tabular=true "$@"
 }
 
 verb="${1:-}"

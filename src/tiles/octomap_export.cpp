@@ -1,15 +1,46 @@
 #include "gprmap/tiles/octomap_export.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <octomap/OcTree.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/version.h"
 
 namespace gprmap::tiles {
+namespace {
+
+/// Points file descriptor 2 at /dev/null while alive: Debian's OctoMap is built with its debug
+/// messages on (fprintf to stderr), and a library must not print. Process-wide, hence only around
+/// the short OctoMap writes.
+class QuietStderr {
+ public:
+  QuietStderr() : saved_(::dup(2)) {
+    std::fflush(stderr);
+    const int null_fd = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null_fd >= 0) ::dup2(null_fd, 2);
+    if (null_fd >= 0) ::close(null_fd);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_;
+};
+
+}  // namespace
 
 OctomapExportReport exportOctomap(const TileStore& store, const std::filesystem::path& folder,
                                   OctomapFormat format) {
@@ -38,8 +69,12 @@ OctomapExportReport exportOctomap(const TileStore& store, const std::filesystem:
     tree.updateInnerOccupancy();
     const std::string name = fmt::format("{}.{}", info.key.name(), ext);
     AtomicFile out(folder / name);
-    const bool ok = format == OctomapFormat::kBinary ? tree.writeBinary(out.tempPath().string())
-                                                     : tree.write(out.tempPath().string());
+    bool ok = false;
+    {
+      const QuietStderr quiet;  // OctoMap's debug build prints " done." while writing
+      ok = format == OctomapFormat::kBinary ? tree.writeBinary(out.tempPath().string())
+                                            : tree.write(out.tempPath().string());
+    }
     if (!ok)
       throw IoError(fmt::format("{}: OctoMap could not write the tree", (folder / name).string()));
     out.commit();

@@ -77,6 +77,7 @@ struct TileStore::Impl {
   std::map<std::string, SurveyInfo> surveys;
   mutable std::map<TileKey, detail::TileContent> content_cache;
   mutable std::map<TileKey, std::vector<DescriptorRecord>> descriptor_cache;
+  mutable std::map<TileKey, std::vector<Cell>> fused_cache;  ///< sorted by cell index
 
   fs::path manifestPath() const { return folder / kManifest; }
 
@@ -211,6 +212,26 @@ struct TileStore::Impl {
     return content_cache.emplace(key, std::move(c)).first->second;
   }
 
+  /// The fused, occupied cells of a tile, sorted by (i, j, k); empty for a tile not in the store.
+  const std::vector<Cell>& fused(const TileKey& key) const {
+    auto cached = fused_cache.find(key);
+    if (cached != fused_cache.end()) return cached->second;
+    std::vector<Cell> cells;
+    if (tiles.count(key)) cells = detail::fusedCells(content(key), options.tiling, options.fusion);
+    return fused_cache.emplace(key, std::move(cells)).first->second;
+  }
+
+  /// The cells of a tile whose index i lies in [i_min, i_max] (a slab of the sorted list), passed
+  /// to `visit`.
+  template <typename Visit>
+  void forCellsInSlab(const TileKey& key, std::int32_t i_min, std::int32_t i_max,
+                      Visit visit) const {
+    const std::vector<Cell>& cells = fused(key);
+    auto it = std::lower_bound(cells.begin(), cells.end(), i_min,
+                               [](const Cell& c, std::int32_t i) { return c.index.i < i; });
+    for (; it != cells.end() && it->index.i <= i_max; ++it) visit(*it);
+  }
+
   const std::vector<DescriptorRecord>& descriptors(const TileKey& key) const {
     auto cached = descriptor_cache.find(key);
     if (cached != descriptor_cache.end()) return cached->second;
@@ -340,7 +361,10 @@ struct TileStore::Impl {
       }
       throw;
     }
-    for (auto& [k, c] : change.contents) content_cache[k] = std::move(c);
+    for (auto& [k, c] : change.contents) {
+      fused_cache.erase(k);
+      content_cache[k] = std::move(c);
+    }
     for (auto& [k, d] : change.descriptors) descriptor_cache[k] = std::move(d);
     for (const fs::path& p : superseded) {
       std::error_code ec;
@@ -373,6 +397,7 @@ struct TileStore::Impl {
     readManifest();
     content_cache.clear();
     descriptor_cache.clear();
+    fused_cache.clear();
     removeLeftovers();
     return lock;
   }
@@ -569,10 +594,7 @@ void TileStore::putDescriptors(const std::string& survey_id,
   impl_->commit(change, nullptr);
 }
 
-std::vector<Cell> TileStore::cellsOfTile(const TileKey& key) const {
-  if (!impl_->tiles.count(key)) return {};
-  return detail::fusedCells(impl_->content(key), impl_->options.tiling, impl_->options.fusion);
-}
+std::vector<Cell> TileStore::cellsOfTile(const TileKey& key) const { return impl_->fused(key); }
 
 std::vector<TileKey> TileStore::tilesInBox(const Eigen::Vector2d& min_P,
                                            const Eigen::Vector2d& max_P) const {
@@ -605,23 +627,29 @@ std::vector<TileKey> TileStore::tilesNear(const Eigen::Vector3d& centre_P, doubl
 std::vector<Cell> TileStore::cellsInBox(const Eigen::Vector3d& min_P,
                                         const Eigen::Vector3d& max_P) const {
   std::vector<Cell> out;
+  const TilingScheme& tiling = impl_->options.tiling;
   for (const TileKey& key : tilesInBox(min_P.head<2>(), max_P.head<2>())) {
-    for (const Cell& c : cellsOfTile(key)) {
+    const std::int32_t i0 = tiling.cellOf(key, min_P).i, i1 = tiling.cellOf(key, max_P).i;
+    impl_->forCellsInSlab(key, i0, i1, [&](const Cell& c) {
       if ((c.centre_P.array() >= min_P.array()).all() &&
           (c.centre_P.array() <= max_P.array()).all()) {
         out.push_back(c);
       }
-    }
+    });
   }
   return out;
 }
 
 std::vector<Cell> TileStore::cellsInRadius(const Eigen::Vector3d& centre_P, double radius_m) const {
   std::vector<Cell> out;
+  const TilingScheme& tiling = impl_->options.tiling;
+  const Eigen::Vector3d reach = Eigen::Vector3d::Constant(radius_m);
   for (const TileKey& key : tilesNear(centre_P, radius_m)) {
-    for (const Cell& c : cellsOfTile(key)) {
+    const std::int32_t i0 = tiling.cellOf(key, centre_P - reach).i;
+    const std::int32_t i1 = tiling.cellOf(key, centre_P + reach).i;
+    impl_->forCellsInSlab(key, i0, i1, [&](const Cell& c) {
       if ((c.centre_P - centre_P).norm() <= radius_m) out.push_back(c);
-    }
+    });
   }
   return out;
 }
@@ -633,7 +661,7 @@ std::vector<Cell> TileStore::cellsInRadius(const Geodetic& centre, double radius
 std::vector<Cell> TileStore::cellsOfClass(int class_id) const {
   std::vector<Cell> out;
   for (const auto& [key, t] : impl_->tiles) {
-    for (const Cell& c : cellsOfTile(key))
+    for (const Cell& c : impl_->fused(key))
       if (c.class_id == class_id) out.push_back(c);
   }
   return out;

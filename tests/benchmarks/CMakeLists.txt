@@ -10,3 +10,6 @@ add_executable(bench_detect bench_detect.cpp)
 target_link_libraries(bench_detect PRIVATE gprmap::detect gprmap::sim gprmap::io benchmark::benchmark gprmap_warnings gprmap_arch)
 target_compile_definitions(bench_detect PRIVATE GPRMAP_REFERENCE_DIR="${GPRMAP_REFERENCE_DIR}"
                            GPRMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_tiles bench_tiles.cpp)
+target_link_libraries(bench_tiles PRIVATE gprmap::export gprmap::tiles octomap octomath ZLIB::ZLIB
+                      benchmark::benchmark gprmap_warnings gprmap_arch)

@@ -53,7 +53,7 @@ check "merged: the same cells, more evidence" "$JSON_PY -c 'import json,sys; c=j
 
 # --- export ---
 "$GPRMAP" export "$WORK/store" --format draco -o "$WORK/drc" >"$WORK/export.txt"
-check "export draco: files and index" '[ -f "$WORK/drc/draco_index.json" ] && ls "$WORK/drc/"*.drc >/dev/null && grep -q "smaller than raw" "$WORK/export.txt"'
+check "export draco: files and index" '[ -f "$WORK/drc/draco_index.json" ] && ls "$WORK/drc/"*.drc >/dev/null && grep -q "raw float32 / Draco" "$WORK/export.txt"'
 check "draco_decoder (Debian's draco) decodes the tiles" 'for f in "$WORK/drc/"*.drc; do draco_decoder -i "$f" -o "$WORK/x.ply" >/dev/null || exit 1; done'
 "$GPRMAP" export "$WORK/store" --format draco --stream >"$WORK/stream.bin" 2>"$WORK/stream.err"
 check "export --stream: framed tiles on stdout" '[ "$(head -c 8 "$WORK/stream.bin")" = "GPRMDRC1" ] && grep -q "streamed" "$WORK/stream.err"'

@@ -84,7 +84,7 @@ void runExport(const ExportArgs& e) {
     if (e.out.empty()) throw ConfigError("export: give -o DIR or --stream");
     const auto r = exporting::exportDraco(store, e.out, e.draco);
     fmt::print(
-        "wrote {} Draco tile(s) to {}: {} point(s), {} bytes ({:.1f}x smaller than raw float32)\n",
+        "wrote {} Draco tile(s) to {}: {} point(s), {} bytes (raw float32 / Draco = {:.1f})\n",
         r.tiles, e.out, r.points, r.bytes,
         r.bytes ? static_cast<double>(r.raw_bytes) / static_cast<double>(r.bytes) : 0.0);
     return;

@@ -26,7 +26,9 @@ namespace gprmap::exporting {
 struct DracoOptions {
   int position_quantization_bits = 16;   ///< 16 bits over a 25.6 m tile: 0.4 mm steps
   int attribute_quantization_bits = 12;  ///< for confidence and depth (float attributes)
-  int speed = 5;                         ///< Draco's encoding speed 0 (smallest) .. 10 (fastest)
+  /// Draco's encoding speed, 0 (smallest) .. 10 (fastest). Up to 4 the k-d tree coder compresses
+  /// gprmap's tiles 12x against raw float32, from 5 on only 3x (BENCHMARKS.md), hence 4.
+  int speed = 4;
   void validate() const;                 ///< throws ConfigError
 };
 
