@@ -65,6 +65,17 @@ std::vector<detect::Detection> truthDetections(const fs::path& truth_path,
   return out;
 }
 
+/// A line whose file states neither positions nor a trace spacing (a MALA line with only its GNSS
+/// log) gets its trace positions from the poses, in metres from the first trace, so that the
+/// detector knows the distances along the line.
+void giveTracePositionsFromPoses(Radargram& line, const std::vector<survey::Pose>& poses) {
+  line.positions().resize(line.traces());
+  for (std::size_t t = 0; t < line.traces(); ++t) {
+    const Eigen::Vector3d local = poses[t].position_P - poses.front().position_P;
+    line.positions()[t].tx_m = line.positions()[t].rx_m = local;
+  }
+}
+
 /// The CRS for a new store: the UTM zone where the survey starts.
 ProjectedCrs crsForSurvey(const SurveyInput& in) {
   const SurveyLineInput& first = in.lines.front();
@@ -165,12 +176,13 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     const std::string what = line.bscan.string();
     io::GprFile file = io::readGprFile(line.bscan);
     if (file.channels.empty()) throw FormatError(fmt::format("{}: no channels", what));
-    const Radargram& rg = file.channels[0];
+    Radargram& rg = file.channels[0];
     const survey::Trajectory trajectory = line.trajectory.empty()
                                               ? survey::trajectoryFromGnss(rg, crs, what)
                                               : survey::readTrajectory(line.trajectory, crs);
     const std::vector<survey::Pose> poses =
         survey::posesPerTrace(trajectory, rg.traces(), options.poses, what);
+    if (!rg.alongLineDistances_m()) giveTracePositionsFromPoses(rg, poses);
     report.times.read_s += clock.lap_s();
 
     std::vector<detect::Detection> detections;

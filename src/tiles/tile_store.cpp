@@ -640,6 +640,36 @@ std::vector<Cell> TileStore::cellsInBox(const Eigen::Vector3d& min_P,
   return out;
 }
 
+std::vector<Cell> TileStore::cellsInBox(const Geodetic& a, const Geodetic& b) const {
+  const ProjectedCrs& crs = impl_->options.crs;
+  const double lat0 = std::min(a.latitude_deg, b.latitude_deg), lat1 = std::max(a.latitude_deg, b.latitude_deg);
+  const double lon0 = std::min(a.longitude_deg, b.longitude_deg), lon1 = std::max(a.longitude_deg, b.longitude_deg);
+  const double h0 = std::min(a.height_m, b.height_m), h1 = std::max(a.height_m, b.height_m);
+  // The projected box around the four corners holds the geodetic box (its edges bulge by
+  // millimetres over a city block, so a margin of a metre is plenty); then the exact test.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (double lat : {lat0, lat1}) {
+    for (double lon : {lon0, lon1}) {
+      const Eigen::Vector3d p = crs.toProjected({lat, lon, 0.0});
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  lo -= Eigen::Vector3d(1.0, 1.0, 0.0);
+  hi += Eigen::Vector3d(1.0, 1.0, 0.0);
+  lo.z() = h0;
+  hi.z() = h1;
+  std::vector<Cell> out;
+  for (const Cell& c : cellsInBox(lo, hi)) {
+    const Geodetic g = crs.toGeodetic(c.centre_P);
+    if (g.latitude_deg >= lat0 && g.latitude_deg <= lat1 && g.longitude_deg >= lon0 &&
+        g.longitude_deg <= lon1) {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
 std::vector<Cell> TileStore::cellsInRadius(const Eigen::Vector3d& centre_P, double radius_m) const {
   std::vector<Cell> out;
   const TilingScheme& tiling = impl_->options.tiling;

@@ -3,10 +3,11 @@
 # street-crossing example, query, merge, export (Draco files and stream, OctoMap), with the
 # validators of the formats (vdb_print, OctoMap's convert_octree); bad input gives one error line,
 # a non-zero exit code and an unchanged store.
-# usage: test_cli_map.sh PATH/TO/gprmap SOURCE_DIR
+# usage: test_cli_map.sh PATH/TO/gprmap SOURCE_DIR REFERENCE_DIR
 set -u
 GPRMAP="$1"
 SRC="$2"
+REF="$3"
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
 JSON_PY=/usr/bin/python3
 
@@ -59,6 +60,11 @@ check "draco_decoder (Debian's draco) decodes the tiles" 'for f in "$WORK/drc/"*
 check "export --stream: framed tiles on stdout" '[ "$(head -c 8 "$WORK/stream.bin")" = "GPRMDRC1" ] && grep -q "streamed" "$WORK/stream.err"'
 "$GPRMAP" export "$WORK/store" --format octomap -o "$WORK/octo" >/dev/null
 check "export octomap: convert_octree reads the .bt files" 'for f in "$WORK/octo/"*.bt; do convert_octree "$f" "$WORK/x.ot" >/dev/null 2>&1 || exit 1; done'
+
+# --- a real line: MALA RD3 from the EGRIP ice core site with its GNSS log (.cor), no trajectory file ---
+mkdir -p "$WORK/mala" && cp "$REF/realdata/ImpDAR_MALA/"ten_col.* "$WORK/mala/"
+"$GPRMAP" run "$WORK/mala" --store "$WORK/mala_store" --json >"$WORK/mala.json" 2>"$WORK/stderr"
+check "run on a real MALA line georeferences it by its GNSS (Greenland: UTM 25N)" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"crs\"] == \"EPSG:32625\" and r[\"lines\"] == 1 and r[\"traces\"] == 10' '$WORK/mala.json'"
 
 # --- bad input: one error line, the store unchanged ---
 cp "$WORK/store/tileset.json" "$WORK/manifest.before"

@@ -144,6 +144,30 @@ TEST(RunSurvey, ClassicalDetectorMapsTheSteelMain) {
             << "\n";
 }
 
+/// The soil's velocity as a site calibration would give it: the median over the simulated lines'
+/// ground-truth hyperbolas (each the travel-time average along its rays).
+double calibratedVelocity(const Fixture& f) {
+  std::vector<double> v;
+  for (int l = 0; l < 4; ++l) {
+    nlohmann::json truth;
+    std::ifstream(f.survey / ("line_00" + std::to_string(l) + "_truth.json")) >> truth;
+    for (const auto& h : truth.at("hyperbolas")) v.push_back(h.at("velocity_m_per_ns"));
+  }
+  return median(v);
+}
+
+TEST(RunSurvey, ClassicalDetectorWithACalibratedVelocityMeetsFiveCentimetres) {
+  const Fixture& f = streetCrossingSurvey();
+  const auto dir = gprmap::testing::freshTempFolder("run_calibrated");
+  RunOptions o;
+  o.detector.fit.velocity_m_per_ns = calibratedVelocity(f);
+  runSurvey(f.survey, dir / "store", o);
+  const MapCheck m = checkMap(tiles::TileStore::open(dir / "store"), f, 0.05);
+  ASSERT_GE(m.pipe_errors_m.size(), 3u);
+  EXPECT_LE(median(m.pipe_errors_m), 0.05);  // the requirement
+  EXPECT_TRUE(m.object_present.at("water_main"));
+}
+
 TEST(RunSurvey, BadInputLeavesTheStoreUnchanged) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_bad");

@@ -142,6 +142,10 @@ TEST(TileStore, QueriesByBoxRadiusAndClass) {
       s.cellsInBox(p0 - Eigen::Vector3d(0.5, 0.001, 0.5), p0 + Eigen::Vector3d(0.5, 0.999, 0.5));
   EXPECT_EQ(box.size(), 50u);
   EXPECT_TRUE(s.cellsInRadius(p0 + Eigen::Vector3d(100, 0, 0), 1.0).empty());
+  // The same first metre of pipe as a WGS84 box (its corners from the CRS).
+  const Geodetic g0 = s.options().crs.toGeodetic(p0 - Eigen::Vector3d(0.5, 0.001, 0.5));
+  const Geodetic g1 = s.options().crs.toGeodetic(p0 + Eigen::Vector3d(0.5, 0.999, 0.5));
+  EXPECT_NEAR(static_cast<double>(s.cellsInBox(g0, g1).size()), 50.0, 1.0);
   EXPECT_EQ(s.tilesNear(p0, 1.0).size(), 1u);
 }
 

@@ -2,7 +2,8 @@
 //   gprmap merge A B [-o C]            bring B's surveys into A (or into a new store C)
 //   gprmap export STORE --format draco|octomap -o DIR [--stream] [--quantization-bits N]
 //                 [--speed S] [--octomap-format bt|ot]
-//   gprmap query STORE [--box E0,N0,Z0,E1,N1,Z1] [--at E,N,Z | --at-wgs84 LAT,LON,H --radius R]
+//   gprmap query STORE [--box E0,N0,Z0,E1,N1,Z1 | --box-wgs84 LAT0,LON0,H0,LAT1,LON1,H1]
+//                 [--at E,N,Z | --at-wgs84 LAT,LON,H --radius R]
 //                 [--class NAME] [--json]     (no filter: a summary of the store)
 
 #include <fmt/format.h>
@@ -100,7 +101,7 @@ void runExport(const ExportArgs& e) {
 
 // ---- query ----
 struct QueryArgs {
-  std::string store, box, at, at_wgs84, cls;
+  std::string store, box, box_wgs84, at, at_wgs84, cls;
   std::optional<double> radius_m;
   bool json = false;
 };
@@ -132,7 +133,7 @@ void printSummary(const tiles::TileStore& store, bool as_json) {
 
 void runQuery(const QueryArgs& q) {
   const tiles::TileStore store = tiles::TileStore::open(q.store);
-  const bool spatial = !q.box.empty() || !q.at.empty() || !q.at_wgs84.empty();
+  const bool spatial = !q.box.empty() || !q.box_wgs84.empty() || !q.at.empty() || !q.at_wgs84.empty();
   if (!spatial && q.cls.empty()) {
     printSummary(store, q.json);
     return;
@@ -140,7 +141,10 @@ void runQuery(const QueryArgs& q) {
   std::vector<tiles::Cell> cells;
   if (!q.box.empty()) {
     const auto v = parseNumbers(q.box, 6, "--box");
-    cells = store.cellsInBox({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
+    cells = store.cellsInBox(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]));
+  } else if (!q.box_wgs84.empty()) {
+    const auto v = parseNumbers(q.box_wgs84, 6, "--box-wgs84");
+    cells = store.cellsInBox(Geodetic{v[0], v[1], v[2]}, Geodetic{v[3], v[4], v[5]});
   } else if (!q.at.empty() || !q.at_wgs84.empty()) {
     if (!q.radius_m) throw ConfigError("query: --at and --at-wgs84 need --radius");
     if (!q.at.empty()) {
@@ -220,6 +224,7 @@ void registerStoreCommands(CLI::App& app) {
       app.add_subcommand("query", "Cells of a tile store in a box, near a position or of a class");
   query->add_option("store", q->store, "tile store folder")->required();
   query->add_option("--box", q->box, "E0,N0,Z0,E1,N1,Z1 in the store's CRS [m]");
+  query->add_option("--box-wgs84", q->box_wgs84, "LAT0,LON0,H0,LAT1,LON1,H1 (degrees, ellipsoidal m)");
   query->add_option("--at", q->at, "E,N,Z in the store's CRS [m] (with --radius)");
   query->add_option("--at-wgs84", q->at_wgs84, "LAT,LON,H (degrees, ellipsoidal m; with --radius)");
   query->add_option("--radius", q->radius_m, "search radius [m]")->check(CLI::PositiveNumber);

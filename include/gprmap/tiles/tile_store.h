@@ -120,6 +120,9 @@ class TileStore {
 
   /// Occupied cells inside the box [min_P, max_P] (store CRS).
   std::vector<Cell> cellsInBox(const Eigen::Vector3d& min_P, const Eigen::Vector3d& max_P) const;
+  /// Occupied cells inside a WGS84 box: latitudes and longitudes between the corners' (degrees),
+  /// ellipsoidal heights between theirs.
+  std::vector<Cell> cellsInBox(const Geodetic& corner_a, const Geodetic& corner_b) const;
   /// Occupied cells within `radius_m` (3D) of a position.
   std::vector<Cell> cellsInRadius(const Eigen::Vector3d& centre_P, double radius_m) const;
   std::vector<Cell> cellsInRadius(const Geodetic& centre, double radius_m) const;
