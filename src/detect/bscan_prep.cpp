@@ -73,7 +73,9 @@ std::vector<float> rowGains(const Radargram& rg, std::size_t window) {
   return gain;
 }
 
-double pickTimeZero_s(const Radargram& raw, double offset_m) {
+}  // namespace
+
+double directWaveTimeZero_s(const Radargram& raw, double offset_m) {
   Radargram mean(raw.samples(), 1, raw.dt_s());
   for (std::size_t t = 0; t < raw.traces(); ++t)
     for (std::size_t s = 0; s < raw.samples(); ++s)
@@ -98,8 +100,6 @@ double medianSpacing(const std::vector<double>& x) {
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   return d[d.size() / 2];
 }
-
-}  // namespace
 
 void BscanPrepOptions::validate() const {
   if (trace_spacing_m) options::requirePositive("detect", "trace_spacing_m", *trace_spacing_m);
@@ -166,7 +166,7 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   out.trace_spacing_m = medianSpacing(out.x_m);
   out.antenna_height_m = options.antenna_height_m;
   out.time_zero_s = options.time_zero_ns ? units::nsToS(*options.time_zero_ns)
-                                         : pickTimeZero_s(raw, out.offset_m);
+                                         : directWaveTimeZero_s(raw, out.offset_m);
 
   out.conditioned = raw;
   proc::removeDc(out.conditioned);

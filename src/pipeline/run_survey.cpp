@@ -11,7 +11,9 @@
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/core/units.h"
 #include "gprmap/io/gpr_file.h"
+#include "gprmap/localize/ascan_descriptor.h"
 #include "gprmap/pipeline/survey_folder.h"
 #include "gprmap/survey/sparse_cloud.h"
 #include "gprmap/survey/trajectory.h"
@@ -115,6 +117,7 @@ json RunReport::toJson() const {
           {"lines", lines},
           {"traces", traces},
           {"detections", detections},
+          {"descriptors", descriptors},
           {"objects_per_class", objects_per_class},
           {"store_cells_per_class", cells_per_class},
           {"tiles_written", ingest.tiles_written},
@@ -171,6 +174,8 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   const std::map<std::string, double> radii =
       options.method == "truth" ? objectRadii(in.scene) : std::map<std::string, double>{};
   std::vector<survey::SparsePoint> points;
+  std::vector<tiles::DescriptorRecord> descriptor_records;
+  std::string descriptor_kind;
   for (const SurveyLineInput& line : in.lines) {
     if (progress) progress->checkCancelled();
     const std::string what = line.bscan.string();
@@ -186,6 +191,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     report.times.read_s += clock.lap_s();
 
     std::vector<detect::Detection> detections;
+    double time_zero_s = units::nsToS(options.time_zero_ns.value_or(in.time_zero_ns.value_or(0.0)));
     if (options.method == "truth") {
       detections = truthDetections(line.ground_truth, radii);
     } else {
@@ -195,11 +201,31 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       prep.offset_m = options.offset_m ? options.offset_m : in.offset_m;
       prep.frequency_hz = in.frequency_hz;
       prep.antenna_height_m = antenna_height_m;
-      detections = detector->detect(rg, prep, what).detections;
+      const detect::DetectionResult result = detector->detect(rg, prep, what);
+      detections = result.detections;
+      time_zero_s = result.bscan.time_zero_s;
     }
     report.detections += detections.size();
     report.times.detect_s += clock.lap_s();
 
+    if (options.descriptors) {
+      const auto described = localize::correlationDescriptors(rg, time_zero_s, {}, what);
+      if (!descriptor_kind.empty() && described.kind != descriptor_kind) {
+        throw FormatError(
+            fmt::format("{}: its A-scan descriptors ({}) differ from the survey's first line ({})",
+                        what, described.kind, descriptor_kind));
+      }
+      descriptor_kind = described.kind;
+      const auto& vectors = described.vectors;
+      for (std::size_t t = 0; t < vectors.size(); ++t) {
+        tiles::DescriptorRecord r;
+        r.position_P = poses[t].position_P;
+        r.line = line.id;
+        r.trace = static_cast<std::int32_t>(t);
+        r.vector = vectors[t];
+        descriptor_records.push_back(std::move(r));
+      }
+    }
     const auto line_points =
         survey::pointsFromDetections(detections, poses, line.id, antenna_height_m);
     points.insert(points.end(), line_points.begin(), line_points.end());
@@ -243,6 +269,10 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       existing ? std::move(*existing) : tiles::TileStore::openOrCreate(store_folder, store_options);
   report.ingest = store.ingest(
       report.survey_id, fs::absolute(survey_folder).lexically_normal().string(), observations);
+  if (options.descriptors) {
+    store.putDescriptors(report.survey_id, descriptor_records, descriptor_kind);
+    report.descriptors = descriptor_records.size();
+  }
   for (const tiles::TileInfo& t : store.tiles()) {
     for (const tiles::Cell& c : store.cellsOfTile(t.key))
       ++report.cells_per_class[className(c.class_id)];

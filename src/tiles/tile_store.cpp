@@ -132,7 +132,8 @@ struct TileStore::Impl {
       }
     }
     for (const json& s : doc.at("surveys")) {
-      SurveyInfo info{s.at("id"), s.at("source"), s.at("observations"), s.at("ingested_utc")};
+      SurveyInfo info{s.at("id"), s.at("source"), s.at("observations"), s.at("ingested_utc"),
+                      s.value("descriptor_kind", std::string())};
       surveys[info.id] = info;
     }
   }
@@ -171,10 +172,12 @@ struct TileStore::Impl {
     }
     json survey_list = json::array();
     for (const auto& [id, s] : surveys) {
-      survey_list.push_back({{"id", s.id},
-                             {"source", s.source},
-                             {"observations", s.observations},
-                             {"ingested_utc", s.ingested_utc}});
+      json entry = {{"id", s.id},
+                    {"source", s.source},
+                    {"observations", s.observations},
+                    {"ingested_utc", s.ingested_utc}};
+      if (!s.descriptor_kind.empty()) entry["descriptor_kind"] = s.descriptor_kind;
+      survey_list.push_back(entry);
     }
     return {{"format", "gprmap tile store"},
             {"format_version", 1},
@@ -244,6 +247,10 @@ struct TileStore::Impl {
             fmt::format("{}: descriptor file is missing or corrupted", path.string()));
       }
       records = detail::readDescriptorFile(path, options.tiling.origin(key));
+      for (DescriptorRecord& r : records) {
+        const auto s = surveys.find(r.survey);
+        if (s != surveys.end()) r.kind = s->second.descriptor_kind;
+      }
     }
     return descriptor_cache.emplace(key, std::move(records)).first->second;
   }
@@ -568,7 +575,8 @@ IngestReport TileStore::merge(const TileStore& other, Progress* progress) {
 }
 
 void TileStore::putDescriptors(const std::string& survey_id,
-                               const std::vector<DescriptorRecord>& records) {
+                               const std::vector<DescriptorRecord>& records,
+                               const std::string& kind) {
   if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
   const auto lock = impl_->beginWrite();
   if (!impl_->surveys.count(survey_id)) {
@@ -589,8 +597,12 @@ void TileStore::putDescriptors(const std::string& survey_id,
       it = change.descriptors.emplace(key, impl_->descriptors(key)).first;
     DescriptorRecord copy = r;
     copy.survey = survey_id;
+    copy.kind = kind;
     it->second.push_back(std::move(copy));
   }
+  SurveyInfo info = impl_->surveys.at(survey_id);
+  info.descriptor_kind = records.empty() ? std::string() : kind;
+  change.surveys[survey_id] = info;
   impl_->commit(change, nullptr);
 }
 
@@ -642,8 +654,10 @@ std::vector<Cell> TileStore::cellsInBox(const Eigen::Vector3d& min_P,
 
 std::vector<Cell> TileStore::cellsInBox(const Geodetic& a, const Geodetic& b) const {
   const ProjectedCrs& crs = impl_->options.crs;
-  const double lat0 = std::min(a.latitude_deg, b.latitude_deg), lat1 = std::max(a.latitude_deg, b.latitude_deg);
-  const double lon0 = std::min(a.longitude_deg, b.longitude_deg), lon1 = std::max(a.longitude_deg, b.longitude_deg);
+  const double lat0 = std::min(a.latitude_deg, b.latitude_deg),
+               lat1 = std::max(a.latitude_deg, b.latitude_deg);
+  const double lon0 = std::min(a.longitude_deg, b.longitude_deg),
+               lon1 = std::max(a.longitude_deg, b.longitude_deg);
   const double h0 = std::min(a.height_m, b.height_m), h1 = std::max(a.height_m, b.height_m);
   // The projected box around the four corners holds the geodetic box (its edges bulge by
   // millimetres over a city block, so a margin of a metre is plenty); then the exact test.

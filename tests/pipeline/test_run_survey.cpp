@@ -13,6 +13,7 @@
 #include "../support/temp_folder.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/localize/localizer.h"
 #include "gprmap/pipeline/run_survey.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/survey.h"
@@ -121,6 +122,25 @@ TEST(RunSurvey, OracleDetectionsMapEveryObjectWithItsClass) {
   // The report and the sparse cloud are where the report says.
   readValidatedJson(r.report_file.string(), "run_report.schema.json");
   EXPECT_TRUE(fs::exists(r.sparse_cloud));
+  // Every trace's descriptor is in the store; a sequence of line 1 finds its own place.
+  EXPECT_EQ(r.descriptors, 524u);
+  const auto records =
+      store.descriptorsNear(store.cellsOfClass(classId("pipe")).front().centre_P, 10.0);
+  EXPECT_EQ(records.size(), 524u);
+  localize::LocalizeQuery q;
+  tiles::DescriptorRecord first;
+  for (const auto& rec : records) {
+    if (rec.line == 1 && rec.trace >= 40 && rec.trace < 48) q.descriptors.push_back(rec.vector);
+    if (rec.line == 1 && rec.trace == 40) first = rec;
+  }
+  ASSERT_EQ(q.descriptors.size(), 8u);
+  q.spacing_m = 0.02;
+  q.prior_P = first.position_P + Eigen::Vector3d(0.3, -0.2, 0.0);
+  q.radius_m = 1.0;
+  const localize::LocalizeResult found = localize::localizeInStore(store, q, {});
+  EXPECT_EQ(found.record.line, 1);
+  EXPECT_EQ(found.record.trace, 40);
+  EXPECT_LT((found.position_P - first.position_P).norm(), 0.005);
   // Running the same survey again replaces it: the same cells.
   const auto before = store.cellsOfClass(classId("pipe")).size();
   const RunReport again = runSurvey(f.survey, dir / "store", o);

@@ -44,7 +44,7 @@ void fillGolden(TileStore& s) {
   r.line = 1;
   r.trace = 7;
   r.vector = {0.25f, -1.0f, 4.0f, 0.0f};
-  s.putDescriptors("golden-1", {r});
+  s.putDescriptors("golden-1", {r}, "test-vector/1");
 }
 
 TEST(TileFiles, VdbPrintListsTheGridsAndMetadata) {

@@ -163,7 +163,7 @@ TEST(TileStore, DescriptorsNearAPosition) {
     r.vector = {float(i), 1.0f, -2.5f};
     records.push_back(r);
   }
-  s.putDescriptors("s1", records);
+  s.putDescriptors("s1", records, "test-vector/1");
   const auto near = TileStore::open(dir / "s").descriptorsNear(obs.front().position_P, 0.5);
   ASSERT_FALSE(near.empty());
   bool found_first = false;
@@ -176,7 +176,8 @@ TEST(TileStore, DescriptorsNearAPosition) {
     }
   }
   EXPECT_TRUE(found_first);
-  EXPECT_THROW(s.putDescriptors("unknown", records), ConfigError);
+  EXPECT_EQ(near.front().kind, "test-vector/1");
+  EXPECT_THROW(s.putDescriptors("unknown", records, "test-vector/1"), ConfigError);
   s.removeSurvey("s1");
   EXPECT_TRUE(s.descriptorsNear(obs.front().position_P, 0.5).empty());
 }

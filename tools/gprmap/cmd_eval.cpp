@@ -89,6 +89,7 @@ void registerEval(CLI::App& app) {
                    "score the detectors' candidates before the physical fit (apexes only)");
   detect->add_flag("--json", args->json, "print the scores as JSON");
   detect->callback([args] { runEvalDetect(*args); });
+  registerEvalLocalize(eval);
 }
 
 }  // namespace gprmap::cli

@@ -18,7 +18,7 @@ namespace {
 struct RunArgs {
   std::string survey, store, crs, out, weights, lever_arm;
   std::optional<double> trace_interval_s, velocity_m_per_ns;
-  bool json = false;
+  bool json = false, no_descriptors = false;
   pipeline::RunOptions options;
 };
 
@@ -38,6 +38,7 @@ void runRun(RunArgs& a) {
   o.detector.parnet_weights = a.weights;
   o.detector.fit.velocity_m_per_ns = a.velocity_m_per_ns;
   o.output_folder = a.out;
+  o.descriptors = !a.no_descriptors;
   const pipeline::RunReport r = pipeline::runSurvey(a.survey, a.store, o, nullptr);
   if (a.json) {
     fmt::print("{}\n", r.toJson().dump(2));
@@ -46,8 +47,8 @@ void runRun(RunArgs& a) {
   fmt::print("survey {} ({} line(s), {} traces, {}): {} hyperbola(s)\n", r.survey_id, r.lines,
              r.traces, r.crs, r.detections);
   for (const auto& [name, n] : r.objects_per_class) fmt::print("  {:6s} {} object(s)\n", name, n);
-  fmt::print("store {}: {} tile(s) written, {} observation(s) fused{}\n", a.store,
-             r.ingest.tiles_written, r.ingest.observations,
+  fmt::print("store {}: {} tile(s) written, {} observation(s) fused, {} descriptor(s){}\n", a.store,
+             r.ingest.tiles_written, r.ingest.observations, r.descriptors,
              r.ingest.replaced ? " (replacing the survey's earlier ingest)" : "");
   for (const auto& [name, n] : r.cells_per_class) fmt::print("  {:6s} {} cell(s)\n", name, n);
   fmt::print(
@@ -103,6 +104,8 @@ void registerRun(CLI::App& app) {
       ->check(CLI::Range(0.01, 0.3));
   cmd->add_option("--out", a->out,
                   "folder for report.json and sparse.ply (default: STORE/runs/ID)");
+  cmd->add_flag("--no-descriptors", a->no_descriptors,
+                "do not keep the traces' A-scan descriptors (for the localizer) in the store");
   cmd->add_flag("--json", a->json, "print the report as JSON");
   cmd->callback([a] { runRun(*a); });
 }

@@ -133,7 +133,8 @@ void printSummary(const tiles::TileStore& store, bool as_json) {
 
 void runQuery(const QueryArgs& q) {
   const tiles::TileStore store = tiles::TileStore::open(q.store);
-  const bool spatial = !q.box.empty() || !q.box_wgs84.empty() || !q.at.empty() || !q.at_wgs84.empty();
+  const bool spatial =
+      !q.box.empty() || !q.box_wgs84.empty() || !q.at.empty() || !q.at_wgs84.empty();
   if (!spatial && q.cls.empty()) {
     printSummary(store, q.json);
     return;
@@ -224,7 +225,8 @@ void registerStoreCommands(CLI::App& app) {
       app.add_subcommand("query", "Cells of a tile store in a box, near a position or of a class");
   query->add_option("store", q->store, "tile store folder")->required();
   query->add_option("--box", q->box, "E0,N0,Z0,E1,N1,Z1 in the store's CRS [m]");
-  query->add_option("--box-wgs84", q->box_wgs84, "LAT0,LON0,H0,LAT1,LON1,H1 (degrees, ellipsoidal m)");
+  query->add_option("--box-wgs84", q->box_wgs84,
+                    "LAT0,LON0,H0,LAT1,LON1,H1 (degrees, ellipsoidal m)");
   query->add_option("--at", q->at, "E,N,Z in the store's CRS [m] (with --radius)");
   query->add_option("--at-wgs84", q->at_wgs84, "LAT,LON,H (degrees, ellipsoidal m; with --radius)");
   query->add_option("--radius", q->radius_m, "search radius [m]")->check(CLI::PositiveNumber);

@@ -26,6 +26,9 @@ void registerDetect(CLI::App& app);
 void registerTrain(CLI::App& app);
 void registerEval(CLI::App& app);
 void registerRun(CLI::App& app);
+void registerLocalize(CLI::App& app);
+/// `eval localize`, under the eval command.
+void registerEvalLocalize(CLI::App* eval);
 /// merge, export and query.
 void registerStoreCommands(CLI::App& app);
 

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   gprmap::cli::registerTrain(app);
   gprmap::cli::registerEval(app);
   gprmap::cli::registerRun(app);
+  gprmap::cli::registerLocalize(app);
   gprmap::cli::registerStoreCommands(app);
 
   try {

@@ -68,6 +68,11 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
 /// line's ends); `x_m` holds one distance per trace, at least two.
 double distanceAtTrace(const std::vector<double>& x_m, double trace);
 
+/// Time of the pulse's departure on the data's time axis [s], picked on the direct wave: the
+/// envelope peak of the mean trace less the Tx-Rx offset's air time (what prepareBscan uses when
+/// no time zero is given).
+double directWaveTimeZero_s(const Radargram& raw, double offset_m);
+
 /// Dominant frequency of the line [Hz]: the peak of the mean amplitude spectrum of its traces.
 double dominantFrequency_hz(const Radargram& rg);
 

@@ -34,6 +34,9 @@ struct RunOptions {
   survey::LinkClassifierOptions classify;
   /// Override what the survey folder says (survey_folder.h).
   std::optional<double> antenna_height_m, time_zero_ns, offset_m, trace_spacing_m;
+  /// Keep every trace's A-scan descriptor (localize/ascan_descriptor.h) in the store, for the
+  /// localizer.
+  bool descriptors = true;
   std::filesystem::path output_folder;  ///< report.json and sparse.ply; empty: STORE/runs/<id>
   void validate() const;                ///< throws ConfigError
 };
@@ -45,7 +48,7 @@ struct StageTimes {
 struct RunReport {
   std::string survey_id;
   std::string crs;
-  std::size_t lines = 0, traces = 0, detections = 0;
+  std::size_t lines = 0, traces = 0, detections = 0, descriptors = 0;
   std::map<std::string, int> objects_per_class;        ///< linked objects by class name
   std::map<std::string, std::size_t> cells_per_class;  ///< the store's occupied cells afterwards
   tiles::IngestReport ingest;

@@ -52,6 +52,7 @@ struct DescriptorRecord {
   std::int32_t line = 0;
   std::int32_t trace = 0;
   std::vector<float> vector;
+  std::string kind;  ///< what the vector is (the survey's descriptor kind, see putDescriptors)
 };
 
 struct TileInfo {
@@ -70,7 +71,8 @@ struct SurveyInfo {
   std::string id;
   std::string source;  ///< where it came from (a survey folder, another store)
   std::size_t observations = 0;
-  std::string ingested_utc;  ///< ISO 8601
+  std::string ingested_utc;     ///< ISO 8601
+  std::string descriptor_kind;  ///< of its descriptor records; empty when it has none
 };
 
 struct IngestReport {
@@ -115,8 +117,10 @@ class TileStore {
   /// contribution, as a re-ingest would). Same CRS and tiling required (ConfigError).
   IngestReport merge(const TileStore& other, Progress* progress = nullptr);
   /// Replaces the descriptor records of `survey_id` with `records` (each kept in the tile that
-  /// holds its position). All vectors must have the same length.
-  void putDescriptors(const std::string& survey_id, const std::vector<DescriptorRecord>& records);
+  /// holds its position); `kind` says what the vectors are (kept in the manifest's survey entry and
+  /// handed back with every record). All vectors must have the same length.
+  void putDescriptors(const std::string& survey_id, const std::vector<DescriptorRecord>& records,
+                      const std::string& kind);
 
   /// Occupied cells inside the box [min_P, max_P] (store CRS).
   std::vector<Cell> cellsInBox(const Eigen::Vector3d& min_P, const Eigen::Vector3d& max_P) const;

@@ -1,0 +1,64 @@
+#pragma once
+/// \file
+/// Localization against the map's descriptor records: a query (one A-scan, or a short sequence of
+/// traces with the odometry between them) and a prior position with an uncertainty radius; the
+/// records of the tiles within that radius are searched and the best position returned.
+///
+/// - kCorrelation: the single A-scan's best normalized cross-correlation with any record (the
+///   non-learned baseline); the position is the record's.
+/// - kSequence: the sequence matched jointly along the database's lines, as a histogram filter
+///   over positions along each line: every hypothesis (line, start position in steps of a tenth of
+///   the database's trace spacing, direction) is scored by the mean correlation of each query trace
+///   with the database descriptor interpolated at its odometry position; the best hypothesis gives
+///   a position between database traces.
+/// The position returned is that of the query's first trace.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "gprmap/tiles/tile_store.h"
+
+namespace gprmap::localize {
+
+enum class LocalizeMethod { kCorrelation, kSequence };
+LocalizeMethod localizeMethodFromName(const std::string& name);  ///< "correlation" | "sequence"
+const char* localizeMethodName(LocalizeMethod method);
+
+struct LocalizeOptions {
+  LocalizeMethod method = LocalizeMethod::kSequence;
+  int max_lag = 2;              ///< samples of time shift allowed (antenna height changes)
+  double sub_trace_step = 0.1;  ///< sequence: hypothesis step, in database trace spacings
+  int refine_best = 16;         ///< sequence: coarse hypotheses refined at the fine step
+  void validate() const;        ///< throws ConfigError
+};
+
+struct LocalizeQuery {
+  std::vector<std::vector<float>> descriptors;  ///< one per trace, in order of travel
+  std::string
+      kind;  ///< what they are (ascan_descriptor.h); must match the records' when both are set
+  double spacing_m = 0.0;  ///< distance travelled between consecutive traces (sequences)
+  Eigen::Vector3d prior_P = Eigen::Vector3d::Zero();
+  double radius_m = 1.0;
+};
+
+struct LocalizeResult {
+  Eigen::Vector3d position_P = Eigen::Vector3d::Zero();
+  double score = 0.0;              ///< mean normalized cross-correlation, -1..1
+  tiles::DescriptorRecord record;  ///< the database record nearest the position
+  /// The records of the best distinct matches, best first (at most 5; the first is `record`).
+  std::vector<tiles::DescriptorRecord> top;
+  std::size_t searched = 0;  ///< records within the prior radius
+};
+
+/// Searches `records` (those within the prior radius are used). Throws ConfigError for an empty
+/// query, descriptors of another kind or length than the records', a sequence without spacing,
+/// and FormatError when no record lies within the prior radius.
+LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& records,
+                        const LocalizeQuery& query, const LocalizeOptions& options);
+
+/// The same against a store: only the tiles within the prior radius are read.
+LocalizeResult localizeInStore(const tiles::TileStore& store, const LocalizeQuery& query,
+                               const LocalizeOptions& options);
+
+}  // namespace gprmap::localize

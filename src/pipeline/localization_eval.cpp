@@ -1,0 +1,265 @@
+#include "gprmap/pipeline/localization_eval.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "gprmap/core/crs.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/random.h"
+#include "gprmap/core/units.h"
+#include "gprmap/io/gpr_file.h"
+#include "gprmap/localize/ascan_descriptor.h"
+#include "gprmap/sim/scene.h"
+#include "gprmap/sim/soil.h"
+#include "gprmap/sim/survey.h"
+#include "gprmap/sim/waveform.h"
+#include "gprmap/tiles/tile_store.h"
+
+namespace gprmap::pipeline {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kDelftLatitude = 52.0116, kDelftLongitude = 4.3571, kDelftHeight = 45.0;
+
+struct SimulatedLine {
+  Radargram radargram;
+  std::vector<Eigen::Vector3d> positions_P;  ///< per trace, the store's CRS
+};
+
+json planJson(const LocalizationEvalOptions& o, int lines, const std::vector<double>& y_m,
+              const std::vector<double>& x_shift_m, double height_m) {
+  json list = json::array();
+  const double length = o.trace_spacing_m * (o.traces_per_line - 1);
+  for (int l = 0; l < lines; ++l) {
+    const double x0 = 0.3 + x_shift_m[static_cast<std::size_t>(l)];
+    list.push_back({{"start_m", {x0, y_m[static_cast<std::size_t>(l)]}},
+                    {"end_m", {x0 + length + 1e-6, y_m[static_cast<std::size_t>(l)]}}});
+  }
+  return {{"lines", list},
+          {"trace_spacing_m", o.trace_spacing_m},
+          {"frequency_mhz", o.frequency_mhz},
+          {"offset_m", 0.0},
+          {"height_m", height_m},
+          {"time_window_ns", 40.0 * 400.0 / o.frequency_mhz},
+          {"anchor",
+           {{"latitude_deg", kDelftLatitude},
+            {"longitude_deg", kDelftLongitude},
+            {"height_m", kDelftHeight},
+            {"heading_deg", 90.0}}}};
+}
+
+std::vector<SimulatedLine> simulateLines(const sim::Scene& scene, const json& plan_json,
+                                         const fs::path& folder, const ProjectedCrs& crs) {
+  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "localization plan");
+  sim::SurveySimulationOptions so;
+  so.mode = sim::SurveySimulationOptions::Mode::kFast;
+  sim::simulateSurvey(scene, plan, plan_json, folder, so);
+  std::vector<SimulatedLine> out;
+  for (std::size_t l = 0; l < plan.lines.size(); ++l) {
+    io::GprFile f = io::readGprFile(folder / fmt::format("line_{:03d}.out", l));
+    SimulatedLine line;
+    line.radargram = std::move(f.channels.at(0));
+    for (const TracePosition& p : line.radargram.positions())
+      line.positions_P.push_back(crs.toProjected(plan.toGeodetic(p.midpoint_m())));
+    out.push_back(std::move(line));
+  }
+  return out;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(
+      std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)))];
+}
+
+}  // namespace
+
+void LocalizationEvalOptions::validate() const {
+  if (database < 2 * traces_per_line / 4 || traces_per_line < 8) {
+    throw ConfigError(
+        fmt::format("eval localize: database of {} locations with {} per line is too small",
+                    database, traces_per_line));
+  }
+  if (queries < 1) throw ConfigError("eval localize: at least one query");
+  if (sequence_length < 2 || sequence_length >= traces_per_line) {
+    throw ConfigError(
+        fmt::format("eval localize: sequence length must be 2..{}", traces_per_line - 1));
+  }
+  if (!(prior_radius_m > prior_offset_m))
+    throw ConfigError("eval localize: the prior radius must exceed the prior offset");
+  if (!(noise >= 0.0)) throw ConfigError("eval localize: noise must be >= 0");
+  sim::soilPreset(soil);  // throws ConfigError naming the presets
+}
+
+json LocalizationEvalReport::toJson() const {
+  json m = json::object();
+  for (const auto& [name, s] : methods) {
+    m[name] = {{"recall_at_1", s.recall_at_1},
+               {"recall_at_5", s.recall_at_5},
+               {"median_error_cm", s.median_error_cm},
+               {"p95_error_cm", s.p95_error_cm},
+               {"query_ms", s.query_ms}};
+  }
+  return {
+      {"soil", soil}, {"seed", seed}, {"database", database}, {"queries", queries}, {"methods", m}};
+}
+
+LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
+  o.validate();
+  const fs::path work =
+      o.work.empty()
+          ? fs::temp_directory_path() / fmt::format("gprmap_eval_localize_{}_{}", o.soil, o.seed)
+          : o.work;
+  fs::remove_all(work / "database");
+  fs::remove_all(work / "queries");
+  fs::remove_all(work / "store");
+  fs::create_directories(work);
+  Rng rng(o.seed);
+  const int lines = (o.database + o.traces_per_line - 1) / o.traces_per_line;
+  const double length = o.trace_spacing_m * (o.traces_per_line - 1);
+  sim::RandomSceneOptions so;
+  so.seed = o.seed;
+  so.soil = o.soil;
+  so.min_objects = 2;
+  so.max_objects = 5;
+  so.extent_m = {length + 0.6, o.line_spacing_m * lines + 0.4, 1.5};
+  const sim::Scene scene = sim::randomScene(so);
+  const ProjectedCrs crs = ProjectedCrs::utmFor({kDelftLatitude, kDelftLongitude, 0});
+
+  std::vector<double> y(static_cast<std::size_t>(lines)), no_shift(y.size(), 0.0),
+      y_query(y.size()), x_query(y.size());
+  for (int l = 0; l < lines; ++l) {
+    y[static_cast<std::size_t>(l)] = 0.2 + o.line_spacing_m * (l + 0.5);
+    y_query[static_cast<std::size_t>(l)] =
+        y[static_cast<std::size_t>(l)] +
+        rng.uniform(-o.max_lateral_offset_m, o.max_lateral_offset_m);
+    x_query[static_cast<std::size_t>(l)] = rng.uniform(-0.5, 0.5) * o.trace_spacing_m;
+  }
+  const double height = 0.02;
+  const auto db_lines =
+      simulateLines(scene, planJson(o, lines, y, no_shift, height), work / "database", crs);
+  const auto query_lines =
+      simulateLines(scene,
+                    planJson(o, lines, y_query, x_query,
+                             height + rng.uniform(-o.max_height_change_m, o.max_height_change_m)),
+                    work / "queries", crs);
+  const double time_zero_s =
+      sim::Waveform{"p", sim::WaveformType::kRicker, 1.0, units::mhzToHz(o.frequency_mhz)}
+          .onset_s();
+  localize::AscanDescriptorOptions descriptor;
+
+  // The database: every trace's descriptor in the store, as `gprmap run` puts them.
+  tiles::StoreOptions store_options;
+  store_options.crs = crs;
+  tiles::TileStore store = tiles::TileStore::create(work / "store", store_options);
+  store.ingest("database", "eval localize", {});
+  std::vector<tiles::DescriptorRecord> records;
+  std::string kind;
+  int kept = 0;
+  for (int l = 0; l < lines && kept < o.database; ++l) {
+    const auto& line = db_lines[static_cast<std::size_t>(l)];
+    const auto described =
+        localize::correlationDescriptors(line.radargram, time_zero_s, descriptor, "database line");
+    const auto& d = described.vectors;
+    kind = described.kind;
+    for (std::size_t t = 0; t < d.size() && kept < o.database; ++t, ++kept) {
+      tiles::DescriptorRecord r;
+      r.position_P = line.positions_P[t];
+      r.survey = "database";
+      r.line = l;
+      r.trace = static_cast<std::int32_t>(t);
+      r.vector = d[t];
+      records.push_back(std::move(r));
+    }
+  }
+  store.putDescriptors("database", records, kind);
+
+  LocalizationEvalReport report;
+  report.soil = o.soil;
+  report.seed = o.seed;
+  report.database = static_cast<int>(records.size());
+  report.queries = o.queries;
+  struct Query {
+    localize::LocalizeQuery q;
+    Eigen::Vector3d truth_P;
+  };
+  std::vector<Query> queries;
+  for (int k = 0; k < o.queries; ++k) {
+    const auto l = static_cast<std::size_t>(rng.integer(0, lines - 1));
+    const auto& line = query_lines[l];
+    const int usable = std::min<int>(static_cast<int>(line.radargram.traces()),
+                                     kept - static_cast<int>(l) * o.traces_per_line);
+    const int first = rng.integer(0, std::max(0, usable - o.sequence_length));
+    Radargram window(line.radargram.samples(), static_cast<std::size_t>(o.sequence_length),
+                     line.radargram.dt_s());
+    window.setTimeZero(line.radargram.timeZero_s());
+    window.antenna() = line.radargram.antenna();
+    double rms = 0.0;
+    for (float v : line.radargram.data()) rms += double(v) * v;
+    rms = std::sqrt(rms / static_cast<double>(line.radargram.data().size()));
+    for (int t = 0; t < o.sequence_length; ++t) {
+      const float* src = line.radargram.trace(static_cast<std::size_t>(first + t));
+      float* dst = window.trace(static_cast<std::size_t>(t));
+      for (std::size_t s = 0; s < window.samples(); ++s)
+        dst[s] = src[s] + static_cast<float>(o.noise * rms * rng.normal());
+    }
+    Query q;
+    const auto described =
+        localize::correlationDescriptors(window, time_zero_s, descriptor, "query");
+    q.q.descriptors = described.vectors;
+    q.q.kind = described.kind;
+    q.q.spacing_m = o.trace_spacing_m;
+    q.truth_P = line.positions_P[static_cast<std::size_t>(first)];
+    const double angle = rng.uniform(0.0, 2.0 * units::kPi),
+                 r = o.prior_offset_m * std::sqrt(rng.uniform());
+    q.q.prior_P = q.truth_P + Eigen::Vector3d(r * std::cos(angle), r * std::sin(angle), 0.0);
+    q.q.radius_m = o.prior_radius_m;
+    queries.push_back(std::move(q));
+  }
+  const auto nearest = [&](const Eigen::Vector3d& p) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < records.size(); ++i)
+      if ((records[i].position_P - p).squaredNorm() < (records[best].position_P - p).squaredNorm())
+        best = i;
+    return best;
+  };
+  const auto same = [](const tiles::DescriptorRecord& a, const tiles::DescriptorRecord& b) {
+    return a.line == b.line && a.trace == b.trace && a.survey == b.survey;
+  };
+  for (const localize::LocalizeMethod method : o.methods) {
+    localize::LocalizeOptions lo;
+    lo.method = method;
+    int hits1 = 0, hits5 = 0;
+    std::vector<double> errors_cm;
+    double seconds = 0.0;
+    for (const Query& q : queries) {
+      localize::LocalizeQuery query = q.q;
+      if (method == localize::LocalizeMethod::kCorrelation) query.descriptors.resize(1);
+      const auto start = std::chrono::steady_clock::now();
+      const localize::LocalizeResult r = localize::localizeInStore(store, query, lo);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const tiles::DescriptorRecord& truth = records[nearest(q.truth_P)];
+      hits1 += same(records[nearest(r.position_P)], truth);
+      hits5 +=
+          std::any_of(r.top.begin(), r.top.end(), [&](const auto& t) { return same(t, truth); });
+      errors_cm.push_back(100.0 * (r.position_P - q.truth_P).head<2>().norm());
+    }
+    LocalizationScore s;
+    s.recall_at_1 = double(hits1) / queries.size();
+    s.recall_at_5 = double(hits5) / queries.size();
+    s.median_error_cm = quantile(errors_cm, 0.5);
+    s.p95_error_cm = quantile(errors_cm, 0.95);
+    s.query_ms = 1000.0 * seconds / queries.size();
+    report.methods[localize::localizeMethodName(method)] = s;
+  }
+  return report;
+}
+
+}  // namespace gprmap::pipeline

@@ -1,0 +1,160 @@
+// The localizer against known answers: synthetic descriptor lines whose positions are known, the
+// A-scan descriptor's invariants, bad queries, and the paper's protocol on a small simulated
+// survey.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "gprmap/core/error.h"
+#include "gprmap/core/random.h"
+#include "gprmap/localize/ascan_descriptor.h"
+#include "gprmap/localize/localizer.h"
+#include "gprmap/pipeline/localization_eval.h"
+
+namespace gprmap::localize {
+namespace {
+
+constexpr int kDim = 64;
+constexpr double kSpacing_m = 0.05;
+
+std::vector<float> normalized(std::vector<float> v) {
+  double mean = 0, norm = 0;
+  for (float x : v) mean += x / v.size();
+  for (float& x : v) {
+    x = static_cast<float>(x - mean);
+    norm += double(x) * x;
+  }
+  for (float& x : v) x = static_cast<float>(x / std::sqrt(norm));
+  return v;
+}
+
+/// A smooth random field along a line: the descriptor at distance s is a fixed random mix of
+/// sines whose phase moves with s, so that descriptors between traces interpolate.
+std::vector<float> fieldAt(double s_m, int line) {
+  std::vector<float> v(kDim);
+  for (int k = 0; k < kDim; ++k) {
+    // Spatial wavelengths of 0.2 m and more: four or more traces, as a GPR footprint smooths.
+    const double f = 5.0 + 0.4 * k + 1.3 * line;  // rad/m
+    v[static_cast<std::size_t>(k)] = static_cast<float>(std::sin(f * s_m + 0.7 * k + 2.0 * line) +
+                                                        0.5 * std::cos(0.8 * f * s_m - 1.3 * k));
+  }
+  return normalized(v);
+}
+
+std::vector<tiles::DescriptorRecord> database(int lines, int traces) {
+  std::vector<tiles::DescriptorRecord> out;
+  for (int l = 0; l < lines; ++l) {
+    for (int t = 0; t < traces; ++t) {
+      tiles::DescriptorRecord r;
+      r.position_P = {t * kSpacing_m, 0.5 * l, 45.0};
+      r.survey = "db";
+      r.line = l;
+      r.trace = t;
+      r.vector = fieldAt(t * kSpacing_m, l);
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+TEST(Localizer, SequenceFindsAPositionBetweenTraces) {
+  const auto db = database(4, 80);
+  LocalizeQuery q;
+  const double start_m = 1.234;  // between traces 24 and 25
+  for (int k = 0; k < 8; ++k) q.descriptors.push_back(fieldAt(start_m + k * 0.04, 2));
+  q.spacing_m = 0.04;  // the query travels at another spacing than the database's
+  q.prior_P = {1.5, 1.0, 45.0};
+  q.radius_m = 3.0;
+  const LocalizeResult r = localize(db, q, {});
+  EXPECT_NEAR(r.position_P.x(), start_m, 0.01);
+  EXPECT_NEAR(r.position_P.y(), 1.0, 1e-9);
+  EXPECT_EQ(r.record.line, 2);
+  EXPECT_EQ(r.record.trace, 25);
+  EXPECT_GT(r.score, 0.9);
+  // Travelling the other way: the same track read backwards.
+  LocalizeQuery back = q;
+  back.descriptors.clear();
+  for (int k = 0; k < 8; ++k) back.descriptors.push_back(fieldAt(start_m - k * 0.04, 2));
+  EXPECT_NEAR(localize(db, back, {}).position_P.x(), start_m, 0.01);
+}
+
+TEST(Localizer, CorrelationFindsTheNearestRecord) {
+  const auto db = database(3, 60);
+  LocalizeQuery q;
+  q.descriptors = {fieldAt(31 * kSpacing_m + 0.004, 1)};
+  q.prior_P = {1.5, 0.5, 45.0};
+  q.radius_m = 5.0;
+  LocalizeOptions o;
+  o.method = LocalizeMethod::kCorrelation;
+  const LocalizeResult r = localize(db, q, o);
+  EXPECT_EQ(r.record.line, 1);
+  EXPECT_EQ(r.record.trace, 31);
+  ASSERT_EQ(r.top.size(), 5u);
+  EXPECT_EQ(r.searched, db.size());
+}
+
+TEST(Localizer, BadQueriesAreClearErrors) {
+  const auto db = database(2, 40);
+  LocalizeQuery q;
+  q.descriptors = {fieldAt(0.5, 0)};
+  q.prior_P = {500.0, 0.0, 45.0};  // far outside the map
+  q.radius_m = 2.0;
+  EXPECT_THROW(localize(db, q, {}), FormatError);
+  q.prior_P = {1.0, 0.0, 45.0};
+  q.descriptors = {std::vector<float>(kDim + 1, 0.1f)};
+  EXPECT_THROW(localize(db, q, {}), ConfigError);
+  q.descriptors.clear();
+  EXPECT_THROW(localize(db, q, {}), ConfigError);
+  q.descriptors = {fieldAt(0.5, 0), fieldAt(0.55, 0)};
+  q.spacing_m = 0.0;  // a sequence without odometry
+  EXPECT_THROW(localize(db, q, {}), ConfigError);
+  auto other = db;
+  for (auto& r : other) r.kind = "ncc-ascan/1 window_ns=30";
+  q.spacing_m = 0.05;
+  q.kind = "ncc-ascan/1 window_ns=20";
+  EXPECT_THROW(localize(other, q, {}), ConfigError);
+}
+
+TEST(AscanDescriptor, UnitNormZeroMeanAndWindowChecks) {
+  Radargram rg(400, 3, 0.05e-9);  // 20 ns
+  rg.antenna().frequency_hz = 800e6;
+  Rng rng(3);
+  for (float& v : rg.data()) v = static_cast<float>(rng.normal());
+  const auto d = correlationDescriptors(rg, 1e-9, {}, "line");
+  ASSERT_EQ(d.vectors.size(), 3u);
+  double sum = 0, norm = 0;
+  for (float v : d.vectors[0]) {
+    sum += v;
+    norm += double(v) * v;
+  }
+  EXPECT_NEAR(sum, 0.0, 1e-4);
+  EXPECT_NEAR(norm, 1.0, 1e-4);
+  EXPECT_NEAR(bestCorrelation(d.vectors[1], d.vectors[1], 2), 1.0, 1e-5);
+  EXPECT_NE(d.kind.find("window_ns=17.40"), std::string::npos) << d.kind;
+  AscanDescriptorOptions long_window;
+  long_window.window_ns = 40.0;
+  EXPECT_THROW(correlationDescriptors(rg, 1e-9, long_window, "line"), FormatError);
+}
+
+TEST(LocalizationProtocol, SimulatedSurveyOfDrySand) {
+  pipeline::LocalizationEvalOptions o;
+  o.soil = "dry_sand";
+  o.database = 300;
+  o.queries = 40;
+  o.seed = 3;
+  const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(o);
+  ASSERT_EQ(r.methods.size(), 2u);
+  const auto& correlation = r.methods.at("correlation");
+  const auto& sequence = r.methods.at("sequence");
+  std::cout << "correlation R@1 " << correlation.recall_at_1 << ", sequence R@1 "
+            << sequence.recall_at_1 << ", sequence median " << sequence.median_error_cm << " cm\n";
+  EXPECT_GE(correlation.recall_at_1, 0.8);
+  EXPECT_GE(sequence.recall_at_1, 0.85);
+  EXPECT_LE(sequence.median_error_cm, 5.0);  // the requirement
+  EXPECT_LE(sequence.median_error_cm, correlation.median_error_cm + 0.5);
+}
+
+}  // namespace
+}  // namespace gprmap::localize

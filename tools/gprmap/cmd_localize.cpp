@@ -1,0 +1,173 @@
+// gprmap localize --store STORE --scan FILE --prior LAT,LON --radius-m R [--trace N] [--traces K]
+//                 [--spacing-m D] [--method sequence|correlation] [--time-zero-ns T] [--json]
+// gprmap eval localize [--soil NAME] [--db 2000] [--queries 200] [--seed S] [--method ...] [--json]
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/units.h"
+#include "gprmap/detect/bscan_prep.h"
+#include "gprmap/localize/ascan_descriptor.h"
+#include "gprmap/localize/localizer.h"
+#include "gprmap/pipeline/localization_eval.h"
+#include "gprmap/tiles/tile_store.h"
+
+namespace gprmap::cli {
+namespace {
+
+struct LocalizeArgs {
+  std::string store, scan, prior, method = "sequence";
+  double radius_m = 2.0;
+  std::size_t trace = 0, traces = 1;
+  std::optional<double> spacing_m, time_zero_ns;
+  bool json = false;
+};
+
+void runLocalize(const LocalizeArgs& a) {
+  double lat = 0, lon = 0;
+  if (std::sscanf(a.prior.c_str(), "%lf,%lf", &lat, &lon) != 2) {
+    throw ConfigError(fmt::format("--prior must be LAT,LON in degrees, got '{}'", a.prior));
+  }
+  const tiles::TileStore store = tiles::TileStore::open(a.store);
+  io::GprFile file = io::readGprFile(a.scan);
+  const Radargram rg = takeChannel(file, 0, a.scan);
+  if (a.trace + a.traces > rg.traces()) {
+    throw ConfigError(fmt::format("{}: traces {}..{} requested, the file has {}", a.scan, a.trace,
+                                  a.trace + a.traces - 1, rg.traces()));
+  }
+  const double offset_m = rg.antenna().separation_m.value_or(0.0);
+  const double time_zero_s =
+      a.time_zero_ns ? units::nsToS(*a.time_zero_ns) : detect::directWaveTimeZero_s(rg, offset_m);
+  const auto described = localize::correlationDescriptors(rg, time_zero_s, {}, a.scan);
+  const auto& all = described.vectors;
+  localize::LocalizeQuery q;
+  q.kind = described.kind;
+  q.descriptors.assign(all.begin() + static_cast<std::ptrdiff_t>(a.trace),
+                       all.begin() + static_cast<std::ptrdiff_t>(a.trace + a.traces));
+  q.spacing_m = a.spacing_m.value_or(rg.traceSpacing_m().value_or(0.0));
+  q.prior_P = store.options().crs.toProjected({lat, lon, 0.0});
+  q.radius_m = a.radius_m;
+  localize::LocalizeOptions o;
+  o.method = localize::localizeMethodFromName(a.method);
+  if (o.method == localize::LocalizeMethod::kSequence && a.traces < 2) {
+    o.method = localize::LocalizeMethod::kCorrelation;  // a single A-scan
+  }
+  const localize::LocalizeResult r = localize::localizeInStore(store, q, o);
+  const Geodetic g = store.options().crs.toGeodetic(r.position_P);
+  if (a.json) {
+    fmt::print(
+        "{}\n",
+        nlohmann::json{
+            {"latitude_deg", g.latitude_deg},
+            {"longitude_deg", g.longitude_deg},
+            {"x_m", r.position_P.x()},
+            {"y_m", r.position_P.y()},
+            {"crs", store.options().crs.name()},
+            {"score", r.score},
+            {"method", localize::localizeMethodName(o.method)},
+            {"searched", r.searched},
+            {"record",
+             {{"survey", r.record.survey}, {"line", r.record.line}, {"trace", r.record.trace}}}}
+            .dump(2));
+    return;
+  }
+  fmt::print(
+      "{:.8f}, {:.8f} ({} {:.3f} {:.3f}), score {:.3f} by {} over {} record(s); nearest "
+      "record: survey {} line {} trace {}\n",
+      g.latitude_deg, g.longitude_deg, store.options().crs.name(), r.position_P.x(),
+      r.position_P.y(), r.score, localize::localizeMethodName(o.method), r.searched,
+      r.record.survey, r.record.line, r.record.trace);
+}
+
+struct EvalLocalizeArgs {
+  pipeline::LocalizationEvalOptions options;
+  std::string method = "all", work;
+  bool json = false;
+};
+
+void runEvalLocalize(EvalLocalizeArgs& a) {
+  if (a.method != "all") a.options.methods = {localize::localizeMethodFromName(a.method)};
+  a.options.work = a.work;
+  const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(a.options);
+  if (a.json) {
+    fmt::print("{}\n", r.toJson().dump(2));
+    return;
+  }
+  fmt::print("{} (seed {}): {} database locations, {} queries\n", r.soil, r.seed, r.database,
+             r.queries);
+  fmt::print("{:<12} {:>8} {:>8} {:>10} {:>10} {:>9}\n", "method", "R@1", "R@5", "median cm",
+             "p95 cm", "query ms");
+  for (const auto& [name, s] : r.methods) {
+    fmt::print("{:<12} {:8.3f} {:8.3f} {:10.2f} {:10.2f} {:9.2f}\n", name, s.recall_at_1,
+               s.recall_at_5, s.median_error_cm, s.p95_error_cm, s.query_ms);
+  }
+}
+
+}  // namespace
+
+void registerLocalize(CLI::App& app) {
+  auto a = std::make_shared<LocalizeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "localize", "Find where a scan was taken, against a tile store's descriptors");
+  cmd->add_option("--store", a->store, "tile store with descriptor records")->required();
+  cmd->add_option("--scan", a->scan, "GPR file holding the query trace(s)")->required();
+  cmd->add_option("--prior", a->prior, "prior position LAT,LON (degrees)")->required();
+  cmd->add_option("--radius-m", a->radius_m, "prior uncertainty: search this far around it")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--trace", a->trace, "first query trace of the file (from 0)")
+      ->capture_default_str();
+  cmd->add_option("--traces", a->traces, "query traces (a sequence when more than one)")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd->add_option("--spacing-m", a->spacing_m,
+                  "distance between the query traces (default: the file's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--method", a->method, "sequence (joint match along the track) or correlation")
+      ->check(CLI::IsMember({"sequence", "correlation"}))
+      ->capture_default_str();
+  cmd->add_option(
+         "--time-zero-ns", a->time_zero_ns,
+         "pulse departure on the data's axis (default: from the direct wave; must match the map's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--json", a->json, "print JSON");
+  cmd->callback([a] { runLocalize(*a); });
+}
+
+void registerEvalLocalize(CLI::App* eval) {
+  auto a = std::make_shared<EvalLocalizeArgs>();
+  CLI::App* cmd =
+      eval->add_subcommand("localize", "The paper's localization protocol on a simulated survey");
+  cmd->add_option("--soil", a->options.soil, "soil preset")->capture_default_str();
+  cmd->add_option("--db", a->options.database, "database locations")
+      ->check(CLI::Range(20, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--queries", a->options.queries, "queries")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--seed", a->options.seed, "seed of the scene, offsets and noise")
+      ->capture_default_str();
+  cmd->add_option("--method", a->method, "all, correlation or sequence")
+      ->check(CLI::IsMember({"all", "correlation", "sequence"}))
+      ->capture_default_str();
+  cmd->add_option("--traces-per-line", a->options.traces_per_line,
+                  "database traces per survey line")
+      ->check(CLI::Range(8, 100000))
+      ->capture_default_str();
+  cmd->add_option("--sequence", a->options.sequence_length, "traces of a sequence query")
+      ->check(CLI::Range(2, 1000))
+      ->capture_default_str();
+  cmd->add_option("--noise", a->options.noise, "query noise RMS relative to the data's")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--work", a->work,
+                  "folder for the simulated surveys and the store (default: temporary)");
+  cmd->add_flag("--json", a->json, "print JSON");
+  cmd->callback([a] { runEvalLocalize(*a); });
+}
+
+}  // namespace gprmap::cli
