@@ -503,7 +503,12 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
                            o.fusion);
     ++counts.observations;
   }
-  change.surveys[survey_id] = SurveyInfo{survey_id, source, counts.observations, utcNow()};
+  SurveyInfo info;
+  info.id = survey_id;
+  info.source = source;
+  info.observations = counts.observations;
+  info.ingested_utc = utcNow();  // its descriptors went with the old contribution
+  change.surveys[survey_id] = info;
   IngestReport report = impl_->commit(change, progress);
   report.observations = counts.observations;
   report.outside_vertical_range = counts.outside_vertical_range;
