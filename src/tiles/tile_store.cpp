@@ -720,8 +720,8 @@ std::vector<DescriptorRecord> TileStore::descriptorsNear(const Eigen::Vector3d& 
                                                          double radius_m) const {
   std::vector<DescriptorRecord> out;
   for (const TileKey& key : tilesNear(centre_P, radius_m)) {
-    const auto& d = impl_->descriptors(key);
-    out.insert(out.end(), d.begin(), d.end());
+    for (const DescriptorRecord& r : impl_->descriptors(key))
+      if ((r.position_P - centre_P).head<2>().norm() <= radius_m) out.push_back(r);
   }
   return out;
 }

@@ -13,3 +13,6 @@ target_compile_definitions(bench_detect PRIVATE GPRMAP_REFERENCE_DIR="${GPRMAP_R
 add_executable(bench_tiles bench_tiles.cpp)
 target_link_libraries(bench_tiles PRIVATE gprmap::export gprmap::tiles octomap octomath ZLIB::ZLIB
                       benchmark::benchmark gprmap_warnings gprmap_arch)
+add_executable(bench_localize bench_localize.cpp)
+target_link_libraries(bench_localize PRIVATE gprmap::localize gprmap::tiles benchmark::benchmark
+                      gprmap_warnings gprmap_arch)

@@ -138,8 +138,8 @@ class TileStore {
   std::vector<TileKey> tilesInBox(const Eigen::Vector2d& min_P, const Eigen::Vector2d& max_P) const;
   /// Tiles within `radius_m` (horizontally) of a position.
   std::vector<TileKey> tilesNear(const Eigen::Vector3d& centre_P, double radius_m) const;
-  /// Descriptor records of the tiles within `radius_m` of a position (all of those tiles'
-  /// records; the localizer ranks them).
+  /// Descriptor records within `radius_m` (horizontally) of a position; only the tiles that
+  /// reach that far are read.
   std::vector<DescriptorRecord> descriptorsNear(const Eigen::Vector3d& centre_P,
                                                 double radius_m) const;
 
