@@ -119,19 +119,25 @@ LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& all, const L
   if (!(query.radius_m > 0.0))
     throw ConfigError(fmt::format("localize: prior radius must be > 0 m, got {}", query.radius_m));
   std::vector<const tiles::DescriptorRecord*> records;
-  for (const auto& r : all)
-    if ((r.position_P - query.prior_P).head<2>().norm() <= query.radius_m) records.push_back(&r);
+  std::string other_kind;
+  for (const auto& r : all) {
+    if ((r.position_P - query.prior_P).head<2>().norm() > query.radius_m) continue;
+    if (!query.kind.empty() && !r.kind.empty() && r.kind != query.kind) {
+      other_kind = r.kind;  // a map may hold several kinds (surveys described differently)
+      continue;
+    }
+    records.push_back(&r);
+  }
+  if (records.empty() && !other_kind.empty()) {
+    throw ConfigError(
+        fmt::format("localize: the map's descriptors near the prior are \"{}\", the query's "
+                    "\"{}\": another method, time "
+                    "window or setting",
+                    other_kind, query.kind));
+  }
   if (records.empty()) {
     throw FormatError(
         fmt::format("localize: no descriptor records within {} m of the prior", query.radius_m));
-  }
-  for (const auto* r : records) {
-    if (!query.kind.empty() && !r->kind.empty() && r->kind != query.kind) {
-      throw ConfigError(
-          fmt::format("localize: the map's descriptors (survey {}) are \"{}\", the query's \"{}\": "
-                      "another time window or setting",
-                      r->survey, r->kind, query.kind));
-    }
   }
   const std::size_t dim = records.front()->vector.size();
   for (const auto& q : query.descriptors) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "gprmap/core/crs.h"
 #include "gprmap/core/error.h"
@@ -13,6 +14,7 @@
 #include "gprmap/core/units.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/localize/ascan_descriptor.h"
+#include "gprmap/localize/netvlad.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/soil.h"
 #include "gprmap/sim/survey.h"
@@ -55,11 +57,14 @@ json planJson(const LocalizationEvalOptions& o, int lines, const std::vector<dou
 }
 
 std::vector<SimulatedLine> simulateLines(const sim::Scene& scene, const json& plan_json,
-                                         const fs::path& folder, const ProjectedCrs& crs) {
+                                         const fs::path& folder, const ProjectedCrs& crs,
+                                         bool reuse) {
   const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "localization plan");
-  sim::SurveySimulationOptions so;
-  so.mode = sim::SurveySimulationOptions::Mode::kFast;
-  sim::simulateSurvey(scene, plan, plan_json, folder, so);
+  if (!reuse) {
+    sim::SurveySimulationOptions so;
+    so.mode = sim::SurveySimulationOptions::Mode::kFast;
+    sim::simulateSurvey(scene, plan, plan_json, folder, so);
+  }
   std::vector<SimulatedLine> out;
   for (std::size_t l = 0; l < plan.lines.size(); ++l) {
     io::GprFile f = io::readGprFile(folder / fmt::format("line_{:03d}.out", l));
@@ -111,17 +116,24 @@ json LocalizationEvalReport::toJson() const {
       {"soil", soil}, {"seed", seed}, {"database", database}, {"queries", queries}, {"methods", m}};
 }
 
-LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
-  o.validate();
-  const fs::path work =
-      o.work.empty()
-          ? fs::temp_directory_path() / fmt::format("gprmap_eval_localize_{}_{}", o.soil, o.seed)
-          : o.work;
-  fs::remove_all(work / "database");
-  fs::remove_all(work / "queries");
-  fs::remove_all(work / "store");
+namespace {
+
+/// The database and query passes over one random scene (see the file comment).
+struct Passes {
+  std::vector<SimulatedLine> database, queries;
+  double time_zero_s = 0.0;
+  ProjectedCrs crs{31, true};
+};
+
+Passes simulatePasses(const LocalizationEvalOptions& o, const fs::path& work, Rng& rng,
+                      bool reuse = false) {
+  reuse = reuse && fs::exists(work / "database" / "manifest.json") &&
+          fs::exists(work / "queries" / "manifest.json");
+  if (!reuse) {
+    fs::remove_all(work / "database");
+    fs::remove_all(work / "queries");
+  }
   fs::create_directories(work);
-  Rng rng(o.seed);
   const int lines = (o.database + o.traces_per_line - 1) / o.traces_per_line;
   const double length = o.trace_spacing_m * (o.traces_per_line - 1);
   sim::RandomSceneOptions so;
@@ -131,55 +143,104 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   so.max_objects = 5;
   so.extent_m = {length + 0.6, o.line_spacing_m * lines + 0.4, 1.5};
   const sim::Scene scene = sim::randomScene(so);
-  const ProjectedCrs crs = ProjectedCrs::utmFor({kDelftLatitude, kDelftLongitude, 0});
-
-  std::vector<double> y(static_cast<std::size_t>(lines)), no_shift(y.size(), 0.0),
-      y_query(y.size()), x_query(y.size());
-  for (int l = 0; l < lines; ++l) {
-    y[static_cast<std::size_t>(l)] = 0.2 + o.line_spacing_m * (l + 0.5);
-    y_query[static_cast<std::size_t>(l)] =
-        y[static_cast<std::size_t>(l)] +
-        rng.uniform(-o.max_lateral_offset_m, o.max_lateral_offset_m);
-    x_query[static_cast<std::size_t>(l)] = rng.uniform(-0.5, 0.5) * o.trace_spacing_m;
+  Passes p;
+  p.crs = ProjectedCrs::utmFor({kDelftLatitude, kDelftLongitude, 0});
+  const auto n = static_cast<std::size_t>(lines);
+  std::vector<double> y(n, 0.0);
+  std::vector<double> no_shift(n, 0.0);
+  std::vector<double> y_query(n, 0.0);
+  std::vector<double> x_query(n, 0.0);
+  for (std::size_t l = 0; l < y.size(); ++l) {
+    y[l] = 0.2 + o.line_spacing_m * (static_cast<double>(l) + 0.5);
+    y_query[l] = y[l] + rng.uniform(-o.max_lateral_offset_m, o.max_lateral_offset_m);
+    x_query[l] = rng.uniform(-0.5, 0.5) * o.trace_spacing_m;
   }
   const double height = 0.02;
-  const auto db_lines =
-      simulateLines(scene, planJson(o, lines, y, no_shift, height), work / "database", crs);
-  const auto query_lines =
+  p.database = simulateLines(scene, planJson(o, lines, y, no_shift, height), work / "database",
+                             p.crs, reuse);
+  p.queries =
       simulateLines(scene,
                     planJson(o, lines, y_query, x_query,
                              height + rng.uniform(-o.max_height_change_m, o.max_height_change_m)),
-                    work / "queries", crs);
-  const double time_zero_s =
+                    work / "queries", p.crs, reuse);
+  p.time_zero_s =
       sim::Waveform{"p", sim::WaveformType::kRicker, 1.0, units::mhzToHz(o.frequency_mhz)}
           .onset_s();
-  localize::AscanDescriptorOptions descriptor;
+  return p;
+}
 
-  // The database: every trace's descriptor in the store, as `gprmap run` puts them.
+/// A copy of traces [first, first + count) of a line with independent noise (RMS `noise` times
+/// the line's).
+Radargram noisyWindow(const Radargram& line, int first, int count, double noise, Rng& rng) {
+  Radargram window(line.samples(), static_cast<std::size_t>(count), line.dt_s());
+  window.setTimeZero(line.timeZero_s());
+  window.antenna() = line.antenna();
+  double rms = 0.0;
+  for (float v : line.data()) rms += double(v) * v;
+  rms = std::sqrt(rms / static_cast<double>(line.data().size()));
+  for (int t = 0; t < count; ++t) {
+    const float* src = line.trace(static_cast<std::size_t>(first + t));
+    float* dst = window.trace(static_cast<std::size_t>(t));
+    for (std::size_t s = 0; s < window.samples(); ++s)
+      dst[s] = src[s] + static_cast<float>(noise * rms * rng.normal());
+  }
+  return window;
+}
+
+}  // namespace
+
+LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
+  o.validate();
+  const fs::path work =
+      o.work.empty()
+          ? fs::temp_directory_path() / fmt::format("gprmap_eval_localize_{}_{}", o.soil, o.seed)
+          : o.work;
+  fs::remove_all(work / "store");
+  Rng rng(o.seed);
+  const Passes passes = simulatePasses(o, work, rng, o.reuse_simulations);
+  const int lines = static_cast<int>(passes.database.size());
+  std::optional<localize::NetVladDescriptor> netvlad;
+  if (std::find(o.methods.begin(), o.methods.end(), "netvlad") != o.methods.end()) {
+    netvlad.emplace(o.netvlad_weights, 1);
+  }
+
+  // The database: every trace's descriptors in the store, as `gprmap run` puts them (NetVLAD's
+  // as a second survey of another kind over the same places).
   tiles::StoreOptions store_options;
-  store_options.crs = crs;
+  store_options.crs = passes.crs;
   tiles::TileStore store = tiles::TileStore::create(work / "store", store_options);
   store.ingest("database", "eval localize", {});
-  std::vector<tiles::DescriptorRecord> records;
-  std::string kind;
+  if (netvlad) store.ingest("database-netvlad", "eval localize", {});
+  std::vector<tiles::DescriptorRecord> records, netvlad_records;
+  std::string kind, netvlad_kind;
   int kept = 0;
   for (int l = 0; l < lines && kept < o.database; ++l) {
-    const auto& line = db_lines[static_cast<std::size_t>(l)];
+    const auto& line = passes.database[static_cast<std::size_t>(l)];
     const auto described =
-        localize::correlationDescriptors(line.radargram, time_zero_s, descriptor, "database line");
-    const auto& d = described.vectors;
+        localize::correlationDescriptors(line.radargram, passes.time_zero_s, {}, "database line");
     kind = described.kind;
-    for (std::size_t t = 0; t < d.size() && kept < o.database; ++t, ++kept) {
+    localize::AscanDescriptors learned;
+    if (netvlad) {
+      learned = netvlad->describe(line.radargram, passes.time_zero_s, "database line");
+      netvlad_kind = learned.kind;
+    }
+    for (std::size_t t = 0; t < described.vectors.size() && kept < o.database; ++t, ++kept) {
       tiles::DescriptorRecord r;
       r.position_P = line.positions_P[t];
       r.survey = "database";
       r.line = l;
       r.trace = static_cast<std::int32_t>(t);
-      r.vector = d[t];
-      records.push_back(std::move(r));
+      r.vector = described.vectors[t];
+      records.push_back(r);
+      if (netvlad) {
+        r.survey = "database-netvlad";
+        r.vector = learned.vectors[t];
+        netvlad_records.push_back(std::move(r));
+      }
     }
   }
   store.putDescriptors("database", records, kind);
+  if (netvlad) store.putDescriptors("database-netvlad", netvlad_records, netvlad_kind);
 
   LocalizationEvalReport report;
   report.soil = o.soil;
@@ -187,40 +248,34 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   report.database = static_cast<int>(records.size());
   report.queries = o.queries;
   struct Query {
-    localize::LocalizeQuery q;
+    localize::LocalizeQuery q, learned;
     Eigen::Vector3d truth_P;
   };
   std::vector<Query> queries;
   for (int k = 0; k < o.queries; ++k) {
     const auto l = static_cast<std::size_t>(rng.integer(0, lines - 1));
-    const auto& line = query_lines[l];
+    const auto& line = passes.queries[l];
     const int usable = std::min<int>(static_cast<int>(line.radargram.traces()),
                                      kept - static_cast<int>(l) * o.traces_per_line);
     const int first = rng.integer(0, std::max(0, usable - o.sequence_length));
-    Radargram window(line.radargram.samples(), static_cast<std::size_t>(o.sequence_length),
-                     line.radargram.dt_s());
-    window.setTimeZero(line.radargram.timeZero_s());
-    window.antenna() = line.radargram.antenna();
-    double rms = 0.0;
-    for (float v : line.radargram.data()) rms += double(v) * v;
-    rms = std::sqrt(rms / static_cast<double>(line.radargram.data().size()));
-    for (int t = 0; t < o.sequence_length; ++t) {
-      const float* src = line.radargram.trace(static_cast<std::size_t>(first + t));
-      float* dst = window.trace(static_cast<std::size_t>(t));
-      for (std::size_t s = 0; s < window.samples(); ++s)
-        dst[s] = src[s] + static_cast<float>(o.noise * rms * rng.normal());
-    }
+    const Radargram window = noisyWindow(line.radargram, first, o.sequence_length, o.noise, rng);
     Query q;
     const auto described =
-        localize::correlationDescriptors(window, time_zero_s, descriptor, "query");
+        localize::correlationDescriptors(window, passes.time_zero_s, {}, "query");
     q.q.descriptors = described.vectors;
     q.q.kind = described.kind;
     q.q.spacing_m = o.trace_spacing_m;
     q.truth_P = line.positions_P[static_cast<std::size_t>(first)];
-    const double angle = rng.uniform(0.0, 2.0 * units::kPi),
-                 r = o.prior_offset_m * std::sqrt(rng.uniform());
+    const double angle = rng.uniform(0.0, 2.0 * units::kPi);
+    const double r = o.prior_offset_m * std::sqrt(rng.uniform());
     q.q.prior_P = q.truth_P + Eigen::Vector3d(r * std::cos(angle), r * std::sin(angle), 0.0);
     q.q.radius_m = o.prior_radius_m;
+    if (netvlad) {
+      const auto learned = netvlad->describe(window, passes.time_zero_s, "query");
+      q.learned = q.q;
+      q.learned.descriptors = learned.vectors;
+      q.learned.kind = learned.kind;
+    }
     queries.push_back(std::move(q));
   }
   const auto nearest = [&](const Eigen::Vector3d& p) {
@@ -231,17 +286,19 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     return best;
   };
   const auto same = [](const tiles::DescriptorRecord& a, const tiles::DescriptorRecord& b) {
-    return a.line == b.line && a.trace == b.trace && a.survey == b.survey;
+    return a.line == b.line && a.trace == b.trace;
   };
-  for (const localize::LocalizeMethod method : o.methods) {
+  for (const std::string& method : o.methods) {
     localize::LocalizeOptions lo;
-    lo.method = method;
+    lo.method = method == "sequence" ? localize::LocalizeMethod::kSequence
+                                     : localize::LocalizeMethod::kCorrelation;
+    if (method == "netvlad") lo.max_lag = 0;  // the descriptor is no time series
     int hits1 = 0, hits5 = 0;
     std::vector<double> errors_cm;
     double seconds = 0.0;
     for (const Query& q : queries) {
-      localize::LocalizeQuery query = q.q;
-      if (method == localize::LocalizeMethod::kCorrelation) query.descriptors.resize(1);
+      localize::LocalizeQuery query = method == "netvlad" ? q.learned : q.q;
+      if (method != "sequence") query.descriptors.resize(1);
       const auto start = std::chrono::steady_clock::now();
       const localize::LocalizeResult r = localize::localizeInStore(store, query, lo);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -257,9 +314,46 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     s.median_error_cm = quantile(errors_cm, 0.5);
     s.p95_error_cm = quantile(errors_cm, 0.95);
     s.query_ms = 1000.0 * seconds / queries.size();
-    report.methods[localize::localizeMethodName(method)] = s;
+    report.methods[method] = s;
   }
   return report;
+}
+
+localize::NetVladTrainingSet netVladTrainingSet(const NetVladDataOptions& d) {
+  if (d.soils.empty() || d.scenes_per_soil < 1)
+    throw ConfigError("train netvlad: no soils or scenes");
+  localize::NetVladTrainingSet set;
+  int scene_index = 0;
+  for (const std::string& soil : d.soils) {
+    for (int k = 0; k < d.scenes_per_soil; ++k, ++scene_index) {
+      LocalizationEvalOptions o;
+      o.soil = soil;
+      o.seed = d.seed + 1000 * static_cast<std::uint64_t>(scene_index);
+      o.database = d.traces_per_scene;
+      o.validate();
+      Rng rng(o.seed);
+      const fs::path work = d.work / fmt::format("{}_{}", soil, k);
+      const Passes p = simulatePasses(o, work, rng, d.reuse_simulations);
+      // Scenes apart: a kilometre between them, so no two scenes' places are near.
+      const Eigen::Vector3d apart(1000.0 * scene_index, 0.0, 0.0);
+      for (std::size_t l = 0; l < p.database.size(); ++l) {
+        const auto anchors =
+            localize::backProjectionImages(p.database[l].radargram, p.time_zero_s, "training line");
+        const Radargram noisy =
+            noisyWindow(p.queries[l].radargram, 0,
+                        static_cast<int>(p.queries[l].radargram.traces()), o.noise, rng);
+        const auto positives =
+            localize::backProjectionImages(noisy, p.time_zero_s, "training line");
+        const std::size_t n = std::min(anchors.images.size(), positives.images.size());
+        for (std::size_t t = 0; t < n; ++t) {
+          set.anchors.push_back(anchors.images[t]);
+          set.positives.push_back(positives.images[t]);
+          set.positions.push_back(p.database[l].positions_P[t] + apart);
+        }
+      }
+    }
+  }
+  return set;
 }
 
 }  // namespace gprmap::pipeline

@@ -38,7 +38,8 @@ struct StoreOfSize {
   Eigen::Vector3d origin;
   int traces_per_line = 0;
   explicit StoreOfSize(int records) {
-    dir = fs::temp_directory_path() / ("gprmap_bench_localize_" + std::to_string(records) + "_" + std::to_string(::getpid()));
+    dir = fs::temp_directory_path() /
+          ("gprmap_bench_localize_" + std::to_string(records) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     tiles::StoreOptions o;
     o.crs = ProjectedCrs(31, true);
@@ -71,11 +72,15 @@ StoreOfSize& storeOf(int records) {
   return *s;
 }
 
-localize::LocalizeQuery queryNearTheMiddle(const tiles::TileStore& store, const StoreOfSize& s, int traces) {
-  const Eigen::Vector3d centre = s.origin + Eigen::Vector3d(0.5 * s.traces_per_line * kSpacing_m, 0.25 * s.traces_per_line * kSpacing_m, 0.0);
+localize::LocalizeQuery queryNearTheMiddle(const tiles::TileStore& store, const StoreOfSize& s,
+                                           int traces) {
+  const Eigen::Vector3d centre =
+      s.origin + Eigen::Vector3d(0.5 * s.traces_per_line * kSpacing_m,
+                                 0.25 * s.traces_per_line * kSpacing_m, 0.0);
   const auto near = store.descriptorsNear(centre, 0.1);
   localize::LocalizeQuery q;
-  for (int k = 0; k < traces && k < static_cast<int>(near.size()); ++k) q.descriptors.push_back(near[static_cast<std::size_t>(k)].vector);
+  for (int k = 0; k < traces && k < static_cast<int>(near.size()); ++k)
+    q.descriptors.push_back(near[static_cast<std::size_t>(k)].vector);
   q.spacing_m = kSpacing_m;
   q.prior_P = centre;
   q.radius_m = 2.0;
@@ -88,14 +93,21 @@ void BM_LocalizeWarm(benchmark::State& state) {
   const int traces = static_cast<int>(state.range(1));
   const localize::LocalizeQuery q = queryNearTheMiddle(store, s, traces);
   localize::LocalizeOptions o;
-  o.method = traces > 1 ? localize::LocalizeMethod::kSequence : localize::LocalizeMethod::kCorrelation;
+  o.method =
+      traces > 1 ? localize::LocalizeMethod::kSequence : localize::LocalizeMethod::kCorrelation;
   std::size_t searched = 0;
   for (auto _ : state) searched = localize::localizeInStore(store, q, o).searched;
   state.counters["records_in_store"] = static_cast<double>(state.range(0));
   state.counters["records_searched"] = static_cast<double>(searched);
 }
-BENCHMARK(BM_LocalizeWarm)->Args({10000, 1})->Args({100000, 1})->Args({1000000, 1})
-    ->Args({10000, 8})->Args({100000, 8})->Args({1000000, 8})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalizeWarm)
+    ->Args({10000, 1})
+    ->Args({100000, 1})
+    ->Args({1000000, 1})
+    ->Args({10000, 8})
+    ->Args({100000, 8})
+    ->Args({1000000, 8})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_LocalizeCold(benchmark::State& state) {
   StoreOfSize& s = storeOf(static_cast<int>(state.range(0)));
@@ -124,7 +136,11 @@ void BM_BruteForceBaseline(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(localize::localize(all, q, o).score);
   state.counters["records_searched"] = static_cast<double>(all.size());
 }
-BENCHMARK(BM_BruteForceBaseline)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BruteForceBaseline)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 // survey.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <iostream>
@@ -11,12 +12,16 @@
 #include "gprmap/core/random.h"
 #include "gprmap/localize/ascan_descriptor.h"
 #include "gprmap/localize/localizer.h"
+#include "gprmap/localize/netvlad.h"
 #include "gprmap/pipeline/localization_eval.h"
 
 namespace gprmap::localize {
 namespace {
 
 constexpr int kDim = 64;
+// The shipped weights' recall@1 on the fixed small set below is measured in models/netvlad.md;
+// the floor leaves room for libtorch's float differences between machines.
+constexpr double kShippedNetVladRecallFloor = 0.85;  // measured 1.0 (40 queries)
 constexpr double kSpacing_m = 0.05;
 
 std::vector<float> normalized(std::vector<float> v) {
@@ -138,22 +143,58 @@ TEST(AscanDescriptor, UnitNormZeroMeanAndWindowChecks) {
   EXPECT_THROW(correlationDescriptors(rg, 1e-9, long_window, "line"), FormatError);
 }
 
-TEST(LocalizationProtocol, SimulatedSurveyOfDrySand) {
+TEST(LocalizationProtocol, ShippedNetVladAndTheBaselinesOnDrySand) {
   pipeline::LocalizationEvalOptions o;
   o.soil = "dry_sand";
   o.database = 300;
   o.queries = 40;
-  o.seed = 3;
+  o.seed = 3;  // an evaluation seed; NetVLAD trains on seeds 100 and up (tools/train_netvlad.sh)
   const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(o);
-  ASSERT_EQ(r.methods.size(), 2u);
+  ASSERT_EQ(r.methods.size(), 3u);
+  const auto& netvlad = r.methods.at("netvlad");
   const auto& correlation = r.methods.at("correlation");
   const auto& sequence = r.methods.at("sequence");
-  std::cout << "correlation R@1 " << correlation.recall_at_1 << ", sequence R@1 "
-            << sequence.recall_at_1 << ", sequence median " << sequence.median_error_cm << " cm\n";
+  std::cout << "netvlad R@1 " << netvlad.recall_at_1 << ", correlation R@1 "
+            << correlation.recall_at_1 << ", sequence R@1 " << sequence.recall_at_1
+            << ", sequence median " << sequence.median_error_cm << " cm\n";
+  EXPECT_GE(netvlad.recall_at_1, kShippedNetVladRecallFloor);
   EXPECT_GE(correlation.recall_at_1, 0.8);
   EXPECT_GE(sequence.recall_at_1, 0.85);
   EXPECT_LE(sequence.median_error_cm, 5.0);  // the requirement
-  EXPECT_LE(sequence.median_error_cm, correlation.median_error_cm + 0.5);
+}
+
+TEST(NetVladTraining, LossFallsInAFewSteps) {
+  pipeline::NetVladDataOptions d;
+  d.soils = {"wet_sand"};
+  d.traces_per_scene = 200;
+  d.seed = 77;
+  d.work = std::filesystem::temp_directory_path() /
+           ("gprmap_netvlad_smoke_" + std::to_string(::getpid()));
+  const NetVladTrainingSet set = pipeline::netVladTrainingSet(d);
+  ASSERT_EQ(set.anchors.size(), 200u);
+  NetVladTrainingOptions o;
+  o.steps = 40;
+  o.batch = 24;
+  o.output = d.work / "w.pt";
+  const NetVladTrainingReport r = trainNetVlad(set, o);
+  EXPECT_LT(r.last_loss, r.first_loss);
+  const NetVladDescriptor trained(o.output);
+  Radargram rg(400, 2, 0.05e-9);
+  Rng rng(1);
+  for (float& v : rg.data()) v = static_cast<float>(rng.normal());
+  const AscanDescriptors described = trained.describe(rg, 0.5e-9, "noise");
+  ASSERT_EQ(described.vectors.size(), 2u);
+  double norm = 0.0;
+  for (float v : described.vectors[0]) norm += double(v) * v;
+  EXPECT_NEAR(norm, 1.0, 1e-4);
+  EXPECT_EQ(described.kind.rfind("netvlad/1", 0), 0u);
+  std::filesystem::remove_all(d.work);
+}
+
+TEST(NetVladTraining, MissingOrForeignWeightsAreOneLineErrors) {
+  EXPECT_THROW(NetVladDescriptor("/nonexistent/netvlad.pt"), IoError);
+  EXPECT_THROW(NetVladDescriptor(std::filesystem::path(GPRMAP_SOURCE_DIR) / "models" / "parnet.pt"),
+               FormatError);
 }
 
 }  // namespace

@@ -13,6 +13,17 @@ Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string&
   return std::move(file.channels[channel]);
 }
 
+std::vector<std::string> splitCommas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', pos);
+    parts.push_back(text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+    if (comma == std::string::npos) return parts;
+    pos = comma + 1;
+  }
+}
+
 std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag) {
   const auto colon = text.find(':');
   try {

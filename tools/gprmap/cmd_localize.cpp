@@ -8,12 +8,15 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/units.h"
 #include "gprmap/detect/bscan_prep.h"
 #include "gprmap/localize/ascan_descriptor.h"
 #include "gprmap/localize/localizer.h"
+#include "gprmap/localize/netvlad.h"
 #include "gprmap/pipeline/localization_eval.h"
+#include "gprmap/sim/soil.h"
 #include "gprmap/tiles/tile_store.h"
 
 namespace gprmap::cli {
@@ -85,13 +88,14 @@ void runLocalize(const LocalizeArgs& a) {
 
 struct EvalLocalizeArgs {
   pipeline::LocalizationEvalOptions options;
-  std::string method = "all", work;
+  std::string method = "all", work, weights;
   bool json = false;
 };
 
 void runEvalLocalize(EvalLocalizeArgs& a) {
-  if (a.method != "all") a.options.methods = {localize::localizeMethodFromName(a.method)};
+  if (a.method != "all") a.options.methods = {a.method};
   a.options.work = a.work;
+  a.options.netvlad_weights = a.weights;
   const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(a.options);
   if (a.json) {
     fmt::print("{}\n", r.toJson().dump(2));
@@ -107,7 +111,76 @@ void runEvalLocalize(EvalLocalizeArgs& a) {
   }
 }
 
+struct TrainNetVladArgs {
+  pipeline::NetVladDataOptions data;
+  localize::NetVladTrainingOptions training;
+  std::string soils = "all", work, output;
+};
+
+void runTrainNetVlad(TrainNetVladArgs& a) {
+  a.data.soils.clear();
+  if (a.soils == "all") {
+    for (const auto& p : sim::soilPresets()) a.data.soils.push_back(p.name);
+  } else {
+    a.data.soils = splitCommas(a.soils);
+  }
+  for (const auto& soil : a.data.soils) sim::soilPreset(soil);
+  a.data.work = a.work.empty() ? std::filesystem::temp_directory_path() / "gprmap_train_netvlad"
+                               : std::filesystem::path(a.work);
+  a.training.output = a.output;
+  a.training.validate();
+  requireOutputFolder(a.output);
+  const localize::NetVladTrainingSet set = pipeline::netVladTrainingSet(a.data);
+  fmt::print("train netvlad: {} triplet anchors from {} soil(s) x {} scene(s)\n",
+             set.anchors.size(), a.data.soils.size(), a.data.scenes_per_soil);
+  const localize::NetVladTrainingReport r = localize::trainNetVlad(set, a.training);
+  fmt::print("trained {} steps in {:.0f} s: loss {:.4f} -> {:.4f}; wrote {}\n", r.steps, r.seconds,
+             r.first_loss, r.last_loss, a.output);
+}
+
 }  // namespace
+
+void registerTrainNetVlad(CLI::App* train) {
+  auto a = std::make_shared<TrainNetVladArgs>();
+  CLI::App* cmd =
+      train->add_subcommand("netvlad", "Train the NetVLAD A-scan descriptor on simulated surveys");
+  cmd->add_option("-o,--output", a->output, "weights file (.pt)")->required();
+  cmd->add_option("--soils", a->soils, "comma-separated soil presets, or all")
+      ->capture_default_str();
+  cmd->add_option("--scenes", a->data.scenes_per_soil, "random scenes per soil")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--traces", a->data.traces_per_scene, "database traces per scene")
+      ->check(CLI::Range(100, 100000))
+      ->capture_default_str();
+  cmd->add_option("--data-seed", a->data.seed,
+                  "seed of the training scenes (keep apart from eval seeds)")
+      ->capture_default_str();
+  cmd->add_option("--steps", a->training.steps, "optimizer steps")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--batch", a->training.batch, "triplets per step")
+      ->check(CLI::Range(4, 4096))
+      ->capture_default_str();
+  cmd->add_option("--lr", a->training.learning_rate, "Adam learning rate")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--margin", a->training.margin, "triplet margin (cosine similarity)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--seed", a->training.seed, "seed of the initialization and batches")
+      ->capture_default_str();
+  cmd->add_option("--threads", a->training.threads, "libtorch threads (0 = all cores)")
+      ->capture_default_str();
+  cmd->add_option("--work", a->work, "folder for the simulated surveys (default: temporary)");
+  cmd->add_flag("--reuse-simulations", a->data.reuse_simulations,
+                "read the passes an earlier run simulated into --work instead of simulating again");
+  cmd->add_option("--negative-exclusion-m", a->training.negative_exclusion_m,
+                  "places closer than this are no negatives")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->callback([a] { runTrainNetVlad(*a); });
+}
 
 void registerLocalize(CLI::App& app) {
   auto a = std::make_shared<LocalizeArgs>();
@@ -151,9 +224,12 @@ void registerEvalLocalize(CLI::App* eval) {
       ->capture_default_str();
   cmd->add_option("--seed", a->options.seed, "seed of the scene, offsets and noise")
       ->capture_default_str();
-  cmd->add_option("--method", a->method, "all, correlation or sequence")
-      ->check(CLI::IsMember({"all", "correlation", "sequence"}))
+  cmd->add_option("--method", a->method, "all, netvlad, correlation or sequence")
+      ->check(CLI::IsMember({"all", "netvlad", "correlation", "sequence"}))
       ->capture_default_str();
+  cmd->add_option("--weights", a->weights, "NetVLAD weights (default: models/netvlad.pt)");
+  cmd->add_flag("--reuse-simulations", a->options.reuse_simulations,
+                "read the passes an earlier run simulated into --work instead of simulating again");
   cmd->add_option("--traces-per-line", a->options.traces_per_line,
                   "database traces per survey line")
       ->check(CLI::Range(8, 100000))

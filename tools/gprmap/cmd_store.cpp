@@ -25,11 +25,7 @@ namespace {
 
 std::vector<double> parseNumbers(const std::string& text, std::size_t n, const std::string& flag) {
   std::vector<double> v;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t comma = text.find(',', pos);
-    const std::string part =
-        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+  for (const std::string& part : splitCommas(text)) {
     try {
       std::size_t used = 0;
       v.push_back(std::stod(part, &used));
@@ -37,8 +33,6 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t n, const s
     } catch (const std::exception&) {
       throw ConfigError(fmt::format("{}: '{}' is not a number", flag, part));
     }
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
   }
   if (v.size() != n)
     throw ConfigError(fmt::format("{} needs {} comma-separated numbers, got '{}'", flag, n, text));

@@ -85,6 +85,7 @@ void registerTrain(CLI::App& app) {
       ->capture_default_str();
   parnet->add_option("--report", args->report, "write the loss per epoch as JSON");
   parnet->callback([args] { runTrainParNet(*args); });
+  registerTrainNetVlad(train);
 }
 
 }  // namespace gprmap::cli

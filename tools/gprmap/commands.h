@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "gprmap/io/gpr_file.h"
 
@@ -12,6 +13,8 @@ namespace gprmap::cli {
 
 /// The radargram of `channel` in a file read from `path`; ConfigError if there is no such channel.
 Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string& path);
+/// The comma-separated parts of `text` ("a,b,,c" gives four, the third empty).
+std::vector<std::string> splitCommas(const std::string& text);
 /// "MIN:MAX" (or "N" for N:N) of option `flag`; ConfigError naming the flag otherwise.
 std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag);
 
@@ -29,6 +32,8 @@ void registerRun(CLI::App& app);
 void registerLocalize(CLI::App& app);
 /// `eval localize`, under the eval command.
 void registerEvalLocalize(CLI::App* eval);
+/// `train netvlad`, under the train command.
+void registerTrainNetVlad(CLI::App* train);
 /// merge, export and query.
 void registerStoreCommands(CLI::App& app);
 

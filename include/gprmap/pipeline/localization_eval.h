@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gprmap/localize/localizer.h"
+#include "gprmap/localize/netvlad.h"
 
 namespace gprmap::pipeline {
 
@@ -33,10 +34,16 @@ struct LocalizationEvalOptions {
   double noise = 0.2;           ///< query noise RMS, relative to the line's RMS
   double max_height_change_m = 0.005;
   double max_lateral_offset_m = 0.01;
-  std::vector<localize::LocalizeMethod> methods = {localize::LocalizeMethod::kCorrelation,
-                                                   localize::LocalizeMethod::kSequence};
+  /// "netvlad" (the learned descriptor, single A-scans), "correlation" (the non-learned
+  /// baseline, single A-scans), "sequence" (correlation descriptors of `sequence_length` traces
+  /// matched jointly).
+  std::vector<std::string> methods = {"netvlad", "correlation", "sequence"};
+  std::filesystem::path netvlad_weights;  ///< empty: models/netvlad.pt
   std::filesystem::path work;  ///< where the surveys and the store go; empty: a temporary folder
-  void validate() const;       ///< throws ConfigError
+  /// Read the passes an earlier run with the same options simulated into `work` (deterministic)
+  /// instead of simulating them again: for comparing descriptors on the same surveys.
+  bool reuse_simulations = false;
+  void validate() const;  ///< throws ConfigError
 };
 
 struct LocalizationScore {
@@ -54,5 +61,20 @@ struct LocalizationEvalReport {
 };
 
 LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& options);
+
+/// Training triplets for NetVLAD: the same passes as the evaluation, over `scenes_per_soil` random
+/// scenes of each soil (seeds `seed`, `seed` + 1000, ...: keep them apart from evaluation seeds),
+/// each database trace's image an anchor and the query pass's image of that place its positive.
+struct NetVladDataOptions {
+  std::vector<std::string> soils;
+  int scenes_per_soil = 1;
+  int traces_per_scene = 400;
+  std::uint64_t seed = 100;
+  std::filesystem::path work;  ///< the simulated surveys go here
+  /// Read passes already simulated into `work` by an earlier run with the same options (the
+  /// simulation is deterministic) instead of simulating them again.
+  bool reuse_simulations = false;
+};
+localize::NetVladTrainingSet netVladTrainingSet(const NetVladDataOptions& options);
 
 }  // namespace gprmap::pipeline

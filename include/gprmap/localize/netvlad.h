@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// The learned A-scan descriptor (the paper's): every A-scan is turned into a back-projection
+/// image (the dewowed trace, from the pulse's departure, back-projected at a nominal 0.1 m/ns onto
+/// a 64 x 16 grid of depth x lateral offset, depth-gained and standardized), a small ResNet-style
+/// CNN extracts features and a NetVLAD layer aggregates them into a 256 value unit descriptor
+/// (src/localize/netvlad_model.h). Trained with a triplet loss and hardest negatives in the batch
+/// on simulated surveys of every soil (`gprmap train netvlad`); weights in models/netvlad.pt
+/// (models/netvlad.md). libtorch stays inside the implementation.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gprmap/core/radargram.h"
+#include "gprmap/localize/ascan_descriptor.h"
+
+namespace gprmap::localize {
+
+/// models/netvlad.pt of the source tree, or $GPRMAP_MODELS_DIR/netvlad.pt when set.
+std::filesystem::path defaultNetVladWeights();
+
+/// The back-projection images of every trace of a line (64 x 16 floats each, row-major), and
+/// their kind (method, gate and window). Throws FormatError naming `what` when the window does not
+/// fit the trace.
+struct AscanImages {
+  std::vector<std::vector<float>> images;
+  std::string kind;
+};
+AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
+                                 const std::string& what);
+
+class NetVladDescriptor {
+ public:
+  /// Loads the weights (empty: defaultNetVladWeights()); throws IoError or FormatError naming the
+  /// file. `threads` for libtorch (0: all cores).
+  explicit NetVladDescriptor(const std::filesystem::path& weights = {}, int threads = 1);
+  ~NetVladDescriptor();
+  NetVladDescriptor(NetVladDescriptor&&) noexcept;
+  /// Descriptors of every trace of a line; kind "netvlad/1 ..." with the images' window.
+  AscanDescriptors describe(const Radargram& line, double time_zero_s,
+                            const std::string& what) const;
+  AscanDescriptors describeImages(const AscanImages& images) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Triplets for training: anchors[i] and positives[i] are images of the same place (another pass,
+/// other noise); positions (metres, any frame) keep neighbours from serving as negatives.
+struct NetVladTrainingSet {
+  std::vector<std::vector<float>> anchors, positives;
+  std::vector<Eigen::Vector3d> positions;
+};
+
+struct NetVladTrainingOptions {
+  int steps = 600;
+  int batch = 48;
+  double learning_rate = 1e-3;
+  double margin = 0.2;  ///< of the triplet loss, in cosine similarity
+  /// Places closer than this are not negatives. Below the database's trace spacing (5 cm), so that
+  /// the network learns to tell neighbouring traces apart, which recall@1 asks of it; above the
+  /// distance of a positive (the second pass is at most 2.5 cm along and 1 cm across away).
+  double negative_exclusion_m = 0.035;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  std::filesystem::path output;  ///< weights written here (atomically)
+  void validate() const;         ///< throws ConfigError
+};
+
+struct NetVladTrainingReport {
+  int steps = 0;
+  double first_loss = 0.0, last_loss = 0.0;  ///< means over the first and last 20 steps
+  double seconds = 0.0;
+};
+
+NetVladTrainingReport trainNetVlad(const NetVladTrainingSet& data,
+                                   const NetVladTrainingOptions& options);
+
+}  // namespace gprmap::localize

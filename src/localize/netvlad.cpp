@@ -1,0 +1,195 @@
+#include "gprmap/localize/netvlad.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+
+#include "gprmap/core/error.h"
+#include "gprmap/core/random.h"
+#include "gprmap/core/units.h"
+#include "gprmap/nn/checkpoint.h"
+#include "gprmap/nn/threads.h"
+#include "gprmap/proc/filters.h"
+#include "gprmap/proc/migration.h"
+#include "netvlad_model.h"
+
+namespace gprmap::localize {
+namespace {
+
+constexpr double kImageVelocity_m_per_ns = 0.1;
+constexpr double kGate_ns = 1.5;       // as the correlation descriptor: past the ground reflection
+constexpr double kHalfWidth_m = 0.15;  // lateral extent of the image either side of the trace
+
+torch::Tensor batchOf(const std::vector<std::vector<float>>& images,
+                      const std::vector<std::size_t>& index) {
+  torch::Tensor t = torch::empty(
+      {static_cast<long>(index.size()), 1, netvlad::kImageDepth, netvlad::kImageWidth});
+  float* p = t.data_ptr<float>();
+  const std::size_t n = netvlad::kImageDepth * netvlad::kImageWidth;
+  for (std::size_t i = 0; i < index.size(); ++i)
+    std::copy(images[index[i]].begin(), images[index[i]].end(), p + i * n);
+  return t;
+}
+
+}  // namespace
+
+std::filesystem::path defaultNetVladWeights() {
+  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR"))
+    return std::filesystem::path(dir) / "netvlad.pt";
+  return std::filesystem::path(GPRMAP_MODELS_DIR) / "netvlad.pt";
+}
+
+AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
+                                 const std::string& what) {
+  Radargram rg = line;
+  proc::removeDc(rg);
+  proc::DewowOptions dewow;
+  dewow.window_ns = 1.5 * (line.antenna().frequency_hz ? 1e9 / *line.antenna().frequency_hz : 2.0);
+  proc::dewow(rg, dewow);
+  const double start_ns = units::sToNs(rg.timeZero_s() - time_zero_s);
+  const double end_ns =
+      std::floor(10.0 * (start_ns + units::sToNs(rg.timeWindow_s() - rg.dt_s()))) / 10.0;
+  if (!(start_ns <= kGate_ns) || !(end_ns - kGate_ns >= 2.0)) {
+    throw FormatError(fmt::format(
+        "{}: the trace ({:.2f}..{:.2f} ns after time zero) does not hold the image window", what,
+        start_ns, end_ns));
+  }
+  proc::BackProjectionGrid grid;
+  grid.nx = netvlad::kImageWidth;
+  grid.nz = netvlad::kImageDepth;
+  grid.dx_m = 2.0 * kHalfWidth_m / (grid.nx - 1);
+  grid.x0_m = -kHalfWidth_m;
+  grid.z0_m = kImageVelocity_m_per_ns * kGate_ns / 2.0;
+  grid.dz_m = (kImageVelocity_m_per_ns * end_ns / 2.0 - grid.z0_m) / (grid.nz - 1);
+  AscanImages out;
+  out.kind = fmt::format("netvlad/1 gate_ns={:.2f} window_ns={:.2f} image=64x16 v=0.1", kGate_ns,
+                         end_ns - kGate_ns);
+  for (std::size_t t = 0; t < rg.traces(); ++t) {
+    Radargram one(rg.samples(), 1, rg.dt_s());
+    std::copy(rg.trace(t), rg.trace(t) + rg.samples(), one.trace(0));
+    one.setTimeZero(rg.timeZero_s() - time_zero_s);
+    const Eigen::MatrixXf image =
+        proc::backProjectionImage(one, kImageVelocity_m_per_ns, grid, 1.0);
+    std::vector<float> v(static_cast<std::size_t>(grid.nz * grid.nx));
+    double mean = 0.0, sq = 0.0;
+    for (int iz = 0; iz < grid.nz; ++iz) {
+      const double z = grid.z0_m + iz * grid.dz_m;
+      for (int ix = 0; ix < grid.nx; ++ix) {
+        const double value = image(iz, ix) * z;  // depth gain, as the correlation's time gain
+        v[static_cast<std::size_t>(iz * grid.nx + ix)] = static_cast<float>(value);
+        mean += value;
+        sq += value * value;
+      }
+    }
+    const double n = static_cast<double>(v.size());
+    mean /= n;
+    const double sd = std::sqrt(std::max(sq / n - mean * mean, 1e-30));
+    for (float& x : v) x = static_cast<float>((x - mean) / sd);
+    out.images.push_back(std::move(v));
+  }
+  return out;
+}
+
+struct NetVladDescriptor::Impl {
+  netvlad::NetVladNet net;
+};
+
+NetVladDescriptor::NetVladDescriptor(const std::filesystem::path& weights, int threads)
+    : impl_(std::make_unique<Impl>()) {
+  nn::setThreads(threads);
+  nn::loadModule(*impl_->net, weights.empty() ? defaultNetVladWeights() : weights);
+  impl_->net->eval();
+}
+NetVladDescriptor::~NetVladDescriptor() = default;
+NetVladDescriptor::NetVladDescriptor(NetVladDescriptor&&) noexcept = default;
+
+AscanDescriptors NetVladDescriptor::describeImages(const AscanImages& images) const {
+  AscanDescriptors out;
+  out.kind = images.kind;
+  torch::NoGradGuard no_grad;
+  constexpr std::size_t kChunk = 256;
+  for (std::size_t start = 0; start < images.images.size(); start += kChunk) {
+    std::vector<std::size_t> index;
+    for (std::size_t i = start; i < std::min(images.images.size(), start + kChunk); ++i)
+      index.push_back(i);
+    const torch::Tensor d = impl_->net->forward(batchOf(images.images, index)).contiguous();
+    const float* p = d.data_ptr<float>();
+    for (std::size_t i = 0; i < index.size(); ++i)
+      out.vectors.emplace_back(p + i * netvlad::kDescriptor, p + (i + 1) * netvlad::kDescriptor);
+  }
+  return out;
+}
+
+AscanDescriptors NetVladDescriptor::describe(const Radargram& line, double time_zero_s,
+                                             const std::string& what) const {
+  return describeImages(backProjectionImages(line, time_zero_s, what));
+}
+
+void NetVladTrainingOptions::validate() const {
+  if (steps < 1) throw ConfigError("train netvlad: steps must be >= 1");
+  if (batch < 4) throw ConfigError("train netvlad: batch must be >= 4");
+  if (!(learning_rate > 0.0)) throw ConfigError("train netvlad: learning rate must be > 0");
+  if (!(margin > 0.0)) throw ConfigError("train netvlad: margin must be > 0");
+  if (output.empty()) throw ConfigError("train netvlad: no output path");
+}
+
+NetVladTrainingReport trainNetVlad(const NetVladTrainingSet& data,
+                                   const NetVladTrainingOptions& o) {
+  o.validate();
+  if (data.anchors.size() < static_cast<std::size_t>(o.batch) ||
+      data.anchors.size() != data.positives.size() ||
+      data.positions.size() != data.anchors.size()) {
+    throw ConfigError(fmt::format("train netvlad: {} triplet anchors for batches of {}",
+                                  data.anchors.size(), o.batch));
+  }
+  nn::setThreads(o.threads);
+  torch::manual_seed(o.seed);
+  Rng rng(o.seed);
+  netvlad::NetVladNet net;
+  net->train();
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<double> losses;
+  for (int step = 0; step < o.steps; ++step) {
+    std::vector<std::size_t> index;
+    while (index.size() < static_cast<std::size_t>(o.batch)) {
+      index.push_back(
+          static_cast<std::size_t>(rng.integer(0, static_cast<int>(data.anchors.size()) - 1)));
+    }
+    const torch::Tensor a = net->forward(batchOf(data.anchors, index));
+    const torch::Tensor p = net->forward(batchOf(data.positives, index));
+    const torch::Tensor similarity = torch::mm(a, p.t());  // B x B
+    // Negatives: every other place of the batch farther than the exclusion distance.
+    torch::Tensor allowed = torch::ones({o.batch, o.batch}, torch::kBool);
+    for (int i = 0; i < o.batch; ++i) {
+      for (int j = 0; j < o.batch; ++j) {
+        const double d = (data.positions[index[static_cast<std::size_t>(i)]] -
+                          data.positions[index[static_cast<std::size_t>(j)]])
+                             .norm();
+        if (d < o.negative_exclusion_m) allowed[i][j] = false;
+      }
+    }
+    const torch::Tensor negatives = similarity.masked_fill(allowed.logical_not(), -2.0);
+    const torch::Tensor hardest = std::get<0>(negatives.max(1));
+    const torch::Tensor positive = similarity.diagonal();
+    const torch::Tensor loss = torch::relu(o.margin - positive + hardest).mean();
+    optimizer.zero_grad();
+    loss.backward();
+    optimizer.step();
+    losses.push_back(loss.item<double>());
+  }
+  nn::saveModule(*net, o.output);
+  NetVladTrainingReport r;
+  r.steps = o.steps;
+  const std::size_t w = std::min<std::size_t>(20, losses.size());
+  for (std::size_t i = 0; i < w; ++i) {
+    r.first_loss += losses[i] / w;
+    r.last_loss += losses[losses.size() - 1 - i] / w;
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace gprmap::localize

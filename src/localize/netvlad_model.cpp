@@ -1,0 +1,51 @@
+#include "netvlad_model.h"
+
+namespace gprmap::localize::netvlad {
+
+ConvBnReluImpl::ConvBnReluImpl(int in, int out, int stride) {
+  conv_ = register_module(
+      "conv", torch::nn::Conv2d(
+                  torch::nn::Conv2dOptions(in, out, 3).stride(stride).padding(1).bias(false)));
+  bn_ = register_module("bn", torch::nn::BatchNorm2d(out));
+}
+
+torch::Tensor ConvBnReluImpl::forward(const torch::Tensor& x) { return torch::relu(bn_(conv_(x))); }
+
+ResidualBlockImpl::ResidualBlockImpl(int channels) {
+  a_ = register_module("a", ConvBnRelu(channels, channels, 1));
+  b_ = register_module(
+      "b",
+      torch::nn::Conv2d(torch::nn::Conv2dOptions(channels, channels, 3).padding(1).bias(false)));
+  bn_ = register_module("bn", torch::nn::BatchNorm2d(channels));
+}
+
+torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x) {
+  return torch::relu(x + bn_(b_(a_(x))));
+}
+
+NetVladNetImpl::NetVladNetImpl() {
+  backbone_ = register_module(
+      "backbone", torch::nn::Sequential(ConvBnRelu(1, 16, 1), ResidualBlock(16),
+                                        ConvBnRelu(16, 32, 2), ResidualBlock(32),
+                                        ConvBnRelu(32, kFeatures, 2), ResidualBlock(kFeatures)));
+  assign_ = register_module("assign",
+                            torch::nn::Conv2d(torch::nn::Conv2dOptions(kFeatures, kClusters, 1)));
+  centres_ = register_parameter("centres", torch::randn({kClusters, kFeatures}) * 0.1);
+}
+
+torch::Tensor NetVladNetImpl::forward(const torch::Tensor& images) {
+  torch::Tensor x = backbone_->forward(images);  // N x D x H x W
+  x = torch::nn::functional::normalize(x, torch::nn::functional::NormalizeFuncOptions().dim(1));
+  const auto n = x.size(0);
+  const torch::Tensor a = torch::softmax(assign_(x).view({n, kClusters, -1}), 1);  // N x K x P
+  const torch::Tensor f = x.view({n, kFeatures, -1});                              // N x D x P
+  // V(k) = sum_i a_k(i) x_i - c_k sum_i a_k(i)
+  torch::Tensor v =
+      torch::bmm(a, f.transpose(1, 2)) - centres_.unsqueeze(0) * a.sum(2).unsqueeze(2);
+  v = torch::nn::functional::normalize(
+      v, torch::nn::functional::NormalizeFuncOptions().dim(2));  // intra
+  v = v.reshape({n, -1});
+  return torch::nn::functional::normalize(v, torch::nn::functional::NormalizeFuncOptions().dim(1));
+}
+
+}  // namespace gprmap::localize::netvlad
