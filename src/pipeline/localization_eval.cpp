@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -60,6 +61,14 @@ std::vector<SimulatedLine> simulateLines(const sim::Scene& scene, const json& pl
                                          const fs::path& folder, const ProjectedCrs& crs,
                                          bool reuse) {
   const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "localization plan");
+  // An earlier run's survey is reused only when it was simulated from this very plan.
+  if (reuse && fs::exists(folder / "manifest.json") && fs::exists(folder / "plan.json")) {
+    json saved;
+    std::ifstream(folder / "plan.json") >> saved;
+    reuse = saved == plan_json;
+  } else {
+    reuse = false;
+  }
   if (!reuse) {
     sim::SurveySimulationOptions so;
     so.mode = sim::SurveySimulationOptions::Mode::kFast;
@@ -127,12 +136,6 @@ struct Passes {
 
 Passes simulatePasses(const LocalizationEvalOptions& o, const fs::path& work, Rng& rng,
                       bool reuse = false) {
-  reuse = reuse && fs::exists(work / "database" / "manifest.json") &&
-          fs::exists(work / "queries" / "manifest.json");
-  if (!reuse) {
-    fs::remove_all(work / "database");
-    fs::remove_all(work / "queries");
-  }
   fs::create_directories(work);
   const int lines = (o.database + o.traces_per_line - 1) / o.traces_per_line;
   const double length = o.trace_spacing_m * (o.traces_per_line - 1);
@@ -153,7 +156,7 @@ Passes simulatePasses(const LocalizationEvalOptions& o, const fs::path& work, Rn
   for (std::size_t l = 0; l < y.size(); ++l) {
     y[l] = 0.2 + o.line_spacing_m * (static_cast<double>(l) + 0.5);
     y_query[l] = y[l] + rng.uniform(-o.max_lateral_offset_m, o.max_lateral_offset_m);
-    x_query[l] = rng.uniform(-0.5, 0.5) * o.trace_spacing_m;
+    x_query[l] = rng.uniform(-o.max_along_offset, o.max_along_offset) * o.trace_spacing_m;
   }
   const double height = 0.02;
   p.database = simulateLines(scene, planJson(o, lines, y, no_shift, height), work / "database",

@@ -237,6 +237,10 @@ void registerEvalLocalize(CLI::App* eval) {
   cmd->add_option("--sequence", a->options.sequence_length, "traces of a sequence query")
       ->check(CLI::Range(2, 1000))
       ->capture_default_str();
+  cmd->add_option("--along-offset", a->options.max_along_offset,
+                  "largest along-line move of the query pass, in trace spacings")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   cmd->add_option("--noise", a->options.noise, "query noise RMS relative to the data's")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();

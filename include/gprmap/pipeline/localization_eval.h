@@ -34,14 +34,19 @@ struct LocalizationEvalOptions {
   double noise = 0.2;           ///< query noise RMS, relative to the line's RMS
   double max_height_change_m = 0.005;
   double max_lateral_offset_m = 0.01;
+  /// The second pass's lines start up to this fraction of the trace spacing earlier or later: a
+  /// small change, so that the database location nearest a query is never a near-tie with its
+  /// neighbour (at 0.5 about one query in ten would be a coin toss for any method).
+  double max_along_offset = 0.25;
   /// "netvlad" (the learned descriptor, single A-scans), "correlation" (the non-learned
   /// baseline, single A-scans), "sequence" (correlation descriptors of `sequence_length` traces
   /// matched jointly).
   std::vector<std::string> methods = {"netvlad", "correlation", "sequence"};
   std::filesystem::path netvlad_weights;  ///< empty: models/netvlad.pt
   std::filesystem::path work;  ///< where the surveys and the store go; empty: a temporary folder
-  /// Read the passes an earlier run with the same options simulated into `work` (deterministic)
-  /// instead of simulating them again: for comparing descriptors on the same surveys.
+  /// Read the passes an earlier run simulated into `work` from the same plans (the simulation is
+  /// deterministic) instead of simulating them again: for comparing descriptors on the same
+  /// surveys.
   bool reuse_simulations = false;
   void validate() const;  ///< throws ConfigError
 };
@@ -71,7 +76,7 @@ struct NetVladDataOptions {
   int traces_per_scene = 400;
   std::uint64_t seed = 100;
   std::filesystem::path work;  ///< the simulated surveys go here
-  /// Read passes already simulated into `work` by an earlier run with the same options (the
+  /// Read passes already simulated into `work` from the same plans by an earlier run (the
   /// simulation is deterministic) instead of simulating them again.
   bool reuse_simulations = false;
 };
