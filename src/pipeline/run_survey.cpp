@@ -267,12 +267,12 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   store_options.fusion = options.fusion;
   tiles::TileStore store =
       existing ? std::move(*existing) : tiles::TileStore::openOrCreate(store_folder, store_options);
-  report.ingest = store.ingest(
-      report.survey_id, fs::absolute(survey_folder).lexically_normal().string(), observations);
-  if (options.descriptors) {
-    store.putDescriptors(report.survey_id, descriptor_records, descriptor_kind);
-    report.descriptors = descriptor_records.size();
-  }
+  // Cells and descriptors in one commit.
+  const tiles::SurveyDescriptors descriptors{std::move(descriptor_records), descriptor_kind};
+  report.ingest =
+      store.ingest(report.survey_id, fs::absolute(survey_folder).lexically_normal().string(),
+                   observations, nullptr, options.descriptors ? &descriptors : nullptr);
+  report.descriptors = options.descriptors ? descriptors.records.size() : 0;
   for (const tiles::TileInfo& t : store.tiles()) {
     for (const tiles::Cell& c : store.cellsOfTile(t.key))
       ++report.cells_per_class[className(c.class_id)];

@@ -380,6 +380,23 @@ struct TileStore::Impl {
     return report;
   }
 
+  /// Adds a survey's records to the pending change, each in the tile that holds its position
+  /// (the survey's old records must already be gone from the change's descriptor lists).
+  void addDescriptors(Change& change, const std::string& survey_id,
+                      const SurveyDescriptors& d) const {
+    for (const DescriptorRecord& r : d.records) {
+      if (!r.position_P.allFinite()) throw ConfigError("descriptor position is not finite");
+      const TileKey key = options.tiling.tileOf(r.position_P);
+      auto it = change.descriptors.find(key);
+      if (it == change.descriptors.end())
+        it = change.descriptors.emplace(key, descriptors(key)).first;
+      DescriptorRecord copy = r;
+      copy.survey = survey_id;
+      copy.kind = d.kind;
+      it->second.push_back(std::move(copy));
+    }
+  }
+
   /// Tiles that hold a contribution or descriptors of a survey.
   std::vector<TileKey> tilesOfSurvey(const std::string& id) const {
     std::vector<TileKey> out;
@@ -473,7 +490,8 @@ std::vector<SurveyInfo> TileStore::surveys() const {
 }
 
 IngestReport TileStore::ingest(const std::string& survey_id, const std::string& source,
-                               const std::vector<Observation>& observations, Progress* progress) {
+                               const std::vector<Observation>& observations, Progress* progress,
+                               const SurveyDescriptors* descriptors) {
   if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
   const auto lock = impl_->beginWrite();
   const StoreOptions& o = impl_->options;
@@ -507,7 +525,11 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
   info.id = survey_id;
   info.source = source;
   info.observations = counts.observations;
-  info.ingested_utc = utcNow();  // its descriptors went with the old contribution
+  info.ingested_utc = utcNow();  // its old descriptors went with the old contribution
+  if (descriptors) {
+    impl_->addDescriptors(change, survey_id, *descriptors);
+    if (!descriptors->records.empty()) info.descriptor_kind = descriptors->kind;
+  }
   change.surveys[survey_id] = info;
   IngestReport report = impl_->commit(change, progress);
   report.observations = counts.observations;
@@ -594,17 +616,7 @@ void TileStore::putDescriptors(const std::string& survey_id,
     eraseSurveyRecords(d, survey_id);
     change.descriptors[key] = std::move(d);
   }
-  for (const DescriptorRecord& r : records) {
-    if (!r.position_P.allFinite()) throw ConfigError("descriptor position is not finite");
-    const TileKey key = impl_->options.tiling.tileOf(r.position_P);
-    auto it = change.descriptors.find(key);
-    if (it == change.descriptors.end())
-      it = change.descriptors.emplace(key, impl_->descriptors(key)).first;
-    DescriptorRecord copy = r;
-    copy.survey = survey_id;
-    copy.kind = kind;
-    it->second.push_back(std::move(copy));
-  }
+  impl_->addDescriptors(change, survey_id, {records, kind});
   SurveyInfo info = impl_->surveys.at(survey_id);
   info.descriptor_kind = records.empty() ? std::string() : kind;
   change.surveys[survey_id] = info;

@@ -178,6 +178,14 @@ TEST(TileStore, DescriptorsNearAPosition) {
   EXPECT_TRUE(found_first);
   EXPECT_EQ(near.front().kind, "test-vector/1");
   EXPECT_THROW(s.putDescriptors("unknown", records, "test-vector/1"), ConfigError);
+  // Re-ingesting with descriptors replaces cells and records in one commit.
+  const auto revision = s.revision();
+  SurveyDescriptors fewer{{records.front()}, "test-vector/2"};
+  s.ingest("s1", "test", obs, nullptr, &fewer);
+  EXPECT_EQ(s.revision(), revision + 1);
+  const auto again = s.descriptorsNear(obs.front().position_P, 100.0);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].kind, "test-vector/2");
   s.removeSurvey("s1");
   EXPECT_TRUE(s.descriptorsNear(obs.front().position_P, 0.5).empty());
 }

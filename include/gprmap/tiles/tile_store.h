@@ -55,6 +55,12 @@ struct DescriptorRecord {
   std::string kind;  ///< what the vector is (the survey's descriptor kind, see putDescriptors)
 };
 
+/// A survey's descriptor records and what they are (see TileStore::putDescriptors).
+struct SurveyDescriptors {
+  std::vector<DescriptorRecord> records;
+  std::string kind;
+};
+
 struct TileInfo {
   TileKey key;
   std::string file;  ///< relative to the store
@@ -109,8 +115,11 @@ class TileStore {
   /// replacing what that survey contributed before. `progress` (if given) counts tiles written
   /// and may cancel (nothing is committed then). Throws ConfigError (empty id), IoError, and
   /// StoreLockedError when another writer holds the lock.
+  /// With `descriptors`, the survey's descriptor records are replaced in the same commit (see
+  /// putDescriptors), so that a killed writer never leaves cells without their descriptors.
   IngestReport ingest(const std::string& survey_id, const std::string& source,
-                      const std::vector<Observation>& observations, Progress* progress = nullptr);
+                      const std::vector<Observation>& observations, Progress* progress = nullptr,
+                      const SurveyDescriptors* descriptors = nullptr);
   /// Removes a survey's contribution (cells, descriptors, record); false if it was not there.
   bool removeSurvey(const std::string& survey_id);
   /// Brings every survey of `other` into this store (a survey present in both takes `other`'s
