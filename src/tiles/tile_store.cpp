@@ -317,10 +317,9 @@ struct TileStore::Impl {
           info.file = fmt::format("{}/{}.v{}.vdb", kTileFolder, key.name(), next);
           const fs::path path = folder / info.file;
           written.push_back(path);
-          detail::writeTileVdb(c, options, path);
+          info.cells = detail::writeTileVdb(c, options, path);
           info.version = next;
           info.checksum = detail::fileChecksum(path);
-          info.cells = detail::fusedCells(c, options.tiling, options.fusion).size();
           info.surveys.clear();
           for (const auto& [id, cells] : c.surveys)
             if (!cells.empty()) info.surveys.push_back(id);

@@ -54,8 +54,8 @@ typename GridT::Ptr contributionGrid(const std::string& survey, const std::strin
 
 }  // namespace
 
-void writeTileVdb(const TileContent& tile, const StoreOptions& options,
-                  const std::filesystem::path& path) {
+std::size_t writeTileVdb(const TileContent& tile, const StoreOptions& options,
+                         const std::filesystem::path& path) {
   initializeOpenVdb();
   const auto xform = cellTransform(options.tiling.voxel_size_m);
   openvdb::GridPtrVec grids;
@@ -63,12 +63,15 @@ void writeTileVdb(const TileContent& tile, const StoreOptions& options,
   auto cls = makeGrid<openvdb::Int32Grid>("class", xform, 0);
   auto confidence = makeGrid<openvdb::FloatGrid>("confidence", xform, 0.0f);
   auto depth = makeGrid<openvdb::FloatGrid>("depth_m", xform, 0.0f);
+  std::size_t occupied = 0;
   {
     auto a_occ = occupancy->getAccessor();
     auto a_cls = cls->getAccessor();
     auto a_conf = confidence->getAccessor();
     auto a_depth = depth->getAccessor();
-    for (const Cell& c : fusedCells(tile, options.tiling, options.fusion)) {
+    const std::vector<Cell> cells = fusedCells(tile, options.tiling, options.fusion);
+    occupied = cells.size();
+    for (const Cell& c : cells) {
       a_occ.setValue(coord(c.index), c.log_odds);
       a_cls.setValue(coord(c.index), c.class_id);
       a_conf.setValue(coord(c.index), c.confidence);
@@ -131,6 +134,7 @@ void writeTileVdb(const TileContent& tile, const StoreOptions& options,
     throw IoError(fmt::format("{}: cannot write tile: {}", path.string(), e.what()));
   }
   out.commit();
+  return occupied;
 }
 
 TileContent readTileVdb(const std::filesystem::path& path, const StoreOptions& options,

@@ -8,9 +8,10 @@
 
 namespace gprmap::tiles::detail {
 
-/// Writes the tile atomically to `path` (OpenVDB's own compression). Throws IoError.
-void writeTileVdb(const TileContent& tile, const StoreOptions& options,
-                  const std::filesystem::path& path);
+/// Writes the tile atomically to `path` (OpenVDB's own compression); returns its occupied
+/// (fused) cells. Throws IoError.
+std::size_t writeTileVdb(const TileContent& tile, const StoreOptions& options,
+                         const std::filesystem::path& path);
 /// Reads the contributions back; throws FormatError naming the file when it is not a gprmap tile
 /// of this store (wrong CRS, tiling or key) or OpenVDB cannot read it.
 TileContent readTileVdb(const std::filesystem::path& path, const StoreOptions& options,
