@@ -18,16 +18,21 @@ void AscanDescriptorOptions::validate() const {
   if (!(dewow_window_ns >= 0.0)) throw ConfigError("dewow window must be >= 0 ns");
 }
 
-AscanDescriptors correlationDescriptors(const Radargram& line, double time_zero_s,
-                                        const AscanDescriptorOptions& options,
-                                        const std::string& what) {
-  options.validate();
+Radargram conditionedForDescriptors(const Radargram& line, double dewow_window_ns) {
   Radargram rg = line;
   proc::removeDc(rg);
   proc::DewowOptions dewow;
   const double period_ns = line.antenna().frequency_hz ? 1e9 / *line.antenna().frequency_hz : 2.0;
-  dewow.window_ns = options.dewow_window_ns > 0.0 ? options.dewow_window_ns : 1.5 * period_ns;
+  dewow.window_ns = dewow_window_ns > 0.0 ? dewow_window_ns : 1.5 * period_ns;
   proc::dewow(rg, dewow);
+  return rg;
+}
+
+AscanDescriptors correlationDescriptors(const Radargram& line, double time_zero_s,
+                                        const AscanDescriptorOptions& options,
+                                        const std::string& what) {
+  options.validate();
+  const Radargram rg = conditionedForDescriptors(line, options.dewow_window_ns);
   const double dt = rg.dt_s();
   const double start_s = time_zero_s + units::nsToS(options.gate_ns);
   // The window to the end of the trace is rounded down to a tenth of a nanosecond, so that lines

@@ -11,7 +11,6 @@
 #include "gprmap/core/units.h"
 #include "gprmap/nn/checkpoint.h"
 #include "gprmap/nn/threads.h"
-#include "gprmap/proc/filters.h"
 #include "gprmap/proc/migration.h"
 #include "netvlad_model.h"
 
@@ -43,11 +42,7 @@ std::filesystem::path defaultNetVladWeights() {
 
 AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
                                  const std::string& what) {
-  Radargram rg = line;
-  proc::removeDc(rg);
-  proc::DewowOptions dewow;
-  dewow.window_ns = 1.5 * (line.antenna().frequency_hz ? 1e9 / *line.antenna().frequency_hz : 2.0);
-  proc::dewow(rg, dewow);
+  const Radargram rg = conditionedForDescriptors(line);
   const double start_ns = units::sToNs(rg.timeZero_s() - time_zero_s);
   const double end_ns =
       std::floor(10.0 * (start_ns + units::sToNs(rg.timeWindow_s() - rg.dt_s()))) / 10.0;

@@ -33,6 +33,7 @@ constexpr double kDelftLatitude = 52.0116, kDelftLongitude = 4.3571, kDelftHeigh
 struct SimulatedLine {
   Radargram radargram;
   std::vector<Eigen::Vector3d> positions_P;  ///< per trace, the store's CRS
+  double rms = 0.0;                          ///< of all its samples, the scale of query noise
 };
 
 json planJson(const LocalizationEvalOptions& o, int lines, const std::vector<double>& y_m,
@@ -79,6 +80,8 @@ std::vector<SimulatedLine> simulateLines(const sim::Scene& scene, const json& pl
     io::GprFile f = io::readGprFile(folder / fmt::format("line_{:03d}.out", l));
     SimulatedLine line;
     line.radargram = std::move(f.channels.at(0));
+    for (float v : line.radargram.data()) line.rms += double(v) * v;
+    line.rms = std::sqrt(line.rms / static_cast<double>(line.radargram.data().size()));
     for (const TracePosition& p : line.radargram.positions())
       line.positions_P.push_back(crs.toProjected(plan.toGeodetic(p.midpoint_m())));
     out.push_back(std::move(line));
@@ -174,18 +177,16 @@ Passes simulatePasses(const LocalizationEvalOptions& o, const fs::path& work, Rn
 
 /// A copy of traces [first, first + count) of a line with independent noise (RMS `noise` times
 /// the line's).
-Radargram noisyWindow(const Radargram& line, int first, int count, double noise, Rng& rng) {
-  Radargram window(line.samples(), static_cast<std::size_t>(count), line.dt_s());
-  window.setTimeZero(line.timeZero_s());
-  window.antenna() = line.antenna();
-  double rms = 0.0;
-  for (float v : line.data()) rms += double(v) * v;
-  rms = std::sqrt(rms / static_cast<double>(line.data().size()));
+Radargram noisyWindow(const SimulatedLine& line, int first, int count, double noise, Rng& rng) {
+  const Radargram& rg = line.radargram;
+  Radargram window(rg.samples(), static_cast<std::size_t>(count), rg.dt_s());
+  window.setTimeZero(rg.timeZero_s());
+  window.antenna() = rg.antenna();
   for (int t = 0; t < count; ++t) {
-    const float* src = line.trace(static_cast<std::size_t>(first + t));
+    const float* src = rg.trace(static_cast<std::size_t>(first + t));
     float* dst = window.trace(static_cast<std::size_t>(t));
     for (std::size_t s = 0; s < window.samples(); ++s)
-      dst[s] = src[s] + static_cast<float>(noise * rms * rng.normal());
+      dst[s] = src[s] + static_cast<float>(noise * line.rms * rng.normal());
   }
   return window;
 }
@@ -261,7 +262,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     const int usable = std::min<int>(static_cast<int>(line.radargram.traces()),
                                      kept - static_cast<int>(l) * o.traces_per_line);
     const int first = rng.integer(0, std::max(0, usable - o.sequence_length));
-    const Radargram window = noisyWindow(line.radargram, first, o.sequence_length, o.noise, rng);
+    const Radargram window = noisyWindow(line, first, o.sequence_length, o.noise, rng);
     Query q;
     const auto described =
         localize::correlationDescriptors(window, passes.time_zero_s, {}, "query");
@@ -342,9 +343,8 @@ localize::NetVladTrainingSet netVladTrainingSet(const NetVladDataOptions& d) {
       for (std::size_t l = 0; l < p.database.size(); ++l) {
         const auto anchors =
             localize::backProjectionImages(p.database[l].radargram, p.time_zero_s, "training line");
-        const Radargram noisy =
-            noisyWindow(p.queries[l].radargram, 0,
-                        static_cast<int>(p.queries[l].radargram.traces()), o.noise, rng);
+        const Radargram noisy = noisyWindow(
+            p.queries[l], 0, static_cast<int>(p.queries[l].radargram.traces()), o.noise, rng);
         const auto positives =
             localize::backProjectionImages(noisy, p.time_zero_s, "training line");
         const std::size_t n = std::min(anchors.images.size(), positives.images.size());

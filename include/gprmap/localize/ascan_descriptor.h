@@ -22,6 +22,10 @@ struct AscanDescriptorOptions {
   void validate() const;         ///< throws ConfigError
 };
 
+/// A copy of the line with DC removed and dewowed over `dewow_window_ns` (0: 1.5 periods of the
+/// antenna's frequency, or 3 ns when it is unknown): what every A-scan descriptor starts from.
+Radargram conditionedForDescriptors(const Radargram& line, double dewow_window_ns = 0.0);
+
 /// The descriptors of a line and what they are: `kind` names the method and the exact time window
 /// ("ncc-ascan/1 gate_ns=1.5 window_ns=38.50 length=256 gain=1"), which the map keeps per survey so
 /// that a query with another window (another time range or antenna setting) is refused rather than
