@@ -37,6 +37,7 @@ include(dep_geographiclib)
 include(dep_openvdb)
 include(dep_octomap)
 include(dep_draco)
+include(dep_pcl)
 
 # Where the shared reference data (gprMax outputs, real GPR files) lives: beside the checkout.
 set(GPRMAP_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference"

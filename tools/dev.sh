@@ -72,6 +72,7 @@ bench() {
   "$BUILD/tests/benchmarks/bench_detect" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_tiles" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_localize" --benchmark_counters_tabular=true "$@"
+  "$BUILD/tests/benchmarks/bench_complete" --benchmark_counters_tabular=true "$@"
 }
 
 verb="${1:-}"

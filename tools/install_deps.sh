@@ -20,6 +20,8 @@ PACKAGES=(
   # survey and tiles: projections, tile files and their validators (vdb_print, OctoMap's tools)
   libgeographiclib-dev geographiclib-tools libopenvdb-dev libopenvdb-tools liboctomap-dev octomap-tools
   libboost-iostreams-dev libtbb-dev libblosc-dev
+  # complete: PCL (Euclidean clustering and RANSAC for the primitive-fitting baseline, k-d trees)
+  libpcl-dev
   # export: Draco (and its command-line tools)
   libdraco-dev draco
 )

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "gprmap/complete/gprnet.h"
+#include "gprmap/complete/primitives.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
@@ -96,11 +98,57 @@ ProjectedCrs crsForSurvey(const SurveyInput& in) {
   return ProjectedCrs::utmFor({f.latitude_deg, f.longitude_deg, f.height_m});
 }
 
+/// What is fused: the apexes themselves, or the dense points a completion method makes of them.
+/// A dense point takes its depth below the surface and its line from the nearest apex.
+std::vector<tiles::Observation> completedObservations(
+    const std::vector<survey::SparsePoint>& points, const RunOptions& options,
+    const complete::GprNet* gprnet) {
+  std::vector<tiles::Observation> out;
+  if (options.complete == "none") {
+    for (const survey::SparsePoint& p : points) {
+      tiles::Observation o;
+      o.position_P = p.position_P;
+      o.class_id = p.class_id;
+      o.confidence = p.confidence;
+      o.depth_m = static_cast<float>(p.depth_m);
+      o.line = p.line;
+      out.push_back(o);
+    }
+    return out;
+  }
+  std::vector<complete::SparseApex> sparse;
+  for (const survey::SparsePoint& p : points) sparse.push_back({p.position_P, p.depth_m});
+  const complete::DenseCloud dense =
+      gprnet ? gprnet->complete(sparse) : complete::completeWithPrimitives(sparse);
+  for (std::size_t i = 0; i < dense.size(); ++i) {
+    const Eigen::Vector3d& p = dense.positions[i];
+    std::size_t nearest = 0;
+    double best = 1e300;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const double d = (points[k].position_P - p).squaredNorm();
+      if (d < best) best = d, nearest = k;
+    }
+    const survey::SparsePoint& apex = points[nearest];
+    tiles::Observation o;
+    o.position_P = p;
+    o.class_id = dense.class_id[i] != 0 ? dense.class_id[i] : apex.class_id;
+    o.confidence = dense.confidence[i] * apex.confidence;
+    o.depth_m = static_cast<float>(std::max(0.0, apex.depth_m + (apex.position_P.z() - p.z())));
+    o.line = apex.line;
+    out.push_back(o);
+  }
+  return out;
+}
+
 }  // namespace
 
 void RunOptions::validate() const {
   if (method != "classical" && method != "parnet" && method != "truth") {
     throw ConfigError(fmt::format("method must be classical, parnet or truth, got '{}'", method));
+  }
+  if (complete != "gprnet" && complete != "primitives" && complete != "none") {
+    throw ConfigError(
+        fmt::format("completion must be gprnet, primitives or none, got '{}'", complete));
   }
   tiling.validate();
   fusion.validate();
@@ -118,6 +166,8 @@ json RunReport::toJson() const {
           {"traces", traces},
           {"detections", detections},
           {"descriptors", descriptors},
+          {"completion", completion},
+          {"dense_points", dense_points},
           {"objects_per_class", objects_per_class},
           {"store_cells_per_class", cells_per_class},
           {"tiles_written", ingest.tiles_written},
@@ -131,6 +181,7 @@ json RunReport::toJson() const {
             {"detect", times.detect_s},
             {"georeference", times.georeference_s},
             {"classify", times.classify_s},
+            {"complete", times.complete_s},
             {"fuse", times.fuse_s}}}};
 }
 
@@ -144,6 +195,9 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     throw ConfigError(fmt::format("{}: --method truth needs a simulated survey (its ground truth)",
                                   survey_folder.string()));
   }
+  // The network's weights are checked before any line is read.
+  std::optional<complete::GprNet> gprnet;
+  if (options.complete == "gprnet") gprnet.emplace(options.gprnet_weights);
   report.survey_id = options.survey_id;
   if (report.survey_id.empty()) {
     report.survey_id = fs::absolute(survey_folder).lexically_normal().filename().string();
@@ -251,16 +305,11 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     throw IoError(fmt::format("{}: cannot create folder: {}", out_folder.string(), ec.message()));
   if (progress) progress->checkCancelled();
 
-  std::vector<tiles::Observation> observations;
-  for (const survey::SparsePoint& p : points) {
-    tiles::Observation o;
-    o.position_P = p.position_P;
-    o.class_id = p.class_id;
-    o.confidence = p.confidence;
-    o.depth_m = static_cast<float>(p.depth_m);
-    o.line = p.line;
-    observations.push_back(o);
-  }
+  report.completion = options.complete;
+  const std::vector<tiles::Observation> observations =
+      completedObservations(points, options, gprnet ? &*gprnet : nullptr);
+  if (options.complete != "none") report.dense_points = observations.size();
+  report.times.complete_s += clock.lap_s();
   tiles::StoreOptions store_options;
   store_options.crs = crs;
   store_options.tiling = options.tiling;

@@ -16,3 +16,6 @@ target_link_libraries(bench_tiles PRIVATE gprmap::export gprmap::tiles octomap o
 add_executable(bench_localize bench_localize.cpp)
 target_link_libraries(bench_localize PRIVATE gprmap::localize gprmap::tiles benchmark::benchmark
                       gprmap_warnings gprmap_arch)
+add_executable(bench_complete bench_complete.cpp)
+target_link_libraries(bench_complete PRIVATE gprmap::complete benchmark::benchmark gprmap_warnings
+                      gprmap_arch)

@@ -7,3 +7,6 @@ set_tests_properties(cli_detect PROPERTIES TIMEOUT 300)
 add_test(NAME cli_map
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_map.sh $<TARGET_FILE:gprmap> ${PROJECT_SOURCE_DIR} ${GPRMAP_REFERENCE_DIR})
 set_tests_properties(cli_map PROPERTIES TIMEOUT 300)
+add_test(NAME cli_complete
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_complete.sh $<TARGET_FILE:gprmap> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_complete PROPERTIES TIMEOUT 300)

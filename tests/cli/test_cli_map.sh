@@ -16,14 +16,14 @@ JSON_PY=/usr/bin/python3
 check "simulate the four-line survey" '[ -f "$WORK/survey/manifest.json" ]'
 
 # --- run ---
-"$GPRMAP" run "$WORK/survey" --store "$WORK/store" --method truth --survey-id grid \
+"$GPRMAP" run "$WORK/survey" --store "$WORK/store" --method truth --complete none --survey-id grid \
   --out "$WORK/run" >"$WORK/run.txt" 2>"$WORK/stderr"
 check "run exits 0" '[ $? -eq 0 ]'
 check "run reports objects per class" 'grep -q "pipe   2 object(s)" "$WORK/run.txt" && grep -q "cable  1 object(s)" "$WORK/run.txt"'
 check "run writes report.json and sparse.ply" '[ -s "$WORK/run/report.json" ] && head -c 3 "$WORK/run/sparse.ply" | grep -q ply'
 check "the store has its manifest and tiles" '[ -f "$WORK/store/tileset.json" ] && ls "$WORK/store/tiles/"*.vdb >/dev/null'
 check "vdb_print reads every tile" 'for f in "$WORK/store/tiles/"*.vdb; do vdb_print -l "$f" | grep -q "Name: class" || exit 1; done'
-"$GPRMAP" run "$WORK/survey" --store "$WORK/store" --method truth --survey-id grid --out "$WORK/run" >"$WORK/rerun.txt"
+"$GPRMAP" run "$WORK/survey" --store "$WORK/store" --method truth --complete none --survey-id grid --out "$WORK/run" >"$WORK/rerun.txt"
 check "running again replaces the survey" 'grep -q "replacing the survey" "$WORK/rerun.txt"'
 "$GPRMAP" run "$WORK/survey" --store "$WORK/classical" --out "$WORK/run_c" --json >"$WORK/classical.json"
 check "run --json with the classical detector" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"detections\"] >= 4 and r[\"crs\"] == \"EPSG:32631\"' '$WORK/classical.json'"
@@ -46,7 +46,7 @@ check "query --at-wgs84 finds the main as pipe" "$JSON_PY -c 'import json,sys; c
 check "query --class cable" 'grep -q "^4 cell(s)" "$WORK/cable.txt"'
 
 # --- merge ---
-"$GPRMAP" run "$WORK/survey" --store "$WORK/other" --method truth --survey-id repeat --out "$WORK/run2" >/dev/null
+"$GPRMAP" run "$WORK/survey" --store "$WORK/other" --method truth --complete none --survey-id repeat --out "$WORK/run2" >/dev/null
 "$GPRMAP" merge "$WORK/store" "$WORK/other" -o "$WORK/merged" >/dev/null
 check "merge -o: a new store with both surveys" "[ \"\$('$GPRMAP' query '$WORK/merged' --json | $JSON_PY -c 'import json,sys; print(len(json.load(sys.stdin)[\"surveys\"]))')\" = 2 ]"
 "$GPRMAP" query "$WORK/merged" --class pipe --json >"$WORK/merged_pipe.json"
@@ -106,7 +106,7 @@ cp -r "$WORK/store" "$WORK/corrupt"
 for f in "$WORK/corrupt/tiles/"*.vdb; do printf 'XXXX' | dd of="$f" bs=1 seek=300 conv=notrunc 2>/dev/null; done
 expect_error "export: corrupted tile" "corrupted" export "$WORK/corrupt" --format draco -o "$WORK/drc2"
 check "no export index after the failure" '[ ! -e "$WORK/drc2/draco_index.json" ]'
-"$GPRMAP" run "$WORK/survey" --store "$WORK/s3" --method truth --crs EPSG:32632 --out "$WORK/run3" >/dev/null
+"$GPRMAP" run "$WORK/survey" --store "$WORK/s3" --method truth --complete none --crs EPSG:32632 --out "$WORK/run3" >/dev/null
 expect_error "merge: stores in different CRS" "cannot be merged" merge "$WORK/store" "$WORK/s3"
 expect_error "query: no store" "no tile store here" query "$WORK/nowhere"
 

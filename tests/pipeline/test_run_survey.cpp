@@ -1,6 +1,7 @@
 // The main job on a simulated survey of examples/scenes/street_crossing.json (a steel main, a
 // water-filled PVC pipe and a power cable, four lines across them): the store's pipe cells
-// against the true pipe tops, every object present with its class, re-runs, bad input.
+// against the true pipe tops (without completion), the completed cells against the objects'
+// surfaces, every object present with its class, re-runs, bad input.
 
 #include <gtest/gtest.h>
 
@@ -30,6 +31,9 @@ constexpr double kOracleTolerance_m = 0.02;
 // fit cannot resolve), puts the main 4-7 cm deep. The issue asks for a 5 cm median; this bound
 // records where the detector stands and catches regressions (see the issue 6 note).
 constexpr double kDetectorMedianTolerance_m = 0.07;
+// Completed cells (GPRNet on the oracle's apexes) against the true object surfaces: measured
+// (models/gprnet.md), with margin.
+constexpr double kCompletedSurfaceMedian_m = 0.05;
 
 struct Fixture {
   sim::Scene scene;
@@ -109,6 +113,7 @@ TEST(RunSurvey, OracleDetectionsMapEveryObjectWithItsClass) {
   const auto dir = gprmap::testing::freshTempFolder("run_truth");
   RunOptions o;
   o.method = "truth";
+  o.complete = "none";  // the apexes themselves, against the tops
   const RunReport r = runSurvey(f.survey, dir / "store", o);
   EXPECT_EQ(r.lines, 4u);
   EXPECT_EQ(r.crs, "EPSG:32631");
@@ -151,7 +156,9 @@ TEST(RunSurvey, OracleDetectionsMapEveryObjectWithItsClass) {
 TEST(RunSurvey, ClassicalDetectorMapsTheSteelMain) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_classical");
-  const RunReport r = runSurvey(f.survey, dir / "store", RunOptions{});
+  RunOptions o;
+  o.complete = "none";
+  const RunReport r = runSurvey(f.survey, dir / "store", o);
   const tiles::TileStore store = tiles::TileStore::open(dir / "store");
   const MapCheck m = checkMap(store, f, 0.10);
   ASSERT_GE(m.pipe_errors_m.size(), 3u) << "the steel main, crossed by four lines";
@@ -180,6 +187,7 @@ TEST(RunSurvey, ClassicalDetectorWithACalibratedVelocityMeetsFiveCentimetres) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_calibrated");
   RunOptions o;
+  o.complete = "none";
   o.detector.fit.velocity_m_per_ns = calibratedVelocity(f);
   runSurvey(f.survey, dir / "store", o);
   const MapCheck m = checkMap(tiles::TileStore::open(dir / "store"), f, 0.05);
@@ -188,11 +196,60 @@ TEST(RunSurvey, ClassicalDetectorWithACalibratedVelocityMeetsFiveCentimetres) {
   EXPECT_TRUE(m.object_present.at("water_main"));
 }
 
+/// Distance from a store point to a cylinder's surface (in the store's CRS).
+double distanceToSurface(const ProjectedCrs& crs, const sim::SurveyPlan& plan,
+                         const sim::SceneObject& o, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d a = crs.toProjected(plan.toGeodetic(o.p1_m));
+  const Eigen::Vector3d b = crs.toProjected(plan.toGeodetic(o.p2_m));
+  const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+  return std::fabs((p - (a + t * (b - a))).norm() - o.radius_m);
+}
+
+TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
+  const Fixture& f = streetCrossingSurvey();
+  const auto dir = gprmap::testing::freshTempFolder("run_complete");
+  RunOptions o;
+  o.method = "truth";  // the detector's part is measured above; here the completion's
+  const RunReport r = runSurvey(f.survey, dir / "store", o);
+  EXPECT_EQ(r.completion, "gprnet");
+  const tiles::TileStore store = tiles::TileStore::open(dir / "store");
+  const ProjectedCrs& crs = store.options().crs;
+  std::map<std::string, std::vector<double>> errors;  // cells of each object's class to its surface
+  for (const sim::SceneObject& obj : f.scene.objects) {
+    for (const tiles::Cell& c : store.cellsOfClass(obj.class_id)) {
+      double best = 1e30;
+      for (const sim::SceneObject& other : f.scene.objects)
+        if (other.class_id == obj.class_id)
+          best = std::min(best, distanceToSurface(crs, f.plan, other, c.centre_P));
+      if (distanceToSurface(crs, f.plan, obj, c.centre_P) <= best + 1e-9)
+        errors[obj.id].push_back(best);
+    }
+  }
+  // Every object is there as many cells of its class, around its surface, not only its top.
+  for (const sim::SceneObject& obj : f.scene.objects) {
+    ASSERT_GE(errors[obj.id].size(), 50u) << obj.id;
+    std::cout << obj.id << ": " << errors[obj.id].size()
+              << " cells, median distance to the surface " << median(errors[obj.id]) << " m\n";
+    EXPECT_LE(median(errors[obj.id]), kCompletedSurfaceMedian_m) << obj.id;
+  }
+  EXPECT_GT(r.dense_points, 1000u);
+  readValidatedJson(r.report_file.string(), "run_report.schema.json");
+  // The primitive baseline runs through the same path.
+  o.complete = "primitives";
+  EXPECT_GT(runSurvey(f.survey, dir / "store2", o).dense_points, 1000u);
+  // Weights that are not there stop the run before the store is touched.
+  o.complete = "gprnet";
+  o.gprnet_weights = dir / "missing.pt";
+  EXPECT_THROW(runSurvey(f.survey, dir / "store3", o), IoError);
+  EXPECT_FALSE(fs::exists(dir / "store3" / "tileset.json"));
+}
+
 TEST(RunSurvey, BadInputLeavesTheStoreUnchanged) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_bad");
   RunOptions o;
   o.method = "truth";
+  o.complete = "none";
   runSurvey(f.survey, dir / "store", o);
   std::ifstream m0(dir / "store" / "tileset.json");
   const std::string manifest((std::istreambuf_iterator<char>(m0)), {});

@@ -115,6 +115,7 @@ void registerDataset(CLI::App& app) {
       ->check(CLI::IsMember({"full", "fast"}))
       ->capture_default_str();
   make->callback([args] { runDataset(*args); });
+  registerDatasetCompletion(dataset);
 }
 
 }  // namespace gprmap::cli

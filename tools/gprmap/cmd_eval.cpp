@@ -90,6 +90,7 @@ void registerEval(CLI::App& app) {
   detect->add_flag("--json", args->json, "print the scores as JSON");
   detect->callback([args] { runEvalDetect(*args); });
   registerEvalLocalize(eval);
+  registerEvalComplete(eval);
 }
 
 }  // namespace gprmap::cli

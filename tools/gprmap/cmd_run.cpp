@@ -1,4 +1,5 @@
 // gprmap run SURVEY_DIR --store STORE [--method classical|parnet|truth] [--survey-id ID]
+//            [--complete gprnet|primitives|none] [--gprnet-weights W]
 //            [--crs EPSG:326zz] [--tile-size-m S] [--voxel-size-m V] [--antenna-height-m H]
 //            [--time-zero-ns T] [--offset-m S] [--trace-spacing-m D] [--trace-interval-s T]
 //            [--lever-arm-m F,L,U] [--velocity V] [--weights W] [--out DIR] [--json]
@@ -51,9 +52,13 @@ void runRun(RunArgs& a) {
              r.ingest.tiles_written, r.ingest.observations, r.descriptors,
              r.ingest.replaced ? " (replacing the survey's earlier ingest)" : "");
   for (const auto& [name, n] : r.cells_per_class) fmt::print("  {:6s} {} cell(s)\n", name, n);
+  if (r.completion != "none")
+    fmt::print("completion {}: {} dense point(s) fused\n", r.completion, r.dense_points);
   fmt::print(
-      "seconds: read {:.2f}, detect {:.2f}, georeference {:.3f}, classify {:.3f}, fuse {:.2f}\n",
-      r.times.read_s, r.times.detect_s, r.times.georeference_s, r.times.classify_s, r.times.fuse_s);
+      "seconds: read {:.2f}, detect {:.2f}, georeference {:.3f}, classify {:.3f}, complete {:.2f}, "
+      "fuse {:.2f}\n",
+      r.times.read_s, r.times.detect_s, r.times.georeference_s, r.times.classify_s,
+      r.times.complete_s, r.times.fuse_s);
   fmt::print("wrote {} and {}\n", r.sparse_cloud.string(), r.report_file.string());
 }
 
@@ -74,6 +79,13 @@ void registerRun(CLI::App& app) {
       ->check(CLI::IsMember({"classical", "parnet", "truth"}))
       ->capture_default_str();
   cmd->add_option("--weights", a->weights, "ParNet weights (default: models/parnet.pt)");
+  cmd->add_option("--complete", a->options.complete,
+                  "completion before fusion: gprnet (dense, labelled objects), primitives (the PCL "
+                  "baseline) or none (the apexes alone)")
+      ->check(CLI::IsMember({"gprnet", "primitives", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--gprnet-weights", a->options.gprnet_weights,
+                  "GPRNet weights (default: models/gprnet.pt)");
   cmd->add_option("--survey-id", a->options.survey_id,
                   "the survey's id in the store (default: folder name)");
   cmd->add_option("--crs", a->crs,

@@ -86,6 +86,7 @@ void registerTrain(CLI::App& app) {
   parnet->add_option("--report", args->report, "write the loss per epoch as JSON");
   parnet->callback([args] { runTrainParNet(*args); });
   registerTrainNetVlad(train);
+  registerTrainGprNet(train);
 }
 
 }  // namespace gprmap::cli

@@ -34,6 +34,10 @@ void registerLocalize(CLI::App& app);
 void registerEvalLocalize(CLI::App* eval);
 /// `train netvlad`, under the train command.
 void registerTrainNetVlad(CLI::App* train);
+/// `dataset completion`, `train gprnet` and `eval complete`, under their commands.
+void registerDatasetCompletion(CLI::App* dataset);
+void registerTrainGprNet(CLI::App* train);
+void registerEvalComplete(CLI::App* eval);
 /// merge, export and query.
 void registerStoreCommands(CLI::App& app);
 

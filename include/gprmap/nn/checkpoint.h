@@ -6,7 +6,9 @@
 
 #include <torch/nn/module.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
 
 namespace gprmap::nn {
 
@@ -17,5 +19,10 @@ void saveModule(const torch::nn::Module& module, const std::filesystem::path& pa
 /// throws IoError for a missing file and FormatError for a file that is not such a checkpoint or
 /// belongs to another architecture.
 void loadModule(torch::nn::Module& module, const std::filesystem::path& path);
+
+/// The integer value of the one-element buffer `name` of a checkpoint (for example the variant of
+/// an architecture, read before the module is built); throws like loadModule, and FormatError
+/// naming the file when it has no such buffer.
+std::int64_t readIntegerBuffer(const std::filesystem::path& path, const std::string& name);
 
 }  // namespace gprmap::nn

@@ -34,6 +34,11 @@ struct RunOptions {
   survey::LinkClassifierOptions classify;
   /// Override what the survey folder says (survey_folder.h).
   std::optional<double> antenna_height_m, time_zero_ns, offset_m, trace_spacing_m;
+  /// Completion before fusion: "gprnet" (GPRNet, complete/gprnet.h: the store holds dense,
+  /// labelled object surfaces), "primitives" (the PCL baseline) or "none" (the apexes alone, with
+  /// the link classifier's classes).
+  std::string complete = "gprnet";
+  std::filesystem::path gprnet_weights;  ///< empty: models/gprnet.pt
   /// Keep every trace's A-scan descriptor (localize/ascan_descriptor.h) in the store, for the
   /// localizer.
   bool descriptors = true;
@@ -42,14 +47,16 @@ struct RunOptions {
 };
 
 struct StageTimes {
-  double read_s = 0, detect_s = 0, georeference_s = 0, classify_s = 0, fuse_s = 0;
+  double read_s = 0, detect_s = 0, georeference_s = 0, classify_s = 0, complete_s = 0, fuse_s = 0;
 };
 
 struct RunReport {
   std::string survey_id;
   std::string crs;
   std::size_t lines = 0, traces = 0, detections = 0, descriptors = 0;
-  std::map<std::string, int> objects_per_class;        ///< linked objects by class name
+  std::string completion;                        ///< the method used
+  std::size_t dense_points = 0;                  ///< completed points fused (0 without completion)
+  std::map<std::string, int> objects_per_class;  ///< linked objects by class name
   std::map<std::string, std::size_t> cells_per_class;  ///< the store's occupied cells afterwards
   tiles::IngestReport ingest;
   StageTimes times;

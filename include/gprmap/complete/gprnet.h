@@ -1,0 +1,70 @@
+#pragma once
+/// \file
+/// GPRNet (the paper's): a PointNet encoder with T-Nets, a segmentation decoder and a
+/// multi-resolution completion decoder (src/complete/gprnet_model.h) that turns a sparse cloud of
+/// apexes into dense, labelled object surfaces. libtorch stays inside the implementation.
+///
+/// The network sees heights relative to the ground surface (from the apexes' depths), so that
+/// depth, which tells cables from pipes, is part of what it learns from. Big scenes are cut into
+/// patches: square cores kCore_m on a side on a grid aligned to the frame's origin, each run with
+/// the sparse points of a square kCrop_m around it as context, and each core keeping only the
+/// points it predicts inside itself, so that the cores tile the plane without seams or overlaps and
+/// a scene gives the same points whichever tile it is processed in. A predicted point takes the
+/// class the segmentation decoder gave to the nearest input point; points nearest to an input point
+/// classed soil (a false detection), and points with no input point within kSupportRadius_m, are
+/// dropped.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gprmap/complete/dense_cloud.h"
+
+namespace gprmap::complete {
+
+/// Classes the network predicts (schemas/classes.json; checked against it at load).
+inline constexpr int kClassCount = 6;
+
+/// Patch geometry [m]: core side, the crop (core plus context) side and the normalization scale.
+inline constexpr double kCore_m = 0.64;
+inline constexpr double kCrop_m = 1.28;
+inline constexpr double kNormalization_m = 0.64;
+
+/// A predicted point is kept only with an input point (an apex) within this distance [m]: an
+/// object's surface lies near the apexes that saw it (its radius below them, half a line spacing
+/// along it), so farther points are the network's guesses about nothing.
+inline constexpr double kSupportRadius_m = 0.3;
+
+/// Voxel of the output's thinning [m]: the store's cell and the dense truth's spacing.
+inline constexpr double kDenseVoxel_m = 0.02;
+
+/// The full model and the paper's ablations.
+enum class GprNetVariant { kFull = 0, kNoTNet = 1, kNoSegmentation = 2, kNoConcat = 3 };
+const char* variantName(GprNetVariant v);  ///< "gprnet", "no_tnet", "no_seg", "no_concat"
+/// Throws ConfigError for another name.
+GprNetVariant variantFromName(const std::string& name);
+
+/// models/gprnet.pt of the source tree, or $GPRMAP_MODELS_DIR/gprnet.pt when set.
+std::filesystem::path defaultGprNetWeights();
+
+class GprNet {
+ public:
+  /// Loads the weights (empty: defaultGprNetWeights()); the variant is read from the file. Throws
+  /// IoError or FormatError naming the file. `threads` for libtorch (0: all cores).
+  explicit GprNet(const std::filesystem::path& weights = {}, int threads = 1);
+  ~GprNet();
+  GprNet(GprNet&&) noexcept;
+  GprNetVariant variant() const;
+
+  /// Dense points for a sparse cloud (any metric frame, z up), thinned to one point per
+  /// kDenseVoxel_m cube (the centroid, the majority class). Non-finite apexes are ignored; an
+  /// empty input gives an empty result.
+  DenseCloud complete(const std::vector<SparseApex>& sparse) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gprmap::complete

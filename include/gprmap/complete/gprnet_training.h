@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// Training GPRNet (`gprmap train gprnet`): examples made in memory from seeds
+/// (sparse_synthesis.h; example i of data seed S is scene seed S * 1000 + i, as
+/// `gprmap dataset completion` numbers them, so a held-out set is another data seed), patches cut
+/// at random positions and headings, losses: cross-entropy of the segmentation, the Chamfer
+/// distance (squared L2) at each of the three resolutions against the dense ground truth of the
+/// objects the patch's input saw inside its core, and the feature T-Net's orthogonality term. Adam,
+/// cosine learning rate. No libtorch header here.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gprmap/complete/gprnet.h"
+#include "gprmap/complete/sparse_synthesis.h"
+
+namespace gprmap::complete {
+
+struct GprNetTrainingOptions {
+  GprNetVariant variant = GprNetVariant::kFull;
+  int scenes = 300;              ///< training examples
+  std::uint64_t data_seed = 11;  ///< of the examples (held-out sets use other seeds)
+  CompletionExampleOptions examples;
+  int steps = 3000;
+  int batch = 16;  ///< patches per step
+  double learning_rate = 1e-3;
+  double chamfer_weight = 100.0;  ///< on the normalized squared distances
+  double segmentation_weight = 1.0;
+  double orthogonality_weight = 0.001;
+  std::uint64_t seed = 1;  ///< patches, augmentation and initial weights
+  int threads = 1;
+  std::filesystem::path output;  ///< weights written here (atomically), also every 500 steps
+  void validate() const;         ///< throws ConfigError
+};
+
+struct GprNetTrainingReport {
+  int steps = 0;
+  double first_loss = 0.0,
+         last_loss = 0.0;  ///< means over the first and last 50 steps (a quarter of a shorter run)
+  double last_chamfer = 0.0, last_segmentation = 0.0;
+  std::vector<double> loss_per_100_steps;
+  double seconds = 0.0, data_seconds = 0.0;
+};
+
+GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& options,
+                                 const std::function<void(const std::string&)>& log);
+
+}  // namespace gprmap::complete

@@ -1,0 +1,167 @@
+#include "gprmap/complete/evaluation.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <set>
+
+#include "gprmap/complete/gprnet.h"
+#include "gprmap/complete/primitives.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/options.h"
+
+namespace gprmap::complete {
+namespace {
+
+constexpr double kTileArea_m2 = 25.6 * 25.6;
+
+struct Method {
+  std::string name;
+  std::function<DenseCloud(const std::vector<SparseApex>&)> run;
+  bool classes = true;
+};
+
+/// Mean of the finite values.
+struct Mean {
+  double sum = 0.0;
+  int n = 0;
+  void add(double v) {
+    if (std::isfinite(v)) sum += v, ++n;
+  }
+  double value() const { return n ? sum / n : std::numeric_limits<double>::quiet_NaN(); }
+};
+
+struct CloudMeans {
+  Mean cd, pred_gt, gt_pred, precision, recall, f_score, miou;
+  void add(const CloudMetrics& m) {
+    cd.add(m.cd_l2_cm2), pred_gt.add(m.pred_gt_cm2), gt_pred.add(m.gt_pred_cm2);
+    precision.add(m.precision), recall.add(m.recall), f_score.add(m.f_score);
+    if (m.miou) miou.add(*m.miou);
+  }
+  CloudMetrics value(bool classes) const {
+    CloudMetrics m;
+    m.cd_l2_cm2 = cd.value(), m.pred_gt_cm2 = pred_gt.value(), m.gt_pred_cm2 = gt_pred.value();
+    m.precision = precision.value(), m.recall = recall.value(), m.f_score = f_score.value();
+    if (classes) m.miou = miou.value();
+    return m;
+  }
+};
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+nlohmann::json cloudJson(const CloudMetrics& m) {
+  return {{"cd_l2", number(m.cd_l2_cm2)},
+          {"pred_gt", number(m.pred_gt_cm2)},
+          {"gt_pred", number(m.gt_pred_cm2)},
+          {"f_score", number(m.f_score)},
+          {"precision", number(m.precision)},
+          {"recall", number(m.recall)},
+          {"miou", m.miou ? number(*m.miou) : nlohmann::json()}};
+}
+
+}  // namespace
+
+void CompletionEvalOptions::validate() const {
+  options::requireInRange("eval complete", "threshold", threshold_m, 1e-4, 1.0);
+  options::requireInRange("eval complete", "threads", threads, 0, 256);
+  if (networks.empty() && !primitives && !sparse)
+    throw ConfigError("eval complete: no method to evaluate");
+}
+
+std::vector<SparseApex> sparseApexes(const CompletionExample& example) {
+  std::vector<SparseApex> out;
+  for (const io::LabelledPoint& p : example.sparse) {
+    const Eigen::Vector3d q = p.position_m.cast<double>();
+    out.push_back({q, example.scene.groundHeight_m(q.x(), q.y()) - q.z()});
+  }
+  return out;
+}
+
+std::vector<io::LabelledPoint> seenTruth(const CompletionExample& example) {
+  std::set<std::int32_t> seen;
+  for (const io::LabelledPoint& p : example.sparse)
+    if (p.instance >= 0) seen.insert(p.instance);
+  std::vector<io::LabelledPoint> out;
+  for (const io::LabelledPoint& p : example.dense)
+    if (seen.count(p.instance)) out.push_back(p);
+  return out;
+}
+
+CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& data,
+                                        const CompletionEvalOptions& options) {
+  options.validate();
+  if (data.empty()) throw ConfigError("eval complete: the data set holds no example");
+  std::vector<Method> methods;
+  std::vector<std::shared_ptr<GprNet>> nets;
+  for (const auto& [name, weights] : options.networks) {
+    auto net = std::make_shared<GprNet>(weights, options.threads);
+    const bool classes = net->variant() != GprNetVariant::kNoSegmentation;
+    methods.push_back(
+        {name, [net](const std::vector<SparseApex>& s) { return net->complete(s); }, classes});
+  }
+  if (options.primitives)
+    methods.push_back({"primitives",
+                       [](const std::vector<SparseApex>& s) { return completeWithPrimitives(s); },
+                       true});
+  if (options.sparse) {
+    methods.push_back({"sparse",
+                       [](const std::vector<SparseApex>& s) {
+                         DenseCloud c;
+                         for (const SparseApex& a : s) c.add(a.position, 0, 1.0f);
+                         return c;
+                       },
+                       false});
+  }
+
+  CompletionEvaluation result;
+  result.threshold_m = options.threshold_m;
+  result.examples = static_cast<int>(data.size());
+  double area = 0.0;
+  for (const CompletionExample& e : data) area += e.scene.extent_m.x() * e.scene.extent_m.y();
+  for (const Method& method : methods) {
+    CloudMeans all, missing;
+    double seconds = 0.0;
+    for (const CompletionExample& e : data) {
+      const std::vector<SparseApex> apexes = sparseApexes(e);
+      std::vector<Eigen::Vector3d> input;
+      for (const SparseApex& a : apexes) input.push_back(a.position);
+      const auto t0 = std::chrono::steady_clock::now();
+      const DenseCloud prediction = method.run(apexes);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const CompletionMetrics m =
+          completionMetrics(prediction, seenTruth(e), input, options.threshold_m, method.classes);
+      all.add(m.all);
+      missing.add(m.missing);
+    }
+    MethodResult r;
+    r.name = method.name;
+    r.mean.all = all.value(method.classes);
+    r.mean.missing = missing.value(method.classes);
+    r.ms_per_example = 1e3 * seconds / static_cast<double>(data.size());
+    r.ms_per_tile = area > 0.0 ? 1e3 * seconds / area * kTileArea_m2 : 0.0;
+    result.methods.push_back(r);
+  }
+  return result;
+}
+
+nlohmann::json toJson(const CompletionEvaluation& e) {
+  nlohmann::json methods = nlohmann::json::object();
+  for (const MethodResult& r : e.methods) {
+    nlohmann::json m = cloudJson(r.mean.all);
+    m["missing"] = cloudJson(r.mean.missing);
+    m["ms_per_example"] = r.ms_per_example;
+    m["ms_per_tile"] = r.ms_per_tile;
+    methods[r.name] = m;
+  }
+  return {{"threshold_m", e.threshold_m},
+          {"examples", e.examples},
+          {"units",
+           "cd_l2, pred_gt and gt_pred: mean squared nearest-neighbour distance in cm^2 "
+           "(scene frame, no normalization); f_score, precision, recall at threshold_m; "
+           "missing: truth farther than 0.1 m from every input point"},
+          {"methods", methods}};
+}
+
+}  // namespace gprmap::complete

@@ -1,0 +1,236 @@
+#include "gprmap/complete/gprnet.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <set>
+
+#include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/random.h"
+#include "gprmap/nn/checkpoint.h"
+#include "gprmap/nn/threads.h"
+#include "gprnet_model.h"
+#include "patching.h"
+
+namespace gprmap::complete {
+namespace {
+
+constexpr int kCoresPerBatch = 32;
+
+using CoreKey = std::pair<std::int64_t, std::int64_t>;
+
+CoreKey coreOf(double x, double y) {
+  return {static_cast<std::int64_t>(std::floor(x / kCore_m)),
+          static_cast<std::int64_t>(std::floor(y / kCore_m))};
+}
+
+struct CoreJob {
+  PatchFrame frame;
+  std::vector<std::size_t> members;  ///< indices of the crop's points
+  std::vector<int> slots;            ///< kInputPoints indices into members
+};
+
+/// One point per kDenseVoxel_m cube: the centroid, the class most of its points have, their mean
+/// confidence.
+DenseCloud thinned(const DenseCloud& in) {
+  struct Voxel {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double confidence = 0.0;
+    int count = 0;
+    std::array<int, kClassCount> votes{};
+  };
+  std::map<std::array<std::int64_t, 3>, Voxel> voxels;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    std::array<std::int64_t, 3> key;
+    for (int a = 0; a < 3; ++a)
+      key[static_cast<std::size_t>(a)] =
+          static_cast<std::int64_t>(std::floor(in.positions[i][a] / kDenseVoxel_m));
+    Voxel& v = voxels[key];
+    v.sum += in.positions[i];
+    v.confidence += in.confidence[i];
+    ++v.count;
+    ++v.votes[std::min<std::size_t>(in.class_id[i], kClassCount - 1)];
+  }
+  DenseCloud out;
+  for (const auto& [key, v] : voxels) {
+    const auto best = std::max_element(v.votes.begin(), v.votes.end()) - v.votes.begin();
+    out.add(v.sum / v.count, static_cast<std::uint8_t>(best),
+            static_cast<float>(v.confidence / v.count));
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* variantName(GprNetVariant v) {
+  switch (v) {
+    case GprNetVariant::kFull:
+      return "gprnet";
+    case GprNetVariant::kNoTNet:
+      return "no_tnet";
+    case GprNetVariant::kNoSegmentation:
+      return "no_seg";
+    case GprNetVariant::kNoConcat:
+      return "no_concat";
+  }
+  return "?";
+}
+
+GprNetVariant variantFromName(const std::string& name) {
+  for (GprNetVariant v : {GprNetVariant::kFull, GprNetVariant::kNoTNet,
+                          GprNetVariant::kNoSegmentation, GprNetVariant::kNoConcat})
+    if (name == variantName(v)) return v;
+  throw ConfigError(
+      fmt::format("unknown GPRNet variant '{}' (known: gprnet, no_tnet, no_seg, no_concat)", name));
+}
+
+std::filesystem::path defaultGprNetWeights() {
+  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR"))
+    return std::filesystem::path(dir) / "gprnet.pt";
+  return std::filesystem::path(GPRMAP_MODELS_DIR) / "gprnet.pt";
+}
+
+struct GprNet::Impl {
+  gprnet::GprNetNet net{nullptr};
+};
+
+GprNet::GprNet(const std::filesystem::path& weights, int threads)
+    : impl_(std::make_unique<Impl>()) {
+  if (static_cast<int>(classList().size()) != kClassCount)
+    throw ConfigError(fmt::format("GPRNet predicts {} classes but schemas/classes.json has {}",
+                                  kClassCount, classList().size()));
+  nn::setThreads(threads);
+  const std::filesystem::path path = weights.empty() ? defaultGprNetWeights() : weights;
+  const std::int64_t code = nn::readIntegerBuffer(path, "variant");
+  if (code < 0 || code > 3)
+    throw FormatError(fmt::format("{}: unknown GPRNet variant {}", path.string(), code));
+  impl_->net = gprnet::GprNetNet(static_cast<GprNetVariant>(code));
+  nn::loadModule(*impl_->net, path);
+  impl_->net->eval();
+}
+GprNet::~GprNet() = default;
+GprNet::GprNet(GprNet&&) noexcept = default;
+
+GprNetVariant GprNet::variant() const { return impl_->net->variant(); }
+
+DenseCloud GprNet::complete(const std::vector<SparseApex>& input) const {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> ground;  // height of the ground surface above each apex
+  for (const SparseApex& a : input) {
+    if (!a.position.allFinite() || !std::isfinite(a.depth_m)) continue;
+    points.push_back(a.position);
+    ground.push_back(a.position.z() + a.depth_m);
+  }
+  DenseCloud out;
+  if (points.empty()) return out;
+
+  std::map<CoreKey, std::vector<std::size_t>> buckets;
+  std::set<CoreKey> cores;
+  const double margin = kCoreMargin * kNormalization_m;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    buckets[coreOf(points[i].x(), points[i].y())].push_back(i);
+    for (double dx : {-margin, margin})
+      for (double dy : {-margin, margin})
+        cores.insert(coreOf(points[i].x() + dx, points[i].y() + dy));
+  }
+  std::vector<CoreJob> jobs;
+  for (const CoreKey& key : cores) {
+    CoreJob job;
+    job.frame.centre = {(static_cast<double>(key.first) + 0.5) * kCore_m,
+                        (static_cast<double>(key.second) + 0.5) * kCore_m};
+    for (std::int64_t di = -1; di <= 1; ++di) {
+      for (std::int64_t dj = -1; dj <= 1; ++dj) {
+        const auto it = buckets.find({key.first + di, key.second + dj});
+        if (it == buckets.end()) continue;
+        for (std::size_t i : it->second) {
+          const Eigen::Vector3d d =
+              points[i] - Eigen::Vector3d(job.frame.centre.x(), job.frame.centre.y(), 0.0);
+          if (std::fabs(d.x()) <= 0.5 * kCrop_m && std::fabs(d.y()) <= 0.5 * kCrop_m)
+            job.members.push_back(i);
+        }
+      }
+    }
+    double z = 0.0;
+    for (std::size_t i : job.members) z += ground[i];
+    job.frame.z_centre = z / static_cast<double>(job.members.size()) - kReferenceDepth_m;
+    // The same slots for the same core whatever else the cloud holds: a seed from the core key.
+    Rng rng(static_cast<std::uint64_t>(key.first) * 0x9E3779B97F4A7C15ULL ^
+            static_cast<std::uint64_t>(key.second));
+    std::vector<int> order(job.members.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+    for (std::size_t k = order.size(); k > 1; --k)
+      std::swap(order[k - 1],
+                order[static_cast<std::size_t>(rng.integer(0, static_cast<int>(k) - 1))]);
+    for (int s = 0; s < gprnet::kInputPoints; ++s)
+      job.slots.push_back(order[static_cast<std::size_t>(s) % order.size()]);
+    jobs.push_back(std::move(job));
+  }
+
+  torch::NoGradGuard no_grad;
+  const bool segmentation = variant() != GprNetVariant::kNoSegmentation;
+  for (std::size_t start = 0; start < jobs.size(); start += kCoresPerBatch) {
+    const std::size_t count = std::min<std::size_t>(kCoresPerBatch, jobs.size() - start);
+    torch::Tensor batch = torch::empty({static_cast<long>(count), 3, gprnet::kInputPoints});
+    auto acc = batch.accessor<float, 3>();
+    for (std::size_t b = 0; b < count; ++b) {
+      const CoreJob& job = jobs[start + b];
+      for (int s = 0; s < gprnet::kInputPoints; ++s) {
+        const Eigen::Vector3d q = job.frame.toLocal(
+            points[job.members[static_cast<std::size_t>(job.slots[static_cast<std::size_t>(s)])]]);
+        for (int c = 0; c < 3; ++c) acc[static_cast<long>(b)][c][s] = static_cast<float>(q[c]);
+      }
+    }
+    const gprnet::GprNetOutput result = impl_->net->forward(batch);
+    const torch::Tensor fine = result.fine.contiguous();
+    auto f = fine.accessor<float, 3>();
+    torch::Tensor prob;
+    if (segmentation) prob = torch::softmax(result.logits, 1).contiguous();
+    for (std::size_t b = 0; b < count; ++b) {
+      const CoreJob& job = jobs[start + b];
+      // Class and its probability per member, from the first slot that holds it.
+      std::vector<int> member_class(job.members.size(), -1);
+      std::vector<float> member_conf(job.members.size(), 1.0f);
+      if (segmentation) {
+        auto pa = prob.accessor<float, 3>();
+        for (int s = 0; s < gprnet::kInputPoints; ++s) {
+          const std::size_t m = static_cast<std::size_t>(job.slots[static_cast<std::size_t>(s)]);
+          if (member_class[m] >= 0) continue;
+          int best = 0;
+          for (int c = 1; c < kClassCount; ++c)
+            if (pa[static_cast<long>(b)][c][s] > pa[static_cast<long>(b)][best][s]) best = c;
+          member_class[m] = best;
+          member_conf[m] = pa[static_cast<long>(b)][best][s];
+        }
+      }
+      for (int k = 0; k < gprnet::kFine; ++k) {
+        const Eigen::Vector3d q(f[static_cast<long>(b)][k][0], f[static_cast<long>(b)][k][1],
+                                f[static_cast<long>(b)][k][2]);
+        if (!inSquare(q, kCoreHalf)) continue;
+        const Eigen::Vector3d p = job.frame.toWorld(q);
+        std::size_t nearest = 0;
+        double best = 1e300;
+        for (std::size_t m = 0; m < job.members.size(); ++m) {
+          if (segmentation && member_class[m] < 0) continue;  // not among the slots it saw
+          const double d = (points[job.members[m]] - p).squaredNorm();
+          if (d < best) best = d, nearest = m;
+        }
+        if (best > kSupportRadius_m * kSupportRadius_m) continue;  // no apex supports it
+        if (!segmentation) {
+          out.add(p, 0, 1.0f);
+          continue;
+        }
+        const int c = member_class[nearest];
+        if (c <= 0) continue;  // nearest to a false detection
+        out.add(p, static_cast<std::uint8_t>(c), member_conf[nearest]);
+      }
+    }
+  }
+  return thinned(out);
+}
+
+}  // namespace gprmap::complete

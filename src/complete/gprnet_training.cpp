@@ -1,0 +1,246 @@
+#include "gprmap/complete/gprnet_training.h"
+
+#include <fmt/format.h>
+#include <malloc.h>
+
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/options.h"
+#include "gprmap/core/parallel.h"
+#include "gprmap/core/random.h"
+#include "gprmap/core/units.h"
+#include "gprmap/nn/checkpoint.h"
+#include "gprmap/nn/threads.h"
+#include "gprnet_model.h"
+#include "patching.h"
+
+namespace gprmap::complete {
+namespace {
+
+constexpr int kAttempts = 50;
+constexpr int kMinTruthPoints = 8;
+constexpr int kCheckpointEvery = 500;
+
+struct TrainingScene {
+  Eigen::Vector3d extent;
+  std::vector<Eigen::Vector3d> sparse;
+  std::vector<double> sparse_ground;  // ground height above each apex
+  std::vector<int> sparse_class, sparse_instance;
+  std::vector<Eigen::Vector3d> dense;
+  std::vector<int> dense_instance;
+};
+
+TrainingScene fromExample(const CompletionExample& e) {
+  TrainingScene s;
+  s.extent = e.scene.extent_m;
+  for (const io::LabelledPoint& p : e.sparse) {
+    s.sparse.push_back(p.position_m.cast<double>());
+    s.sparse_ground.push_back(e.scene.groundHeight_m(p.position_m.x(), p.position_m.y()));
+    s.sparse_class.push_back(p.class_id);
+    s.sparse_instance.push_back(p.instance);
+  }
+  for (const io::LabelledPoint& p : e.dense) {
+    s.dense.push_back(p.position_m.cast<double>());
+    s.dense_instance.push_back(p.instance);
+  }
+  return s;
+}
+
+/// One training patch: kInputPoints normalized points with their classes, and the ground truth
+/// at the three resolutions.
+struct Patch {
+  std::vector<float> points;  // 3 x N, channel-major
+  std::vector<std::int64_t> labels;
+  std::vector<float> coarse, middle, fine;  // P x 3
+};
+
+bool samplePatch(const std::vector<TrainingScene>& scenes, Rng& rng, Patch& out) {
+  const TrainingScene& s =
+      scenes[static_cast<std::size_t>(rng.integer(0, static_cast<int>(scenes.size()) - 1))];
+  PatchFrame frame;
+  frame.centre = {rng.uniform(0.3, s.extent.x() - 0.3), rng.uniform(0.3, s.extent.y() - 0.3)};
+  frame.yaw = rng.uniform(0.0, 2.0 * units::kPi);
+  const bool mirror = rng.uniform() < 0.5;
+  std::vector<std::size_t> members;
+  bool near_core = false;
+  std::set<int> seen;
+  double z = 0.0;
+  for (std::size_t i = 0; i < s.sparse.size(); ++i) {
+    const Eigen::Vector3d q = frame.toLocal(s.sparse[i]);
+    if (!inSquare(q, kCropHalf)) continue;
+    members.push_back(i);
+    z += s.sparse_ground[i];
+    near_core = near_core || inSquare(q, kCoreHalf + kCoreMargin);
+    if (s.sparse_instance[i] >= 0) seen.insert(s.sparse_instance[i]);
+  }
+  if (!near_core || seen.empty()) return false;
+  frame.z_centre = z / static_cast<double>(members.size()) - kReferenceDepth_m;
+  auto local = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3d q = frame.toLocal(p);
+    if (mirror) q.y() = -q.y();
+    return q;
+  };
+  std::vector<Eigen::Vector3d> truth;
+  for (std::size_t i = 0; i < s.dense.size(); ++i) {
+    if (!seen.count(s.dense_instance[i])) continue;
+    const Eigen::Vector3d q = local(s.dense[i]);
+    if (inSquare(q, kCoreHalf)) truth.push_back(q);
+  }
+  if (static_cast<int>(truth.size()) < kMinTruthPoints) return false;
+
+  std::vector<std::size_t> order(members.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  for (std::size_t k = order.size(); k > 1; --k)
+    std::swap(order[k - 1],
+              order[static_cast<std::size_t>(rng.integer(0, static_cast<int>(k) - 1))]);
+  out.points.assign(3 * gprnet::kInputPoints, 0.0f);
+  out.labels.resize(gprnet::kInputPoints);
+  for (int n = 0; n < gprnet::kInputPoints; ++n) {
+    const std::size_t i = members[order[static_cast<std::size_t>(n) % order.size()]];
+    const Eigen::Vector3d q = local(s.sparse[i]);
+    for (int c = 0; c < 3; ++c)
+      out.points[static_cast<std::size_t>(c * gprnet::kInputPoints + n)] = static_cast<float>(q[c]);
+    out.labels[static_cast<std::size_t>(n)] = s.sparse_class[i];
+  }
+  auto sample = [&](std::vector<float>& dst, int count) {
+    dst.resize(static_cast<std::size_t>(3 * count));
+    for (int k = 0; k < count; ++k) {
+      const Eigen::Vector3d& q =
+          truth[static_cast<std::size_t>(rng.integer(0, static_cast<int>(truth.size()) - 1))];
+      for (int c = 0; c < 3; ++c)
+        dst[static_cast<std::size_t>(3 * k + c)] = static_cast<float>(q[c]);
+    }
+  };
+  sample(out.coarse, gprnet::kCoarse);
+  sample(out.middle, gprnet::kMiddle);
+  sample(out.fine, gprnet::kFine);
+  return true;
+}
+
+torch::Tensor stack(const std::vector<Patch>& patches, std::vector<float> Patch::*field,
+                    std::vector<std::int64_t> shape) {
+  std::vector<float> all;
+  for (const Patch& p : patches) all.insert(all.end(), (p.*field).begin(), (p.*field).end());
+  shape.insert(shape.begin(), static_cast<std::int64_t>(patches.size()));
+  return torch::from_blob(all.data(), shape, torch::kFloat32).clone();
+}
+
+}  // namespace
+
+void GprNetTrainingOptions::validate() const {
+  const char* owner = "train gprnet";
+  options::requireInRange(owner, "scenes", scenes, 1, 100000);
+  options::requireInRange(owner, "steps", steps, 1, 10000000);
+  options::requireInRange(owner, "batch", batch, 2, 1024);
+  options::requireInRange(owner, "learning rate", learning_rate, 1e-7, 1.0);
+  options::requireInRange(owner, "threads", threads, 0, 256);
+  options::requireInRange(owner, "chamfer weight", chamfer_weight, 0.0, 1e6);
+  options::requireInRange(owner, "segmentation weight", segmentation_weight, 0.0, 1e6);
+  options::requireInRange(owner, "orthogonality weight", orthogonality_weight, 0.0, 1e6);
+  if (output.empty()) throw ConfigError("train gprnet: no output weights file given");
+  examples.validate();
+}
+
+GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
+                                 const std::function<void(const std::string&)>& log) {
+  o.validate();
+  requireOutputFolder(o.output);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::vector<TrainingScene> scenes(static_cast<std::size_t>(o.scenes));
+  parallelFor(o.scenes, 0, [&](int i) {
+    scenes[static_cast<std::size_t>(i)] = fromExample(
+        makeCompletionExample(o.data_seed * 1000 + static_cast<std::uint64_t>(i), o.examples));
+  });
+  GprNetTrainingReport report;
+  report.data_seconds = elapsed();
+  log(fmt::format("{} training scenes made in {:.1f} s", o.scenes, report.data_seconds));
+
+  nn::setThreads(o.threads);
+  // Keep the step's large temporaries (the Chamfer distance matrices) in the heap instead of
+  // mapping and zeroing fresh pages for each: that system time was half of a step.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  torch::manual_seed(static_cast<std::uint64_t>(o.seed));
+  gprnet::GprNetNet net(o.variant);
+  net->train();
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+  Rng rng(o.seed * 7919 + 17);
+  const bool segmentation = o.variant != GprNetVariant::kNoSegmentation;
+  std::vector<double> losses;
+  double window_loss = 0.0, window_cd = 0.0, window_seg = 0.0;
+  for (int step = 1; step <= o.steps; ++step) {
+    const double lr = o.learning_rate * 0.5 *
+                      (1.0 + std::cos(units::kPi * (step - 1) / static_cast<double>(o.steps)));
+    for (auto& group : optimizer.param_groups())
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    std::vector<Patch> patches(static_cast<std::size_t>(o.batch));
+    for (Patch& p : patches) {
+      int attempt = 0;
+      while (!samplePatch(scenes, rng, p)) {
+        if (++attempt > kAttempts * o.batch)
+          throw ConfigError("train gprnet: the training scenes hold no patch with objects");
+      }
+    }
+    const torch::Tensor input = stack(patches, &Patch::points, {3, gprnet::kInputPoints});
+    const gprnet::GprNetOutput out = net->forward(input);
+    const torch::Tensor cd =
+        gprnet::chamferL2(out.fine, stack(patches, &Patch::fine, {gprnet::kFine, 3})) +
+        gprnet::chamferL2(out.middle, stack(patches, &Patch::middle, {gprnet::kMiddle, 3})) +
+        gprnet::chamferL2(out.coarse, stack(patches, &Patch::coarse, {gprnet::kCoarse, 3}));
+    torch::Tensor loss = o.chamfer_weight * cd;
+    torch::Tensor seg = torch::zeros({});
+    if (segmentation) {
+      std::vector<std::int64_t> labels;
+      for (const Patch& p : patches) labels.insert(labels.end(), p.labels.begin(), p.labels.end());
+      const torch::Tensor target =
+          torch::from_blob(labels.data(), {o.batch, gprnet::kInputPoints}, torch::kInt64).clone();
+      seg = torch::nn::functional::cross_entropy(out.logits, target);
+      loss = loss + o.segmentation_weight * seg;
+    }
+    if (out.feature_transform.defined())
+      loss = loss + o.orthogonality_weight * gprnet::orthogonalityLoss(out.feature_transform);
+    optimizer.zero_grad();
+    loss.backward();
+    optimizer.step();
+    const double value = loss.item<double>();
+    if (!std::isfinite(value))
+      throw ConfigError(
+          fmt::format("train gprnet: the loss diverged at step {} (lower --lr)", step));
+    losses.push_back(value);
+    window_loss += value;
+    window_cd += cd.item<double>();
+    window_seg += seg.item<double>();
+    if (step % 100 == 0 || step == o.steps) {
+      const int n = step % 100 == 0 ? 100 : step % 100;
+      report.loss_per_100_steps.push_back(window_loss / n);
+      // Chamfer of the three levels in cm^2 of the real frame (normalized x 0.64 m).
+      const double cd_cm2 = window_cd / n * kNormalization_m * kNormalization_m * 1e4;
+      log(fmt::format(
+          "step {:5d}  loss {:.4f}  chamfer(3 levels) {:.2f} cm^2  segmentation {:.3f}  "
+          "lr {:.2e}  {:.0f} s",
+          step, window_loss / n, cd_cm2, window_seg / n, lr, elapsed()));
+      report.last_chamfer = cd_cm2;
+      report.last_segmentation = window_seg / n;
+      window_loss = window_cd = window_seg = 0.0;
+    }
+    if (step % kCheckpointEvery == 0 && step < o.steps) nn::saveModule(*net, o.output);
+  }
+  nn::saveModule(*net, o.output);
+  report.steps = o.steps;
+  const std::size_t w = std::max<std::size_t>(1, std::min<std::size_t>(50, losses.size() / 4));
+  for (std::size_t i = 0; i < w; ++i) {
+    report.first_loss += losses[i] / static_cast<double>(w);
+    report.last_loss += losses[losses.size() - 1 - i] / static_cast<double>(w);
+  }
+  report.seconds = elapsed();
+  return report;
+}
+
+}  // namespace gprmap::complete

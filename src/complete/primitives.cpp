@@ -1,0 +1,170 @@
+#include "gprmap/complete/primitives.h"
+
+#include <pcl/console/print.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "gprmap/complete/sparse_synthesis.h"
+#include "gprmap/core/classes.h"
+#include "gprmap/core/options.h"
+#include "gprmap/sim/ground_truth.h"
+
+namespace gprmap::complete {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+/// Surface points of primitives, sampled as the dense truth is (sim::objectSurfacePoints).
+void addSurface(DenseCloud& out, const sim::SceneObject& object) {
+  sim::Scene scene;
+  scene.objects = {object};
+  for (const io::LabelledPoint& p : sim::objectSurfacePoints(scene, kDenseSpacing_m))
+    out.add(p.position_m.cast<double>(), static_cast<std::uint8_t>(object.class_id), 1.0f);
+}
+
+void addCylinder(DenseCloud& out, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r,
+                 int class_id) {
+  sim::SceneObject o;
+  o.shape = sim::SceneObject::Shape::kCylinder;
+  o.class_id = class_id;
+  o.p1_m = a, o.p2_m = b, o.radius_m = r;
+  addSurface(out, o);
+}
+
+void addSphere(DenseCloud& out, const Eigen::Vector3d& centre, double r, int class_id) {
+  sim::SceneObject o;
+  o.shape = sim::SceneObject::Shape::kSphere;
+  o.class_id = class_id;
+  o.centre_m = centre, o.radius_m = r;
+  addSurface(out, o);
+}
+
+/// A rectangle in the plane of `points` covering them (principal axes), sampled on a grid.
+void addBoard(DenseCloud& out, const std::vector<Eigen::Vector3d>& points, std::uint8_t class_id) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d e1 = eig.eigenvectors().col(2), e2 = eig.eigenvectors().col(1);
+  double lo1 = 1e9, hi1 = -1e9, lo2 = 1e9, hi2 = -1e9;
+  for (const auto& p : points) {
+    lo1 = std::min(lo1, (p - mean).dot(e1)), hi1 = std::max(hi1, (p - mean).dot(e1));
+    lo2 = std::min(lo2, (p - mean).dot(e2)), hi2 = std::max(hi2, (p - mean).dot(e2));
+  }
+  for (double s = lo1; s <= hi1 + 1e-9; s += kDenseSpacing_m)
+    for (double t = lo2; t <= hi2 + 1e-9; t += kDenseSpacing_m)
+      out.add(mean + s * e1 + t * e2, class_id, 1.0f);
+}
+
+}  // namespace
+
+void PrimitiveOptions::validate() const {
+  const char* owner = "primitive completion";
+  options::requireInRange(owner, "cluster tolerance", cluster_tolerance_m, 0.01, 10.0);
+  options::requireInRange(owner, "line inlier distance", line_inlier_m, 0.001, 1.0);
+  options::requireInRange(owner, "line points", min_line_points, 2, 1000);
+  options::requireInRange(owner, "line length", min_line_length_m, 0.0, 100.0);
+  options::requireInRange(owner, "pipe radius", pipe_radius_m, 0.001, 2.0);
+  options::requireInRange(owner, "stone radius", stone_radius_m, 0.001, 2.0);
+  options::requireInRange(owner, "board spread", board_min_spread_m, 0.01, 10.0);
+}
+
+DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const PrimitiveOptions& o) {
+  o.validate();
+  // RANSAC's refinement reports groups of two points on the console; they are expected here.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  DenseCloud out;
+  std::vector<Eigen::Vector3d> points;
+  for (const SparseApex& a : input)
+    if (a.position.allFinite()) points.push_back(a.position);
+  if (points.empty()) return out;
+  const Eigen::Vector3d origin = points.front();  // PCL's floats keep millimetres near it
+  Cloud::Ptr cloud(new Cloud);
+  for (const auto& p : points) {
+    const Eigen::Vector3d q = p - origin;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                                   static_cast<float>(q.z())));
+  }
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(cloud);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(o.cluster_tolerance_m);
+  ec.setMinClusterSize(1);
+  ec.setMaxClusterSize(static_cast<int>(points.size()));
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> clusters;
+  ec.extract(clusters);
+
+  const int pipe = classId("pipe"), stone = classId("stone");
+  const auto board = static_cast<std::uint8_t>(classId("board"));
+  for (const pcl::PointIndices& cluster : clusters) {
+    std::vector<int> left = cluster.indices;
+    // Pipes: lines through >= min_line_points apexes, taken out one after another.
+    while (static_cast<int>(left.size()) >= o.min_line_points) {
+      Cloud::Ptr part(new Cloud);
+      for (int i : left) part->push_back((*cloud)[static_cast<std::size_t>(i)]);
+      pcl::SACSegmentation<pcl::PointXYZ> sac;
+      sac.setModelType(pcl::SACMODEL_LINE);
+      sac.setMethodType(pcl::SAC_RANSAC);
+      sac.setDistanceThreshold(o.line_inlier_m);
+      sac.setMaxIterations(200);
+      sac.setInputCloud(part);
+      pcl::PointIndices inliers;
+      pcl::ModelCoefficients line;
+      sac.segment(inliers, line);
+      if (static_cast<int>(inliers.indices.size()) < o.min_line_points || line.values.size() < 6)
+        break;
+      const Eigen::Vector3d p0(line.values[0], line.values[1], line.values[2]);
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(line.values[3], line.values[4], line.values[5]).normalized();
+      double lo = 1e9, hi = -1e9;
+      for (int k : inliers.indices) {
+        const Eigen::Vector3d q =
+            (*part)[static_cast<std::size_t>(k)].getVector3fMap().cast<double>();
+        lo = std::min(lo, (q - p0).dot(d)), hi = std::max(hi, (q - p0).dot(d));
+      }
+      if (hi - lo < o.min_line_length_m) break;
+      const Eigen::Vector3d down(0.0, 0.0, -o.pipe_radius_m);  // the apexes are the tops
+      addCylinder(out, origin + p0 + lo * d + down, origin + p0 + hi * d + down, o.pipe_radius_m,
+                  pipe);
+      std::vector<bool> used(left.size(), false);
+      for (int k : inliers.indices) used[static_cast<std::size_t>(k)] = true;
+      std::vector<int> rest;
+      for (std::size_t k = 0; k < left.size(); ++k)
+        if (!used[k]) rest.push_back(left[k]);
+      left.swap(rest);
+    }
+    // Boards: what is left spreads in both horizontal directions.
+    if (left.size() >= 3) {
+      std::vector<Eigen::Vector3d> group;
+      for (int i : left) group.push_back(points[static_cast<std::size_t>(i)]);
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (const auto& p : group) mean += p.head<2>();
+      mean /= static_cast<double>(group.size());
+      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+      for (const auto& p : group) cov += (p.head<2>() - mean) * (p.head<2>() - mean).transpose();
+      cov /= static_cast<double>(group.size());
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+      if (std::sqrt(std::max(0.0, eig.eigenvalues()(0))) > o.board_min_spread_m) {
+        addBoard(out, group, board);
+        continue;
+      }
+    }
+    for (int i : left)
+      addSphere(out, points[static_cast<std::size_t>(i)] - Eigen::Vector3d(0, 0, o.stone_radius_m),
+                o.stone_radius_m, stone);
+  }
+  return out;
+}
+
+}  // namespace gprmap::complete

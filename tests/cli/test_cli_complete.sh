@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# End-to-end tests of the completion commands: dataset completion, eval complete (the shipped
+# GPRNet against the baselines, JSON for scripts), a training smoke run, the main job with
+# completion (the store holds dense, labelled objects), and bad input.
+# usage: test_cli_complete.sh PATH/TO/gprmap SOURCE_DIR
+set -u
+GPRMAP="$1"
+SRC="$2"
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
+JSON_PY=/usr/bin/python3
+
+# --- data and evaluation ---
+"$GPRMAP" dataset completion -o "$WORK/data" --examples 4 --seed 903 >"$WORK/data.txt"
+check "dataset completion writes its index and examples" "$JSON_PY -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d[\"examples\"]) == 4 and d[\"seed\"] == 903' '$WORK/data/completion_set.json' && head -c 3 '$WORK/data/scene_0003/sparse.ply' | grep -q ply"
+"$GPRMAP" eval complete --data "$WORK/data" --json >"$WORK/eval.json" 2>"$WORK/stderr"
+check "eval complete --json: gprnet, primitives and sparse with the metrics" "$JSON_PY -c '
+import json,sys
+r=json.load(open(sys.argv[1])); m=r[\"methods\"]
+assert set(m) == {\"gprnet\", \"primitives\", \"sparse\"} and r[\"threshold_m\"] == 0.02 and r[\"examples\"] == 4
+for k in (\"cd_l2\", \"pred_gt\", \"gt_pred\", \"f_score\", \"miou\"): assert k in m[\"gprnet\"]
+assert abs(m[\"gprnet\"][\"cd_l2\"] - m[\"gprnet\"][\"pred_gt\"] - m[\"gprnet\"][\"gt_pred\"]) < 1e-6
+assert m[\"sparse\"][\"miou\"] is None and 0 <= m[\"gprnet\"][\"f_score\"] <= 1
+assert m[\"gprnet\"][\"cd_l2\"] < m[\"sparse\"][\"cd_l2\"]
+' '$WORK/eval.json'"
+"$GPRMAP" eval complete --data "$WORK/data" --threshold-m 0.05 --no-sparse >"$WORK/eval.txt"
+check "eval complete prints a table" 'grep -q "^gprnet" "$WORK/eval.txt" && grep -q "^primitives" "$WORK/eval.txt" && ! grep -q "^sparse" "$WORK/eval.txt"'
+
+# --- training smoke test ---
+"$GPRMAP" train gprnet -o "$WORK/smoke.pt" --variant no_tnet --scenes 4 --steps 3 --batch 4 \
+  --report "$WORK/smoke.json" >"$WORK/train.txt"
+check "train gprnet writes weights and a report" "[ -s '$WORK/smoke.pt' ] && $JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"variant\"] == \"no_tnet\" and r[\"steps\"] == 3' '$WORK/smoke.json'"
+"$GPRMAP" eval complete --data "$WORK/data/scene_0000" --weights "no_tnet=$WORK/smoke.pt" --no-primitives --json >"$WORK/eval1.json"
+check "eval complete on one example folder with other weights" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert set(r[\"methods\"]) == {\"no_tnet\", \"sparse\"} and r[\"examples\"] == 1' '$WORK/eval1.json'"
+
+# --- the main job with completion ---
+"$GPRMAP" simulate "$SRC/examples/scenes/street_crossing.json" \
+  --plan "$SRC/examples/surveys/street_crossing_grid.json" --mode fast -o "$WORK/survey" >/dev/null
+"$GPRMAP" run "$WORK/survey" --store "$WORK/store" --method truth --out "$WORK/run" --json >"$WORK/run.json"
+check "run completes with GPRNet by default: dense points fused" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"completion\"] == \"gprnet\" and r[\"dense_points\"] > 1000 and r[\"store_cells_per_class\"][\"pipe\"] > 100' '$WORK/run.json'"
+"$GPRMAP" run "$WORK/survey" --store "$WORK/store_p" --method truth --complete primitives --out "$WORK/run_p" >"$WORK/run_p.txt"
+check "run --complete primitives" 'grep -q "completion primitives:" "$WORK/run_p.txt"'
+
+# --- bad input ---
+expect_error "eval complete: no such data" "neither a completion data set" eval complete --data "$WORK/nothing"
+expect_error "eval complete: malformed --weights" "expected NAME=WEIGHTS" eval complete --data "$WORK/data" --weights justapath.pt
+expect_error "eval complete: weights that are not there" "no such weights file" eval complete --data "$WORK/data" --weights "x=$WORK/none.pt"
+printf 'not a network' >"$WORK/junk.pt"
+expect_error "eval complete: weights that are not a network" "junk.pt" eval complete --data "$WORK/data" --weights "x=$WORK/junk.pt"
+expect_error "train gprnet: unknown variant" "unknown GPRNet variant" train gprnet -o "$WORK/x.pt" --variant pointnet --steps 1
+expect_error "dataset completion: impossible object counts" "--objects" dataset completion -o "$WORK/d2" --objects 5:2
+cp -r "$WORK/data/scene_0001" "$WORK/cut"
+head -c 300 "$WORK/data/scene_0001/sparse.ply" >"$WORK/cut/sparse.ply"
+expect_error "eval complete: a truncated sparse cloud" "sparse.ply" eval complete --data "$WORK/cut"
+expect_error "run: missing GPRNet weights stop before the store" "no such weights file" run "$WORK/survey" --store "$WORK/s4" --gprnet-weights "$WORK/none.pt"
+check "  ... and no store was made" '[ ! -e "$WORK/s4/tileset.json" ]'
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,3 @@
+gprmap_add_test(test_complete
+  SOURCES test_complete.cpp
+  DEPS gprmap::complete)

@@ -1,0 +1,288 @@
+// Completion: the sparse clouds the method makes, the metrics, the primitive baseline, GPRNet's
+// shipped weights on held-out scenes, its training, and bad input.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "gprmap/complete/evaluation.h"
+#include "gprmap/complete/gprnet.h"
+#include "gprmap/complete/gprnet_training.h"
+#include "gprmap/complete/metrics.h"
+#include "gprmap/complete/primitives.h"
+#include "gprmap/complete/sparse_synthesis.h"
+#include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+
+namespace gprmap::complete {
+namespace {
+
+namespace fs = std::filesystem;
+
+sim::Scene sceneFromJson(const char* text) {
+  return sim::Scene::fromJson(nlohmann::json::parse(text), "test scene");
+}
+
+/// Two steel pipes along y, 0.30 m apart (centres), tops 0.40 m deep, radius 5 cm.
+sim::Scene twoParallelPipes() {
+  return sceneFromJson(R"({
+    "name": "two parallel pipes", "extent": {"x_m": 3.0, "y_m": 3.0, "depth_m": 1.5},
+    "ground": {"type": "flat"}, "soil": {"preset": "dry_sand"},
+    "objects": [
+      {"id": "a", "class": "pipe", "shape": "cylinder", "p1_m": [1.35, 0.1, -0.45], "p2_m": [1.35, 2.9, -0.45],
+       "radius_m": 0.05, "material": "steel"},
+      {"id": "b", "class": "pipe", "shape": "cylinder", "p1_m": [1.65, 0.1, -0.45], "p2_m": [1.65, 2.9, -0.45],
+       "radius_m": 0.05, "material": "steel"}]})");
+}
+
+SparseSynthesisOptions perfectDetector(double spacing) {
+  SparseSynthesisOptions o;
+  o.line_spacing_min_m = o.line_spacing_max_m = spacing;
+  o.detection_probability = 1.0;
+  o.along_sigma_m = o.depth_sigma_m = o.depth_scale_sigma = 0.0;
+  o.false_detections_per_m2 = 0.0;
+  return o;
+}
+
+/// Apexes of a flat-ground scene (ground at z = 0).
+std::vector<SparseApex> apexes(const std::vector<io::LabelledPoint>& points) {
+  std::vector<SparseApex> out;
+  for (const auto& p : points) out.push_back({p.position_m.cast<double>(), -p.position_m.z()});
+  return out;
+}
+
+SparseApex at(double x, double y, double z) { return {Eigen::Vector3d(x, y, z), -z}; }
+
+TEST(SparseSynthesis, ApexesAreTheTopsOfThePipesUnderEachCrossingLine) {
+  const sim::Scene scene = twoParallelPipes();
+  Rng rng(3);
+  const auto sparse = synthesizeSparseApexes(scene, perfectDetector(0.25), rng);
+  ASSERT_GE(sparse.size(), 12u);  // ~10 lines cross each pipe (the grid's heading is random)
+  int per_pipe[2] = {0, 0};
+  for (const auto& p : sparse) {
+    ASSERT_GE(p.instance, 0) << "no false detections were asked for";
+    ++per_pipe[p.instance];
+    EXPECT_EQ(p.class_id, classId("pipe"));
+    EXPECT_NEAR(p.position_m.z(), -0.40, 0.002);  // the top: centre -0.45 + radius 0.05
+    EXPECT_NEAR(p.position_m.x(), p.instance == 0 ? 1.35 : 1.65, 0.002);
+  }
+  EXPECT_GE(per_pipe[0], 6);
+  EXPECT_GE(per_pipe[1], 6);
+}
+
+TEST(SparseSynthesis, DetectorModelDropsJittersAndAddsFalseDetections) {
+  const sim::Scene scene = twoParallelPipes();
+  SparseSynthesisOptions noisy = perfectDetector(0.25);
+  noisy.detection_probability = 0.5;
+  noisy.depth_scale_sigma = 0.1;
+  noisy.false_detections_per_m2 = 2.0;
+  Rng a(5), b(5);
+  const auto perfect = synthesizeSparseApexes(scene, perfectDetector(0.25), a);
+  const auto degraded = synthesizeSparseApexes(scene, noisy, b);
+  int kept = 0, false_detections = 0;
+  double max_dz = 0.0;
+  for (const auto& p : degraded) {
+    if (p.instance < 0) {
+      ++false_detections;
+      EXPECT_EQ(p.class_id, 0);
+      continue;
+    }
+    ++kept;
+    max_dz = std::max(max_dz, std::fabs(p.position_m.z() + 0.40));
+  }
+  EXPECT_LT(kept, static_cast<int>(perfect.size()));
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(false_detections, 3);  // 2 per m2 over 6.76 m2
+  EXPECT_GT(max_dz, 0.01);         // 10 % of 0.4 m depth scale error
+}
+
+TEST(SparseSynthesis, ExamplesAreReproducibleAndDataSetsRoundTrip) {
+  CompletionExampleOptions o;
+  const CompletionExample a = makeCompletionExample(42, o), b = makeCompletionExample(42, o);
+  ASSERT_EQ(a.sparse.size(), b.sparse.size());
+  for (std::size_t i = 0; i < a.sparse.size(); ++i)
+    EXPECT_EQ(a.sparse[i].position_m, b.sparse[i].position_m);
+  const fs::path dir = fs::temp_directory_path() / "gprmap_test_completion_set";
+  fs::remove_all(dir);
+  writeCompletionDataset(dir, 7, 2, o);
+  const auto read = readCompletionDataset(dir);
+  ASSERT_EQ(read.size(), 2u);
+  const CompletionExample again = makeCompletionExample(7000, o);
+  EXPECT_EQ(read[0].sparse.size(), again.sparse.size());
+  EXPECT_EQ(read[0].dense.size(), again.dense.size());
+  EXPECT_THROW(readCompletionDataset(dir / "scene_0000" / "nothing"), IoError);
+  fs::remove_all(dir);
+}
+
+TEST(CompletionMetrics, KnownDistancesAndClasses) {
+  std::vector<io::LabelledPoint> truth;
+  DenseCloud same, shifted;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d p(0.02 * i, 0.0, -0.5);
+    truth.push_back({p.cast<float>(), 1, 1.0f, 0});
+    same.add(p, 1, 1.0f);
+    shifted.add(p + Eigen::Vector3d(0.0, 0.01, 0.0), 2, 1.0f);  // 1 cm off, wrong class
+  }
+  const auto m0 = completionMetrics(same, truth, {}, 0.02, true);
+  EXPECT_NEAR(m0.all.cd_l2_cm2, 0.0, 1e-6);
+  EXPECT_DOUBLE_EQ(m0.all.f_score, 1.0);
+  EXPECT_DOUBLE_EQ(*m0.all.miou, 1.0);
+  const auto m1 = completionMetrics(shifted, truth, {}, 0.02, true);
+  EXPECT_NEAR(m1.all.pred_gt_cm2, 1.0, 1e-3);
+  EXPECT_NEAR(m1.all.gt_pred_cm2, 1.0, 1e-3);
+  EXPECT_NEAR(m1.all.cd_l2_cm2, 2.0, 2e-3);
+  EXPECT_DOUBLE_EQ(m1.all.f_score, 1.0);
+  EXPECT_DOUBLE_EQ(*m1.all.miou, 0.0);  // every point of class 2 where class 1 is
+  EXPECT_DOUBLE_EQ(completionMetrics(shifted, truth, {}, 0.005, true).all.f_score, 0.0);
+  // Missing region: with an input point at the first truth point, the rest (> 10 cm) is missing.
+  const auto m2 = completionMetrics(same, truth, {Eigen::Vector3d(0.001, 0, -0.5)}, 0.02, true);
+  EXPECT_EQ(m2.missing.truth, 50u - 6u);  // 0, 2, ..., 10 cm are within 10 cm of x = 1 mm
+  // An empty prediction scores nothing and never crashes.
+  const auto m3 = completionMetrics(DenseCloud{}, truth, {}, 0.02, true);
+  EXPECT_DOUBLE_EQ(m3.all.f_score, 0.0);
+  EXPECT_TRUE(std::isnan(m3.all.cd_l2_cm2));
+}
+
+TEST(CompletionMetrics, CountObjectsSeparatesTwoLinesThirtyCentimetresApart) {
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 100; ++i) {
+    points.emplace_back(0.0, 0.02 * i, 0.0);
+    points.emplace_back(0.30, 0.02 * i, 0.0);
+  }
+  EXPECT_EQ(countObjects(points, 0.05), 2);
+  EXPECT_EQ(countObjects(points, 0.35), 1);
+  EXPECT_EQ(countObjects({}, 0.05), 0);
+}
+
+TEST(Primitives, ApexesAlongALineBecomeAPipeAndALoneApexAStone) {
+  std::vector<SparseApex> sparse;
+  for (int i = 0; i < 8; ++i) sparse.push_back(at(1.0, 0.2 + 0.25 * i, -0.40));
+  sparse.push_back(at(2.5, 1.0, -0.30));
+  const DenseCloud dense = completeWithPrimitives(sparse);
+  ASSERT_GT(dense.size(), 500u);
+  int pipe = 0, stone = 0;
+  for (std::size_t i = 0; i < dense.size(); ++i) {
+    const Eigen::Vector3d& p = dense.positions[i];
+    if (dense.class_id[i] == classId("pipe")) {
+      ++pipe;
+      // On a 6 cm cylinder whose top is the apex line.
+      EXPECT_NEAR(std::hypot(p.x() - 1.0, p.z() + 0.46), 0.06, 1e-6);
+      EXPECT_GE(p.y(), 0.2 - 1e-6);
+      EXPECT_LE(p.y(), 1.95 + 1e-6);
+    } else {
+      EXPECT_EQ(dense.class_id[i], classId("stone"));
+      ++stone;
+      EXPECT_NEAR((p - Eigen::Vector3d(2.5, 1.0, -0.36)).norm(), 0.06, 1e-6);
+    }
+  }
+  EXPECT_GT(pipe, 400);
+  EXPECT_GT(stone, 20);
+  EXPECT_EQ(completeWithPrimitives({}).size(), 0u);
+}
+
+// ---- GPRNet, shipped weights ----
+
+std::vector<CompletionExample> heldOut(int count) {
+  std::vector<CompletionExample> out;
+  CompletionExampleOptions o;
+  for (int i = 0; i < count; ++i)
+    out.push_back(makeCompletionExample(901000 + static_cast<std::uint64_t>(i), o));
+  return out;
+}
+
+TEST(GprNet, ShippedWeightsBeatTheBaselinesOnHeldOutScenes) {
+  CompletionEvalOptions o;
+  o.networks = {{"gprnet", defaultGprNetWeights()}};
+  const CompletionEvaluation e = evaluateCompletion(heldOut(8), o);
+  ASSERT_EQ(e.methods.size(), 3u);
+  const CloudMetrics& net = e.methods[0].mean.all;
+  const CloudMetrics& primitives = e.methods[1].mean.all;
+  const CloudMetrics& sparse = e.methods[2].mean.all;
+  std::printf(
+      "gprnet CD %.1f F %.3f mIoU %.2f | primitives CD %.1f F %.3f | sparse CD %.1f F %.3f\n",
+      net.cd_l2_cm2, net.f_score, net.miou.value_or(-1), primitives.cd_l2_cm2, primitives.f_score,
+      sparse.cd_l2_cm2, sparse.f_score);
+  EXPECT_LT(net.cd_l2_cm2, primitives.cd_l2_cm2);
+  EXPECT_LT(net.cd_l2_cm2, sparse.cd_l2_cm2);
+  EXPECT_GT(net.f_score, primitives.f_score);
+  EXPECT_GT(net.f_score, sparse.f_score);
+}
+
+TEST(GprNet, TwoParallelPipesStayTwoAndEachIsOneContinuousCylinder) {
+  const GprNet net;
+  const sim::Scene scene = twoParallelPipes();
+  Rng rng(11);
+  const auto sparse = apexes(synthesizeSparseApexes(scene, perfectDetector(0.25), rng));
+  const DenseCloud dense = net.complete(sparse);
+  std::vector<Eigen::Vector3d> pipe_points;
+  for (std::size_t i = 0; i < dense.size(); ++i)
+    if (dense.class_id[i] == classId("pipe")) pipe_points.push_back(dense.positions[i]);
+  ASSERT_GT(pipe_points.size(), 500u);
+  EXPECT_EQ(countObjects(pipe_points, 0.06, 20), 2);
+  // Along each pipe, between the first and last apex, no gap longer than 10 cm.
+  for (double x : {1.35, 1.65}) {
+    double lo = 1e9, hi = -1e9;
+    for (const auto& a : sparse)
+      if (std::fabs(a.position.x() - x) < 0.05)
+        lo = std::min(lo, a.position.y()), hi = std::max(hi, a.position.y());
+    std::vector<int> covered(static_cast<std::size_t>((hi - lo) / 0.05) + 1, 0);
+    for (const auto& p : pipe_points)
+      if (std::fabs(p.x() - x) < 0.1 && p.y() >= lo && p.y() <= hi)
+        covered[static_cast<std::size_t>((p.y() - lo) / 0.05)] = 1;
+    int gap = 0, longest = 0;
+    for (int c : covered) gap = c ? 0 : gap + 1, longest = std::max(longest, gap);
+    EXPECT_LE(longest, 2) << "pipe at x = " << x << " has a gap of " << longest * 5 << " cm";
+  }
+}
+
+TEST(GprNet, BadInputGivesEmptyOrSensibleResults) {
+  const GprNet net;
+  EXPECT_EQ(net.complete({}).size(), 0u);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(net.complete({at(nan, 0.0, -0.5)}).size(), 0u);
+  EXPECT_EQ(net.complete({{Eigen::Vector3d(1.0, 1.0, -0.4), nan}}).size(), 0u);
+  const DenseCloud one = net.complete({at(1.0, 1.0, -0.4)});
+  for (const auto& p : one.positions) EXPECT_LT((p - Eigen::Vector3d(1.0, 1.0, -0.4)).norm(), 1.0);
+  // Far from the scene frame's origin (UTM-sized coordinates): points stay near their input.
+  const Eigen::Vector3d far(512345.6, 5412345.6, 320.0);
+  std::vector<SparseApex> line;
+  for (int i = 0; i < 6; ++i) line.push_back({far + Eigen::Vector3d(0.0, 0.25 * i, -0.4), 0.4});
+  line.push_back(at(nan, nan, nan));
+  const DenseCloud dense = net.complete(line);
+  ASSERT_GT(dense.size(), 0u);
+  for (const auto& p : dense.positions) EXPECT_LT((p - far).norm(), 2.5);
+}
+
+TEST(GprNet, MissingOrForeignWeightsAreOneLineErrors) {
+  EXPECT_THROW(GprNet("/nonexistent/gprnet.pt"), IoError);
+  const fs::path junk = fs::temp_directory_path() / "gprmap_test_junk.pt";
+  { std::ofstream(junk) << "not a network"; }
+  EXPECT_THROW(GprNet{junk}, FormatError);
+  fs::remove(junk);
+  // Weights of another network (NetVLAD's) are refused at load, not inside a forward pass.
+  EXPECT_THROW(GprNet(fs::path(GPRMAP_SOURCE_DIR) / "models" / "netvlad.pt"), FormatError);
+  EXPECT_THROW(variantFromName("pointnet"), ConfigError);
+}
+
+TEST(GprNetTraining, LossFallsInAShortRun) {
+  GprNetTrainingOptions o;
+  o.scenes = 12;
+  o.steps = 40;
+  o.batch = 8;
+  o.learning_rate = 2e-3;
+  o.output = fs::temp_directory_path() / "gprmap_test_gprnet.pt";
+  const GprNetTrainingReport r = trainGprNet(o, [](const std::string&) {});
+  EXPECT_EQ(r.steps, 40);
+  EXPECT_LT(r.last_loss, r.first_loss);
+  const GprNet trained(o.output);  // the written weights load back
+  EXPECT_EQ(trained.variant(), GprNetVariant::kFull);
+  fs::remove(o.output);
+  o.steps = 0;
+  EXPECT_THROW(trainGprNet(o, [](const std::string&) {}), ConfigError);
+}
+
+}  // namespace
+}  // namespace gprmap::complete
