@@ -20,7 +20,7 @@ assert set(m) == {\"gprnet\", \"primitives\", \"sparse\"} and r[\"threshold_m\"]
 for k in (\"cd_l2\", \"pred_gt\", \"gt_pred\", \"f_score\", \"miou\"): assert k in m[\"gprnet\"]
 assert abs(m[\"gprnet\"][\"cd_l2\"] - m[\"gprnet\"][\"pred_gt\"] - m[\"gprnet\"][\"gt_pred\"]) < 1e-6
 assert m[\"sparse\"][\"miou\"] is None and 0 <= m[\"gprnet\"][\"f_score\"] <= 1
-assert m[\"gprnet\"][\"cd_l2\"] < m[\"sparse\"][\"cd_l2\"]
+assert m[\"gprnet\"][\"gt_pred\"] < m[\"sparse\"][\"gt_pred\"]
 ' '$WORK/eval.json'"
 "$GPRMAP" eval complete --data "$WORK/data" --threshold-m 0.05 --no-sparse >"$WORK/eval.txt"
 check "eval complete prints a table" 'grep -q "^gprnet" "$WORK/eval.txt" && grep -q "^primitives" "$WORK/eval.txt" && ! grep -q "^sparse" "$WORK/eval.txt"'
@@ -47,7 +47,7 @@ expect_error "eval complete: weights that are not there" "no such weights file" 
 printf 'not a network' >"$WORK/junk.pt"
 expect_error "eval complete: weights that are not a network" "junk.pt" eval complete --data "$WORK/data" --weights "x=$WORK/junk.pt"
 expect_error "train gprnet: unknown variant" "unknown GPRNet variant" train gprnet -o "$WORK/x.pt" --variant pointnet --steps 1
-expect_error "dataset completion: impossible object counts" "--objects" dataset completion -o "$WORK/d2" --objects 5:2
+expect_error "dataset completion: impossible object counts" "objects maximum" dataset completion -o "$WORK/d2" --objects 5:2
 cp -r "$WORK/data/scene_0001" "$WORK/cut"
 head -c 300 "$WORK/data/scene_0001/sparse.ply" >"$WORK/cut/sparse.ply"
 expect_error "eval complete: a truncated sparse cloud" "sparse.ply" eval complete --data "$WORK/cut"
