@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -275,6 +277,30 @@ TEST(GprNet, TwoParallelPipesThirtyCentimetresApart) {
     EXPECT_LE(longestGap_bins(sparse, net.points, x), 4) << "pipe at x = " << x;
   }
   EXPECT_LT(net.between, static_cast<int>(net.points.size()) / 2);
+}
+
+TEST(GprNet, APartWithItsContextGivesTheWholeScenesPointsThere) {
+  const GprNet net;
+  const std::vector<SparseApex> all = sparseApexes(heldOut(1).front());
+  const double cut = 4 * kCore_m;  // a core boundary, mid-scene
+  std::vector<SparseApex> part;
+  for (const auto& a : all)
+    if (a.position.x() < cut + 0.5 * (kCrop_m - kCore_m)) part.push_back(a);
+  ASSERT_LT(part.size(), all.size());
+  auto leftOf = [&](const DenseCloud& c) {
+    std::vector<std::array<double, 4>> out;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (c.positions[i].x() < cut)
+        out.push_back(
+            {c.positions[i].x(), c.positions[i].y(), c.positions[i].z(), double(c.class_id[i])});
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const auto whole = leftOf(net.complete(all)), alone = leftOf(net.complete(part));
+  ASSERT_GT(whole.size(), 100u);
+  ASSERT_EQ(whole.size(), alone.size());
+  for (std::size_t i = 0; i < whole.size(); ++i)
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(whole[i][k], alone[i][k], 1e-9);
 }
 
 TEST(GprNet, BadInputGivesEmptyOrSensibleResults) {

@@ -8,8 +8,9 @@
 /// depth, which tells cables from pipes, is part of what it learns from. Big scenes are cut into
 /// patches: square cores kCore_m on a side on a grid aligned to the frame's origin, each run with
 /// the sparse points of a square kCrop_m around it as context, and each core keeping only the
-/// points it predicts inside itself, so that the cores tile the plane without seams or overlaps and
-/// a scene gives the same points whichever tile it is processed in. A predicted point takes the
+/// points it predicts inside itself, so that the cores tile the plane without seams or overlaps;
+/// a part of a scene processed with the apexes within (kCrop_m - kCore_m) / 2 around it gives the
+/// points the whole scene gives there. A predicted point takes the
 /// class the segmentation decoder gave to the nearest input point; points nearest to an input point
 /// classed soil (a false detection), and points with no input point within kSupportRadius_m, are
 /// dropped.
