@@ -118,20 +118,29 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
   CompletionEvaluation result;
   result.threshold_m = options.threshold_m;
   result.examples = static_cast<int>(data.size());
+  // Every method sees the same inputs and truths, made once.
+  struct Prepared {
+    std::vector<SparseApex> apexes;
+    std::vector<Eigen::Vector3d> input;
+    std::vector<io::LabelledPoint> truth;
+  };
+  std::vector<Prepared> prepared;
   double area = 0.0;
-  for (const CompletionExample& e : data) area += e.scene.extent_m.x() * e.scene.extent_m.y();
+  for (const CompletionExample& e : data) {
+    area += e.scene.extent_m.x() * e.scene.extent_m.y();
+    Prepared p{sparseApexes(e), {}, seenTruth(e)};
+    for (const SparseApex& a : p.apexes) p.input.push_back(a.position);
+    prepared.push_back(std::move(p));
+  }
   for (const Method& method : methods) {
     CloudMeans all, missing;
     double seconds = 0.0;
-    for (const CompletionExample& e : data) {
-      const std::vector<SparseApex> apexes = sparseApexes(e);
-      std::vector<Eigen::Vector3d> input;
-      for (const SparseApex& a : apexes) input.push_back(a.position);
+    for (const Prepared& e : prepared) {
       const auto t0 = std::chrono::steady_clock::now();
-      const DenseCloud prediction = method.run(apexes);
+      const DenseCloud prediction = method.run(e.apexes);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const CompletionMetrics m =
-          completionMetrics(prediction, seenTruth(e), input, options.threshold_m, method.classes);
+          completionMetrics(prediction, e.truth, e.input, options.threshold_m, method.classes);
       all.add(m.all);
       missing.add(m.missing);
     }

@@ -32,7 +32,7 @@ CoreKey coreOf(double x, double y) {
 struct CoreJob {
   PatchFrame frame;
   std::vector<std::size_t> members;  ///< indices of the crop's points
-  std::vector<int> slots;            ///< kInputPoints indices into members
+  std::vector<std::size_t> slots;    ///< kInputPoints indices into members
 };
 
 /// One point per kDenseVoxel_m cube: the centroid, the class most of its points have, their mean
@@ -147,12 +147,8 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input) const {
       for (std::int64_t dj = -1; dj <= 1; ++dj) {
         const auto it = buckets.find({key.first + di, key.second + dj});
         if (it == buckets.end()) continue;
-        for (std::size_t i : it->second) {
-          const Eigen::Vector3d d =
-              points[i] - Eigen::Vector3d(job.frame.centre.x(), job.frame.centre.y(), 0.0);
-          if (std::fabs(d.x()) <= 0.5 * kCrop_m && std::fabs(d.y()) <= 0.5 * kCrop_m)
-            job.members.push_back(i);
-        }
+        for (std::size_t i : it->second)
+          if (inSquare(job.frame.toLocal(points[i]), kCropHalf)) job.members.push_back(i);
       }
     }
     double z = 0.0;
@@ -161,13 +157,7 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input) const {
     // The same slots for the same core whatever else the cloud holds: a seed from the core key.
     Rng rng(static_cast<std::uint64_t>(key.first) * 0x9E3779B97F4A7C15ULL ^
             static_cast<std::uint64_t>(key.second));
-    std::vector<int> order(job.members.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-    for (std::size_t k = order.size(); k > 1; --k)
-      std::swap(order[k - 1],
-                order[static_cast<std::size_t>(rng.integer(0, static_cast<int>(k) - 1))]);
-    for (int s = 0; s < gprnet::kInputPoints; ++s)
-      job.slots.push_back(order[static_cast<std::size_t>(s) % order.size()]);
+    job.slots = inputSlots(job.members.size(), gprnet::kInputPoints, rng);
     jobs.push_back(std::move(job));
   }
 
@@ -180,8 +170,8 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input) const {
     for (std::size_t b = 0; b < count; ++b) {
       const CoreJob& job = jobs[start + b];
       for (int s = 0; s < gprnet::kInputPoints; ++s) {
-        const Eigen::Vector3d q = job.frame.toLocal(
-            points[job.members[static_cast<std::size_t>(job.slots[static_cast<std::size_t>(s)])]]);
+        const Eigen::Vector3d q =
+            job.frame.toLocal(points[job.members[job.slots[static_cast<std::size_t>(s)]]]);
         for (int c = 0; c < 3; ++c) acc[static_cast<long>(b)][c][s] = static_cast<float>(q[c]);
       }
     }
@@ -198,7 +188,7 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input) const {
       if (segmentation) {
         auto pa = prob.accessor<float, 3>();
         for (int s = 0; s < gprnet::kInputPoints; ++s) {
-          const std::size_t m = static_cast<std::size_t>(job.slots[static_cast<std::size_t>(s)]);
+          const std::size_t m = job.slots[static_cast<std::size_t>(s)];
           if (member_class[m] >= 0) continue;
           int best = 0;
           for (int c = 1; c < kClassCount; ++c)

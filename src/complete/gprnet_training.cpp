@@ -92,15 +92,11 @@ bool samplePatch(const std::vector<TrainingScene>& scenes, Rng& rng, Patch& out)
   }
   if (static_cast<int>(truth.size()) < kMinTruthPoints) return false;
 
-  std::vector<std::size_t> order(members.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  for (std::size_t k = order.size(); k > 1; --k)
-    std::swap(order[k - 1],
-              order[static_cast<std::size_t>(rng.integer(0, static_cast<int>(k) - 1))]);
+  const std::vector<std::size_t> slots = inputSlots(members.size(), gprnet::kInputPoints, rng);
   out.points.assign(3 * gprnet::kInputPoints, 0.0f);
   out.labels.resize(gprnet::kInputPoints);
   for (int n = 0; n < gprnet::kInputPoints; ++n) {
-    const std::size_t i = members[order[static_cast<std::size_t>(n) % order.size()]];
+    const std::size_t i = members[slots[static_cast<std::size_t>(n)]];
     const Eigen::Vector3d q = local(s.sparse[i]);
     for (int c = 0; c < 3; ++c)
       out.points[static_cast<std::size_t>(c * gprnet::kInputPoints + n)] = static_cast<float>(q[c]);

@@ -1,45 +1,36 @@
 #include "gprmap/complete/metrics.h"
 
 #include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include <cmath>
 #include <limits>
 #include <set>
 
+#include "pcl_points.h"
+
 namespace gprmap::complete {
 namespace {
 
-/// A k-d tree over points given in doubles, stored relative to their first point (projected CRS
-/// coordinates would lose millimetres in PCL's floats).
+/// A k-d tree over points given in doubles (pcl_points.h: stored relative to the first point).
 class NearestIndex {
  public:
   explicit NearestIndex(const std::vector<Eigen::Vector3d>& points)
-      : origin_(points.empty() ? Eigen::Vector3d::Zero() : points.front()) {
-    cloud_.reset(new pcl::PointCloud<pcl::PointXYZ>);
-    for (const Eigen::Vector3d& p : points) {
-      const Eigen::Vector3d q = p - origin_;
-      cloud_->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                      static_cast<float>(q.z())));
-    }
+      : origin_(points.empty() ? Eigen::Vector3d::Zero() : points.front()),
+        cloud_(toPclCloud(points, origin_)) {
     if (!points.empty()) tree_.setInputCloud(cloud_);
   }
   bool empty() const { return cloud_->empty(); }
   /// Index and squared distance of the nearest point.
   std::pair<int, double> nearest(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d q = p - origin_;
     std::vector<int> index(1);
     std::vector<float> d2(1);
-    tree_.nearestKSearch(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                       static_cast<float>(q.z())),
-                         1, index, d2);
+    tree_.nearestKSearch(toPclPoint(p, origin_), 1, index, d2);
     return {index[0], static_cast<double>(d2[0])};
   }
 
  private:
   Eigen::Vector3d origin_;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud_;
+  PclCloud::Ptr cloud_;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree_;
 };
 
@@ -126,23 +117,8 @@ CompletionMetrics completionMetrics(const DenseCloud& prediction,
 
 int countObjects(const std::vector<Eigen::Vector3d>& points, double tolerance_m, int min_points) {
   if (points.empty()) return 0;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector3d q = p - points.front();
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                   static_cast<float>(q.z())));
-  }
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(cloud);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(tolerance_m);
-  ec.setMinClusterSize(min_points);
-  ec.setMaxClusterSize(static_cast<int>(points.size()));
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(cloud);
-  std::vector<pcl::PointIndices> clusters;
-  ec.extract(clusters);
-  return static_cast<int>(clusters.size());
+  return static_cast<int>(
+      euclideanClusters(toPclCloud(points, points.front()), tolerance_m, min_points).size());
 }
 
 }  // namespace gprmap::complete

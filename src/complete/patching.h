@@ -4,9 +4,11 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "gprmap/complete/gprnet.h"
+#include "gprmap/core/random.h"
 
 namespace gprmap::complete {
 
@@ -41,6 +43,20 @@ inline constexpr double kCoreMargin = 0.1 / kNormalization_m;
 
 inline bool inSquare(const Eigen::Vector3d& local, double half) {
   return std::fabs(local.x()) <= half && std::fabs(local.y()) <= half;
+}
+
+/// The network's `slots` input points of a patch of `members` points (members > 0): indices into
+/// the members, shuffled by `rng` and repeated cyclically, so that each member is seen at least
+/// once when they fit (max-pooling makes the repeats harmless).
+inline std::vector<std::size_t> inputSlots(std::size_t members, int slots, Rng& rng) {
+  std::vector<std::size_t> order(members);
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  for (std::size_t k = order.size(); k > 1; --k)
+    std::swap(order[k - 1],
+              order[static_cast<std::size_t>(rng.integer(0, static_cast<int>(k) - 1))]);
+  std::vector<std::size_t> out(static_cast<std::size_t>(slots));
+  for (std::size_t s = 0; s < out.size(); ++s) out[s] = order[s % order.size()];
+  return out;
 }
 
 }  // namespace gprmap::complete

@@ -4,7 +4,6 @@
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
@@ -15,11 +14,10 @@
 #include "gprmap/core/classes.h"
 #include "gprmap/core/options.h"
 #include "gprmap/sim/ground_truth.h"
+#include "pcl_points.h"
 
 namespace gprmap::complete {
 namespace {
-
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 /// Surface points of primitives, sampled as the dense truth is (sim::objectSurfacePoints).
 void addSurface(DenseCloud& out, const sim::SceneObject& object) {
@@ -87,23 +85,10 @@ DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const Pr
   for (const SparseApex& a : input)
     if (a.position.allFinite()) points.push_back(a.position);
   if (points.empty()) return out;
-  const Eigen::Vector3d origin = points.front();  // PCL's floats keep millimetres near it
-  Cloud::Ptr cloud(new Cloud);
-  for (const auto& p : points) {
-    const Eigen::Vector3d q = p - origin;
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                   static_cast<float>(q.z())));
-  }
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(cloud);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(o.cluster_tolerance_m);
-  ec.setMinClusterSize(1);
-  ec.setMaxClusterSize(static_cast<int>(points.size()));
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(cloud);
-  std::vector<pcl::PointIndices> clusters;
-  ec.extract(clusters);
+  const Eigen::Vector3d origin = points.front();
+  const PclCloud::Ptr cloud = toPclCloud(points, origin);
+  const std::vector<pcl::PointIndices> clusters =
+      euclideanClusters(cloud, o.cluster_tolerance_m, 1);
 
   const int pipe = classId("pipe"), stone = classId("stone");
   const auto board = static_cast<std::uint8_t>(classId("board"));
@@ -111,7 +96,7 @@ DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const Pr
     std::vector<int> left = cluster.indices;
     // Pipes: lines through >= min_line_points apexes, taken out one after another.
     while (static_cast<int>(left.size()) >= o.min_line_points) {
-      Cloud::Ptr part(new Cloud);
+      PclCloud::Ptr part(new PclCloud);
       for (int i : left) part->push_back((*cloud)[static_cast<std::size_t>(i)]);
       pcl::SACSegmentation<pcl::PointXYZ> sac;
       sac.setModelType(pcl::SACMODEL_LINE);
