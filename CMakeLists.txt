@@ -38,6 +38,7 @@ include(dep_openvdb)
 include(dep_octomap)
 include(dep_draco)
 include(dep_pcl)
+include(dep_faiss)
 
 # Where the shared reference data (gprMax outputs, real GPR files) lives: beside the checkout.
 set(GPRMAP_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference"

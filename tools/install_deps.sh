@@ -22,6 +22,8 @@ PACKAGES=(
   libboost-iostreams-dev libtbb-dev libblosc-dev
   # complete: PCL (Euclidean clustering and RANSAC for the primitive-fitting baseline, k-d trees)
   libpcl-dev
+  # localize: FAISS (the approximate nearest-neighbour index over a tile's descriptors)
+  libfaiss-dev
   # export: Draco (and its command-line tools)
   libdraco-dev draco
 )

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+#include <tuple>
+#include <unordered_map>
 
 #include "gprmap/core/error.h"
 #include "gprmap/localize/ascan_descriptor.h"
@@ -91,95 +94,136 @@ const tiles::DescriptorRecord& nearestRecord(
   return *best;
 }
 
-}  // namespace
+/// The records within a query's prior of the query's kind, gathered one at a time.
+struct PriorRecords {
+  std::vector<const tiles::DescriptorRecord*> records;
+  std::string other_kind;  ///< a kind seen within the prior that is not the query's
+  std::size_t seen = 0;    ///< records within the prior, any kind
 
-LocalizeMethod localizeMethodFromName(const std::string& name) {
-  if (name == "correlation") return LocalizeMethod::kCorrelation;
-  if (name == "sequence") return LocalizeMethod::kSequence;
-  throw ConfigError(
-      fmt::format("unknown localization method '{}' (correlation or sequence)", name));
-}
+  /// Takes `r` if it lies within the prior and is of the query's kind; its index in `records`
+  /// or -1.
+  long offer(const tiles::DescriptorRecord& r, const LocalizeQuery& query) {
+    if ((r.position_P - query.prior_P).head<2>().norm() > query.radius_m) return -1;
+    ++seen;
+    if (!query.kind.empty() && !r.kind.empty() && r.kind != query.kind) {
+      other_kind = r.kind;  // a map may hold several kinds (surveys described differently)
+      return -1;
+    }
+    records.push_back(&r);
+    return static_cast<long>(records.size()) - 1;
+  }
+};
 
-const char* localizeMethodName(LocalizeMethod m) {
-  return m == LocalizeMethod::kCorrelation ? "correlation" : "sequence";
-}
-
-void LocalizeOptions::validate() const {
-  if (max_lag < 0 || max_lag > 64)
-    throw ConfigError(fmt::format("max lag must be 0..64 samples, got {}", max_lag));
-  if (!(sub_trace_step > 0.0 && sub_trace_step <= 1.0))
-    throw ConfigError("sub-trace step must be in (0, 1]");
-  if (refine_best < 1) throw ConfigError("refine_best must be >= 1");
-}
-
-LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& all, const LocalizeQuery& query,
-                        const LocalizeOptions& options) {
+void checkQuery(const LocalizeQuery& query, const LocalizeOptions& options) {
   options.validate();
   if (query.descriptors.empty()) throw ConfigError("localize: the query has no A-scan");
   if (!(query.radius_m > 0.0))
     throw ConfigError(fmt::format("localize: prior radius must be > 0 m, got {}", query.radius_m));
-  std::vector<const tiles::DescriptorRecord*> records;
-  std::string other_kind;
-  for (const auto& r : all) {
-    if ((r.position_P - query.prior_P).head<2>().norm() > query.radius_m) continue;
-    if (!query.kind.empty() && !r.kind.empty() && r.kind != query.kind) {
-      other_kind = r.kind;  // a map may hold several kinds (surveys described differently)
-      continue;
-    }
-    records.push_back(&r);
-  }
-  if (records.empty() && !other_kind.empty()) {
+}
+
+void checkRecords(const PriorRecords& prior, const LocalizeQuery& query) {
+  if (prior.records.empty() && !prior.other_kind.empty()) {
     throw ConfigError(
         fmt::format("localize: the map's descriptors near the prior are \"{}\", the query's "
                     "\"{}\": another method, time "
                     "window or setting",
-                    other_kind, query.kind));
+                    prior.other_kind, query.kind));
   }
-  if (records.empty()) {
+  if (prior.records.empty()) {
     throw FormatError(
         fmt::format("localize: no descriptor records within {} m of the prior", query.radius_m));
   }
-  const std::size_t dim = records.front()->vector.size();
+  const std::size_t dim = prior.records.front()->vector.size();
   for (const auto& q : query.descriptors) {
     if (q.size() != dim) {
       throw ConfigError(
           fmt::format("localize: query descriptors have {} values, the map's {}", q.size(), dim));
     }
   }
-  LocalizeResult result;
-  result.searched = records.size();
-  if (options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1) {
-    std::vector<std::pair<double, const tiles::DescriptorRecord*>> scored;
-    for (const auto* r : records)
-      scored.push_back({bestCorrelation(query.descriptors.front(), r->vector, options.max_lag), r});
-    const std::size_t k = std::min<std::size_t>(kTop, scored.size());
-    std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(k), scored.end(),
-                      [](const auto& a, const auto& b) { return a.first > b.first; });
-    result.position_P = scored.front().second->position_P;
-    result.score = scored.front().first;
-    result.record = *scored.front().second;
-    for (std::size_t i = 0; i < k; ++i) result.top.push_back(*scored[i].second);
-    return result;
+}
+
+/// Candidates per query trace: indices into the prior's records.
+using Candidates = std::vector<std::vector<std::size_t>>;
+
+LocalizeResult singleScan(const std::vector<const tiles::DescriptorRecord*>& records,
+                          const Candidates* candidates, const LocalizeQuery& query,
+                          const LocalizeOptions& options) {
+  std::vector<std::pair<double, const tiles::DescriptorRecord*>> scored;
+  const auto score = [&](const tiles::DescriptorRecord* r) {
+    scored.push_back({bestCorrelation(query.descriptors.front(), r->vector, options.max_lag), r});
+  };
+  if (candidates) {
+    for (std::size_t i : candidates->front()) score(records[i]);
+  } else {
+    for (const auto* r : records) score(r);
   }
-  if (!(query.spacing_m > 0.0))
-    throw ConfigError("localize: a sequence needs the spacing between its traces");
-  const std::vector<LineRecords> lines = byLine(records);
-  // Coarse: every record as the first trace, both directions; then the best refined finely.
+  if (scored.empty()) throw FormatError("localize: the index gave no candidate within the prior");
+  LocalizeResult result;
+  result.scored = scored.size();
+  const std::size_t k = std::min<std::size_t>(kTop, scored.size());
+  std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(k), scored.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first; });
+  result.position_P = scored.front().second->position_P;
+  result.score = scored.front().first;
+  result.record = *scored.front().second;
+  for (std::size_t i = 0; i < k; ++i) result.top.push_back(*scored[i].second);
+  return result;
+}
+
+/// Coarse hypotheses: every record as the first trace (no candidates), or those that put a query
+/// trace on one of its candidates; both directions.
+std::vector<Hypothesis> coarseHypotheses(const std::vector<const tiles::DescriptorRecord*>& records,
+                                         const std::vector<LineRecords>& lines,
+                                         const Candidates* candidates, const LocalizeQuery& query) {
   std::vector<Hypothesis> coarse;
-  for (std::size_t l = 0; l < lines.size(); ++l) {
-    if (lines[l].records.size() < 2 || !(lines[l].spacing_m > 0.0)) continue;
+  const auto add = [&](std::size_t l, double start, int dir) {
     const double step = query.spacing_m / lines[l].spacing_m;
-    for (std::size_t j = 0; j < lines[l].records.size(); ++j) {
+    Hypothesis h{l, start, dir};
+    h.score = scoreHypothesis(lines[l], h, query, step);
+    if (h.score > -2.0) coarse.push_back(h);
+  };
+  const auto usable = [&](std::size_t l) {
+    return lines[l].records.size() >= 2 && lines[l].spacing_m > 0.0;
+  };
+  if (!candidates) {
+    for (std::size_t l = 0; l < lines.size(); ++l) {
+      if (!usable(l)) continue;
+      for (std::size_t j = 0; j < lines[l].records.size(); ++j)
+        for (int dir : {1, -1}) add(l, double(j), dir);
+    }
+    return coarse;
+  }
+  std::unordered_map<const tiles::DescriptorRecord*, std::pair<std::size_t, std::size_t>> where;
+  for (std::size_t l = 0; l < lines.size(); ++l)
+    for (std::size_t j = 0; j < lines[l].records.size(); ++j) where[lines[l].records[j]] = {l, j};
+  std::set<std::tuple<std::size_t, long, int>> seen;  // line, start in hundredths, direction
+  for (std::size_t k = 0; k < candidates->size(); ++k) {
+    for (std::size_t i : (*candidates)[k]) {
+      const auto [l, j] = where.at(records[i]);
+      if (!usable(l)) continue;
+      const double step = query.spacing_m / lines[l].spacing_m;
       for (int dir : {1, -1}) {
-        Hypothesis h{l, double(j), dir};
-        h.score = scoreHypothesis(lines[l], h, query, step);
-        if (h.score > -2.0) coarse.push_back(h);
+        const double start = double(j) - dir * step * static_cast<double>(k);
+        if (seen.insert({l, std::lround(100.0 * start), dir}).second) add(l, start, dir);
       }
     }
   }
+  return coarse;
+}
+
+LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& records,
+                            const Candidates* candidates, const LocalizeQuery& query,
+                            const LocalizeOptions& options) {
+  if (!(query.spacing_m > 0.0))
+    throw ConfigError("localize: a sequence needs the spacing between its traces");
+  const std::vector<LineRecords> lines = byLine(records);
+  std::vector<Hypothesis> coarse = coarseHypotheses(records, lines, candidates, query);
   if (coarse.empty())
     throw FormatError(
         "localize: no database line within the prior is long enough for the sequence");
+  LocalizeResult result;
+  result.scored = coarse.size();
+  // The best coarse hypotheses refined at the fine step.
   const std::size_t keep =
       std::min<std::size_t>(coarse.size(), static_cast<std::size_t>(options.refine_best));
   std::partial_sort(coarse.begin(), coarse.begin() + static_cast<std::ptrdiff_t>(keep),
@@ -215,17 +259,149 @@ LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& all, const L
   return result;
 }
 
-LocalizeResult localizeInStore(const tiles::TileStore& store, const LocalizeQuery& query,
-                               const LocalizeOptions& options) {
-  const std::vector<tiles::DescriptorRecord> records =
-      store.descriptorsNear(query.prior_P, query.radius_m);
-  if (records.empty()) {
+LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
+                    const LocalizeQuery& query, const LocalizeOptions& options) {
+  LocalizeResult result =
+      options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1
+          ? singleScan(prior.records, candidates, query, options)
+          : sequenceScan(prior.records, candidates, query, options);
+  result.searched = prior.records.size();
+  result.indexed = candidates != nullptr;
+  return result;
+}
+
+}  // namespace
+
+LocalizeMethod localizeMethodFromName(const std::string& name) {
+  if (name == "correlation") return LocalizeMethod::kCorrelation;
+  if (name == "sequence") return LocalizeMethod::kSequence;
+  throw ConfigError(
+      fmt::format("unknown localization method '{}' (correlation or sequence)", name));
+}
+
+const char* localizeMethodName(LocalizeMethod m) {
+  return m == LocalizeMethod::kCorrelation ? "correlation" : "sequence";
+}
+
+DescriptorSearch descriptorSearchFromName(const std::string& name) {
+  if (name == "auto") return DescriptorSearch::kAuto;
+  if (name == "index") return DescriptorSearch::kIndex;
+  if (name == "exact") return DescriptorSearch::kExact;
+  throw ConfigError(fmt::format("unknown descriptor search '{}' (auto, index or exact)", name));
+}
+
+const char* descriptorSearchName(DescriptorSearch s) {
+  switch (s) {
+    case DescriptorSearch::kAuto:
+      return "auto";
+    case DescriptorSearch::kIndex:
+      return "index";
+    case DescriptorSearch::kExact:
+      return "exact";
+  }
+  return "?";
+}
+
+void LocalizeOptions::validate() const {
+  if (max_lag < 0 || max_lag > 64)
+    throw ConfigError(fmt::format("max lag must be 0..64 samples, got {}", max_lag));
+  if (!(sub_trace_step > 0.0 && sub_trace_step <= 1.0))
+    throw ConfigError("sub-trace step must be in (0, 1]");
+  if (refine_best < 1) throw ConfigError("refine_best must be >= 1");
+  if (candidates < 1) throw ConfigError("candidates must be >= 1");
+  index.validate();
+}
+
+LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& all, const LocalizeQuery& query,
+                        const LocalizeOptions& options) {
+  checkQuery(query, options);
+  PriorRecords prior;
+  for (const auto& r : all) prior.offer(r, query);
+  checkRecords(prior, query);
+  return scan(prior, nullptr, query, options);
+}
+
+struct StoreLocalizer::Impl {
+  /// One tile's records of one kind and their index.
+  struct KindIndex {
+    std::vector<std::size_t> ids;  ///< positions in the tile's records
+    std::unique_ptr<DescriptorIndex> index;
+  };
+  const tiles::TileStore& store;
+  std::int64_t revision = -1;  ///< of the store when the indexes were built
+  std::map<std::pair<tiles::TileKey, std::string>, KindIndex> indexes;
+
+  explicit Impl(const tiles::TileStore& s) : store(s) {}
+
+  KindIndex& indexOf(const tiles::TileKey& key, const std::string& kind, std::size_t dim,
+                     const DescriptorIndexOptions& options) {
+    auto it = indexes.find({key, kind});
+    if (it != indexes.end()) return it->second;
+    KindIndex k;
+    std::vector<const std::vector<float>*> vectors;
+    const auto& records = store.descriptorsOfTile(key);
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      if (records[i].kind != kind || records[i].vector.size() != dim) continue;
+      k.ids.push_back(i);
+      vectors.push_back(&records[i].vector);
+    }
+    if (!vectors.empty()) k.index = std::make_unique<DescriptorIndex>(vectors, dim, options);
+    return indexes.emplace(std::make_pair(key, kind), std::move(k)).first->second;
+  }
+};
+
+StoreLocalizer::StoreLocalizer(const tiles::TileStore& store)
+    : impl_(std::make_unique<Impl>(store)) {}
+StoreLocalizer::~StoreLocalizer() = default;
+StoreLocalizer::StoreLocalizer(StoreLocalizer&&) noexcept = default;
+
+LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const LocalizeOptions& options) {
+  checkQuery(query, options);
+  const tiles::TileStore& store = impl_->store;
+  if (store.revision() != impl_->revision) {
+    impl_->indexes.clear();
+    impl_->revision = store.revision();
+  }
+  const std::vector<tiles::TileKey> keys = store.tilesNear(query.prior_P, query.radius_m);
+  PriorRecords prior;
+  std::vector<std::vector<long>> in_prior(keys.size());  // per tile record: index in prior or -1
+  for (std::size_t t = 0; t < keys.size(); ++t) {
+    const auto& records = store.descriptorsOfTile(keys[t]);
+    in_prior[t].reserve(records.size());
+    for (const auto& r : records) in_prior[t].push_back(prior.offer(r, query));
+  }
+  if (prior.seen == 0) {
     throw FormatError(
         fmt::format("{}: no descriptor records within {} m of the prior (tiles without "
                     "descriptors, or a prior outside the map)",
                     store.folder().string(), query.radius_m));
   }
-  return localize(records, query, options);
+  checkRecords(prior, query);
+  const bool use_index =
+      options.search == DescriptorSearch::kIndex ||
+      (options.search == DescriptorSearch::kAuto && prior.records.size() > options.index_above);
+  if (!use_index) return scan(prior, nullptr, query, options);
+  const bool single =
+      options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1;
+  const std::string& kind = prior.records.front()->kind;
+  const std::size_t dim = prior.records.front()->vector.size();
+  Candidates candidates(single ? 1 : query.descriptors.size());
+  for (std::size_t t = 0; t < keys.size(); ++t) {
+    Impl::KindIndex& k = impl_->indexOf(keys[t], kind, dim, options.index);
+    if (!k.index) continue;
+    const auto accept = [&](std::size_t i) { return in_prior[t][k.ids[i]] >= 0; };
+    for (std::size_t q = 0; q < candidates.size(); ++q) {
+      for (const auto& [ip, i] : k.index->search(query.descriptors[q], options.candidates, accept))
+        candidates[q].push_back(static_cast<std::size_t>(in_prior[t][k.ids[i]]));
+    }
+  }
+  return scan(prior, &candidates, query, options);
+}
+
+LocalizeResult localizeInStore(const tiles::TileStore& store, const LocalizeQuery& query,
+                               const LocalizeOptions& options) {
+  StoreLocalizer localizer(store);
+  return localizer.locate(query, options);
 }
 
 }  // namespace gprmap::localize

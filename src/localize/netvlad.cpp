@@ -21,15 +21,55 @@ constexpr double kImageVelocity_m_per_ns = 0.1;
 constexpr double kGate_ns = 1.5;       // as the correlation descriptor: past the ground reflection
 constexpr double kHalfWidth_m = 0.15;  // lateral extent of the image either side of the trace
 
+/// The images `index` names (empty: all of them) as an N x 1 x depth x width batch.
 torch::Tensor batchOf(const std::vector<std::vector<float>>& images,
                       const std::vector<std::size_t>& index) {
-  torch::Tensor t = torch::empty(
-      {static_cast<long>(index.size()), 1, netvlad::kImageDepth, netvlad::kImageWidth});
+  const std::size_t count = index.empty() ? images.size() : index.size();
+  torch::Tensor t =
+      torch::empty({static_cast<long>(count), 1, netvlad::kImageDepth, netvlad::kImageWidth});
   float* p = t.data_ptr<float>();
   const std::size_t n = netvlad::kImageDepth * netvlad::kImageWidth;
-  for (std::size_t i = 0; i < index.size(); ++i)
-    std::copy(images[index[i]].begin(), images[index[i]].end(), p + i * n);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::vector<float>& image = images[index.empty() ? i : index[i]];
+    std::copy(image.begin(), image.end(), p + i * n);
+  }
   return t;
+}
+
+// Runs of `run_length` consecutive anchors of one line (consecutive places less than
+// kRunStep_m apart), as many as fill the batch; the last run is cut short to fit.
+constexpr double kRunStep_m = 0.2;
+std::vector<std::size_t> batchIndex(const NetVladTrainingSet& data, const NetVladTrainingOptions& o,
+                                    Rng& rng) {
+  std::vector<std::size_t> index;
+  const int n = static_cast<int>(data.anchors.size());
+  while (index.size() < static_cast<std::size_t>(o.batch)) {
+    const int length = std::min(o.run_length, o.batch - static_cast<int>(index.size()));
+    for (int attempt = 0;; ++attempt) {
+      const auto s = static_cast<std::size_t>(rng.integer(0, n - length));
+      bool one_line = true;
+      for (int k = 1; k < length && one_line; ++k)
+        one_line = (data.positions[s + k] - data.positions[s + k - 1]).norm() < kRunStep_m;
+      if (one_line || attempt == 100) {
+        for (int k = 0; k < length; ++k) index.push_back(s + static_cast<std::size_t>(k));
+        break;
+      }
+    }
+  }
+  return index;
+}
+
+/// The positives of a batch imaged with fresh noise.
+std::vector<std::vector<float>> freshPositives(const NetVladTrainingSet& data,
+                                               const std::vector<std::size_t>& index, Rng& rng) {
+  std::vector<std::vector<float>> images;
+  for (std::size_t i : index) {
+    Radargram noisy = data.positives[i];
+    for (float& v : noisy.data()) v += static_cast<float>(data.positive_noise[i] * rng.normal());
+    images.push_back(
+        std::move(backProjectionImages(noisy, data.time_zero_s, "training positive").images.at(0)));
+  }
+  return images;
 }
 
 }  // namespace
@@ -127,6 +167,8 @@ void NetVladTrainingOptions::validate() const {
   if (batch < 4) throw ConfigError("train netvlad: batch must be >= 4");
   if (!(learning_rate > 0.0)) throw ConfigError("train netvlad: learning rate must be > 0");
   if (!(margin > 0.0)) throw ConfigError("train netvlad: margin must be > 0");
+  if (run_length < 1 || run_length > batch)
+    throw ConfigError("train netvlad: run length must be 1..batch");
   if (output.empty()) throw ConfigError("train netvlad: no output path");
 }
 
@@ -135,6 +177,7 @@ NetVladTrainingReport trainNetVlad(const NetVladTrainingSet& data,
   o.validate();
   if (data.anchors.size() < static_cast<std::size_t>(o.batch) ||
       data.anchors.size() != data.positives.size() ||
+      data.positive_noise.size() != data.anchors.size() ||
       data.positions.size() != data.anchors.size()) {
     throw ConfigError(fmt::format("train netvlad: {} triplet anchors for batches of {}",
                                   data.anchors.size(), o.batch));
@@ -148,13 +191,9 @@ NetVladTrainingReport trainNetVlad(const NetVladTrainingSet& data,
   const auto start = std::chrono::steady_clock::now();
   std::vector<double> losses;
   for (int step = 0; step < o.steps; ++step) {
-    std::vector<std::size_t> index;
-    while (index.size() < static_cast<std::size_t>(o.batch)) {
-      index.push_back(
-          static_cast<std::size_t>(rng.integer(0, static_cast<int>(data.anchors.size()) - 1)));
-    }
+    const std::vector<std::size_t> index = batchIndex(data, o, rng);
     const torch::Tensor a = net->forward(batchOf(data.anchors, index));
-    const torch::Tensor p = net->forward(batchOf(data.positives, index));
+    const torch::Tensor p = net->forward(batchOf(freshPositives(data, index, rng), {}));
     const torch::Tensor similarity = torch::mm(a, p.t());  // B x B
     // Negatives: every other place of the batch farther than the exclusion distance.
     torch::Tensor allowed = torch::ones({o.batch, o.batch}, torch::kBool);

@@ -124,8 +124,8 @@ json LocalizationEvalReport::toJson() const {
                {"p95_error_cm", s.p95_error_cm},
                {"query_ms", s.query_ms}};
   }
-  return {
-      {"soil", soil}, {"seed", seed}, {"database", database}, {"queries", queries}, {"methods", m}};
+  return {{"soil", soil},       {"seed", seed},     {"database", database},
+          {"queries", queries}, {"search", search}, {"methods", m}};
 }
 
 namespace {
@@ -251,6 +251,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   report.seed = o.seed;
   report.database = static_cast<int>(records.size());
   report.queries = o.queries;
+  report.search = localize::descriptorSearchName(o.search);
   struct Query {
     localize::LocalizeQuery q, learned;
     Eigen::Vector3d truth_P;
@@ -297,6 +298,9 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     lo.method = method == "sequence" ? localize::LocalizeMethod::kSequence
                                      : localize::LocalizeMethod::kCorrelation;
     if (method == "netvlad") lo.max_lag = 0;  // the descriptor is no time series
+    lo.search = o.search;
+    lo.index = o.index;
+    localize::StoreLocalizer localizer(store);
     int hits1 = 0, hits5 = 0;
     std::vector<double> errors_cm;
     double seconds = 0.0;
@@ -304,7 +308,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
       localize::LocalizeQuery query = method == "netvlad" ? q.learned : q.q;
       if (method != "sequence") query.descriptors.resize(1);
       const auto start = std::chrono::steady_clock::now();
-      const localize::LocalizeResult r = localize::localizeInStore(store, query, lo);
+      const localize::LocalizeResult r = localizer.locate(query, lo);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const tiles::DescriptorRecord& truth = records[nearest(q.truth_P)];
       hits1 += same(records[nearest(r.position_P)], truth);
@@ -338,19 +342,22 @@ localize::NetVladTrainingSet netVladTrainingSet(const NetVladDataOptions& d) {
       Rng rng(o.seed);
       const fs::path work = d.work / fmt::format("{}_{}", soil, k);
       const Passes p = simulatePasses(o, work, rng, d.reuse_simulations);
+      set.time_zero_s = p.time_zero_s;
       // Scenes apart: a kilometre between them, so no two scenes' places are near.
       const Eigen::Vector3d apart(1000.0 * scene_index, 0.0, 0.0);
       for (std::size_t l = 0; l < p.database.size(); ++l) {
         const auto anchors =
             localize::backProjectionImages(p.database[l].radargram, p.time_zero_s, "training line");
-        const Radargram noisy = noisyWindow(
-            p.queries[l], 0, static_cast<int>(p.queries[l].radargram.traces()), o.noise, rng);
-        const auto positives =
-            localize::backProjectionImages(noisy, p.time_zero_s, "training line");
-        const std::size_t n = std::min(anchors.images.size(), positives.images.size());
+        const Radargram& second = p.queries[l].radargram;
+        const std::size_t n = std::min(anchors.images.size(), second.traces());
         for (std::size_t t = 0; t < n; ++t) {
           set.anchors.push_back(anchors.images[t]);
-          set.positives.push_back(positives.images[t]);
+          Radargram one(second.samples(), 1, second.dt_s());
+          one.setTimeZero(second.timeZero_s());
+          one.antenna() = second.antenna();
+          std::copy(second.trace(t), second.trace(t) + second.samples(), one.trace(0));
+          set.positives.push_back(std::move(one));
+          set.positive_noise.push_back(o.noise * p.queries[l].rms);
           set.positions.push_back(p.database[l].positions_P[t] + apart);
         }
       }

@@ -737,6 +737,10 @@ std::vector<DescriptorRecord> TileStore::descriptorsNear(const Eigen::Vector3d& 
   return out;
 }
 
+const std::vector<DescriptorRecord>& TileStore::descriptorsOfTile(const TileKey& key) const {
+  return impl_->descriptors(key);
+}
+
 fs::path TileStore::tilePath(const TileKey& key) const {
   const auto it = impl_->tiles.find(key);
   if (it == impl_->tiles.end()) {

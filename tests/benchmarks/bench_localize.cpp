@@ -1,7 +1,9 @@
 // Localization speed against store size: a sequence query (8 traces) and a single A-scan query
 // against tile stores of 10 k, 100 k and 1 M descriptor records (256 floats each, a record every
-// 5 cm along lines 0.5 m apart: 40 per square metre), with a 2 m prior radius. Warm: the tiles
-// near the prior already read; cold: the store opened afresh, so the query reads its tiles.
+// 5 cm along lines 0.5 m apart: 40 per square metre), with a 2 m prior radius, and with a 20 m
+// prior (a GNSS-denied start: about 50 000 records) searched exactly or through the tiles' FAISS
+// indexes. Warm: the tiles near the prior already read (and indexed) by the same localizer;
+// cold: the store opened afresh, so the query reads its tiles.
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -12,6 +14,7 @@
 #include <memory>
 
 #include "gprmap/core/random.h"
+#include "gprmap/localize/descriptor_index.h"
 #include "gprmap/localize/localizer.h"
 #include "gprmap/tiles/tile_store.h"
 
@@ -73,7 +76,7 @@ StoreOfSize& storeOf(int records) {
 }
 
 localize::LocalizeQuery queryNearTheMiddle(const tiles::TileStore& store, const StoreOfSize& s,
-                                           int traces) {
+                                           int traces, double radius_m = 2.0) {
   const Eigen::Vector3d centre =
       s.origin + Eigen::Vector3d(0.5 * s.traces_per_line * kSpacing_m,
                                  0.25 * s.traces_per_line * kSpacing_m, 0.0);
@@ -83,31 +86,55 @@ localize::LocalizeQuery queryNearTheMiddle(const tiles::TileStore& store, const 
     q.descriptors.push_back(near[static_cast<std::size_t>(k)].vector);
   q.spacing_m = kSpacing_m;
   q.prior_P = centre;
-  q.radius_m = 2.0;
+  q.radius_m = radius_m;
   return q;
 }
 
+// Args: records in the store, query traces, prior radius (m), search (0 exact, 1 FAISS index).
 void BM_LocalizeWarm(benchmark::State& state) {
   StoreOfSize& s = storeOf(static_cast<int>(state.range(0)));
   const tiles::TileStore store = tiles::TileStore::open(s.dir);
   const int traces = static_cast<int>(state.range(1));
-  const localize::LocalizeQuery q = queryNearTheMiddle(store, s, traces);
+  const localize::LocalizeQuery q =
+      queryNearTheMiddle(store, s, traces, static_cast<double>(state.range(2)));
   localize::LocalizeOptions o;
   o.method =
       traces > 1 ? localize::LocalizeMethod::kSequence : localize::LocalizeMethod::kCorrelation;
-  std::size_t searched = 0;
-  for (auto _ : state) searched = localize::localizeInStore(store, q, o).searched;
+  o.search =
+      state.range(3) ? localize::DescriptorSearch::kIndex : localize::DescriptorSearch::kExact;
+  localize::StoreLocalizer localizer(store);
+  localize::LocalizeResult r = localizer.locate(q, o);  // reads (and indexes) the tiles
+  for (auto _ : state) r = localizer.locate(q, o);
   state.counters["records_in_store"] = static_cast<double>(state.range(0));
-  state.counters["records_searched"] = static_cast<double>(searched);
+  state.counters["records_searched"] = static_cast<double>(r.searched);
+  state.counters["scored"] = static_cast<double>(r.scored);
 }
 BENCHMARK(BM_LocalizeWarm)
-    ->Args({10000, 1})
-    ->Args({100000, 1})
-    ->Args({1000000, 1})
-    ->Args({10000, 8})
-    ->Args({100000, 8})
-    ->Args({1000000, 8})
+    ->Args({10000, 1, 2, 0})
+    ->Args({100000, 1, 2, 0})
+    ->Args({1000000, 1, 2, 0})
+    ->Args({10000, 8, 2, 0})
+    ->Args({100000, 8, 2, 0})
+    ->Args({1000000, 8, 2, 0})
+    ->Args({1000000, 1, 20, 0})
+    ->Args({1000000, 1, 20, 1})
+    ->Args({1000000, 8, 20, 0})
+    ->Args({1000000, 8, 20, 1})
     ->Unit(benchmark::kMillisecond);
+
+// Building one full tile's index (25.6 m, 26 000 records): what the first indexed query of a
+// tile costs on top of reading it.
+void BM_IndexOneTile(benchmark::State& state) {
+  StoreOfSize& s = storeOf(1000000);
+  const tiles::TileStore store = tiles::TileStore::open(s.dir);
+  const auto& records = store.descriptorsOfTile(
+      store.tilesNear(s.origin + Eigen::Vector3d(30.0, 30.0, 0.0), 0.1).front());
+  std::vector<const std::vector<float>*> vectors;
+  for (const auto& r : records) vectors.push_back(&r.vector);
+  for (auto _ : state) benchmark::DoNotOptimize(localize::DescriptorIndex(vectors, kDim).size());
+  state.counters["records"] = static_cast<double>(vectors.size());
+}
+BENCHMARK(BM_IndexOneTile)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_LocalizeCold(benchmark::State& state) {
   StoreOfSize& s = storeOf(static_cast<int>(state.range(0)));

@@ -1,3 +1,6 @@
 gprmap_add_test(test_localize
   SOURCES test_localize.cpp
   DEPS gprmap::localize gprmap::pipeline)
+gprmap_add_test(test_descriptor_index
+  SOURCES test_descriptor_index.cpp
+  DEPS gprmap::localize)

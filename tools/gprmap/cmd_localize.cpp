@@ -23,7 +23,7 @@ namespace gprmap::cli {
 namespace {
 
 struct LocalizeArgs {
-  std::string store, scan, prior, method = "sequence";
+  std::string store, scan, prior, method = "sequence", search = "auto";
   double radius_m = 2.0;
   std::size_t trace = 0, traces = 1;
   std::optional<double> spacing_m, time_zero_ns;
@@ -56,6 +56,7 @@ void runLocalize(const LocalizeArgs& a) {
   q.radius_m = a.radius_m;
   localize::LocalizeOptions o;
   o.method = localize::localizeMethodFromName(a.method);
+  o.search = localize::descriptorSearchFromName(a.search);
   if (o.method == localize::LocalizeMethod::kSequence && a.traces < 2) {
     o.method = localize::LocalizeMethod::kCorrelation;  // a single A-scan
   }
@@ -73,6 +74,7 @@ void runLocalize(const LocalizeArgs& a) {
             {"score", r.score},
             {"method", localize::localizeMethodName(o.method)},
             {"searched", r.searched},
+            {"indexed", r.indexed},
             {"record",
              {{"survey", r.record.survey}, {"line", r.record.line}, {"trace", r.record.trace}}}}
             .dump(2));
@@ -88,7 +90,7 @@ void runLocalize(const LocalizeArgs& a) {
 
 struct EvalLocalizeArgs {
   pipeline::LocalizationEvalOptions options;
-  std::string method = "all", work, weights;
+  std::string method = "all", work, weights, search = "auto";
   bool json = false;
 };
 
@@ -96,13 +98,14 @@ void runEvalLocalize(EvalLocalizeArgs& a) {
   if (a.method != "all") a.options.methods = {a.method};
   a.options.work = a.work;
   a.options.netvlad_weights = a.weights;
+  a.options.search = localize::descriptorSearchFromName(a.search);
   const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(a.options);
   if (a.json) {
     fmt::print("{}\n", r.toJson().dump(2));
     return;
   }
-  fmt::print("{} (seed {}): {} database locations, {} queries\n", r.soil, r.seed, r.database,
-             r.queries);
+  fmt::print("{} (seed {}): {} database locations, {} queries, {} search\n", r.soil, r.seed,
+             r.database, r.queries, r.search);
   fmt::print("{:<12} {:>8} {:>8} {:>10} {:>10} {:>9}\n", "method", "R@1", "R@5", "median cm",
              "p95 cm", "query ms");
   for (const auto& [name, s] : r.methods) {
@@ -179,6 +182,10 @@ void registerTrainNetVlad(CLI::App* train) {
                   "places closer than this are no negatives")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--run-length", a->training.run_length,
+                  "consecutive traces of one line per run of a batch (1: random triplets)")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
   cmd->callback([a] { runTrainNetVlad(*a); });
 }
 
@@ -202,6 +209,11 @@ void registerLocalize(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--method", a->method, "sequence (joint match along the track) or correlation")
       ->check(CLI::IsMember({"sequence", "correlation"}))
+      ->capture_default_str();
+  cmd->add_option(
+         "--search", a->search,
+         "descriptor search: exact, index (FAISS per tile) or auto (index for large priors)")
+      ->check(CLI::IsMember({"auto", "index", "exact"}))
       ->capture_default_str();
   cmd->add_option(
          "--time-zero-ns", a->time_zero_ns,
@@ -228,6 +240,14 @@ void registerEvalLocalize(CLI::App* eval) {
       ->check(CLI::IsMember({"all", "netvlad", "correlation", "sequence"}))
       ->capture_default_str();
   cmd->add_option("--weights", a->weights, "NetVLAD weights (default: models/netvlad.pt)");
+  cmd->add_option(
+         "--search", a->search,
+         "descriptor search: exact, index (FAISS per tile) or auto (index for large priors)")
+      ->check(CLI::IsMember({"auto", "index", "exact"}))
+      ->capture_default_str();
+  cmd->add_option("--index-exact-below", a->options.index.exact_below,
+                  "tiles with fewer records are searched by a flat exact FAISS scan")
+      ->capture_default_str();
   cmd->add_flag("--reuse-simulations", a->options.reuse_simulations,
                 "read the passes an earlier run simulated into --work instead of simulating again");
   cmd->add_option("--traces-per-line", a->options.traces_per_line,

@@ -12,11 +12,22 @@
 ///   with the database descriptor interpolated at its odometry position; the best hypothesis gives
 ///   a position between database traces.
 /// The position returned is that of the query's first trace.
+///
+/// How the records within the prior are searched (`LocalizeOptions::search`):
+/// - kExact: every record within the prior is scored (the baseline; what a prior of a few metres
+///   needs anyway).
+/// - kIndex: each tile's records are indexed once (FAISS IVF, descriptor_index.h); per query trace
+///   only the `candidates` records of largest zero-lag correlation within the prior are taken
+///   from each tile's index, then scored exactly (lags; for sequences the hypotheses that put a
+///   query trace on a candidate).
+/// - kAuto: kIndex when the prior holds more than `index_above` records, kExact otherwise.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "gprmap/localize/descriptor_index.h"
 #include "gprmap/tiles/tile_store.h"
 
 namespace gprmap::localize {
@@ -25,12 +36,20 @@ enum class LocalizeMethod { kCorrelation, kSequence };
 LocalizeMethod localizeMethodFromName(const std::string& name);  ///< "correlation" | "sequence"
 const char* localizeMethodName(LocalizeMethod method);
 
+enum class DescriptorSearch { kAuto, kIndex, kExact };
+DescriptorSearch descriptorSearchFromName(const std::string& name);  ///< "auto" | "index" | "exact"
+const char* descriptorSearchName(DescriptorSearch search);
+
 struct LocalizeOptions {
   LocalizeMethod method = LocalizeMethod::kSequence;
   int max_lag = 2;              ///< samples of time shift allowed (antenna height changes)
   double sub_trace_step = 0.1;  ///< sequence: hypothesis step, in database trace spacings
   int refine_best = 16;         ///< sequence: coarse hypotheses refined at the fine step
-  void validate() const;        ///< throws ConfigError
+  DescriptorSearch search = DescriptorSearch::kAuto;
+  std::size_t index_above = 20000;  ///< kAuto: records within the prior above which to index
+  std::size_t candidates = 32;      ///< kIndex: per query trace and tile
+  DescriptorIndexOptions index;     ///< kIndex: how each tile's records are indexed
+  void validate() const;            ///< throws ConfigError
 };
 
 struct LocalizeQuery {
@@ -49,15 +68,34 @@ struct LocalizeResult {
   /// The records of the best distinct matches, best first (at most 5; the first is `record`).
   std::vector<tiles::DescriptorRecord> top;
   std::size_t searched = 0;  ///< records within the prior radius
+  std::size_t scored = 0;    ///< records (or hypotheses' first records) scored exactly
+  bool indexed = false;      ///< found through the tiles' indexes (kIndex)
 };
 
-/// Searches `records` (those within the prior radius are used). Throws ConfigError for an empty
-/// query, descriptors of another kind or length than the records', a sequence without spacing,
-/// and FormatError when no record lies within the prior radius.
+/// Searches `records` exactly (those within the prior radius are used; `options.search` is not
+/// looked at). Throws ConfigError for an empty query, descriptors of another kind or length than
+/// the records', a sequence without spacing, and FormatError when no record lies within the prior
+/// radius.
 LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& records,
                         const LocalizeQuery& query, const LocalizeOptions& options);
 
-/// The same against a store: only the tiles within the prior radius are read.
+/// Localization against a store, for many queries: only the tiles within a prior are read, and
+/// each tile's index (kIndex) is built the first time a query needs it and kept until the store
+/// is written. Errors as localize(), and FormatError naming the store when no record lies
+/// within the prior (tiles without descriptors, or a prior outside the map).
+class StoreLocalizer {
+ public:
+  explicit StoreLocalizer(const tiles::TileStore& store);
+  ~StoreLocalizer();
+  StoreLocalizer(StoreLocalizer&&) noexcept;
+  LocalizeResult locate(const LocalizeQuery& query, const LocalizeOptions& options);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One query against a store (a StoreLocalizer used once).
 LocalizeResult localizeInStore(const tiles::TileStore& store, const LocalizeQuery& query,
                                const LocalizeOptions& options);
 

@@ -49,10 +49,15 @@ class NetVladDescriptor {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Triplets for training: anchors[i] and positives[i] are images of the same place (another pass,
-/// other noise); positions (metres, any frame) keep neighbours from serving as negatives.
+/// Triplets for training: anchors[i] is the image of a place on the first pass; its positive is
+/// the same place on the second pass, kept as the raw trace (a one-trace radargram) so that every
+/// draw gets fresh noise of RMS positive_noise[i] before it is imaged, as a query would;
+/// positions (metres, any frame) keep neighbours from serving as negatives.
 struct NetVladTrainingSet {
-  std::vector<std::vector<float>> anchors, positives;
+  std::vector<std::vector<float>> anchors;
+  std::vector<Radargram> positives;
+  std::vector<double> positive_noise;
+  double time_zero_s = 0.0;  ///< the pulse's departure on the positives' time axis
   std::vector<Eigen::Vector3d> positions;
 };
 
@@ -65,6 +70,10 @@ struct NetVladTrainingOptions {
   /// the network learns to tell neighbouring traces apart, which recall@1 asks of it; above the
   /// distance of a positive (the second pass is at most 2.5 cm along and 1 cm across away).
   double negative_exclusion_m = 0.035;
+  /// Each batch is made of runs of this many consecutive traces of one line, so that a place's
+  /// neighbours (the negatives recall@1 must tell apart) are in its batch; 1 draws every triplet
+  /// at random (neighbours then rarely meet in a batch).
+  int run_length = 8;
   std::uint64_t seed = 1;
   int threads = 1;
   std::filesystem::path output;  ///< weights written here (atomically)

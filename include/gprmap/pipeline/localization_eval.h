@@ -43,6 +43,9 @@ struct LocalizationEvalOptions {
   /// matched jointly).
   std::vector<std::string> methods = {"netvlad", "correlation", "sequence"};
   std::filesystem::path netvlad_weights;  ///< empty: models/netvlad.pt
+  /// How the store's descriptors are searched (localizer.h); kAuto is exact at this size.
+  localize::DescriptorSearch search = localize::DescriptorSearch::kAuto;
+  localize::DescriptorIndexOptions index;  ///< for kIndex
   std::filesystem::path work;  ///< where the surveys and the store go; empty: a temporary folder
   /// Read the passes an earlier run simulated into `work` from the same plans (the simulation is
   /// deterministic) instead of simulating them again: for comparing descriptors on the same
@@ -61,6 +64,7 @@ struct LocalizationEvalReport {
   std::string soil;
   std::uint64_t seed = 0;
   int database = 0, queries = 0;
+  std::string search;  ///< how the descriptors were searched (auto, index, exact)
   std::map<std::string, LocalizationScore> methods;
   nlohmann::json toJson() const;
 };

@@ -151,6 +151,9 @@ class TileStore {
   /// reach that far are read.
   std::vector<DescriptorRecord> descriptorsNear(const Eigen::Vector3d& centre_P,
                                                 double radius_m) const;
+  /// The descriptor records of one tile (empty for a tile without any), read once and kept: the
+  /// reference stays valid until this store object is next written (revision() changes).
+  const std::vector<DescriptorRecord>& descriptorsOfTile(const TileKey& key) const;
 
   /// Path of a tile's current OpenVDB file (for exporters and validators).
   std::filesystem::path tilePath(const TileKey& key) const;
