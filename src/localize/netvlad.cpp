@@ -99,8 +99,8 @@ AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
   grid.z0_m = kImageVelocity_m_per_ns * kGate_ns / 2.0;
   grid.dz_m = (kImageVelocity_m_per_ns * end_ns / 2.0 - grid.z0_m) / (grid.nz - 1);
   AscanImages out;
-  out.kind = fmt::format("netvlad/1 gate_ns={:.2f} window_ns={:.2f} image=64x16 v=0.1", kGate_ns,
-                         end_ns - kGate_ns);
+  out.kind = fmt::format("netvlad/2 gate_ns={:.2f} window_ns={:.2f} image={}x{} v=0.1", kGate_ns,
+                         end_ns - kGate_ns, netvlad::kImageDepth, netvlad::kImageWidth);
   for (std::size_t t = 0; t < rg.traces(); ++t) {
     Radargram one(rg.samples(), 1, rg.dt_s());
     std::copy(rg.trace(t), rg.trace(t) + rg.samples(), one.trace(0));

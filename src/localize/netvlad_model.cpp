@@ -25,7 +25,7 @@ torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x) {
 
 NetVladNetImpl::NetVladNetImpl() {
   backbone_ = register_module(
-      "backbone", torch::nn::Sequential(ConvBnRelu(1, 16, 1), ResidualBlock(16),
+      "backbone", torch::nn::Sequential(ConvBnRelu(2, 16, 1), ResidualBlock(16),
                                         ConvBnRelu(16, 32, 2), ResidualBlock(32),
                                         ConvBnRelu(32, kFeatures, 2), ResidualBlock(kFeatures)));
   assign_ = register_module("assign",
@@ -34,9 +34,14 @@ NetVladNetImpl::NetVladNetImpl() {
 }
 
 torch::Tensor NetVladNetImpl::forward(const torch::Tensor& images) {
-  torch::Tensor x = backbone_->forward(images);  // N x D x H x W
+  const auto n = images.size(0);
+  // A second input channel holds each row's depth (-1 at the top, 1 at the bottom), so that the
+  // features, and hence the order-less NetVLAD sums, keep where along the trace a pattern is.
+  const torch::Tensor depth = torch::linspace(-1.0, 1.0, images.size(2))
+                                  .view({1, 1, images.size(2), 1})
+                                  .expand({n, 1, images.size(2), images.size(3)});
+  torch::Tensor x = backbone_->forward(torch::cat({images, depth}, 1));  // N x D x H x W
   x = torch::nn::functional::normalize(x, torch::nn::functional::NormalizeFuncOptions().dim(1));
-  const auto n = x.size(0);
   const torch::Tensor a = torch::softmax(assign_(x).view({n, kClusters, -1}), 1);  // N x K x P
   const torch::Tensor f = x.view({n, kFeatures, -1});                              // N x D x P
   // V(k) = sum_i a_k(i) x_i - c_k sum_i a_k(i)

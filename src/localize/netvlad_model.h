@@ -2,11 +2,14 @@
 // The NetVLAD descriptor network (private to localize; includes libtorch).
 //
 // Input: N x 1 x 64 x 16, a back-projection image of an A-scan (rows: depth, columns: lateral
-// offset). A small ResNet-style CNN (Conv-BN-ReLU stem, residual blocks, two stride-2 stages)
-// gives D = 32 channel features on a 16 x 4 grid; NetVLAD aggregates them over K = 8 clusters:
-// soft assignment a_k(i) = softmax_k(w_k . x_i + b_k) by a 1x1 convolution, residuals
-// V(k) = sum_i a_k(i) (x_i - c_k), intra-normalization of each V(k), flattening and L2
-// normalization: a K x D = 256 value descriptor whose dot products are cosine similarities.
+// offset), to which the network adds a second channel holding each row's depth (CoordConv: the
+// NetVLAD sums below are order-less, and without it the features would not say where along the
+// trace a pattern lies; with it wet clay's recall@1 went from 0.78 to 0.85). A small ResNet-style
+// CNN (Conv-BN-ReLU stem, residual blocks, two stride-2 stages) gives D = 32 channel features on a
+// 16 x 4 grid; NetVLAD aggregates them over K = 8 clusters: soft assignment a_k(i) = softmax_k(w_k
+// . x_i + b_k) by a 1x1 convolution, residuals V(k) = sum_i a_k(i) (x_i - c_k), intra-normalization
+// of each V(k), flattening and L2 normalization: a K x D = 256 value descriptor whose dot products
+// are cosine similarities.
 
 #include <torch/torch.h>
 

@@ -187,7 +187,7 @@ TEST(NetVladTraining, LossFallsInAFewSteps) {
   double norm = 0.0;
   for (float v : described.vectors[0]) norm += double(v) * v;
   EXPECT_NEAR(norm, 1.0, 1e-4);
-  EXPECT_EQ(described.kind.rfind("netvlad/1", 0), 0u);
+  EXPECT_EQ(described.kind.rfind("netvlad/2", 0), 0u);
   std::filesystem::remove_all(d.work);
 }
 

@@ -3,9 +3,10 @@
 /// The learned A-scan descriptor (the paper's): every A-scan is turned into a back-projection
 /// image (the dewowed trace, from the pulse's departure, back-projected at a nominal 0.1 m/ns onto
 /// a 64 x 16 grid of depth x lateral offset, depth-gained and standardized), a small ResNet-style
-/// CNN extracts features and a NetVLAD layer aggregates them into a 256 value unit descriptor
-/// (src/localize/netvlad_model.h). Trained with a triplet loss and hardest negatives in the batch
-/// on simulated surveys of every soil (`gprmap train netvlad`); weights in models/netvlad.pt
+/// CNN extracts features (with a depth-coordinate channel) and a NetVLAD layer aggregates them
+/// into a 256 value unit descriptor (src/localize/netvlad_model.h). Trained with a triplet loss,
+/// the hardest negatives in the batch and fresh noise on every positive, on simulated surveys of
+/// every soil (`gprmap train netvlad`); weights in models/netvlad.pt
 /// (models/netvlad.md). libtorch stays inside the implementation.
 
 #include <Eigen/Core>
@@ -39,7 +40,7 @@ class NetVladDescriptor {
   explicit NetVladDescriptor(const std::filesystem::path& weights = {}, int threads = 1);
   ~NetVladDescriptor();
   NetVladDescriptor(NetVladDescriptor&&) noexcept;
-  /// Descriptors of every trace of a line; kind "netvlad/1 ..." with the images' window.
+  /// Descriptors of every trace of a line; kind "netvlad/2 ..." with the images' window.
   AscanDescriptors describe(const Radargram& line, double time_zero_s,
                             const std::string& what) const;
   AscanDescriptors describeImages(const AscanImages& images) const;
@@ -71,9 +72,9 @@ struct NetVladTrainingOptions {
   /// distance of a positive (the second pass is at most 2.5 cm along and 1 cm across away).
   double negative_exclusion_m = 0.035;
   /// Each batch is made of runs of this many consecutive traces of one line, so that a place's
-  /// neighbours (the negatives recall@1 must tell apart) are in its batch; 1 draws every triplet
-  /// at random (neighbours then rarely meet in a batch).
-  int run_length = 8;
+  /// neighbours are in its batch as negatives; 1 (the default) draws every triplet at random.
+  /// Runs of 4 or 8 gave lower recall@1 in wet clay (models/netvlad.md).
+  int run_length = 1;
   std::uint64_t seed = 1;
   int threads = 1;
   std::filesystem::path output;  ///< weights written here (atomically)
