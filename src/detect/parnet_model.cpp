@@ -4,18 +4,6 @@
 
 namespace gprmap::detect::parnet {
 
-ConvBnActImpl::ConvBnActImpl(int in, int out, int kernel, int stride) {
-  conv_ = register_module("conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, kernel)
-                                                        .stride(stride)
-                                                        .padding(kernel / 2)
-                                                        .bias(false)));
-  bn_ = register_module("bn", torch::nn::BatchNorm2d(out));
-}
-
-torch::Tensor ConvBnActImpl::forward(const torch::Tensor& x) {
-  return torch::silu(bn_->forward(conv_->forward(x)));
-}
-
 ResidualImpl::ResidualImpl(int channels) {
   a_ = register_module("a", ConvBnAct(channels, channels, 3, 1));
   b_ = register_module("b", ConvBnAct(channels, channels, 3, 1));

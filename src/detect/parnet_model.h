@@ -15,6 +15,8 @@
 #include <array>
 #include <vector>
 
+#include "gprmap/nn/conv_block.h"
+
 namespace gprmap::detect::parnet {
 
 inline constexpr int kLevels = 3;
@@ -30,16 +32,10 @@ inline constexpr std::array<std::array<std::array<float, 2>, kAnchorsPerLevel>, 
 inline constexpr int kInputChannels = 2;
 inline constexpr int kSizeMultiple = 32;
 
-class ConvBnActImpl : public torch::nn::Module {
- public:
-  ConvBnActImpl(int in, int out, int kernel, int stride);
-  torch::Tensor forward(const torch::Tensor& x);
-
- private:
-  torch::nn::Conv2d conv_{nullptr};
-  torch::nn::BatchNorm2d bn_{nullptr};
-};
-TORCH_MODULE(ConvBnAct);
+/// Convolution, batch normalization, SiLU (nn/conv_block.h).
+inline nn::ConvBnAct ConvBnAct(int in, int out, int kernel, int stride) {
+  return nn::ConvBnAct(in, out, kernel, stride, nn::Activation::kSilu);
+}
 
 /// Two 3x3 convolutions with a skip connection.
 class ResidualImpl : public torch::nn::Module {
@@ -48,7 +44,7 @@ class ResidualImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x);
 
  private:
-  ConvBnAct a_{nullptr}, b_{nullptr};
+  nn::ConvBnAct a_{nullptr}, b_{nullptr};
 };
 TORCH_MODULE(Residual);
 
@@ -60,7 +56,7 @@ class ParNetImpl : public torch::nn::Module {
 
  private:
   torch::nn::Sequential stem_{nullptr}, stage3_{nullptr}, stage4_{nullptr}, stage5_{nullptr};
-  ConvBnAct lateral5_{nullptr}, lateral4_{nullptr}, smooth4_{nullptr}, smooth3_{nullptr};
+  nn::ConvBnAct lateral5_{nullptr}, lateral4_{nullptr}, smooth4_{nullptr}, smooth3_{nullptr};
   std::array<torch::nn::Conv2d, kLevels> heads_{nullptr, nullptr, nullptr};
 };
 TORCH_MODULE(ParNet);

@@ -2,15 +2,6 @@
 
 namespace gprmap::localize::netvlad {
 
-ConvBnReluImpl::ConvBnReluImpl(int in, int out, int stride) {
-  conv_ = register_module(
-      "conv", torch::nn::Conv2d(
-                  torch::nn::Conv2dOptions(in, out, 3).stride(stride).padding(1).bias(false)));
-  bn_ = register_module("bn", torch::nn::BatchNorm2d(out));
-}
-
-torch::Tensor ConvBnReluImpl::forward(const torch::Tensor& x) { return torch::relu(bn_(conv_(x))); }
-
 ResidualBlockImpl::ResidualBlockImpl(int channels) {
   a_ = register_module("a", ConvBnRelu(channels, channels, 1));
   b_ = register_module(

@@ -13,6 +13,8 @@
 
 #include <torch/torch.h>
 
+#include "gprmap/nn/conv_block.h"
+
 namespace gprmap::localize::netvlad {
 
 inline constexpr int kImageDepth = 64;
@@ -21,16 +23,10 @@ inline constexpr int kFeatures = 32;
 inline constexpr int kClusters = 8;
 inline constexpr int kDescriptor = kFeatures * kClusters;
 
-class ConvBnReluImpl : public torch::nn::Module {
- public:
-  ConvBnReluImpl(int in, int out, int stride);
-  torch::Tensor forward(const torch::Tensor& x);
-
- private:
-  torch::nn::Conv2d conv_{nullptr};
-  torch::nn::BatchNorm2d bn_{nullptr};
-};
-TORCH_MODULE(ConvBnRelu);
+/// Convolution (3x3), batch normalization, ReLU (nn/conv_block.h).
+inline nn::ConvBnAct ConvBnRelu(int in, int out, int stride) {
+  return nn::ConvBnAct(in, out, 3, stride, nn::Activation::kRelu);
+}
 
 class ResidualBlockImpl : public torch::nn::Module {
  public:
@@ -38,7 +34,7 @@ class ResidualBlockImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x);
 
  private:
-  ConvBnRelu a_{nullptr};
+  nn::ConvBnAct a_{nullptr};
   torch::nn::Conv2d b_{nullptr};
   torch::nn::BatchNorm2d bn_{nullptr};
 };

@@ -1,3 +1,3 @@
 gprmap_add_module(nn
-  SOURCES threads.cpp checkpoint.cpp
+  SOURCES threads.cpp checkpoint.cpp conv_block.cpp
   PUBLIC_DEPS gprmap::core torch)
