@@ -1,7 +1,5 @@
 #include "gprmap/complete/metrics.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
-
 #include <cmath>
 #include <limits>
 #include <set>
@@ -10,29 +8,6 @@
 
 namespace gprmap::complete {
 namespace {
-
-/// A k-d tree over points given in doubles (pcl_points.h: stored relative to the first point).
-class NearestIndex {
- public:
-  explicit NearestIndex(const std::vector<Eigen::Vector3d>& points)
-      : origin_(points.empty() ? Eigen::Vector3d::Zero() : points.front()),
-        cloud_(toPclCloud(points, origin_)) {
-    if (!points.empty()) tree_.setInputCloud(cloud_);
-  }
-  bool empty() const { return cloud_->empty(); }
-  /// Index and squared distance of the nearest point.
-  std::pair<int, double> nearest(const Eigen::Vector3d& p) const {
-    std::vector<int> index(1);
-    std::vector<float> d2(1);
-    tree_.nearestKSearch(toPclPoint(p, origin_), 1, index, d2);
-    return {index[0], static_cast<double>(d2[0])};
-  }
-
- private:
-  Eigen::Vector3d origin_;
-  PclCloud::Ptr cloud_;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree_;
-};
 
 double harmonic(double a, double b) { return a + b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }
 

@@ -18,6 +18,19 @@ PclCloud::Ptr toPclCloud(const std::vector<Eigen::Vector3d>& points,
   return cloud;
 }
 
+NearestIndex::NearestIndex(const std::vector<Eigen::Vector3d>& points)
+    : origin_(points.empty() ? Eigen::Vector3d::Zero() : points.front()),
+      cloud_(toPclCloud(points, origin_)) {
+  if (!points.empty()) tree_.setInputCloud(cloud_);
+}
+
+std::pair<int, double> NearestIndex::nearest(const Eigen::Vector3d& p) const {
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
+  tree_.nearestKSearch(toPclPoint(p, origin_), 1, index, d2);
+  return {index[0], static_cast<double>(d2[0])};
+}
+
 std::vector<pcl::PointIndices> euclideanClusters(const PclCloud::Ptr& cloud, double tolerance_m,
                                                  int min_points) {
   std::vector<pcl::PointIndices> clusters;

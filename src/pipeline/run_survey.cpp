@@ -116,19 +116,15 @@ std::vector<tiles::Observation> completedObservations(
     }
     return out;
   }
+  if (points.empty()) return out;
   std::vector<complete::SparseApex> sparse;
   for (const survey::SparsePoint& p : points) sparse.push_back({p.position_P, p.depth_m});
   const complete::DenseCloud dense =
       gprnet ? gprnet->complete(sparse) : complete::completeWithPrimitives(sparse);
+  const std::vector<std::size_t> nearest = complete::nearestApex(dense, sparse);
   for (std::size_t i = 0; i < dense.size(); ++i) {
     const Eigen::Vector3d& p = dense.positions[i];
-    std::size_t nearest = 0;
-    double best = 1e300;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      const double d = (points[k].position_P - p).squaredNorm();
-      if (d < best) best = d, nearest = k;
-    }
-    const survey::SparsePoint& apex = points[nearest];
+    const survey::SparsePoint& apex = points[nearest[i]];
     tiles::Observation o;
     o.position_P = p;
     o.class_id = dense.class_id[i] != 0 ? dense.class_id[i] : apex.class_id;

@@ -159,6 +159,21 @@ TEST(CompletionMetrics, CountObjectsSeparatesTwoLinesThirtyCentimetresApart) {
   EXPECT_EQ(countObjects({}, 0.05), 0);
 }
 
+TEST(DenseCloud, NearestApexOfEveryPointInProjectedCoordinates) {
+  // Projected-CRS magnitudes: the k-d tree must keep the millimetres.
+  const Eigen::Vector3d base(594000.0, 5763000.0, 44.0);
+  const std::vector<SparseApex> apexes = {{base, 0.4},
+                                          {base + Eigen::Vector3d(0.004, 0.0, 0.0), 0.4},
+                                          {base + Eigen::Vector3d(2.0, 1.0, -0.3), 0.7}};
+  DenseCloud dense;
+  dense.add(base + Eigen::Vector3d(0.0011, 0.0, 0.0), 1, 1.0f);  // 1.1 mm from the first
+  dense.add(base + Eigen::Vector3d(0.0029, 0.0, 0.0), 1, 1.0f);  // 1.1 mm from the second
+  dense.add(base + Eigen::Vector3d(1.9, 1.1, -0.25), 2, 1.0f);   // beside the third
+  EXPECT_EQ(nearestApex(dense, apexes), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_TRUE(nearestApex(dense, {}).empty());
+  EXPECT_TRUE(nearestApex(DenseCloud{}, apexes).empty());
+}
+
 TEST(Primitives, ApexesAlongALineBecomeAPipeAndALoneApexAStone) {
   std::vector<SparseApex> sparse;
   for (int i = 0; i < 8; ++i) sparse.push_back(at(1.0, 0.2 + 0.25 * i, -0.40));

@@ -28,4 +28,9 @@ struct DenseCloud {
   }
 };
 
+/// For every dense point the index of the nearest apex (a k-d tree); empty when there are no
+/// apexes.
+std::vector<std::size_t> nearestApex(const DenseCloud& dense,
+                                     const std::vector<SparseApex>& apexes);
+
 }  // namespace gprmap::complete
