@@ -14,7 +14,7 @@ namespace gprmap::tiles::detail {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'P', 'R', 'M', 'D', 'S', 'C', '1'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 1: one dimension for the whole file (still read)
 
 template <typename T>
 void put(std::string& out, T v) {
@@ -56,27 +56,30 @@ class Reader {
 
 void writeDescriptorFile(const std::vector<DescriptorRecord>& records,
                          const Eigen::Vector3d& origin_P, const std::filesystem::path& path) {
-  const std::uint32_t dim =
-      records.empty() ? 0 : static_cast<std::uint32_t>(records[0].vector.size());
+  // Per survey its dimension: surveys described differently may share a tile.
   std::map<std::string, std::uint32_t> survey_index;
   std::vector<std::string> surveys;
+  std::vector<std::uint32_t> dims;
   for (const DescriptorRecord& r : records) {
-    if (r.vector.size() != dim) {
-      throw ConfigError(fmt::format("{}: descriptors of lengths {} and {} in one tile",
-                                    path.string(), dim, r.vector.size()));
-    }
-    if (survey_index.emplace(r.survey, static_cast<std::uint32_t>(surveys.size())).second) {
+    const auto dim = static_cast<std::uint32_t>(r.vector.size());
+    const auto [it, added] =
+        survey_index.emplace(r.survey, static_cast<std::uint32_t>(surveys.size()));
+    if (added) {
       surveys.push_back(r.survey);
+      dims.push_back(dim);
+    } else if (dims[it->second] != dim) {
+      throw ConfigError(fmt::format("{}: survey '{}' has descriptors of lengths {} and {}",
+                                    path.string(), r.survey, dims[it->second], dim));
     }
   }
   std::string out(kMagic, sizeof(kMagic));
   put(out, kVersion);
-  put(out, dim);
   put(out, static_cast<std::uint64_t>(records.size()));
   put(out, static_cast<std::uint32_t>(surveys.size()));
-  for (const std::string& s : surveys) {
-    put(out, static_cast<std::uint16_t>(s.size()));
-    out += s;
+  for (std::size_t i = 0; i < surveys.size(); ++i) {
+    put(out, static_cast<std::uint16_t>(surveys[i].size()));
+    out += surveys[i];
+    put(out, dims[i]);
   }
   for (const DescriptorRecord& r : records) {
     const Eigen::Vector3f offset = (r.position_P - origin_P).cast<float>();
@@ -103,15 +106,23 @@ std::vector<DescriptorRecord> readDescriptorFile(const std::filesystem::path& pa
     throw FormatError(fmt::format("{}: not a gprmap descriptor file (bad magic)", name));
   }
   const auto version = r.get<std::uint32_t>();
-  if (version != kVersion) {
-    throw FormatError(fmt::format("{}: descriptor format version {} (this gprmap reads {})", name,
-                                  version, kVersion));
+  if (version != 1 && version != kVersion) {
+    throw FormatError(fmt::format("{}: descriptor format version {} (this gprmap reads 1 and {})",
+                                  name, version, kVersion));
   }
-  const auto dim = r.get<std::uint32_t>();
+  // Version 1: one dimension before the count; version 2: one per survey.
+  const std::uint32_t file_dim = version == 1 ? r.get<std::uint32_t>() : 0;
   const auto count = r.get<std::uint64_t>();
   const auto n_surveys = r.get<std::uint32_t>();
   std::vector<std::string> surveys;
-  for (std::uint32_t i = 0; i < n_surveys; ++i) surveys.push_back(r.string(r.get<std::uint16_t>()));
+  std::vector<std::uint32_t> dims;
+  for (std::uint32_t i = 0; i < n_surveys; ++i) {
+    surveys.push_back(r.string(r.get<std::uint16_t>()));
+    dims.push_back(version == 1 ? file_dim : r.get<std::uint32_t>());
+    if (dims.back() > (1u << 20))
+      throw FormatError(
+          fmt::format("{}: survey {} has descriptors of {} values", name, i, dims.back()));
+  }
   std::vector<DescriptorRecord> records;
   for (std::uint64_t i = 0; i < count; ++i) {
     DescriptorRecord d;
@@ -123,7 +134,7 @@ std::vector<DescriptorRecord> readDescriptorFile(const std::filesystem::path& pa
     d.survey = surveys[si];
     d.line = r.get<std::int32_t>();
     d.trace = r.get<std::int32_t>();
-    d.vector.resize(dim);
+    d.vector.resize(dims[si]);
     for (float& v : d.vector) v = r.get<float>();
     records.push_back(std::move(d));
   }

@@ -190,6 +190,39 @@ TEST(TileStore, DescriptorsNearAPosition) {
   EXPECT_TRUE(s.descriptorsNear(obs.front().position_P, 0.5).empty());
 }
 
+TEST(TileStore, SurveysWithDescriptorsOfDifferentLengthsShareATile) {
+  // Descriptor file version 2 keeps one length per survey (version 1, one per file, still reads:
+  // the golden store's test).
+  const auto dir = gprmap::testing::freshTempFolder("desc_lengths");
+  TileStore s = TileStore::create(dir / "s", delftStore());
+  const auto obs = pipeAndStone();
+  s.ingest("ncc", "test", {});
+  s.ingest("learned", "test", {});
+  std::vector<DescriptorRecord> short_records, long_records;
+  for (int i = 0; i < 5; ++i) {
+    DescriptorRecord r;
+    r.position_P = obs.front().position_P + Eigen::Vector3d(0.05 * i, 0, 0);
+    r.trace = i;
+    r.vector = std::vector<float>(3, float(i));
+    short_records.push_back(r);
+    r.vector = std::vector<float>(7, -float(i));
+    long_records.push_back(r);
+  }
+  s.putDescriptors("ncc", short_records, "test-vector/3");
+  s.putDescriptors("learned", long_records, "test-vector/7");
+  const auto near = TileStore::open(dir / "s").descriptorsNear(obs.front().position_P, 1.0);
+  ASSERT_EQ(near.size(), 10u);
+  for (const auto& r : near) {
+    const bool learned = r.survey == "learned";
+    EXPECT_EQ(r.kind, learned ? "test-vector/7" : "test-vector/3");
+    EXPECT_EQ(r.vector, std::vector<float>(learned ? 7 : 3, (learned ? -1.0f : 1.0f) * r.trace));
+  }
+  // Within one survey the lengths must agree.
+  long_records[2].vector.resize(4);
+  EXPECT_THROW(s.putDescriptors("learned", long_records, "test-vector/7"), ConfigError);
+  EXPECT_EQ(TileStore::open(dir / "s").descriptorsNear(obs.front().position_P, 1.0).size(), 10u);
+}
+
 TEST(TileStore, KilledWriterLeavesThePreviousStore) {
   const auto dir = gprmap::testing::freshTempFolder("kill");
   {
