@@ -8,7 +8,7 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config git
   # core
-  libeigen3-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev
+  libeigen3-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev zlib1g-dev
   # io
   libhdf5-dev hdf5-tools libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   # proc

@@ -8,10 +8,10 @@ add_custom_command(
   DEPENDS ${GPRMAP_SCHEMA_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_schemas.cmake
   COMMENT "Embedding schemas/*.json")
 gprmap_add_module(core
-  SOURCES atomic_file.cpp classes.cpp crs.cpp geodesy.cpp json_schema.cpp logging.cpp parallel.cpp progress.cpp random.cpp
+  SOURCES atomic_file.cpp classes.cpp file_checksum.cpp crs.cpp geodesy.cpp json_schema.cpp logging.cpp parallel.cpp progress.cpp random.cpp
           text.cpp
           radargram.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/version.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp
   PUBLIC_DEPS Eigen3::Eigen fmt::fmt Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE_DEPS spdlog::spdlog GeographicLib::GeographicLib)
+  PRIVATE_DEPS spdlog::spdlog GeographicLib::GeographicLib ZLIB::ZLIB)
 target_include_directories(gprmap_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

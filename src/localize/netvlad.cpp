@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/file_checksum.h"
 #include "gprmap/core/random.h"
 #include "gprmap/core/units.h"
 #include "gprmap/nn/checkpoint.h"
@@ -129,12 +130,15 @@ AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
 
 struct NetVladDescriptor::Impl {
   netvlad::NetVladNet net;
+  std::string weights_checksum;  ///< in the descriptors' kind: other weights, other descriptors
 };
 
 NetVladDescriptor::NetVladDescriptor(const std::filesystem::path& weights, int threads)
     : impl_(std::make_unique<Impl>()) {
   nn::setThreads(threads);
-  nn::loadModule(*impl_->net, weights.empty() ? defaultNetVladWeights() : weights);
+  const std::filesystem::path path = weights.empty() ? defaultNetVladWeights() : weights;
+  nn::loadModule(*impl_->net, path);
+  impl_->weights_checksum = fileChecksum(path);
   impl_->net->eval();
 }
 NetVladDescriptor::~NetVladDescriptor() = default;
@@ -142,7 +146,7 @@ NetVladDescriptor::NetVladDescriptor(NetVladDescriptor&&) noexcept = default;
 
 AscanDescriptors NetVladDescriptor::describeImages(const AscanImages& images) const {
   AscanDescriptors out;
-  out.kind = images.kind;
+  out.kind = images.kind + " weights=" + impl_->weights_checksum;
   torch::NoGradGuard no_grad;
   constexpr std::size_t kChunk = 256;
   for (std::size_t start = 0; start < images.images.size(); start += kChunk) {

@@ -2,4 +2,4 @@ gprmap_add_module(tiles
   SOURCES tiling.cpp tile_content.cpp tile_vdb.cpp descriptor_file.cpp store_files.cpp tile_store.cpp
           octomap_export.cpp
   PUBLIC_DEPS gprmap::core
-  PRIVATE_DEPS OpenVDB::openvdb octomap octomath ZLIB::ZLIB)
+  PRIVATE_DEPS OpenVDB::openvdb octomap octomath)

@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <sys/file.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <cerrno>
 #include <cstring>
@@ -34,20 +33,6 @@ StoreLock::~StoreLock() {
     ::flock(fd_, LOCK_UN);
     ::close(fd_);
   }
-}
-
-std::string fileChecksum(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(fmt::format("{}: cannot open", path.string()));
-  uLong crc = crc32(0L, Z_NULL, 0);
-  std::vector<char> buffer(1 << 16);
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    const std::streamsize n = in.gcount();
-    if (n > 0)
-      crc = crc32(crc, reinterpret_cast<const Bytef*>(buffer.data()), static_cast<uInt>(n));
-  }
-  return fmt::format("crc32:{:08x}", static_cast<unsigned>(crc));
 }
 
 }  // namespace gprmap::tiles::detail

@@ -20,7 +20,4 @@ class StoreLock {
   int fd_ = -1;
 };
 
-/// "crc32:xxxxxxxx" of a file's bytes (zlib's CRC-32); throws IoError.
-std::string fileChecksum(const std::filesystem::path& path);
-
 }  // namespace gprmap::tiles::detail

@@ -13,6 +13,7 @@
 #include "descriptor_file.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
+#include "gprmap/core/file_checksum.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/version.h"
 #include "store_files.h"
@@ -206,7 +207,7 @@ struct TileStore::Impl {
       if (!fs::exists(path)) {
         throw FormatError(fmt::format("{}: tile {} is missing", path.string(), key.name()));
       }
-      if (detail::fileChecksum(path) != it->second.checksum) {
+      if (fileChecksum(path) != it->second.checksum) {
         throw FormatError(fmt::format("{}: tile file is corrupted (checksum differs from {})",
                                       path.string(), manifestPath().string()));
       }
@@ -242,7 +243,7 @@ struct TileStore::Impl {
     const auto it = tiles.find(key);
     if (it != tiles.end() && !it->second.descriptor_file.empty()) {
       const fs::path path = folder / it->second.descriptor_file;
-      if (!fs::exists(path) || detail::fileChecksum(path) != it->second.descriptor_checksum) {
+      if (!fs::exists(path) || fileChecksum(path) != it->second.descriptor_checksum) {
         throw FormatError(
             fmt::format("{}: descriptor file is missing or corrupted", path.string()));
       }
@@ -319,7 +320,7 @@ struct TileStore::Impl {
           written.push_back(path);
           info.cells = detail::writeTileVdb(c, options, path);
           info.version = next;
-          info.checksum = detail::fileChecksum(path);
+          info.checksum = fileChecksum(path);
           info.surveys.clear();
           for (const auto& [id, cells] : c.surveys)
             if (!cells.empty()) info.surveys.push_back(id);
@@ -336,7 +337,7 @@ struct TileStore::Impl {
             written.push_back(path);
             detail::writeDescriptorFile(d, options.tiling.origin(key), path);
             info.descriptors = d.size();
-            info.descriptor_checksum = detail::fileChecksum(path);
+            info.descriptor_checksum = fileChecksum(path);
           }
         }
         new_tiles[key] = info;

@@ -188,6 +188,9 @@ TEST(NetVladTraining, LossFallsInAFewSteps) {
   for (float v : described.vectors[0]) norm += double(v) * v;
   EXPECT_NEAR(norm, 1.0, 1e-4);
   EXPECT_EQ(described.kind.rfind("netvlad/2", 0), 0u);
+  // The kind names the weights: the shipped network's descriptors are not comparable to these.
+  EXPECT_NE(described.kind.find(" weights=crc32:"), std::string::npos) << described.kind;
+  EXPECT_NE(NetVladDescriptor().describe(rg, 0.5e-9, "noise").kind, described.kind);
   std::filesystem::remove_all(d.work);
 }
 

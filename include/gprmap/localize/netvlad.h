@@ -40,7 +40,8 @@ class NetVladDescriptor {
   explicit NetVladDescriptor(const std::filesystem::path& weights = {}, int threads = 1);
   ~NetVladDescriptor();
   NetVladDescriptor(NetVladDescriptor&&) noexcept;
-  /// Descriptors of every trace of a line; kind "netvlad/2 ..." with the images' window.
+  /// Descriptors of every trace of a line; kind "netvlad/2 ..." with the images' window and the
+  /// weights file's checksum (descriptors of other weights are not comparable).
   AscanDescriptors describe(const Radargram& line, double time_zero_s,
                             const std::string& what) const;
   AscanDescriptors describeImages(const AscanImages& images) const;
