@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "gprmap/core/error.h"
@@ -32,6 +33,24 @@ std::optional<std::vector<double>> Radargram::alongLineDistances_m() const {
   if (!trace_spacing_m_ || !(*trace_spacing_m_ > 0.0)) return std::nullopt;
   for (std::size_t t = 0; t < traces_; ++t) d[t] = static_cast<double>(t) * *trace_spacing_m_;
   return d;
+}
+
+Radargram Radargram::tracesCopy(std::size_t first, std::size_t count) const {
+  if (first + count > traces_ || first + count < first) {
+    throw ConfigError(
+        fmt::format("radargram: traces {}..{} asked of {}", first, first + count, traces_));
+  }
+  Radargram out(samples_, count, dt_s_);
+  out.time_zero_s_ = time_zero_s_;
+  std::copy(trace(first), trace(first) + count * samples_, out.data_.begin());
+  const auto slice = [&](const auto& all, auto& part) {
+    if (!all.empty()) part.assign(all.begin() + first, all.begin() + first + count);
+  };
+  slice(positions_, out.positions_);
+  slice(gnss_, out.gnss_);
+  out.trace_spacing_m_ = trace_spacing_m_;
+  out.antenna_ = antenna_;
+  return out;
 }
 
 float Radargram::maxAbs() const {

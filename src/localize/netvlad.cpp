@@ -103,8 +103,7 @@ AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
   out.kind = fmt::format("netvlad/2 gate_ns={:.2f} window_ns={:.2f} image={}x{} v=0.1", kGate_ns,
                          end_ns - kGate_ns, netvlad::kImageDepth, netvlad::kImageWidth);
   for (std::size_t t = 0; t < rg.traces(); ++t) {
-    Radargram one(rg.samples(), 1, rg.dt_s());
-    std::copy(rg.trace(t), rg.trace(t) + rg.samples(), one.trace(0));
+    Radargram one = rg.tracesCopy(t, 1);
     one.setTimeZero(rg.timeZero_s() - time_zero_s);
     const Eigen::MatrixXf image =
         proc::backProjectionImage(one, kImageVelocity_m_per_ns, grid, 1.0);

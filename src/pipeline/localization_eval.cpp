@@ -178,16 +178,9 @@ Passes simulatePasses(const LocalizationEvalOptions& o, const fs::path& work, Rn
 /// A copy of traces [first, first + count) of a line with independent noise (RMS `noise` times
 /// the line's).
 Radargram noisyWindow(const SimulatedLine& line, int first, int count, double noise, Rng& rng) {
-  const Radargram& rg = line.radargram;
-  Radargram window(rg.samples(), static_cast<std::size_t>(count), rg.dt_s());
-  window.setTimeZero(rg.timeZero_s());
-  window.antenna() = rg.antenna();
-  for (int t = 0; t < count; ++t) {
-    const float* src = rg.trace(static_cast<std::size_t>(first + t));
-    float* dst = window.trace(static_cast<std::size_t>(t));
-    for (std::size_t s = 0; s < window.samples(); ++s)
-      dst[s] = src[s] + static_cast<float>(noise * line.rms * rng.normal());
-  }
+  Radargram window =
+      line.radargram.tracesCopy(static_cast<std::size_t>(first), static_cast<std::size_t>(count));
+  for (float& v : window.data()) v += static_cast<float>(noise * line.rms * rng.normal());
   return window;
 }
 
@@ -352,11 +345,7 @@ localize::NetVladTrainingSet netVladTrainingSet(const NetVladDataOptions& d) {
         const std::size_t n = std::min(anchors.images.size(), second.traces());
         for (std::size_t t = 0; t < n; ++t) {
           set.anchors.push_back(anchors.images[t]);
-          Radargram one(second.samples(), 1, second.dt_s());
-          one.setTimeZero(second.timeZero_s());
-          one.antenna() = second.antenna();
-          std::copy(second.trace(t), second.trace(t) + second.samples(), one.trace(0));
-          set.positives.push_back(std::move(one));
+          set.positives.push_back(second.tracesCopy(t, 1));
           set.positive_noise.push_back(o.noise * p.queries[l].rms);
           set.positions.push_back(p.database[l].positions_P[t] + apart);
         }

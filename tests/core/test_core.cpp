@@ -30,6 +30,30 @@ TEST(Radargram, StoresTracesContiguously) {
   EXPECT_THROW(Radargram(3, 2, -1.0), ConfigError);
 }
 
+TEST(Radargram, TracesCopyKeepsTheTimeAxisAntennaAndPositions) {
+  Radargram rg(3, 4, 2e-10);
+  for (std::size_t i = 0; i < rg.data().size(); ++i) rg.data()[i] = static_cast<float>(i);
+  rg.setTimeZero(1e-9);
+  rg.antenna().frequency_hz = 400e6;
+  rg.traceSpacing_m() = 0.05;
+  rg.positions().resize(4);
+  for (std::size_t t = 0; t < 4; ++t) rg.positions()[t].tx_m.x() = 0.05 * t;
+  const Radargram part = rg.tracesCopy(1, 2);
+  ASSERT_EQ(part.traces(), 2u);
+  ASSERT_EQ(part.samples(), 3u);
+  EXPECT_EQ(part.at(0, 0), 3.0f);  // sample 0 of trace 1
+  EXPECT_EQ(part.at(2, 1), 8.0f);  // sample 2 of trace 2
+  EXPECT_DOUBLE_EQ(part.dt_s(), 2e-10);
+  EXPECT_DOUBLE_EQ(part.timeZero_s(), 1e-9);
+  EXPECT_EQ(part.antenna().frequency_hz, 400e6);
+  EXPECT_EQ(part.traceSpacing_m(), 0.05);
+  ASSERT_EQ(part.positions().size(), 2u);
+  EXPECT_DOUBLE_EQ(part.positions()[1].tx_m.x(), 0.10);
+  EXPECT_TRUE(part.gnss().empty());
+  EXPECT_NO_THROW(part.validate("part"));
+  EXPECT_THROW(rg.tracesCopy(3, 2), ConfigError);
+}
+
 TEST(AtomicFile, ReplacesTheTargetOnlyOnCommit) {
   const fs::path dir = fs::temp_directory_path() / "gprmap_atomic_test";
   fs::remove_all(dir);

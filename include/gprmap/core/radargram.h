@@ -88,6 +88,11 @@ class Radargram {
   /// stated trace spacing; nothing when the line knows neither.
   std::optional<std::vector<double>> alongLineDistances_m() const;
 
+  /// Traces [first, first + count) as a radargram of their own: samples, time axis, antenna,
+  /// trace spacing and those traces' positions and fixes. Throws ConfigError when the range is not
+  /// inside the radargram.
+  Radargram tracesCopy(std::size_t first, std::size_t count) const;
+
   /// Largest absolute sample value (0 for an empty radargram).
   float maxAbs() const;
   /// Checks the invariants (data size, dt > 0, positions and fixes empty or one per trace); throws
