@@ -259,12 +259,16 @@ LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& r
   return result;
 }
 
+/// A single A-scan match (the correlation method, or a query of one trace) rather than a sequence.
+bool matchesOneScan(const LocalizeQuery& query, const LocalizeOptions& options) {
+  return options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1;
+}
+
 LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
                     const LocalizeQuery& query, const LocalizeOptions& options) {
-  LocalizeResult result =
-      options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1
-          ? singleScan(prior.records, candidates, query, options)
-          : sequenceScan(prior.records, candidates, query, options);
+  LocalizeResult result = matchesOneScan(query, options)
+                              ? singleScan(prior.records, candidates, query, options)
+                              : sequenceScan(prior.records, candidates, query, options);
   result.searched = prior.records.size();
   result.indexed = candidates != nullptr;
   return result;
@@ -328,7 +332,8 @@ struct StoreLocalizer::Impl {
     std::unique_ptr<DescriptorIndex> index;
   };
   const tiles::TileStore& store;
-  std::int64_t revision = -1;  ///< of the store when the indexes were built
+  std::int64_t revision = -1;         ///< of the store when the indexes were built ...
+  DescriptorIndexOptions built_with;  ///< ... and how
   std::map<std::pair<tiles::TileKey, std::string>, KindIndex> indexes;
 
   explicit Impl(const tiles::TileStore& s) : store(s) {}
@@ -358,9 +363,10 @@ StoreLocalizer::StoreLocalizer(StoreLocalizer&&) noexcept = default;
 LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const LocalizeOptions& options) {
   checkQuery(query, options);
   const tiles::TileStore& store = impl_->store;
-  if (store.revision() != impl_->revision) {
+  if (store.revision() != impl_->revision || !(options.index == impl_->built_with)) {
     impl_->indexes.clear();
     impl_->revision = store.revision();
+    impl_->built_with = options.index;
   }
   const std::vector<tiles::TileKey> keys = store.tilesNear(query.prior_P, query.radius_m);
   PriorRecords prior;
@@ -381,11 +387,9 @@ LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const Localize
       options.search == DescriptorSearch::kIndex ||
       (options.search == DescriptorSearch::kAuto && prior.records.size() > options.index_above);
   if (!use_index) return scan(prior, nullptr, query, options);
-  const bool single =
-      options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1;
   const std::string& kind = prior.records.front()->kind;
   const std::size_t dim = prior.records.front()->vector.size();
-  Candidates candidates(single ? 1 : query.descriptors.size());
+  Candidates candidates(matchesOneScan(query, options) ? 1 : query.descriptors.size());
   for (std::size_t t = 0; t < keys.size(); ++t) {
     Impl::KindIndex& k = impl_->indexOf(keys[t], kind, dim, options.index);
     if (!k.index) continue;

@@ -20,6 +20,9 @@ struct DescriptorIndexOptions {
   int nprobe = 8;                  ///< lists scanned per query
   int seed = 1;                    ///< of the k-means initialization
   void validate() const;           ///< throws ConfigError
+  bool operator==(const DescriptorIndexOptions& o) const {
+    return exact_below == o.exact_below && lists == o.lists && nprobe == o.nprobe && seed == o.seed;
+  }
 };
 
 class DescriptorIndex {

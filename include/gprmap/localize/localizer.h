@@ -81,8 +81,9 @@ LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& records,
 
 /// Localization against a store, for many queries: only the tiles within a prior are read, and
 /// each tile's index (kIndex) is built the first time a query needs it and kept until the store
-/// is written. Errors as localize(), and FormatError naming the store when no record lies
-/// within the prior (tiles without descriptors, or a prior outside the map).
+/// is written or a query asks for other index options. Errors as localize(), and FormatError naming
+/// the store when no record lies within the prior (tiles without descriptors, or a prior outside
+/// the map).
 class StoreLocalizer {
  public:
   explicit StoreLocalizer(const tiles::TileStore& store);
