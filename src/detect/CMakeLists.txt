@@ -1,5 +1,5 @@
 gprmap_add_module(detect
-  SOURCES hyperbola_fit.cpp detection.cpp bscan_prep.cpp physical_fit.cpp classical_detector.cpp
+  SOURCES hyperbola_fit.cpp detection.cpp bscan_prep.cpp physical_fit.cpp classical_detector.cpp label_contrast.cpp
           labelled_lines.cpp augmentation.cpp detector.cpp evaluation.cpp
           parnet_model.cpp parnet_loss.cpp parnet_image.cpp parnet.cpp parnet_training.cpp
   PUBLIC_DEPS gprmap::core

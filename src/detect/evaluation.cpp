@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "gprmap/detect/label_contrast.h"
 #include "numeric.h"
 
 namespace gprmap::detect {
@@ -15,6 +16,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   DetectionScores s;
   s.method = options.labelled_candidates ? "fit-only" : detectMethodName(detector.options().method);
   if (options.raw_candidates) s.method += "-candidates";
+  s.min_label_contrast = options.min_label_contrast;
   std::vector<double> horizontal, depth, relative_depth, velocity, time_bias;
   double seconds = 0.0;
   for (const LabelledLine& line : lines) {
@@ -51,7 +53,13 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     }
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++s.lines;
-    s.labels += line.hyperbolas.size();
+    std::vector<bool> faint(line.hyperbolas.size());
+    for (std::size_t i = 0; i < faint.size(); ++i)
+      faint[i] = options.min_label_contrast > 0 &&
+                 labelContrast(r.bscan, line.hyperbolas[i]) < options.min_label_contrast;
+    const auto faint_count = static_cast<std::size_t>(std::count(faint.begin(), faint.end(), true));
+    s.faint_labels += faint_count;
+    s.labels += line.hyperbolas.size() - faint_count;
     s.detections += r.detections.size();
     // Closest pairs first, one to one.
     struct Pair {
@@ -72,6 +80,10 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     for (const Pair& p : pairs) {
       if (label_used[p.label] || detection_used[p.detection]) continue;
       label_used[p.label] = detection_used[p.detection] = true;
+      if (faint[p.label]) {
+        --s.detections;  // neither a hit nor a false alarm
+        continue;
+      }
       ++s.hits;
       const HyperbolaLabel& h = line.hyperbolas[p.label];
       const Detection& d = r.detections[p.detection];
@@ -108,6 +120,8 @@ nlohmann::json toJson(const DetectionScores& s) {
           {"labels", s.labels},
           {"detections", s.detections},
           {"hits", s.hits},
+          {"faint_labels_left_out", s.faint_labels},
+          {"min_label_contrast", s.min_label_contrast},
           {"precision", s.precision},
           {"recall", s.recall},
           {"f1", s.f1},

@@ -12,6 +12,7 @@
 #include "gprmap/core/units.h"
 #include "gprmap/detect/augmentation.h"
 #include "gprmap/detect/bscan_prep.h"
+#include "gprmap/detect/label_contrast.h"
 #include "gprmap/detect/labelled_lines.h"
 #include "gprmap/nn/checkpoint.h"
 #include "gprmap/nn/threads.h"
@@ -30,18 +31,6 @@ struct TrainingLine {
 };
 
 /// Targets of a crop, in the crop's pixels: hyperbolas whose apex lies inside it.
-/// Largest envelope value of the network image (gained, scaled) near a pixel: +-2 columns,
-/// +-half a period in rows.
-float imageEnvelopeNear(const PreparedBscan& b, double trace, double row) {
-  const std::size_t plane = static_cast<std::size_t>(b.rows) * b.cols;
-  float best = 0.0f;
-  const int c0 = static_cast<int>(std::lround(trace)), r0 = static_cast<int>(std::lround(row));
-  for (int c = std::max(0, c0 - 2); c <= std::min(b.cols - 1, c0 + 2); ++c)
-    for (int r = std::max(0, r0 - 3); r <= std::min(b.rows - 1, r0 + 3); ++r)
-      best = std::max(best, b.image[plane + static_cast<std::size_t>(r) * b.cols + c]);
-  return best;
-}
-
 std::vector<parnet::Target> cropTargets(const PreparedBscan& b, const LabelledLine& line, int row0,
                                         int col0, int rows, int cols, double min_contrast) {
   std::vector<parnet::Target> out;
@@ -52,9 +41,7 @@ std::vector<parnet::Target> cropTargets(const PreparedBscan& b, const LabelledLi
   for (const HyperbolaLabel& h : line.hyperbolas) {
     const float au = u(h.apex.trace), av = v(h.apex.time_ns);
     if (au < 0 || au >= cols || av < 0 || av >= rows) continue;
-    if (min_contrast > 0 &&
-        imageEnvelopeNear(b, h.apex.trace, b.rowOfTime(units::nsToS(h.apex.time_ns))) <
-            min_contrast)
+    if (min_contrast > 0 && labelContrast(b, h) < min_contrast)
       continue;  // below the clutter: not a target, and not a positive the network must find
     const float u0 = std::max(0.0f, u(h.box.trace_min - 0.5)),
                 u1 = std::min(float(cols), u(h.box.trace_max + 0.5));
@@ -90,7 +77,7 @@ void ParNetTrainingOptions::validate() const {
   options::requireInRange("train parnet", "crop_traces", crop_traces, 32, 4096);
   options::requireInRange("train parnet", "learning_rate", learning_rate, 1e-6, 1.0);
   options::requireInRange("train parnet", "threads", threads, 0, 1024);
-  options::requireInRange("train parnet", "min_label_contrast", min_label_contrast, 0.0, 1.0);
+  options::requireNonNegative("train parnet", "min_label_contrast", min_label_contrast);
 }
 
 ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,

@@ -66,6 +66,13 @@ s = d['methods']['classical']
 # velocity down: see the issue note), so only the position is held to the truth.
 assert s['hits'] == 1 and s['median_horizontal_error_cm'] < 3, s
 PY"
+"$GPRMAP" eval detect --data "$WORK/survey" --method classical --min-label-contrast 1 --json \
+  >"$WORK/eval_visible.json" 2>"$WORK/stderr"
+check "eval detect --min-label-contrast: the visible pipe still counts" "$JSON_PY - '$WORK/eval_visible.json' <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))['methods']['classical']
+assert s['min_label_contrast'] == 1 and s['faint_labels_left_out'] == 0 and s['labels'] == 1, s
+PY"
 "$GPRMAP" train parnet --data "$WORK/survey" -o "$WORK/p.pt" --epochs 2 --steps-per-epoch 3 \
   --batch 2 --threads 1 --report "$WORK/train.json" >"$WORK/stdout" 2>&1
 check "train parnet writes weights and a report" '[ -s "$WORK/p.pt" ] && grep -q epoch_loss "$WORK/train.json"'

@@ -5,19 +5,19 @@
 #include <filesystem>
 #include <string>
 
+#include "../support/temp_folder.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/survey.h"
 
 namespace gprmap::detect::testing {
 
 /// Simulates (once per process and folder name) a `extent_m` square scene with `seed`, lines
-/// `line_spacing_m` apart both ways, and returns the survey folder.
+/// `line_spacing_m` apart both ways, and returns the survey folder (removed at exit).
 inline std::filesystem::path simulatedSurvey(const std::string& name, std::uint64_t seed,
                                              const std::string& soil, double extent_m = 2.0,
                                              double line_spacing_m = 0.8, int min_objects = 3,
                                              int max_objects = 6) {
-  const auto folder = std::filesystem::temp_directory_path() /
-                      ("gprmap_test_" + name + "_" + std::to_string(::getpid()));
+  const auto folder = gprmap::testing::processTempFolder("gprmap_test_" + name);
   if (std::filesystem::exists(folder / "manifest.json")) return folder;
   sim::RandomSceneOptions o;
   o.seed = seed;

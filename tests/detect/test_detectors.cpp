@@ -13,6 +13,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/detect/detector.h"
 #include "gprmap/detect/evaluation.h"
+#include "gprmap/detect/label_contrast.h"
 #include "gprmap/detect/labelled_lines.h"
 #include "gprmap/detect/parnet_training.h"
 #include "gprmap/io/gpr_file.h"
@@ -138,7 +139,8 @@ TEST(Detectors, MissingOrForeignWeightsAreOneLineErrors) {
 // the whole inference path, not a claim about unseen data (models/parnet.md has those figures:
 // they are far below the targets). Measured: F1 0.75 (6 hits, 8 labels, 8 detections).
 TEST(ShippedParNet, KeepsItsScoreOnATrainingScene) {
-  const auto folder = testing::simulatedSurvey("shipped", 101000306, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
+  const auto folder =
+      testing::simulatedSurvey("shipped", 101000306, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
   const std::vector<LabelledLine> lines = loadLabelledLines(folder);
   ASSERT_EQ(lines.size(), 8u);
   DetectorOptions options;
@@ -147,6 +149,39 @@ TEST(ShippedParNet, KeepsItsScoreOnATrainingScene) {
   EXPECT_EQ(parnet.labels, 8u);
   EXPECT_GE(parnet.f1, 0.7);
   EXPECT_GE(parnet.precision, 0.7);
+}
+
+// Labels the data does not show are left out of the score when asked: an invented label in the
+// quiet time before the first arrival is faint (its contrast below 1 row RMS), neither a miss nor
+// a match, while the scene's real labels keep their hits.
+TEST(Evaluation, FaintLabelsAreLeftOutWhenAsked) {
+  const auto folder =
+      testing::simulatedSurvey("shipped", 101000306, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
+  std::vector<LabelledLine> lines = loadLabelledLines(folder);
+  ASSERT_FALSE(lines.empty());
+  HyperbolaLabel invented = lines[0].hyperbolas.empty() ? HyperbolaLabel{} : lines[0].hyperbolas[0];
+  invented.apex = {5.0, 0.2};
+  invented.left = {0.0, 0.4};
+  invented.right = {10.0, 0.4};
+  BscanPrepOptions prep;
+  prep.time_zero_ns = lines[0].time_zero_ns;
+  const PreparedBscan b = prepareBscan(lines[0].radargram, prep, "line 0");
+  EXPECT_LT(labelContrast(b, invented), 1.0);
+  lines[0].hyperbolas.push_back(invented);
+
+  DetectorOptions options;
+  options.method = DetectMethod::kClassical;
+  const HyperbolaDetector detector(options);
+  const DetectionScores all = evaluateDetector(detector, lines);
+  EvaluationOptions visible;
+  visible.min_label_contrast = 1.0;
+  const DetectionScores shown = evaluateDetector(detector, lines, visible);
+  EXPECT_EQ(all.faint_labels, 0u);
+  EXPECT_EQ(all.labels, 9u);
+  EXPECT_GE(shown.faint_labels, 1u);
+  EXPECT_EQ(shown.labels + shown.faint_labels, all.labels);
+  EXPECT_EQ(shown.hits, all.hits);
+  EXPECT_GT(shown.recall, all.recall);
 }
 
 TEST(ParNetTraining, LossFallsInAFewSteps) {

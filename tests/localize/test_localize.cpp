@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "../support/temp_folder.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/random.h"
 #include "gprmap/localize/ascan_descriptor.h"
@@ -168,8 +169,7 @@ TEST(NetVladTraining, LossFallsInAFewSteps) {
   d.soils = {"wet_sand"};
   d.traces_per_scene = 200;
   d.seed = 77;
-  d.work = std::filesystem::temp_directory_path() /
-           ("gprmap_netvlad_smoke_" + std::to_string(::getpid()));
+  d.work = gprmap::testing::processTempFolder("gprmap_netvlad_smoke");
   const NetVladTrainingSet set = pipeline::netVladTrainingSet(d);
   ASSERT_EQ(set.anchors.size(), 200u);
   NetVladTrainingOptions o;

@@ -48,7 +48,7 @@ const Fixture& streetCrossingSurvey() {
     nlohmann::json plan_json;
     std::ifstream(kExamples / "surveys" / "street_crossing_grid.json") >> plan_json;
     x.plan = sim::SurveyPlan::fromJson(plan_json, x.scene, "street_crossing_grid.json");
-    x.survey = fs::temp_directory_path() / ("gprmap_street_grid_" + std::to_string(::getpid()));
+    x.survey = gprmap::testing::processTempFolder("gprmap_street_grid");
     sim::SurveySimulationOptions o;
     o.mode = sim::SurveySimulationOptions::Mode::kFast;
     sim::simulateSurvey(x.scene, x.plan, plan_json, x.survey, o);

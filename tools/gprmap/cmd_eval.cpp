@@ -19,6 +19,7 @@ struct EvalArgs {
   int threads = 1;
   double score_threshold = 0.3;
   bool candidates = false;
+  double min_label_contrast = 0.0;
 };
 
 void runEvalDetect(const EvalArgs& a) {
@@ -35,6 +36,7 @@ void runEvalDetect(const EvalArgs& a) {
     options.method = detect::DetectMethod::kClassical;
     detect::EvaluationOptions eval;
     eval.labelled_candidates = true;
+    eval.min_label_contrast = a.min_label_contrast;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
     out["methods"]["fit-only"] = detect::toJson(scores.back());
   }
@@ -46,6 +48,7 @@ void runEvalDetect(const EvalArgs& a) {
     options.parnet.score_threshold = a.score_threshold;
     detect::EvaluationOptions eval;
     eval.raw_candidates = a.candidates;
+    eval.min_label_contrast = a.min_label_contrast;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
     out["methods"][scores.back().method] = detect::toJson(scores.back());
   }
@@ -54,7 +57,11 @@ void runEvalDetect(const EvalArgs& a) {
     return;
   }
   std::size_t labels = scores.empty() ? 0 : scores.front().labels;
-  fmt::print("{}: {} lines, {} labelled hyperbolas\n", a.data, lines.size(), labels);
+  fmt::print("{}: {} lines, {} labelled hyperbolas", a.data, lines.size(), labels);
+  if (!scores.empty() && scores.front().faint_labels > 0)
+    fmt::print(" ({} fainter than {} row RMS left out)", scores.front().faint_labels,
+               a.min_label_contrast);
+  fmt::print("\n");
   fmt::print("{:<10} {:>6} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}\n", "method", "prec",
              "recall", "F1", "dx50 cm", "dz50 cm", "dz95 cm", "dz95 rel", "dv50", "ms/bscan");
   for (const detect::DetectionScores& s : scores)
@@ -87,6 +94,12 @@ void registerEval(CLI::App& app) {
       ->capture_default_str();
   detect->add_flag("--candidates", args->candidates,
                    "score the detectors' candidates before the physical fit (apexes only)");
+  detect
+      ->add_option("--min-label-contrast", args->min_label_contrast,
+                   "leave out labels whose apex is fainter than this (gained envelope, row RMS "
+                   "units; 0 = score every label)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   detect->add_flag("--json", args->json, "print the scores as JSON");
   detect->callback([args] { runEvalDetect(*args); });
   registerEvalLocalize(eval);

@@ -80,8 +80,9 @@ void registerTrain(CLI::App& app) {
   parnet->add_flag("--no-augment", args->no_augment, "train on the lines as simulated");
   parnet
       ->add_option("--min-label-contrast", o.min_label_contrast,
-                   "leave out labels fainter than this in the network image (0 = keep all)")
-      ->check(CLI::Range(0.0, 1.0))
+                   "leave out labels whose apex is fainter than this (gained envelope, row RMS "
+                   "units; 0 = keep all)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   parnet->add_option("--report", args->report, "write the loss per epoch as JSON");
   parnet->callback([args] { runTrainParNet(*args); });

@@ -2,7 +2,9 @@
 /// \file
 /// Scoring a detector on labelled lines (`gprmap eval detect`). A hit is a detection whose apex
 /// lies within `max_trace_error` traces and `max_time_error_ns` of a labelled apex, matched one to
-/// one (closest pairs first). Errors are taken over the hits.
+/// one (closest pairs first). Errors are taken over the hits. Labels fainter than
+/// `min_label_contrast` (label_contrast.h) are left out: missing one is no miss, and a detection
+/// matched to one is neither a hit nor a false alarm.
 
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -22,11 +24,14 @@ struct EvaluationOptions {
   /// Score the detector's candidates before the physical fit (apex = the candidate's apex
   /// keypoint; no depth or velocity), so that the detector is seen apart from the fit.
   bool raw_candidates = false;
+  double min_label_contrast = 0.0;  ///< 0: every label counts
 };
 
 struct DetectionScores {
   std::string method;
   std::size_t lines = 0, labels = 0, detections = 0, hits = 0;
+  std::size_t faint_labels = 0;  ///< left out (below min_label_contrast)
+  double min_label_contrast = 0.0;
   double precision = 0, recall = 0, f1 = 0;
   double median_horizontal_error_cm = 0, median_depth_error_cm = 0;
   double median_apex_time_bias_ns = 0;  ///< signed: detection minus label

@@ -27,9 +27,8 @@ struct ParNetTrainingOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   bool augment = true;
-  /// Labels whose apex is fainter than this in the network image (the gained envelope / 4, so
-  /// 0.5 = twice the row RMS) are left out of the targets: objects the data does not show.
-  /// 0 keeps every label.
+  /// Labels whose apex is fainter than this (label_contrast.h: the gained envelope in row RMS
+  /// units) are left out of the targets: objects the data does not show. 0 keeps every label.
   double min_label_contrast = 0.0;
   void validate() const;
 };
