@@ -30,6 +30,7 @@ double backgroundFreeRms(const Radargram& rg) {
 void shiftLabels(LabelledLine& line, double dt_ns) {
   for (HyperbolaLabel& h : line.hyperbolas) {
     for (ImagePoint* p : {&h.left, &h.apex, &h.right}) p->time_ns += dt_ns;
+    for (ImagePoint& p : h.curve) p.time_ns += dt_ns;
     h.box.time_min_ns += dt_ns;
     h.box.time_max_ns += dt_ns;
   }
@@ -51,6 +52,7 @@ void decimate(LabelledLine& line, std::size_t start) {
   const auto map = [&](double trace) { return (trace - double(start)) / 2.0; };
   for (HyperbolaLabel& h : line.hyperbolas) {
     for (ImagePoint* p : {&h.left, &h.apex, &h.right}) p->trace = map(p->trace);
+    for (ImagePoint& p : h.curve) p.trace = map(p.trace);
     h.box.trace_min = map(h.box.trace_min);
     h.box.trace_max = map(h.box.trace_max);
   }

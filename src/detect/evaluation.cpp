@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "gprmap/core/classes.h"
 #include "gprmap/detect/label_contrast.h"
 #include "numeric.h"
 
@@ -94,6 +95,19 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       relative_depth.push_back(std::abs(d.depth_m - h.depth_m) / std::max(h.depth_m, 1e-3));
       velocity.push_back(std::abs(d.velocity_m_per_ns - h.velocity_m_per_ns) / h.velocity_m_per_ns);
     }
+    if (options.details) {
+      LineOutcome outcome;
+      outcome.bscan = line.bscan.string();
+      for (std::size_t i = 0; i < label_used.size(); ++i)
+        if (!label_used[i] && !faint[i]) {
+          const HyperbolaLabel& h = line.hyperbolas[i];
+          outcome.missed.push_back({h.apex, h.class_id, labelContrast(r.bscan, h)});
+        }
+      for (std::size_t j = 0; j < detection_used.size(); ++j)
+        if (!detection_used[j]) outcome.false_alarms.push_back(r.detections[j]);
+      if (!outcome.missed.empty() || !outcome.false_alarms.empty())
+        s.outcomes.push_back(std::move(outcome));
+    }
   }
   s.precision = s.detections ? double(s.hits) / double(s.detections) : 0.0;
   s.recall = s.labels ? double(s.hits) / double(s.labels) : 0.0;
@@ -115,25 +129,42 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
 }
 
 nlohmann::json toJson(const DetectionScores& s) {
-  return {{"method", s.method},
-          {"lines", s.lines},
-          {"labels", s.labels},
-          {"detections", s.detections},
-          {"hits", s.hits},
-          {"faint_labels_left_out", s.faint_labels},
-          {"min_label_contrast", s.min_label_contrast},
-          {"precision", s.precision},
-          {"recall", s.recall},
-          {"f1", s.f1},
-          {"median_horizontal_error_cm", s.median_horizontal_error_cm},
-          {"median_depth_error_cm", s.median_depth_error_cm},
-          {"median_apex_time_bias_ns", s.median_apex_time_bias_ns},
-          {"p95_depth_error_cm", s.p95_depth_error_cm},
-          {"p95_relative_depth_error", s.p95_relative_depth_error},
-          {"fraction_depth_within_15_percent", s.fraction_within_15_percent},
-          {"median_velocity_error", s.median_velocity_error},
-          {"p95_velocity_error", s.p95_velocity_error},
-          {"seconds_per_bscan", s.seconds_per_bscan}};
+  nlohmann::json out = {{"method", s.method},
+                        {"lines", s.lines},
+                        {"labels", s.labels},
+                        {"detections", s.detections},
+                        {"hits", s.hits},
+                        {"faint_labels_left_out", s.faint_labels},
+                        {"min_label_contrast", s.min_label_contrast},
+                        {"precision", s.precision},
+                        {"recall", s.recall},
+                        {"f1", s.f1},
+                        {"median_horizontal_error_cm", s.median_horizontal_error_cm},
+                        {"median_depth_error_cm", s.median_depth_error_cm},
+                        {"median_apex_time_bias_ns", s.median_apex_time_bias_ns},
+                        {"p95_depth_error_cm", s.p95_depth_error_cm},
+                        {"p95_relative_depth_error", s.p95_relative_depth_error},
+                        {"fraction_depth_within_15_percent", s.fraction_within_15_percent},
+                        {"median_velocity_error", s.median_velocity_error},
+                        {"p95_velocity_error", s.p95_velocity_error},
+                        {"seconds_per_bscan", s.seconds_per_bscan}};
+  if (s.outcomes.empty()) return out;
+  nlohmann::json lines = nlohmann::json::array();
+  for (const LineOutcome& o : s.outcomes) {
+    nlohmann::json missed = nlohmann::json::array(), false_alarms = nlohmann::json::array();
+    for (const LineOutcome::Miss& m : o.missed)
+      missed.push_back({{"apex_trace", m.apex.trace},
+                        {"apex_time_ns", m.apex.time_ns},
+                        {"class", className(m.class_id)},
+                        {"contrast", m.contrast}});
+    for (const Detection& d : o.false_alarms)
+      false_alarms.push_back({{"apex_trace", d.apex_trace},
+                              {"apex_time_ns", d.apex_time_ns},
+                              {"score", d.candidate.score}});
+    lines.push_back({{"bscan", o.bscan}, {"missed", missed}, {"false_alarms", false_alarms}});
+  }
+  out["lines_with_errors"] = lines;
+  return out;
 }
 
 }  // namespace gprmap::detect

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -85,6 +86,9 @@ void loadSurvey(const std::filesystem::path& folder, const std::string& soil,
           std::clamp(std::lround(label.apex.trace), 0l, static_cast<long>(z.size()) - 1));
       label.depth_m = z[apex_trace] - height_m - h.at("apex_point_m").at(2).get<double>();
       label.x_m = distanceAtTrace(x_m, label.apex.trace);
+      for (const nlohmann::json& point : h.at("curve"))
+        label.curve.push_back(
+            {point.at(0).get<double>(), point.at(1).get<double>() + line.time_zero_ns});
       line.hyperbolas.push_back(label);
     }
     out.push_back(std::move(line));
@@ -92,6 +96,26 @@ void loadSurvey(const std::filesystem::path& folder, const std::string& soil,
 }
 
 }  // namespace
+
+HyperbolaLabel nearApexPart(const HyperbolaLabel& label, double moveout_ns) {
+  if (label.curve.empty()) return label;
+  const double limit = label.apex.time_ns + moveout_ns;
+  // The curve point nearest the apex, then outwards while the curve stays within the limit.
+  std::size_t centre = 0;
+  for (std::size_t i = 1; i < label.curve.size(); ++i)
+    if (std::abs(label.curve[i].trace - label.apex.trace) <
+        std::abs(label.curve[centre].trace - label.apex.trace))
+      centre = i;
+  std::size_t first = centre, last = centre;
+  while (first > 0 && label.curve[first - 1].time_ns <= limit) --first;
+  while (last + 1 < label.curve.size() && label.curve[last + 1].time_ns <= limit) ++last;
+  HyperbolaLabel part = label;
+  part.left = label.curve[first];
+  part.right = label.curve[last];
+  part.box = {part.left.trace, part.right.trace, label.apex.time_ns,
+              std::max({label.apex.time_ns, part.left.time_ns, part.right.time_ns})};
+  return part;
+}
 
 std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder) {
   std::vector<LabelledLine> out;

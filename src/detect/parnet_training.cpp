@@ -32,13 +32,17 @@ struct TrainingLine {
 
 /// Targets of a crop, in the crop's pixels: hyperbolas whose apex lies inside it.
 std::vector<parnet::Target> cropTargets(const PreparedBscan& b, const LabelledLine& line, int row0,
-                                        int col0, int rows, int cols, double min_contrast) {
+                                        int col0, int rows, int cols, double min_contrast,
+                                        double moveout_periods) {
   std::vector<parnet::Target> out;
   const auto u = [&](double trace) { return static_cast<float>(trace - col0 + 0.5); };
   const auto v = [&](double time_ns) {
     return static_cast<float>(b.rowOfTime(units::nsToS(time_ns)) - row0 + 0.5);
   };
-  for (const HyperbolaLabel& h : line.hyperbolas) {
+  for (const HyperbolaLabel& labelled : line.hyperbolas) {
+    const HyperbolaLabel h =
+        moveout_periods > 0 ? nearApexPart(labelled, units::sToNs(moveout_periods / b.frequency_hz))
+                            : labelled;
     const float au = u(h.apex.trace), av = v(h.apex.time_ns);
     if (au < 0 || au >= cols || av < 0 || av >= rows) continue;
     if (min_contrast > 0 && labelContrast(b, h) < min_contrast)
@@ -78,6 +82,7 @@ void ParNetTrainingOptions::validate() const {
   options::requireInRange("train parnet", "learning_rate", learning_rate, 1e-6, 1.0);
   options::requireInRange("train parnet", "threads", threads, 0, 1024);
   options::requireNonNegative("train parnet", "min_label_contrast", min_label_contrast);
+  options::requireNonNegative("train parnet", "label_moveout_periods", label_moveout_periods);
 }
 
 ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
@@ -141,8 +146,8 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
         const int col0 = b.cols > o.crop_traces ? rng.integer(0, b.cols - o.crop_traces) : 0;
         const int row0 = b.rows > kCropRows ? rng.integer(0, b.rows - kCropRows) : 0;
         images.push_back(parnet::padImage(b, row0, kCropRows, col0, o.crop_traces).tensor);
-        targets.push_back(
-            cropTargets(b, line, row0, col0, kCropRows, o.crop_traces, o.min_label_contrast));
+        targets.push_back(cropTargets(b, line, row0, col0, kCropRows, o.crop_traces,
+                                      o.min_label_contrast, o.label_moveout_periods));
       }
       const parnet::Loss loss = parnet::computeLoss(net->forward(torch::stack(images)), targets);
       optimizer.zero_grad();

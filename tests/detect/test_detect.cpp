@@ -7,6 +7,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/units.h"
 #include "gprmap/detect/hyperbola_fit.h"
+#include "gprmap/detect/labelled_lines.h"
 
 namespace gprmap::detect {
 namespace {
@@ -54,6 +55,32 @@ TEST(HyperbolaFit, RadiusAndAGivenVelocityWithNoise) {
   const HyperbolaFit point = fitHyperbola(pts, fixed);
   EXPECT_DOUBLE_EQ(point.velocity_m_per_ns, 0.1);
   EXPECT_NEAR(point.x0_m, 1.0, 2e-3);
+}
+
+// A label's near-apex part: the run of its curve within the moveout, ends as keypoints.
+TEST(LabelledLines, NearApexPartKeepsTheRunWithinTheMoveout) {
+  HyperbolaLabel label;
+  label.apex = {50.0, 10.0};
+  label.left = {0.0, 35.0};
+  label.right = {100.0, 35.0};
+  label.box = {0.0, 100.0, 10.0, 35.0};
+  for (int t = 0; t <= 100; ++t)
+    label.curve.push_back({double(t), 10.0 + 0.01 * (t - 50) * (t - 50)});
+  const HyperbolaLabel part = nearApexPart(label, 1.0);
+  EXPECT_DOUBLE_EQ(part.left.trace, 40.0);
+  EXPECT_DOUBLE_EQ(part.right.trace, 60.0);
+  EXPECT_DOUBLE_EQ(part.left.time_ns, 11.0);
+  EXPECT_DOUBLE_EQ(part.box.trace_min, 40.0);
+  EXPECT_DOUBLE_EQ(part.box.trace_max, 60.0);
+  EXPECT_DOUBLE_EQ(part.box.time_min_ns, 10.0);
+  EXPECT_DOUBLE_EQ(part.box.time_max_ns, 11.0);
+  EXPECT_DOUBLE_EQ(part.apex.trace, 50.0);
+  // The line's end cuts the run: the end keypoint is the last trace.
+  label.curve.resize(56);
+  EXPECT_DOUBLE_EQ(nearApexPart(label, 1.0).right.trace, 55.0);
+  // Without a curve the label stands as it is.
+  label.curve.clear();
+  EXPECT_DOUBLE_EQ(nearApexPart(label, 1.0).left.trace, 0.0);
 }
 
 }  // namespace

@@ -151,9 +151,10 @@ TEST(ShippedParNet, KeepsItsScoreOnATrainingScene) {
   EXPECT_GE(parnet.precision, 0.7);
 }
 
-// Labels the data does not show are left out of the score when asked: an invented label in the
-// quiet time before the first arrival is faint (its contrast below 1 row RMS), neither a miss nor
-// a match, while the scene's real labels keep their hits.
+// Labels the data does not show are left out of the score when asked, and listed among the
+// misses (with details) otherwise: an invented label in the quiet time before the first arrival
+// is faint (its contrast below 1 row RMS), neither a miss nor a match, while the scene's real
+// labels keep their hits.
 TEST(Evaluation, FaintLabelsAreLeftOutWhenAsked) {
   const auto folder =
       testing::simulatedSurvey("shipped", 101000306, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
@@ -172,7 +173,9 @@ TEST(Evaluation, FaintLabelsAreLeftOutWhenAsked) {
   DetectorOptions options;
   options.method = DetectMethod::kClassical;
   const HyperbolaDetector detector(options);
-  const DetectionScores all = evaluateDetector(detector, lines);
+  EvaluationOptions every;
+  every.details = true;
+  const DetectionScores all = evaluateDetector(detector, lines, every);
   EvaluationOptions visible;
   visible.min_label_contrast = 1.0;
   const DetectionScores shown = evaluateDetector(detector, lines, visible);
@@ -182,6 +185,13 @@ TEST(Evaluation, FaintLabelsAreLeftOutWhenAsked) {
   EXPECT_EQ(shown.labels + shown.faint_labels, all.labels);
   EXPECT_EQ(shown.hits, all.hits);
   EXPECT_GT(shown.recall, all.recall);
+  // The details name the invented label among the misses, with its contrast.
+  bool listed = false;
+  for (const LineOutcome& o : all.outcomes)
+    for (const LineOutcome::Miss& m : o.missed)
+      listed = listed || (m.apex.trace == 5.0 && m.apex.time_ns == 0.2 && m.contrast < 1.0);
+  EXPECT_TRUE(listed);
+  EXPECT_TRUE(shown.outcomes.empty());  // not asked for
 }
 
 TEST(ParNetTraining, LossFallsInAFewSteps) {

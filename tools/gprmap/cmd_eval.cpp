@@ -20,6 +20,7 @@ struct EvalArgs {
   double score_threshold = 0.3;
   bool candidates = false;
   double min_label_contrast = 0.0;
+  bool details = false;
 };
 
 void runEvalDetect(const EvalArgs& a) {
@@ -37,6 +38,7 @@ void runEvalDetect(const EvalArgs& a) {
     detect::EvaluationOptions eval;
     eval.labelled_candidates = true;
     eval.min_label_contrast = a.min_label_contrast;
+    eval.details = a.details;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
     out["methods"]["fit-only"] = detect::toJson(scores.back());
   }
@@ -49,6 +51,7 @@ void runEvalDetect(const EvalArgs& a) {
     detect::EvaluationOptions eval;
     eval.raw_candidates = a.candidates;
     eval.min_label_contrast = a.min_label_contrast;
+    eval.details = a.details;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
     out["methods"][scores.back().method] = detect::toJson(scores.back());
   }
@@ -100,6 +103,8 @@ void registerEval(CLI::App& app) {
                    "units; 0 = score every label)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  detect->add_flag("--details", args->details,
+                   "with --json: every line's missed labels and false alarms");
   detect->add_flag("--json", args->json, "print the scores as JSON");
   detect->callback([args] { runEvalDetect(*args); });
   registerEvalLocalize(eval);

@@ -84,6 +84,12 @@ void registerTrain(CLI::App& app) {
                    "units; 0 = keep all)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  parnet
+      ->add_option("--label-moveout-periods", o.label_moveout_periods,
+                   "targets are the labels' parts within this many periods of their apex time "
+                   "(0 = the labels as simulated)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   parnet->add_option("--report", args->report, "write the loss per epoch as JSON");
   parnet->callback([args] { runTrainParNet(*args); });
   registerTrainNetVlad(train);

@@ -42,7 +42,7 @@ struct Detection {
   Candidate candidate;
   double apex_trace = 0.0;  ///< of the fitted curve
   double apex_time_ns = 0.0;
-  double x_m = 0.0;                         ///< apex position along the line
+  double x_m = 0.0;  ///< apex position along the line
   /// Of the object's top below the ground surface; below the antennas when the B-scan's antenna
   /// height (BscanPrepOptions::antenna_height_m) is 0.
   double depth_m = 0.0;

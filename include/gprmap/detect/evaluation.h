@@ -25,6 +25,19 @@ struct EvaluationOptions {
   /// keypoint; no depth or velocity), so that the detector is seen apart from the fit.
   bool raw_candidates = false;
   double min_label_contrast = 0.0;  ///< 0: every label counts
+  bool details = false;             ///< keep every line's misses and false alarms
+};
+
+/// What a detector got wrong on one line (EvaluationOptions::details).
+struct LineOutcome {
+  std::string bscan;
+  struct Miss {
+    ImagePoint apex;
+    int class_id = 0;
+    double contrast = 0.0;  ///< label_contrast.h
+  };
+  std::vector<Miss> missed;
+  std::vector<Detection> false_alarms;
 };
 
 struct DetectionScores {
@@ -41,6 +54,7 @@ struct DetectionScores {
   double median_velocity_error = 0;       ///< relative, |v - v_true| / v_true
   double p95_velocity_error = 0;
   double seconds_per_bscan = 0;
+  std::vector<LineOutcome> outcomes;  ///< lines with a miss or a false alarm (details only)
 };
 
 /// Runs `detector` on every line (with the line's known time zero and antenna height).

@@ -20,7 +20,16 @@ struct HyperbolaLabel {
   double velocity_m_per_ns = 0.0;  ///< of the soil at the object
   double depth_m = 0.0;            ///< of the reflection point below the ground surface
   double x_m = 0.0;                ///< apex position along the line
+  /// The reflection's time at every trace of the line (ground truth), on the data's time axis.
+  std::vector<ImagePoint> curve;
 };
+
+/// The part of a label within `moveout_ns` of its apex time: the contiguous run of its curve
+/// around the apex that has not fallen more than that, with the run's ends as the left and right
+/// keypoints and the box around it. Far down the flanks a reflection fades into the clutter, so
+/// the labelled ends (where the geometric amplitude falls off) are not what the data shows; the
+/// near-apex shape is. Returns the label unchanged when it has no curve.
+HyperbolaLabel nearApexPart(const HyperbolaLabel& label, double moveout_ns);
 
 struct LabelledLine {
   std::filesystem::path bscan;

@@ -30,6 +30,10 @@ struct ParNetTrainingOptions {
   /// Labels whose apex is fainter than this (label_contrast.h: the gained envelope in row RMS
   /// units) are left out of the targets: objects the data does not show. 0 keeps every label.
   double min_label_contrast = 0.0;
+  /// Targets are the labels' near-apex parts (labelled_lines.h, nearApexPart) within this many
+  /// periods of the line's dominant frequency; 0 = the labels as simulated (ends where the
+  /// geometric amplitude falls off, often far below what the data shows).
+  double label_moveout_periods = 3.0;
   void validate() const;
 };
 
