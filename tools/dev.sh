@@ -36,9 +36,8 @@ demo() {
   "$BUILD/gprmap" plot "$out/survey/line_000.out" --truth "$out/survey/line_000_truth.json" \
     --title "street crossing survey, ground truth" -o "$out/survey_line_000.png"
   # Hyperbolas of the B-scan, fitted for position, depth and velocity (antennas 5 mm above the
-  # ground in the .in file). The classical detector: the shipped ParNet is not yet as good
-  # (models/parnet.md).
-  "$BUILD/gprmap" detect "$out/bscan.out" --method classical --antenna-height-m 0.005 \
+  # ground in the .in file), by the shipped ParNet (models/parnet.md).
+  "$BUILD/gprmap" detect "$out/bscan.out" --method parnet --antenna-height-m 0.005 \
     --overlay "$out/bscan_detect.png" | tee "$out/bscan_detect.txt"
   # The main job: every line detected, georeferenced (EPSG:32631 from the plan's anchor in Delft)
   # and fused into the local tile store; then the store as Draco tiles and OctoMap trees.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Reproduces models/parnet.pt: the training and held-out data sets, the training run and the
-# evaluation recorded in models/parnet.md. Takes about 1 h 30 min on 2 cores (50 min of data,
-# 25-30 min of training, a few minutes of evaluation).
+# evaluation recorded in models/parnet.md. Takes about 1 h 45 min on 2 cores (70 min of data,
+# about 27 min of training on one core, a few minutes of evaluation).
 # usage: tools/train_parnet.sh [WORK_DIR]   (default: /tmp/gprmap_parnet)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,18 +13,23 @@ mkdir -p "$WORK"
 # 4 lines each way, 800 MHz, fast mode.
 "$G" dataset make --scenes 60 --seed 101 --mode fast --lines 4 --objects 3:10 --frequency-mhz 800 \
   -o "$WORK/train_800"
+# More training data at 1 GHz: 20 scenes, 160 lines.
+"$G" dataset make --scenes 20 --seed 103 --mode fast --lines 4 --objects 3:10 --frequency-mhz 1000 \
+  -o "$WORK/train_1000"
 # Held out (other seeds): 12 scenes at 800 MHz and 24 at 400 MHz; together all six soils.
 "$G" dataset make --scenes 12 --seed 901 --mode fast --lines 4 --objects 3:10 --frequency-mhz 800 \
   -o "$WORK/heldout_800"
 "$G" dataset make --scenes 24 --seed 102 --mode fast --lines 4 --objects 3:10 --frequency-mhz 400 \
   -o "$WORK/heldout_400"
 
-# The shipped weights: the first 17 of 30 epochs (cosine schedule over all 30) on the 800 MHz set.
-"$G" train parnet --data "$WORK/train_800" -o "$WORK/parnet.pt" --epochs 30 --steps-per-epoch 300 \
-  --max-steps 5100 --batch 16 --lr 2e-3 --seed 1 --threads 1 --report "$WORK/parnet_training.json"
+# The shipped weights: 15 epochs of 400 steps on both sets, targets the labels' near-apex parts.
+OPENBLAS_NUM_THREADS=1 "$G" train parnet --data "$WORK/train_800" --data "$WORK/train_1000" \
+  -o "$WORK/parnet.pt" --epochs 15 --steps-per-epoch 400 --batch 16 --lr 2e-3 --seed 1 --threads 1 \
+  --label-moveout-periods 3 --report "$WORK/parnet_training.json"
 
 for set in heldout_800 heldout_400; do
   "$G" eval detect --data "$WORK/$set" --weights "$WORK/parnet.pt" --json >"$WORK/eval_$set.json"
   "$G" eval detect --data "$WORK/$set" --weights "$WORK/parnet.pt"
+  "$G" eval detect --data "$WORK/$set" --weights "$WORK/parnet.pt" --min-label-contrast 3
 done
 echo "weights: $WORK/parnet.pt (copy to $ROOT/models/parnet.pt to ship them)"

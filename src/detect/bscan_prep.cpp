@@ -107,6 +107,7 @@ void BscanPrepOptions::validate() const {
   if (offset_m) options::requireNonNegative("detect", "offset_m", *offset_m);
   options::requireInRange("detect", "antenna_height_m", antenna_height_m, 0.0, 10.0);
   options::requireInRange("detect", "rows_per_period", rows_per_period, 2.0, 64.0);
+  options::requireNonNegative("detect", "column_spacing_m_mhz", column_spacing_m_mhz);
 }
 
 double distanceAtTrace(const std::vector<double>& x_m, double trace) {
@@ -184,7 +185,10 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   // The image: time resampled to rows_per_period rows per period.
   out.row_dt_s = 1.0 / (out.frequency_hz * options.rows_per_period);
   out.rows = std::max(1, static_cast<int>(std::floor(raw.timeWindow_s() / out.row_dt_s)));
-  out.cols = static_cast<int>(raw.traces());
+  if (options.column_spacing_m_mhz > 0 && out.trace_spacing_m > 0)
+    out.column_traces =
+        options.column_spacing_m_mhz / (out.frequency_hz * 1e-6) / out.trace_spacing_m;
+  out.cols = static_cast<int>(std::floor(double(raw.traces() - 1) / out.column_traces)) + 1;
   const std::size_t plane = static_cast<std::size_t>(out.rows) * out.cols;
   out.image.assign(2 * plane, 0.0f);
   const std::size_t n = raw.samples();
@@ -193,12 +197,21 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
     const std::size_t s0 = std::min<std::size_t>(n - 1, static_cast<std::size_t>(pos));
     const std::size_t s1 = std::min(n - 1, s0 + 1);
     const float w = static_cast<float>(pos - double(s0));
+    const float g0 = out.row_gain[s0], g1 = out.row_gain[s1];
+    const auto sampleAt = [&](std::size_t t, float& a, float& e) {
+      a = (1 - w) * g0 * out.conditioned.at(s0, t) + w * g1 * out.conditioned.at(s1, t);
+      e = (1 - w) * g0 * out.envelopeAt(s0, t) + w * g1 * out.envelopeAt(s1, t);
+    };
     for (int c = 0; c < out.cols; ++c) {
-      const std::size_t t = static_cast<std::size_t>(c);
-      const float g0 = out.row_gain[s0], g1 = out.row_gain[s1];
-      const float a = (1 - w) * g0 * out.conditioned.at(s0, t) + w * g1 * out.conditioned.at(s1, t);
-      const float e = (1 - w) * g0 * out.envelopeAt(s0, t) + w * g1 * out.envelopeAt(s1, t);
-      const std::size_t i = static_cast<std::size_t>(r) * out.cols + t;
+      const double trace = out.traceOfColumn(c);
+      const std::size_t t0 = std::min<std::size_t>(raw.traces() - 1, std::size_t(trace));
+      const std::size_t t1 = std::min(raw.traces() - 1, t0 + 1);
+      const float u = static_cast<float>(trace - double(t0));
+      float a0, e0, a1, e1;
+      sampleAt(t0, a0, e0);
+      sampleAt(t1, a1, e1);
+      const float a = (1 - u) * a0 + u * a1, e = (1 - u) * e0 + u * e1;
+      const std::size_t i = static_cast<std::size_t>(r) * out.cols + static_cast<std::size_t>(c);
       out.image[i] = std::clamp(a * kImageScale, -1.0f, 1.0f);
       out.image[plane + i] = std::clamp(e * kImageScale, -1.0f, 1.0f);
     }

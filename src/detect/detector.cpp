@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/options.h"
 #include "gprmap/core/units.h"
 
 namespace gprmap::detect {
@@ -23,6 +25,7 @@ const char* detectMethodName(DetectMethod method) {
 HyperbolaDetector::HyperbolaDetector(const DetectorOptions& options) : options_(options) {
   options_.fit.validate();
   options_.classical.validate();
+  options::requireNonNegative("detect", "unfitted_min_score", options_.unfitted_min_score);
   if (options_.method == DetectMethod::kParNet)
     parnet_ = std::make_unique<ParNetDetector>(
         options_.parnet_weights.empty() ? defaultParNetWeights() : options_.parnet_weights,
@@ -45,25 +48,52 @@ DetectionResult HyperbolaDetector::detect(const Radargram& radargram, const Bsca
 std::vector<Detection> HyperbolaDetector::fitCandidates(
     const PreparedBscan& bscan, const std::vector<Candidate>& candidates) const {
   std::vector<Detection> all;
-  for (const Candidate& c : candidates)
-    if (auto d = fitDetection(bscan, c, options_.fit)) all.push_back(*d);
+  std::vector<Candidate> unfitted;
+  for (const Candidate& c : candidates) {
+    if (auto d = fitDetection(bscan, c, options_.fit))
+      all.push_back(*d);
+    else if (c.score >= options_.unfitted_min_score)
+      unfitted.push_back(c);
+  }
   // Candidates of one reflection fit to the same apex: keep the best-scoring one.
   std::stable_sort(all.begin(), all.end(), [](const Detection& a, const Detection& b) {
     return a.candidate.score > b.candidate.score;
   });
   std::vector<Detection> kept;
   const double half_period_ns = units::sToNs(0.5 / bscan.frequency_hz);
-  for (const Detection& d : all) {
-    const bool duplicate = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
-      return std::abs(k.apex_trace - d.apex_trace) < options_.duplicate_traces &&
-             std::abs(k.apex_time_ns - d.apex_time_ns) < half_period_ns;
+  const auto duplicate = [&](double apex_trace, double apex_time_ns) {
+    return std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
+      return std::abs(k.apex_trace - apex_trace) < options_.duplicate_traces &&
+             std::abs(k.apex_time_ns - apex_time_ns) < half_period_ns;
     });
-    if (!duplicate) kept.push_back(d);
-  }
+  };
+  for (const Detection& d : all)
+    if (!duplicate(d.apex_trace, d.apex_time_ns)) kept.push_back(d);
   // Depths from one velocity: a given one is in every fit already; else the line's, else each
   // fit's own.
-  if (!options_.fit.velocity_m_per_ns && options_.use_line_velocity)
-    if (const auto velocity = lineVelocity(bscan, kept)) applyLineVelocity(bscan, *velocity, kept);
+  std::optional<double> velocity = options_.fit.velocity_m_per_ns;
+  if (!velocity && options_.use_line_velocity) {
+    velocity = lineVelocity(bscan, kept);
+    if (velocity) applyLineVelocity(bscan, *velocity, kept);
+  }
+  if (velocity) {
+    std::stable_sort(unfitted.begin(), unfitted.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+    for (const Candidate& c : unfitted) {
+      if (duplicate(c.apex().trace, c.apex().time_ns)) continue;
+      Detection d;
+      d.candidate = c;
+      d.fitted = false;
+      d.apex_trace = c.apex().trace;
+      d.apex_time_ns = c.apex().time_ns;
+      d.x_m = distanceAtTrace(bscan.x_m, d.apex_trace);
+      d.depth_m = depthFromApexTime(bscan, d.x_m, units::nsToS(d.apex_time_ns), *velocity);
+      d.velocity_m_per_ns = *velocity;
+      d.velocity_source =
+          options_.fit.velocity_m_per_ns ? VelocitySource::kGiven : VelocitySource::kLine;
+      kept.push_back(d);
+    }
+  }
   std::sort(kept.begin(), kept.end(),
             [](const Detection& a, const Detection& b) { return a.apex_trace < b.apex_trace; });
   return kept;

@@ -90,7 +90,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       const Detection& d = r.detections[p.detection];
       horizontal.push_back(std::abs(d.x_m - h.x_m) * 100.0);
       time_bias.push_back(d.apex_time_ns - h.apex.time_ns);
-      if (!d.fitted) continue;
+      if (options.raw_candidates) continue;  // no depth or velocity
       depth.push_back(std::abs(d.depth_m - h.depth_m) * 100.0);
       relative_depth.push_back(std::abs(d.depth_m - h.depth_m) / std::max(h.depth_m, 1e-3));
       velocity.push_back(std::abs(d.velocity_m_per_ns - h.velocity_m_per_ns) / h.velocity_m_per_ns);

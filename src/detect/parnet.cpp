@@ -50,13 +50,14 @@ std::vector<Candidate> ParNetDetector::detect(const PreparedBscan& b) const {
        parnet::decode(outputs, 0, impl_->options.score_threshold)) {
     Candidate c;
     c.score = p.score;
-    const auto trace = [](double u) { return u - 0.5; };
+    const auto trace = [&](double u) { return b.traceOfColumn(u - 0.5); };
+    const double last_trace = double(b.conditioned.traces()) - 1.0;
     const auto time_ns = [&](double v) { return units::sToNs(b.timeOfRow(v - 0.5)); };
-    c.box = {std::max(0.0, trace(p.cu - p.w / 2)), std::min(b.cols - 1.0, trace(p.cu + p.w / 2)),
+    c.box = {std::max(0.0, trace(p.cu - p.w / 2)), std::min(last_trace, trace(p.cu + p.w / 2)),
              time_ns(p.cv - p.h / 2), time_ns(p.cv + p.h / 2)};
     for (int k = 0; k < 3; ++k)
       c.keypoints[k] = {trace(p.keypoints[k][0]), time_ns(p.keypoints[k][1])};
-    if (c.apex().trace < -0.5 || c.apex().trace > b.cols - 0.5) continue;
+    if (c.apex().trace < -0.5 || c.apex().trace > last_trace + 0.5) continue;
     candidates.push_back(c);
   }
   return suppressOverlaps(std::move(candidates), impl_->options.nms_iou);

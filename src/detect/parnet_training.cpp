@@ -35,7 +35,9 @@ std::vector<parnet::Target> cropTargets(const PreparedBscan& b, const LabelledLi
                                         int col0, int rows, int cols, double min_contrast,
                                         double moveout_periods) {
   std::vector<parnet::Target> out;
-  const auto u = [&](double trace) { return static_cast<float>(trace - col0 + 0.5); };
+  const auto u = [&](double trace) {
+    return static_cast<float>(b.columnOfTrace(trace) - col0 + 0.5);
+  };
   const auto v = [&](double time_ns) {
     return static_cast<float>(b.rowOfTime(units::nsToS(time_ns)) - row0 + 0.5);
   };
@@ -47,8 +49,8 @@ std::vector<parnet::Target> cropTargets(const PreparedBscan& b, const LabelledLi
     if (au < 0 || au >= cols || av < 0 || av >= rows) continue;
     if (min_contrast > 0 && labelContrast(b, h) < min_contrast)
       continue;  // below the clutter: not a target, and not a positive the network must find
-    const float u0 = std::max(0.0f, u(h.box.trace_min - 0.5)),
-                u1 = std::min(float(cols), u(h.box.trace_max + 0.5));
+    const float u0 = std::max(0.0f, u(h.box.trace_min) - 0.5f),
+                u1 = std::min(float(cols), u(h.box.trace_max) + 0.5f);
     const float v0 = std::max(0.0f, v(h.box.time_min_ns) - 1.0f),
                 v1 = std::min(float(rows), v(h.box.time_max_ns) + 1.0f);
     if (u1 - u0 < 2 || v1 - v0 < 2) continue;

@@ -59,8 +59,41 @@ TEST(BscanPrep, TimeZeroAndFrequencyOfTheGprMaxReference) {
   EXPECT_NEAR(b.frequency_hz, 1e9, 0.1e9);
   EXPECT_EQ(b.x_m.size(), 30u);
   EXPECT_NEAR(b.x_m.back(), 0.58, 1e-9);
-  EXPECT_EQ(b.cols, 30);
+  // Columns 16 m MHz / f apart: 1.6 cm at 1 GHz, so 0.8 traces per column.
+  EXPECT_NEAR(b.column_traces, 16.0 / (b.frequency_hz * 1e-6) / 0.02, 1e-12);
+  EXPECT_EQ(b.cols, static_cast<int>(std::floor(29.0 / b.column_traces)) + 1);
   EXPECT_NEAR(b.row_dt_s, 1.0 / (6.0 * b.frequency_hz), 1e-15);
+}
+
+// The image's columns are resampled so that a column is 16 m MHz / f wide: at 400 MHz and 2 cm
+// every second trace is a column, and a column between traces is their linear blend.
+TEST(BscanPrep, ImageColumnsFollowTheWavelength) {
+  Radargram rg = ripple(200, 21);
+  BscanPrepOptions o;
+  o.trace_spacing_m = 0.02;
+  o.frequency_hz = 400e6;
+  o.time_zero_ns = 0.0;
+  const PreparedBscan wide = prepareBscan(rg, o, "line");
+  o.column_spacing_m_mhz = 0.0;
+  const PreparedBscan per_trace = prepareBscan(rg, o, "line");
+  EXPECT_DOUBLE_EQ(per_trace.column_traces, 1.0);
+  EXPECT_EQ(per_trace.cols, 21);
+  EXPECT_DOUBLE_EQ(wide.column_traces, 2.0);
+  EXPECT_EQ(wide.cols, 11);
+  EXPECT_DOUBLE_EQ(wide.traceOfColumn(3), 6.0);
+  EXPECT_DOUBLE_EQ(wide.columnOfTrace(7), 3.5);
+  ASSERT_EQ(wide.rows, per_trace.rows);
+  for (int r = 0; r < wide.rows; r += 7)
+    EXPECT_FLOAT_EQ(wide.image[static_cast<std::size_t>(r) * wide.cols + 3],
+                    per_trace.image[static_cast<std::size_t>(r) * per_trace.cols + 6]);
+  o.column_spacing_m_mhz = 4.0;  // half a trace per column: the odd columns blend two traces
+  const PreparedBscan fine = prepareBscan(rg, o, "line");
+  EXPECT_EQ(fine.cols, 41);
+  const int r = 30;
+  const auto at = [r](const PreparedBscan& b, int c) {
+    return b.image[static_cast<std::size_t>(r) * b.cols + c];
+  };
+  EXPECT_NEAR(at(fine, 9), 0.5f * (at(per_trace, 4) + at(per_trace, 5)), 1e-6);
 }
 
 }  // namespace

@@ -57,6 +57,10 @@ TEST(GprMaxReference, ClassicalFindsThePipeInDrySand) {
       detectReference("bscan_pipe_sand_merged.out", DetectMethod::kClassical, 0.02, 0.05));
 }
 
+TEST(GprMaxReference, ShippedParNetFindsThePipeInDrySand) {
+  expectThePipe(detectReference("bscan_pipe_sand_merged.out", DetectMethod::kParNet, 0.02, 0.05));
+}
+
 // A gprMax model no detector has seen: examples/models/street_crossing.in, run by gprmap's FDTD
 // engine (which agrees with gprMax 3.1.7 to 0.0007 % on the reference models). Dry sand eps_r 4
 // (v = 0.1499 m/ns) over wet sand, antennas 5 mm above the ground at y 0.70, first midpoint at
@@ -104,6 +108,13 @@ TEST(UnseenGprMaxModel, ClassicalFindsTheMainAndTheCable) {
   expectObjects(detectStreetCrossing(DetectMethod::kClassical), {"steel main", "cable"});
 }
 
+// The shipped ParNet finds all three (the cable unfitted: its flanks run off the line's end, so
+// its depth comes from the line's velocity).
+TEST(UnseenGprMaxModel, ShippedParNetFindsAllThreeObjects) {
+  expectObjects(detectStreetCrossing(DetectMethod::kParNet),
+                {"steel main", "water-filled PVC pipe", "cable"});
+}
+
 TEST(Detectors, EmptyResultOnALineWithoutObjects) {
   // Layer-free, object-free noise: a clear "nothing here", not an error.
   Radargram rg(256, 64, 5e-11);
@@ -134,21 +145,23 @@ TEST(Detectors, MissingOrForeignWeightsAreOneLineErrors) {
   std::filesystem::remove(bogus);
 }
 
-// The shipped weights on one scene of their own training set (scene_0003 of `dataset make
-// --seed 101`, rebuilt here with the same seed and plan): a regression floor for the weights and
-// the whole inference path, not a claim about unseen data (models/parnet.md has those figures:
-// they are far below the targets). Measured: F1 0.75 (6 hits, 8 labels, 8 detections).
-TEST(ShippedParNet, KeepsItsScoreOnATrainingScene) {
+// The shipped weights on a scene they never saw: scene_0003 of the held-out set (`dataset make
+// --seed 901`, loamy sand, 4 objects, 13 labelled hyperbolas on 8 lines), rebuilt here with the
+// same seed and plan. Measured: ParNet F1 0.83 (10 hits, 11 detections), the classical detector
+// 0.70 (7 hits, 7 detections); models/parnet.md has the whole held-out sets.
+TEST(ShippedParNet, BeatsTheClassicalDetectorOnAHeldOutScene) {
   const auto folder =
-      testing::simulatedSurvey("shipped", 101000306, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
+      testing::simulatedSurvey("heldout", 901002706, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
   const std::vector<LabelledLine> lines = loadLabelledLines(folder);
   ASSERT_EQ(lines.size(), 8u);
   DetectorOptions options;
   const DetectionScores parnet = evaluateDetector(HyperbolaDetector(options), lines);
-  std::cout << toJson(parnet).dump() << "\n";
-  EXPECT_EQ(parnet.labels, 8u);
-  EXPECT_GE(parnet.f1, 0.7);
-  EXPECT_GE(parnet.precision, 0.7);
+  options.method = DetectMethod::kClassical;
+  const DetectionScores classical = evaluateDetector(HyperbolaDetector(options), lines);
+  std::cout << toJson(parnet).dump() << "\n" << toJson(classical).dump() << "\n";
+  EXPECT_EQ(parnet.labels, 13u);
+  EXPECT_GE(parnet.f1, 0.78);
+  EXPECT_GT(parnet.f1, classical.f1 + 0.05);
 }
 
 // Labels the data does not show are left out of the score when asked, and listed among the
@@ -157,7 +170,7 @@ TEST(ShippedParNet, KeepsItsScoreOnATrainingScene) {
 // labels keep their hits.
 TEST(Evaluation, FaintLabelsAreLeftOutWhenAsked) {
   const auto folder =
-      testing::simulatedSurvey("shipped", 101000306, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
+      testing::simulatedSurvey("heldout", 901002706, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
   std::vector<LabelledLine> lines = loadLabelledLines(folder);
   ASSERT_FALSE(lines.empty());
   HyperbolaLabel invented = lines[0].hyperbolas.empty() ? HyperbolaLabel{} : lines[0].hyperbolas[0];
@@ -180,7 +193,7 @@ TEST(Evaluation, FaintLabelsAreLeftOutWhenAsked) {
   visible.min_label_contrast = 1.0;
   const DetectionScores shown = evaluateDetector(detector, lines, visible);
   EXPECT_EQ(all.faint_labels, 0u);
-  EXPECT_EQ(all.labels, 9u);
+  EXPECT_EQ(all.labels, 14u);
   EXPECT_GE(shown.faint_labels, 1u);
   EXPECT_EQ(shown.labels + shown.faint_labels, all.labels);
   EXPECT_EQ(shown.hits, all.hits);

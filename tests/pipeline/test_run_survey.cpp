@@ -158,6 +158,7 @@ TEST(RunSurvey, ClassicalDetectorMapsTheSteelMain) {
   const auto dir = gprmap::testing::freshTempFolder("run_classical");
   RunOptions o;
   o.complete = "none";
+  o.method = "classical";
   const RunReport r = runSurvey(f.survey, dir / "store", o);
   const tiles::TileStore store = tiles::TileStore::open(dir / "store");
   const MapCheck m = checkMap(store, f, 0.10);
@@ -169,6 +170,28 @@ TEST(RunSurvey, ClassicalDetectorMapsTheSteelMain) {
             << ", median error " << median(m.pipe_errors_m) << " m; pvc "
             << m.object_present.at("pvc_pipe") << ", cable " << m.object_present.at("power_cable")
             << "\n";
+}
+
+// The default detector, ParNet (measured: 11 detections, 8 pipe cells 3.1 cm from the true tops
+// in the median; the main and the PVC pipe mapped as pipes, the cable not).
+TEST(RunSurvey, ShippedParNetMapsBothPipesWithinFiveCentimetres) {
+  const Fixture& f = streetCrossingSurvey();
+  const auto dir = gprmap::testing::freshTempFolder("run_parnet");
+  RunOptions o;
+  o.complete = "none";
+  const RunReport r = runSurvey(f.survey, dir / "store", o);
+  const MapCheck m = checkMap(tiles::TileStore::open(dir / "store"), f, 0.10);
+  std::cout << "parnet: " << r.detections << " detections, pipe cells " << m.pipe_errors_m.size()
+            << ", median error " << (m.pipe_errors_m.empty() ? -1 : median(m.pipe_errors_m))
+            << " m; main " << m.object_present.at("water_main") << ", pvc "
+            << m.object_present.at("pvc_pipe") << ", cable " << m.object_present.at("power_cable")
+            << "\n";
+  for (const auto& [cls, n] : r.objects_per_class) std::cout << cls << " " << n << "\n";
+  ASSERT_GE(m.pipe_errors_m.size(), 3u);
+  EXPECT_LE(median(m.pipe_errors_m), 0.05);  // the issue's requirement
+  EXPECT_TRUE(m.object_present.at("water_main"));
+  EXPECT_TRUE(m.object_present.at("pvc_pipe"));
+  // Not yet: the cable, whose apex lies 8-9 traces from a line end on every line (issue 6 note).
 }
 
 /// The soil's velocity as a site calibration would give it: the median over the simulated lines'
@@ -188,6 +211,7 @@ TEST(RunSurvey, ClassicalDetectorWithACalibratedVelocityMeetsFiveCentimetres) {
   const auto dir = gprmap::testing::freshTempFolder("run_calibrated");
   RunOptions o;
   o.complete = "none";
+  o.method = "classical";
   o.detector.fit.velocity_m_per_ns = calibratedVelocity(f);
   runSurvey(f.survey, dir / "store", o);
   const MapCheck m = checkMap(tiles::TileStore::open(dir / "store"), f, 0.05);

@@ -20,7 +20,7 @@ namespace {
 
 struct DetectArgs {
   std::string input;
-  std::string method = "classical";  // the better of the two until ParNet is (models/parnet.md)
+  std::string method = "parnet";  // ahead of the classical detector (models/parnet.md)
   std::string weights;
   std::string overlay;
   std::size_t channel = 0;
@@ -100,8 +100,7 @@ void registerDetect(CLI::App& app) {
       "detect", "Find reflection hyperbolas in a B-scan and fit depth, velocity and radius");
   cmd->add_option("input", args->input, "GPR file: .dzt, .dt1, .rd3, .rd7, .sgy, gprMax .out")
       ->required();
-  cmd->add_option("--method", args->method,
-                  "detector (classical is the default while it beats the shipped ParNet)")
+  cmd->add_option("--method", args->method, "detector (models/parnet.md compares them)")
       ->check(CLI::IsMember({"parnet", "classical"}))
       ->capture_default_str();
   cmd->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");

@@ -69,7 +69,9 @@ void registerTrain(CLI::App& app) {
           "stop after this many steps, the learning-rate schedule unchanged (0 = no limit)")
       ->capture_default_str();
   parnet->add_option("--batch", o.batch, "lines per step")->capture_default_str();
-  parnet->add_option("--crop-traces", o.crop_traces, "traces per training window")
+  parnet
+      ->add_option("--crop-traces", o.crop_traces,
+                   "image columns per training window (traces at 2 cm and 800 MHz)")
       ->capture_default_str();
   parnet->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")
       ->capture_default_str();

@@ -11,8 +11,12 @@
 /// the classical detector's threshold use it.
 ///
 /// The image resamples time to `rows_per_period` rows per period of the dominant frequency, so
-/// that wavelets look alike whatever the antenna; columns are traces. Two channels: the
-/// conditioned amplitude and its envelope, both scaled by 1/4 and clipped to [-1, 1].
+/// that wavelets look alike whatever the antenna, and the line to columns `column_spacing_m_mhz`
+/// / f apart (linear between traces), so that a hyperbola's shape in pixels depends on the
+/// soil's velocity only (its slope is 2 / v in time per distance: rows per column =
+/// 2 rows_per_period column_spacing_m_mhz / v), not on the antenna's frequency or trace spacing.
+/// Two channels: the conditioned amplitude and its envelope, both scaled by 1/4 and clipped to [-1,
+/// 1].
 
 #include <optional>
 #include <vector>
@@ -32,6 +36,9 @@ struct BscanPrepOptions {
   /// depths are below the ground surface.
   double antenna_height_m = 0.0;
   double rows_per_period = 6.0;
+  /// Image column spacing times the dominant frequency [m MHz]: 16 = 2 cm at 800 MHz. 0 = one
+  /// column per trace.
+  double column_spacing_m_mhz = 16.0;
   void validate() const;
 };
 
@@ -49,6 +56,7 @@ struct PreparedBscan {
   // The network image: rows x cols per channel, row-major, channel-major.
   int rows = 0, cols = 0;
   double row_dt_s = 0.0;
+  double column_traces = 1.0;  ///< traces per image column
   std::vector<float> image;
 
   float envelopeAt(std::size_t sample, std::size_t trace) const {
@@ -57,6 +65,9 @@ struct PreparedBscan {
   /// Image row of a data time [s] and back.
   double rowOfTime(double t_s) const { return t_s / row_dt_s; }
   double timeOfRow(double row) const { return row * row_dt_s; }
+  /// Image column of a (fractional) trace index and back.
+  double columnOfTrace(double trace) const { return trace / column_traces; }
+  double traceOfColumn(double column) const { return column * column_traces; }
 };
 
 /// Conditions `raw`. Throws FormatError naming `what` for data a detector cannot use: fewer than 8

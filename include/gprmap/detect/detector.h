@@ -31,6 +31,10 @@ struct DetectorOptions {
   double duplicate_traces = 3.0;
   /// Depths from the line's velocity (lineVelocity) rather than each hyperbola's own fit.
   bool use_line_velocity = true;
+  /// A candidate at least this confident whose physical fit fails (too few picks along a faint
+  /// or crowded flank) stays a detection, unfitted: its apex where the detector put it, its depth
+  /// from the given or the line's velocity (none: it is dropped). Above 1: never.
+  double unfitted_min_score = 0.6;
 };
 
 struct DetectionResult {
@@ -48,7 +52,8 @@ class HyperbolaDetector {
   DetectionResult detect(const Radargram& radargram, const BscanPrepOptions& prep,
                          const std::string& what) const;
   /// The physical fits of `candidates` (physical_fit.h), one detection per reflection, depths from
-  /// one velocity (see DetectorOptions), sorted by apex trace.
+  /// one velocity (see DetectorOptions), sorted by apex trace; confident candidates the fit
+  /// cannot confirm are kept unfitted (DetectorOptions::unfitted_min_score).
   std::vector<Detection> fitCandidates(const PreparedBscan& bscan,
                                        const std::vector<Candidate>& candidates) const;
   const DetectorOptions& options() const { return options_; }

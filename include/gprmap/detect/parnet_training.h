@@ -2,9 +2,10 @@
 /// \file
 /// Training ParNet on labelled simulated lines (`gprmap train parnet`). Every step draws a batch
 /// of lines (seeded), augments them (augmentation.h), prepares them as detection does, crops a
-/// window of `crop_traces` traces x 128 rows and takes an Adam step on the loss of
-/// src/detect/parnet_loss.h; the learning rate follows a cosine from `learning_rate` to 5 % of it.
-/// The weights are written atomically after every epoch and at the end.
+/// window of `crop_traces` image columns (traces at 2 cm and 800 MHz; bscan_prep.h) x 128 rows and
+/// takes an Adam step on the loss of src/detect/parnet_loss.h; the learning rate follows a cosine
+/// from `learning_rate` to 5 % of it. The weights are written atomically after every epoch and at
+/// the end.
 
 #include <cstdint>
 #include <filesystem>

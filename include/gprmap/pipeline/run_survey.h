@@ -24,7 +24,7 @@ namespace gprmap::pipeline {
 struct RunOptions {
   /// "classical" | "parnet" | "truth" (a simulated survey's ground-truth hyperbolas: an oracle
   /// detector, to measure the mapping apart from detection).
-  std::string method = "classical";
+  std::string method = "parnet";
   detect::DetectorOptions detector;
   std::string survey_id;            ///< empty: the survey folder's name
   std::optional<ProjectedCrs> crs;  ///< for a new store; empty: the UTM zone of the first position
