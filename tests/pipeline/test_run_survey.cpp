@@ -172,8 +172,9 @@ TEST(RunSurvey, ClassicalDetectorMapsTheSteelMain) {
             << "\n";
 }
 
-// The default detector, ParNet (measured: 11 detections, 8 pipe cells 3.1 cm from the true tops
-// in the median; the main and the PVC pipe mapped as pipes, the cable not).
+// The default detector, ParNet (measured: 11 detections, 11 pipe cells 3.9 cm from the true tops
+// in the median; the main and the PVC pipe mapped as pipes; the cable found on three lines but
+// labelled a pipe too, as no fit resolves its radius).
 TEST(RunSurvey, ShippedParNetMapsBothPipesWithinFiveCentimetres) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_parnet");
@@ -191,7 +192,7 @@ TEST(RunSurvey, ShippedParNetMapsBothPipesWithinFiveCentimetres) {
   EXPECT_LE(median(m.pipe_errors_m), 0.05);  // the issue's requirement
   EXPECT_TRUE(m.object_present.at("water_main"));
   EXPECT_TRUE(m.object_present.at("pvc_pipe"));
-  // Not yet: the cable, whose apex lies 8-9 traces from a line end on every line (issue 6 note).
+  // Not yet: the cable as a cable (issue 6 note).
 }
 
 /// The soil's velocity as a site calibration would give it: the median over the simulated lines'
