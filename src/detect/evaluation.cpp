@@ -54,10 +54,14 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     }
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++s.lines;
+    // Each label's contrast, where the threshold or the details need it.
+    std::vector<double> contrast(line.hyperbolas.size(), 0.0);
+    if (options.min_label_contrast > 0 || options.details)
+      for (std::size_t i = 0; i < contrast.size(); ++i)
+        contrast[i] = labelContrast(r.bscan, line.hyperbolas[i]);
     std::vector<bool> faint(line.hyperbolas.size());
     for (std::size_t i = 0; i < faint.size(); ++i)
-      faint[i] = options.min_label_contrast > 0 &&
-                 labelContrast(r.bscan, line.hyperbolas[i]) < options.min_label_contrast;
+      faint[i] = options.min_label_contrast > 0 && contrast[i] < options.min_label_contrast;
     const auto faint_count = static_cast<std::size_t>(std::count(faint.begin(), faint.end(), true));
     s.faint_labels += faint_count;
     s.labels += line.hyperbolas.size() - faint_count;
@@ -99,10 +103,9 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       LineOutcome outcome;
       outcome.bscan = line.bscan.string();
       for (std::size_t i = 0; i < label_used.size(); ++i)
-        if (!label_used[i] && !faint[i]) {
-          const HyperbolaLabel& h = line.hyperbolas[i];
-          outcome.missed.push_back({h.apex, h.class_id, labelContrast(r.bscan, h)});
-        }
+        if (!label_used[i] && !faint[i])
+          outcome.missed.push_back(
+              {line.hyperbolas[i].apex, line.hyperbolas[i].class_id, contrast[i]});
       for (std::size_t j = 0; j < detection_used.size(); ++j)
         if (!detection_used[j]) outcome.false_alarms.push_back(r.detections[j]);
       if (!outcome.missed.empty() || !outcome.false_alarms.empty())

@@ -46,13 +46,13 @@ std::vector<Candidate> ParNetDetector::detect(const PreparedBscan& b) const {
   const parnet::PaddedImage padded = parnet::padImage(b, 0, b.rows, 0, b.cols);
   const std::vector<torch::Tensor> outputs = impl_->net->forward(padded.tensor.unsqueeze(0));
   std::vector<Candidate> candidates;
+  const double last_trace = double(b.conditioned.traces()) - 1.0;
+  const auto trace = [&](double u) { return b.traceOfColumn(u - 0.5); };
+  const auto time_ns = [&](double v) { return units::sToNs(b.timeOfRow(v - 0.5)); };
   for (const parnet::PixelCandidate& p :
        parnet::decode(outputs, 0, impl_->options.score_threshold)) {
     Candidate c;
     c.score = p.score;
-    const auto trace = [&](double u) { return b.traceOfColumn(u - 0.5); };
-    const double last_trace = double(b.conditioned.traces()) - 1.0;
-    const auto time_ns = [&](double v) { return units::sToNs(b.timeOfRow(v - 0.5)); };
     c.box = {std::max(0.0, trace(p.cu - p.w / 2)), std::min(last_trace, trace(p.cu + p.w / 2)),
              time_ns(p.cv - p.h / 2), time_ns(p.cv + p.h / 2)};
     for (int k = 0; k < 3; ++k)

@@ -32,13 +32,14 @@ void runEvalDetect(const EvalArgs& a) {
   nlohmann::json out = {
       {"data", a.data}, {"lines", lines.size()}, {"methods", nlohmann::json::object()}};
   std::vector<detect::DetectionScores> scores;
+  detect::EvaluationOptions scoring;  // what every method is scored with
+  scoring.min_label_contrast = a.min_label_contrast;
+  scoring.details = a.details;
   if (a.method == "fit-only") {
     detect::DetectorOptions options;
     options.method = detect::DetectMethod::kClassical;
-    detect::EvaluationOptions eval;
+    detect::EvaluationOptions eval = scoring;
     eval.labelled_candidates = true;
-    eval.min_label_contrast = a.min_label_contrast;
-    eval.details = a.details;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
     out["methods"]["fit-only"] = detect::toJson(scores.back());
   }
@@ -48,10 +49,8 @@ void runEvalDetect(const EvalArgs& a) {
     options.parnet_weights = a.weights;
     options.parnet.threads = a.threads;
     options.parnet.score_threshold = a.score_threshold;
-    detect::EvaluationOptions eval;
+    detect::EvaluationOptions eval = scoring;
     eval.raw_candidates = a.candidates;
-    eval.min_label_contrast = a.min_label_contrast;
-    eval.details = a.details;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
     out["methods"][scores.back().method] = detect::toJson(scores.back());
   }
