@@ -228,7 +228,8 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
     }
     if (step % kCheckpointEvery == 0 && step < o.steps) nn::saveModule(*net, o.output);
   }
-  nn::saveModule(*net, o.output);
+  nn::saveModule(*net, o.output,
+                 o.int8_weights ? nn::WeightStorage::kInt8Rows : nn::WeightStorage::kFloat32);
   report.steps = o.steps;
   const std::size_t w = std::max<std::size_t>(1, std::min<std::size_t>(50, losses.size() / 4));
   for (std::size_t i = 0; i < w; ++i) {

@@ -13,11 +13,97 @@
 
 namespace gprmap::nn {
 
-void saveModule(const torch::nn::Module& module, const std::filesystem::path& path) {
+namespace {
+
+// A flat archive (WeightStorage::kInt8Rows) marks itself with this buffer; its keys are the
+// module's dotted names with '.' written as kSeparator, a quantized tensor's int8 values under
+// key + kQuantized and its row scales under key + kScale.
+constexpr const char* kFlatMarker = "gprmap_flat_weights";
+constexpr const char* kSeparator = "__";
+constexpr const char* kQuantized = "__int8";
+constexpr const char* kScale = "__scale";
+
+std::string flatKey(std::string name) {
+  for (std::size_t at = name.find('.'); at != std::string::npos; at = name.find('.', at))
+    name.replace(at, 1, kSeparator);
+  return name;
+}
+
+void requireShape(const std::filesystem::path& path, const torch::nn::Module& module,
+                  const std::string& name, const std::vector<std::int64_t>& got,
+                  const std::vector<std::int64_t>& expected) {
+  if (got != expected)
+    throw FormatError(fmt::format(
+        "{}: not weights of this {} network: '{}' has shape [{}], expected [{}]", path.string(),
+        module.name(), name, fmt::join(got, ", "), fmt::join(expected, ", ")));
+}
+
+bool quantizable(const torch::Tensor& t) {
+  return t.is_floating_point() && t.dim() >= 2 && t.numel() >= kMinQuantizedElements;
+}
+
+void writeFlat(const torch::nn::Module& module, torch::serialize::OutputArchive& archive) {
+  torch::NoGradGuard no_grad;
+  archive.write(kFlatMarker, torch::ones({1}, torch::kInt64), /*is_buffer=*/true);
+  for (const auto& item : module.named_parameters()) {
+    const torch::Tensor w = item.value().detach().to(torch::kFloat32);
+    const std::string key = flatKey(item.key());
+    if (!quantizable(w)) {
+      archive.write(key, w, /*is_buffer=*/true);
+      continue;
+    }
+    const torch::Tensor rows = w.reshape({w.size(0), -1});
+    const torch::Tensor scale = (std::get<0>(rows.abs().max(1)) / 127.0).clamp_min(1e-30);
+    const torch::Tensor q = torch::round(rows / scale.unsqueeze(1)).clamp(-127, 127);
+    archive.write(key + kQuantized, q.to(torch::kInt8).reshape(w.sizes()), /*is_buffer=*/true);
+    archive.write(key + kScale, scale, /*is_buffer=*/true);
+  }
+  for (const auto& item : module.named_buffers())
+    archive.write(flatKey(item.key()), item.value(), /*is_buffer=*/true);
+}
+
+/// Reads a flat archive into the module; the shape check is the caller's.
+void readFlat(torch::nn::Module& module, torch::serialize::InputArchive& archive,
+              const std::filesystem::path& path) {
+  torch::NoGradGuard no_grad;
+  const auto missing = [&](const std::string& name) {
+    return FormatError(fmt::format("{}: not weights of the {} network: no '{}' in the file",
+                                   path.string(), module.name(), name));
+  };
+  for (auto& item : module.named_parameters()) {
+    const std::string key = flatKey(item.key());
+    torch::Tensor value, scale;
+    if (archive.try_read(key + kQuantized, value, true)) {
+      if (!archive.try_read(key + kScale, scale, true) || value.dim() < 1 ||
+          scale.numel() != value.size(0))
+        throw missing(item.key() + " (its row scales)");
+      value = (value.to(torch::kFloat32).reshape({value.size(0), -1}) * scale.unsqueeze(1))
+                  .reshape(value.sizes());
+    } else if (!archive.try_read(key, value, true)) {
+      throw missing(item.key());
+    }
+    requireShape(path, module, item.key(), value.sizes().vec(), item.value().sizes().vec());
+    item.value().copy_(value);
+  }
+  for (auto& item : module.named_buffers()) {
+    torch::Tensor value;
+    if (!archive.try_read(flatKey(item.key()), value, true)) throw missing(item.key());
+    requireShape(path, module, item.key(), value.sizes().vec(), item.value().sizes().vec());
+    item.value().copy_(value);
+  }
+}
+
+}  // namespace
+
+void saveModule(const torch::nn::Module& module, const std::filesystem::path& path,
+                WeightStorage storage) {
   AtomicFile file(path);
   try {
     torch::serialize::OutputArchive archive;
-    module.save(archive);
+    if (storage == WeightStorage::kInt8Rows)
+      writeFlat(module, archive);
+    else
+      module.save(archive);
     archive.save_to(file.tempPath().string());
   } catch (const c10::Error& e) {
     throw IoError(
@@ -40,6 +126,11 @@ void loadModule(torch::nn::Module& module, const std::filesystem::path& path) {
   try {
     torch::serialize::InputArchive archive;
     archive.load_from(path.string());
+    torch::Tensor marker;
+    if (archive.try_read(kFlatMarker, marker, /*is_buffer=*/true)) {
+      readFlat(module, archive, path);
+      return;
+    }
     module.load(archive);
   } catch (const c10::Error& e) {
     std::string what = e.what_without_backtrace();
@@ -51,12 +142,7 @@ void loadModule(torch::nn::Module& module, const std::filesystem::path& path) {
   for (const auto& item : module.named_parameters())
     loaded[item.key()] = item.value().sizes().vec();
   for (const auto& item : module.named_buffers()) loaded[item.key()] = item.value().sizes().vec();
-  for (const auto& [name, sizes] : expected) {
-    if (loaded[name] != sizes)
-      throw FormatError(fmt::format(
-          "{}: not weights of this {} network: '{}' has shape [{}], expected [{}]", path.string(),
-          module.name(), name, fmt::join(loaded[name], ", "), fmt::join(sizes, ", ")));
-  }
+  for (const auto& [name, sizes] : expected) requireShape(path, module, name, loaded[name], sizes);
 }
 
 std::int64_t readIntegerBuffer(const std::filesystem::path& path, const std::string& name) {

@@ -41,11 +41,13 @@ struct TrainArgs {
   std::string variant = "gprnet";
   std::string report;
   std::string objects = "2:8";
+  std::string storage = "int8";
   complete::GprNetTrainingOptions options;
 };
 
 void runTrainGprNet(TrainArgs a) {
   a.options.variant = complete::variantFromName(a.variant);
+  a.options.int8_weights = a.storage == "int8";
   std::tie(a.options.examples.min_objects, a.options.examples.max_objects) =
       parseMinMax(a.objects, "--objects");
   if (!a.report.empty()) requireOutputFolder(a.report);
@@ -182,6 +184,9 @@ void registerTrainGprNet(CLI::App* train) {
   cmd->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
       ->capture_default_str();
   cmd->add_option("--report", a->report, "write the losses as JSON");
+  cmd->add_option("--storage", a->storage, "final weights: int8 (a scale per row) or float32")
+      ->check(CLI::IsMember({"int8", "float32"}))
+      ->capture_default_str();
   cmd->callback([a] { runTrainGprNet(*a); });
 }
 

@@ -33,7 +33,10 @@ struct GprNetTrainingOptions {
   std::uint64_t seed = 1;  ///< patches, augmentation and initial weights
   int threads = 1;
   std::filesystem::path output;  ///< weights written here (atomically), also every 500 steps
-  void validate() const;         ///< throws ConfigError
+  /// The final weights' matrices as int8 with a scale per row (nn::WeightStorage::kInt8Rows, a
+  /// quarter of the size); else float32. The checkpoints during training are float32.
+  bool int8_weights = true;
+  void validate() const;  ///< throws ConfigError
 };
 
 struct GprNetTrainingReport {
