@@ -18,7 +18,8 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   s.method = options.labelled_candidates ? "fit-only" : detectMethodName(detector.options().method);
   if (options.raw_candidates) s.method += "-candidates";
   s.min_label_contrast = options.min_label_contrast;
-  std::vector<double> horizontal, depth, relative_depth, velocity, time_bias;
+  std::vector<double> horizontal, depth, relative_depth, velocity, time_bias, velocity_bias,
+      depth_bias;
   double seconds = 0.0;
   for (const LabelledLine& line : lines) {
     BscanPrepOptions prep;
@@ -97,7 +98,9 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       if (options.raw_candidates) continue;  // no depth or velocity
       depth.push_back(std::abs(d.depth_m - h.depth_m) * 100.0);
       relative_depth.push_back(std::abs(d.depth_m - h.depth_m) / std::max(h.depth_m, 1e-3));
-      velocity.push_back(std::abs(d.velocity_m_per_ns - h.velocity_m_per_ns) / h.velocity_m_per_ns);
+      velocity_bias.push_back((d.velocity_m_per_ns - h.velocity_m_per_ns) / h.velocity_m_per_ns);
+      velocity.push_back(std::abs(velocity_bias.back()));
+      depth_bias.push_back((d.depth_m - h.depth_m) * 100.0);
     }
     if (options.details) {
       LineOutcome outcome;
@@ -126,6 +129,8 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
                                                     [](double e) { return e <= 0.15; })) /
                                    double(relative_depth.size());
   s.median_velocity_error = quantile(velocity, 0.5);
+  s.median_velocity_bias = quantile(velocity_bias, 0.5);
+  s.median_depth_bias_cm = quantile(depth_bias, 0.5);
   s.p95_velocity_error = quantile(velocity, 0.95);
   s.seconds_per_bscan = s.lines ? seconds / double(s.lines) : 0.0;
   return s;
@@ -149,6 +154,8 @@ nlohmann::json toJson(const DetectionScores& s) {
                         {"p95_relative_depth_error", s.p95_relative_depth_error},
                         {"fraction_depth_within_15_percent", s.fraction_within_15_percent},
                         {"median_velocity_error", s.median_velocity_error},
+                        {"median_velocity_bias", s.median_velocity_bias},
+                        {"median_depth_bias_cm", s.median_depth_bias_cm},
                         {"p95_velocity_error", s.p95_velocity_error},
                         {"seconds_per_bscan", s.seconds_per_bscan}};
   if (s.outcomes.empty()) return out;

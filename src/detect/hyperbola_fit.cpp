@@ -43,11 +43,26 @@ double refractedLeg_s(double distance, double depth, double height, double v) {
   return std::hypot(u, height) / c + std::hypot(distance - u, depth) / v;
 }
 
+/// The same leg along the straight line from the antenna to the point, the part above the
+/// ground at the speed of light.
+double straightLeg_s(double distance, double depth, double height, double v) {
+  const double length = std::hypot(distance, depth + height);
+  if (height <= 0.0) return length / v;
+  return length * (height / (units::kSpeedOfLight_m_per_s * (depth + height)) +
+                   depth / (v * (depth + height)));
+}
+
+double leg_s(double distance, double depth, double v, const HyperbolaFitOptions& o) {
+  return o.air_gap == HyperbolaFitOptions::AirGap::kStraight
+             ? straightLeg_s(distance, depth, o.antenna_height_m, v)
+             : refractedLeg_s(distance, depth, o.antenna_height_m, v);
+}
+
 /// Parameters: x0 [m], z [m], v [m/s], r [m].
 double model(const Eigen::Vector4d& p, double x, const HyperbolaFitOptions& o) {
   const double h = p(1) + p(3);
-  const double a = refractedLeg_s(x - 0.5 * o.offset_m - p(0), h, o.antenna_height_m, p(2));
-  const double b = refractedLeg_s(x + 0.5 * o.offset_m - p(0), h, o.antenna_height_m, p(2));
+  const double a = leg_s(x - 0.5 * o.offset_m - p(0), h, p(2), o);
+  const double b = leg_s(x + 0.5 * o.offset_m - p(0), h, p(2), o);
   return a + b - 2.0 * p(3) / p(2) + o.time_zero_s;
 }
 

@@ -186,21 +186,37 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
   const double first = std::min(left.trace, c.box.trace_min);
   const double last = std::max(right.trace, c.box.trace_max);
 
-  std::vector<Pick> picks =
+  // Picks along the keypoints' guess, a fit, picks again along the fitted curve, a second fit.
+  struct Fitted {
+    HyperbolaFit fit;
+    std::vector<Pick> picks;
+  };
+  const std::vector<Pick> first_picks =
       pickAlong(b, apex.trace, first, last, keypoint_guess, 0.6 * period_s, options);
-  HyperbolaFit fit;
-  for (int pass = 0; pass < 2; ++pass) {
-    if (static_cast<int>(picks.size()) < options.min_picks) return std::nullopt;
-    fit = fitHyperbola(fitPoints(b, picks), fit_options);
-    if (!plausible(fit)) return std::nullopt;
-    if (pass == 0) {
-      const auto fitted = [&](double trace) {
-        return fit.timeAt(distanceAtTrace(b.x_m, trace), fit_options);
-      };
-      const double apex_trace = traceOfDistance(b.x_m, fit.x0_m);
-      picks = pickAlong(b, apex_trace, first, last, fitted, 0.35 * period_s, options);
+  const auto fitWith = [&](const HyperbolaFitOptions& fo) -> std::optional<Fitted> {
+    Fitted f{{}, first_picks};
+    for (int pass = 0; pass < 2; ++pass) {
+      if (static_cast<int>(f.picks.size()) < options.min_picks) return std::nullopt;
+      f.fit = fitHyperbola(fitPoints(b, f.picks), fo);
+      if (!plausible(f.fit)) return std::nullopt;
+      if (pass == 0) {
+        const auto fitted = [&](double trace) {
+          return f.fit.timeAt(distanceAtTrace(b.x_m, trace), fo);
+        };
+        const double apex_trace = traceOfDistance(b.x_m, f.fit.x0_m);
+        f.picks = pickAlong(b, apex_trace, first, last, fitted, 0.35 * period_s, options);
+      }
     }
+    return f;
+  };
+  std::optional<Fitted> chosen = fitWith(fit_options);
+  if (!chosen && options.straight_air_gap_fallback && b.antenna_height_m > 0.0) {
+    fit_options.air_gap = HyperbolaFitOptions::AirGap::kStraight;
+    chosen = fitWith(fit_options);
   }
+  if (!chosen) return std::nullopt;
+  HyperbolaFit fit = chosen->fit;
+  const std::vector<Pick>& picks = chosen->picks;
   const std::vector<HyperbolaPoint> points = fitPoints(b, picks);
   Detection d;
   d.candidate = c;

@@ -1,4 +1,4 @@
-// The refracted-ray hyperbola model: antennas above the ground.
+// The hyperbola models with antennas above the ground: the refracted ray and the straight one.
 
 #include <gtest/gtest.h>
 
@@ -9,6 +9,26 @@
 
 namespace gprmap::detect {
 namespace {
+
+/// A line of 50 traces 2 cm apart from x 0.7 m, offset 5 cm, time zero 1 ns, antennas 2 cm up.
+HyperbolaFitOptions lineAboveTheGround(HyperbolaFitOptions::AirGap air_gap) {
+  HyperbolaFitOptions o;
+  o.offset_m = 0.05;
+  o.time_zero_s = 1.0e-9;
+  o.antenna_height_m = 0.02;
+  o.air_gap = air_gap;
+  return o;
+}
+
+/// The exact times of `truth` at that line's traces.
+std::vector<HyperbolaPoint> exactPicks(const HyperbolaFit& truth, const HyperbolaFitOptions& o) {
+  std::vector<HyperbolaPoint> pts;
+  for (int i = 0; i < 50; ++i) {
+    const double x = 0.7 + 0.02 * i;
+    pts.push_back({x, truth.timeAt(x, o)});
+  }
+  return pts;
+}
 
 TEST(RefractedFit, VerticalRayAddsTheAirGapAtTheSpeedOfLight) {
   HyperbolaFitOptions o;
@@ -22,21 +42,42 @@ TEST(RefractedFit, VerticalRayAddsTheAirGapAtTheSpeedOfLight) {
 }
 
 TEST(RefractedFit, RecoversDepthAndVelocityWithTheAntennasAboveTheGround) {
-  HyperbolaFitOptions o;
-  o.offset_m = 0.05;
-  o.time_zero_s = 1.0e-9;
-  o.antenna_height_m = 0.02;
-  const HyperbolaFit truth{1.2, 0.4, 0.08, 0.0};
-  std::vector<HyperbolaPoint> pts;
-  for (int i = 0; i < 50; ++i) {
-    const double x = 0.7 + 0.02 * i;
-    pts.push_back({x, truth.timeAt(x, o)});
-  }
-  const HyperbolaFit fit = fitHyperbola(pts, o);
+  const HyperbolaFitOptions o = lineAboveTheGround(HyperbolaFitOptions::AirGap::kRefracted);
+  const HyperbolaFit fit = fitHyperbola(exactPicks({1.2, 0.4, 0.08, 0.0}, o), o);
   EXPECT_TRUE(fit.converged);
   EXPECT_NEAR(fit.x0_m, 1.2, 1e-4);
   EXPECT_NEAR(fit.depth_m, 0.4, 1e-3);
   EXPECT_NEAR(fit.velocity_m_per_ns, 0.08, 1e-4);
+}
+
+TEST(StraightAirGap, AgreesAtTheApexAndIsSlowerOnTheFlanks) {
+  HyperbolaFitOptions refracted, straight;
+  refracted.antenna_height_m = straight.antenna_height_m = 0.05;
+  straight.air_gap = HyperbolaFitOptions::AirGap::kStraight;
+  const HyperbolaFit f{0.0, 0.3, 0.1, 0.0};
+  EXPECT_NEAR(f.timeAt(0.0, straight), f.timeAt(0.0, refracted), 1e-15);
+  // The straight leg: sqrt(x^2 + (h + z)^2) split at the ground in the ratio h : z.
+  const double leg = std::hypot(0.5, 0.35);
+  EXPECT_NEAR(f.timeAt(0.5, straight),
+              2 * leg * (0.05 / 0.35 / units::kSpeedOfLight_m_per_s + 0.3 / 0.35 / 0.1e9), 1e-15);
+  EXPECT_GT(f.timeAt(0.5, straight), f.timeAt(0.5, refracted));
+  // On the ground both are the plain hyperbola.
+  HyperbolaFitOptions ground = straight;
+  ground.antenna_height_m = 0.0;
+  EXPECT_NEAR(f.timeAt(0.5, ground), 2 * std::hypot(0.5, 0.3) / 0.1e9, 1e-15);
+}
+
+TEST(StraightAirGap, RecoversDepthAndVelocity) {
+  const HyperbolaFitOptions o = lineAboveTheGround(HyperbolaFitOptions::AirGap::kStraight);
+  const std::vector<HyperbolaPoint> pts = exactPicks({1.2, 0.3, 0.095, 0.0}, o);
+  const HyperbolaFit fit = fitHyperbola(pts, o);
+  EXPECT_TRUE(fit.converged);
+  EXPECT_NEAR(fit.x0_m, 1.2, 1e-4);
+  EXPECT_NEAR(fit.depth_m, 0.3, 1e-3);
+  EXPECT_NEAR(fit.velocity_m_per_ns, 0.095, 1e-4);
+  // The refracted model reads the same picks as a much slower soil (clay: critical angle 18 deg).
+  const HyperbolaFitOptions refracted = lineAboveTheGround(HyperbolaFitOptions::AirGap::kRefracted);
+  EXPECT_LT(fitHyperbola(pts, refracted).velocity_m_per_ns, 0.9 * 0.095);
 }
 
 }  // namespace

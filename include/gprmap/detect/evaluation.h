@@ -52,6 +52,8 @@ struct DetectionScores {
   double p95_relative_depth_error = 0;    ///< 95th percentile of |error| / true depth
   double fraction_within_15_percent = 0;  ///< of hits with depth error within 15 % of depth
   double median_velocity_error = 0;       ///< relative, |v - v_true| / v_true
+  double median_velocity_bias = 0;        ///< signed, (v - v_true) / v_true
+  double median_depth_bias_cm = 0;        ///< signed: detection minus label (+: too deep)
   double p95_velocity_error = 0;
   double seconds_per_bscan = 0;
   std::vector<LineOutcome> outcomes;  ///< lines with a miss or a false alarm (details only)

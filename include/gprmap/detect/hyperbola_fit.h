@@ -6,9 +6,10 @@
 ///   t(x) = (sqrt((x - s/2 - x0)^2 + (z + r)^2) + sqrt((x + s/2 - x0)^2 + (z + r)^2) - 2 r) / v +
 ///   t0
 /// (exact for s = 0, the usual approximation for a small offset); r = 0 is a point diffractor.
-/// With antennas above the ground each square root becomes the refracted ray's length in time
-/// (see `antenna_height_m`): beyond the critical angle the first arrival runs mostly in the air,
-/// which a straight-ray model would read as a too high velocity.
+/// With antennas above the ground each square root becomes the leg's travel time through the air
+/// gap and the soil (see `antenna_height_m`), by one of two models (`AirGap`): the refracted ray
+/// (beyond the critical angle the first arrival runs mostly in the air) or the straight one (for
+/// antennas much closer to the ground than a wavelength, as full-wave simulations show).
 /// Time zero t0 comes from the processing (the moment the pulse leaves the Tx).
 
 #include <optional>
@@ -27,6 +28,11 @@ struct HyperbolaFitOptions {
   /// Antennas this high above a flat ground [m]: each leg is the refracted ray through the air
   /// gap (Fermat), so that z is the depth below the ground. 0 = ground-coupled.
   double antenna_height_m = 0.0;
+  /// How a leg crosses the air gap: refracted at the ground (Fermat, ray optics), or along the
+  /// straight line from the antenna to the reflector, the part above the ground at c (what an
+  /// antenna much closer to the ground than a wavelength sees: it is coupled into the ground).
+  enum class AirGap { kRefracted, kStraight };
+  AirGap air_gap = AirGap::kRefracted;
   bool fit_radius = false;                  ///< fit r as well (needs a wide aperture); else r = 0
   std::optional<double> velocity_m_per_ns;  ///< given velocity: fit x0, z (and r) only
   void validate() const;

@@ -18,6 +18,12 @@ struct PhysicalFitOptions {
   std::optional<double> velocity_m_per_ns;  ///< given: only x0, depth (and r) are fitted
   double min_relative_amplitude = 0.15;     ///< picks weaker than this times the apex's are dropped
   int min_picks = 5;
+  /// With antennas above the ground, a reflection the refracted-ray model cannot fit is fitted
+  /// again with the straight-ray one (hyperbola_fit.h, AirGap). The refracted model fails on
+  /// high-permittivity soils and low frequencies, where the air gap is a small fraction of a
+  /// wavelength and the antenna is coupled into the ground (gprMax's clay reference, 400 MHz);
+  /// where it fits, it stays: it is the better on the training scenes' depths (models/parnet.md).
+  bool straight_air_gap_fallback = true;
   void validate() const;
 };
 
