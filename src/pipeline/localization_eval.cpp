@@ -124,8 +124,26 @@ json LocalizationEvalReport::toJson() const {
                {"p95_error_cm", s.p95_error_cm},
                {"query_ms", s.query_ms}};
   }
-  return {{"soil", soil},       {"seed", seed},     {"database", database},
-          {"queries", queries}, {"search", search}, {"methods", m}};
+  json paired_json = json::object();
+  for (const auto& [name, c] : paired) {
+    paired_json[name] = {
+        {"first_only", c.first_only}, {"second_only", c.second_only}, {"p_value", c.p_value}};
+  }
+  return {{"soil", soil},     {"seed", seed}, {"database", database}, {"queries", queries},
+          {"search", search}, {"methods", m}, {"paired", paired_json}};
+}
+
+PairedComparison mcNemar(int first_only, int second_only) {
+  PairedComparison c{first_only, second_only, 1.0};
+  const int n = first_only + second_only, k = std::min(first_only, second_only);
+  if (n == 0) return c;
+  // P(X <= k) for X ~ Binomial(n, 1/2), summed in logarithms (n can be thousands).
+  double tail = 0.0;
+  for (int i = 0; i <= k; ++i)
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
+                     n * std::log(2.0));
+  c.p_value = std::min(1.0, 2.0 * tail);
+  return c;
 }
 
 namespace {
@@ -286,6 +304,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   const auto same = [](const tiles::DescriptorRecord& a, const tiles::DescriptorRecord& b) {
     return a.line == b.line && a.trace == b.trace;
   };
+  std::map<std::string, std::vector<bool>> right_at_1;  ///< per method, per query
   for (const std::string& method : o.methods) {
     localize::LocalizeOptions lo;
     lo.method = method == "sequence" ? localize::LocalizeMethod::kSequence
@@ -294,6 +313,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     lo.search = o.search;
     lo.index = o.index;
     localize::StoreLocalizer localizer(store);
+    std::vector<bool>& right = right_at_1[method];
     int hits1 = 0, hits5 = 0;
     std::vector<double> errors_cm;
     double seconds = 0.0;
@@ -304,7 +324,8 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
       const localize::LocalizeResult r = localizer.locate(query, lo);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const tiles::DescriptorRecord& truth = records[nearest(q.truth_P)];
-      hits1 += same(records[nearest(r.position_P)], truth);
+      right.push_back(same(records[nearest(r.position_P)], truth));
+      hits1 += right.back();
       hits5 +=
           std::any_of(r.top.begin(), r.top.end(), [&](const auto& t) { return same(t, truth); });
       errors_cm.push_back(100.0 * (r.position_P - q.truth_P).head<2>().norm());
@@ -317,6 +338,14 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     s.query_ms = 1000.0 * seconds / queries.size();
     report.methods[method] = s;
   }
+  for (std::size_t a = 0; a < o.methods.size(); ++a)
+    for (std::size_t b = a + 1; b < o.methods.size(); ++b) {
+      const std::vector<bool>&ra = right_at_1[o.methods[a]], &rb = right_at_1[o.methods[b]];
+      int a_only = 0, b_only = 0;
+      for (std::size_t q = 0; q < ra.size(); ++q)
+        a_only += ra[q] && !rb[q], b_only += rb[q] && !ra[q];
+      report.paired[o.methods[a] + "_vs_" + o.methods[b]] = mcNemar(a_only, b_only);
+    }
   return report;
 }
 

@@ -162,6 +162,25 @@ TEST(LocalizationProtocol, ShippedNetVladAndTheBaselinesOnDrySand) {
   EXPECT_GE(correlation.recall_at_1, 0.8);
   EXPECT_GE(sequence.recall_at_1, 0.85);
   EXPECT_LE(sequence.median_error_cm, 5.0);  // the requirement
+  // The paired comparison counts the same queries the recalls do.
+  ASSERT_EQ(r.paired.size(), 3u);
+  const pipeline::PairedComparison& c = r.paired.at("netvlad_vs_correlation");
+  EXPECT_NEAR(netvlad.recall_at_1 - correlation.recall_at_1,
+              double(c.first_only - c.second_only) / o.queries, 1e-12);
+  EXPECT_GT(c.p_value, 0.0);
+  EXPECT_LE(c.p_value, 1.0);
+}
+
+TEST(LocalizationProtocol, McNemarExactTest) {
+  // Ten discordant queries all one way: 2 / 2^10.
+  EXPECT_NEAR(pipeline::mcNemar(10, 0).p_value, 2.0 / 1024.0, 1e-12);
+  EXPECT_NEAR(pipeline::mcNemar(0, 10).p_value, 2.0 / 1024.0, 1e-12);
+  EXPECT_DOUBLE_EQ(pipeline::mcNemar(5, 5).p_value, 1.0);
+  EXPECT_DOUBLE_EQ(pipeline::mcNemar(0, 0).p_value, 1.0);
+  // 3 against 9: 2 * P(X <= 3), X ~ Bin(12, 1/2) = 2 * 299 / 4096.
+  EXPECT_NEAR(pipeline::mcNemar(3, 9).p_value, 2.0 * 299.0 / 4096.0, 1e-12);
+  // Large counts stay finite: 450 against 550.
+  EXPECT_NEAR(pipeline::mcNemar(450, 550).p_value, 0.0017305, 1e-6);
 }
 
 TEST(NetVladTraining, LossFallsInAFewSteps) {

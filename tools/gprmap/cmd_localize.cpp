@@ -112,6 +112,11 @@ void runEvalLocalize(EvalLocalizeArgs& a) {
     fmt::print("{:<12} {:8.3f} {:8.3f} {:10.2f} {:10.2f} {:9.2f}\n", name, s.recall_at_1,
                s.recall_at_5, s.median_error_cm, s.p95_error_cm, s.query_ms);
   }
+  for (const auto& [name, c] : r.paired) {
+    const auto sep = name.find("_vs_");
+    fmt::print("{}: {} queries right only by {}, {} only by {} (McNemar p = {:.3g})\n", name,
+               c.first_only, name.substr(0, sep), c.second_only, name.substr(sep + 4), c.p_value);
+  }
 }
 
 struct TrainNetVladArgs {

@@ -60,12 +60,24 @@ struct LocalizationScore {
   double query_ms = 0.0;
 };
 
+/// Two methods on the same queries (McNemar's exact test): the queries only one of them placed
+/// right (recall@1), and the two-sided probability of a split at least this uneven if both were
+/// equally good.
+struct PairedComparison {
+  int first_only = 0, second_only = 0;
+  double p_value = 1.0;
+};
+/// Two-sided exact binomial test of `first_only` against `second_only` at one half.
+PairedComparison mcNemar(int first_only, int second_only);
+
 struct LocalizationEvalReport {
   std::string soil;
   std::uint64_t seed = 0;
   int database = 0, queries = 0;
   std::string search;  ///< how the descriptors were searched (auto, index, exact)
   std::map<std::string, LocalizationScore> methods;
+  /// Every pair of the methods run, keyed "A_vs_B" (A before B in the options' order).
+  std::map<std::string, PairedComparison> paired;
   nlohmann::json toJson() const;
 };
 
