@@ -70,7 +70,12 @@ GprNetNetImpl::GprNetNetImpl(GprNetVariant variant) : variant_(variant) {
   middle_ = register_module("middle", torch::nn::Linear(512, kGrown * 3));
   fine_mlp_ = register_module("fine_mlp", SharedMlp(1024 + 3, std::vector<int>{128, 64}));
   fine_out_ = register_module(
-      "fine_out", torch::nn::Conv1d(torch::nn::Conv1dOptions(64, (kFine / kMiddle) * 3, 1)));
+      "fine_out", torch::nn::Conv1d(torch::nn::Conv1dOptions(64, kFinePerGrown * 3, 1)));
+  // The no-concatenation ablation keeps local and global apart here too.
+  const int anchor_in = (variant == GprNetVariant::kNoConcat ? kLocal : kLocal + kGlobal) + 3;
+  anchor_mlp_ = register_module("anchor_mlp", SharedMlp(anchor_in, std::vector<int>{256, 128}));
+  anchor_out_ = register_module(
+      "anchor_out", torch::nn::Conv1d(torch::nn::Conv1dOptions(128, kFinePerAnchor * 3, 1)));
   variant_code_ = register_buffer(
       "variant", torch::full({1}, static_cast<std::int64_t>(variant), torch::kInt64));
 }
@@ -105,12 +110,23 @@ GprNetOutput GprNetNetImpl::forward(const torch::Tensor& points) {
   // input beside the part it predicts); the fine level grows both.
   out.middle = torch::cat(
       {(out.coarse.unsqueeze(2) + grow2).reshape({b, kGrown, 3}), points.transpose(1, 2)}, 1);
+  const torch::Tensor grown = out.middle.narrow(1, 0, kGrown);  // B x kGrown x 3
   const torch::Tensor fine_in =
-      torch::cat({f1.unsqueeze(2).expand({b, 1024, kMiddle}), out.middle.transpose(1, 2)}, 1);
-  const torch::Tensor grow3 = fine_out_(fine_mlp_(fine_in))  // B x (r*3) x kMiddle
-                                  .transpose(1, 2)
-                                  .reshape({b, kMiddle, kFine / kMiddle, 3});
-  out.fine = (out.middle.unsqueeze(2) + grow3).reshape({b, kFine, 3});
+      torch::cat({f1.unsqueeze(2).expand({b, 1024, kGrown}), grown.transpose(1, 2)}, 1);
+  const torch::Tensor grow3 =
+      fine_out_(fine_mlp_(fine_in)).transpose(1, 2).reshape({b, kGrown, kFinePerGrown, 3});
+  // Each input point grows its own share from its own feature: [local ; global ; point]
+  // ([local ; point] without the concatenation).
+  const torch::Tensor anchor_in =
+      variant_ == GprNetVariant::kNoConcat
+          ? torch::cat({local, points}, 1)
+          : torch::cat({local, global.unsqueeze(2).expand({b, kGlobal, n}), points}, 1);
+  const torch::Tensor grow_anchor =
+      anchor_out_(anchor_mlp_(anchor_in)).transpose(1, 2).reshape({b, n, kFinePerAnchor, 3});
+  out.fine = torch::cat(
+      {(grown.unsqueeze(2) + grow3).reshape({b, kGrown * kFinePerGrown, 3}),
+       (points.transpose(1, 2).unsqueeze(2) + grow_anchor).reshape({b, n * kFinePerAnchor, 3})},
+      1);
   return out;
 }
 

@@ -9,13 +9,15 @@
 // Completion decoder (PF-Net kind): the code [global 1024 ; max-pooled 128-d segmentation
 // features] through FC1 (1024), FC2 (512), FC3 (256); FC3 predicts kCoarse points, FC2 offsets
 // that grow each into kGrown / kCoarse points, which with the N input points (PF-Net keeps its
-// input beside the part it predicts) make the kMiddle points of the middle level, and a shared
-// MLP over [FC1 feature ; middle point] offsets that grow each middle point into kFine / kMiddle
-// points: coarse to fine, kFine x 3.
+// input beside the part it predicts) make the kMiddle points of the middle level. The fine level
+// grows each grown middle point into kFinePerGrown points (a shared MLP over [FC1 feature ;
+// point]) and each input point into kFinePerAnchor (a shared MLP over its own [local ; global ;
+// point] feature, so that the surface near an apex comes from that apex): coarse to fine,
+// kFine x 3.
 //
 // Ablations (the paper's), each its own architecture: kNoTNet (no T-Nets), kNoSegmentation (no
 // segmentation decoder; the code is the global vector alone), kNoConcat (the segmentation decoder
-// sees the local features only, without the global vector).
+// and the input points' growth see the local features only, without the global vector).
 
 #include <torch/torch.h>
 
@@ -24,9 +26,11 @@
 namespace gprmap::complete::gprnet {
 
 inline constexpr int kInputPoints = 64;
-inline constexpr int kCoarse = 64, kMiddle = 256, kFine = 1024;
+inline constexpr int kCoarse = 64, kMiddle = 192, kFine = 1024;
 /// Middle-level points grown from the coarse ones; the rest of the level are the input points.
 inline constexpr int kGrown = kMiddle - kInputPoints;
+inline constexpr int kFinePerGrown = 4, kFinePerAnchor = 8;
+static_assert(kGrown * kFinePerGrown + kInputPoints * kFinePerAnchor == kFine, "fine level size");
 static_assert(kGrown > 0 && kGrown % kCoarse == 0, "the coarse points grow evenly");
 inline constexpr int kGlobal = 1024, kLocal = 64, kSegHidden = 128;
 
@@ -78,8 +82,8 @@ class GprNetNetImpl : public torch::nn::Module {
   torch::nn::Conv1d seg_out_{nullptr};
   torch::nn::Linear fc1_{nullptr}, fc2_{nullptr}, fc3_{nullptr};
   torch::nn::Linear coarse_{nullptr}, middle_{nullptr};
-  SharedMlp fine_mlp_{nullptr};
-  torch::nn::Conv1d fine_out_{nullptr};
+  SharedMlp fine_mlp_{nullptr}, anchor_mlp_{nullptr};
+  torch::nn::Conv1d fine_out_{nullptr}, anchor_out_{nullptr};
   torch::Tensor variant_code_;  ///< buffer "variant": which architecture a weights file holds
 };
 TORCH_MODULE(GprNetNet);
