@@ -230,6 +230,39 @@ double distanceToSurface(const ProjectedCrs& crs, const sim::SurveyPlan& plan,
   return std::fabs((p - (a + t * (b - a))).norm() - o.radius_m);
 }
 
+/// Per object: the store's cells nearer to it than to any other object and within 10 cm of its
+/// surface, their distances to it and their classes.
+struct CellsNearObjects {
+  std::map<std::string, std::vector<double>> errors;
+  std::map<std::string, std::map<int, int>> classes;
+};
+
+CellsNearObjects cellsNearObjects(const tiles::TileStore& store, const Fixture& f) {
+  const ProjectedCrs& crs = store.options().crs;
+  CellsNearObjects out;
+  for (const tiles::TileInfo& t : store.tiles()) {
+    for (const tiles::Cell& c : store.cellsOfTile(t.key)) {
+      double best = 1e30;
+      const sim::SceneObject* nearest = nullptr;
+      for (const sim::SceneObject& obj : f.scene.objects) {
+        const double d = distanceToSurface(crs, f.plan, obj, c.centre_P);
+        if (d < best) best = d, nearest = &obj;
+      }
+      if (best > 0.10) continue;
+      out.errors[nearest->id].push_back(best);
+      ++out.classes[nearest->id][c.class_id];
+    }
+  }
+  for (const sim::SceneObject& obj : f.scene.objects) {
+    std::cout << obj.id << ": " << out.errors[obj.id].size()
+              << " cells, median distance to the surface "
+              << (out.errors[obj.id].empty() ? -1.0 : median(out.errors[obj.id])) << " m; classes";
+    for (const auto& [c, n] : out.classes[obj.id]) std::cout << " " << className(c) << " " << n;
+    std::cout << "\n";
+  }
+  return out;
+}
+
 TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_complete");
@@ -237,41 +270,13 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
   o.method = "truth";  // the detector's part is measured above; here the completion's
   const RunReport r = runSurvey(f.survey, dir / "store", o);
   EXPECT_EQ(r.completion, "gprnet");
-  const tiles::TileStore store = tiles::TileStore::open(dir / "store");
-  const ProjectedCrs& crs = store.options().crs;
-  // Per object: the store's cells nearer to it than to any other object and within 10 cm of
-  // its surface, with their classes.
-  std::vector<tiles::Cell> cells;
-  for (const tiles::TileInfo& t : store.tiles()) {
-    const auto tile_cells = store.cellsOfTile(t.key);
-    cells.insert(cells.end(), tile_cells.begin(), tile_cells.end());
-  }
-  std::map<std::string, std::vector<double>> errors;
-  std::map<std::string, std::map<int, int>> classes;
-  for (const tiles::Cell& c : cells) {
-    double best = 1e30;
-    const sim::SceneObject* nearest = nullptr;
-    for (const sim::SceneObject& obj : f.scene.objects) {
-      const double d = distanceToSurface(crs, f.plan, obj, c.centre_P);
-      if (d < best) best = d, nearest = &obj;
-    }
-    if (best > 0.10) continue;
-    errors[nearest->id].push_back(best);
-    ++classes[nearest->id][c.class_id];
-  }
-  for (const sim::SceneObject& obj : f.scene.objects) {
-    std::cout << obj.id << ": " << errors[obj.id].size()
-              << " cells, median distance to the surface "
-              << (errors[obj.id].empty() ? -1.0 : median(errors[obj.id])) << " m; classes";
-    for (const auto& [c, n] : classes[obj.id]) std::cout << " " << className(c) << " " << n;
-    std::cout << "\n";
-  }
+  auto [errors, classes] = cellsNearObjects(tiles::TileStore::open(dir / "store"), f);
   for (const sim::SceneObject& obj : f.scene.objects) {
     ASSERT_GE(errors[obj.id].size(), 50u) << obj.id << ": completed around its surface";
     EXPECT_LE(median(errors[obj.id]), kCompletedSurfaceMedian_m) << obj.id;
   }
   // Classes (measured): the steel main mostly pipe, the cable all cable; the water-filled PVC
-  // pipe, which only its four apexes describe, comes out cable and stone (models/gprnet.md).
+  // pipe, which only its four apexes describe, comes out cable (models/gprnet.md).
   EXPECT_GT(classes["water_main"][classId("pipe")],
             static_cast<int>(errors["water_main"].size()) / 2);
   EXPECT_GT(classes["power_cable"][classId("cable")],
@@ -286,6 +291,27 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
   o.gprnet_weights = dir / "missing.pt";
   EXPECT_THROW(runSurvey(f.survey, dir / "store3", o), IoError);
   EXPECT_FALSE(fs::exists(dir / "store3" / "tileset.json"));
+}
+
+// The main job as a user runs it (ParNet, GPRNet). Measured: the main's cells 70 % pipe (the
+// rest stone), the cable's 52 % cable (169 of 323, the rest stone), the PVC pipe's split (stone
+// 261, cable 176, pipe 113): "each object with its class" is not met for the PVC pipe (issue 6).
+TEST(RunSurvey, DefaultRunLabelsTheMainAPipeAndTheCableACable) {
+  const Fixture& f = streetCrossingSurvey();
+  const auto dir = gprmap::testing::freshTempFolder("run_default");
+  runSurvey(f.survey, dir / "store", RunOptions{});
+  auto [errors, classes] = cellsNearObjects(tiles::TileStore::open(dir / "store"), f);
+  const auto most_common = [&](const std::string& id) {
+    const auto& counts = classes[id];
+    return std::max_element(counts.begin(), counts.end(),
+                            [](const auto& a, const auto& b) { return a.second < b.second; })
+        ->first;
+  };
+  ASSERT_GE(errors["water_main"].size(), 50u);
+  ASSERT_GE(errors["power_cable"].size(), 50u);
+  EXPECT_EQ(most_common("water_main"), classId("pipe"));
+  EXPECT_EQ(most_common("power_cable"), classId("cable"));
+  EXPECT_GT(classes["pvc_pipe"][classId("pipe")], 0);
 }
 
 TEST(RunSurvey, BadInputLeavesTheStoreUnchanged) {
