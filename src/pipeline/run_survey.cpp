@@ -98,8 +98,24 @@ ProjectedCrs crsForSurvey(const SurveyInput& in) {
   return ProjectedCrs::utmFor({f.latitude_deg, f.longitude_deg, f.height_m});
 }
 
+/// The class a dense point is fused with: the completion's, except where the nearest apex says
+/// more. An apex classed soil by the completion gives its own class. An apex of a utility run (a
+/// pipe or cable linked straight across several lines, classify.h) is no stone, board or void,
+/// whatever the completion's patch-sized view of it suggests, so the run's class wins over those;
+/// between pipe and cable the run decides where its apex's fit resolved a radius (the completion
+/// sees no radius, only depth and shape).
+int fusedClass(int completed, const survey::SparsePoint& apex) {
+  static const int pipe = classId("pipe"), cable = classId("cable");
+  if (completed == 0) return apex.class_id;
+  const bool apex_utility = apex.class_id == pipe || apex.class_id == cable;
+  const bool completed_utility = completed == pipe || completed == cable;
+  if (apex_utility && (!completed_utility || apex.radius_m)) return apex.class_id;
+  return completed;
+}
+
 /// What is fused: the apexes themselves, or the dense points a completion method makes of them.
-/// A dense point takes its depth below the surface and its line from the nearest apex.
+/// A dense point takes its depth below the surface and its line from the nearest apex, and its
+/// class from both (fusedClass).
 std::vector<tiles::Observation> completedObservations(
     const std::vector<survey::SparsePoint>& points, const RunOptions& options,
     const complete::GprNet* gprnet) {
@@ -127,7 +143,7 @@ std::vector<tiles::Observation> completedObservations(
     const survey::SparsePoint& apex = points[nearest[i]];
     tiles::Observation o;
     o.position_P = p;
-    o.class_id = dense.class_id[i] != 0 ? dense.class_id[i] : apex.class_id;
+    o.class_id = fusedClass(dense.class_id[i], apex);
     o.confidence = dense.confidence[i] * apex.confidence;
     o.depth_m = static_cast<float>(std::max(0.0, apex.depth_m + (apex.position_P.z() - p.z())));
     o.line = apex.line;

@@ -275,12 +275,12 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
     ASSERT_GE(errors[obj.id].size(), 50u) << obj.id << ": completed around its surface";
     EXPECT_LE(median(errors[obj.id]), kCompletedSurfaceMedian_m) << obj.id;
   }
-  // Classes (measured): the steel main mostly pipe, the cable all cable; the water-filled PVC
-  // pipe, which only its four apexes describe, comes out cable (models/gprnet.md).
-  EXPECT_GT(classes["water_main"][classId("pipe")],
-            static_cast<int>(errors["water_main"].size()) / 2);
-  EXPECT_GT(classes["power_cable"][classId("cable")],
-            static_cast<int>(errors["power_cable"].size()) / 2);
+  // Classes (measured): every cell of each object its own. GPRNet alone calls the PVC pipe a
+  // cable (it sees no radius) and part of the main a stone; the runs' classes, from the true
+  // radii here, decide (fusedClass in run_survey.cpp).
+  for (const sim::SceneObject& obj : f.scene.objects)
+    EXPECT_GT(classes[obj.id][obj.class_id], static_cast<int>(errors[obj.id].size()) * 9 / 10)
+        << obj.id;
   EXPECT_GT(r.dense_points, 1000u);
   readValidatedJson(r.report_file.string(), "run_report.schema.json");
   // The primitive baseline runs through the same path.
@@ -293,25 +293,36 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
   EXPECT_FALSE(fs::exists(dir / "store3" / "tileset.json"));
 }
 
-// The main job as a user runs it (ParNet, GPRNet). Measured: the main's cells 70 % pipe (the
-// rest stone), the cable's 52 % cable (169 of 323, the rest stone), the PVC pipe's split (stone
-// 261, cable 176, pipe 113): "each object with its class" is not met for the PVC pipe (issue 6).
-TEST(RunSurvey, DefaultRunLabelsTheMainAPipeAndTheCableACable) {
+// The main job as a user runs it (ParNet, GPRNet). Measured: every cell of the main pipe; the
+// PVC pipe's 68 % pipe (the rest cable: GPRNet's segmentation, no radius resolved); the cable's
+// 52 % cable (169 of 323, the rest pipe: the run's class where GPRNet saw a stone). Each object's
+// most common class is its own; but the dense pipe cells cover the pipes' surfaces, 11 cm from
+// the tops in the median (2.6-3.4 cm from the surfaces), so the tops' 5 cm holds only for the
+// apex-only map above (issue 6 note).
+TEST(RunSurvey, DefaultRunLabelsEveryObjectWithItsClassMostly) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_default");
   runSurvey(f.survey, dir / "store", RunOptions{});
-  auto [errors, classes] = cellsNearObjects(tiles::TileStore::open(dir / "store"), f);
+  const tiles::TileStore store = tiles::TileStore::open(dir / "store");
+  const MapCheck m = checkMap(store, f, 0.10);
+  std::cout << "default run: pipe cells " << m.pipe_errors_m.size() << ", median to a pipe top "
+            << median(m.pipe_errors_m) << " m\n";
+  auto [errors, classes] = cellsNearObjects(store, f);
   const auto most_common = [&](const std::string& id) {
     const auto& counts = classes[id];
     return std::max_element(counts.begin(), counts.end(),
                             [](const auto& a, const auto& b) { return a.second < b.second; })
         ->first;
   };
-  ASSERT_GE(errors["water_main"].size(), 50u);
-  ASSERT_GE(errors["power_cable"].size(), 50u);
-  EXPECT_EQ(most_common("water_main"), classId("pipe"));
-  EXPECT_EQ(most_common("power_cable"), classId("cable"));
-  EXPECT_GT(classes["pvc_pipe"][classId("pipe")], 0);
+  for (const sim::SceneObject& obj : f.scene.objects) {
+    ASSERT_GE(errors[obj.id].size(), 50u) << obj.id;
+    EXPECT_EQ(most_common(obj.id), obj.class_id) << obj.id;
+    EXPECT_TRUE(m.object_present.at(obj.id)) << obj.id;
+    EXPECT_LE(median(errors[obj.id]), 0.07) << obj.id << ": around its surface";
+  }
+  // No linked utility's cell is a stone.
+  for (const sim::SceneObject& obj : f.scene.objects)
+    EXPECT_EQ(classes[obj.id][classId("stone")], 0) << obj.id;
 }
 
 TEST(RunSurvey, BadInputLeavesTheStoreUnchanged) {
