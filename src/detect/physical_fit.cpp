@@ -130,6 +130,15 @@ std::vector<HyperbolaPoint> fitPoints(const PreparedBscan& b, const std::vector<
   return points;
 }
 
+/// The fit model's geometry of the B-scan: offset, time zero, antenna height.
+HyperbolaFitOptions geometryOf(const PreparedBscan& b) {
+  HyperbolaFitOptions o;
+  o.offset_m = b.offset_m;
+  o.time_zero_s = b.time_zero_s;
+  o.antenna_height_m = b.antenna_height_m;
+  return o;
+}
+
 bool plausible(const HyperbolaFit& f) {
   return f.converged && f.velocity_m_per_ns > 0.01 && f.velocity_m_per_ns < 0.3 && f.depth_m > 0;
 }
@@ -178,10 +187,7 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
     const double w = std::abs(span) > 1e-6 ? std::clamp((trace - apex.trace) / span, 0.0, 1.5) : 0;
     return units::nsToS(apex.time_ns + w * (end.time_ns - apex.time_ns));
   };
-  HyperbolaFitOptions fit_options;
-  fit_options.offset_m = b.offset_m;
-  fit_options.time_zero_s = b.time_zero_s;
-  fit_options.antenna_height_m = b.antenna_height_m;
+  HyperbolaFitOptions fit_options = geometryOf(b);
   fit_options.velocity_m_per_ns = options.velocity_m_per_ns;
   const double first = std::min(left.trace, c.box.trace_min);
   const double last = std::max(right.trace, c.box.trace_max);
@@ -254,10 +260,7 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
 
 double depthFromApexTime(const PreparedBscan& b, double x_m, double apex_time_s,
                          double velocity_m_per_ns) {
-  HyperbolaFitOptions o;
-  o.offset_m = b.offset_m;
-  o.time_zero_s = b.time_zero_s;
-  o.antenna_height_m = b.antenna_height_m;
+  const HyperbolaFitOptions o = geometryOf(b);
   HyperbolaFit f;
   f.x0_m = x_m;
   f.velocity_m_per_ns = velocity_m_per_ns;

@@ -62,13 +62,18 @@ void writeFlat(const torch::nn::Module& module, torch::serialize::OutputArchive&
     archive.write(flatKey(item.key()), item.value(), /*is_buffer=*/true);
 }
 
-/// Reads a flat archive into the module; the shape check is the caller's.
+/// Reads a flat archive into the module, every tensor checked against its shape there.
 void readFlat(torch::nn::Module& module, torch::serialize::InputArchive& archive,
               const std::filesystem::path& path) {
   torch::NoGradGuard no_grad;
   const auto missing = [&](const std::string& name) {
     return FormatError(fmt::format("{}: not weights of the {} network: no '{}' in the file",
                                    path.string(), module.name(), name));
+  };
+  const auto assign = [&](const std::string& name, torch::Tensor& target,
+                          const torch::Tensor& value) {
+    requireShape(path, module, name, value.sizes().vec(), target.sizes().vec());
+    target.copy_(value);
   };
   for (auto& item : module.named_parameters()) {
     const std::string key = flatKey(item.key());
@@ -82,14 +87,12 @@ void readFlat(torch::nn::Module& module, torch::serialize::InputArchive& archive
     } else if (!archive.try_read(key, value, true)) {
       throw missing(item.key());
     }
-    requireShape(path, module, item.key(), value.sizes().vec(), item.value().sizes().vec());
-    item.value().copy_(value);
+    assign(item.key(), item.value(), value);
   }
   for (auto& item : module.named_buffers()) {
     torch::Tensor value;
     if (!archive.try_read(flatKey(item.key()), value, true)) throw missing(item.key());
-    requireShape(path, module, item.key(), value.sizes().vec(), item.value().sizes().vec());
-    item.value().copy_(value);
+    assign(item.key(), item.value(), value);
   }
 }
 
