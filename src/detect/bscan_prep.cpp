@@ -219,4 +219,12 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   return out;
 }
 
+PreparedBscan withoutData(PreparedBscan b) {
+  b.conditioned = Radargram();
+  b.envelope = {};
+  b.row_gain = {};
+  b.image = {};
+  return b;
+}
+
 }  // namespace gprmap::detect

@@ -34,6 +34,8 @@ const char* velocitySourceName(VelocitySource source) {
       return "own_fit";
     case VelocitySource::kLine:
       return "line";
+    case VelocitySource::kSurvey:
+      return "survey";
     case VelocitySource::kGiven:
       return "given";
   }

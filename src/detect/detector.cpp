@@ -9,6 +9,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/options.h"
 #include "gprmap/core/units.h"
+#include "numeric.h"
 
 namespace gprmap::detect {
 
@@ -97,6 +98,22 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
   std::sort(kept.begin(), kept.end(),
             [](const Detection& a, const Detection& b) { return a.apex_trace < b.apex_trace; });
   return kept;
+}
+
+std::optional<double> surveyVelocity(const std::vector<DetectionResult>& lines,
+                                     const LineVelocityOptions& options) {
+  std::vector<double> v;
+  for (const DetectionResult& line : lines) {
+    const std::vector<double> own = velocityEvidence(line.bscan, line.detections, options);
+    v.insert(v.end(), own.begin(), own.end());
+  }
+  if (v.empty()) return std::nullopt;
+  return quantile(std::move(v), options.quantile);
+}
+
+void applySurveyVelocity(double velocity_m_per_ns, std::vector<DetectionResult>& lines) {
+  for (DetectionResult& line : lines)
+    applyLineVelocity(line.bscan, velocity_m_per_ns, line.detections, VelocitySource::kSurvey);
 }
 
 }  // namespace gprmap::detect

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "gprmap/core/classes.h"
@@ -10,6 +12,23 @@
 #include "numeric.h"
 
 namespace gprmap::detect {
+namespace {
+
+/// The lines of one survey (one folder) get the survey's velocity.
+void applySurveyVelocities(const std::vector<LabelledLine>& lines,
+                           const LineVelocityOptions& options,
+                           std::vector<DetectionResult>& results) {
+  std::map<std::filesystem::path, std::vector<std::size_t>> surveys;
+  for (std::size_t i = 0; i < lines.size(); ++i) surveys[lines[i].bscan.parent_path()].push_back(i);
+  for (const auto& [folder, members] : surveys) {
+    std::vector<DetectionResult> survey;
+    for (std::size_t i : members) survey.push_back(std::move(results[i]));
+    if (const auto v = surveyVelocity(survey, options)) applySurveyVelocity(*v, survey);
+    for (std::size_t k = 0; k < members.size(); ++k) results[members[k]] = std::move(survey[k]);
+  }
+}
+
+}  // namespace
 
 DetectionScores evaluateDetector(const HyperbolaDetector& detector,
                                  const std::vector<LabelledLine>& lines,
@@ -21,6 +40,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   std::vector<double> horizontal, depth, relative_depth, velocity, time_bias, velocity_bias,
       depth_bias;
   double seconds = 0.0;
+  std::vector<DetectionResult> results;
   for (const LabelledLine& line : lines) {
     BscanPrepOptions prep;
     prep.time_zero_ns = line.time_zero_ns;
@@ -54,6 +74,14 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       }
     }
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    results.push_back(std::move(r));
+  }
+  if (options.survey_velocity && !options.raw_candidates &&
+      !detector.options().fit.velocity_m_per_ns)
+    applySurveyVelocities(lines, detector.options().survey_velocity, results);
+  for (std::size_t line_index = 0; line_index < lines.size(); ++line_index) {
+    const LabelledLine& line = lines[line_index];
+    const DetectionResult& r = results[line_index];
     ++s.lines;
     // Each label's contrast, where the threshold or the details need it.
     std::vector<double> contrast(line.hyperbolas.size(), 0.0);

@@ -272,8 +272,9 @@ double depthFromApexTime(const PreparedBscan& b, double x_m, double apex_time_s,
   return 0.5 * (lo + hi);
 }
 
-std::optional<double> lineVelocity(const PreparedBscan& b, const std::vector<Detection>& detections,
-                                   const LineVelocityOptions& options) {
+std::vector<double> velocityEvidence(const PreparedBscan& b,
+                                     const std::vector<Detection>& detections,
+                                     const LineVelocityOptions& options) {
   const double period_ns = units::sToNs(1.0 / b.frequency_hz);
   std::vector<double> v;
   for (const Detection& d : detections) {
@@ -285,18 +286,23 @@ std::optional<double> lineVelocity(const PreparedBscan& b, const std::vector<Det
     if (latest - d.apex_time_ns >= options.min_moveout_periods * period_ns)
       v.push_back(d.apparent_velocity_m_per_ns);
   }
+  return v;
+}
+
+std::optional<double> lineVelocity(const PreparedBscan& b, const std::vector<Detection>& detections,
+                                   const LineVelocityOptions& options) {
+  std::vector<double> v = velocityEvidence(b, detections, options);
   if (v.empty()) return std::nullopt;
   return quantile(std::move(v), options.quantile);
 }
 
 void applyLineVelocity(const PreparedBscan& b, double velocity_m_per_ns,
-                       std::vector<Detection>& detections) {
+                       std::vector<Detection>& detections, VelocitySource source) {
   for (Detection& d : detections) {
-    if (d.apparent_velocity_m_per_ns > 0)
-      d.depth_sigma_m *= velocity_m_per_ns / d.apparent_velocity_m_per_ns;
+    if (d.velocity_m_per_ns > 0) d.depth_sigma_m *= velocity_m_per_ns / d.velocity_m_per_ns;
     d.depth_m = depthFromApexTime(b, d.x_m, units::nsToS(d.apex_time_ns), velocity_m_per_ns);
     d.velocity_m_per_ns = velocity_m_per_ns;
-    d.velocity_source = VelocitySource::kLine;
+    d.velocity_source = source;
   }
 }
 

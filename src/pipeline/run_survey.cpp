@@ -162,6 +162,9 @@ void RunOptions::validate() const {
     throw ConfigError(
         fmt::format("completion must be gprnet, primitives or none, got '{}'", complete));
   }
+  if (velocity_from != "survey" && velocity_from != "line")
+    throw ConfigError(
+        fmt::format("velocity must come from survey or line, got '{}'", velocity_from));
   tiling.validate();
   fusion.validate();
   poses.validate();
@@ -177,6 +180,8 @@ json RunReport::toJson() const {
           {"lines", lines},
           {"traces", traces},
           {"detections", detections},
+          {"survey_velocity_m_per_ns",
+           survey_velocity_m_per_ns ? json(*survey_velocity_m_per_ns) : json(nullptr)},
           {"descriptors", descriptors},
           {"completion", completion},
           {"dense_points", dense_points},
@@ -239,7 +244,14 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
 
   const std::map<std::string, double> radii =
       options.method == "truth" ? objectRadii(in.scene) : std::map<std::string, double>{};
-  std::vector<survey::SparsePoint> points;
+  // Each line's detections with what placing them needs; they are placed once every line is
+  // detected, so that depths can come from the survey's velocity.
+  struct DetectedLine {
+    int id = 0;
+    std::vector<survey::Pose> poses;
+    detect::DetectionResult result;  ///< its B-scan without data (detect::withoutData)
+  };
+  std::vector<DetectedLine> detected;
   std::vector<tiles::DescriptorRecord> descriptor_records;
   std::string descriptor_kind;
   for (const SurveyLineInput& line : in.lines) {
@@ -256,10 +268,11 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     if (!rg.alongLineDistances_m()) giveTracePositionsFromPoses(rg, poses);
     report.times.read_s += clock.lap_s();
 
-    std::vector<detect::Detection> detections;
+    DetectedLine& d = detected.emplace_back();
+    d.id = line.id;
     double time_zero_s = units::nsToS(options.time_zero_ns.value_or(in.time_zero_ns.value_or(0.0)));
     if (options.method == "truth") {
-      detections = truthDetections(line.ground_truth, radii);
+      d.result.detections = truthDetections(line.ground_truth, radii);
     } else {
       detect::BscanPrepOptions prep;
       prep.trace_spacing_m = options.trace_spacing_m;
@@ -267,11 +280,12 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       prep.offset_m = options.offset_m ? options.offset_m : in.offset_m;
       prep.frequency_hz = in.frequency_hz;
       prep.antenna_height_m = antenna_height_m;
-      const detect::DetectionResult result = detector->detect(rg, prep, what);
-      detections = result.detections;
-      time_zero_s = result.bscan.time_zero_s;
+      d.result = detector->detect(rg, prep, what);
+      d.result.bscan = detect::withoutData(std::move(d.result.bscan));
+      d.result.candidates.clear();
+      time_zero_s = d.result.bscan.time_zero_s;
     }
-    report.detections += detections.size();
+    report.detections += d.result.detections.size();
     report.times.detect_s += clock.lap_s();
 
     if (options.descriptors) {
@@ -292,14 +306,29 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
         descriptor_records.push_back(std::move(r));
       }
     }
-    const auto line_points =
-        survey::pointsFromDetections(detections, poses, line.id, antenna_height_m);
-    points.insert(points.end(), line_points.begin(), line_points.end());
-    report.times.georeference_s += clock.lap_s();
+    d.poses = poses;
+    report.times.georeference_s += clock.lap_s();  // the descriptors, as before
     ++report.lines;
     report.traces += rg.traces();
     if (progress) progress->advance();
   }
+  if (detector && options.velocity_from == "survey" && !detector_options.fit.velocity_m_per_ns) {
+    std::vector<detect::DetectionResult> results;
+    for (DetectedLine& d : detected) results.push_back(std::move(d.result));
+    report.survey_velocity_m_per_ns =
+        detect::surveyVelocity(results, detector_options.survey_velocity);
+    if (report.survey_velocity_m_per_ns)
+      detect::applySurveyVelocity(*report.survey_velocity_m_per_ns, results);
+    for (std::size_t i = 0; i < detected.size(); ++i) detected[i].result = std::move(results[i]);
+  }
+  report.times.detect_s += clock.lap_s();
+  std::vector<survey::SparsePoint> points;
+  for (const DetectedLine& d : detected) {
+    const auto line_points =
+        survey::pointsFromDetections(d.result.detections, d.poses, d.id, antenna_height_m);
+    points.insert(points.end(), line_points.begin(), line_points.end());
+  }
+  report.times.georeference_s += clock.lap_s();
 
   survey::classifyByLinking(points, options.classify);
   std::map<std::string, std::set<int>> objects;

@@ -223,6 +223,50 @@ TEST(ShippedParNet, BeatsTheClassicalDetectorOnAHeldOutScene) {
   EXPECT_GT(parnet.f1, classical.f1 + 0.05);
 }
 
+// The survey's velocity on the same held-out scene: the fits of its eight lines pooled
+// (surveyVelocity) against each line's own few. Measured: survey velocity 0.1028 m/ns against the
+// labels' median 0.1069 (-3.8 %); median depth error 1.07 cm against 2.56 cm line by line,
+// velocity error 0.040 against 0.093.
+TEST(ShippedParNet, TheSurveysVelocitySteadiesTheDepthsOfAHeldOutScene) {
+  const auto folder =
+      testing::simulatedSurvey("heldout", 901002706, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
+  const std::vector<LabelledLine> lines = loadLabelledLines(folder);
+  const HyperbolaDetector detector{DetectorOptions{}};
+  std::vector<DetectionResult> results;
+  std::vector<double> true_velocities;
+  for (const LabelledLine& line : lines) {
+    BscanPrepOptions prep;
+    prep.time_zero_ns = line.time_zero_ns;
+    prep.trace_spacing_m = line.radargram.traceSpacing_m().value_or(0.02);
+    prep.antenna_height_m = line.antenna_height_m;
+    results.push_back(detector.detect(line.radargram, prep, line.bscan.string()));
+    for (const HyperbolaLabel& h : line.hyperbolas) true_velocities.push_back(h.velocity_m_per_ns);
+  }
+  std::sort(true_velocities.begin(), true_velocities.end());
+  const double truth = true_velocities[true_velocities.size() / 2];
+  const std::optional<double> v = surveyVelocity(results, detector.options().survey_velocity);
+  ASSERT_TRUE(v.has_value());
+  applySurveyVelocity(*v, results);
+  for (const DetectionResult& r : results)
+    for (const Detection& d : r.detections) {
+      EXPECT_EQ(d.velocity_m_per_ns, *v);
+      EXPECT_EQ(d.velocity_source, VelocitySource::kSurvey);
+    }
+  EvaluationOptions by_line;
+  by_line.survey_velocity = false;
+  const DetectionScores line_scores = evaluateDetector(detector, lines, by_line);
+  const DetectionScores survey_scores = evaluateDetector(detector, lines);
+  std::cout << "survey velocity " << *v << " (labels " << truth << "); median depth error "
+            << survey_scores.median_depth_error_cm << " cm (by line "
+            << line_scores.median_depth_error_cm << "), velocity error "
+            << survey_scores.median_velocity_error << " (" << line_scores.median_velocity_error
+            << ")\n";
+  EXPECT_NEAR(*v / truth, 1.0, 0.05);
+  EXPECT_EQ(survey_scores.hits, line_scores.hits);  // the same detections, other depths
+  EXPECT_LT(survey_scores.median_depth_error_cm, line_scores.median_depth_error_cm);
+  EXPECT_LE(survey_scores.median_velocity_error, 0.05);
+}
+
 // Labels the data does not show are left out of the score when asked, and listed among the
 // misses (with details) otherwise: an invented label in the quiet time before the first arrival
 // is faint (its contrast below 1 row RMS), neither a miss nor a match, while the scene's real

@@ -21,6 +21,8 @@ struct EvalArgs {
   bool candidates = false;
   double min_label_contrast = 0.0;
   bool details = false;
+  std::string velocity_from = "survey";
+  double velocity_quantile = detect::DetectorOptions{}.survey_velocity.quantile;
 };
 
 void runEvalDetect(const EvalArgs& a) {
@@ -29,15 +31,19 @@ void runEvalDetect(const EvalArgs& a) {
   if (a.method == "both" || a.method == "parnet") methods.push_back(detect::DetectMethod::kParNet);
   if (a.method == "both" || a.method == "classical")
     methods.push_back(detect::DetectMethod::kClassical);
-  nlohmann::json out = {
-      {"data", a.data}, {"lines", lines.size()}, {"methods", nlohmann::json::object()}};
+  nlohmann::json out = {{"data", a.data},
+                        {"lines", lines.size()},
+                        {"velocity_from", a.velocity_from},
+                        {"methods", nlohmann::json::object()}};
   std::vector<detect::DetectionScores> scores;
   detect::EvaluationOptions scoring;  // what every method is scored with
   scoring.min_label_contrast = a.min_label_contrast;
   scoring.details = a.details;
+  scoring.survey_velocity = a.velocity_from == "survey";
   if (a.method == "fit-only") {
     detect::DetectorOptions options;
     options.method = detect::DetectMethod::kClassical;
+    options.survey_velocity.quantile = a.velocity_quantile;
     detect::EvaluationOptions eval = scoring;
     eval.labelled_candidates = true;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
@@ -49,6 +55,7 @@ void runEvalDetect(const EvalArgs& a) {
     options.parnet_weights = a.weights;
     options.parnet.threads = a.threads;
     options.parnet.score_threshold = a.score_threshold;
+    options.survey_velocity.quantile = a.velocity_quantile;
     detect::EvaluationOptions eval = scoring;
     eval.raw_candidates = a.candidates;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
@@ -101,6 +108,17 @@ void registerEval(CLI::App& app) {
                    "leave out labels whose apex is fainter than this (gained envelope, row RMS "
                    "units; 0 = score every label)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  detect
+      ->add_option("--velocity-from", args->velocity_from,
+                   "depths from each line's velocity, or from the survey's (the fits of all lines "
+                   "of one folder pooled)")
+      ->check(CLI::IsMember({"line", "survey"}))
+      ->capture_default_str();
+  detect
+      ->add_option("--velocity-quantile", args->velocity_quantile,
+                   "with --velocity-from survey: the quantile of the pooled fits' velocities")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   detect->add_flag("--details", args->details,
                    "with --json: every line's missed labels and false alarms");

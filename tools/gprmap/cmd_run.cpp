@@ -47,6 +47,8 @@ void runRun(RunArgs& a) {
   }
   fmt::print("survey {} ({} line(s), {} traces, {}): {} hyperbola(s)\n", r.survey_id, r.lines,
              r.traces, r.crs, r.detections);
+  if (r.survey_velocity_m_per_ns)
+    fmt::print("  depths at the survey's velocity {:.4f} m/ns\n", *r.survey_velocity_m_per_ns);
   for (const auto& [name, n] : r.objects_per_class) fmt::print("  {:6s} {} object(s)\n", name, n);
   fmt::print("store {}: {} tile(s) written, {} observation(s) fused, {} descriptor(s){}\n", a.store,
              r.ingest.tiles_written, r.ingest.observations, r.descriptors,
@@ -114,6 +116,11 @@ void registerRun(CLI::App& app) {
                   "GNSS antenna to GPR antennas in the cart frame: forward,left,up [m]");
   cmd->add_option("--velocity", a->velocity_m_per_ns, "known soil velocity [m/ns]")
       ->check(CLI::Range(0.01, 0.3));
+  cmd->add_option("--velocity-from", a->options.velocity_from,
+                  "without --velocity: depths from the survey's velocity (the fits of all lines "
+                  "pooled) or from each line's")
+      ->check(CLI::IsMember({"survey", "line"}))
+      ->capture_default_str();
   cmd->add_option("--out", a->out,
                   "folder for report.json and sparse.ply (default: STORE/runs/ID)");
   cmd->add_flag("--no-descriptors", a->no_descriptors,

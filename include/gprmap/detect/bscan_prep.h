@@ -70,6 +70,10 @@ struct PreparedBscan {
   double traceOfColumn(double column) const { return column * column_traces; }
 };
 
+/// `b` without its data (conditioned traces, envelope, network image): what depths need of it
+/// once the detections are made (trace positions, offset, time zero, frequency, antenna height).
+PreparedBscan withoutData(PreparedBscan b);
+
 /// Conditions `raw`. Throws FormatError naming `what` for data a detector cannot use: fewer than 8
 /// traces or 16 samples, non-finite samples, or all zeros (no signal at all).
 PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options,

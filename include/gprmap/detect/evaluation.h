@@ -26,6 +26,9 @@ struct EvaluationOptions {
   bool raw_candidates = false;
   double min_label_contrast = 0.0;  ///< 0: every label counts
   bool details = false;             ///< keep every line's misses and false alarms
+  /// Depths from the survey's velocity (detector.h, surveyVelocity, with the detector's
+  /// options) instead of each line's: the lines of one folder are one survey.
+  bool survey_velocity = true;
 };
 
 /// What a detector got wrong on one line (EvaluationOptions::details).

@@ -42,16 +42,21 @@ struct LineVelocityOptions {
 std::optional<double> lineVelocity(const PreparedBscan& bscan,
                                    const std::vector<Detection>& detections,
                                    const LineVelocityOptions& options = {});
+/// The apparent velocities of the well-determined fits that `lineVelocity` takes its quantile of.
+std::vector<double> velocityEvidence(const PreparedBscan& bscan,
+                                     const std::vector<Detection>& detections,
+                                     const LineVelocityOptions& options = {});
 
 /// Depth of the top (below the ground) that an apex time implies at a velocity, on the fit's
 /// geometry (offset, antenna height, time zero).
 double depthFromApexTime(const PreparedBscan& bscan, double x_m, double apex_time_s,
                          double velocity_m_per_ns);
 
-/// Gives every detection the line's velocity and the depth its apex time implies at it; its own
-/// fit stays in apparent_velocity_m_per_ns.
+/// Gives every detection the line's (or the survey's: `source`) velocity and the depth its apex
+/// time implies at it; its own fit stays in apparent_velocity_m_per_ns.
 void applyLineVelocity(const PreparedBscan& bscan, double velocity_m_per_ns,
-                       std::vector<Detection>& detections);
+                       std::vector<Detection>& detections,
+                       VelocitySource source = VelocitySource::kLine);
 
 /// nullopt when the reflection cannot be picked on enough traces or the fit fails or lands
 /// outside the data (no velocity in (0.01, 0.3) m/ns, apex outside the line).

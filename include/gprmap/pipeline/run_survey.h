@@ -26,6 +26,10 @@ struct RunOptions {
   /// detector, to measure the mapping apart from detection).
   std::string method = "parnet";
   detect::DetectorOptions detector;
+  /// Depths from the survey's velocity, pooled from the fits of all its lines ("survey",
+  /// detect::surveyVelocity), or from each line's ("line"); a given velocity
+  /// (detector.fit.velocity_m_per_ns) overrides both.
+  std::string velocity_from = "survey";
   std::string survey_id;            ///< empty: the survey folder's name
   std::optional<ProjectedCrs> crs;  ///< for a new store; empty: the UTM zone of the first position
   tiles::TilingScheme tiling;
@@ -54,7 +58,8 @@ struct RunReport {
   std::string survey_id;
   std::string crs;
   std::size_t lines = 0, traces = 0, detections = 0, descriptors = 0;
-  std::string completion;                        ///< the method used
+  std::optional<double> survey_velocity_m_per_ns;  ///< where the depths came from it
+  std::string completion;                          ///< the method used
   std::size_t dense_points = 0;                  ///< completed points fused (0 without completion)
   std::map<std::string, int> objects_per_class;  ///< linked objects by class name
   std::map<std::string, std::size_t> cells_per_class;  ///< the store's occupied cells afterwards
