@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces models/netvlad.pt: simulated training passes over two random scenes of each of the
+# Reproduces models/netvlad.pt: simulated training passes over eight random scenes of each of the
 # six soils (data seeds 100, 1100, 2100, ...; evaluation uses seeds 1..99), triplet training with
 # the hardest negative in each batch and fresh noise on every positive, then the paper's protocol
 # per soil (models/netvlad.md). One libtorch thread, as the shipped weights were trained (another
@@ -12,8 +12,8 @@ OUT="${1:-$ROOT/models/netvlad.pt}"
 WORK="${2:-/tmp/gprmap_netvlad}"
 GPRMAP="$ROOT/build/gprmap"
 export OPENBLAS_NUM_THREADS=1
-"$GPRMAP" train netvlad -o "$OUT" --soils all --scenes 2 --traces 800 --data-seed 100 \
-  --steps 6000 --batch 48 --lr 1e-3 --margin 0.2 --negative-exclusion-m 0.035 --run-length 1 \
+"$GPRMAP" train netvlad -o "$OUT" --soils all --scenes 8 --traces 800 --data-seed 100 \
+  --steps 12000 --batch 48 --lr 1e-3 --margin 0.2 --negative-exclusion-m 0.035 --run-length 1 \
   --seed 1 --threads 1 \
   --work "$WORK/data" ${REUSE:+--reuse-simulations}
 for soil in dry_sand wet_sand dry_clay wet_clay loamy_sand wet_loamy_sand; do
