@@ -42,10 +42,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   double seconds = 0.0;
   std::vector<DetectionResult> results;
   for (const LabelledLine& line : lines) {
-    BscanPrepOptions prep;
-    prep.time_zero_ns = line.time_zero_ns;
-    prep.trace_spacing_m = line.radargram.traceSpacing_m().value_or(0.02);
-    prep.antenna_height_m = line.antenna_height_m;
+    const BscanPrepOptions prep = prepOptions(line);
     const auto start = std::chrono::steady_clock::now();
     DetectionResult r;
     if (options.labelled_candidates) {

@@ -133,4 +133,12 @@ std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder)
   return out;
 }
 
+BscanPrepOptions prepOptions(const LabelledLine& line) {
+  BscanPrepOptions prep;
+  prep.time_zero_ns = line.time_zero_ns;
+  prep.trace_spacing_m = line.radargram.traceSpacing_m().value_or(0.02);
+  prep.antenna_height_m = line.antenna_height_m;
+  return prep;
+}
+
 }  // namespace gprmap::detect

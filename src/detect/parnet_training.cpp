@@ -139,11 +139,8 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
             lines[static_cast<std::size_t>(rng.integer(0, int(lines.size()) - 1))];
         const LabelledLine line =
             o.augment ? augmentLine(t.line, t.frequency_hz, augmentation, rng) : t.line;
-        BscanPrepOptions prep;
+        BscanPrepOptions prep = prepOptions(line);
         prep.frequency_hz = t.frequency_hz;
-        prep.time_zero_ns = line.time_zero_ns;
-        prep.trace_spacing_m = line.radargram.traceSpacing_m().value_or(0.02);
-        prep.antenna_height_m = line.antenna_height_m;
         const PreparedBscan b = prepareBscan(line.radargram, prep, line.bscan.string());
         const int col0 = b.cols > o.crop_traces ? rng.integer(0, b.cols - o.crop_traces) : 0;
         const int row0 = b.rows > kCropRows ? rng.integer(0, b.rows - kCropRows) : 0;

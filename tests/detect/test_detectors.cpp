@@ -235,11 +235,7 @@ TEST(ShippedParNet, TheSurveysVelocitySteadiesTheDepthsOfAHeldOutScene) {
   std::vector<DetectionResult> results;
   std::vector<double> true_velocities;
   for (const LabelledLine& line : lines) {
-    BscanPrepOptions prep;
-    prep.time_zero_ns = line.time_zero_ns;
-    prep.trace_spacing_m = line.radargram.traceSpacing_m().value_or(0.02);
-    prep.antenna_height_m = line.antenna_height_m;
-    results.push_back(detector.detect(line.radargram, prep, line.bscan.string()));
+    results.push_back(detector.detect(line.radargram, prepOptions(line), line.bscan.string()));
     for (const HyperbolaLabel& h : line.hyperbolas) true_velocities.push_back(h.velocity_m_per_ns);
   }
   std::sort(true_velocities.begin(), true_velocities.end());

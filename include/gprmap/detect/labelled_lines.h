@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gprmap/core/radargram.h"
+#include "gprmap/detect/bscan_prep.h"
 #include "gprmap/detect/detection.h"
 
 namespace gprmap::detect {
@@ -43,5 +44,9 @@ struct LabelledLine {
 /// Lines of a survey folder (manifest.json) or of a data set folder (dataset.json). Throws
 /// IoError / FormatError naming the file for anything missing or malformed.
 std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder);
+
+/// How a labelled line is prepared for detection: with its known time zero and antenna height,
+/// and its trace spacing (2 cm where the file has none).
+BscanPrepOptions prepOptions(const LabelledLine& line);
 
 }  // namespace gprmap::detect
