@@ -208,6 +208,27 @@ double calibratedVelocity(const Fixture& f) {
   return median(v);
 }
 
+// Depths at the survey's velocity (the default) against each line's own. Measured: 0.1786 m/ns
+// against the calibrated 0.172 (+3.8 %); pipe cells 3.1 cm from the tops against 3.9 cm.
+TEST(RunSurvey, DepthsComeFromTheSurveysVelocity) {
+  const Fixture& f = streetCrossingSurvey();
+  const auto dir = gprmap::testing::freshTempFolder("run_velocity");
+  RunOptions o;
+  o.complete = "none";
+  const RunReport survey = runSurvey(f.survey, dir / "survey", o);
+  o.velocity_from = "line";
+  const RunReport line = runSurvey(f.survey, dir / "line", o);
+  ASSERT_TRUE(survey.survey_velocity_m_per_ns.has_value());
+  EXPECT_FALSE(line.survey_velocity_m_per_ns.has_value());
+  EXPECT_NEAR(*survey.survey_velocity_m_per_ns / calibratedVelocity(f), 1.0, 0.05);
+  EXPECT_EQ(survey.detections, line.detections);  // the same hyperbolas, other depths
+  const MapCheck by_survey = checkMap(tiles::TileStore::open(dir / "survey"), f, 0.10);
+  const MapCheck by_line = checkMap(tiles::TileStore::open(dir / "line"), f, 0.10);
+  EXPECT_LT(median(by_survey.pipe_errors_m), median(by_line.pipe_errors_m));
+  o.velocity_from = "sideways";
+  EXPECT_THROW(runSurvey(f.survey, dir / "bad", o), ConfigError);
+}
+
 TEST(RunSurvey, ClassicalDetectorWithACalibratedVelocityMeetsFiveCentimetres) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_calibrated");
