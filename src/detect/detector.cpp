@@ -100,20 +100,18 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
   return kept;
 }
 
-std::optional<double> surveyVelocity(const std::vector<DetectionResult>& lines,
-                                     const LineVelocityOptions& options) {
+std::optional<double> applySurveyVelocity(const std::vector<DetectionResult*>& lines,
+                                          const LineVelocityOptions& options) {
   std::vector<double> v;
-  for (const DetectionResult& line : lines) {
-    const std::vector<double> own = velocityEvidence(line.bscan, line.detections, options);
+  for (const DetectionResult* line : lines) {
+    const std::vector<double> own = velocityEvidence(line->bscan, line->detections, options);
     v.insert(v.end(), own.begin(), own.end());
   }
   if (v.empty()) return std::nullopt;
-  return quantile(std::move(v), options.quantile);
-}
-
-void applySurveyVelocity(double velocity_m_per_ns, std::vector<DetectionResult>& lines) {
-  for (DetectionResult& line : lines)
-    applyLineVelocity(line.bscan, velocity_m_per_ns, line.detections, VelocitySource::kSurvey);
+  const double velocity = quantile(std::move(v), options.quantile);
+  for (DetectionResult* line : lines)
+    applyLineVelocity(line->bscan, velocity, line->detections, VelocitySource::kSurvey);
+  return velocity;
 }
 
 }  // namespace gprmap::detect

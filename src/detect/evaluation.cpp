@@ -18,14 +18,10 @@ namespace {
 void applySurveyVelocities(const std::vector<LabelledLine>& lines,
                            const LineVelocityOptions& options,
                            std::vector<DetectionResult>& results) {
-  std::map<std::filesystem::path, std::vector<std::size_t>> surveys;
-  for (std::size_t i = 0; i < lines.size(); ++i) surveys[lines[i].bscan.parent_path()].push_back(i);
-  for (const auto& [folder, members] : surveys) {
-    std::vector<DetectionResult> survey;
-    for (std::size_t i : members) survey.push_back(std::move(results[i]));
-    if (const auto v = surveyVelocity(survey, options)) applySurveyVelocity(*v, survey);
-    for (std::size_t k = 0; k < members.size(); ++k) results[members[k]] = std::move(survey[k]);
-  }
+  std::map<std::filesystem::path, std::vector<DetectionResult*>> surveys;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    surveys[lines[i].bscan.parent_path()].push_back(&results[i]);
+  for (const auto& [folder, members] : surveys) applySurveyVelocity(members, options);
 }
 
 }  // namespace

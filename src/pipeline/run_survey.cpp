@@ -263,7 +263,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     const survey::Trajectory trajectory = line.trajectory.empty()
                                               ? survey::trajectoryFromGnss(rg, crs, what)
                                               : survey::readTrajectory(line.trajectory, crs);
-    const std::vector<survey::Pose> poses =
+    std::vector<survey::Pose> poses =
         survey::posesPerTrace(trajectory, rg.traces(), options.poses, what);
     if (!rg.alongLineDistances_m()) giveTracePositionsFromPoses(rg, poses);
     report.times.read_s += clock.lap_s();
@@ -306,20 +306,17 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
         descriptor_records.push_back(std::move(r));
       }
     }
-    d.poses = poses;
+    d.poses = std::move(poses);
     report.times.georeference_s += clock.lap_s();  // the descriptors, as before
     ++report.lines;
     report.traces += rg.traces();
     if (progress) progress->advance();
   }
   if (detector && options.velocity_from == "survey" && !detector_options.fit.velocity_m_per_ns) {
-    std::vector<detect::DetectionResult> results;
-    for (DetectedLine& d : detected) results.push_back(std::move(d.result));
+    std::vector<detect::DetectionResult*> results;
+    for (DetectedLine& d : detected) results.push_back(&d.result);
     report.survey_velocity_m_per_ns =
-        detect::surveyVelocity(results, detector_options.survey_velocity);
-    if (report.survey_velocity_m_per_ns)
-      detect::applySurveyVelocity(*report.survey_velocity_m_per_ns, results);
-    for (std::size_t i = 0; i < detected.size(); ++i) detected[i].result = std::move(results[i]);
+        detect::applySurveyVelocity(results, detector_options.survey_velocity);
   }
   report.times.detect_s += clock.lap_s();
   std::vector<survey::SparsePoint> points;

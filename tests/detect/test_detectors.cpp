@@ -224,8 +224,8 @@ TEST(ShippedParNet, BeatsTheClassicalDetectorOnAHeldOutScene) {
 }
 
 // The survey's velocity on the same held-out scene: the fits of its eight lines pooled
-// (surveyVelocity) against each line's own few. Measured: survey velocity 0.1028 m/ns against the
-// labels' median 0.1069 (-3.8 %); median depth error 1.07 cm against 2.56 cm line by line,
+// (applySurveyVelocity) against each line's own few. Measured: survey velocity 0.1028 m/ns against
+// the labels' median 0.1069 (-3.8 %); median depth error 1.07 cm against 2.56 cm line by line,
 // velocity error 0.040 against 0.093.
 TEST(ShippedParNet, TheSurveysVelocitySteadiesTheDepthsOfAHeldOutScene) {
   const auto folder =
@@ -240,9 +240,10 @@ TEST(ShippedParNet, TheSurveysVelocitySteadiesTheDepthsOfAHeldOutScene) {
   }
   std::sort(true_velocities.begin(), true_velocities.end());
   const double truth = true_velocities[true_velocities.size() / 2];
-  const std::optional<double> v = surveyVelocity(results, detector.options().survey_velocity);
+  std::vector<DetectionResult*> survey;
+  for (DetectionResult& r : results) survey.push_back(&r);
+  const std::optional<double> v = applySurveyVelocity(survey, detector.options().survey_velocity);
   ASSERT_TRUE(v.has_value());
-  applySurveyVelocity(*v, results);
   for (const DetectionResult& r : results)
     for (const Detection& d : r.detections) {
       EXPECT_EQ(d.velocity_m_per_ns, *v);

@@ -172,11 +172,24 @@ TEST(RunSurvey, ClassicalDetectorMapsTheSteelMain) {
             << "\n";
 }
 
+/// The soil's velocity as a site calibration would give it: the median over the simulated lines'
+/// ground-truth hyperbolas (each the travel-time average along its rays).
+double calibratedVelocity(const Fixture& f) {
+  std::vector<double> v;
+  for (int l = 0; l < 4; ++l) {
+    nlohmann::json truth;
+    std::ifstream(f.survey / ("line_00" + std::to_string(l) + "_truth.json")) >> truth;
+    for (const auto& h : truth.at("hyperbolas")) v.push_back(h.at("velocity_m_per_ns"));
+  }
+  return median(v);
+}
+
 // The default detector, ParNet (measured: 11 detections, 11 pipe cells 3.1 cm from the true tops
-// in the median, depths at the survey's velocity, 0.1786 m/ns against 0.172 true; each line's
-// own: 3.9 cm; the main and the PVC pipe mapped as pipes; the cable found on three lines but
-// labelled a pipe too, as no fit resolves its radius).
-TEST(RunSurvey, ShippedParNetMapsBothPipesWithinFiveCentimetres) {
+// in the median; the main and the PVC pipe mapped as pipes; the cable found on three lines but
+// labelled a pipe too, as no fit resolves its radius). Depths at the survey's velocity (the
+// default), measured 0.1786 m/ns against the calibrated 0.172 (+3.8 %); with each line's own
+// velocity instead the pipe cells are 3.9 cm from the tops.
+TEST(RunSurvey, ShippedParNetMapsBothPipesWithinFiveCentimetresAtTheSurveysVelocity) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_parnet");
   RunOptions o;
@@ -194,37 +207,15 @@ TEST(RunSurvey, ShippedParNetMapsBothPipesWithinFiveCentimetres) {
   EXPECT_TRUE(m.object_present.at("water_main"));
   EXPECT_TRUE(m.object_present.at("pvc_pipe"));
   // Not yet: the cable as a cable (issue 6 note).
-}
 
-/// The soil's velocity as a site calibration would give it: the median over the simulated lines'
-/// ground-truth hyperbolas (each the travel-time average along its rays).
-double calibratedVelocity(const Fixture& f) {
-  std::vector<double> v;
-  for (int l = 0; l < 4; ++l) {
-    nlohmann::json truth;
-    std::ifstream(f.survey / ("line_00" + std::to_string(l) + "_truth.json")) >> truth;
-    for (const auto& h : truth.at("hyperbolas")) v.push_back(h.at("velocity_m_per_ns"));
-  }
-  return median(v);
-}
-
-// Depths at the survey's velocity (the default) against each line's own. Measured: 0.1786 m/ns
-// against the calibrated 0.172 (+3.8 %); pipe cells 3.1 cm from the tops against 3.9 cm.
-TEST(RunSurvey, DepthsComeFromTheSurveysVelocity) {
-  const Fixture& f = streetCrossingSurvey();
-  const auto dir = gprmap::testing::freshTempFolder("run_velocity");
-  RunOptions o;
-  o.complete = "none";
-  const RunReport survey = runSurvey(f.survey, dir / "survey", o);
+  ASSERT_TRUE(r.survey_velocity_m_per_ns.has_value());
+  EXPECT_NEAR(*r.survey_velocity_m_per_ns / calibratedVelocity(f), 1.0, 0.05);
   o.velocity_from = "line";
   const RunReport line = runSurvey(f.survey, dir / "line", o);
-  ASSERT_TRUE(survey.survey_velocity_m_per_ns.has_value());
   EXPECT_FALSE(line.survey_velocity_m_per_ns.has_value());
-  EXPECT_NEAR(*survey.survey_velocity_m_per_ns / calibratedVelocity(f), 1.0, 0.05);
-  EXPECT_EQ(survey.detections, line.detections);  // the same hyperbolas, other depths
-  const MapCheck by_survey = checkMap(tiles::TileStore::open(dir / "survey"), f, 0.10);
+  EXPECT_EQ(line.detections, r.detections);  // the same hyperbolas, other depths
   const MapCheck by_line = checkMap(tiles::TileStore::open(dir / "line"), f, 0.10);
-  EXPECT_LT(median(by_survey.pipe_errors_m), median(by_line.pipe_errors_m));
+  EXPECT_LT(median(m.pipe_errors_m), median(by_line.pipe_errors_m));
   o.velocity_from = "sideways";
   EXPECT_THROW(runSurvey(f.survey, dir / "bad", o), ConfigError);
 }

@@ -33,7 +33,8 @@ struct Candidate {
 enum class VelocitySource {
   kOwnFit,  ///< its own hyperbola's fit
   kLine,    ///< the line's velocity from all its hyperbolas (physical_fit.h, lineVelocity)
-  kSurvey,  ///< the survey's, from the hyperbolas of all its lines (detector.h, surveyVelocity)
+  kSurvey,  ///< the survey's, from the hyperbolas of all its lines (detector.h,
+            ///< applySurveyVelocity)
   kGiven,   ///< given by the user
 };
 const char* velocitySourceName(VelocitySource source);

@@ -31,8 +31,8 @@ struct DetectorOptions {
   double duplicate_traces = 3.0;
   /// Depths from the line's velocity (lineVelocity) rather than each hyperbola's own fit.
   bool use_line_velocity = true;
-  /// How a survey's velocity is taken from the fits of all its lines (surveyVelocity): a higher
-  /// quantile than one line's, chosen on training scenes 0-11 (models/parnet.md).
+  /// How a survey's velocity is taken from the fits of all its lines (applySurveyVelocity): a
+  /// higher quantile than one line's, chosen on training scenes 0-11 (models/parnet.md).
   LineVelocityOptions survey_velocity = {0.35};
   /// A candidate at least this confident whose physical fit fails (too few picks along a faint
   /// or crowded flank) stays a detection, unfitted: its apex where the detector put it, its depth
@@ -66,13 +66,11 @@ class HyperbolaDetector {
   std::unique_ptr<ParNetDetector> parnet_;
 };
 
-/// The survey's velocity: the quantile (LineVelocityOptions) of the well-determined fits of all
-/// its lines, which cross the same soil; pooled, the few fits of each line steady each other.
-/// nullopt where no line has such a fit.
-std::optional<double> surveyVelocity(const std::vector<DetectionResult>& lines,
-                                     const LineVelocityOptions& options = {});
-/// Gives every detection of `lines` the survey's velocity (applyLineVelocity, VelocitySource::
-/// kSurvey).
-void applySurveyVelocity(double velocity_m_per_ns, std::vector<DetectionResult>& lines);
+/// Gives every detection of a survey's `lines` the survey's velocity (applyLineVelocity,
+/// VelocitySource::kSurvey) and returns it: the quantile (LineVelocityOptions) of the
+/// well-determined fits of all its lines, which cross the same soil; pooled, the few fits of each
+/// line steady each other. nullopt, and nothing changed, where no line has such a fit.
+std::optional<double> applySurveyVelocity(const std::vector<DetectionResult*>& lines,
+                                          const LineVelocityOptions& options = {});
 
 }  // namespace gprmap::detect

@@ -26,7 +26,7 @@ struct EvaluationOptions {
   bool raw_candidates = false;
   double min_label_contrast = 0.0;  ///< 0: every label counts
   bool details = false;             ///< keep every line's misses and false alarms
-  /// Depths from the survey's velocity (detector.h, surveyVelocity, with the detector's
+  /// Depths from the survey's velocity (detector.h, applySurveyVelocity, with the detector's
   /// options) instead of each line's: the lines of one folder are one survey.
   bool survey_velocity = true;
 };

@@ -27,7 +27,7 @@ struct RunOptions {
   std::string method = "parnet";
   detect::DetectorOptions detector;
   /// Depths from the survey's velocity, pooled from the fits of all its lines ("survey",
-  /// detect::surveyVelocity), or from each line's ("line"); a given velocity
+  /// detect::applySurveyVelocity), or from each line's ("line"); a given velocity
   /// (detector.fit.velocity_m_per_ns) overrides both.
   std::string velocity_from = "survey";
   std::string survey_id;            ///< empty: the survey folder's name
