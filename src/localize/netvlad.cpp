@@ -60,15 +60,19 @@ std::vector<std::size_t> batchIndex(const NetVladTrainingSet& data, const NetVla
   return index;
 }
 
-/// The positives of a batch imaged with fresh noise.
+/// The positives of a batch imaged with fresh noise and a fresh time shift.
 std::vector<std::vector<float>> freshPositives(const NetVladTrainingSet& data,
-                                               const std::vector<std::size_t>& index, Rng& rng) {
+                                               const std::vector<std::size_t>& index,
+                                               double max_time_shift_ns, Rng& rng) {
   std::vector<std::vector<float>> images;
   for (std::size_t i : index) {
     Radargram noisy = data.positives[i];
     for (float& v : noisy.data()) v += static_cast<float>(data.positive_noise[i] * rng.normal());
-    images.push_back(
-        std::move(backProjectionImages(noisy, data.time_zero_s, "training positive").images.at(0)));
+    const double shift_s = max_time_shift_ns > 0.0
+                               ? units::nsToS(rng.uniform(-max_time_shift_ns, max_time_shift_ns))
+                               : 0.0;
+    images.push_back(std::move(
+        backProjectionImages(noisy, data.time_zero_s + shift_s, "training positive").images.at(0)));
   }
   return images;
 }
@@ -172,6 +176,8 @@ void NetVladTrainingOptions::validate() const {
   if (!(margin > 0.0)) throw ConfigError("train netvlad: margin must be > 0");
   if (run_length < 1 || run_length > batch)
     throw ConfigError("train netvlad: run length must be 1..batch");
+  if (!(max_time_shift_ns >= 0.0 && max_time_shift_ns <= kGate_ns))
+    throw ConfigError(fmt::format("train netvlad: time shift must be 0..{} ns", kGate_ns));
   if (output.empty()) throw ConfigError("train netvlad: no output path");
 }
 
@@ -196,7 +202,8 @@ NetVladTrainingReport trainNetVlad(const NetVladTrainingSet& data,
   for (int step = 0; step < o.steps; ++step) {
     const std::vector<std::size_t> index = batchIndex(data, o, rng);
     const torch::Tensor a = net->forward(batchOf(data.anchors, index));
-    const torch::Tensor p = net->forward(batchOf(freshPositives(data, index, rng), {}));
+    const torch::Tensor p =
+        net->forward(batchOf(freshPositives(data, index, o.max_time_shift_ns, rng), {}));
     const torch::Tensor similarity = torch::mm(a, p.t());  // B x B
     // Negatives: every other place of the batch farther than the exclusion distance.
     torch::Tensor allowed = torch::ones({o.batch, o.batch}, torch::kBool);

@@ -213,6 +213,19 @@ TEST(NetVladTraining, LossFallsInAFewSteps) {
   std::filesystem::remove_all(d.work);
 }
 
+TEST(NetVladTraining, ImpossibleOptionsAreConfigErrors) {
+  NetVladTrainingOptions o;
+  o.output = "w.pt";
+  EXPECT_NO_THROW(o.validate());
+  o.max_time_shift_ns = 2.0;  // beyond the image's gate: the image would start before the data
+  EXPECT_THROW(o.validate(), ConfigError);
+  o.max_time_shift_ns = -0.1;
+  EXPECT_THROW(o.validate(), ConfigError);
+  o.max_time_shift_ns = 0.5;
+  o.run_length = o.batch + 1;
+  EXPECT_THROW(o.validate(), ConfigError);
+}
+
 TEST(NetVladTraining, MissingOrForeignWeightsAreOneLineErrors) {
   EXPECT_THROW(NetVladDescriptor("/nonexistent/netvlad.pt"), IoError);
   EXPECT_THROW(NetVladDescriptor(std::filesystem::path(GPRMAP_SOURCE_DIR) / "models" / "parnet.pt"),

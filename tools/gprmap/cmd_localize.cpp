@@ -191,6 +191,10 @@ void registerTrainNetVlad(CLI::App* train) {
                   "consecutive traces of one line per run of a batch (1: random triplets)")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
+  cmd->add_option("--time-shift-ns", a->training.max_time_shift_ns,
+                  "image every positive with its time zero moved by up to this much either way")
+      ->check(CLI::Range(0.0, 1.5))
+      ->capture_default_str();
   cmd->callback([a] { runTrainNetVlad(*a); });
 }
 
@@ -265,6 +269,10 @@ void registerEvalLocalize(CLI::App* eval) {
   cmd->add_option("--along-offset", a->options.max_along_offset,
                   "largest along-line move of the query pass, in trace spacings")
       ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  cmd->add_option("--height-change-m", a->options.max_height_change_m,
+                  "largest change of the antennas' height on the query pass")
+      ->check(CLI::Range(0.0, 0.05))
       ->capture_default_str();
   cmd->add_option("--noise", a->options.noise, "query noise RMS relative to the data's")
       ->check(CLI::Range(0.0, 10.0))

@@ -76,6 +76,11 @@ struct NetVladTrainingOptions {
   /// neighbours are in its batch as negatives; 1 (the default) draws every triplet at random.
   /// Runs of 4 or 8 gave lower recall@1 in wet clay (models/netvlad.md).
   int run_length = 1;
+  /// Every positive is imaged with its time zero moved by a fresh uniform draw within this many
+  /// ns either way, so that the descriptor learns to ignore the time shifts between two passes
+  /// over a place (antenna height, time-zero drift) that the correlation baseline absorbs in
+  /// its lags.
+  double max_time_shift_ns = 0.0;
   std::uint64_t seed = 1;
   int threads = 1;
   std::filesystem::path output;  ///< weights written here (atomically)
