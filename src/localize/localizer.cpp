@@ -11,6 +11,7 @@
 
 #include "gprmap/core/error.h"
 #include "gprmap/localize/ascan_descriptor.h"
+#include "gprmap/localize/descriptor_whitening.h"
 
 namespace gprmap::localize {
 namespace {
@@ -264,6 +265,22 @@ bool matchesOneScan(const LocalizeQuery& query, const LocalizeOptions& options) 
   return options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1;
 }
 
+bool whitens(const PriorRecords& prior, const LocalizeOptions& options) {
+  return options.whiten && isLearnedDescriptorKind(prior.records.front()->kind);
+}
+
+/// `r` with its vector whitened.
+tiles::DescriptorRecord whitened(const tiles::DescriptorRecord& r, const DescriptorWhitening& w) {
+  tiles::DescriptorRecord out = r;
+  out.vector = w.apply(r.vector);
+  return out;
+}
+
+LocalizeQuery whitened(LocalizeQuery query, const DescriptorWhitening& w) {
+  for (auto& d : query.descriptors) d = w.apply(d);
+  return query;
+}
+
 LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
                     const LocalizeQuery& query, const LocalizeOptions& options) {
   LocalizeResult result = matchesOneScan(query, options)
@@ -322,7 +339,16 @@ LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& all, const L
   PriorRecords prior;
   for (const auto& r : all) prior.offer(r, query);
   checkRecords(prior, query);
-  return scan(prior, nullptr, query, options);
+  if (!whitens(prior, options)) return scan(prior, nullptr, query, options);
+  std::vector<const std::vector<float>*> vectors;
+  for (const auto* r : prior.records) vectors.push_back(&r->vector);
+  const DescriptorWhitening w = DescriptorWhitening::estimate(vectors);
+  std::vector<tiles::DescriptorRecord> copies;
+  copies.reserve(prior.records.size());
+  for (const auto* r : prior.records) copies.push_back(whitened(*r, w));
+  PriorRecords white = prior;
+  for (std::size_t i = 0; i < copies.size(); ++i) white.records[i] = &copies[i];
+  return scan(white, nullptr, whitened(query, w), options);
 }
 
 struct StoreLocalizer::Impl {
@@ -331,10 +357,18 @@ struct StoreLocalizer::Impl {
     std::vector<std::size_t> ids;  ///< positions in the tile's records
     std::unique_ptr<DescriptorIndex> index;
   };
+  /// The records of one kind in a set of tiles, whitened with their own statistics.
+  struct WhitenedTiles {
+    DescriptorWhitening whitening;
+    /// Per tile, per record of the tile: its whitened copy (other kinds: left empty).
+    std::vector<std::vector<tiles::DescriptorRecord>> records;
+  };
+  static constexpr std::size_t kMaxWhitenedSets = 8;
   const tiles::TileStore& store;
   std::int64_t revision = -1;         ///< of the store when the indexes were built ...
   DescriptorIndexOptions built_with;  ///< ... and how
   std::map<std::pair<tiles::TileKey, std::string>, KindIndex> indexes;
+  std::map<std::pair<std::vector<tiles::TileKey>, std::string>, WhitenedTiles> whitened_sets;
 
   explicit Impl(const tiles::TileStore& s) : store(s) {}
 
@@ -353,6 +387,26 @@ struct StoreLocalizer::Impl {
     if (!vectors.empty()) k.index = std::make_unique<DescriptorIndex>(vectors, dim, options);
     return indexes.emplace(std::make_pair(key, kind), std::move(k)).first->second;
   }
+
+  const WhitenedTiles& whitenedOf(const std::vector<tiles::TileKey>& keys, const std::string& kind,
+                                  std::size_t dim) {
+    const auto id = std::make_pair(keys, kind);
+    auto it = whitened_sets.find(id);
+    if (it != whitened_sets.end()) return it->second;
+    std::vector<const std::vector<float>*> vectors;
+    for (const auto& key : keys)
+      for (const auto& r : store.descriptorsOfTile(key))
+        if (r.kind == kind && r.vector.size() == dim) vectors.push_back(&r.vector);
+    WhitenedTiles w{DescriptorWhitening::estimate(vectors), {}};
+    for (const auto& key : keys) {
+      auto& copies = w.records.emplace_back();
+      for (const auto& r : store.descriptorsOfTile(key))
+        copies.push_back(r.kind == kind && r.vector.size() == dim ? whitened(r, w.whitening)
+                                                                  : tiles::DescriptorRecord{});
+    }
+    if (whitened_sets.size() >= kMaxWhitenedSets) whitened_sets.clear();  // priors moved on
+    return whitened_sets.emplace(id, std::move(w)).first->second;
+  }
 };
 
 StoreLocalizer::StoreLocalizer(const tiles::TileStore& store)
@@ -365,6 +419,7 @@ LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const Localize
   const tiles::TileStore& store = impl_->store;
   if (store.revision() != impl_->revision || !(options.index == impl_->built_with)) {
     impl_->indexes.clear();
+    impl_->whitened_sets.clear();
     impl_->revision = store.revision();
     impl_->built_with = options.index;
   }
@@ -383,12 +438,26 @@ LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const Localize
                     store.folder().string(), query.radius_m));
   }
   checkRecords(prior, query);
+  const std::string& kind = prior.records.front()->kind;
+  const std::size_t dim = prior.records.front()->vector.size();
+  // Whitened matching scores the same records (same order, so the candidates' indices hold)
+  // through their whitened copies.
+  PriorRecords scored_prior = prior;
+  LocalizeQuery scored_query;
+  const bool whiten = whitens(prior, options);
+  if (whiten) {
+    const Impl::WhitenedTiles& w = impl_->whitenedOf(keys, kind, dim);
+    for (std::size_t t = 0; t < keys.size(); ++t)
+      for (std::size_t i = 0; i < in_prior[t].size(); ++i)
+        if (in_prior[t][i] >= 0)
+          scored_prior.records[static_cast<std::size_t>(in_prior[t][i])] = &w.records[t][i];
+    scored_query = whitened(query, w.whitening);
+  }
+  const LocalizeQuery& matched = whiten ? scored_query : query;
   const bool use_index =
       options.search == DescriptorSearch::kIndex ||
       (options.search == DescriptorSearch::kAuto && prior.records.size() > options.index_above);
-  if (!use_index) return scan(prior, nullptr, query, options);
-  const std::string& kind = prior.records.front()->kind;
-  const std::size_t dim = prior.records.front()->vector.size();
+  if (!use_index) return scan(scored_prior, nullptr, matched, options);
   Candidates candidates(matchesOneScan(query, options) ? 1 : query.descriptors.size());
   for (std::size_t t = 0; t < keys.size(); ++t) {
     Impl::KindIndex& k = impl_->indexOf(keys[t], kind, dim, options.index);
@@ -399,7 +468,7 @@ LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const Localize
         candidates[q].push_back(static_cast<std::size_t>(in_prior[t][k.ids[i]]));
     }
   }
-  return scan(prior, &candidates, query, options);
+  return scan(scored_prior, &candidates, matched, options);
 }
 
 LocalizeResult localizeInStore(const tiles::TileStore& store, const LocalizeQuery& query,

@@ -312,6 +312,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     if (method == "netvlad") lo.max_lag = 0;  // the descriptor is no time series
     lo.search = o.search;
     lo.index = o.index;
+    lo.whiten = o.whiten;
     localize::StoreLocalizer localizer(store);
     std::vector<bool>& right = right_at_1[method];
     int hits1 = 0, hits5 = 0;

@@ -3,7 +3,8 @@
 // 5 cm along lines 0.5 m apart: 40 per square metre), with a 2 m prior radius, and with a 20 m
 // prior (a GNSS-denied start: about 50 000 records) searched exactly or through the tiles' FAISS
 // indexes. Warm: the tiles near the prior already read (and indexed) by the same localizer;
-// cold: the store opened afresh, so the query reads its tiles.
+// cold: the store opened afresh, so the query reads its tiles. And the one-time cost of
+// whitening a tile's learned descriptors.
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 
 #include "gprmap/core/random.h"
 #include "gprmap/localize/descriptor_index.h"
+#include "gprmap/localize/descriptor_whitening.h"
 #include "gprmap/localize/localizer.h"
 #include "gprmap/tiles/tile_store.h"
 
@@ -124,17 +126,38 @@ BENCHMARK(BM_LocalizeWarm)
 
 // Building one full tile's index (25.6 m, 26 000 records): what the first indexed query of a
 // tile costs on top of reading it.
+// The vectors of one full tile of the million-record store (`store` keeps them).
+std::vector<const std::vector<float>*> fullTileVectors(const tiles::TileStore& store,
+                                                       const StoreOfSize& s) {
+  std::vector<const std::vector<float>*> vectors;
+  for (const auto& r : store.descriptorsOfTile(
+           store.tilesNear(s.origin + Eigen::Vector3d(30.0, 30.0, 0.0), 0.1).front()))
+    vectors.push_back(&r.vector);
+  return vectors;
+}
+
 void BM_IndexOneTile(benchmark::State& state) {
   StoreOfSize& s = storeOf(1000000);
   const tiles::TileStore store = tiles::TileStore::open(s.dir);
-  const auto& records = store.descriptorsOfTile(
-      store.tilesNear(s.origin + Eigen::Vector3d(30.0, 30.0, 0.0), 0.1).front());
-  std::vector<const std::vector<float>*> vectors;
-  for (const auto& r : records) vectors.push_back(&r.vector);
+  const auto vectors = fullTileVectors(store, s);
   for (auto _ : state) benchmark::DoNotOptimize(localize::DescriptorIndex(vectors, kDim).size());
   state.counters["records"] = static_cast<double>(vectors.size());
 }
 BENCHMARK(BM_IndexOneTile)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Whitening one full tile's records (NetVLAD's descriptors, localizer.h): the statistics and a
+// whitened copy of every record, what the first query of a learned kind pays per tile set.
+void BM_WhitenOneTile(benchmark::State& state) {
+  StoreOfSize& s = storeOf(1000000);
+  const tiles::TileStore store = tiles::TileStore::open(s.dir);
+  const auto vectors = fullTileVectors(store, s);
+  for (auto _ : state) {
+    const auto w = localize::DescriptorWhitening::estimate(vectors);
+    for (const auto* v : vectors) benchmark::DoNotOptimize(w.apply(*v).front());
+  }
+  state.counters["records"] = static_cast<double>(vectors.size());
+}
+BENCHMARK(BM_WhitenOneTile)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_LocalizeCold(benchmark::State& state) {
   StoreOfSize& s = storeOf(static_cast<int>(state.range(0)));

@@ -4,3 +4,6 @@ gprmap_add_test(test_localize
 gprmap_add_test(test_descriptor_index
   SOURCES test_descriptor_index.cpp
   DEPS gprmap::localize)
+gprmap_add_test(test_descriptor_whitening
+  SOURCES test_descriptor_whitening.cpp
+  DEPS gprmap::localize)

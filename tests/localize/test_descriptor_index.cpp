@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "../support/temp_folder.h"
+#include "../support/unit_vector.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/random.h"
 #include "gprmap/localize/descriptor_index.h"
@@ -19,12 +20,7 @@ namespace {
 
 constexpr int kDim = 48;
 
-std::vector<float> unit(std::vector<float> v) {
-  double norm = 0.0;
-  for (float x : v) norm += double(x) * x;
-  for (float& x : v) x = static_cast<float>(x / std::sqrt(norm));
-  return v;
-}
+using gprmap::testing::unitVector;
 
 /// Vectors that drift along "lines" of 100 (neighbours alike, as a survey's traces are).
 std::vector<std::vector<float>> drifting(int count, Rng& rng) {
@@ -32,7 +28,7 @@ std::vector<std::vector<float>> drifting(int count, Rng& rng) {
   std::vector<float> v(kDim);
   for (int i = 0; i < count; ++i) {
     for (float& x : v) x = static_cast<float>((i % 100 ? 0.8 * x : 0.0) + rng.normal());
-    out.push_back(unit(v));
+    out.push_back(unitVector(v));
   }
   return out;
 }
@@ -52,7 +48,7 @@ std::vector<const std::vector<float>*> pointers(const std::vector<std::vector<fl
 std::vector<float> noisy(const std::vector<float>& v, double sigma, Rng& rng) {
   std::vector<float> q = v;
   for (float& x : q) x = static_cast<float>(x + sigma * rng.normal());
-  return unit(q);
+  return unitVector(q);
 }
 
 TEST(DescriptorIndex, ExactScanRanksByInnerProductAndHonoursTheFilter) {
@@ -116,8 +112,9 @@ TEST(DescriptorIndex, BadInputIsAConfigError) {
 }
 
 /// A store with 6 descriptor lines of 300 traces 5 cm apart (15 m) across a tile border (2.56 m
-/// tiles), vectors a smooth field along each line.
-tiles::TileStore storeWithLines(const std::filesystem::path& folder) {
+/// tiles), vectors a smooth field along each line, of descriptor kind `kind`.
+tiles::TileStore storeWithLines(const std::filesystem::path& folder,
+                                const std::string& kind = "test-field/1") {
   tiles::StoreOptions so;
   so.crs = ProjectedCrs(31, true);
   so.tiling.tile_size_m = 2.56;
@@ -135,11 +132,11 @@ tiles::TileStore storeWithLines(const std::filesystem::path& folder) {
       r.survey = "db";
       r.line = l;
       r.trace = t;
-      r.vector = unit(v);
+      r.vector = unitVector(v);
       records.push_back(r);
     }
   }
-  store.putDescriptors("db", records, "test-field/1");
+  store.putDescriptors("db", records, kind);
   return store;
 }
 
@@ -191,6 +188,42 @@ TEST(StoreLocalizer, IndexedSearchFindsWhatTheExactSearchFinds) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(StoreLocalizer, LearnedDescriptorsAreMatchedWhitenedAcrossTilesAndThroughTheIndex) {
+  const auto dir = gprmap::testing::freshTempFolder("store_localizer_whitened");
+  const tiles::TileStore store = storeWithLines(dir / "s", "netvlad/test");
+  StoreLocalizer localizer(store);
+  LocalizeOptions exact, indexed;
+  exact.method = indexed.method = LocalizeMethod::kCorrelation;
+  exact.max_lag = indexed.max_lag = 0;
+  exact.search = DescriptorSearch::kExact;
+  indexed.search = DescriptorSearch::kIndex;
+  indexed.index.exact_below = 0;
+  Rng rng(8);
+  const auto all = store.descriptorsNear(
+      store.options().crs.toProjected({52.0116, 4.3571, 44.6}) + Eigen::Vector3d(7.5, 1.25, 0),
+      20.0);
+  int right_exact = 0, right_indexed = 0;
+  const int queries = 40;
+  for (int k = 0; k < queries; ++k) {
+    const int l = rng.integer(0, 5), t = rng.integer(0, 299);
+    const auto at = std::find_if(all.begin(), all.end(), [&](const tiles::DescriptorRecord& r) {
+      return r.line == l && r.trace == t;
+    });
+    LocalizeQuery q;
+    q.descriptors = {noisy(at->vector, 0.03, rng)};
+    q.kind = "netvlad/test";
+    q.prior_P = at->position_P + Eigen::Vector3d(0.8, -0.6, 0.0);
+    q.radius_m = 4.0;  // several 2.56 m tiles: one whitening for all of them
+    const LocalizeResult a = localizer.locate(q, exact), b = localizer.locate(q, indexed);
+    EXPECT_TRUE(b.indexed);
+    right_exact += a.record.line == l && a.record.trace == t;
+    right_indexed += b.record.line == l && b.record.trace == t;
+  }
+  EXPECT_GE(right_exact, queries - 1);
+  EXPECT_GE(right_indexed, queries - 2);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(StoreLocalizer, AWriteToTheStoreIsSeenByTheNextQuery) {
   const auto dir = gprmap::testing::freshTempFolder("store_localizer_write");
   tiles::TileStore store = storeWithLines(dir / "s");
@@ -222,7 +255,7 @@ TEST(StoreLocalizer, APriorOutsideTheMapNamesTheStore) {
   const tiles::TileStore store = storeWithLines(dir / "s");
   StoreLocalizer localizer(store);
   LocalizeQuery q;
-  q.descriptors = {unit(std::vector<float>(kDim, 1.0f))};
+  q.descriptors = {unitVector(std::vector<float>(kDim, 1.0f))};
   q.prior_P = store.options().crs.toProjected({52.1, 4.4, 44.6});
   q.radius_m = 5.0;
   try {

@@ -257,6 +257,8 @@ void registerEvalLocalize(CLI::App* eval) {
   cmd->add_option("--index-exact-below", a->options.index.exact_below,
                   "tiles with fewer records are searched by a flat exact FAISS scan")
       ->capture_default_str();
+  cmd->add_flag("--no-whiten{false}", a->options.whiten,
+                "match NetVLAD's descriptors as they are, not whitened with the map's statistics");
   cmd->add_flag("--reuse-simulations", a->options.reuse_simulations,
                 "read the passes an earlier run simulated into --work instead of simulating again");
   cmd->add_option("--traces-per-line", a->options.traces_per_line,

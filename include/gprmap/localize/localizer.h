@@ -49,7 +49,12 @@ struct LocalizeOptions {
   std::size_t index_above = 20000;  ///< kAuto: records within the prior above which to index
   std::size_t candidates = 32;      ///< kIndex: per query trace and tile
   DescriptorIndexOptions index;     ///< kIndex: how each tile's records are indexed
-  void validate() const;            ///< throws ConfigError
+  /// Learned descriptors (NetVLAD) are PCA-whitened with the statistics of the map's records of
+  /// their kind before matching (descriptor_whitening.h): those in the tiles near the prior
+  /// (StoreLocalizer, cached per set of tiles) or those given (localize()). kIndex takes its
+  /// candidates from the raw descriptors and scores them whitened.
+  bool whiten = true;
+  void validate() const;  ///< throws ConfigError
 };
 
 struct LocalizeQuery {

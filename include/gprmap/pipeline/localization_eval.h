@@ -46,6 +46,7 @@ struct LocalizationEvalOptions {
   /// How the store's descriptors are searched (localizer.h); kAuto is exact at this size.
   localize::DescriptorSearch search = localize::DescriptorSearch::kAuto;
   localize::DescriptorIndexOptions index;  ///< for kIndex
+  bool whiten = true;  ///< NetVLAD's descriptors whitened with the map's statistics (localizer.h)
   std::filesystem::path work;  ///< where the surveys and the store go; empty: a temporary folder
   /// Read the passes an earlier run simulated into `work` from the same plans (the simulation is
   /// deterministic) instead of simulating them again: for comparing descriptors on the same
