@@ -120,6 +120,10 @@ void checkQuery(const LocalizeQuery& query, const LocalizeOptions& options) {
   if (query.descriptors.empty()) throw ConfigError("localize: the query has no A-scan");
   if (!(query.radius_m > 0.0))
     throw ConfigError(fmt::format("localize: prior radius must be > 0 m, got {}", query.radius_m));
+  for (const auto& alternative : query.alternatives)
+    if (alternative.size() != query.descriptors.size())
+      throw ConfigError(fmt::format("localize: an alternative description of {} traces for {}",
+                                    alternative.size(), query.descriptors.size()));
 }
 
 void checkRecords(const PriorRecords& prior, const LocalizeQuery& query) {
@@ -135,12 +139,16 @@ void checkRecords(const PriorRecords& prior, const LocalizeQuery& query) {
         fmt::format("localize: no descriptor records within {} m of the prior", query.radius_m));
   }
   const std::size_t dim = prior.records.front()->vector.size();
-  for (const auto& q : query.descriptors) {
-    if (q.size() != dim) {
-      throw ConfigError(
-          fmt::format("localize: query descriptors have {} values, the map's {}", q.size(), dim));
+  const auto check = [&](const std::vector<std::vector<float>>& descriptors) {
+    for (const auto& q : descriptors) {
+      if (q.size() != dim) {
+        throw ConfigError(
+            fmt::format("localize: query descriptors have {} values, the map's {}", q.size(), dim));
+      }
     }
-  }
+  };
+  check(query.descriptors);
+  for (const auto& alternative : query.alternatives) check(alternative);
 }
 
 /// Candidates per query trace: indices into the prior's records.
@@ -278,14 +286,30 @@ tiles::DescriptorRecord whitened(const tiles::DescriptorRecord& r, const Descrip
 
 LocalizeQuery whitened(LocalizeQuery query, const DescriptorWhitening& w) {
   for (auto& d : query.descriptors) d = w.apply(d);
+  for (auto& alternative : query.alternatives)
+    for (auto& d : alternative) d = w.apply(d);
   return query;
 }
 
 LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
                     const LocalizeQuery& query, const LocalizeOptions& options) {
-  LocalizeResult result = matchesOneScan(query, options)
-                              ? singleScan(prior.records, candidates, query, options)
-                              : sequenceScan(prior.records, candidates, query, options);
+  const auto match = [&](const LocalizeQuery& q) {
+    return matchesOneScan(q, options) ? singleScan(prior.records, candidates, q, options)
+                                      : sequenceScan(prior.records, candidates, q, options);
+  };
+  LocalizeResult result = match(query);
+  for (const auto& alternative : query.alternatives) {
+    LocalizeQuery q = query;
+    q.descriptors = alternative;
+    q.alternatives.clear();
+    LocalizeResult other = match(q);
+    other.scored += result.scored;
+    if (other.score > result.score) {
+      result = std::move(other);
+    } else {
+      result.scored = other.scored;
+    }
+  }
   result.searched = prior.records.size();
   result.indexed = candidates != nullptr;
   return result;

@@ -112,6 +112,8 @@ void LocalizationEvalOptions::validate() const {
   if (!(prior_radius_m > prior_offset_m))
     throw ConfigError("eval localize: the prior radius must exceed the prior offset");
   if (!(noise >= 0.0)) throw ConfigError("eval localize: noise must be >= 0");
+  if (!(netvlad_time_search_ns >= 0.0 && netvlad_time_search_ns <= 1.0))
+    throw ConfigError("eval localize: NetVLAD's time search must be 0..1 ns");
   sim::soilPreset(soil);  // throws ConfigError naming the presets
 }
 
@@ -291,6 +293,14 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
       q.learned = q.q;
       q.learned.descriptors = learned.vectors;
       q.learned.kind = learned.kind;
+      if (o.netvlad_time_search_ns > 0.0)
+        for (double sign : {-1.0, 1.0})
+          q.learned.alternatives.push_back(
+              netvlad
+                  ->describe(window,
+                             passes.time_zero_s + sign * units::nsToS(o.netvlad_time_search_ns),
+                             "query")
+                  .vectors);
     }
     queries.push_back(std::move(q));
   }
@@ -320,7 +330,10 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     double seconds = 0.0;
     for (const Query& q : queries) {
       localize::LocalizeQuery query = method == "netvlad" ? q.learned : q.q;
-      if (method != "sequence") query.descriptors.resize(1);
+      if (method != "sequence") {
+        query.descriptors.resize(1);
+        for (auto& alternative : query.alternatives) alternative.resize(1);
+      }
       const auto start = std::chrono::steady_clock::now();
       const localize::LocalizeResult r = localizer.locate(query, lo);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -121,6 +121,31 @@ TEST(Localizer, BadQueriesAreClearErrors) {
   q.spacing_m = 0.05;
   q.kind = "ncc-ascan/1 window_ns=20";
   EXPECT_THROW(localize(other, q, {}), ConfigError);
+  q.kind.clear();
+  q.alternatives = {{fieldAt(0.5, 0)}};  // one trace where the query has two
+  EXPECT_THROW(localize(db, q, {}), ConfigError);
+  q.alternatives = {{fieldAt(0.5, 0), std::vector<float>(kDim + 1, 0.1f)}};
+  EXPECT_THROW(localize(db, q, {}), ConfigError);
+}
+
+TEST(Localizer, TheBestOfTheQuerysAlternativeDescriptionsWins) {
+  const auto db = database(3, 60);
+  LocalizeOptions o;
+  o.method = LocalizeMethod::kCorrelation;
+  LocalizeQuery q;
+  Rng rng(3);
+  std::vector<float> garbage(kDim);
+  for (float& x : garbage) x = static_cast<float>(rng.normal());
+  q.descriptors = {normalized(garbage)};  // a description that matches nothing
+  q.prior_P = {1.0, 0.5, 45.0};
+  q.radius_m = 5.0;
+  const LocalizeResult alone = localize(db, q, o);
+  q.alternatives = {{fieldAt(1.25, 1)}};  // the place's own description
+  const LocalizeResult r = localize(db, q, o);
+  EXPECT_NEAR(r.position_P.x(), 1.25, 1e-9);
+  EXPECT_NEAR(r.position_P.y(), 0.5, 1e-9);
+  EXPECT_GT(r.score, alone.score);
+  EXPECT_EQ(r.scored, 2 * alone.scored);  // both descriptions scored every record
 }
 
 TEST(AscanDescriptor, UnitNormZeroMeanAndWindowChecks) {

@@ -257,6 +257,11 @@ void registerEvalLocalize(CLI::App* eval) {
   cmd->add_option("--index-exact-below", a->options.index.exact_below,
                   "tiles with fewer records are searched by a flat exact FAISS scan")
       ->capture_default_str();
+  cmd->add_option("--netvlad-time-search-ns", a->options.netvlad_time_search_ns,
+                  "NetVLAD's queries also described with the time zero this much earlier and "
+                  "later, the best match kept (0: not)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd->add_flag("--no-whiten{false}", a->options.whiten,
                 "match NetVLAD's descriptors as they are, not whitened with the map's statistics");
   cmd->add_flag("--reuse-simulations", a->options.reuse_simulations,

@@ -64,6 +64,10 @@ struct LocalizeQuery {
   double spacing_m = 0.0;  ///< distance travelled between consecutive traces (sequences)
   Eigen::Vector3d prior_P = Eigen::Vector3d::Zero();
   double radius_m = 1.0;
+  /// Other descriptions of the same traces, each like `descriptors` (NetVLAD's with the time zero
+  /// moved a little, since that descriptor has no lags to absorb a shift): the result is the
+  /// best-scoring match of any of them. With kIndex their candidates are those of `descriptors`.
+  std::vector<std::vector<std::vector<float>>> alternatives;
 };
 
 struct LocalizeResult {
