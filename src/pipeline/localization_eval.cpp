@@ -217,7 +217,10 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   const Passes passes = simulatePasses(o, work, rng, o.reuse_simulations);
   const int lines = static_cast<int>(passes.database.size());
   std::optional<localize::NetVladDescriptor> netvlad;
-  if (std::find(o.methods.begin(), o.methods.end(), "netvlad") != o.methods.end()) {
+  const auto uses = [&](const char* method) {
+    return std::find(o.methods.begin(), o.methods.end(), method) != o.methods.end();
+  };
+  if (uses("netvlad") || uses("netvlad_sequence")) {
     netvlad.emplace(o.netvlad_weights, 1);
   }
 
@@ -317,9 +320,11 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   std::map<std::string, std::vector<bool>> right_at_1;  ///< per method, per query
   for (const std::string& method : o.methods) {
     localize::LocalizeOptions lo;
-    lo.method = method == "sequence" ? localize::LocalizeMethod::kSequence
-                                     : localize::LocalizeMethod::kCorrelation;
-    if (method == "netvlad") lo.max_lag = 0;  // the descriptor is no time series
+    const bool learned = method == "netvlad" || method == "netvlad_sequence";
+    lo.method = method == "sequence" || method == "netvlad_sequence"
+                    ? localize::LocalizeMethod::kSequence
+                    : localize::LocalizeMethod::kCorrelation;
+    if (learned) lo.max_lag = 0;  // the descriptor is no time series
     lo.search = o.search;
     lo.index = o.index;
     lo.whiten = o.whiten;
@@ -329,10 +334,12 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     std::vector<double> errors_cm;
     double seconds = 0.0;
     for (const Query& q : queries) {
-      localize::LocalizeQuery query = method == "netvlad" ? q.learned : q.q;
-      if (method != "sequence") {
+      localize::LocalizeQuery query = learned ? q.learned : q.q;
+      if (lo.method == localize::LocalizeMethod::kCorrelation) {
         query.descriptors.resize(1);
         for (auto& alternative : query.alternatives) alternative.resize(1);
+      } else {
+        query.alternatives.clear();  // a sequence is distinctive enough (models/netvlad.md)
       }
       const auto start = std::chrono::steady_clock::now();
       const localize::LocalizeResult r = localizer.locate(query, lo);

@@ -74,7 +74,7 @@ expect_error "localize: a prior far outside the map" "no descriptor records with
 expect_error "localize: a scan of another time window" "time window or setting" localize --store "$WORK/store" \
   --scan "$REF/gprmax/bscan_pipe_sand_merged.out" --prior "$PRIOR" --radius-m 2 --traces 4 --spacing-m 0.02
 "$GPRMAP" eval localize --soil wet_clay --db 200 --queries 20 --seed 5 --json >"$WORK/eval_loc.json"
-check "eval localize --json: the three methods scored" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"]; assert set(m) == {\"netvlad\", \"correlation\", \"sequence\"} and r[\"soil\"] == \"wet_clay\" and all(0 <= v[\"recall_at_1\"] <= 1 for v in m.values())' '$WORK/eval_loc.json'"
+check "eval localize --json: the four methods scored" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"]; assert set(m) == {\"netvlad\", \"correlation\", \"sequence\", \"netvlad_sequence\"} and r[\"soil\"] == \"wet_clay\" and all(0 <= v[\"recall_at_1\"] <= 1 for v in m.values())' '$WORK/eval_loc.json'"
 expect_error "eval localize: unknown soil" "soil" eval localize --soil marble --db 200 --queries 5
 
 # --- a real line: MALA RD3 from the EGRIP ice core site with its GNSS log (.cor), no trajectory file ---

@@ -176,19 +176,24 @@ TEST(LocalizationProtocol, ShippedNetVladAndTheBaselinesOnDrySand) {
   o.queries = 40;
   o.seed = 3;  // an evaluation seed; NetVLAD trains on seeds 100 and up (tools/train_netvlad.sh)
   const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(o);
-  ASSERT_EQ(r.methods.size(), 3u);
+  ASSERT_EQ(r.methods.size(), 4u);
   const auto& netvlad = r.methods.at("netvlad");
   const auto& correlation = r.methods.at("correlation");
   const auto& sequence = r.methods.at("sequence");
+  const auto& netvlad_sequence = r.methods.at("netvlad_sequence");
   std::cout << "netvlad R@1 " << netvlad.recall_at_1 << ", correlation R@1 "
             << correlation.recall_at_1 << ", sequence R@1 " << sequence.recall_at_1
-            << ", sequence median " << sequence.median_error_cm << " cm\n";
+            << ", sequence median " << sequence.median_error_cm << " cm, netvlad sequence R@1 "
+            << netvlad_sequence.recall_at_1 << ", median " << netvlad_sequence.median_error_cm
+            << " cm\n";
   EXPECT_GE(netvlad.recall_at_1, kShippedNetVladRecallFloor);
   EXPECT_GE(correlation.recall_at_1, 0.8);
   EXPECT_GE(sequence.recall_at_1, 0.85);
   EXPECT_LE(sequence.median_error_cm, 5.0);  // the requirement
+  EXPECT_GE(netvlad_sequence.recall_at_1, kShippedNetVladRecallFloor);
+  EXPECT_LE(netvlad_sequence.median_error_cm, 5.0);
   // The paired comparison counts the same queries the recalls do.
-  ASSERT_EQ(r.paired.size(), 3u);
+  ASSERT_EQ(r.paired.size(), 6u);
   const pipeline::PairedComparison& c = r.paired.at("netvlad_vs_correlation");
   EXPECT_NEAR(netvlad.recall_at_1 - correlation.recall_at_1,
               double(c.first_only - c.second_only) / o.queries, 1e-12);

@@ -245,8 +245,10 @@ void registerEvalLocalize(CLI::App* eval) {
       ->capture_default_str();
   cmd->add_option("--seed", a->options.seed, "seed of the scene, offsets and noise")
       ->capture_default_str();
-  cmd->add_option("--method", a->method, "all, netvlad, correlation or sequence")
-      ->check(CLI::IsMember({"all", "netvlad", "correlation", "sequence"}))
+  cmd->add_option("--method", a->method,
+                  "all, netvlad, correlation, sequence (correlation descriptors) or "
+                  "netvlad_sequence")
+      ->check(CLI::IsMember({"all", "netvlad", "correlation", "sequence", "netvlad_sequence"}))
       ->capture_default_str();
   cmd->add_option("--weights", a->weights, "NetVLAD weights (default: models/netvlad.pt)");
   cmd->add_option(

@@ -40,8 +40,9 @@ struct LocalizationEvalOptions {
   double max_along_offset = 0.25;
   /// "netvlad" (the learned descriptor, single A-scans), "correlation" (the non-learned
   /// baseline, single A-scans), "sequence" (correlation descriptors of `sequence_length` traces
-  /// matched jointly).
-  std::vector<std::string> methods = {"netvlad", "correlation", "sequence"};
+  /// matched jointly), "netvlad_sequence" (NetVLAD's descriptors of those traces matched jointly,
+  /// whitened as single scans are, without the time search).
+  std::vector<std::string> methods = {"netvlad", "correlation", "sequence", "netvlad_sequence"};
   std::filesystem::path netvlad_weights;  ///< empty: models/netvlad.pt
   /// How the store's descriptors are searched (localizer.h); kAuto is exact at this size.
   localize::DescriptorSearch search = localize::DescriptorSearch::kAuto;
