@@ -42,9 +42,10 @@ struct StoreOfSize {
   fs::path dir;
   Eigen::Vector3d origin;
   int traces_per_line = 0;
-  explicit StoreOfSize(int records) {
+  StoreOfSize(int records, const std::string& kind) {
     dir = fs::temp_directory_path() /
-          ("gprmap_bench_localize_" + std::to_string(records) + "_" + std::to_string(::getpid()));
+          ("gprmap_bench_localize_" + std::to_string(records) + "_" +
+           kind.substr(0, kind.find('/')) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     tiles::StoreOptions o;
     o.crs = ProjectedCrs(31, true);
@@ -65,15 +66,16 @@ struct StoreOfSize {
       r.vector = randomUnit(rng);
       all.push_back(std::move(r));
     }
-    store.putDescriptors("bench", all, "bench/1");
+    store.putDescriptors("bench", all, kind);
   }
   ~StoreOfSize() { fs::remove_all(dir); }
 };
 
-StoreOfSize& storeOf(int records) {
-  static std::map<int, std::unique_ptr<StoreOfSize>> stores;
-  auto& s = stores[records];
-  if (!s) s = std::make_unique<StoreOfSize>(records);
+// Records of a non-learned kind unless `kind` says otherwise ("netvlad/..." are whitened).
+StoreOfSize& storeOf(int records, const std::string& kind = "bench/1") {
+  static std::map<std::pair<int, std::string>, std::unique_ptr<StoreOfSize>> stores;
+  auto& s = stores[{records, kind}];
+  if (!s) s = std::make_unique<StoreOfSize>(records, kind);
   return *s;
 }
 
@@ -144,6 +146,27 @@ void BM_IndexOneTile(benchmark::State& state) {
   state.counters["records"] = static_cast<double>(vectors.size());
 }
 BENCHMARK(BM_IndexOneTile)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The same warm queries against a million records of a learned kind (NetVLAD's): matched
+// whitened with the statistics of the tiles near the prior, lag 0, as `eval localize` does.
+// Args: query traces, prior radius (m).
+void BM_LocalizeWarmLearned(benchmark::State& state) {
+  StoreOfSize& s = storeOf(1000000, "netvlad/bench");
+  const tiles::TileStore store = tiles::TileStore::open(s.dir);
+  const int traces = static_cast<int>(state.range(0));
+  localize::LocalizeQuery q =
+      queryNearTheMiddle(store, s, traces, static_cast<double>(state.range(1)));
+  q.kind = "netvlad/bench";
+  localize::LocalizeOptions o;
+  o.method =
+      traces > 1 ? localize::LocalizeMethod::kSequence : localize::LocalizeMethod::kCorrelation;
+  o.max_lag = 0;
+  localize::StoreLocalizer localizer(store);
+  localize::LocalizeResult r = localizer.locate(q, o);  // reads and whitens the tiles
+  for (auto _ : state) r = localizer.locate(q, o);
+  state.counters["records_searched"] = static_cast<double>(r.searched);
+}
+BENCHMARK(BM_LocalizeWarmLearned)->Args({1, 2})->Args({8, 2})->Unit(benchmark::kMillisecond);
 
 // Whitening one full tile's records (NetVLAD's descriptors, localizer.h): the statistics and a
 // whitened copy of every record, what the first query of a learned kind pays per tile set.
