@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 #include <unordered_map>
@@ -298,18 +299,18 @@ LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
                                       : sequenceScan(prior.records, candidates, q, options);
   };
   LocalizeResult result = match(query);
-  for (const auto& alternative : query.alternatives) {
+  std::size_t scored = result.scored;
+  if (!query.alternatives.empty()) {
     LocalizeQuery q = query;
-    q.descriptors = alternative;
     q.alternatives.clear();
-    LocalizeResult other = match(q);
-    other.scored += result.scored;
-    if (other.score > result.score) {
-      result = std::move(other);
-    } else {
-      result.scored = other.scored;
+    for (const auto& alternative : query.alternatives) {
+      q.descriptors = alternative;
+      LocalizeResult other = match(q);
+      scored += other.scored;
+      if (other.score > result.score) result = std::move(other);
     }
   }
+  result.scored = scored;
   result.searched = prior.records.size();
   result.indexed = candidates != nullptr;
   return result;
@@ -466,18 +467,19 @@ LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const Localize
   const std::size_t dim = prior.records.front()->vector.size();
   // Whitened matching scores the same records (same order, so the candidates' indices hold)
   // through their whitened copies.
-  PriorRecords scored_prior = prior;
-  LocalizeQuery scored_query;
-  const bool whiten = whitens(prior, options);
-  if (whiten) {
+  std::optional<PriorRecords> white_prior;
+  std::optional<LocalizeQuery> white_query;
+  if (whitens(prior, options)) {
     const Impl::WhitenedTiles& w = impl_->whitenedOf(keys, kind, dim);
+    white_prior = prior;
     for (std::size_t t = 0; t < keys.size(); ++t)
       for (std::size_t i = 0; i < in_prior[t].size(); ++i)
         if (in_prior[t][i] >= 0)
-          scored_prior.records[static_cast<std::size_t>(in_prior[t][i])] = &w.records[t][i];
-    scored_query = whitened(query, w.whitening);
+          white_prior->records[static_cast<std::size_t>(in_prior[t][i])] = &w.records[t][i];
+    white_query = whitened(query, w.whitening);
   }
-  const LocalizeQuery& matched = whiten ? scored_query : query;
+  const PriorRecords& scored_prior = white_prior ? *white_prior : prior;
+  const LocalizeQuery& matched = white_query ? *white_query : query;
   const bool use_index =
       options.search == DescriptorSearch::kIndex ||
       (options.search == DescriptorSearch::kAuto && prior.records.size() > options.index_above);

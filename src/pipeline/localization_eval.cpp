@@ -296,7 +296,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
       q.learned = q.q;
       q.learned.descriptors = learned.vectors;
       q.learned.kind = learned.kind;
-      if (o.netvlad_time_search_ns > 0.0)
+      if (o.netvlad_time_search_ns > 0.0 && uses("netvlad"))  // sequences do without
         for (double sign : {-1.0, 1.0})
           q.learned.alternatives.push_back(
               netvlad

@@ -126,8 +126,6 @@ BENCHMARK(BM_LocalizeWarm)
     ->Args({1000000, 8, 20, 1})
     ->Unit(benchmark::kMillisecond);
 
-// Building one full tile's index (25.6 m, 26 000 records): what the first indexed query of a
-// tile costs on top of reading it.
 // The vectors of one full tile of the million-record store (`store` keeps them).
 std::vector<const std::vector<float>*> fullTileVectors(const tiles::TileStore& store,
                                                        const StoreOfSize& s) {
@@ -138,6 +136,8 @@ std::vector<const std::vector<float>*> fullTileVectors(const tiles::TileStore& s
   return vectors;
 }
 
+// Building one full tile's index (25.6 m, 26 000 records): what the first indexed query of a
+// tile costs on top of reading it.
 void BM_IndexOneTile(benchmark::State& state) {
   StoreOfSize& s = storeOf(1000000);
   const tiles::TileStore store = tiles::TileStore::open(s.dir);
