@@ -46,6 +46,13 @@ demo() {
   "$BUILD/gprmap" export "$out/store" --format draco -o "$out/export/draco"
   "$BUILD/gprmap" export "$out/store" --format octomap -o "$out/export/octomap"
   "$BUILD/gprmap" query "$out/store"
+  # Where was a scan taken? Eight traces of line 1 matched against the store's NetVLAD descriptors
+  # from a prior 1.5 m east and 0.6 m north of the scene's origin (2 m radius). The fast-mode
+  # simulation has no direct wave to find time zero in, so the pulse's onset is given (sqrt(2)/f
+  # at 800 MHz, as the survey folder says).
+  "$BUILD/gprmap" localize --store "$out/store" --scan "$out/survey/line_001.out" \
+    --prior 52.011605390,4.357121892 --radius-m 2 --trace 40 --traces 8 --spacing-m 0.02 \
+    --time-zero-ns 1.7677 | tee "$out/localize.txt"
   echo
   echo "Demo finished. Outputs:"
   echo "  $out/bscan.out           B-scan in gprMax's merged HDF5 layout (/rxs/rx1/Ez: iterations x traces)"
@@ -56,6 +63,7 @@ demo() {
   echo "  $out/bscan_detect.png    the hyperbolas found in the B-scan, with depths (bscan_detect.txt)"
   echo "  $out/store/              the tile store (tileset.json + OpenVDB tiles; tiles/README.md)"
   echo "  $out/run/                the run's report.json and sparse.ply (the georeferenced apexes)"
+  echo "  $out/localize.txt        where eight traces of line 1 were taken, found in the store"
   echo "  $out/export/draco/       Draco point tiles + draco_index.json"
   echo "  $out/export/octomap/     OctoMap .bt trees + octomap_index.json"
 }

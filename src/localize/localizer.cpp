@@ -274,8 +274,10 @@ bool matchesOneScan(const LocalizeQuery& query, const LocalizeOptions& options) 
   return options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1;
 }
 
+/// Whitening needs statistics: a prior holding a single record is matched as it is.
 bool whitens(const PriorRecords& prior, const LocalizeOptions& options) {
-  return options.whiten && isLearnedDescriptorKind(prior.records.front()->kind);
+  return options.whiten && prior.records.size() >= 2 &&
+         isLearnedDescriptorKind(prior.records.front()->kind);
 }
 
 /// `r` with its vector whitened.

@@ -14,8 +14,7 @@
 #include "gprmap/core/random.h"
 #include "gprmap/core/units.h"
 #include "gprmap/io/gpr_file.h"
-#include "gprmap/localize/ascan_descriptor.h"
-#include "gprmap/localize/netvlad.h"
+#include "gprmap/localize/scan_describer.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/soil.h"
 #include "gprmap/sim/survey.h"
@@ -216,12 +215,13 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   Rng rng(o.seed);
   const Passes passes = simulatePasses(o, work, rng, o.reuse_simulations);
   const int lines = static_cast<int>(passes.database.size());
-  std::optional<localize::NetVladDescriptor> netvlad;
+  const localize::ScanDescriber correlation(localize::DescriptorFamily::kCorrelation);
+  std::optional<localize::ScanDescriber> netvlad;
   const auto uses = [&](const char* method) {
     return std::find(o.methods.begin(), o.methods.end(), method) != o.methods.end();
   };
   if (uses("netvlad") || uses("netvlad_sequence")) {
-    netvlad.emplace(o.netvlad_weights, 1);
+    netvlad.emplace(localize::DescriptorFamily::kNetVlad, o.netvlad_weights);
   }
 
   // The database: every trace's descriptors in the store, as `gprmap run` puts them (NetVLAD's
@@ -237,7 +237,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   for (int l = 0; l < lines && kept < o.database; ++l) {
     const auto& line = passes.database[static_cast<std::size_t>(l)];
     const auto described =
-        localize::correlationDescriptors(line.radargram, passes.time_zero_s, {}, "database line");
+        correlation.describe(line.radargram, passes.time_zero_s, "database line");
     kind = described.kind;
     localize::AscanDescriptors learned;
     if (netvlad) {
@@ -281,10 +281,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     const int first = rng.integer(0, std::max(0, usable - o.sequence_length));
     const Radargram window = noisyWindow(line, first, o.sequence_length, o.noise, rng);
     Query q;
-    const auto described =
-        localize::correlationDescriptors(window, passes.time_zero_s, {}, "query");
-    q.q.descriptors = described.vectors;
-    q.q.kind = described.kind;
+    q.q = correlation.query(window, 0, window.traces(), passes.time_zero_s, 0.0, "query");
     q.q.spacing_m = o.trace_spacing_m;
     q.truth_P = line.positions_P[static_cast<std::size_t>(first)];
     const double angle = rng.uniform(0.0, 2.0 * units::kPi);
@@ -292,18 +289,13 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     q.q.prior_P = q.truth_P + Eigen::Vector3d(r * std::cos(angle), r * std::sin(angle), 0.0);
     q.q.radius_m = o.prior_radius_m;
     if (netvlad) {
-      const auto learned = netvlad->describe(window, passes.time_zero_s, "query");
-      q.learned = q.q;
-      q.learned.descriptors = learned.vectors;
-      q.learned.kind = learned.kind;
-      if (o.netvlad_time_search_ns > 0.0 && uses("netvlad"))  // sequences do without
-        for (double sign : {-1.0, 1.0})
-          q.learned.alternatives.push_back(
-              netvlad
-                  ->describe(window,
-                             passes.time_zero_s + sign * units::nsToS(o.netvlad_time_search_ns),
-                             "query")
-                  .vectors);
+      // The time search is for single A-scans; sequences do without (models/netvlad.md).
+      const double time_search_ns = uses("netvlad") ? o.netvlad_time_search_ns : 0.0;
+      q.learned =
+          netvlad->query(window, 0, window.traces(), passes.time_zero_s, time_search_ns, "query");
+      q.learned.spacing_m = q.q.spacing_m;
+      q.learned.prior_P = q.q.prior_P;
+      q.learned.radius_m = q.q.radius_m;
     }
     queries.push_back(std::move(q));
   }

@@ -15,7 +15,7 @@
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/units.h"
 #include "gprmap/io/gpr_file.h"
-#include "gprmap/localize/ascan_descriptor.h"
+#include "gprmap/localize/scan_describer.h"
 #include "gprmap/pipeline/survey_folder.h"
 #include "gprmap/survey/sparse_cloud.h"
 #include "gprmap/survey/trajectory.h"
@@ -162,6 +162,7 @@ void RunOptions::validate() const {
     throw ConfigError(
         fmt::format("completion must be gprnet, primitives or none, got '{}'", complete));
   }
+  if (descriptors != "none") localize::descriptorFamilyFromName(descriptors);
   if (velocity_from != "survey" && velocity_from != "line")
     throw ConfigError(
         fmt::format("velocity must come from survey or line, got '{}'", velocity_from));
@@ -183,6 +184,7 @@ json RunReport::toJson() const {
           {"survey_velocity_m_per_ns",
            survey_velocity_m_per_ns ? json(*survey_velocity_m_per_ns) : json(nullptr)},
           {"descriptors", descriptors},
+          {"descriptor_kind", descriptor_kind.empty() ? json(nullptr) : json(descriptor_kind)},
           {"completion", completion},
           {"dense_points", dense_points},
           {"objects_per_class", objects_per_class},
@@ -196,6 +198,7 @@ json RunReport::toJson() const {
           {"seconds",
            {{"read", times.read_s},
             {"detect", times.detect_s},
+            {"describe", times.describe_s},
             {"georeference", times.georeference_s},
             {"classify", times.classify_s},
             {"complete", times.complete_s},
@@ -252,6 +255,10 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     detect::DetectionResult result;  ///< its B-scan without data (detect::withoutData)
   };
   std::vector<DetectedLine> detected;
+  std::optional<localize::ScanDescriber> describer;
+  if (options.descriptors != "none")
+    describer.emplace(localize::descriptorFamilyFromName(options.descriptors),
+                      options.netvlad_weights);
   std::vector<tiles::DescriptorRecord> descriptor_records;
   std::string descriptor_kind;
   for (const SurveyLineInput& line : in.lines) {
@@ -288,8 +295,8 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     report.detections += d.result.detections.size();
     report.times.detect_s += clock.lap_s();
 
-    if (options.descriptors) {
-      const auto described = localize::correlationDescriptors(rg, time_zero_s, {}, what);
+    if (describer) {
+      const auto described = describer->describe(rg, time_zero_s, what);
       if (!descriptor_kind.empty() && described.kind != descriptor_kind) {
         throw FormatError(
             fmt::format("{}: its A-scan descriptors ({}) differ from the survey's first line ({})",
@@ -307,7 +314,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       }
     }
     d.poses = std::move(poses);
-    report.times.georeference_s += clock.lap_s();  // the descriptors, as before
+    report.times.describe_s += clock.lap_s();
     ++report.lines;
     report.traces += rg.traces();
     if (progress) progress->advance();
@@ -358,8 +365,9 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   const tiles::SurveyDescriptors descriptors{std::move(descriptor_records), descriptor_kind};
   report.ingest =
       store.ingest(report.survey_id, fs::absolute(survey_folder).lexically_normal().string(),
-                   observations, nullptr, options.descriptors ? &descriptors : nullptr);
-  report.descriptors = options.descriptors ? descriptors.records.size() : 0;
+                   observations, nullptr, describer ? &descriptors : nullptr);
+  report.descriptors = describer ? descriptors.records.size() : 0;
+  if (describer) report.descriptor_kind = descriptors.kind;
   for (const tiles::TileInfo& t : store.tiles()) {
     for (const tiles::Cell& c : store.cellsOfTile(t.key))
       ++report.cells_per_class[className(c.class_id)];

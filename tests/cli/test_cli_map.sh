@@ -20,6 +20,7 @@ check "simulate the four-line survey" '[ -f "$WORK/survey/manifest.json" ]'
   --out "$WORK/run" >"$WORK/run.txt" 2>"$WORK/stderr"
 check "run exits 0" '[ $? -eq 0 ]'
 check "run reports objects per class" 'grep -q "pipe   2 object(s)" "$WORK/run.txt" && grep -q "cable  1 object(s)" "$WORK/run.txt"'
+check "run keeps every trace's NetVLAD descriptor" 'grep -q "524 netvlad descriptor(s)" "$WORK/run.txt"'
 check "run writes report.json and sparse.ply" '[ -s "$WORK/run/report.json" ] && head -c 3 "$WORK/run/sparse.ply" | grep -q ply'
 check "the store has its manifest and tiles" '[ -f "$WORK/store/tileset.json" ] && ls "$WORK/store/tiles/"*.vdb >/dev/null'
 check "vdb_print reads every tile" 'for f in "$WORK/store/tiles/"*.vdb; do vdb_print -l "$f" | grep -q "Name: class" || exit 1; done'
@@ -46,7 +47,8 @@ check "query --at-wgs84 finds the main as pipe" "$JSON_PY -c 'import json,sys; c
 check "query --class cable" 'grep -q "^4 cell(s)" "$WORK/cable.txt"'
 
 # --- merge ---
-"$GPRMAP" run "$WORK/survey" --store "$WORK/other" --method truth --complete none --survey-id repeat --out "$WORK/run2" >/dev/null
+"$GPRMAP" run "$WORK/survey" --store "$WORK/other" --method truth --complete none --survey-id repeat \
+  --descriptors correlation --out "$WORK/run2" >/dev/null
 "$GPRMAP" merge "$WORK/store" "$WORK/other" -o "$WORK/merged" >/dev/null
 check "merge -o: a new store with both surveys" "[ \"\$('$GPRMAP' query '$WORK/merged' --json | $JSON_PY -c 'import json,sys; print(len(json.load(sys.stdin)[\"surveys\"]))')\" = 2 ]"
 "$GPRMAP" query "$WORK/merged" --class pipe --json >"$WORK/merged_pipe.json"
@@ -69,6 +71,14 @@ print(f'{52.0116 + math.degrees(0.6 / R):.9f},{4.3571 + math.degrees(1.5 / (R * 
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --traces 8 --spacing-m 0.02 --time-zero-ns 1.7677 --json >"$WORK/where.json" 2>"$WORK/stderr"
 check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"grid\", \"line\": 1, \"trace\": 40} and r[\"method\"] == \"sequence\" and r[\"score\"] > 0.99, r' '$WORK/where.json'"
+"$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
+  --trace 40 --method single --time-zero-ns 1.7677 --json >"$WORK/single.json" 2>"$WORK/stderr"
+check "localize: a single A-scan by its NetVLAD descriptor" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"][\"trace\"] == 40 and r[\"record\"][\"line\"] == 1 and r[\"method\"] == \"single\" and r[\"descriptors\"] == \"netvlad\", r' '$WORK/single.json'"
+"$GPRMAP" localize --store "$WORK/merged" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
+  --trace 40 --traces 8 --spacing-m 0.02 --descriptors correlation --time-zero-ns 1.7677 --json >"$WORK/corr.json" 2>"$WORK/stderr"
+check "localize --descriptors correlation: the merged store's correlation survey" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"repeat\", \"line\": 1, \"trace\": 40} and r[\"descriptors\"] == \"correlation\", r' '$WORK/corr.json'"
+expect_error "localize: descriptors the store does not hold" "holds no correlation descriptors" localize \
+  --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --descriptors correlation
 expect_error "localize: a prior far outside the map" "no descriptor records within" localize --store "$WORK/store" \
   --scan "$WORK/survey/line_001.out" --prior 52.1,4.4 --radius-m 2 --time-zero-ns 1.7677
 expect_error "localize: a scan of another time window" "time window or setting" localize --store "$WORK/store" \

@@ -7,3 +7,6 @@ gprmap_add_test(test_descriptor_index
 gprmap_add_test(test_descriptor_whitening
   SOURCES test_descriptor_whitening.cpp
   DEPS gprmap::localize)
+gprmap_add_test(test_scan_describer
+  SOURCES test_scan_describer.cpp
+  DEPS gprmap::localize)

@@ -100,5 +100,24 @@ TEST(DescriptorWhitening, BadInputIsAConfigError) {
   for (float x : w.apply(a)) EXPECT_TRUE(std::isfinite(x));
 }
 
+TEST(DescriptorWhitening, APriorOfOneRecordIsMatchedAsItIs) {
+  // No statistics from one record: it is matched unwhitened rather than refused.
+  tiles::DescriptorRecord only;
+  only.kind = "netvlad/2 gate_ns=1.50";
+  only.trace = 7;
+  only.vector = unitVector(std::vector<float>{1.0f, 2.0f, 3.0f, 4.0f});
+  LocalizeQuery q;
+  q.kind = only.kind;
+  q.descriptors = {only.vector};
+  q.radius_m = 1.0;
+  LocalizeOptions o;
+  o.method = LocalizeMethod::kCorrelation;
+  o.max_lag = 0;
+  ASSERT_TRUE(o.whiten);
+  const LocalizeResult r = localize({only}, q, o);
+  EXPECT_EQ(r.record.trace, 7);
+  EXPECT_NEAR(r.score, 1.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace gprmap::localize

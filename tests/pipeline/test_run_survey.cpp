@@ -127,8 +127,10 @@ TEST(RunSurvey, OracleDetectionsMapEveryObjectWithItsClass) {
   // The report and the sparse cloud are where the report says.
   readValidatedJson(r.report_file.string(), "run_report.schema.json");
   EXPECT_TRUE(fs::exists(r.sparse_cloud));
-  // Every trace's descriptor is in the store; a sequence of line 1 finds its own place.
+  // Every trace's NetVLAD descriptor (the default) is in the store; a sequence of line 1 finds
+  // its own place.
   EXPECT_EQ(r.descriptors, 524u);
+  EXPECT_EQ(r.descriptor_kind.rfind("netvlad/2 ", 0), 0u) << r.descriptor_kind;
   const auto records =
       store.descriptorsNear(store.cellsOfClass(classId("pipe")).front().centre_P, 10.0);
   EXPECT_EQ(records.size(), 524u);

@@ -1,5 +1,8 @@
 // gprmap localize --store STORE --scan FILE --prior LAT,LON --radius-m R [--trace N] [--traces K]
-//                 [--spacing-m D] [--method sequence|correlation] [--time-zero-ns T] [--json]
+//                 [--spacing-m D] [--method sequence|single] [--descriptors
+//                 auto|netvlad|correlation]
+//                 [--netvlad-weights W] [--time-search-ns S] [--no-whiten] [--time-zero-ns T]
+//                 [--json]
 // gprmap eval localize [--soil NAME] [--db 2000] [--queries 200] [--seed S] [--method ...] [--json]
 
 #include <fmt/format.h>
@@ -12,9 +15,9 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/units.h"
 #include "gprmap/detect/bscan_prep.h"
-#include "gprmap/localize/ascan_descriptor.h"
 #include "gprmap/localize/localizer.h"
 #include "gprmap/localize/netvlad.h"
+#include "gprmap/localize/scan_describer.h"
 #include "gprmap/pipeline/localization_eval.h"
 #include "gprmap/sim/soil.h"
 #include "gprmap/tiles/tile_store.h"
@@ -23,11 +26,12 @@ namespace gprmap::cli {
 namespace {
 
 struct LocalizeArgs {
-  std::string store, scan, prior, method = "sequence", search = "auto";
-  double radius_m = 2.0;
+  std::string store, scan, prior, method = "sequence", search = "auto", descriptors = "auto";
+  std::string netvlad_weights;
+  double radius_m = 2.0, time_search_ns = localize::kDefaultNetVladTimeSearch_ns;
   std::size_t trace = 0, traces = 1;
   std::optional<double> spacing_m, time_zero_ns;
-  bool json = false;
+  bool json = false, whiten = true;
 };
 
 void runLocalize(const LocalizeArgs& a) {
@@ -36,6 +40,10 @@ void runLocalize(const LocalizeArgs& a) {
     throw ConfigError(fmt::format("--prior must be LAT,LON in degrees, got '{}'", a.prior));
   }
   const tiles::TileStore store = tiles::TileStore::open(a.store);
+  const localize::DescriptorFamily family = localize::queryFamilyFor(
+      store, a.descriptors == "auto"
+                 ? std::nullopt
+                 : std::optional(localize::descriptorFamilyFromName(a.descriptors)));
   io::GprFile file = io::readGprFile(a.scan);
   const Radargram rg = takeChannel(file, 0, a.scan);
   if (a.trace + a.traces > rg.traces()) {
@@ -45,21 +53,20 @@ void runLocalize(const LocalizeArgs& a) {
   const double offset_m = rg.antenna().separation_m.value_or(0.0);
   const double time_zero_s =
       a.time_zero_ns ? units::nsToS(*a.time_zero_ns) : detect::directWaveTimeZero_s(rg, offset_m);
-  const auto described = localize::correlationDescriptors(rg, time_zero_s, {}, a.scan);
-  const auto& all = described.vectors;
-  localize::LocalizeQuery q;
-  q.kind = described.kind;
-  q.descriptors.assign(all.begin() + static_cast<std::ptrdiff_t>(a.trace),
-                       all.begin() + static_cast<std::ptrdiff_t>(a.trace + a.traces));
+  localize::LocalizeOptions o;
+  o.method = a.method == "sequence" && a.traces >= 2 ? localize::LocalizeMethod::kSequence
+                                                     : localize::LocalizeMethod::kCorrelation;
+  o.search = localize::descriptorSearchFromName(a.search);
+  o.whiten = a.whiten;
+  const bool sequence = o.method == localize::LocalizeMethod::kSequence;
+  const localize::ScanDescriber describer(family, a.netvlad_weights);
+  if (family == localize::DescriptorFamily::kNetVlad) o.max_lag = 0;  // no time series
+  localize::LocalizeQuery q = describer.query(rg, a.trace, sequence ? a.traces : 1, time_zero_s,
+                                              sequence ? 0.0 : a.time_search_ns, a.scan);
+  localize::requireStoreKind(store, q.kind, a.scan);
   q.spacing_m = a.spacing_m.value_or(rg.traceSpacing_m().value_or(0.0));
   q.prior_P = store.options().crs.toProjected({lat, lon, 0.0});
   q.radius_m = a.radius_m;
-  localize::LocalizeOptions o;
-  o.method = localize::localizeMethodFromName(a.method);
-  o.search = localize::descriptorSearchFromName(a.search);
-  if (o.method == localize::LocalizeMethod::kSequence && a.traces < 2) {
-    o.method = localize::LocalizeMethod::kCorrelation;  // a single A-scan
-  }
   const localize::LocalizeResult r = localize::localizeInStore(store, q, o);
   const Geodetic g = store.options().crs.toGeodetic(r.position_P);
   if (a.json) {
@@ -72,7 +79,8 @@ void runLocalize(const LocalizeArgs& a) {
             {"y_m", r.position_P.y()},
             {"crs", store.options().crs.name()},
             {"score", r.score},
-            {"method", localize::localizeMethodName(o.method)},
+            {"method", sequence ? "sequence" : "single"},
+            {"descriptors", localize::descriptorFamilyName(family)},
             {"searched", r.searched},
             {"indexed", r.indexed},
             {"record",
@@ -81,11 +89,12 @@ void runLocalize(const LocalizeArgs& a) {
     return;
   }
   fmt::print(
-      "{:.8f}, {:.8f} ({} {:.3f} {:.3f}), score {:.3f} by {} over {} record(s); nearest "
+      "{:.8f}, {:.8f} ({} {:.3f} {:.3f}), score {:.3f} by {} {} over {} record(s); nearest "
       "record: survey {} line {} trace {}\n",
       g.latitude_deg, g.longitude_deg, store.options().crs.name(), r.position_P.x(),
-      r.position_P.y(), r.score, localize::localizeMethodName(o.method), r.searched,
-      r.record.survey, r.record.line, r.record.trace);
+      r.position_P.y(), r.score, localize::descriptorFamilyName(family),
+      sequence ? "sequence" : "single A-scan", r.searched, r.record.survey, r.record.line,
+      r.record.trace);
 }
 
 struct EvalLocalizeArgs {
@@ -216,9 +225,26 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--spacing-m", a->spacing_m,
                   "distance between the query traces (default: the file's)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--method", a->method, "sequence (joint match along the track) or correlation")
-      ->check(CLI::IsMember({"sequence", "correlation"}))
+  cmd->add_option("--method", a->method,
+                  "sequence (the traces matched jointly along the track) or single (the first "
+                  "trace alone; correlation is the same)")
+      ->check(CLI::IsMember({"sequence", "single", "correlation"}))
       ->capture_default_str();
+  cmd->add_option("--descriptors", a->descriptors,
+                  "how the scan is described: netvlad, correlation, or auto (NetVLAD where the "
+                  "store holds its descriptors)")
+      ->check(CLI::IsMember({"auto", "netvlad", "correlation"}))
+      ->capture_default_str();
+  cmd->add_option("--netvlad-weights", a->netvlad_weights,
+                  "NetVLAD weights, those the store's descriptors were made with (default: "
+                  "models/netvlad.pt)");
+  cmd->add_option("--time-search-ns", a->time_search_ns,
+                  "a single NetVLAD A-scan also described with the time zero this much earlier "
+                  "and later, the best match kept (0: not)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_flag("--no-whiten{false}", a->whiten,
+                "match NetVLAD's descriptors as they are, not whitened with the map's statistics");
   cmd->add_option(
          "--search", a->search,
          "descriptor search: exact, index (FAISS per tile) or auto (index for large priors)")

@@ -2,7 +2,8 @@
 //            [--complete gprnet|primitives|none] [--gprnet-weights W]
 //            [--crs EPSG:326zz] [--tile-size-m S] [--voxel-size-m V] [--antenna-height-m H]
 //            [--time-zero-ns T] [--offset-m S] [--trace-spacing-m D] [--trace-interval-s T]
-//            [--lever-arm-m F,L,U] [--velocity V] [--weights W] [--out DIR] [--json]
+//            [--lever-arm-m F,L,U] [--velocity V] [--weights W] [--out DIR]
+//            [--descriptors netvlad|correlation|none] [--netvlad-weights W] [--json]
 
 #include <fmt/format.h>
 
@@ -17,7 +18,7 @@ namespace gprmap::cli {
 namespace {
 
 struct RunArgs {
-  std::string survey, store, crs, out, weights, lever_arm;
+  std::string survey, store, crs, out, weights, lever_arm, netvlad_weights;
   std::optional<double> trace_interval_s, velocity_m_per_ns;
   bool json = false, no_descriptors = false;
   pipeline::RunOptions options;
@@ -39,7 +40,8 @@ void runRun(RunArgs& a) {
   o.detector.parnet_weights = a.weights;
   o.detector.fit.velocity_m_per_ns = a.velocity_m_per_ns;
   o.output_folder = a.out;
-  o.descriptors = !a.no_descriptors;
+  if (a.no_descriptors) o.descriptors = "none";
+  o.netvlad_weights = a.netvlad_weights;
   const pipeline::RunReport r = pipeline::runSurvey(a.survey, a.store, o, nullptr);
   if (a.json) {
     fmt::print("{}\n", r.toJson().dump(2));
@@ -50,17 +52,19 @@ void runRun(RunArgs& a) {
   if (r.survey_velocity_m_per_ns)
     fmt::print("  depths at the survey's velocity {:.4f} m/ns\n", *r.survey_velocity_m_per_ns);
   for (const auto& [name, n] : r.objects_per_class) fmt::print("  {:6s} {} object(s)\n", name, n);
+  const std::string descriptors =
+      r.descriptors == 0 ? std::string("0") : fmt::format("{} {}", r.descriptors, o.descriptors);
   fmt::print("store {}: {} tile(s) written, {} observation(s) fused, {} descriptor(s){}\n", a.store,
-             r.ingest.tiles_written, r.ingest.observations, r.descriptors,
+             r.ingest.tiles_written, r.ingest.observations, descriptors,
              r.ingest.replaced ? " (replacing the survey's earlier ingest)" : "");
   for (const auto& [name, n] : r.cells_per_class) fmt::print("  {:6s} {} cell(s)\n", name, n);
   if (r.completion != "none")
     fmt::print("completion {}: {} dense point(s) fused\n", r.completion, r.dense_points);
   fmt::print(
-      "seconds: read {:.2f}, detect {:.2f}, georeference {:.3f}, classify {:.3f}, complete {:.2f}, "
-      "fuse {:.2f}\n",
-      r.times.read_s, r.times.detect_s, r.times.georeference_s, r.times.classify_s,
-      r.times.complete_s, r.times.fuse_s);
+      "seconds: read {:.2f}, detect {:.2f}, describe {:.2f}, georeference {:.3f}, classify {:.3f}, "
+      "complete {:.2f}, fuse {:.2f}\n",
+      r.times.read_s, r.times.detect_s, r.times.describe_s, r.times.georeference_s,
+      r.times.classify_s, r.times.complete_s, r.times.fuse_s);
   fmt::print("wrote {} and {}\n", r.sparse_cloud.string(), r.report_file.string());
 }
 
@@ -123,8 +127,14 @@ void registerRun(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", a->out,
                   "folder for report.json and sparse.ply (default: STORE/runs/ID)");
-  cmd->add_flag("--no-descriptors", a->no_descriptors,
-                "do not keep the traces' A-scan descriptors (for the localizer) in the store");
+  cmd->add_option("--descriptors", a->options.descriptors,
+                  "the traces' A-scan descriptors kept in the store for the localizer: netvlad "
+                  "(learned), correlation (the non-learned baseline) or none")
+      ->check(CLI::IsMember({"netvlad", "correlation", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--netvlad-weights", a->netvlad_weights,
+                  "NetVLAD weights (default: models/netvlad.pt)");
+  cmd->add_flag("--no-descriptors", a->no_descriptors, "the same as --descriptors none");
   cmd->add_flag("--json", a->json, "print the report as JSON");
   cmd->callback([a] { runRun(*a); });
 }

@@ -52,7 +52,8 @@ struct LocalizeOptions {
   /// Learned descriptors (NetVLAD) are PCA-whitened with the statistics of the map's records of
   /// their kind before matching (descriptor_whitening.h): those in the tiles near the prior
   /// (StoreLocalizer, cached per set of tiles) or those given (localize()). kIndex takes its
-  /// candidates from the raw descriptors and scores them whitened.
+  /// candidates from the raw descriptors and scores them whitened. A prior holding a single record
+  /// is matched unwhitened.
   bool whiten = true;
   void validate() const;  ///< throws ConfigError
 };

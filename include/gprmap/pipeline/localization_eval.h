@@ -16,6 +16,7 @@
 
 #include "gprmap/localize/localizer.h"
 #include "gprmap/localize/netvlad.h"
+#include "gprmap/localize/scan_describer.h"
 
 namespace gprmap::pipeline {
 
@@ -49,8 +50,8 @@ struct LocalizationEvalOptions {
   localize::DescriptorIndexOptions index;  ///< for kIndex
   bool whiten = true;  ///< NetVLAD's descriptors whitened with the map's statistics (localizer.h)
   /// NetVLAD's queries also described with the time zero this much earlier and later (the
-  /// query's alternatives, localizer.h): what the correlation's lags do; 0 = not.
-  double netvlad_time_search_ns = 0.1;
+  /// query's alternatives, scan_describer.h): what the correlation's lags do; 0 = not.
+  double netvlad_time_search_ns = localize::kDefaultNetVladTimeSearch_ns;
   std::filesystem::path work;  ///< where the surveys and the store go; empty: a temporary folder
   /// Read the passes an earlier run simulated into `work` from the same plans (the simulation is
   /// deterministic) instead of simulating them again: for comparing descriptors on the same

@@ -43,21 +43,25 @@ struct RunOptions {
   /// the link classifier's classes).
   std::string complete = "gprnet";
   std::filesystem::path gprnet_weights;  ///< empty: models/gprnet.pt
-  /// Keep every trace's A-scan descriptor (localize/ascan_descriptor.h) in the store, for the
-  /// localizer.
-  bool descriptors = true;
-  std::filesystem::path output_folder;  ///< report.json and sparse.ply; empty: STORE/runs/<id>
-  void validate() const;                ///< throws ConfigError
+  /// Keep every trace's A-scan descriptor in the store, for the localizer: "netvlad" (the learned
+  /// descriptor, localize/netvlad.h), "correlation" (the non-learned baseline,
+  /// localize/ascan_descriptor.h) or "none".
+  std::string descriptors = "netvlad";
+  std::filesystem::path netvlad_weights;  ///< empty: models/netvlad.pt
+  std::filesystem::path output_folder;    ///< report.json and sparse.ply; empty: STORE/runs/<id>
+  void validate() const;                  ///< throws ConfigError
 };
 
 struct StageTimes {
-  double read_s = 0, detect_s = 0, georeference_s = 0, classify_s = 0, complete_s = 0, fuse_s = 0;
+  double read_s = 0, detect_s = 0, describe_s = 0, georeference_s = 0, classify_s = 0,
+         complete_s = 0, fuse_s = 0;
 };
 
 struct RunReport {
   std::string survey_id;
   std::string crs;
   std::size_t lines = 0, traces = 0, detections = 0, descriptors = 0;
+  std::string descriptor_kind;                     ///< of the descriptors kept; empty without
   std::optional<double> survey_velocity_m_per_ns;  ///< where the depths came from it
   std::string completion;                          ///< the method used
   std::size_t dense_points = 0;                  ///< completed points fused (0 without completion)

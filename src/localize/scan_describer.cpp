@@ -1,0 +1,120 @@
+#include "gprmap/localize/scan_describer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "gprmap/core/error.h"
+#include "gprmap/core/units.h"
+#include "gprmap/localize/descriptor_whitening.h"
+#include "gprmap/localize/netvlad.h"
+
+namespace gprmap::localize {
+
+DescriptorFamily descriptorFamilyFromName(const std::string& name) {
+  if (name == "netvlad") return DescriptorFamily::kNetVlad;
+  if (name == "correlation") return DescriptorFamily::kCorrelation;
+  throw ConfigError(fmt::format("unknown descriptors '{}' (netvlad or correlation)", name));
+}
+
+const char* descriptorFamilyName(DescriptorFamily family) {
+  return family == DescriptorFamily::kNetVlad ? "netvlad" : "correlation";
+}
+
+DescriptorFamily descriptorFamilyOfKind(const std::string& kind) {
+  return isLearnedDescriptorKind(kind) ? DescriptorFamily::kNetVlad
+                                       : DescriptorFamily::kCorrelation;
+}
+
+namespace {
+
+std::vector<std::string> storeKinds(const tiles::TileStore& store) {
+  std::vector<std::string> kinds;
+  for (const auto& survey : store.surveys())
+    if (!survey.descriptor_kind.empty() &&
+        std::find(kinds.begin(), kinds.end(), survey.descriptor_kind) == kinds.end())
+      kinds.push_back(survey.descriptor_kind);
+  return kinds;
+}
+
+std::string quotedList(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "\"" : ", \"") + item + "\"";
+  return out;
+}
+
+}  // namespace
+
+DescriptorFamily queryFamilyFor(const tiles::TileStore& store,
+                                std::optional<DescriptorFamily> wanted) {
+  const std::vector<std::string> kinds = storeKinds(store);
+  if (kinds.empty()) {
+    throw FormatError(fmt::format(
+        "{}: no survey of the store kept A-scan descriptors (ingested with --descriptors none?)",
+        store.folder().string()));
+  }
+  const auto holds = [&](DescriptorFamily family) {
+    return std::any_of(kinds.begin(), kinds.end(),
+                       [&](const auto& k) { return descriptorFamilyOfKind(k) == family; });
+  };
+  if (!wanted)
+    return holds(DescriptorFamily::kNetVlad) ? DescriptorFamily::kNetVlad
+                                             : DescriptorFamily::kCorrelation;
+  if (!holds(*wanted)) {
+    throw ConfigError(fmt::format("{}: the store holds no {} descriptors, only {}",
+                                  store.folder().string(), descriptorFamilyName(*wanted),
+                                  quotedList(kinds)));
+  }
+  return *wanted;
+}
+
+void requireStoreKind(const tiles::TileStore& store, const std::string& kind,
+                      const std::string& what) {
+  const std::vector<std::string> kinds = storeKinds(store);
+  if (std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) return;
+  throw ConfigError(fmt::format(
+      "{}: described as \"{}\", but the store's descriptors are {}: another time window or "
+      "setting{}",
+      what, kind, quotedList(kinds),
+      isLearnedDescriptorKind(kind) ? ", or other NetVLAD weights (--netvlad-weights)" : ""));
+}
+
+ScanDescriber::ScanDescriber(DescriptorFamily family, const std::filesystem::path& weights)
+    : family_(family) {
+  if (family == DescriptorFamily::kNetVlad)
+    netvlad_ = std::make_unique<NetVladDescriptor>(weights, 1);
+}
+
+ScanDescriber::~ScanDescriber() = default;
+ScanDescriber::ScanDescriber(ScanDescriber&&) noexcept = default;
+
+AscanDescriptors ScanDescriber::describe(const Radargram& line, double time_zero_s,
+                                         const std::string& what) const {
+  return netvlad_ ? netvlad_->describe(line, time_zero_s, what)
+                  : correlationDescriptors(line, time_zero_s, {}, what);
+}
+
+LocalizeQuery ScanDescriber::query(const Radargram& line, std::size_t first, std::size_t count,
+                                   double time_zero_s, double time_search_ns,
+                                   const std::string& what) const {
+  if (count == 0 || first + count > line.traces()) {
+    throw ConfigError(fmt::format("{}: traces {}..{} asked for, it has {}", what, first,
+                                  first + count - 1, line.traces()));
+  }
+  if (!(time_search_ns >= 0.0 && time_search_ns <= 1.0))
+    throw ConfigError(fmt::format("time search must be 0..1 ns, got {}", time_search_ns));
+  const Radargram window =
+      first == 0 && count == line.traces() ? line : line.tracesCopy(first, count);
+  AscanDescriptors described = describe(window, time_zero_s, what);
+  LocalizeQuery q;
+  q.kind = std::move(described.kind);
+  q.descriptors = std::move(described.vectors);
+  if (netvlad_ && time_search_ns > 0.0) {
+    for (double sign : {-1.0, 1.0})
+      q.alternatives.push_back(
+          describe(window, time_zero_s + sign * units::nsToS(time_search_ns), what).vectors);
+  }
+  return q;
+}
+
+}  // namespace gprmap::localize
