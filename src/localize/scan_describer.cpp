@@ -79,8 +79,7 @@ void requireStoreKind(const tiles::TileStore& store, const std::string& kind,
       isLearnedDescriptorKind(kind) ? ", or other NetVLAD weights (--netvlad-weights)" : ""));
 }
 
-ScanDescriber::ScanDescriber(DescriptorFamily family, const std::filesystem::path& weights)
-    : family_(family) {
+ScanDescriber::ScanDescriber(DescriptorFamily family, const std::filesystem::path& weights) {
   if (family == DescriptorFamily::kNetVlad)
     netvlad_ = std::make_unique<NetVladDescriptor>(weights, 1);
 }

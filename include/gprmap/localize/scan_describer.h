@@ -50,8 +50,6 @@ class ScanDescriber {
   ~ScanDescriber();
   ScanDescriber(ScanDescriber&&) noexcept;
 
-  DescriptorFamily family() const { return family_; }
-
   /// Every trace of `line`, `time_zero_s` being the pulse's departure on its time axis. Throws
   /// FormatError naming `what` when the trace does not hold the descriptor's window.
   AscanDescriptors describe(const Radargram& line, double time_zero_s,
@@ -65,8 +63,7 @@ class ScanDescriber {
                       double time_zero_s, double time_search_ns, const std::string& what) const;
 
  private:
-  DescriptorFamily family_;
-  std::unique_ptr<NetVladDescriptor> netvlad_;
+  std::unique_ptr<NetVladDescriptor> netvlad_;  ///< empty: the correlation's descriptors
 };
 
 }  // namespace gprmap::localize
