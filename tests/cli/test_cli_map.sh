@@ -90,7 +90,7 @@ expect_error "eval localize: unknown soil" "soil" eval localize --soil marble --
 # --- a real line: MALA RD3 from the EGRIP ice core site with its GNSS log (.cor), no trajectory file ---
 mkdir -p "$WORK/mala" && cp "$REF/realdata/ImpDAR_MALA/"ten_col.* "$WORK/mala/"
 "$GPRMAP" run "$WORK/mala" --store "$WORK/mala_store" --json >"$WORK/mala.json" 2>"$WORK/stderr"
-check "run on a real MALA line georeferences it by its GNSS (Greenland: UTM 25N)" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"crs\"] == \"EPSG:32625\" and r[\"lines\"] == 1 and r[\"traces\"] == 10' '$WORK/mala.json'"
+check "run on a real MALA line georeferences it by its GNSS (Greenland: UTM 25N) and describes its traces" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"crs\"] == \"EPSG:32625\" and r[\"lines\"] == 1 and r[\"traces\"] == 10 and r[\"descriptors\"] == 10 and r[\"descriptor_kind\"].startswith(\"netvlad/2 \")' '$WORK/mala.json'"
 
 # --- bad input: one error line, the store unchanged ---
 cp "$WORK/store/tileset.json" "$WORK/manifest.before"
