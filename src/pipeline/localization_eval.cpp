@@ -134,6 +134,81 @@ json LocalizationEvalReport::toJson() const {
           {"search", search}, {"methods", m}, {"paired", paired_json}};
 }
 
+PooledLocalizationReport poolLocalizationReports(std::vector<LocalizationEvalReport> scenes) {
+  if (scenes.empty()) throw ConfigError("eval localize: no scenes to pool");
+  const LocalizationEvalReport& first = scenes.front();
+  for (const auto& r : scenes) {
+    if (r.soil != first.soil || r.queries != first.queries ||
+        r.methods.size() != first.methods.size())
+      throw ConfigError(fmt::format(
+          "eval localize: scenes of other soils, query counts or methods cannot be pooled (seed "
+          "{}: {}, {} queries; seed {}: {}, {} queries)",
+          first.seed, first.soil, first.queries, r.seed, r.soil, r.queries));
+  }
+  PooledLocalizationReport pooled;
+  pooled.soil = first.soil;
+  const double n = static_cast<double>(scenes.size());
+  for (const auto& [name, unused] : first.methods) {
+    PooledLocalizationScore p;
+    p.worst_recall_at_1 = 2.0;
+    for (const auto& r : scenes) {
+      const auto it = r.methods.find(name);
+      if (it == r.methods.end())
+        throw ConfigError(fmt::format("eval localize: seed {} has no method {}", r.seed, name));
+      const LocalizationScore& s = it->second;
+      p.recall_at_1 += s.recall_at_1 / n;
+      p.recall_at_5 += s.recall_at_5 / n;
+      p.query_ms += s.query_ms / n;
+      p.worst_median_error_cm = std::max(p.worst_median_error_cm, s.median_error_cm);
+      if (s.recall_at_1 < p.worst_recall_at_1) {
+        p.worst_recall_at_1 = s.recall_at_1;
+        p.worst_seed = r.seed;
+      }
+    }
+    pooled.methods[name] = p;
+  }
+  for (const auto& [name, unused] : first.paired) {
+    int a = 0, b = 0;
+    for (const auto& r : scenes) {
+      const auto it = r.paired.find(name);
+      if (it == r.paired.end())
+        throw ConfigError(fmt::format("eval localize: seed {} has no pair {}", r.seed, name));
+      a += it->second.first_only;
+      b += it->second.second_only;
+    }
+    pooled.paired[name] = mcNemar(a, b);
+  }
+  pooled.scenes = std::move(scenes);
+  return pooled;
+}
+
+json PooledLocalizationReport::toJson() const {
+  json m = json::object();
+  for (const auto& [name, s] : methods) {
+    m[name] = {{"recall_at_1", s.recall_at_1},
+               {"recall_at_5", s.recall_at_5},
+               {"worst_recall_at_1", s.worst_recall_at_1},
+               {"worst_seed", s.worst_seed},
+               {"worst_median_error_cm", s.worst_median_error_cm},
+               {"query_ms", s.query_ms}};
+  }
+  json paired_json = json::object();
+  for (const auto& [name, c] : paired) {
+    paired_json[name] = {
+        {"first_only", c.first_only}, {"second_only", c.second_only}, {"p_value", c.p_value}};
+  }
+  json seeds = json::array(), per_scene = json::array();
+  for (const auto& r : scenes) {
+    seeds.push_back(r.seed);
+    per_scene.push_back(r.toJson());
+  }
+  return {{"soil", soil},
+          {"seeds", seeds},
+          {"methods", m},
+          {"paired", paired_json},
+          {"scenes", per_scene}};
+}
+
 PairedComparison mcNemar(int first_only, int second_only) {
   PairedComparison c{first_only, second_only, 1.0};
   const int n = first_only + second_only, k = std::min(first_only, second_only);

@@ -85,6 +85,9 @@ expect_error "localize: a scan of another time window" "time window or setting" 
   --scan "$REF/gprmax/bscan_pipe_sand_merged.out" --prior "$PRIOR" --radius-m 2 --traces 4 --spacing-m 0.02
 "$GPRMAP" eval localize --soil wet_clay --db 200 --queries 20 --seed 5 --json >"$WORK/eval_loc.json"
 check "eval localize --json: the four methods scored" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"]; assert set(m) == {\"netvlad\", \"correlation\", \"sequence\", \"netvlad_sequence\"} and r[\"soil\"] == \"wet_clay\" and all(0 <= v[\"recall_at_1\"] <= 1 for v in m.values())' '$WORK/eval_loc.json'"
+"$GPRMAP" eval localize --soil dry_sand --db 100 --queries 10 --seeds 5,6 --method correlation --json >"$WORK/pooled.json"
+check "eval localize --seeds: two scenes pooled" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"][\"correlation\"]; s=r[\"scenes\"]; assert r[\"seeds\"] == [5, 6] and len(s) == 2 and abs(m[\"recall_at_1\"] - (s[0][\"methods\"][\"correlation\"][\"recall_at_1\"] + s[1][\"methods\"][\"correlation\"][\"recall_at_1\"]) / 2) < 1e-9' '$WORK/pooled.json'"
+expect_error "eval localize --seeds: not integers" "comma-separated integers" eval localize --soil dry_sand --seeds 5,x
 expect_error "eval localize: unknown soil" "soil" eval localize --soil marble --db 200 --queries 5
 
 # --- a real line: MALA RD3 from the EGRIP ice core site with its GNSS log (.cor), no trajectory file ---

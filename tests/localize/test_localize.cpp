@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "../support/temp_folder.h"
 #include "gprmap/core/error.h"
@@ -211,6 +212,38 @@ TEST(LocalizationProtocol, McNemarExactTest) {
   EXPECT_NEAR(pipeline::mcNemar(3, 9).p_value, 2.0 * 299.0 / 4096.0, 1e-12);
   // Large counts stay finite: 450 against 550.
   EXPECT_NEAR(pipeline::mcNemar(450, 550).p_value, 0.0017305, 1e-6);
+}
+
+TEST(LocalizationProtocol, ScenesArePooledByMeansAndSummedSplits) {
+  const auto scene = [](std::uint64_t seed, double netvlad, double correlation, int a, int b) {
+    pipeline::LocalizationEvalReport r;
+    r.soil = "wet_clay";
+    r.seed = seed;
+    r.queries = 100;
+    r.methods["netvlad"].recall_at_1 = netvlad;
+    r.methods["netvlad"].median_error_cm = 0.5 * seed;
+    r.methods["correlation"].recall_at_1 = correlation;
+    r.paired["netvlad_vs_correlation"] = pipeline::mcNemar(a, b);
+    return r;
+  };
+  const pipeline::PooledLocalizationReport p =
+      pipeline::poolLocalizationReports({scene(1, 0.9, 0.8, 12, 2), scene(2, 0.7, 0.8, 3, 13)});
+  EXPECT_EQ(p.soil, "wet_clay");
+  ASSERT_EQ(p.scenes.size(), 2u);
+  EXPECT_NEAR(p.methods.at("netvlad").recall_at_1, 0.8, 1e-12);
+  EXPECT_NEAR(p.methods.at("netvlad").worst_recall_at_1, 0.7, 1e-12);
+  EXPECT_EQ(p.methods.at("netvlad").worst_seed, 2u);
+  EXPECT_NEAR(p.methods.at("netvlad").worst_median_error_cm, 1.0, 1e-12);
+  const pipeline::PairedComparison& c = p.paired.at("netvlad_vs_correlation");
+  EXPECT_EQ(c.first_only, 15);
+  EXPECT_EQ(c.second_only, 15);
+  EXPECT_DOUBLE_EQ(c.p_value, 1.0);
+  EXPECT_EQ(p.toJson().at("seeds"), nlohmann::json::array({1, 2}));
+  // Scenes of another soil, or none, are not pooled.
+  auto other = scene(3, 0.9, 0.9, 0, 0);
+  other.soil = "dry_sand";
+  EXPECT_THROW(pipeline::poolLocalizationReports({scene(1, 0.9, 0.8, 1, 1), other}), ConfigError);
+  EXPECT_THROW(pipeline::poolLocalizationReports({}), ConfigError);
 }
 
 TEST(NetVladTraining, LossFallsInAFewSteps) {

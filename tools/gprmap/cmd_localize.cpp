@@ -3,7 +3,8 @@
 //                 auto|netvlad|correlation]
 //                 [--netvlad-weights W] [--time-search-ns S] [--no-whiten] [--time-zero-ns T]
 //                 [--json]
-// gprmap eval localize [--soil NAME] [--db 2000] [--queries 200] [--seed S] [--method ...] [--json]
+// gprmap eval localize [--soil NAME] [--db 2000] [--queries 200] [--seed S | --seeds S1,S2,...]
+//                      [--method ...] [--json]
 
 #include <fmt/format.h>
 
@@ -99,33 +100,86 @@ void runLocalize(const LocalizeArgs& a) {
 
 struct EvalLocalizeArgs {
   pipeline::LocalizationEvalOptions options;
-  std::string method = "all", work, weights, search = "auto";
+  std::string method = "all", work, weights, search = "auto", seeds;
   bool json = false;
 };
 
-void runEvalLocalize(EvalLocalizeArgs& a) {
-  if (a.method != "all") a.options.methods = {a.method};
-  a.options.work = a.work;
-  a.options.netvlad_weights = a.weights;
-  a.options.search = localize::descriptorSearchFromName(a.search);
-  const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(a.options);
-  if (a.json) {
-    fmt::print("{}\n", r.toJson().dump(2));
-    return;
-  }
-  fmt::print("{} (seed {}): {} database locations, {} queries, {} search\n", r.soil, r.seed,
-             r.database, r.queries, r.search);
-  fmt::print("{:<12} {:>8} {:>8} {:>10} {:>10} {:>9}\n", "method", "R@1", "R@5", "median cm",
+void printScores(const std::map<std::string, pipeline::LocalizationScore>& methods) {
+  fmt::print("{:<16} {:>8} {:>8} {:>10} {:>10} {:>9}\n", "method", "R@1", "R@5", "median cm",
              "p95 cm", "query ms");
-  for (const auto& [name, s] : r.methods) {
-    fmt::print("{:<12} {:8.3f} {:8.3f} {:10.2f} {:10.2f} {:9.2f}\n", name, s.recall_at_1,
+  for (const auto& [name, s] : methods) {
+    fmt::print("{:<16} {:8.3f} {:8.3f} {:10.2f} {:10.2f} {:9.2f}\n", name, s.recall_at_1,
                s.recall_at_5, s.median_error_cm, s.p95_error_cm, s.query_ms);
   }
-  for (const auto& [name, c] : r.paired) {
+}
+
+void printPairs(const std::map<std::string, pipeline::PairedComparison>& paired) {
+  for (const auto& [name, c] : paired) {
     const auto sep = name.find("_vs_");
     fmt::print("{}: {} queries right only by {}, {} only by {} (McNemar p = {:.3g})\n", name,
                c.first_only, name.substr(0, sep), c.second_only, name.substr(sep + 4), c.p_value);
   }
+}
+
+/// The seeds of --seeds: a comma-separated list of integers.
+std::vector<std::uint64_t> parseSeeds(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  for (const std::string& item : splitCommas(text)) {
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || item[0] == '-')
+      throw ConfigError(fmt::format("--seeds must be comma-separated integers, got '{}'", text));
+    seeds.push_back(v);
+  }
+  if (seeds.empty()) throw ConfigError("--seeds: no seed given");
+  return seeds;
+}
+
+void runEvalLocalize(EvalLocalizeArgs& a) {
+  if (a.method != "all") a.options.methods = {a.method};
+  a.options.netvlad_weights = a.weights;
+  a.options.search = localize::descriptorSearchFromName(a.search);
+  if (a.seeds.empty()) {
+    a.options.work = a.work;
+    const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(a.options);
+    if (a.json) {
+      fmt::print("{}\n", r.toJson().dump(2));
+      return;
+    }
+    fmt::print("{} (seed {}): {} database locations, {} queries, {} search\n", r.soil, r.seed,
+               r.database, r.queries, r.search);
+    printScores(r.methods);
+    printPairs(r.paired);
+    return;
+  }
+  // Several scenes of the soil, one per seed, pooled.
+  std::vector<pipeline::LocalizationEvalReport> scenes;
+  for (const std::uint64_t seed : parseSeeds(a.seeds)) {
+    pipeline::LocalizationEvalOptions o = a.options;
+    o.seed = seed;
+    if (!a.work.empty()) o.work = std::filesystem::path(a.work) / fmt::format("seed_{}", seed);
+    scenes.push_back(pipeline::evaluateLocalization(o));
+    if (!a.json) {
+      fmt::print("{} (seed {}): {} database locations, {} queries, {} search\n", o.soil, seed,
+                 scenes.back().database, scenes.back().queries, scenes.back().search);
+      printScores(scenes.back().methods);
+    }
+  }
+  const pipeline::PooledLocalizationReport pooled =
+      pipeline::poolLocalizationReports(std::move(scenes));
+  if (a.json) {
+    fmt::print("{}\n", pooled.toJson().dump(2));
+    return;
+  }
+  fmt::print("{} pooled over {} scenes:\n", pooled.soil, pooled.scenes.size());
+  fmt::print("{:<16} {:>8} {:>8} {:>16} {:>16} {:>9}\n", "method", "R@1", "R@5", "worst R@1",
+             "worst median cm", "query ms");
+  for (const auto& [name, s] : pooled.methods) {
+    fmt::print("{:<16} {:8.3f} {:8.3f} {:>16} {:16.2f} {:9.2f}\n", name, s.recall_at_1,
+               s.recall_at_5, fmt::format("{:.3f} (seed {})", s.worst_recall_at_1, s.worst_seed),
+               s.worst_median_error_cm, s.query_ms);
+  }
+  printPairs(pooled.paired);
 }
 
 struct TrainNetVladArgs {
@@ -271,6 +325,10 @@ void registerEvalLocalize(CLI::App* eval) {
       ->capture_default_str();
   cmd->add_option("--seed", a->options.seed, "seed of the scene, offsets and noise")
       ->capture_default_str();
+  cmd->add_option("--seeds", a->seeds,
+                  "several scenes, one per seed (comma-separated), each scored and then pooled "
+                  "(--work: one folder per seed under it)")
+      ->excludes("--seed");
   cmd->add_option("--method", a->method,
                   "all, netvlad, correlation, sequence (correlation descriptors) or "
                   "netvlad_sequence")

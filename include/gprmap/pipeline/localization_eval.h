@@ -89,6 +89,28 @@ struct LocalizationEvalReport {
 
 LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& options);
 
+/// One soil's protocol over several scenes (evaluation seeds), pooled: a soil's recall is better
+/// measured over many scenes than one, since a scene's texture moves every method's recall
+/// (models/netvlad.md). Every scene has the same number of queries, so the pooled recalls are the
+/// scenes' means; the paired splits are summed and tested again; the worst scene is kept beside.
+struct PooledLocalizationScore {
+  double recall_at_1 = 0.0, recall_at_5 = 0.0, query_ms = 0.0;
+  double worst_recall_at_1 = 0.0;
+  std::uint64_t worst_seed = 0;        ///< the scene of worst_recall_at_1
+  double worst_median_error_cm = 0.0;  ///< the largest of the scenes' medians
+};
+
+struct PooledLocalizationReport {
+  std::string soil;
+  std::vector<LocalizationEvalReport> scenes;
+  std::map<std::string, PooledLocalizationScore> methods;
+  std::map<std::string, PairedComparison> paired;
+  nlohmann::json toJson() const;
+};
+
+/// Throws ConfigError when `scenes` is empty or its reports differ in soil, queries or methods.
+PooledLocalizationReport poolLocalizationReports(std::vector<LocalizationEvalReport> scenes);
+
 /// Training triplets for NetVLAD: the same passes as the evaluation, over `scenes_per_soil` random
 /// scenes of each soil (seeds `seed`, `seed` + 1000, ...: keep them apart from evaluation seeds),
 /// each database trace's image an anchor and the query pass's image of that place its positive.
