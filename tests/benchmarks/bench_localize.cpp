@@ -4,7 +4,7 @@
 // prior (a GNSS-denied start: about 50 000 records) searched exactly or through the tiles' FAISS
 // indexes. Warm: the tiles near the prior already read (and indexed) by the same localizer;
 // cold: the store opened afresh, so the query reads its tiles. And the one-time cost of
-// whitening a tile's learned descriptors.
+// whitening a tile's learned descriptors, and what describing a query costs before its search.
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -18,6 +18,7 @@
 #include "gprmap/localize/descriptor_index.h"
 #include "gprmap/localize/descriptor_whitening.h"
 #include "gprmap/localize/localizer.h"
+#include "gprmap/localize/scan_describer.h"
 #include "gprmap/tiles/tile_store.h"
 
 namespace {
@@ -167,6 +168,30 @@ void BM_LocalizeWarmLearned(benchmark::State& state) {
   state.counters["records_searched"] = static_cast<double>(r.searched);
 }
 BENCHMARK(BM_LocalizeWarmLearned)->Args({1, 2})->Args({8, 2})->Unit(benchmark::kMillisecond);
+
+// Describing a query, the other half of its cost: NetVLAD (the shipped weights, one libtorch
+// thread) and the correlation descriptor, of traces of 512 samples over 25.6 ns at 400 MHz, as
+// `gprmap localize` describes them: a single A-scan with NetVLAD's time search (three
+// descriptions), a sequence of 8 without. Args: family (0 NetVLAD, 1 correlation), traces.
+void BM_DescribeQuery(benchmark::State& state) {
+  const auto family = state.range(0) == 0 ? localize::DescriptorFamily::kNetVlad
+                                          : localize::DescriptorFamily::kCorrelation;
+  const auto traces = static_cast<std::size_t>(state.range(1));
+  Radargram rg(512, traces, 0.05e-9);
+  rg.antenna().frequency_hz = 400e6;
+  Rng rng(4);
+  for (float& v : rg.data()) v = static_cast<float>(rng.normal());
+  const localize::ScanDescriber describer(family);
+  const double time_search_ns = traces == 1 ? localize::kDefaultNetVladTimeSearch_ns : 0.0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(describer.query(rg, 0, traces, 1e-9, time_search_ns, "bench"));
+}
+BENCHMARK(BM_DescribeQuery)
+    ->Args({0, 1})
+    ->Args({0, 8})
+    ->Args({1, 1})
+    ->Args({1, 8})
+    ->Unit(benchmark::kMillisecond);
 
 // Whitening one full tile's records (NetVLAD's descriptors, localizer.h): the statistics and a
 // whitened copy of every record, what the first query of a learned kind pays per tile set.
