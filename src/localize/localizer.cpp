@@ -320,17 +320,6 @@ LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
 
 }  // namespace
 
-LocalizeMethod localizeMethodFromName(const std::string& name) {
-  if (name == "correlation") return LocalizeMethod::kCorrelation;
-  if (name == "sequence") return LocalizeMethod::kSequence;
-  throw ConfigError(
-      fmt::format("unknown localization method '{}' (correlation or sequence)", name));
-}
-
-const char* localizeMethodName(LocalizeMethod m) {
-  return m == LocalizeMethod::kCorrelation ? "correlation" : "sequence";
-}
-
 DescriptorSearch descriptorSearchFromName(const std::string& name) {
   if (name == "auto") return DescriptorSearch::kAuto;
   if (name == "index") return DescriptorSearch::kIndex;

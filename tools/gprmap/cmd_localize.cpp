@@ -1,8 +1,7 @@
 // gprmap localize --store STORE --scan FILE --prior LAT,LON --radius-m R [--trace N] [--traces K]
-//                 [--spacing-m D] [--method sequence|single] [--descriptors
-//                 auto|netvlad|correlation]
-//                 [--netvlad-weights W] [--time-search-ns S] [--no-whiten] [--time-zero-ns T]
-//                 [--json]
+//                 [--spacing-m D] [--method sequence|single]
+//                 [--descriptors auto|netvlad|correlation] [--netvlad-weights W]
+//                 [--time-search-ns S] [--no-whiten] [--time-zero-ns T] [--json]
 // gprmap eval localize [--soil NAME] [--db 2000] [--queries 200] [--seed S | --seeds S1,S2,...]
 //                      [--method ...] [--json]
 

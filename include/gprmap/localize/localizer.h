@@ -33,8 +33,6 @@
 namespace gprmap::localize {
 
 enum class LocalizeMethod { kCorrelation, kSequence };
-LocalizeMethod localizeMethodFromName(const std::string& name);  ///< "correlation" | "sequence"
-const char* localizeMethodName(LocalizeMethod method);
 
 enum class DescriptorSearch { kAuto, kIndex, kExact };
 DescriptorSearch descriptorSearchFromName(const std::string& name);  ///< "auto" | "index" | "exact"
