@@ -116,6 +116,19 @@ void LocalizationEvalOptions::validate() const {
   sim::soilPreset(soil);  // throws ConfigError naming the presets
 }
 
+namespace {
+
+json pairedJson(const std::map<std::string, PairedComparison>& paired) {
+  json out = json::object();
+  for (const auto& [name, c] : paired) {
+    out[name] = {
+        {"first_only", c.first_only}, {"second_only", c.second_only}, {"p_value", c.p_value}};
+  }
+  return out;
+}
+
+}  // namespace
+
 json LocalizationEvalReport::toJson() const {
   json m = json::object();
   for (const auto& [name, s] : methods) {
@@ -125,13 +138,8 @@ json LocalizationEvalReport::toJson() const {
                {"p95_error_cm", s.p95_error_cm},
                {"query_ms", s.query_ms}};
   }
-  json paired_json = json::object();
-  for (const auto& [name, c] : paired) {
-    paired_json[name] = {
-        {"first_only", c.first_only}, {"second_only", c.second_only}, {"p_value", c.p_value}};
-  }
-  return {{"soil", soil},     {"seed", seed}, {"database", database}, {"queries", queries},
-          {"search", search}, {"methods", m}, {"paired", paired_json}};
+  return {{"soil", soil},     {"seed", seed}, {"database", database},        {"queries", queries},
+          {"search", search}, {"methods", m}, {"paired", pairedJson(paired)}};
 }
 
 PooledLocalizationReport poolLocalizationReports(std::vector<LocalizationEvalReport> scenes) {
@@ -192,11 +200,6 @@ json PooledLocalizationReport::toJson() const {
                {"worst_median_error_cm", s.worst_median_error_cm},
                {"query_ms", s.query_ms}};
   }
-  json paired_json = json::object();
-  for (const auto& [name, c] : paired) {
-    paired_json[name] = {
-        {"first_only", c.first_only}, {"second_only", c.second_only}, {"p_value", c.p_value}};
-  }
   json seeds = json::array(), per_scene = json::array();
   for (const auto& r : scenes) {
     seeds.push_back(r.seed);
@@ -205,7 +208,7 @@ json PooledLocalizationReport::toJson() const {
   return {{"soil", soil},
           {"seeds", seeds},
           {"methods", m},
-          {"paired", paired_json},
+          {"paired", pairedJson(paired)},
           {"scenes", per_scene}};
 }
 
