@@ -47,12 +47,11 @@ demo() {
   "$BUILD/gprmap" export "$out/store" --format octomap -o "$out/export/octomap"
   "$BUILD/gprmap" query "$out/store"
   # Where was a scan taken? Eight traces of line 1 matched against the store's NetVLAD descriptors
-  # from a prior 1.5 m east and 0.6 m north of the scene's origin (2 m radius). The fast-mode
-  # simulation has no direct wave to find time zero in, so the pulse's onset is given (sqrt(2)/f
-  # at 800 MHz, as the survey folder says).
+  # from a prior 1.5 m east and 0.6 m north of the scene's origin (2 m radius); time zero from the
+  # survey folder, as the run took it.
   "$BUILD/gprmap" localize --store "$out/store" --scan "$out/survey/line_001.out" \
     --prior 52.011605390,4.357121892 --radius-m 2 --trace 40 --traces 8 --spacing-m 0.02 \
-    --time-zero-ns 1.7677 | tee "$out/localize.txt"
+    | tee "$out/localize.txt"
   echo
   echo "Demo finished. Outputs:"
   echo "  $out/bscan.out           B-scan in gprMax's merged HDF5 layout (/rxs/rx1/Ez: iterations x traces)"

@@ -73,8 +73,8 @@ void requireStoreKind(const tiles::TileStore& store, const std::string& kind,
   const std::vector<std::string> kinds = storeKinds(store);
   if (std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) return;
   throw ConfigError(fmt::format(
-      "{}: described as \"{}\", but the store's descriptors are {}: another time window or "
-      "setting{}",
+      "{}: described as \"{}\", but the store's descriptors are {}: another time window (or a "
+      "time zero found otherwise: --time-zero-ns), another setting{}",
       what, kind, quotedList(kinds),
       isLearnedDescriptorKind(kind) ? ", or other NetVLAD weights (--netvlad-weights)" : ""));
 }

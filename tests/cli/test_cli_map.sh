@@ -74,6 +74,12 @@ check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import jso
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --method single --time-zero-ns 1.7677 --json >"$WORK/single.json" 2>"$WORK/stderr"
 check "localize: a single A-scan by its NetVLAD descriptor" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"][\"trace\"] == 40 and r[\"record\"][\"line\"] == 1 and r[\"method\"] == \"single\" and r[\"descriptors\"] == \"netvlad\", r' '$WORK/single.json'"
+"$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_002.out" --prior "$PRIOR" --radius-m 3 \
+  --trace 10 --method single --json >"$WORK/own_t0.json" 2>"$WORK/stderr"
+check "localize: time zero from the simulated survey folder, as run takes it" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"time_zero_from\"] == \"survey folder\" and abs(r[\"time_zero_ns\"] - 1.7678) < 1e-3 and r[\"record\"][\"line\"] == 2 and r[\"record\"][\"trace\"] == 10, r' '$WORK/own_t0.json'"
+cp "$WORK/survey/line_002.out" "$WORK/lone_line.out"
+expect_error "localize: a line out of its folder, time zero from its (absent) direct wave" "--time-zero-ns" localize \
+  --store "$WORK/store" --scan "$WORK/lone_line.out" --prior "$PRIOR" --radius-m 3 --method single
 "$GPRMAP" localize --store "$WORK/merged" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --traces 8 --spacing-m 0.02 --descriptors correlation --time-zero-ns 1.7677 --json >"$WORK/corr.json" 2>"$WORK/stderr"
 check "localize --descriptors correlation: the merged store's correlation survey" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"repeat\", \"line\": 1, \"trace\": 40} and r[\"descriptors\"] == \"correlation\", r' '$WORK/corr.json'"
@@ -81,7 +87,7 @@ expect_error "localize: descriptors the store does not hold" "holds no correlati
   --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --descriptors correlation
 expect_error "localize: a prior far outside the map" "no descriptor records within" localize --store "$WORK/store" \
   --scan "$WORK/survey/line_001.out" --prior 52.1,4.4 --radius-m 2 --time-zero-ns 1.7677
-expect_error "localize: a scan of another time window" "time window or setting" localize --store "$WORK/store" \
+expect_error "localize: a scan of another time window" "another time window" localize --store "$WORK/store" \
   --scan "$REF/gprmax/bscan_pipe_sand_merged.out" --prior "$PRIOR" --radius-m 2 --traces 4 --spacing-m 0.02
 "$GPRMAP" eval localize --soil wet_clay --db 200 --queries 20 --seed 5 --json >"$WORK/eval_loc.json"
 check "eval localize --json: the four methods scored" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"]; assert set(m) == {\"netvlad\", \"correlation\", \"sequence\", \"netvlad_sequence\"} and r[\"soil\"] == \"wet_clay\" and all(0 <= v[\"recall_at_1\"] <= 1 for v in m.values())' '$WORK/eval_loc.json'"

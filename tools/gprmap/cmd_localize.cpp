@@ -19,6 +19,7 @@
 #include "gprmap/localize/netvlad.h"
 #include "gprmap/localize/scan_describer.h"
 #include "gprmap/pipeline/localization_eval.h"
+#include "gprmap/pipeline/survey_folder.h"
 #include "gprmap/sim/soil.h"
 #include "gprmap/tiles/tile_store.h"
 
@@ -33,6 +34,24 @@ struct LocalizeArgs {
   std::optional<double> spacing_m, time_zero_ns;
   bool json = false, whiten = true;
 };
+
+/// The scan's time zero found as `gprmap run` finds a survey's: given (--time-zero-ns), else the
+/// simulated survey folder's the scan lies in (the pulse's onset, survey_folder.h), else from the
+/// direct wave.
+struct TimeZero {
+  double s = 0.0;
+  const char* source = "";
+};
+
+TimeZero queryTimeZero(const LocalizeArgs& a, const Radargram& rg) {
+  if (a.time_zero_ns) return {units::nsToS(*a.time_zero_ns), "given"};
+  const std::filesystem::path folder = std::filesystem::path(a.scan).parent_path();
+  if (std::filesystem::exists(folder / "manifest.json")) {
+    const pipeline::SurveyInput survey = pipeline::readSurveyFolder(folder);
+    if (survey.time_zero_ns) return {units::nsToS(*survey.time_zero_ns), "survey folder"};
+  }
+  return {detect::directWaveTimeZero_s(rg, rg.antenna().separation_m.value_or(0.0)), "direct wave"};
+}
 
 void runLocalize(const LocalizeArgs& a) {
   double lat = 0, lon = 0;
@@ -50,9 +69,8 @@ void runLocalize(const LocalizeArgs& a) {
     throw ConfigError(fmt::format("{}: traces {}..{} requested, the file has {}", a.scan, a.trace,
                                   a.trace + a.traces - 1, rg.traces()));
   }
-  const double offset_m = rg.antenna().separation_m.value_or(0.0);
-  const double time_zero_s =
-      a.time_zero_ns ? units::nsToS(*a.time_zero_ns) : detect::directWaveTimeZero_s(rg, offset_m);
+  const TimeZero time_zero = queryTimeZero(a, rg);
+  const double time_zero_s = time_zero.s;
   localize::LocalizeOptions o;
   o.method = a.method == "sequence" && a.traces >= 2 ? localize::LocalizeMethod::kSequence
                                                      : localize::LocalizeMethod::kCorrelation;
@@ -81,6 +99,8 @@ void runLocalize(const LocalizeArgs& a) {
             {"score", r.score},
             {"method", sequence ? "sequence" : "single"},
             {"descriptors", localize::descriptorFamilyName(family)},
+            {"time_zero_ns", units::sToNs(time_zero_s)},
+            {"time_zero_from", time_zero.source},
             {"searched", r.searched},
             {"indexed", r.indexed},
             {"record",
@@ -305,7 +325,8 @@ void registerLocalize(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option(
          "--time-zero-ns", a->time_zero_ns,
-         "pulse departure on the data's axis (default: from the direct wave; must match the map's)")
+         "pulse departure on the data's axis (default: a simulated survey folder's, else from "
+         "the direct wave, as gprmap run finds it; must match the map's)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", a->json, "print JSON");
   cmd->callback([a] { runLocalize(*a); });
