@@ -159,8 +159,10 @@ LocalizeResult singleScan(const std::vector<const tiles::DescriptorRecord*>& rec
                           const Candidates* candidates, const LocalizeQuery& query,
                           const LocalizeOptions& options) {
   std::vector<std::pair<double, const tiles::DescriptorRecord*>> scored;
+  // A learned descriptor is no time series: shifting its values means nothing.
+  const int max_lag = isLearnedDescriptorKind(records.front()->kind) ? 0 : options.max_lag;
   const auto score = [&](const tiles::DescriptorRecord* r) {
-    scored.push_back({bestCorrelation(query.descriptors.front(), r->vector, options.max_lag), r});
+    scored.push_back({bestCorrelation(query.descriptors.front(), r->vector, max_lag), r});
   };
   if (candidates) {
     for (std::size_t i : candidates->front()) score(records[i]);

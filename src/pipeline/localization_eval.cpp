@@ -394,7 +394,6 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     lo.method = method == "sequence" || method == "netvlad_sequence"
                     ? localize::LocalizeMethod::kSequence
                     : localize::LocalizeMethod::kCorrelation;
-    if (learned) lo.max_lag = 0;  // the descriptor is no time series
     lo.search = o.search;
     lo.index = o.index;
     lo.whiten = o.whiten;

@@ -78,7 +78,6 @@ void runLocalize(const LocalizeArgs& a) {
   o.whiten = a.whiten;
   const bool sequence = o.method == localize::LocalizeMethod::kSequence;
   const localize::ScanDescriber describer(family, a.netvlad_weights);
-  if (family == localize::DescriptorFamily::kNetVlad) o.max_lag = 0;  // no time series
   localize::LocalizeQuery q = describer.query(rg, a.trace, sequence ? a.traces : 1, time_zero_s,
                                               sequence ? 0.0 : a.time_search_ns, a.scan);
   localize::requireStoreKind(store, q.kind, a.scan);

@@ -40,7 +40,9 @@ const char* descriptorSearchName(DescriptorSearch search);
 
 struct LocalizeOptions {
   LocalizeMethod method = LocalizeMethod::kSequence;
-  int max_lag = 2;              ///< samples of time shift allowed (antenna height changes)
+  /// Samples of time shift allowed (antenna height changes); learned descriptors ("netvlad/...")
+  /// are matched at lag 0 whatever this says.
+  int max_lag = 2;
   double sub_trace_step = 0.1;  ///< sequence: hypothesis step, in database trace spacings
   int refine_best = 16;         ///< sequence: coarse hypotheses refined at the fine step
   DescriptorSearch search = DescriptorSearch::kAuto;
