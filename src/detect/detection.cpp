@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "gprmap/core/classes.h"
+
 namespace gprmap::detect {
 
 double TraceTimeBox::iou(const TraceTimeBox& o) const {
@@ -46,6 +48,16 @@ nlohmann::json toJson(const Detection& d) {
   const Candidate& c = d.candidate;
   nlohmann::json keypoints = nlohmann::json::array();
   for (const ImagePoint& p : c.keypoints) keypoints.push_back({p.trace, p.time_ns});
+  nlohmann::json classes = nullptr, probability = nullptr;
+  if (!d.class_probability.empty()) {
+    probability = nlohmann::json::object();
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < d.class_probability.size(); ++k) {
+      probability[className(static_cast<int>(k) + 1)] = d.class_probability[k];
+      if (d.class_probability[k] > d.class_probability[best]) best = k;
+    }
+    classes = className(static_cast<int>(best) + 1);
+  }
   return {{"apex_trace", d.apex_trace},
           {"apex_time_ns", d.apex_time_ns},
           {"x_m", d.x_m},
@@ -60,7 +72,9 @@ nlohmann::json toJson(const Detection& d) {
           {"fitted", d.fitted},
           {"picked_traces", d.picked_traces},
           {"box", {c.box.trace_min, c.box.trace_max, c.box.time_min_ns, c.box.time_max_ns}},
-          {"keypoints", keypoints}};
+          {"keypoints", keypoints},
+          {"class", classes},
+          {"class_probability", probability}};
 }
 
 nlohmann::json toJson(const std::vector<Detection>& detections) {

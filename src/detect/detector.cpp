@@ -31,6 +31,11 @@ HyperbolaDetector::HyperbolaDetector(const DetectorOptions& options) : options_(
     parnet_ = std::make_unique<ParNetDetector>(
         options_.parnet_weights.empty() ? defaultParNetWeights() : options_.parnet_weights,
         options_.parnet);
+  if (options_.classify_apexes)
+    classifier_ = std::make_unique<ApexClassifier>(options_.apex_classifier_weights.empty()
+                                                       ? defaultApexClassifierWeights()
+                                                       : options_.apex_classifier_weights,
+                                                   options_.parnet.threads);
 }
 
 HyperbolaDetector::~HyperbolaDetector() = default;
@@ -43,6 +48,7 @@ DetectionResult HyperbolaDetector::detect(const Radargram& radargram, const Bsca
   result.candidates =
       parnet_ ? parnet_->detect(result.bscan) : detectClassical(result.bscan, options_.classical);
   result.detections = fitCandidates(result.bscan, result.candidates);
+  if (classifier_) classifier_->classify(result.bscan, result.detections);
   return result;
 }
 

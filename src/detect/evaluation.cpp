@@ -114,6 +114,8 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       ++s.hits;
       const HyperbolaLabel& h = line.hyperbolas[p.label];
       const Detection& d = r.detections[p.detection];
+      if (!d.class_probability.empty() && h.class_id >= 1 && h.class_id <= kApexClasses)
+        ++s.classes.counts[h.class_id - 1][mostProbableIndex(d.class_probability)];
       horizontal.push_back(std::abs(d.x_m - h.x_m) * 100.0);
       time_bias.push_back(d.apex_time_ns - h.apex.time_ns);
       if (options.raw_candidates) continue;  // no depth or velocity
@@ -179,6 +181,7 @@ nlohmann::json toJson(const DetectionScores& s) {
                         {"median_depth_bias_cm", s.median_depth_bias_cm},
                         {"p95_velocity_error", s.p95_velocity_error},
                         {"seconds_per_bscan", s.seconds_per_bscan}};
+  if (s.classes.total() > 0) out["classes"] = toJson(s.classes);
   if (s.outcomes.empty()) return out;
   nlohmann::json lines = nlohmann::json::array();
   for (const LineOutcome& o : s.outcomes) {

@@ -81,6 +81,7 @@ void loadSurvey(const std::filesystem::path& folder, const std::string& soil,
                    box.at("time_min_ns").get<double>() + line.time_zero_ns,
                    box.at("time_max_ns").get<double>() + line.time_zero_ns};
       label.class_id = classId(h.at("class").get<std::string>());
+      label.object = h.value("object", std::string());
       label.velocity_m_per_ns = h.at("velocity_m_per_ns").get<double>();
       const std::size_t apex_trace = static_cast<std::size_t>(
           std::clamp(std::lround(label.apex.trace), 0l, static_cast<long>(z.size()) - 1));

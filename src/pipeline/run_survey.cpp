@@ -102,14 +102,15 @@ ProjectedCrs crsForSurvey(const SurveyInput& in) {
 /// more. An apex classed soil by the completion gives its own class. An apex of a utility run (a
 /// pipe or cable linked straight across several lines, classify.h) is no stone, board or void,
 /// whatever the completion's patch-sized view of it suggests, so the run's class wins over those;
-/// between pipe and cable the run decides where its apex's fit resolved a radius (the completion
-/// sees no radius, only depth and shape).
+/// between pipe and cable the run decides where its apexes were classed from the B-scan or its
+/// apex's fit resolved a radius (the completion sees neither, only depth and shape).
 int fusedClass(int completed, const survey::SparsePoint& apex) {
   static const int pipe = classId("pipe"), cable = classId("cable");
   if (completed == 0) return apex.class_id;
   const bool apex_utility = apex.class_id == pipe || apex.class_id == cable;
   const bool completed_utility = completed == pipe || completed == cable;
-  if (apex_utility && (!completed_utility || apex.radius_m)) return apex.class_id;
+  const bool apex_evidence = apex.radius_m || !apex.class_probability.empty();
+  if (apex_utility && (!completed_utility || apex_evidence)) return apex.class_id;
   return completed;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
@@ -23,6 +24,25 @@ struct DisjointSets {
   }
   void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
 };
+
+/// Pipe or cable by the apex classes of a run's points: the larger sum of log probabilities;
+/// nullopt where no point has them.
+std::optional<int> utilityClassByApexes(const std::vector<SparsePoint>& points,
+                                        const std::vector<std::size_t>& members, int pipe,
+                                        int cable) {
+  double log_pipe = 0.0, log_cable = 0.0;
+  int voters = 0;
+  for (std::size_t i : members) {
+    const std::vector<float>& p = points[i].class_probability;
+    if (p.size() < static_cast<std::size_t>(std::max(pipe, cable))) continue;
+    constexpr double kFloor = 1e-6;  // one confident apex must not veto a run
+    log_pipe += std::log(std::max<double>(p[pipe - 1], kFloor));
+    log_cable += std::log(std::max<double>(p[cable - 1], kFloor));
+    ++voters;
+  }
+  if (voters == 0) return std::nullopt;
+  return log_cable > log_pipe ? cable : pipe;
+}
 
 double horizontalDistance(const SparsePoint& a, const SparsePoint& b) {
   return (a.position_P - b.position_P).head<2>().norm();
@@ -84,15 +104,19 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
       // The extent along the run: a uniform spread of length L has a standard deviation L/sqrt(12).
       const double length_m = along * std::sqrt(12.0);
       if (length_m >= options.min_run_length_m && across <= options.max_run_width_ratio * along) {
-        std::vector<double> radii;
-        for (std::size_t i : members)
-          if (points[i].radius_m) radii.push_back(*points[i].radius_m);
-        double median_radius = options.cable_radius_m;  // unknown radius: a pipe
-        if (!radii.empty()) {
-          std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
-          median_radius = radii[radii.size() / 2];
+        if (const auto by_apexes = utilityClassByApexes(points, members, pipe, cable)) {
+          cls = *by_apexes;
+        } else {
+          std::vector<double> radii;
+          for (std::size_t i : members)
+            if (points[i].radius_m) radii.push_back(*points[i].radius_m);
+          double median_radius = options.cable_radius_m;  // unknown radius: a pipe
+          if (!radii.empty()) {
+            std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+            median_radius = radii[radii.size() / 2];
+          }
+          cls = median_radius < options.cable_radius_m ? cable : pipe;
         }
-        cls = median_radius < options.cable_radius_m ? cable : pipe;
         ++runs;
       }
     }

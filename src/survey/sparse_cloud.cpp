@@ -95,6 +95,7 @@ std::vector<SparsePoint> pointsFromDetections(const std::vector<detect::Detectio
     p.line = line;
     p.trace = d.apex_trace;
     p.radius_m = d.radius_m;
+    p.class_probability = d.class_probability;
     out.push_back(p);
   }
   return out;

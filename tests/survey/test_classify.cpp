@@ -39,6 +39,33 @@ TEST(LinkClassifier, RunsAcrossLinesAndIsolatedStones) {
   EXPECT_EQ(pts.back().class_id, classId("stone"));
 }
 
+// Where the apexes carry the B-scan classifier's probabilities (detect/apex_classifier.h), the
+// run's product of them decides pipe or cable, over any radius the fits give: three apexes of a
+// run leaning cable (0.7 to 0.9) outvote one sure it is a pipe (0.95), and a run without them
+// falls back on the radii.
+TEST(LinkClassifier, ApexClassesDecidePipeOrCableByTheRunsProduct) {
+  std::vector<SparsePoint> pts;
+  const auto probabilities = [](float pipe, float cable) {
+    return std::vector<float>{pipe, cable, (1 - pipe - cable) / 3, (1 - pipe - cable) / 3,
+                              (1 - pipe - cable) / 3};
+  };
+  for (int l = 0; l < 4; ++l) {
+    const double y = 0.4 + 0.4 * l;
+    pts.push_back(at(0.9, y, -0.37, l, 0.08));  // a pipe by its radius, a cable by its apexes
+    pts.back().class_probability = l == 0 ? probabilities(0.95f, 0.04f)
+                                          : probabilities(0.35f - 0.1f * l, 0.6f + 0.1f * l);
+    pts.push_back(at(2.7, y, -0.24, l, 0.015));  // a cable by its radius, no apex classes
+  }
+  EXPECT_EQ(classifyByLinking(pts, {}), 2);
+  for (int l = 0; l < 4; ++l) {
+    EXPECT_EQ(pts[2 * l].class_id, classId("cable"));
+    EXPECT_EQ(pts[2 * l + 1].class_id, classId("cable"));
+  }
+  for (int l = 1; l < 4; ++l) pts[2 * l].class_probability = probabilities(0.7f, 0.2f);
+  classifyByLinking(pts, {});
+  EXPECT_EQ(pts[0].class_id, classId("pipe"));
+}
+
 TEST(LinkClassifier, ParallelPipesStayApartAndCompactGroupsAreStones) {
   std::vector<SparsePoint> pts;
   for (int l = 0; l < 3; ++l) {

@@ -82,12 +82,18 @@ void runDetect(const DetectArgs& a) {
              a.input, r.detections.size(), a.method, units::sToNs(r.bscan.time_zero_s),
              units::hzToMhz(r.bscan.frequency_hz), r.bscan.offset_m);
   if (!r.detections.empty())
-    fmt::print("  #  apex trace  time ns     x m  depth m  v m/ns  radius m  score\n");
+    fmt::print("  #  apex trace  time ns     x m  depth m  v m/ns  radius m  score  class\n");
   for (std::size_t k = 0; k < r.detections.size(); ++k) {
     const detect::Detection& d = r.detections[k];
-    fmt::print("{:3d}  {:10.2f}  {:7.3f}  {:6.3f}  {:7.3f}  {:6.4f}  {:>8}  {:5.2f}\n", k + 1,
+    std::string cls = "-";
+    if (!d.class_probability.empty()) {
+      const std::size_t best = detect::mostProbableIndex(d.class_probability);
+      cls = fmt::format("{} {:.2f}", className(static_cast<int>(best) + 1),
+                        d.class_probability[best]);
+    }
+    fmt::print("{:3d}  {:10.2f}  {:7.3f}  {:6.3f}  {:7.3f}  {:6.4f}  {:>8}  {:5.2f}  {}\n", k + 1,
                d.apex_trace, d.apex_time_ns, d.x_m, d.depth_m, d.velocity_m_per_ns,
-               d.radius_m ? fmt::format("{:.3f}", *d.radius_m) : "-", d.candidate.score);
+               d.radius_m ? fmt::format("{:.3f}", *d.radius_m) : "-", d.candidate.score, cls);
   }
   if (!a.overlay.empty()) fmt::print("wrote {}\n", a.overlay);
 }

@@ -78,6 +78,10 @@ void runEvalDetect(const EvalArgs& a) {
                s.method, s.precision, s.recall, s.f1, s.median_horizontal_error_cm,
                s.median_depth_error_cm, s.p95_depth_error_cm, s.p95_relative_depth_error,
                s.median_velocity_error, s.seconds_per_bscan * 1e3);
+  for (const detect::DetectionScores& s : scores)
+    if (s.classes.total() > 0)
+      fmt::print("{}: classes of {} hits {:.3f} right, pipe vs cable {:.3f}\n", s.method,
+                 s.classes.total(), s.classes.accuracy(), s.classes.pipeCableAccuracy());
 }
 
 }  // namespace

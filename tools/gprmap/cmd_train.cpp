@@ -1,8 +1,13 @@
 // gprmap train parnet --data DIR [--data DIR ...] -o WEIGHTS [--epochs N] [--steps-per-epoch N]
 //                     [--max-steps N] [--batch N] [--lr R] [--seed S] [--threads N]
 //                     [--init WEIGHTS] [--no-augment] [--report REPORT.json]
+// gprmap train apex-classifier --data DIR [--data DIR ...] -o WEIGHTS [--rounds N] [--steps N]
+//                     [--batch N] [--lr R] [--seed S] [--threads N] [--no-augment]
+//                     [--min-label-contrast C] [--label-smoothing S] [--velocity-jitter J]
+//                     [--validate DIR ...] [--report REPORT.json]
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -10,6 +15,7 @@
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/version.h"
+#include "gprmap/detect/apex_classifier_training.h"
 #include "gprmap/detect/parnet_training.h"
 
 namespace gprmap::cli {
@@ -47,6 +53,86 @@ void runTrainParNet(TrainArgs a) {
                           {"epoch_loss", r.epoch_loss}};
     writeFileAtomically(a.report, doc.dump(2) + "\n");
   }
+}
+
+struct TrainApexArgs {
+  std::vector<std::string> data, validate;
+  std::string report;
+  detect::ApexClassifierTrainingOptions options;
+  bool no_augment = false;
+};
+
+void runTrainApexClassifier(TrainApexArgs a) {
+  for (const std::string& d : a.data) a.options.data.emplace_back(d);
+  a.options.augment = !a.no_augment;
+  if (!a.report.empty()) requireOutputFolder(a.report);
+  std::vector<detect::LabelledLine> validation;
+  for (const std::string& d : a.validate)
+    for (detect::LabelledLine& l : detect::loadLabelledLines(d)) validation.push_back(std::move(l));
+  const auto print = [](const std::string& line) {
+    fmt::print("{}\n", line);
+    std::fflush(stdout);
+  };
+  const detect::ApexClassifierTrainingReport r = detect::trainApexClassifier(a.options, print);
+  fmt::print("wrote {}: {} steps on {} patches of {} lines in {:.0f} s\n",
+             a.options.output.string(), r.step_loss.size(), r.patches, r.lines, r.seconds);
+  nlohmann::json doc = {{"writer", fmt::format("gprmap {}", versionString())},
+                        {"data", a.data},
+                        {"seed", a.options.seed},
+                        {"rounds", a.options.rounds},
+                        {"steps", a.options.steps},
+                        {"batch", a.options.batch},
+                        {"learning_rate", a.options.learning_rate},
+                        {"lines", r.lines},
+                        {"patches", r.patches},
+                        {"seconds", r.seconds},
+                        {"first_loss", r.step_loss.front()},
+                        {"last_loss", r.step_loss.back()}};
+  if (!validation.empty()) {
+    const detect::ApexClassifier classifier(a.options.output, a.options.threads);
+    const detect::ApexClassifierScores s =
+        detect::scoreApexClassifier(classifier, validation, a.options.min_label_contrast);
+    fmt::print("validation ({}): {} apexes, accuracy {:.3f}, pipe vs cable {:.3f}; {} objects, "
+               "accuracy {:.3f}, pipe vs cable {:.3f}\n",
+               fmt::join(a.validate, ", "), s.apexes.total(), s.apexes.accuracy(),
+               s.apexes.pipeCableAccuracy(), s.objects.total(), s.objects.accuracy(),
+               s.objects.pipeCableAccuracy());
+    doc["validation"] = {{"data", a.validate},
+                         {"apexes", detect::toJson(s.apexes)},
+                         {"objects", detect::toJson(s.objects)}};
+  }
+  if (!a.report.empty()) writeFileAtomically(a.report, doc.dump(2) + "\n");
+}
+
+void registerTrainApexClassifier(CLI::App* train) {
+  auto args = std::make_shared<TrainApexArgs>();
+  detect::ApexClassifierTrainingOptions& o = args->options;
+  CLI::App* cmd = train->add_subcommand(
+      "apex-classifier", "Train the network that classes each hyperbola from its B-scan patch");
+  cmd->add_option("--data", args->data, "data set or survey folder (repeatable)")->required();
+  cmd->add_option("-o,--output", o.output, "weights file to write")->required();
+  cmd->add_option("--rounds", o.rounds, "augmented copies of every line")->capture_default_str();
+  cmd->add_option("--steps", o.steps, "training steps")->capture_default_str();
+  cmd->add_option("--batch", o.batch, "patches per step")->capture_default_str();
+  cmd->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "seed of augmentation, batches and initial weights")
+      ->capture_default_str();
+  cmd->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
+      ->capture_default_str();
+  cmd->add_flag("--no-augment", args->no_augment, "train on the lines as simulated");
+  cmd->add_option("--min-label-contrast", o.min_label_contrast,
+                  "leave out labels fainter than this (gained envelope, row RMS units)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--label-smoothing", o.label_smoothing, "of the cross-entropy")
+      ->capture_default_str();
+  cmd->add_option("--velocity-jitter", o.velocity_jitter,
+                  "relative standard deviation of the point-scatterer channel's velocity")
+      ->capture_default_str();
+  cmd->add_option("--validate", args->validate,
+                  "score the weights at the labelled apexes of these folders (repeatable)");
+  cmd->add_option("--report", args->report, "write the run and its validation as JSON");
+  cmd->callback([args] { runTrainApexClassifier(*args); });
 }
 
 }  // namespace
@@ -94,6 +180,7 @@ void registerTrain(CLI::App& app) {
       ->capture_default_str();
   parnet->add_option("--report", args->report, "write the loss per epoch as JSON");
   parnet->callback([args] { runTrainParNet(*args); });
+  registerTrainApexClassifier(train);
   registerTrainNetVlad(train);
   registerTrainGprNet(train);
 }

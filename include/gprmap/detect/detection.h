@@ -55,6 +55,9 @@ struct Detection {
   double depth_sigma_m = 0.0, velocity_sigma_m_per_ns = 0.0;
   bool fitted = true;     ///< false: a candidate scored without the fit (eval detect --candidates)
   int picked_traces = 0;  ///< traces whose reflection time entered the fit
+  /// Probability of each object class from the B-scan around the apex (apex_classifier.h; index =
+  /// class id - 1, soil excluded); empty where no classifier ran.
+  std::vector<float> class_probability;
   std::vector<ImagePoint> curve;  ///< the fitted curve over the picked traces
 };
 

@@ -1,14 +1,15 @@
 #pragma once
 /// \file
 /// Hyperbola detection from end to end: prepare the B-scan (bscan_prep.h), propose candidates
-/// with ParNet or the classical detector, fit each physically (physical_fit.h) and keep the best
-/// of detections that describe the same reflection.
+/// with ParNet or the classical detector, fit each physically (physical_fit.h), keep the best
+/// of detections that describe the same reflection and classify each (apex_classifier.h).
 
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "gprmap/detect/apex_classifier.h"
 #include "gprmap/detect/bscan_prep.h"
 #include "gprmap/detect/classical_detector.h"
 #include "gprmap/detect/detection.h"
@@ -25,6 +26,9 @@ struct DetectorOptions {
   DetectMethod method = DetectMethod::kParNet;
   std::filesystem::path parnet_weights;  ///< empty = defaultParNetWeights()
   ParNetOptions parnet;
+  /// Give every detection its class probabilities (apex_classifier.h).
+  bool classify_apexes = true;
+  std::filesystem::path apex_classifier_weights;  ///< empty = defaultApexClassifierWeights()
   ClassicalOptions classical;
   PhysicalFitOptions fit;
   /// Fitted detections closer than this many traces and half a period are the same reflection.
@@ -64,6 +68,7 @@ class HyperbolaDetector {
  private:
   DetectorOptions options_;
   std::unique_ptr<ParNetDetector> parnet_;
+  std::unique_ptr<ApexClassifier> classifier_;
 };
 
 /// Gives every detection of a survey's `lines` the survey's velocity (applyLineVelocity,

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "gprmap/detect/apex_classifier.h"
 #include "gprmap/detect/detector.h"
 #include "gprmap/detect/labelled_lines.h"
 
@@ -59,6 +60,8 @@ struct DetectionScores {
   double median_depth_bias_cm = 0;        ///< signed: detection minus label (+: too deep)
   double p95_velocity_error = 0;
   double seconds_per_bscan = 0;
+  /// Labelled class against the apex classifier's (apex_classifier.h) over the hits it classed.
+  ClassConfusion classes;
   std::vector<LineOutcome> outcomes;  ///< lines with a miss or a false alarm (details only)
 };
 

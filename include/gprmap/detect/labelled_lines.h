@@ -18,6 +18,7 @@ struct HyperbolaLabel {
   ImagePoint left, apex, right;  ///< on the data's time axis
   TraceTimeBox box;
   int class_id = 0;
+  std::string object;              ///< the scene object's id (one per object across lines)
   double velocity_m_per_ns = 0.0;  ///< of the soil at the object
   double depth_m = 0.0;            ///< of the reflection point below the ground surface
   double x_m = 0.0;                ///< apex position along the line

@@ -3,8 +3,10 @@
 /// Classes for sparse apex points before GPRNet segments them (complete module): the way a GPR
 /// interpreter traces utilities, by linking the hyperbolas of neighbouring lines. Points of
 /// different lines that are mutual nearest neighbours within `link_distance_m` (and at similar
-/// depth) are linked; a linked group whose points lie along a straight run is a utility (a cable
-/// when its fitted radius is small, else a pipe), anything else a stone.
+/// depth) are linked; a linked group whose points lie along a straight run is a utility, anything
+/// else a stone. A utility is a pipe or a cable by its points' apex classes
+/// (detect/apex_classifier.h: the larger product of the two probabilities over the run), or where
+/// no point carries them by its median fitted radius (a cable when small; a pipe when unknown).
 
 #include <vector>
 

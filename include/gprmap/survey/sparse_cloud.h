@@ -31,6 +31,9 @@ struct SparsePoint {
   int line = 0;
   double trace = 0.0;
   std::optional<double> radius_m;
+  /// The apex classifier's probabilities (detect/apex_classifier.h; index = class id - 1); empty
+  /// where none ran.
+  std::vector<float> class_probability;
   int object = -1;  ///< the linked group it belongs to (classify.h); -1 before classification
 };
 
