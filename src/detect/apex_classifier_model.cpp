@@ -8,9 +8,9 @@ ApexNetImpl::ApexNetImpl() : torch::nn::Module("ApexNet") {
   const auto block = [](int in, int out, int stride) {
     return nn::ConvBnAct(in, out, 3, stride, nn::Activation::kRelu);
   };
-  features_ = register_module(
-      "features", torch::nn::Sequential(block(kPatchChannels, 16, 1), block(16, 32, 2),
-                                        block(32, 48, 2), block(48, 64, 2)));
+  features_ = register_module("features",
+                              torch::nn::Sequential(block(kPatchChannels, 16, 1), block(16, 32, 2),
+                                                    block(32, 48, 2), block(48, 64, 2)));
   hidden_ = register_module("hidden", torch::nn::Linear(128, 64));
   out_ = register_module("out", torch::nn::Linear(64, kApexClasses));
   dropout_ = register_module("dropout", torch::nn::Dropout(0.2));

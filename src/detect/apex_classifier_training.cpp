@@ -138,7 +138,8 @@ ApexClassifierTrainingReport trainApexClassifier(
       if (rng.uniform() < 0.5) {
         for (int ch = 0; ch < kPatchChannels; ++ch)
           for (int r = 0; r < kPatchRows; ++r) {
-            float* row = batch.back().values.data() + (std::size_t(ch) * kPatchRows + r) * kPatchCols;
+            float* row =
+                batch.back().values.data() + (std::size_t(ch) * kPatchRows + r) * kPatchCols;
             std::reverse(row, row + kPatchCols);
           }
       }
@@ -146,8 +147,9 @@ ApexClassifierTrainingReport trainApexClassifier(
     }
     const torch::Tensor loss = torch::nn::functional::cross_entropy(
         net->forward(apex::patchBatch(batch)), torch::tensor(targets),
-        torch::nn::functional::CrossEntropyFuncOptions().weight(class_weights).label_smoothing(
-            o.label_smoothing));
+        torch::nn::functional::CrossEntropyFuncOptions()
+            .weight(class_weights)
+            .label_smoothing(o.label_smoothing));
     optimizer.zero_grad();
     loss.backward();
     optimizer.step();
@@ -188,16 +190,15 @@ ApexClassifierScores scoreApexClassifier(const ApexClassifier& classifier,
       const int truth = labels[i]->class_id - 1;
       ++scores.apexes.counts[static_cast<std::size_t>(truth)][mostProbableIndex(p)];
       if (labels[i]->object.empty()) continue;
-      ObjectVotes& votes =
-          objects[line.bscan.parent_path().string() + "/" + labels[i]->object];
+      ObjectVotes& votes = objects[line.bscan.parent_path().string() + "/" + labels[i]->object];
       votes.truth = truth;
       for (int k = 0; k < kApexClasses; ++k)
         votes.log_probability[k] += std::log(std::max(p[k], 1e-6f));
     }
   }
   for (const auto& [id, votes] : objects)
-    ++scores.objects.counts[static_cast<std::size_t>(votes.truth)]
-                           [mostProbableIndex(votes.log_probability)];
+    ++scores.objects
+          .counts[static_cast<std::size_t>(votes.truth)][mostProbableIndex(votes.log_probability)];
   return scores;
 }
 

@@ -91,6 +91,21 @@ void BM_ParNet(benchmark::State& state) {
   setLabel(state, l);
 }
 
+// The apex classifier on one line's ParNet detections (their patches and one batched pass).
+void BM_ApexClassifier(benchmark::State& state) {
+  const Line& l = lineOf(static_cast<int>(state.range(0)));
+  detect::DetectorOptions o;
+  o.parnet.threads = 1;
+  o.classify_apexes = false;
+  const detect::DetectionResult r =
+      detect::HyperbolaDetector(o).detect(l.radargram, l.prep, "bench");
+  const detect::ApexClassifier classifier(detect::defaultApexClassifierWeights(), 1);
+  std::vector<detect::Detection> detections = r.detections;
+  for (auto _ : state) classifier.classify(r.bscan, detections);
+  state.counters["hyperbolas"] = static_cast<double>(detections.size());
+  setLabel(state, l);
+}
+
 void BM_Detect(benchmark::State& state, detect::DetectMethod method) {
   const Line& l = lineOf(static_cast<int>(state.range(0)));
   detect::DetectorOptions o;
@@ -106,6 +121,7 @@ void BM_Detect(benchmark::State& state, detect::DetectMethod method) {
 BENCHMARK(BM_Prepare)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Classical)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ParNet)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ApexClassifier)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Detect, classical, detect::DetectMethod::kClassical)
     ->Arg(0)
     ->Arg(1)

@@ -314,8 +314,12 @@ TEST(GprNet, APartWithItsContextGivesTheWholeScenesPointsThere) {
   const auto whole = leftOf(net.complete(all)), alone = leftOf(net.complete(part));
   ASSERT_GT(whole.size(), 100u);
   ASSERT_EQ(whole.size(), alone.size());
-  for (std::size_t i = 0; i < whole.size(); ++i)
-    for (int k = 0; k < 4; ++k) EXPECT_NEAR(whole[i][k], alone[i][k], 1e-9);
+  // The same points up to float32 rounding (a micrometre: the network's batches differ in size,
+  // and BLAS kernels may sum in another order for another batch), and the same classes.
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(whole[i][k], alone[i][k], 1e-6);
+    EXPECT_EQ(whole[i][3], alone[i][3]);
+  }
 }
 
 TEST(GprNet, BadInputGivesEmptyOrSensibleResults) {

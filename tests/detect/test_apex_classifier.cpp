@@ -61,8 +61,8 @@ TEST(ApexPatch, TheApexFallsOnItsRowAndColumnAndTheOutsideIsZero) {
   EXPECT_GT(patchAt(p, 2, kPatchRowsAbove + 7, kPatchCols / 2 - 10), 0.99f);
   EXPECT_LT(patchAt(p, 2, kPatchRowsAbove + 6, kPatchCols / 2 + 10), 0.4f);
   // Near the image's corner the patch runs out of it on both axes: zeros there.
-  const ApexPatch corner = apexPatch(b, {2.0, 0.4}, 0.1);  // column 1, row 2
-  EXPECT_EQ(patchAt(corner, 0, 0, 0), 0.0f);                  // row -10, column -23
+  const ApexPatch corner = apexPatch(b, {2.0, 0.4}, 0.1);                    // column 1, row 2
+  EXPECT_EQ(patchAt(corner, 0, 0, 0), 0.0f);                                 // row -10, column -23
   EXPECT_EQ(patchAt(corner, 1, kPatchRowsAbove, kPatchCols / 2 - 2), 0.0f);  // column -1
   EXPECT_EQ(patchAt(corner, 0, kPatchRowsAbove + 3, kPatchCols / 2 + 4), 5.0f);
   EXPECT_EQ(patchAt(corner, 1, kPatchRowsAbove + 3, kPatchCols / 2 + 4), 5.0f);
@@ -84,8 +84,36 @@ TEST(ApexClassifier, MissingOrForeignWeightsAreOneLineErrors) {
   EXPECT_NO_THROW(HyperbolaDetector{options});
 }
 
+// The shipped weights on a scene they never saw: scene_0003 of the held-out set (`dataset make
+// --seed 901`, loamy sand; a pipe and a cable among its objects), rebuilt with the same seed and
+// plan as test_detectors.cpp's held-out test. At the labelled apexes, and at ParNet's hits with
+// the velocities the detector estimates.
+TEST(ShippedApexClassifier, ClassesTheUtilitiesOfAHeldOutScene) {
+  const auto folder =
+      testing::simulatedSurvey("heldout", 901002706, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
+  const std::vector<LabelledLine> lines = loadLabelledLines(folder);
+  const ApexClassifier classifier(defaultApexClassifierWeights());
+  const ApexClassifierScores s = scoreApexClassifier(classifier, lines, 2.0);
+  const DetectionScores parnet = evaluateDetector(HyperbolaDetector(DetectorOptions{}), lines);
+  std::cout << "labelled apexes " << toJson(s.apexes).dump() << "\nobjects "
+            << toJson(s.objects).dump() << "\nparnet hits " << toJson(parnet.classes).dump()
+            << "\n";
+  // Measured: 12 of the 13 visible apexes right (a pipe's called a void), every pipe and cable
+  // among them (12 of 12); the three objects (a pipe, two cables) right by their votes; ParNet's
+  // 10 hits all right (5 pipes, 5 cables).
+  EXPECT_EQ(s.apexes.total(), 13u);
+  EXPECT_GE(s.apexes.accuracy(), 0.84);
+  EXPECT_GE(s.apexes.pipeCableAccuracy(), 0.9);
+  EXPECT_EQ(s.objects.total(), 3u);
+  EXPECT_EQ(s.objects.accuracy(), 1.0);
+  EXPECT_EQ(parnet.classes.total(), parnet.hits);
+  EXPECT_GE(parnet.classes.pipeCableAccuracy(), 0.9);
+}
+
 TEST(ApexClassifierTraining, LossFallsInAFewSteps) {
-  const auto folder = testing::simulatedSurvey("train", 424242, "dry_sand");
+  // A smoke test, not a training: the scene with the most objects the other tests simulate.
+  const auto folder =
+      testing::simulatedSurvey("heldout", 901002706, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
   ApexClassifierTrainingOptions o;
   o.data = {folder};
   o.output = std::filesystem::temp_directory_path() /
@@ -97,14 +125,14 @@ TEST(ApexClassifierTraining, LossFallsInAFewSteps) {
   o.seed = 3;
   const ApexClassifierTrainingReport r = trainApexClassifier(o);
   ASSERT_EQ(r.step_loss.size(), 60u);
-  EXPECT_GT(r.patches, 10u);
+  EXPECT_EQ(r.patches, 26u);  // 13 visible labels, twice
   double first = 0, last = 0;
   for (int i = 0; i < 10; ++i) {
     first += r.step_loss[static_cast<std::size_t>(i)];
     last += r.step_loss[r.step_loss.size() - 1 - static_cast<std::size_t>(i)];
   }
   EXPECT_LT(last, 0.8 * first);
-  // The weights it wrote load back and class the training scene's own apexes mostly right.
+  // The weights it wrote load back and class the scene's own apexes mostly right.
   const ApexClassifier trained(o.output);
   const ApexClassifierScores s = scoreApexClassifier(trained, loadLabelledLines(folder), 2.0);
   EXPECT_GT(s.apexes.total(), 5u);

@@ -186,9 +186,10 @@ double calibratedVelocity(const Fixture& f) {
   return median(v);
 }
 
-// The default detector, ParNet (measured: 11 detections, 11 pipe cells 3.1 cm from the true tops
-// in the median; the main and the PVC pipe mapped as pipes; the cable found on three lines but
-// labelled a pipe too, as no fit resolves its radius). Depths at the survey's velocity (the
+// The default detector, ParNet (measured: 11 detections, 8 pipe cells 2.6 cm from the true tops
+// in the median; the main and the PVC pipe mapped as pipes; the cable found on three lines and
+// mapped as a cable: no fit resolves its radius, but the apex classifier's votes over the run
+// do, detect/apex_classifier.h). Depths at the survey's velocity (the
 // default), measured 0.1786 m/ns against the calibrated 0.172 (+3.8 %); with each line's own
 // velocity instead the pipe cells are 3.9 cm from the tops.
 TEST(RunSurvey, ShippedParNetMapsBothPipesWithinFiveCentimetresAtTheSurveysVelocity) {
@@ -208,7 +209,9 @@ TEST(RunSurvey, ShippedParNetMapsBothPipesWithinFiveCentimetresAtTheSurveysVeloc
   EXPECT_LE(median(m.pipe_errors_m), 0.05);  // the issue's requirement
   EXPECT_TRUE(m.object_present.at("water_main"));
   EXPECT_TRUE(m.object_present.at("pvc_pipe"));
-  // Not yet: the cable as a cable (issue 6 note).
+  EXPECT_TRUE(m.object_present.at("power_cable"));  // as a cable
+  EXPECT_EQ(r.objects_per_class.at("pipe"), 2);
+  EXPECT_EQ(r.objects_per_class.at("cable"), 1);
 
   ASSERT_TRUE(r.survey_velocity_m_per_ns.has_value());
   EXPECT_NEAR(*r.survey_velocity_m_per_ns / calibratedVelocity(f), 1.0, 0.05);
@@ -308,14 +311,14 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
   EXPECT_FALSE(fs::exists(dir / "store3" / "tileset.json"));
 }
 
-// The main job as a user runs it (ParNet, GPRNet). Measured: every cell of the main pipe; the
-// PVC pipe's 33 % pipe and the cable's 50 % cable (the rest of each the other utility class:
-// GPRNet's segmentation decides where no fit resolves a radius, and it tells pipe from cable by
-// little more than depth: with each line's own velocity, the PVC pipe 40 cm deep on one line,
-// the split was 68 % / 52 %, the right way round). Every object is there as a utility, never a
-// stone, around its surface; but the dense pipe cells cover the pipes' surfaces, 10 cm from the
-// tops in the median, so the tops' 5 cm holds only for the apex-only map above (issue 6 note).
-TEST(RunSurvey, DefaultRunMapsEveryObjectAsAUtility) {
+// The main job as a user runs it (ParNet, GPRNet). Measured: every cell near each object of its
+// class (main 588 pipe, PVC 550 pipe, cable 345 cable): the runs' classes, from the apex
+// classifier's votes (detect/apex_classifier.h), decide between pipe and cable where GPRNet's
+// segmentation tells them apart by little more than depth (before the classifier the PVC pipe was
+// 33 % pipe, the cable 68 % cable). Every object is there around its surface, never a stone; but
+// the dense pipe cells cover the pipes' surfaces, 9 cm from the tops in the median, so the tops'
+// 5 cm holds for the apex-only map above (issue 6 note).
+TEST(RunSurvey, DefaultRunMapsEveryObjectWithItsClass) {
   const Fixture& f = streetCrossingSurvey();
   const auto dir = gprmap::testing::freshTempFolder("run_default");
   runSurvey(f.survey, dir / "store", RunOptions{});
@@ -339,7 +342,11 @@ TEST(RunSurvey, DefaultRunMapsEveryObjectAsAUtility) {
     EXPECT_TRUE(m.object_present.at(obj.id)) << obj.id;
     EXPECT_LE(median(errors[obj.id]), 0.07) << obj.id << ": around its surface";
   }
-  EXPECT_EQ(most_common("water_main"), classId("pipe"));
+  for (const sim::SceneObject& obj : f.scene.objects) {
+    EXPECT_EQ(most_common(obj.id), obj.class_id) << obj.id;
+    EXPECT_GE(classes[obj.id][obj.class_id], static_cast<int>(errors[obj.id].size()) * 9 / 10)
+        << obj.id << ": its own class";
+  }
   // No linked utility's cell is a stone.
   for (const sim::SceneObject& obj : f.scene.objects)
     EXPECT_EQ(classes[obj.id][classId("stone")], 0) << obj.id;

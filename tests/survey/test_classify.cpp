@@ -52,8 +52,8 @@ TEST(LinkClassifier, ApexClassesDecidePipeOrCableByTheRunsProduct) {
   for (int l = 0; l < 4; ++l) {
     const double y = 0.4 + 0.4 * l;
     pts.push_back(at(0.9, y, -0.37, l, 0.08));  // a pipe by its radius, a cable by its apexes
-    pts.back().class_probability = l == 0 ? probabilities(0.95f, 0.04f)
-                                          : probabilities(0.35f - 0.1f * l, 0.6f + 0.1f * l);
+    pts.back().class_probability =
+        l == 0 ? probabilities(0.95f, 0.04f) : probabilities(0.35f - 0.1f * l, 0.6f + 0.1f * l);
     pts.push_back(at(2.7, y, -0.24, l, 0.015));  // a cable by its radius, no apex classes
   }
   EXPECT_EQ(classifyByLinking(pts, {}), 2);

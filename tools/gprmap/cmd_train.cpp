@@ -92,11 +92,12 @@ void runTrainApexClassifier(TrainApexArgs a) {
     const detect::ApexClassifier classifier(a.options.output, a.options.threads);
     const detect::ApexClassifierScores s =
         detect::scoreApexClassifier(classifier, validation, a.options.min_label_contrast);
-    fmt::print("validation ({}): {} apexes, accuracy {:.3f}, pipe vs cable {:.3f}; {} objects, "
-               "accuracy {:.3f}, pipe vs cable {:.3f}\n",
-               fmt::join(a.validate, ", "), s.apexes.total(), s.apexes.accuracy(),
-               s.apexes.pipeCableAccuracy(), s.objects.total(), s.objects.accuracy(),
-               s.objects.pipeCableAccuracy());
+    fmt::print(
+        "validation ({}): {} apexes, accuracy {:.3f}, pipe vs cable {:.3f}; {} objects, "
+        "accuracy {:.3f}, pipe vs cable {:.3f}\n",
+        fmt::join(a.validate, ", "), s.apexes.total(), s.apexes.accuracy(),
+        s.apexes.pipeCableAccuracy(), s.objects.total(), s.objects.accuracy(),
+        s.objects.pipeCableAccuracy());
     doc["validation"] = {{"data", a.validate},
                          {"apexes", detect::toJson(s.apexes)},
                          {"objects", detect::toJson(s.objects)}};
