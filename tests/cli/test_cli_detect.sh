@@ -78,6 +78,33 @@ PY"
 check "train parnet writes weights and a report" '[ -s "$WORK/p.pt" ] && grep -q epoch_loss "$WORK/train.json"'
 "$GPRMAP" detect "$WORK/survey/line_000.out" --weights "$WORK/p.pt" >/dev/null 2>&1
 check "freshly trained weights load" '[ $? -eq 0 ]'
+# --- classes: the apex classifier's, its training, and turning it off ---
+check "eval detect: the classes of the hits" "$JSON_PY - '$WORK/eval.json' <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))['methods']['classical']['classes']
+assert s['classified'] == 1 and sum(s['confusion']['pipe'].values()) == 1, s
+PY"
+"$GPRMAP" detect "$PIPE" --method classical --trace-spacing-m 0.02 --offset-m 0.05 --no-classes \
+  --json >"$WORK/no_classes.json" 2>"$WORK/stderr"
+check "detect: classes and their probabilities, or null with --no-classes" "$JSON_PY - '$WORK/classical.json' '$WORK/no_classes.json' <<'PY'
+import json, sys
+h = json.load(open(sys.argv[1]))[0]
+assert h['class'] in ['pipe', 'cable', 'stone', 'board', 'void'], h['class']
+p = h['class_probability']
+assert set(p) == {'pipe', 'cable', 'stone', 'board', 'void'} and abs(sum(p.values()) - 1) < 1e-4, p
+assert max(p, key=p.get) == h['class']
+n = json.load(open(sys.argv[2]))[0]
+assert n['class'] is None and n['class_probability'] is None, n
+PY"
+"$GPRMAP" train apex-classifier --data "$WORK/survey" -o "$WORK/a.pt" --rounds 2 --steps 5 \
+  --batch 4 --threads 1 --min-label-contrast 0 --validate "$WORK/survey" \
+  --report "$WORK/train_apex.json" >"$WORK/stdout" 2>&1
+check "train apex-classifier writes weights and a report with its validation" '[ -s "$WORK/a.pt" ] && grep -q pipe_cable_accuracy "$WORK/train_apex.json"'
+"$GPRMAP" detect "$WORK/survey/line_000.out" --classifier-weights "$WORK/a.pt" >/dev/null 2>&1
+check "freshly trained classifier weights load" '[ $? -eq 0 ]'
+expect_error "detect: foreign classifier weights" "p.pt" detect "$WORK/survey/line_000.out" --classifier-weights "$WORK/p.pt"
+expect_error "detect: missing classifier weights" "no_such.pt" detect "$WORK/survey/line_000.out" --classifier-weights "$WORK/no_such.pt"
+expect_error "train apex-classifier: no data" "neither a data set" train apex-classifier --data "$WORK" -o "$WORK/q.pt"
 expect_error "train: no data" "neither a data set" train parnet --data "$WORK" -o "$WORK/q.pt"
 expect_error "eval: not a survey" "neither a data set" eval detect --data "$WORK"
 check "train: no weights written on error" '[ ! -e "$WORK/q.pt" ]'

@@ -35,4 +35,10 @@ std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag
   }
 }
 
+void addApexClassifierOptions(CLI::App* cmd, std::string& weights, bool& no_classes) {
+  cmd->add_option("--classifier-weights", weights,
+                  "apex classifier weights (default: models/apex_classifier.pt)");
+  cmd->add_flag("--no-classes", no_classes, "do not class the detections (no apex classifier)");
+}
+
 }  // namespace gprmap::cli

@@ -1,4 +1,5 @@
-// gprmap detect FILE [--method classical|parnet] [--weights W] [--trace-spacing-m D]
+// gprmap detect FILE [--method classical|parnet] [--weights W] [--classifier-weights W]
+//               [--no-classes] [--trace-spacing-m D]
 //               [--velocity V] [--time-zero-ns T] [--antenna-height-m H] [--frequency-mhz F]
 //               [--channel N] [--json] [--overlay OUT.png]
 
@@ -21,7 +22,8 @@ namespace {
 struct DetectArgs {
   std::string input;
   std::string method = "parnet";  // ahead of the classical detector (models/parnet.md)
-  std::string weights;
+  std::string weights, classifier_weights;
+  bool no_classes = false;
   std::string overlay;
   std::size_t channel = 0;
   bool json = false;
@@ -55,6 +57,8 @@ void runDetect(const DetectArgs& a) {
   detect::DetectorOptions options;
   options.method = detect::detectMethodFromName(a.method);
   options.parnet_weights = a.weights;
+  options.apex_classifier_weights = a.classifier_weights;
+  options.classify_apexes = !a.no_classes;
   options.parnet.threads = a.threads;
   options.parnet.score_threshold = a.score_threshold;
   options.fit.velocity_m_per_ns = a.velocity_m_per_ns;
@@ -110,6 +114,7 @@ void registerDetect(CLI::App& app) {
       ->check(CLI::IsMember({"parnet", "classical"}))
       ->capture_default_str();
   cmd->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");
+  addApexClassifierOptions(cmd, args->classifier_weights, args->no_classes);
   cmd->add_option("--trace-spacing-m", args->trace_spacing_m,
                   "trace spacing where the file has none (gprMax merged outputs)")
       ->check(CLI::PositiveNumber);

@@ -1,4 +1,5 @@
-// gprmap eval detect --data DIR [--method parnet|classical|both] [--weights W] [--json]
+// gprmap eval detect --data DIR [--method parnet|classical|both] [--weights W]
+//                    [--classifier-weights W] [--no-classes] [--json]
 
 #include <fmt/format.h>
 
@@ -14,7 +15,8 @@ namespace {
 struct EvalArgs {
   std::string data;
   std::string method = "both";
-  std::string weights;
+  std::string weights, classifier_weights;
+  bool no_classes = false;
   bool json = false;
   int threads = 1;
   double score_threshold = 0.3;
@@ -53,6 +55,8 @@ void runEvalDetect(const EvalArgs& a) {
     detect::DetectorOptions options;
     options.method = m;
     options.parnet_weights = a.weights;
+    options.apex_classifier_weights = a.classifier_weights;
+    options.classify_apexes = !a.no_classes;
     options.parnet.threads = a.threads;
     options.parnet.score_threshold = a.score_threshold;
     options.survey_velocity.quantile = a.velocity_quantile;
@@ -100,6 +104,7 @@ void registerEval(CLI::App& app) {
       ->check(CLI::IsMember({"parnet", "classical", "both", "fit-only"}))
       ->capture_default_str();
   detect->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");
+  addApexClassifierOptions(detect, args->classifier_weights, args->no_classes);
   detect->add_option("--threads", args->threads, "ParNet threads (0 = all cores)")
       ->capture_default_str();
   detect->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")

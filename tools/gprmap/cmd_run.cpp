@@ -2,7 +2,8 @@
 //            [--complete gprnet|primitives|none] [--gprnet-weights W]
 //            [--crs EPSG:326zz] [--tile-size-m S] [--voxel-size-m V] [--antenna-height-m H]
 //            [--time-zero-ns T] [--offset-m S] [--trace-spacing-m D] [--trace-interval-s T]
-//            [--lever-arm-m F,L,U] [--velocity V] [--weights W] [--out DIR]
+//            [--lever-arm-m F,L,U] [--velocity V] [--weights W] [--classifier-weights W]
+//            [--no-classes] [--out DIR]
 //            [--descriptors netvlad|correlation|none] [--netvlad-weights W] [--json]
 
 #include <fmt/format.h>
@@ -18,7 +19,8 @@ namespace gprmap::cli {
 namespace {
 
 struct RunArgs {
-  std::string survey, store, crs, out, weights, lever_arm, netvlad_weights;
+  std::string survey, store, crs, out, weights, lever_arm, netvlad_weights, classifier_weights;
+  bool no_classes = false;
   std::optional<double> trace_interval_s, velocity_m_per_ns;
   bool json = false, no_descriptors = false;
   pipeline::RunOptions options;
@@ -38,6 +40,8 @@ void runRun(RunArgs& a) {
   if (!a.lever_arm.empty()) o.poses.lever_arm_B_m = parseVector3(a.lever_arm, "--lever-arm-m");
   o.poses.trace_interval_s = a.trace_interval_s;
   o.detector.parnet_weights = a.weights;
+  o.detector.apex_classifier_weights = a.classifier_weights;
+  o.detector.classify_apexes = !a.no_classes;
   o.detector.fit.velocity_m_per_ns = a.velocity_m_per_ns;
   o.output_folder = a.out;
   if (a.no_descriptors) o.descriptors = "none";
@@ -85,6 +89,7 @@ void registerRun(CLI::App& app) {
       ->check(CLI::IsMember({"classical", "parnet", "truth"}))
       ->capture_default_str();
   cmd->add_option("--weights", a->weights, "ParNet weights (default: models/parnet.pt)");
+  addApexClassifierOptions(cmd, a->classifier_weights, a->no_classes);
   cmd->add_option("--complete", a->options.complete,
                   "completion before fusion: gprnet (dense, labelled objects), primitives (the PCL "
                   "baseline) or none (the apexes alone)")

@@ -17,6 +17,9 @@ Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string&
 std::vector<std::string> splitCommas(const std::string& text);
 /// "MIN:MAX" (or "N" for N:N) of option `flag`; ConfigError naming the flag otherwise.
 std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag);
+/// --classifier-weights W and --no-classes of the commands that detect: the apex classifier's
+/// weights (detect/apex_classifier.h) and whether it runs.
+void addApexClassifierOptions(CLI::App* cmd, std::string& weights, bool& no_classes);
 
 void registerSimulate(CLI::App& app);
 void registerPlot(CLI::App& app);
