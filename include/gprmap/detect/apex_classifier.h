@@ -1,13 +1,14 @@
 #pragma once
 /// \file
 /// What a hyperbola is the reflection of: a small convolutional network (src/detect/
-/// apex_classifier_model.h) that reads the B-scan around a detection's apex and gives a
-/// probability for each object class (pipe, cable, stone, board, void; schemas/classes.json).
-/// A single line's curve cannot tell a pipe's radius from the soil's velocity (the fit's radius is
-/// degenerate at 800 MHz), but the reflection itself differs: a thin steel cable scatters the
-/// pulse's time derivative weakly, a water-filled plastic pipe rings inside, a metal pipe returns
-/// the pulse inverted and strong, a cavity with the opposite polarity. The survey module votes
-/// these per linked object (survey/classify.h). No libtorch header here.
+/// apex_classifier_model.h; models/apex_classifier.md) that reads the B-scan around a
+/// detection's apex and gives a probability for each object class (pipe, cable, stone, board,
+/// void; schemas/classes.json). The physical fit cannot tell a pipe's radius from the soil's
+/// velocity at 800 MHz (its radius is degenerate), but the reflection around the apex holds more:
+/// how its flanks depart from a point scatterer's at the known velocity (the patch's third
+/// channel), its wavelet and what rings after it. The survey module votes the classes per linked
+/// object (survey/classify.h). Trained on fast-mode simulations: see the card for what it does on
+/// other data. No libtorch header here.
 
 #include <array>
 #include <filesystem>

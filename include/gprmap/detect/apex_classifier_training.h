@@ -1,8 +1,9 @@
 #pragma once
 /// \file
 /// Training the apex classifier (apex_classifier.h; `gprmap train apex-classifier`) on labelled
-/// simulated lines, and scoring it at labelled apexes. Every round augments every line once
-/// (augmentation.h, seeded), prepares it as detection does and cuts the patch of each visible
+/// simulated lines, and scoring it at labelled apexes. The first round takes every line as
+/// simulated, each further round augments it once (augmentation.h, seeded); each round prepares
+/// the lines as detection does and cuts the patch of each visible
 /// label (label_contrast.h) around its apex, moved by up to `jitter_columns` image columns and
 /// `jitter_rows` rows as a detector's apex is, its point-scatterer channel at the label's velocity
 /// off by `velocity_jitter`; the steps then draw batches from all rounds' patches (half of them
