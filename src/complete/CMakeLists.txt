@@ -3,6 +3,5 @@ gprmap_add_module(complete
           primitives.cpp evaluation.cpp
   PUBLIC_DEPS gprmap::core gprmap::io gprmap::sim
   PRIVATE_DEPS gprmap::nn gprmap_pcl)
-target_compile_definitions(gprmap_complete PRIVATE GPRMAP_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 # GCC 12 warns falsely inside Eigen's SelfAdjointEigenSolver with AVX-512 (as in detect, survey).
 set_source_files_properties(primitives.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -13,6 +12,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/random.h"
 #include "gprmap/nn/checkpoint.h"
+#include "gprmap/nn/shipped_weights.h"
 #include "gprmap/nn/threads.h"
 #include "gprnet_model.h"
 #include "patching.h"
@@ -89,11 +89,7 @@ GprNetVariant variantFromName(const std::string& name) {
       fmt::format("unknown GPRNet variant '{}' (known: gprnet, no_tnet, no_seg, no_concat)", name));
 }
 
-std::filesystem::path defaultGprNetWeights() {
-  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR"))
-    return std::filesystem::path(dir) / "gprnet.pt";
-  return std::filesystem::path(GPRMAP_MODELS_DIR) / "gprnet.pt";
-}
+std::filesystem::path defaultGprNetWeights() { return nn::shippedWeights("gprnet.pt"); }
 
 struct GprNet::Impl {
   gprnet::GprNetNet net{nullptr};

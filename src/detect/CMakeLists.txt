@@ -8,5 +8,3 @@ gprmap_add_module(detect
 # GCC 12 reports false "may be used uninitialized" warnings inside Eigen's AVX-512 kernels
 # (avx512fintrin.h) for the small dynamic least-squares solves of the fit.
 set_source_files_properties(hyperbola_fit.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
-# Where the shipped weights live (models/ of the source tree; $GPRMAP_MODELS_DIR overrides).
-target_compile_definitions(gprmap_detect PRIVATE GPRMAP_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

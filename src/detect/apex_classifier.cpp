@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "apex_classifier_model.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/units.h"
 #include "gprmap/nn/checkpoint.h"
+#include "gprmap/nn/shipped_weights.h"
 #include "gprmap/nn/threads.h"
 
 namespace gprmap::detect {
@@ -64,7 +64,7 @@ double ClassConfusion::accuracy() const {
 }
 
 double ClassConfusion::pipeCableAccuracy() const {
-  const std::size_t pipe = 0, cable = 1;  // ids 1 and 2
+  static const std::size_t pipe = classId("pipe") - 1, cable = classId("cable") - 1;
   const std::size_t right = counts[pipe][pipe] + counts[cable][cable];
   const std::size_t n = right + counts[pipe][cable] + counts[cable][pipe];
   return n ? double(right) / double(n) : 0.0;
@@ -88,9 +88,7 @@ std::size_t mostProbableIndex(const std::vector<float>& p) {
 }
 
 std::filesystem::path defaultApexClassifierWeights() {
-  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR"))
-    return std::filesystem::path(dir) / "apex_classifier.pt";
-  return std::filesystem::path(GPRMAP_MODELS_DIR) / "apex_classifier.pt";
+  return nn::shippedWeights("apex_classifier.pt");
 }
 
 struct ApexClassifier::Impl {

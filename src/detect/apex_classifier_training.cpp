@@ -21,11 +21,6 @@
 namespace gprmap::detect {
 namespace {
 
-double lineFrequency_hz(const LabelledLine& line) {
-  const double f = line.radargram.antenna().frequency_hz.value_or(0.0);
-  return f > 0 ? f : dominantFrequency_hz(line.radargram);
-}
-
 PreparedBscan prepareLabelled(const LabelledLine& line, double frequency_hz) {
   BscanPrepOptions prep = prepOptions(line);
   prep.frequency_hz = frequency_hz;
@@ -80,12 +75,15 @@ ApexClassifierTrainingReport trainApexClassifier(
   report.lines = lines.size();
   if (lines.empty()) throw ConfigError("train apex-classifier: the data folders hold no lines");
 
+  std::vector<double> frequencies_hz;
+  for (const LabelledLine& l : lines) frequencies_hz.push_back(lineFrequency_hz(l));
   std::vector<ApexPatch> patches;
   std::vector<int64_t> classes;
   const AugmentationOptions augmentation;
   for (int round = 0; round < o.rounds; ++round) {
-    for (const LabelledLine& original : lines) {
-      const double f = lineFrequency_hz(original);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const LabelledLine& original = lines[i];
+      const double f = frequencies_hz[i];
       const LabelledLine line =
           o.augment && round > 0 ? augmentLine(original, f, augmentation, rng) : original;
       const PreparedBscan b = prepareLabelled(line, f);

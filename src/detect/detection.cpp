@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gprmap/core/classes.h"
+#include "gprmap/detect/apex_classifier.h"
 
 namespace gprmap::detect {
 
@@ -51,12 +52,9 @@ nlohmann::json toJson(const Detection& d) {
   nlohmann::json classes = nullptr, probability = nullptr;
   if (!d.class_probability.empty()) {
     probability = nlohmann::json::object();
-    std::size_t best = 0;
-    for (std::size_t k = 0; k < d.class_probability.size(); ++k) {
+    for (std::size_t k = 0; k < d.class_probability.size(); ++k)
       probability[className(static_cast<int>(k) + 1)] = d.class_probability[k];
-      if (d.class_probability[k] > d.class_probability[best]) best = k;
-    }
-    classes = className(static_cast<int>(best) + 1);
+    classes = className(static_cast<int>(mostProbableIndex(d.class_probability)) + 1);
   }
   return {{"apex_trace", d.apex_trace},
           {"apex_time_ns", d.apex_time_ns},

@@ -134,6 +134,11 @@ std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder)
   return out;
 }
 
+double lineFrequency_hz(const LabelledLine& line) {
+  const double f = line.radargram.antenna().frequency_hz.value_or(0.0);
+  return f > 0 ? f : dominantFrequency_hz(line.radargram);
+}
+
 BscanPrepOptions prepOptions(const LabelledLine& line) {
   BscanPrepOptions prep;
   prep.time_zero_ns = line.time_zero_ns;

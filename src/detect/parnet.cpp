@@ -1,10 +1,9 @@
 #include "gprmap/detect/parnet.h"
 
-#include <cstdlib>
-
 #include "gprmap/core/options.h"
 #include "gprmap/core/units.h"
 #include "gprmap/nn/checkpoint.h"
+#include "gprmap/nn/shipped_weights.h"
 #include "gprmap/nn/threads.h"
 #include "parnet_image.h"
 #include "parnet_model.h"
@@ -17,11 +16,7 @@ void ParNetOptions::validate() const {
   options::requireInRange("parnet", "threads", threads, 0, 1024);
 }
 
-std::filesystem::path defaultParNetWeights() {
-  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR"))
-    return std::filesystem::path(dir) / "parnet.pt";
-  return std::filesystem::path(GPRMAP_MODELS_DIR) / "parnet.pt";
-}
+std::filesystem::path defaultParNetWeights() { return nn::shippedWeights("parnet.pt"); }
 
 struct ParNetDetector::Impl {
   parnet::ParNet net;

@@ -101,10 +101,8 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
   for (const auto& folder : o.data)
     for (LabelledLine& l : loadLabelledLines(folder)) {
       report.hyperbolas += l.hyperbolas.size();
-      const double f = l.radargram.antenna().frequency_hz.value_or(0.0);
-      TrainingLine t{std::move(l), f};
-      if (t.frequency_hz <= 0) t.frequency_hz = dominantFrequency_hz(t.line.radargram);
-      lines.push_back(std::move(t));
+      const double f = lineFrequency_hz(l);
+      lines.push_back({std::move(l), f});
     }
   report.lines = lines.size();
   if (lines.empty()) throw ConfigError("train parnet: the data folders hold no lines");

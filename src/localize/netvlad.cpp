@@ -4,13 +4,13 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/file_checksum.h"
 #include "gprmap/core/random.h"
 #include "gprmap/core/units.h"
 #include "gprmap/nn/checkpoint.h"
+#include "gprmap/nn/shipped_weights.h"
 #include "gprmap/nn/threads.h"
 #include "gprmap/proc/migration.h"
 #include "netvlad_model.h"
@@ -79,11 +79,7 @@ std::vector<std::vector<float>> freshPositives(const NetVladTrainingSet& data,
 
 }  // namespace
 
-std::filesystem::path defaultNetVladWeights() {
-  if (const char* dir = std::getenv("GPRMAP_MODELS_DIR"))
-    return std::filesystem::path(dir) / "netvlad.pt";
-  return std::filesystem::path(GPRMAP_MODELS_DIR) / "netvlad.pt";
-}
+std::filesystem::path defaultNetVladWeights() { return nn::shippedWeights("netvlad.pt"); }
 
 AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
                                  const std::string& what) {

@@ -46,6 +46,9 @@ struct LabelledLine {
 /// IoError / FormatError naming the file for anything missing or malformed.
 std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder);
 
+/// The line's dominant frequency [Hz]: its antenna's, else the spectrum's peak (bscan_prep.h).
+double lineFrequency_hz(const LabelledLine& line);
+
 /// How a labelled line is prepared for detection: with its known time zero and antenna height,
 /// and its trace spacing (2 cm where the file has none).
 BscanPrepOptions prepOptions(const LabelledLine& line);
