@@ -83,6 +83,11 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
     velocity = lineVelocity(bscan, kept);
     if (velocity) applyLineVelocity(bscan, *velocity, kept);
   }
+  // Flat reflections (physical_fit.h) take their depth from a velocity: none, no depth.
+  if (!velocity)
+    kept.erase(
+        std::remove_if(kept.begin(), kept.end(), [](const Detection& d) { return !d.fitted; }),
+        kept.end());
   if (velocity) {
     std::stable_sort(unfitted.begin(), unfitted.end(),
                      [](const Candidate& a, const Candidate& b) { return a.score > b.score; });

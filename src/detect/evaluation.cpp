@@ -81,12 +81,18 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     if (options.min_label_contrast > 0 || options.details)
       for (std::size_t i = 0; i < contrast.size(); ++i)
         contrast[i] = labelContrast(r.bscan, line.hyperbolas[i]);
-    std::vector<bool> faint(line.hyperbolas.size());
-    for (std::size_t i = 0; i < faint.size(); ++i)
-      faint[i] = options.min_label_contrast > 0 && contrast[i] < options.min_label_contrast;
-    const auto faint_count = static_cast<std::size_t>(std::count(faint.begin(), faint.end(), true));
-    s.faint_labels += faint_count;
-    s.labels += line.hyperbolas.size() - faint_count;
+    std::vector<bool> left_out(line.hyperbolas.size());
+    for (std::size_t i = 0; i < left_out.size(); ++i) {
+      if (!options.score_apexes_outside_line && !line.hyperbolas[i].apex_in_line) {
+        left_out[i] = true;
+        ++s.outside_labels;
+      } else if (options.min_label_contrast > 0 && contrast[i] < options.min_label_contrast) {
+        left_out[i] = true;
+        ++s.faint_labels;
+      }
+    }
+    s.labels += line.hyperbolas.size() -
+                static_cast<std::size_t>(std::count(left_out.begin(), left_out.end(), true));
     s.detections += r.detections.size();
     // Closest pairs first, one to one.
     struct Pair {
@@ -107,7 +113,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     for (const Pair& p : pairs) {
       if (label_used[p.label] || detection_used[p.detection]) continue;
       label_used[p.label] = detection_used[p.detection] = true;
-      if (faint[p.label]) {
+      if (left_out[p.label]) {
         --s.detections;  // neither a hit nor a false alarm
         continue;
       }
@@ -129,7 +135,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
       LineOutcome outcome;
       outcome.bscan = line.bscan.string();
       for (std::size_t i = 0; i < label_used.size(); ++i)
-        if (!label_used[i] && !faint[i])
+        if (!label_used[i] && !left_out[i])
           outcome.missed.push_back(
               {line.hyperbolas[i].apex, line.hyperbolas[i].class_id, contrast[i]});
       for (std::size_t j = 0; j < detection_used.size(); ++j)
@@ -166,6 +172,7 @@ nlohmann::json toJson(const DetectionScores& s) {
                         {"detections", s.detections},
                         {"hits", s.hits},
                         {"faint_labels_left_out", s.faint_labels},
+                        {"apex_outside_line_labels_left_out", s.outside_labels},
                         {"min_label_contrast", s.min_label_contrast},
                         {"precision", s.precision},
                         {"recall", s.recall},

@@ -83,6 +83,7 @@ void loadSurvey(const std::filesystem::path& folder, const std::string& soil,
       label.class_id = classId(h.at("class").get<std::string>());
       label.object = h.value("object", std::string());
       label.velocity_m_per_ns = h.at("velocity_m_per_ns").get<double>();
+      label.apex_in_line = h.value("apex_in_line", true);
       const std::size_t apex_trace = static_cast<std::size_t>(
           std::clamp(std::lround(label.apex.trace), 0l, static_cast<long>(z.size()) - 1));
       label.depth_m = z[apex_trace] - height_m - h.at("apex_point_m").at(2).get<double>();

@@ -139,8 +139,54 @@ HyperbolaFitOptions geometryOf(const PreparedBscan& b) {
   return o;
 }
 
+constexpr double kMaxVelocity_m_per_ns = 0.3;
+
 bool plausible(const HyperbolaFit& f) {
-  return f.converged && f.velocity_m_per_ns > 0.01 && f.velocity_m_per_ns < 0.3 && f.depth_m > 0;
+  return f.converged && f.velocity_m_per_ns > 0.01 && f.velocity_m_per_ns < kMaxVelocity_m_per_ns &&
+         f.depth_m > 0;
+}
+
+/// A reflection flatter than any soil's hyperbola (the point fit ran to the fastest velocity): a
+/// flat reflector's top, such as a board's. Its apex is the middle of the picks that stay within
+/// a tenth of a period of the earliest (times median-filtered over three traces against single
+/// bad picks); the detection is unfitted: its depth comes from the line's velocity.
+std::optional<Detection> flatReflection(const PreparedBscan& b, const Candidate& c,
+                                        std::vector<Pick> picks,
+                                        const PhysicalFitOptions& options) {
+  if (static_cast<int>(picks.size()) < options.min_picks) return std::nullopt;
+  std::sort(picks.begin(), picks.end(),
+            [](const Pick& a, const Pick& p) { return a.trace < p.trace; });
+  std::vector<double> time(picks.size());
+  for (std::size_t i = 0; i < picks.size(); ++i) {
+    double three[3] = {picks[i > 0 ? i - 1 : i].time_s, picks[i].time_s,
+                       picks[i + 1 < picks.size() ? i + 1 : i].time_s};
+    std::sort(three, three + 3);
+    time[i] = three[1];
+  }
+  const std::size_t earliest =
+      static_cast<std::size_t>(std::min_element(time.begin(), time.end()) - time.begin());
+  const double level = time[earliest] + 0.1 / b.frequency_hz;
+  const auto joined = [&](std::size_t i) { return picks[i + 1].trace - picks[i].trace <= 2; };
+  std::size_t lo = earliest, hi = earliest;
+  while (lo > 0 && time[lo - 1] <= level && joined(lo - 1)) --lo;
+  while (hi + 1 < picks.size() && time[hi + 1] <= level && joined(hi)) ++hi;
+  if (static_cast<int>(hi - lo + 1) < options.min_picks) return std::nullopt;
+  Detection d;
+  d.candidate = c;
+  d.fitted = false;
+  d.apex_trace = 0.5 * double(picks[lo].trace + picks[hi].trace);
+  d.apex_time_ns = units::sToNs(
+      quantile(std::vector<double>(time.begin() + long(lo), time.begin() + long(hi) + 1), 0.5));
+  d.x_m = distanceAtTrace(b.x_m, d.apex_trace);
+  if (options.velocity_m_per_ns) {
+    d.velocity_m_per_ns = *options.velocity_m_per_ns;
+    d.velocity_source = VelocitySource::kGiven;
+    d.depth_m = depthFromApexTime(b, d.x_m, units::nsToS(d.apex_time_ns), d.velocity_m_per_ns);
+  }
+  d.picked_traces = static_cast<int>(hi - lo + 1);
+  for (std::size_t i = lo; i <= hi; ++i)
+    d.curve.push_back({double(picks[i].trace), d.apex_time_ns});
+  return d;
 }
 
 }  // namespace
@@ -199,11 +245,14 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
   };
   const std::vector<Pick> first_picks =
       pickAlong(b, apex.trace, first, last, keypoint_guess, 0.6 * period_s, options);
+  bool flatter_than_any_soil = false;  // a first fit ran to the fastest velocity
   const auto fitWith = [&](const HyperbolaFitOptions& fo) -> std::optional<Fitted> {
     Fitted f{{}, first_picks};
     for (int pass = 0; pass < 2; ++pass) {
       if (static_cast<int>(f.picks.size()) < options.min_picks) return std::nullopt;
       f.fit = fitHyperbola(fitPoints(b, f.picks), fo);
+      if (pass == 0 && f.fit.velocity_m_per_ns >= kMaxVelocity_m_per_ns * (1 - 1e-6))
+        flatter_than_any_soil = true;
       if (!plausible(f.fit)) return std::nullopt;
       if (pass == 0) {
         const auto fitted = [&](double trace) {
@@ -220,7 +269,17 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
     fit_options.air_gap = HyperbolaFitOptions::AirGap::kStraight;
     chosen = fitWith(fit_options);
   }
-  if (!chosen) return std::nullopt;
+  if (!chosen && options.flat_reflections && options.velocity_m_per_ns &&
+      static_cast<int>(first_picks.size()) >= options.min_picks) {
+    HyperbolaFitOptions free_velocity = geometryOf(b);  // is it flatter than any soil's?
+    flatter_than_any_soil =
+        fitHyperbola(fitPoints(b, first_picks), free_velocity).velocity_m_per_ns >=
+        kMaxVelocity_m_per_ns * (1 - 1e-6);
+  }
+  if (!chosen)
+    return flatter_than_any_soil && options.flat_reflections
+               ? flatReflection(b, c, first_picks, options)
+               : std::nullopt;
   HyperbolaFit fit = chosen->fit;
   const std::vector<Pick>& picks = chosen->picks;
   const std::vector<HyperbolaPoint> points = fitPoints(b, picks);

@@ -38,6 +38,39 @@ struct PathTime {
   Cell point{0, 0};
 };
 
+/// A reflection's earliest times: the traces around the minimum whose time lies within
+/// `tolerance_s` of it, its ends interpolated to where the curve crosses that level.
+struct ApexRun {
+  double middle = 0.0;  ///< fractional trace midway between the ends: the apex
+  bool inside = true;   ///< false where the run reaches the line's first or last trace
+};
+
+/// Times within a twentieth of a period of the earliest one are one time to a detector (it picks
+/// a reflection to about a tenth of a period), so the apex is the middle of that run: the vertex
+/// of a hyperbola, the middle of a flat reflector's top (where the minimum alone would be any of
+/// its traces).
+constexpr double kApexTolerancePeriods = 0.05;
+
+ApexRun earliestRun(const std::vector<PathTime>& per_trace, int apex, double tolerance_s) {
+  const int n = static_cast<int>(per_trace.size());
+  const double level = per_trace[static_cast<std::size_t>(apex)].time_s + tolerance_s;
+  const auto time = [&](int t) { return per_trace[static_cast<std::size_t>(t)].time_s; };
+  int lo = apex, hi = apex;
+  while (lo > 0 && time(lo - 1) <= level) --lo;
+  while (hi + 1 < n && time(hi + 1) <= level) ++hi;
+  ApexRun run;
+  run.inside = lo > 0 && hi + 1 < n;
+  if (!run.inside) {
+    run.middle = 0.5 * (lo + hi);
+    return run;
+  }
+  // Where the curve crosses the level between the run's end and the next trace out.
+  const double left = lo - (level - time(lo)) / (time(lo - 1) - time(lo));
+  const double right = hi + (level - time(hi)) / (time(hi + 1) - time(hi));
+  run.middle = 0.5 * (left + right);
+  return run;
+}
+
 }  // namespace
 
 std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& lm,
@@ -51,6 +84,7 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
   const long step = roundHalfDown(lm.spec.src_steps_m.x() / d);
   const double y_antenna = roundHalfDown(lm.spec.sources[0].position_m.y() / d) * d;
   const int ny = lm.cells.ny;
+  const double frequency_hz = lm.spec.waveforms.at(0).frequency_hz;
 
   for (int k = 0; k < static_cast<int>(scene.objects.size()); ++k) {
     const std::vector<Cell> cells = boundary(lm, k);
@@ -107,14 +141,12 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     h.class_id = scene.objects[static_cast<std::size_t>(k)].class_id;
     h.velocity_m_per_ns = v * 1e-9;
     h.apex_time_ns = apex_it->time_s * 1e9;
-    h.apex_trace = apex;
-    if (apex > 0 && apex + 1 < lm.traces) {  // parabola through the minimum and its neighbours
-      const double a = per_trace[apex - 1].time_s, b = per_trace[apex].time_s,
-                   e = per_trace[apex + 1].time_s;
-      const double denom = a - 2 * b + e;
-      if (denom > 0) h.apex_trace = apex + 0.5 * (a - e) / denom;
-    }
-    h.apex_point_m = lm.scenePoint(apex_it->point.x, apex_it->point.y);
+    const ApexRun run = earliestRun(per_trace, apex, kApexTolerancePeriods / frequency_hz);
+    h.apex_trace = run.middle;
+    h.apex_in_line = run.inside;
+    h.apex_point_m =
+        lm.scenePoint(per_trace[static_cast<std::size_t>(std::lround(run.middle))].point.x,
+                      per_trace[static_cast<std::size_t>(std::lround(run.middle))].point.y);
     auto amplitude = [&](const PathTime& p) {
       return std::exp(-alpha * p.soil_path_m) / std::sqrt(p.total_path_m);
     };
@@ -163,6 +195,7 @@ nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth) {
             }
             return c;
           }()},
+         {"apex_in_line", h.apex_in_line},
          {"velocity_m_per_ns", h.velocity_m_per_ns},
          {"apex_point_m", {h.apex_point_m.x(), h.apex_point_m.y(), h.apex_point_m.z()}}});
   }

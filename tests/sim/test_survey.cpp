@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/io/gprmax_output.h"
 #include "gprmap/io/point_cloud.h"
@@ -65,11 +66,16 @@ SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size
 }
 
 /// The data's apex: per trace near the labelled apex, the time of the strongest envelope sample
-/// within +-kTrack_ns of the labelled curve (the reflection, followed along its hyperbola), then
-/// the vertex of a parabola fitted to those times. Kinematic rather than by amplitude, so that a
-/// neighbour's crossing flank cannot pass for the apex.
+/// within +-kTrack_ns of the labelled curve (the reflection, followed along its hyperbola).
+/// Kinematic rather than by amplitude, so that a neighbour's crossing flank cannot pass for the
+/// apex. Of a curved reflection, the vertex of a parabola fitted to those times within
+/// kFitHalfWidth traces; of a flat one (a board's top), the middle of the traces whose time stays
+/// within a quarter period of the earliest (the labels take the middle of the flat top,
+/// ground_truth.h; in the data the envelope's peak wanders over it by a few tenths of a period as
+/// the reflections of the board's top and bottom interfere, earliest at its edges) and that
+/// earliest time.
 constexpr double kTrack_ns = 0.75;
-constexpr int kFitHalfWidth = 6;  // traces each side of the labelled apex
+constexpr int kFitHalfWidth = 6;  // traces each side of the labelled apex for the parabola
 
 void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bool fast = false) {
   const Scene scene = Scene::load(scene_file);
@@ -78,13 +84,10 @@ void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bo
     const SimulatedLine line = simulateLine(scene, plan, l, fast);
     ASSERT_FALSE(line.truth.empty());
     const double dt_ns = line.bscan.dt_s() * 1e9;
+    const int traces = static_cast<int>(line.bscan.traces());
     for (const HyperbolaTruth& h : line.truth) {
-      // Least squares of time = a t^2 + b t + c over the traces around the labelled apex.
-      Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d atb = Eigen::Vector3d::Zero();
       const int centre = static_cast<int>(std::lround(h.apex_trace));
-      for (int t = std::max(0, centre - kFitHalfWidth);
-           t <= std::min(static_cast<int>(line.bscan.traces()) - 1, centre + kFitHalfWidth); ++t) {
+      const auto tracked = [&](int t) {
         const double label = h.curve_time_ns[static_cast<std::size_t>(t)] + line.pulse_delay_ns;
         int best_s = -1;
         for (int s = std::max(0, static_cast<int>((label - kTrack_ns) / dt_ns));
@@ -93,19 +96,44 @@ void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bo
              ++s) {
           if (best_s < 0 || line.bscan.at(s, t) > line.bscan.at(best_s, t)) best_s = s;
         }
-        const double time = best_s * dt_ns - line.pulse_delay_ns;
-        const Eigen::Vector3d row(static_cast<double>(t) * t, t, 1.0);
-        ata += row * row.transpose();
-        atb += row * time;
+        return best_s * dt_ns - line.pulse_delay_ns;
+      };
+      double vertex = 0.0, vertex_time = 0.0;
+      if (h.class_id == classId("board")) {
+        // The traces whose labelled time lies within half a nanosecond of the apex's.
+        const auto near_top = [&](int t) {
+          return h.curve_time_ns[static_cast<std::size_t>(t)] <= h.apex_time_ns + 0.5;
+        };
+        int first = centre, last = centre;
+        while (first > 0 && near_top(first - 1)) --first;
+        while (last + 1 < traces && near_top(last + 1)) ++last;
+        std::vector<double> time;
+        for (int t = first; t <= last; ++t) time.push_back(tracked(t));
+        const auto earliest = std::min_element(time.begin(), time.end()) - time.begin();
+        const double level = time[earliest] + 0.25e9 / plan.antenna.frequency_hz;
+        auto lo = earliest, hi = earliest;
+        while (lo > 0 && time[lo - 1] <= level) --lo;
+        while (hi + 1 < static_cast<long>(time.size()) && time[hi + 1] <= level) ++hi;
+        vertex = first + 0.5 * double(lo + hi);
+        vertex_time = time[earliest];
+      } else {  // least squares of time = a t^2 + b t + c over the traces around the apex
+        Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+        for (int t = std::max(0, centre - kFitHalfWidth);
+             t <= std::min(traces - 1, centre + kFitHalfWidth); ++t) {
+          const Eigen::Vector3d row(static_cast<double>(t) * t, t, 1.0);
+          ata += row * row.transpose();
+          atb += row * tracked(t);
+        }
+        const Eigen::Vector3d p = ata.ldlt().solve(atb);
+        EXPECT_GT(p(0), 0.0) << h.object_id
+                             << ": the data's reflection does not curve like a hyperbola";
+        vertex = -p(1) / (2.0 * p(0));
+        vertex_time = p(2) - p(1) * p(1) / (4.0 * p(0));
       }
-      const Eigen::Vector3d p = ata.ldlt().solve(atb);
-      const double vertex = -p(1) / (2.0 * p(0));
-      const double vertex_time = p(2) - p(1) * p(1) / (4.0 * p(0));
       std::cout << (fast ? "[fast] " : "") << scene_file.filename().string() << " line " << l << " "
                 << h.object_id << ": apex trace " << h.apex_trace << " (data " << vertex
                 << "), time " << h.apex_time_ns << " ns (data " << vertex_time << ")\n";
-      EXPECT_GT(p(0), 0.0) << h.object_id
-                           << ": the data's reflection does not curve like a hyperbola";
       EXPECT_LE(std::fabs(vertex - h.apex_trace), kMaxTraceError) << h.object_id;
       EXPECT_LE(std::fabs(vertex_time - h.apex_time_ns), kMaxTimeError_ns) << h.object_id;
     }
@@ -134,6 +162,53 @@ TEST(Survey, FastModeKeepsTheKinematics) {
                     kExamples / "surveys" / "two_parallel_pipes_line.json", true);
   expectApexesAgree(kExamples / "scenes" / "field_stones_boards.json",
                     kExamples / "surveys" / "field_stones_boards_line.json", true);
+}
+
+// The apex convention, from geometry alone: a horizontal board's top is flat, so every trace over
+// it has the earliest time (the minimum alone would be any of them; it was its first); the apex is
+// the middle of the traces within a twentieth of a period of the earliest time, here the board's
+// middle. A stone's apex is its vertex; a pipe just before the line's start has its apex outside
+// the line (the data shows only its flank), and says so.
+TEST(Survey, ApexesAreTheMiddleOfTheEarliestTimesAndFlaggedBeyondTheLine) {
+  const Scene scene = Scene::fromJson(nlohmann::json::parse(R"({
+    "name": "apex conventions", "extent": {"x_m": 3.0, "y_m": 2.0, "depth_m": 1.0},
+    "ground": {"type": "flat"}, "soil": {"preset": "loamy_sand"},
+    "objects": [
+      {"id": "board", "class": "board", "shape": "box", "centre_m": [1.9, 1.0, -0.32],
+       "size_m": [0.6, 0.3, 0.04], "material": "wood"},
+      {"id": "stone", "class": "stone", "shape": "sphere", "centre_m": [0.9, 1.0, -0.4],
+       "radius_m": 0.06, "material": "stone"},
+      {"id": "pipe", "class": "pipe", "shape": "cylinder", "p1_m": [0.22, 0.2, -0.3],
+       "p2_m": [0.22, 1.8, -0.3], "radius_m": 0.04, "material": "steel"}]})"),
+                                      "test scene");
+  const SurveyPlan plan = SurveyPlan::fromJson(nlohmann::json::parse(R"({
+    "lines": [{"start_m": [0.3, 1.0], "end_m": [2.7, 1.0]}], "trace_spacing_m": 0.02,
+    "frequency_mhz": 800, "offset_m": 0.05, "height_m": 0.02, "time_window_ns": 20,
+    "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0,
+               "heading_deg": 0.0}})"),
+                                               scene, "test plan");
+  const LineModel lm = buildLineModel(scene, plan.lines[0], plan.antenna, plan.model);
+  const std::vector<HyperbolaTruth> truth =
+      lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9);
+  const auto of = [&](const std::string& id) {
+    const auto it = std::find_if(truth.begin(), truth.end(),
+                                 [&](const HyperbolaTruth& h) { return h.object_id == id; });
+    EXPECT_NE(it, truth.end()) << id;
+    return it == truth.end() ? HyperbolaTruth{} : *it;
+  };
+  const auto trace_of = [](double x_m) { return (x_m - 0.3) / 0.02; };
+  const HyperbolaTruth board = of("board"), stone = of("stone"), pipe = of("pipe");
+  EXPECT_NEAR(board.apex_trace, trace_of(1.9), 1.0);
+  EXPECT_NEAR(board.apex_point_m.x(), 1.9, 0.02);
+  EXPECT_NEAR(board.apex_point_m.z(), -0.30, 0.01);
+  EXPECT_TRUE(board.apex_in_line);
+  EXPECT_NEAR(stone.apex_trace, trace_of(0.9), 0.5);
+  EXPECT_TRUE(stone.apex_in_line);
+  EXPECT_LE(pipe.apex_trace, 1.0);
+  EXPECT_FALSE(pipe.apex_in_line);
+  const nlohmann::json json = toJson(truth);
+  for (const nlohmann::json& h : json)
+    EXPECT_EQ(h.at("apex_in_line").get<bool>(), h.at("object") != "pipe") << h.dump();
 }
 
 TEST(Survey, FolderHoldsLinesTrajectoriesAndTruthAndIsReproducible) {

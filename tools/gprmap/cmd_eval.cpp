@@ -22,6 +22,7 @@ struct EvalArgs {
   double score_threshold = 0.3;
   bool candidates = false;
   double min_label_contrast = 0.0;
+  bool score_apexes_outside_line = false;
   bool details = false;
   std::string velocity_from = "survey";
   double velocity_quantile = detect::DetectorOptions{}.survey_velocity.quantile;
@@ -40,6 +41,7 @@ void runEvalDetect(const EvalArgs& a) {
   std::vector<detect::DetectionScores> scores;
   detect::EvaluationOptions scoring;  // what every method is scored with
   scoring.min_label_contrast = a.min_label_contrast;
+  scoring.score_apexes_outside_line = a.score_apexes_outside_line;
   scoring.details = a.details;
   scoring.survey_velocity = a.velocity_from == "survey";
   if (a.method == "fit-only") {
@@ -74,6 +76,9 @@ void runEvalDetect(const EvalArgs& a) {
   if (!scores.empty() && scores.front().faint_labels > 0)
     fmt::print(" ({} fainter than {} row RMS left out)", scores.front().faint_labels,
                a.min_label_contrast);
+  if (!scores.empty() && scores.front().outside_labels > 0)
+    fmt::print(" ({} with the apex at or beyond the line's end left out)",
+               scores.front().outside_labels);
   fmt::print("\n");
   fmt::print("{:<10} {:>6} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}\n", "method", "prec",
              "recall", "F1", "dx50 cm", "dz50 cm", "dz95 cm", "dz95 rel", "dv50", "ms/bscan");
@@ -118,6 +123,9 @@ void registerEval(CLI::App& app) {
                    "units; 0 = score every label)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  detect->add_flag("--score-apexes-outside-line", args->score_apexes_outside_line,
+                   "score the labels whose apex lies at or beyond the line's end too (their flank "
+                   "alone is in the data)");
   detect
       ->add_option("--velocity-from", args->velocity_from,
                    "depths from each line's velocity, or from the survey's (the fits of all lines "

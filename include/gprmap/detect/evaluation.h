@@ -3,7 +3,8 @@
 /// Scoring a detector on labelled lines (`gprmap eval detect`). A hit is a detection whose apex
 /// lies within `max_trace_error` traces and `max_time_error_ns` of a labelled apex, matched one to
 /// one (closest pairs first). Errors are taken over the hits. Labels fainter than
-/// `min_label_contrast` (label_contrast.h) are left out: missing one is no miss, and a detection
+/// `min_label_contrast` (label_contrast.h), and labels whose apex lies at or beyond the line's
+/// end (HyperbolaLabel::apex_in_line), are left out: missing one is no miss, and a detection
 /// matched to one is neither a hit nor a false alarm.
 
 #include <nlohmann/json_fwd.hpp>
@@ -26,7 +27,10 @@ struct EvaluationOptions {
   /// keypoint; no depth or velocity), so that the detector is seen apart from the fit.
   bool raw_candidates = false;
   double min_label_contrast = 0.0;  ///< 0: every label counts
-  bool details = false;             ///< keep every line's misses and false alarms
+  /// Score the labels whose apex lies at or beyond the line's end as well (a detector sees only
+  /// their flank).
+  bool score_apexes_outside_line = false;
+  bool details = false;  ///< keep every line's misses and false alarms
   /// Depths from the survey's velocity (detector.h, applySurveyVelocity, with the detector's
   /// options) instead of each line's: the lines of one folder are one survey.
   bool survey_velocity = true;
@@ -47,7 +51,8 @@ struct LineOutcome {
 struct DetectionScores {
   std::string method;
   std::size_t lines = 0, labels = 0, detections = 0, hits = 0;
-  std::size_t faint_labels = 0;  ///< left out (below min_label_contrast)
+  std::size_t faint_labels = 0;    ///< left out (below min_label_contrast)
+  std::size_t outside_labels = 0;  ///< left out (apex at or beyond the line's end)
   double min_label_contrast = 0.0;
   double precision = 0, recall = 0, f1 = 0;
   double median_horizontal_error_cm = 0, median_depth_error_cm = 0;

@@ -22,6 +22,8 @@ struct HyperbolaLabel {
   double velocity_m_per_ns = 0.0;  ///< of the soil at the object
   double depth_m = 0.0;            ///< of the reflection point below the ground surface
   double x_m = 0.0;                ///< apex position along the line
+  /// False where the apex lies at or beyond the line's end (the data shows only a flank).
+  bool apex_in_line = true;
   /// The reflection's time at every trace of the line (ground truth), on the data's time axis.
   std::vector<ImagePoint> curve;
 };

@@ -24,6 +24,11 @@ struct PhysicalFitOptions {
   /// wavelength and the antenna is coupled into the ground (gprMax's clay reference, 400 MHz);
   /// where it fits, it stays: it is the better on the training scenes' depths (models/parnet.md).
   bool straight_air_gap_fallback = true;
+  /// A reflection flatter than any soil's hyperbola (the point fit runs to the fastest velocity,
+  /// 0.3 m/ns) is a flat reflector's top, such as a board's: it is kept, unfitted, its apex the
+  /// middle of the picks within a tenth of a period of the earliest, its depth from the line's
+  /// velocity. Off: such a reflection is dropped.
+  bool flat_reflections = true;
   void validate() const;
 };
 
@@ -59,7 +64,9 @@ void applyLineVelocity(const PreparedBscan& bscan, double velocity_m_per_ns,
                        VelocitySource source = VelocitySource::kLine);
 
 /// nullopt when the reflection cannot be picked on enough traces or the fit fails or lands
-/// outside the data (no velocity in (0.01, 0.3) m/ns, apex outside the line).
+/// outside the data (no velocity in (0.01, 0.3) m/ns, apex outside the line), except a flat
+/// reflection (PhysicalFitOptions::flat_reflections): unfitted, with no depth unless a velocity
+/// is given (HyperbolaDetector::fitCandidates gives it the line's).
 std::optional<Detection> fitDetection(const PreparedBscan& bscan, const Candidate& candidate,
                                       const PhysicalFitOptions& options);
 

@@ -28,7 +28,12 @@ struct HyperbolaTruth {
   int object = -1;  ///< index into Scene::objects
   std::string object_id;
   int class_id = 0;
-  double apex_trace = 0.0;  ///< fractional trace index
+  /// Fractional trace index: the middle of the traces whose time lies within a twentieth of a
+  /// period of the earliest (a hyperbola's vertex; the middle of a flat reflector's top).
+  double apex_trace = 0.0;
+  /// False where those traces reach the line's first or last one: the apex lies at or beyond the
+  /// line's end, and the data shows only a flank.
+  bool apex_in_line = true;
   double apex_time_ns = 0.0;
   double left_trace = 0.0, left_time_ns = 0.0;
   double right_trace = 0.0, right_time_ns = 0.0;

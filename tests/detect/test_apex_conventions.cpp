@@ -1,0 +1,145 @@
+// What a detector is scored against where a reflection has no single earliest point: a flat
+// reflector's top (a board's), and a hyperbola whose apex lies beyond the line's end.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "gprmap/core/classes.h"
+#include "gprmap/detect/detector.h"
+#include "gprmap/detect/evaluation.h"
+#include "gprmap/detect/labelled_lines.h"
+#include "gprmap/detect/physical_fit.h"
+#include "gprmap/sim/scene.h"
+#include "gprmap/sim/survey.h"
+#include "simulated_survey.h"
+
+namespace gprmap::detect {
+namespace {
+
+/// One line over a horizontal board (60 cm along the line, 32 cm deep) and a steel pipe, in loamy
+/// sand, fast mode at 800 MHz, written once per process.
+std::filesystem::path boardSurvey() {
+  const auto folder = gprmap::testing::processTempFolder("gprmap_test_board_line");
+  if (std::filesystem::exists(folder / "manifest.json")) return folder;
+  const sim::Scene scene = sim::Scene::fromJson(nlohmann::json::parse(R"({
+    "name": "a board", "extent": {"x_m": 3.0, "y_m": 2.0, "depth_m": 1.0},
+    "ground": {"type": "flat"}, "soil": {"preset": "loamy_sand"},
+    "objects": [
+      {"id": "board", "class": "board", "shape": "box", "centre_m": [1.9, 1.0, -0.34],
+       "size_m": [0.6, 0.3, 0.04], "material": "wood"},
+      {"id": "pipe", "class": "pipe", "shape": "cylinder", "p1_m": [0.9, 0.2, -0.3],
+       "p2_m": [0.9, 1.8, -0.3], "radius_m": 0.03, "material": "steel"}]})"),
+                                                "test scene");
+  const nlohmann::json plan_json = nlohmann::json::parse(R"({
+    "lines": [{"start_m": [0.3, 1.0], "end_m": [2.7, 1.0]}], "trace_spacing_m": 0.02,
+    "frequency_mhz": 800, "offset_m": 0.05, "height_m": 0.02, "time_window_ns": 20,
+    "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0,
+               "heading_deg": 0.0}})");
+  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "test plan");
+  sim::SurveySimulationOptions options;
+  options.mode = sim::SurveySimulationOptions::Mode::kFast;
+  sim::simulateSurvey(scene, plan, plan_json, folder, options);
+  return folder;
+}
+
+// The board's top draws a flat reflection, flatter than any soil's hyperbola: the point fit runs
+// to the fastest velocity and fails. Kept as a flat reflection, a candidate whose apex keypoint
+// lies near the board's edge is found at the middle of its top (the label's apex,
+// ground_truth.h), unfitted, with no depth until a velocity is given; dropped, nothing is found.
+TEST(FlatReflection, ABoardIsFoundAtTheMiddleOfItsTop) {
+  const std::vector<LabelledLine> lines = loadLabelledLines(boardSurvey());
+  ASSERT_EQ(lines.size(), 1u);
+  const auto board = std::find_if(lines[0].hyperbolas.begin(), lines[0].hyperbolas.end(),
+                                  [](const HyperbolaLabel& h) { return h.object == "board"; });
+  ASSERT_NE(board, lines[0].hyperbolas.end());
+  EXPECT_NEAR(board->x_m, 1.9 - 0.3, 0.03);  // the label: the top's middle
+
+  const PreparedBscan b = prepareBscan(lines[0].radargram, prepOptions(lines[0]), "board line");
+  Candidate c;  // the label's keypoints, its apex moved 20 cm towards the board's left edge
+  c.keypoints = {board->left, {board->apex.trace - 10.0, board->apex.time_ns}, board->right};
+  c.box = board->box;
+  c.score = 0.5;
+  PhysicalFitOptions options;
+  const std::optional<Detection> kept = fitDetection(b, c, options);
+  ASSERT_TRUE(kept.has_value());
+  std::cout << toJson(*kept).dump() << "\n";
+  EXPECT_FALSE(kept->fitted);
+  EXPECT_NEAR(kept->apex_trace, board->apex.trace, 3.0);
+  EXPECT_NEAR(kept->apex_time_ns, board->apex.time_ns, 0.5);
+  options.velocity_m_per_ns = board->velocity_m_per_ns;
+  const std::optional<Detection> deep = fitDetection(b, c, options);
+  ASSERT_TRUE(deep.has_value());
+  EXPECT_NEAR(deep->depth_m, board->depth_m, 0.02);
+  options = PhysicalFitOptions{};
+  options.flat_reflections = false;
+  EXPECT_FALSE(fitDetection(b, c, options).has_value());
+
+  // The detector gives it the line's velocity, the pipe's fit; alone on a line, no velocity, no
+  // depth: dropped.
+  DetectorOptions detector_options;
+  detector_options.method = DetectMethod::kClassical;
+  detector_options.classify_apexes = false;
+  const HyperbolaDetector detector(detector_options);
+  EXPECT_TRUE(detector.fitCandidates(b, {c}).empty());
+  const auto pipe = std::find_if(lines[0].hyperbolas.begin(), lines[0].hyperbolas.end(),
+                                 [](const HyperbolaLabel& h) { return h.object == "pipe"; });
+  ASSERT_NE(pipe, lines[0].hyperbolas.end());
+  Candidate p;
+  p.keypoints = {pipe->left, pipe->apex, pipe->right};
+  p.box = pipe->box;
+  p.score = 0.9;
+  const std::vector<Detection> both = detector.fitCandidates(b, {p, c});
+  ASSERT_EQ(both.size(), 2u);
+  const Detection& flat = both[1];  // by apex trace
+  EXPECT_FALSE(flat.fitted);
+  EXPECT_EQ(flat.velocity_source, VelocitySource::kLine);
+  EXPECT_EQ(flat.velocity_m_per_ns, both[0].velocity_m_per_ns);
+  EXPECT_NEAR(flat.depth_m,
+              depthFromApexTime(b, flat.x_m, flat.apex_time_ns * 1e-9, flat.velocity_m_per_ns),
+              1e-9);
+}
+
+// A label whose apex lies at or beyond the line's end (its flank alone is in the data) is left
+// out of the score like a faint one: missing it is no miss, a detection matched to it neither a
+// hit nor a false alarm; `score_apexes_outside_line` scores it as before.
+TEST(Evaluation, ApexesBeyondTheLineAreLeftOutUnlessAsked) {
+  const auto folder =
+      testing::simulatedSurvey("heldout", 901002706, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
+  std::vector<LabelledLine> lines = loadLabelledLines(folder);
+  DetectorOptions options;
+  options.method = DetectMethod::kClassical;
+  options.classify_apexes = false;
+  const HyperbolaDetector detector(options);
+  EvaluationOptions every;
+  every.score_apexes_outside_line = true;
+  const DetectionScores before = evaluateDetector(detector, lines, every);
+  ASSERT_GE(before.hits, 1u);
+  // Flag one label that a detection hits as if its apex lay beyond the line.
+  EvaluationOptions details = every;
+  details.details = true;
+  bool flagged = false;
+  for (LabelledLine& line : lines) {
+    const DetectionResult r = detector.detect(line.radargram, prepOptions(line), "");
+    for (HyperbolaLabel& h : line.hyperbolas)
+      for (const Detection& d : r.detections)
+        if (!flagged && std::abs(d.apex_trace - h.apex.trace) <= 1.0 &&
+            std::abs(d.apex_time_ns - h.apex.time_ns) <= 0.3)
+          h.apex_in_line = false, flagged = true;
+  }
+  ASSERT_TRUE(flagged);
+  const DetectionScores scored = evaluateDetector(detector, lines, every);
+  const DetectionScores left_out = evaluateDetector(detector, lines);
+  EXPECT_EQ(scored.hits, before.hits);
+  EXPECT_EQ(scored.labels, before.labels);
+  EXPECT_EQ(left_out.outside_labels, 1u);
+  EXPECT_EQ(left_out.labels, before.labels - 1);
+  EXPECT_EQ(left_out.hits, before.hits - 1);
+  EXPECT_EQ(left_out.detections, before.detections - 1);
+  EXPECT_EQ(toJson(left_out).at("apex_outside_line_labels_left_out"), 1);
+}
+
+}  // namespace
+}  // namespace gprmap::detect
