@@ -144,9 +144,8 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     const ApexRun run = earliestRun(per_trace, apex, kApexTolerancePeriods / frequency_hz);
     h.apex_trace = run.middle;
     h.apex_in_line = run.inside;
-    h.apex_point_m =
-        lm.scenePoint(per_trace[static_cast<std::size_t>(std::lround(run.middle))].point.x,
-                      per_trace[static_cast<std::size_t>(std::lround(run.middle))].point.y);
+    const Cell& apex_cell = per_trace[static_cast<std::size_t>(std::lround(run.middle))].point;
+    h.apex_point_m = lm.scenePoint(apex_cell.x, apex_cell.y);
     auto amplitude = [&](const PathTime& p) {
       return std::exp(-alpha * p.soil_path_m) / std::sqrt(p.total_path_m);
     };
