@@ -68,6 +68,7 @@ nlohmann::json toJson(const Detection& d) {
           {"radius_m", d.radius_m ? nlohmann::json(*d.radius_m) : nlohmann::json(nullptr)},
           {"score", c.score},
           {"fitted", d.fitted},
+          {"flat", d.flat},
           {"picked_traces", d.picked_traces},
           {"box", {c.box.trace_min, c.box.trace_max, c.box.time_min_ns, c.box.time_max_ns}},
           {"keypoints", keypoints},

@@ -174,6 +174,7 @@ std::optional<Detection> flatReflection(const PreparedBscan& b, const Candidate&
   Detection d;
   d.candidate = c;
   d.fitted = false;
+  d.flat = true;
   d.apex_trace = 0.5 * double(picks[lo].trace + picks[hi].trace);
   d.apex_time_ns = units::sToNs(
       quantile(std::vector<double>(time.begin() + long(lo), time.begin() + long(hi) + 1), 0.5));

@@ -67,6 +67,7 @@ TEST(FlatReflection, ABoardIsFoundAtTheMiddleOfItsTop) {
   ASSERT_TRUE(kept.has_value());
   std::cout << toJson(*kept).dump() << "\n";
   EXPECT_FALSE(kept->fitted);
+  EXPECT_TRUE(kept->flat);
   EXPECT_NEAR(kept->apex_trace, board->apex.trace, 3.0);
   EXPECT_NEAR(kept->apex_time_ns, board->apex.time_ns, 0.5);
   options.velocity_m_per_ns = board->velocity_m_per_ns;

@@ -53,7 +53,10 @@ struct Detection {
   VelocitySource velocity_source = VelocitySource::kOwnFit;
   std::optional<double> radius_m;  ///< where the fit could resolve it
   double depth_sigma_m = 0.0, velocity_sigma_m_per_ns = 0.0;
-  bool fitted = true;     ///< false: a candidate scored without the fit (eval detect --candidates)
+  bool fitted = true;  ///< false: a candidate scored without the fit (eval detect --candidates)
+  /// A flat reflection (physical_fit.h, PhysicalFitOptions::flat_reflections): flatter than any
+  /// soil's hyperbola, a flat reflector's top such as a board's; unfitted.
+  bool flat = false;
   int picked_traces = 0;  ///< traces whose reflection time entered the fit
   /// Probability of each object class from the B-scan around the apex (apex_classifier.h; index =
   /// class id - 1, soil excluded); empty where no classifier ran.
