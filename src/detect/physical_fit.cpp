@@ -141,6 +141,11 @@ HyperbolaFitOptions geometryOf(const PreparedBscan& b) {
 
 constexpr double kMaxVelocity_m_per_ns = 0.3;
 
+/// The fit ran to the fastest velocity it allows: the picks curve less than any soil's hyperbola.
+bool ranToFastestVelocity(const HyperbolaFit& f) {
+  return f.velocity_m_per_ns >= kMaxVelocity_m_per_ns * (1 - 1e-6);
+}
+
 bool plausible(const HyperbolaFit& f) {
   return f.converged && f.velocity_m_per_ns > 0.01 && f.velocity_m_per_ns < kMaxVelocity_m_per_ns &&
          f.depth_m > 0;
@@ -252,8 +257,7 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
     for (int pass = 0; pass < 2; ++pass) {
       if (static_cast<int>(f.picks.size()) < options.min_picks) return std::nullopt;
       f.fit = fitHyperbola(fitPoints(b, f.picks), fo);
-      if (pass == 0 && f.fit.velocity_m_per_ns >= kMaxVelocity_m_per_ns * (1 - 1e-6))
-        flatter_than_any_soil = true;
+      if (pass == 0 && ranToFastestVelocity(f.fit)) flatter_than_any_soil = true;
       if (!plausible(f.fit)) return std::nullopt;
       if (pass == 0) {
         const auto fitted = [&](double trace) {
@@ -270,17 +274,14 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
     fit_options.air_gap = HyperbolaFitOptions::AirGap::kStraight;
     chosen = fitWith(fit_options);
   }
-  if (!chosen && options.flat_reflections && options.velocity_m_per_ns &&
-      static_cast<int>(first_picks.size()) >= options.min_picks) {
-    HyperbolaFitOptions free_velocity = geometryOf(b);  // is it flatter than any soil's?
-    flatter_than_any_soil =
-        fitHyperbola(fitPoints(b, first_picks), free_velocity).velocity_m_per_ns >=
-        kMaxVelocity_m_per_ns * (1 - 1e-6);
+  if (!chosen) {
+    if (!options.flat_reflections) return std::nullopt;
+    // With a given velocity the fits above could not run to the fastest: a free one tells.
+    if (options.velocity_m_per_ns && static_cast<int>(first_picks.size()) >= options.min_picks)
+      flatter_than_any_soil =
+          ranToFastestVelocity(fitHyperbola(fitPoints(b, first_picks), geometryOf(b)));
+    return flatter_than_any_soil ? flatReflection(b, c, first_picks, options) : std::nullopt;
   }
-  if (!chosen)
-    return flatter_than_any_soil && options.flat_reflections
-               ? flatReflection(b, c, first_picks, options)
-               : std::nullopt;
   HyperbolaFit fit = chosen->fit;
   const std::vector<Pick>& picks = chosen->picks;
   const std::vector<HyperbolaPoint> points = fitPoints(b, picks);
