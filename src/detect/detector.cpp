@@ -23,10 +23,32 @@ const char* detectMethodName(DetectMethod method) {
   return method == DetectMethod::kParNet ? "parnet" : "classical";
 }
 
+namespace {
+
+/// DetectorOptions::echo_traces: whether `lower` is an echo of `upper`. An echo repeats the
+/// upper reflection's curve a delay later: the same moveout, a curvature 2 / (v^2 t) (apparent
+/// velocity v, apex time t after time zero) equal to the upper one's; a deeper object at the same
+/// velocity curves less, by t_upper / t_lower. The test is the geometric middle of the two.
+bool echoBeneath(const Detection& lower, const Detection& upper, double echo_traces,
+                 double period_ns, double time_zero_ns) {
+  if (std::abs(lower.apex_trace - upper.apex_trace) > echo_traces ||
+      lower.apex_time_ns < upper.apex_time_ns + 2.0 * period_ns)
+    return false;
+  if (!lower.fitted || !upper.fitted) return true;
+  const double t_upper = std::max(upper.apex_time_ns - time_zero_ns, 1e-3);
+  const double t_lower = std::max(lower.apex_time_ns - time_zero_ns, 1e-3);
+  // Echo: v_lower = v_upper sqrt(t_upper / t_lower); deeper object: v_lower = v_upper.
+  return lower.apparent_velocity_m_per_ns <
+         upper.apparent_velocity_m_per_ns * std::pow(t_upper / t_lower, 0.25);
+}
+
+}  // namespace
+
 HyperbolaDetector::HyperbolaDetector(const DetectorOptions& options) : options_(options) {
   options_.fit.validate();
   options_.classical.validate();
   options::requireNonNegative("detect", "unfitted_min_score", options_.unfitted_min_score);
+  options::requireNonNegative("detect", "echo_traces", options_.echo_traces);
   if (options_.method == DetectMethod::kParNet)
     parnet_ = std::make_unique<ParNetDetector>(
         options_.parnet_weights.empty() ? defaultParNetWeights() : options_.parnet_weights,
@@ -105,6 +127,17 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
           options_.fit.velocity_m_per_ns ? VelocitySource::kGiven : VelocitySource::kLine;
       kept.push_back(d);
     }
+  }
+  if (options_.echo_traces > 0) {
+    const double period_ns = units::sToNs(1.0 / bscan.frequency_hz);
+    std::vector<Detection> without_echoes;
+    for (const Detection& d : kept)
+      if (std::none_of(kept.begin(), kept.end(), [&](const Detection& upper) {
+            return echoBeneath(d, upper, options_.echo_traces, period_ns,
+                               units::sToNs(bscan.time_zero_s));
+          }))
+        without_echoes.push_back(d);
+    kept = std::move(without_echoes);
   }
   std::sort(kept.begin(), kept.end(),
             [](const Detection& a, const Detection& b) { return a.apex_trace < b.apex_trace; });

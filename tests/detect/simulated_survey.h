@@ -3,6 +3,7 @@
 // `gprmap dataset make` writes one, for the detectors' training and inference tests.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "../support/temp_folder.h"
@@ -31,6 +32,20 @@ inline std::filesystem::path simulatedSurvey(const std::string& name, std::uint6
   sim::SurveySimulationOptions sim_options;
   sim_options.mode = sim::SurveySimulationOptions::Mode::kFast;
   sim::simulateSurvey(scene, plan, plan_json, folder, sim_options);
+  return folder;
+}
+
+/// Simulates (once per process and folder name) `scene_json` along `plan_json` in fast mode and
+/// returns the survey folder (removed at exit).
+inline std::filesystem::path fastSurveyOf(const std::string& name, const std::string& scene_json,
+                                          const std::string& plan_json) {
+  const auto folder = gprmap::testing::processTempFolder("gprmap_test_" + name);
+  if (std::filesystem::exists(folder / "manifest.json")) return folder;
+  const sim::Scene scene = sim::Scene::fromJson(nlohmann::json::parse(scene_json), name);
+  const nlohmann::json plan = nlohmann::json::parse(plan_json);
+  sim::SurveySimulationOptions options;
+  options.mode = sim::SurveySimulationOptions::Mode::kFast;
+  sim::simulateSurvey(scene, sim::SurveyPlan::fromJson(plan, scene, name), plan, folder, options);
   return folder;
 }
 

@@ -5,15 +5,12 @@
 
 #include <algorithm>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
 #include "gprmap/core/classes.h"
 #include "gprmap/detect/detector.h"
 #include "gprmap/detect/evaluation.h"
 #include "gprmap/detect/labelled_lines.h"
 #include "gprmap/detect/physical_fit.h"
-#include "gprmap/sim/scene.h"
-#include "gprmap/sim/survey.h"
 #include "simulated_survey.h"
 
 namespace gprmap::detect {
@@ -22,27 +19,19 @@ namespace {
 /// One line over a horizontal board (60 cm along the line, 32 cm deep) and a steel pipe, in loamy
 /// sand, fast mode at 800 MHz, written once per process.
 std::filesystem::path boardSurvey() {
-  const auto folder = gprmap::testing::processTempFolder("gprmap_test_board_line");
-  if (std::filesystem::exists(folder / "manifest.json")) return folder;
-  const sim::Scene scene = sim::Scene::fromJson(nlohmann::json::parse(R"({
+  return testing::fastSurveyOf("board_line", R"({
     "name": "a board", "extent": {"x_m": 3.0, "y_m": 2.0, "depth_m": 1.0},
     "ground": {"type": "flat"}, "soil": {"preset": "loamy_sand"},
     "objects": [
       {"id": "board", "class": "board", "shape": "box", "centre_m": [1.9, 1.0, -0.34],
        "size_m": [0.6, 0.3, 0.04], "material": "wood"},
       {"id": "pipe", "class": "pipe", "shape": "cylinder", "p1_m": [0.9, 0.2, -0.3],
-       "p2_m": [0.9, 1.8, -0.3], "radius_m": 0.03, "material": "steel"}]})"),
-                                                "test scene");
-  const nlohmann::json plan_json = nlohmann::json::parse(R"({
+       "p2_m": [0.9, 1.8, -0.3], "radius_m": 0.03, "material": "steel"}]})",
+                               R"({
     "lines": [{"start_m": [0.3, 1.0], "end_m": [2.7, 1.0]}], "trace_spacing_m": 0.02,
     "frequency_mhz": 800, "offset_m": 0.05, "height_m": 0.02, "time_window_ns": 20,
     "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0,
                "heading_deg": 0.0}})");
-  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "test plan");
-  sim::SurveySimulationOptions options;
-  options.mode = sim::SurveySimulationOptions::Mode::kFast;
-  sim::simulateSurvey(scene, plan, plan_json, folder, options);
-  return folder;
 }
 
 // The board's top draws a flat reflection, flatter than any soil's hyperbola: the point fit runs
@@ -119,8 +108,6 @@ TEST(Evaluation, ApexesBeyondTheLineAreLeftOutUnlessAsked) {
   const DetectionScores before = evaluateDetector(detector, lines, every);
   ASSERT_GE(before.hits, 1u);
   // Flag one label that a detection hits as if its apex lay beyond the line.
-  EvaluationOptions details = every;
-  details.details = true;
   bool flagged = false;
   for (LabelledLine& line : lines) {
     const DetectionResult r = detector.detect(line.radargram, prepOptions(line), "");

@@ -1,7 +1,7 @@
 // gprmap detect FILE [--method classical|parnet] [--weights W] [--classifier-weights W]
 //               [--no-classes] [--trace-spacing-m D]
 //               [--velocity V] [--time-zero-ns T] [--antenna-height-m H] [--frequency-mhz F]
-//               [--channel N] [--json] [--overlay OUT.png]
+//               [--keep-echoes] [--channel N] [--json] [--overlay OUT.png]
 
 #include <fmt/format.h>
 
@@ -29,6 +29,7 @@ struct DetectArgs {
   bool json = false;
   int threads = 1;
   double score_threshold = 0.3;
+  bool keep_echoes = false;
   std::optional<double> trace_spacing_m, velocity_m_per_ns, time_zero_ns, frequency_mhz, offset_m;
   double antenna_height_m = 0.0;
 };
@@ -62,6 +63,7 @@ void runDetect(const DetectArgs& a) {
   options.parnet.threads = a.threads;
   options.parnet.score_threshold = a.score_threshold;
   options.fit.velocity_m_per_ns = a.velocity_m_per_ns;
+  if (a.keep_echoes) options.echo_traces = 0.0;
   const detect::HyperbolaDetector detector(options);
   detect::BscanPrepOptions prep;
   prep.trace_spacing_m = a.trace_spacing_m;
@@ -137,6 +139,8 @@ void registerDetect(CLI::App& app) {
   cmd->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  cmd->add_flag("--keep-echoes", args->keep_echoes,
+                "keep reflections that repeat the curve of one above them (multiples, ringing)");
   cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "ParNet threads (0 = all cores)")

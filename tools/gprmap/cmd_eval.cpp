@@ -20,6 +20,7 @@ struct EvalArgs {
   bool json = false;
   int threads = 1;
   double score_threshold = 0.3;
+  bool keep_echoes = false;
   bool candidates = false;
   double min_label_contrast = 0.0;
   bool score_apexes_outside_line = false;
@@ -62,6 +63,7 @@ void runEvalDetect(const EvalArgs& a) {
     options.parnet.threads = a.threads;
     options.parnet.score_threshold = a.score_threshold;
     options.survey_velocity.quantile = a.velocity_quantile;
+    if (a.keep_echoes) options.echo_traces = 0.0;
     detect::EvaluationOptions eval = scoring;
     eval.raw_candidates = a.candidates;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
@@ -115,6 +117,8 @@ void registerEval(CLI::App& app) {
   detect->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  detect->add_flag("--keep-echoes", args->keep_echoes,
+                   "keep reflections that repeat the curve of one above them (multiples, ringing)");
   detect->add_flag("--candidates", args->candidates,
                    "score the detectors' candidates before the physical fit (apexes only)");
   detect

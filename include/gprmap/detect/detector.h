@@ -42,6 +42,12 @@ struct DetectorOptions {
   /// or crowded flank) stays a detection, unfitted: its apex where the detector put it, its depth
   /// from the given or the line's velocity (none: it is dropped). Above 1: never.
   double unfitted_min_score = 0.6;
+  /// A reflection beneath another (apexes this many traces apart or closer, at least two periods
+  /// later) that curves about as sharply as a repeat of the upper one's curve would is its echo
+  /// (a multiple, ringing): it is dropped. A deeper object at the same velocity curves less and
+  /// stays (detector.cpp, echoBeneath, has the test). Where either is unfitted the curvature
+  /// cannot tell, and the lower one is dropped. 0: keep every reflection.
+  double echo_traces = 3.0;
 };
 
 struct DetectionResult {
