@@ -41,8 +41,10 @@ struct LineVelocityOptions {
   int min_picks = 9;
   double max_relative_sigma = 0.15;
   /// The fitted curve must fall this many periods below its apex over the picks: a flat
-  /// reflection (a board's top) carries no velocity.
-  double min_moveout_periods = 1.0;
+  /// reflection (a board's top) carries no velocity. Half a period, chosen on training scenes
+  /// 0-11 and the seed-111 scenes (models/parnet.md): a whole period left out most shallow and
+  /// short-flanked fits, so a scene's few deep ones set its velocity.
+  double min_moveout_periods = 0.5;
 };
 std::optional<double> lineVelocity(const PreparedBscan& bscan,
                                    const std::vector<Detection>& detections,
