@@ -34,8 +34,12 @@ inline constexpr double kNormalization_m = 0.64;
 
 /// A predicted point is kept only with an input point (an apex) within this distance [m]: an
 /// object's surface lies near the apexes that saw it (its radius below them, half a line spacing
-/// along it), so farther points are the network's guesses about nothing.
-inline constexpr double kSupportRadius_m = 0.3;
+/// along it), so farther points are the network's guesses about nothing. 0.2 m, chosen on 40
+/// training scenes (F at 5 cm 0.469 with 0.3, 0.493 with 0.2, 0.496 with 0.18, 0.499 with 0.15,
+/// 0.482 with 0.12; models/gprnet.md): the largest radius within 0.01 of the best F, as a
+/// nearer one drops the far sides of big pipes (ground truth to prediction 66 cm2 with 0.2, 96
+/// with 0.15, 47 with 0.3) and a farther one keeps the blur around each apex.
+inline constexpr double kSupportRadius_m = 0.2;
 
 /// Voxel of the output's thinning [m]: the store's cell and the dense truth's spacing.
 inline constexpr double kDenseVoxel_m = 0.02;
