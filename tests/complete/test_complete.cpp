@@ -210,10 +210,11 @@ std::vector<CompletionExample> heldOut(int count) {
   return out;
 }
 
-// Measured with the shipped weights on these 8 scenes (models/gprnet.md): GPRNet CD 578 cm2, F
-// 0.144 at 2 cm, mIoU 0.30; the primitives CD 365, F 0.272. GPRNet covers the truth better (its
-// gt->pred half is the smallest) but places its points less precisely than the primitives: the
-// issue's "beats every baseline" is not met, and this test holds the weights to what they do.
+// Measured with the shipped weights on these 8 scenes (models/gprnet.md): GPRNet CD 521 cm2
+// (gt->pred 50), F 0.193 at 2 cm, mIoU 0.38; the primitives CD 365 (91), F 0.272. GPRNet covers
+// the truth better (its gt->pred half is the smallest) but places its points less precisely than
+// the primitives: the "beats every baseline" is not met, and this test holds the weights
+// to what they do.
 TEST(GprNet, ShippedWeightsOnHeldOutScenes) {
   CompletionEvalOptions o;
   o.networks = {{"gprnet", defaultGprNetWeights()}};
@@ -228,9 +229,9 @@ TEST(GprNet, ShippedWeightsOnHeldOutScenes) {
       net.cd_l2_cm2, net.gt_pred_cm2, net.f_score, net.miou.value_or(-1), primitives.cd_l2_cm2,
       primitives.gt_pred_cm2, primitives.f_score, sparse.cd_l2_cm2, sparse.gt_pred_cm2,
       sparse.f_score);
-  EXPECT_LT(net.cd_l2_cm2, 700.0);
-  EXPECT_GT(net.f_score, 0.12);
-  EXPECT_GT(*net.miou, 0.2);
+  EXPECT_LT(net.cd_l2_cm2, 600.0);
+  EXPECT_GT(net.f_score, 0.16);
+  EXPECT_GT(*net.miou, 0.3);
   EXPECT_LT(net.gt_pred_cm2, primitives.gt_pred_cm2);  // completes more of the truth
   EXPECT_LT(net.gt_pred_cm2, sparse.gt_pred_cm2);
   EXPECT_GT(net.f_score, sparse.f_score);
