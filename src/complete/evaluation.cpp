@@ -66,6 +66,7 @@ nlohmann::json cloudJson(const CloudMetrics& m) {
 void CompletionEvalOptions::validate() const {
   options::requireInRange("eval complete", "threshold", threshold_m, 1e-4, 1.0);
   options::requireInRange("eval complete", "threads", threads, 0, 256);
+  options::requirePositive("eval complete", "support_radius_m", support_radius_m);
   if (networks.empty() && !primitives && !sparse)
     throw ConfigError("eval complete: no method to evaluate");
 }
@@ -98,8 +99,11 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
   for (const auto& [name, weights] : options.networks) {
     auto net = std::make_shared<GprNet>(weights, options.threads);
     const bool classes = net->variant() != GprNetVariant::kNoSegmentation;
-    methods.push_back(
-        {name, [net](const std::vector<SparseApex>& s) { return net->complete(s); }, classes});
+    methods.push_back({name,
+                       [net, r = options.support_radius_m](const std::vector<SparseApex>& s) {
+                         return net->complete(s, r);
+                       },
+                       classes});
   }
   if (options.primitives)
     methods.push_back({"primitives",

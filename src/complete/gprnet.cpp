@@ -10,6 +10,7 @@
 
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/options.h"
 #include "gprmap/core/random.h"
 #include "gprmap/nn/checkpoint.h"
 #include "gprmap/nn/shipped_weights.h"
@@ -114,7 +115,8 @@ GprNet::GprNet(GprNet&&) noexcept = default;
 
 GprNetVariant GprNet::variant() const { return impl_->net->variant(); }
 
-DenseCloud GprNet::complete(const std::vector<SparseApex>& input) const {
+DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support_radius_m) const {
+  options::requirePositive("complete", "support_radius_m", support_radius_m);
   std::vector<Eigen::Vector3d> points;
   std::vector<double> ground;  // height of the ground surface above each apex
   for (const SparseApex& a : input) {
@@ -205,7 +207,7 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input) const {
           const double d = (points[job.members[m]] - p).squaredNorm();
           if (d < best) best = d, nearest = m;
         }
-        if (best > kSupportRadius_m * kSupportRadius_m) continue;  // no apex supports it
+        if (best > support_radius_m * support_radius_m) continue;  // no apex supports it
         if (!segmentation) {
           out.add(p, 0, 1.0f);
           continue;

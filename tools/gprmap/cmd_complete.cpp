@@ -4,7 +4,8 @@
 //                       [--data-seed S] [--steps N] [--batch N] [--lr R] [--seed S] [--threads N]
 //                       [--report REPORT.json]
 //   gprmap eval complete --data DIR [--weights NAME=WEIGHTS ...] [--threshold-m T]
-//                        [--no-primitives] [--no-sparse] [--threads N] [--json]
+//                        [--support-radius-m R] [--no-primitives] [--no-sparse] [--threads N]
+//                        [--json]
 
 #include <fmt/format.h>
 
@@ -131,6 +132,10 @@ void registerEvalComplete(CLI::App* eval) {
       "NAME=WEIGHTS of a network to score (repeatable; default gprnet=models/gprnet.pt)");
   cmd->add_option("--threshold-m", a->options.threshold_m, "F-score distance threshold")
       ->check(CLI::Range(1e-4, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--support-radius-m", a->options.support_radius_m,
+                  "networks: keep a completed point only with an apex this near")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--no-primitives", a->no_primitives, "leave out the primitive-fitting baseline");
   cmd->add_flag("--no-sparse", a->no_sparse, "leave out the sparse input baseline");

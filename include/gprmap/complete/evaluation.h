@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "gprmap/complete/gprnet.h"
 #include "gprmap/complete/metrics.h"
 #include "gprmap/complete/sparse_synthesis.h"
 
@@ -24,7 +25,8 @@ struct CompletionEvalOptions {
   std::vector<std::pair<std::string, std::filesystem::path>> networks;
   bool primitives = true, sparse = true;
   int threads = 1;
-  void validate() const;  ///< throws ConfigError
+  double support_radius_m = kSupportRadius_m;  ///< the networks' (gprnet.h)
+  void validate() const;                       ///< throws ConfigError
 };
 
 struct MethodResult {

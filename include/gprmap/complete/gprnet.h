@@ -63,9 +63,11 @@ class GprNet {
   GprNetVariant variant() const;
 
   /// Dense points for a sparse cloud (any metric frame, z up), thinned to one point per
-  /// kDenseVoxel_m cube (the centroid, the majority class). Non-finite apexes are ignored; an
-  /// empty input gives an empty result.
-  DenseCloud complete(const std::vector<SparseApex>& sparse) const;
+  /// kDenseVoxel_m cube (the centroid, the majority class); a point needs an apex within
+  /// `support_radius_m` (> 0). Non-finite apexes are ignored; an empty input gives an empty
+  /// result.
+  DenseCloud complete(const std::vector<SparseApex>& sparse,
+                      double support_radius_m = kSupportRadius_m) const;
 
  private:
   struct Impl;
