@@ -130,11 +130,11 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
   }
   if (options_.echo_traces > 0) {
     const double period_ns = units::sToNs(1.0 / bscan.frequency_hz);
+    const double time_zero_ns = units::sToNs(bscan.time_zero_s);
     std::vector<Detection> without_echoes;
     for (const Detection& d : kept)
       if (std::none_of(kept.begin(), kept.end(), [&](const Detection& upper) {
-            return echoBeneath(d, upper, options_.echo_traces, period_ns,
-                               units::sToNs(bscan.time_zero_s));
+            return echoBeneath(d, upper, options_.echo_traces, period_ns, time_zero_ns);
           }))
         without_echoes.push_back(d);
     kept = std::move(without_echoes);

@@ -41,4 +41,9 @@ void addApexClassifierOptions(CLI::App* cmd, std::string& weights, bool& no_clas
   cmd->add_flag("--no-classes", no_classes, "do not class the detections (no apex classifier)");
 }
 
+void addKeepEchoesFlag(CLI::App* cmd, bool& keep_echoes) {
+  cmd->add_flag("--keep-echoes", keep_echoes,
+                "keep reflections that repeat the curve of one above them (multiples, ringing)");
+}
+
 }  // namespace gprmap::cli

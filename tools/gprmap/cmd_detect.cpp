@@ -139,8 +139,7 @@ void registerDetect(CLI::App& app) {
   cmd->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  cmd->add_flag("--keep-echoes", args->keep_echoes,
-                "keep reflections that repeat the curve of one above them (multiples, ringing)");
+  addKeepEchoesFlag(cmd, args->keep_echoes);
   cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "ParNet threads (0 = all cores)")

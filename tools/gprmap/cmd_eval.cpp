@@ -117,8 +117,7 @@ void registerEval(CLI::App& app) {
   detect->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  detect->add_flag("--keep-echoes", args->keep_echoes,
-                   "keep reflections that repeat the curve of one above them (multiples, ringing)");
+  addKeepEchoesFlag(detect, args->keep_echoes);
   detect->add_flag("--candidates", args->candidates,
                    "score the detectors' candidates before the physical fit (apexes only)");
   detect

@@ -20,6 +20,8 @@ std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag
 /// --classifier-weights W and --no-classes of the commands that detect: the apex classifier's
 /// weights (detect/apex_classifier.h) and whether it runs.
 void addApexClassifierOptions(CLI::App* cmd, std::string& weights, bool& no_classes);
+/// --keep-echoes (detect::DetectorOptions::echo_traces 0 when set).
+void addKeepEchoesFlag(CLI::App* cmd, bool& keep_echoes);
 
 void registerSimulate(CLI::App& app);
 void registerPlot(CLI::App& app);
