@@ -63,6 +63,20 @@ void addBoard(DenseCloud& out, const std::vector<Eigen::Vector3d>& points, std::
       out.add(mean + s * e1 + t * e2, class_id, 1.0f);
 }
 
+/// PCL's console verbosity lowered to its minimum for the lifetime of the object.
+class QuietPcl {
+ public:
+  QuietPcl() : previous_(pcl::console::getVerbosityLevel()) {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(previous_); }
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  pcl::console::VERBOSITY_LEVEL previous_;
+};
+
 }  // namespace
 
 void PrimitiveOptions::validate() const {
@@ -78,8 +92,10 @@ void PrimitiveOptions::validate() const {
 
 DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const PrimitiveOptions& o) {
   o.validate();
-  // RANSAC's refinement reports groups of two points on the console; they are expected here.
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  // RANSAC's refinement reports lines through two points as errors on the console; they are
+  // expected here (the line is then rejected by its length or point count), so PCL stays quiet
+  // for the duration of the call.
+  const QuietPcl quiet;
   DenseCloud out;
   std::vector<Eigen::Vector3d> points;
   for (const SparseApex& a : input)
