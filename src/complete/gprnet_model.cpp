@@ -165,12 +165,23 @@ torch::Tensor nearestIndex(const torch::Tensor& a_in, const torch::Tensor& b_in)
   return out;
 }
 
+/// Squared distance of each point of a to its nearest point of b (B x P).
+torch::Tensor squaredDistanceToNearest(const torch::Tensor& a, const torch::Tensor& b) {
+  const torch::Tensor nearest = b.gather(1, nearestIndex(a, b).unsqueeze(2).expand({-1, -1, 3}));
+  return (a - nearest).pow(2).sum(2);
+}
+
 }  // namespace
 
 torch::Tensor chamferL2(const torch::Tensor& a, const torch::Tensor& b) {
-  const torch::Tensor to_b = b.gather(1, nearestIndex(a, b).unsqueeze(2).expand({-1, -1, 3}));
-  const torch::Tensor to_a = a.gather(1, nearestIndex(b, a).unsqueeze(2).expand({-1, -1, 3}));
-  return (a - to_b).pow(2).sum(2).mean() + (b - to_a).pow(2).sum(2).mean();
+  return squaredDistanceToNearest(a, b).mean() + squaredDistanceToNearest(b, a).mean();
+}
+
+torch::Tensor chamferL1(const torch::Tensor& a, const torch::Tensor& b) {
+  // The small constant keeps the square root's gradient finite where two points coincide.
+  constexpr double kEpsilon = 1e-12;
+  return squaredDistanceToNearest(a, b).add(kEpsilon).sqrt().mean() +
+         squaredDistanceToNearest(b, a).add(kEpsilon).sqrt().mean();
 }
 
 torch::Tensor orthogonalityLoss(const torch::Tensor& transform) {

@@ -91,6 +91,9 @@ TORCH_MODULE(GprNetNet);
 /// Mean over the batch of the Chamfer distance with squared L2: mean nearest-neighbour squared
 /// distance from a to b plus from b to a (B x P x 3, B x Q x 3).
 torch::Tensor chamferL2(const torch::Tensor& a, const torch::Tensor& b);
+/// The same with the distance itself (CD-L1 of the completion literature): mean nearest-neighbour
+/// distance both ways. Less forgiving of a point that hedges between two surfaces.
+torch::Tensor chamferL1(const torch::Tensor& a, const torch::Tensor& b);
 
 /// The T-Net regularizer ||I - A A^T||_F^2, mean over the batch.
 torch::Tensor orthogonalityLoss(const torch::Tensor& transform);

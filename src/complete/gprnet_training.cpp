@@ -127,6 +127,16 @@ torch::Tensor stack(const std::vector<Patch>& patches, std::vector<float> Patch:
 
 }  // namespace
 
+const char* chamferLossName(ChamferLoss loss) {
+  return loss == ChamferLoss::kSquared ? "l2" : "l1";
+}
+
+ChamferLoss chamferLossFromName(const std::string& name) {
+  for (ChamferLoss loss : {ChamferLoss::kSquared, ChamferLoss::kDistance})
+    if (name == chamferLossName(loss)) return loss;
+  throw ConfigError(fmt::format("train gprnet: unknown Chamfer loss '{}' (known: l2, l1)", name));
+}
+
 void GprNetTrainingOptions::validate() const {
   const char* owner = "train gprnet";
   options::requireInRange(owner, "scenes", scenes, 1, 100000);
@@ -169,6 +179,10 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
   Rng rng(o.seed * 7919 + 17);
   const bool segmentation = o.variant != GprNetVariant::kNoSegmentation;
+  const bool squared = o.chamfer_loss == ChamferLoss::kSquared;
+  const auto chamfer = squared ? gprnet::chamferL2 : gprnet::chamferL1;
+  const double chamfer_weight =
+      o.chamfer_weight > 0.0 ? o.chamfer_weight : (squared ? 100.0 : 40.0);
   std::vector<double> losses;
   double window_loss = 0.0, window_cd = 0.0, window_seg = 0.0;
   for (int step = 1; step <= o.steps; ++step) {
@@ -187,10 +201,10 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
     const torch::Tensor input = stack(patches, &Patch::points, {3, gprnet::kInputPoints});
     const gprnet::GprNetOutput out = net->forward(input);
     const torch::Tensor cd =
-        gprnet::chamferL2(out.fine, stack(patches, &Patch::fine, {gprnet::kFine, 3})) +
-        gprnet::chamferL2(out.middle, stack(patches, &Patch::middle, {gprnet::kMiddle, 3})) +
-        gprnet::chamferL2(out.coarse, stack(patches, &Patch::coarse, {gprnet::kCoarse, 3}));
-    torch::Tensor loss = o.chamfer_weight * cd;
+        chamfer(out.fine, stack(patches, &Patch::fine, {gprnet::kFine, 3})) +
+        chamfer(out.middle, stack(patches, &Patch::middle, {gprnet::kMiddle, 3})) +
+        chamfer(out.coarse, stack(patches, &Patch::coarse, {gprnet::kCoarse, 3}));
+    torch::Tensor loss = chamfer_weight * cd;
     torch::Tensor seg = torch::zeros({});
     if (segmentation) {
       std::vector<std::int64_t> labels;
@@ -216,13 +230,14 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
     if (step % 100 == 0 || step == o.steps) {
       const int n = step % 100 == 0 ? 100 : step % 100;
       report.loss_per_100_steps.push_back(window_loss / n);
-      // Chamfer of the three levels in cm^2 of the real frame (normalized x 0.64 m).
-      const double cd_cm2 = window_cd / n * kNormalization_m * kNormalization_m * 1e4;
+      // Chamfer of the three levels in the real frame (normalized x 0.64 m): cm^2 or cm.
+      const double to_cm = kNormalization_m * 100.0;
+      const double cd_real = window_cd / n * (squared ? to_cm * to_cm : to_cm);
       log(fmt::format(
-          "step {:5d}  loss {:.4f}  chamfer(3 levels) {:.2f} cm^2  segmentation {:.3f}  "
+          "step {:5d}  loss {:.4f}  chamfer(3 levels) {:.2f} {}  segmentation {:.3f}  "
           "lr {:.2e}  {:.0f} s",
-          step, window_loss / n, cd_cm2, window_seg / n, lr, elapsed()));
-      report.last_chamfer = cd_cm2;
+          step, window_loss / n, cd_real, squared ? "cm^2" : "cm", window_seg / n, lr, elapsed()));
+      report.last_chamfer = cd_real;
       report.last_segmentation = window_seg / n;
       window_loss = window_cd = window_seg = 0.0;
     }

@@ -28,7 +28,7 @@ check "eval complete prints a table" 'grep -q "^gprnet" "$WORK/eval.txt" && grep
 # --- training smoke test ---
 "$GPRMAP" train gprnet -o "$WORK/smoke.pt" --variant no_tnet --scenes 4 --steps 3 --batch 4 \
   --report "$WORK/smoke.json" >"$WORK/train.txt"
-check "train gprnet writes weights and a report" "[ -s '$WORK/smoke.pt' ] && $JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"variant\"] == \"no_tnet\" and r[\"steps\"] == 3' '$WORK/smoke.json'"
+check "train gprnet writes weights and a report" "[ -s '$WORK/smoke.pt' ] && $JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"variant\"] == \"no_tnet\" and r[\"steps\"] == 3 and r[\"chamfer_loss\"] == \"l1\" and r[\"last_chamfer_cm\"] > 0' '$WORK/smoke.json'"
 "$GPRMAP" eval complete --data "$WORK/data/scene_0000" --weights "no_tnet=$WORK/smoke.pt" --no-primitives --json >"$WORK/eval1.json"
 check "eval complete on one example folder with other weights" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert set(r[\"methods\"]) == {\"no_tnet\", \"sparse\"} and r[\"examples\"] == 1' '$WORK/eval1.json'"
 

@@ -43,12 +43,14 @@ struct TrainArgs {
   std::string report;
   std::string objects = "2:8";
   std::string storage = "int8";
+  std::string chamfer = "l1";
   complete::GprNetTrainingOptions options;
 };
 
 void runTrainGprNet(TrainArgs a) {
   a.options.variant = complete::variantFromName(a.variant);
   a.options.int8_weights = a.storage == "int8";
+  a.options.chamfer_loss = complete::chamferLossFromName(a.chamfer);
   std::tie(a.options.examples.min_objects, a.options.examples.max_objects) =
       parseMinMax(a.objects, "--objects");
   if (!a.report.empty()) requireOutputFolder(a.report);
@@ -60,21 +62,23 @@ void runTrainGprNet(TrainArgs a) {
   fmt::print("wrote {} ({}): {} steps, loss {:.4f} -> {:.4f}, {:.0f} s\n",
              a.options.output.string(), a.variant, r.steps, r.first_loss, r.last_loss, r.seconds);
   if (!a.report.empty()) {
-    const nlohmann::json doc = {{"writer", fmt::format("gprmap {}", versionString())},
-                                {"variant", a.variant},
-                                {"scenes", a.options.scenes},
-                                {"data_seed", a.options.data_seed},
-                                {"seed", a.options.seed},
-                                {"steps", r.steps},
-                                {"batch", a.options.batch},
-                                {"learning_rate", a.options.learning_rate},
-                                {"first_loss", r.first_loss},
-                                {"last_loss", r.last_loss},
-                                {"last_chamfer_cm2", r.last_chamfer},
-                                {"last_segmentation", r.last_segmentation},
-                                {"loss_per_100_steps", r.loss_per_100_steps},
-                                {"data_seconds", r.data_seconds},
-                                {"seconds", r.seconds}};
+    const nlohmann::json doc = {
+        {"writer", fmt::format("gprmap {}", versionString())},
+        {"variant", a.variant},
+        {"scenes", a.options.scenes},
+        {"data_seed", a.options.data_seed},
+        {"seed", a.options.seed},
+        {"steps", r.steps},
+        {"batch", a.options.batch},
+        {"learning_rate", a.options.learning_rate},
+        {"first_loss", r.first_loss},
+        {"last_loss", r.last_loss},
+        {"chamfer_loss", a.chamfer},
+        {a.chamfer == "l2" ? "last_chamfer_cm2" : "last_chamfer_cm", r.last_chamfer},
+        {"last_segmentation", r.last_segmentation},
+        {"loss_per_100_steps", r.loss_per_100_steps},
+        {"data_seconds", r.data_seconds},
+        {"seconds", r.seconds}};
     writeFileAtomically(a.report, doc.dump(2) + "\n");
   }
 }
@@ -183,6 +187,15 @@ void registerTrainGprNet(CLI::App* train) {
       ->capture_default_str();
   cmd->add_option("--lr", o.learning_rate, "Adam learning rate (cosine schedule)")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option(
+         "--chamfer", a->chamfer,
+         "completion loss: l1 (distances, the shipped weights') or l2 (squared, the paper's)")
+      ->check(CLI::IsMember({"l2", "l1"}))
+      ->capture_default_str();
+  cmd->add_option("--chamfer-weight", o.chamfer_weight,
+                  "weight of the completion loss (0: 100 for l2, 40 for l1)")
+      ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of the initialization, patches and augmentation")
       ->capture_default_str();

@@ -4,9 +4,9 @@
 /// (sparse_synthesis.h; example i of data seed S is scene seed S * 1000 + i, as
 /// `gprmap dataset completion` numbers them, so a held-out set is another data seed), patches cut
 /// at random positions and headings, losses: cross-entropy of the segmentation, the Chamfer
-/// distance (squared L2) at each of the three resolutions against the dense ground truth of the
-/// objects the patch's input saw inside its core, and the feature T-Net's orthogonality term. Adam,
-/// cosine learning rate. No libtorch header here.
+/// distance (squared L2, or L1: `ChamferLoss`) at each of the three resolutions against the dense
+/// ground truth of the objects the patch's input saw inside its core, and the feature T-Net's
+/// orthogonality term. Adam, cosine learning rate. No libtorch header here.
 
 #include <cstdint>
 #include <filesystem>
@@ -19,6 +19,13 @@
 
 namespace gprmap::complete {
 
+/// The completion loss: the paper's Chamfer distance with squared L2, or with the distance itself
+/// (L1), which lets fewer points hedge between possible surfaces: the shipped weights' (held-out F
+/// at 5 cm 0.519 with L2, 0.551 with L1; models/gprnet.md).
+enum class ChamferLoss { kSquared, kDistance };
+const char* chamferLossName(ChamferLoss loss);             ///< "l2", "l1"
+ChamferLoss chamferLossFromName(const std::string& name);  ///< throws ConfigError
+
 struct GprNetTrainingOptions {
   GprNetVariant variant = GprNetVariant::kFull;
   int scenes = 300;              ///< training examples
@@ -27,7 +34,11 @@ struct GprNetTrainingOptions {
   int steps = 3000;
   int batch = 16;  ///< patches per step
   double learning_rate = 1e-3;
-  double chamfer_weight = 100.0;  ///< on the normalized squared distances
+  ChamferLoss chamfer_loss = ChamferLoss::kDistance;
+  /// On the normalized distances (squared for L2); 0: the loss's default, 100 for L2 and 40 for
+  /// L1, which give the completion term about 20 times the segmentation's weight at the end of a
+  /// training, as the paper's L2 weight does.
+  double chamfer_weight = 0.0;
   double segmentation_weight = 1.0;
   double orthogonality_weight = 0.001;
   std::uint64_t seed = 1;  ///< patches, augmentation and initial weights
@@ -43,6 +54,7 @@ struct GprNetTrainingReport {
   int steps = 0;
   double first_loss = 0.0,
          last_loss = 0.0;  ///< means over the first and last 50 steps (a quarter of a shorter run)
+  /// The three levels' Chamfer term in the real frame: cm^2 for L2, cm for L1.
   double last_chamfer = 0.0, last_segmentation = 0.0;
   std::vector<double> loss_per_100_steps;
   double seconds = 0.0, data_seconds = 0.0;
