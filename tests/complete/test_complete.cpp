@@ -210,8 +210,8 @@ std::vector<CompletionExample> heldOut(int count) {
   return out;
 }
 
-// Measured with the shipped weights on these 8 scenes (models/gprnet.md): GPRNet CD 521 cm2
-// (gt->pred 50), F 0.193 at 2 cm, mIoU 0.38; the primitives CD 365 (91), F 0.272. GPRNet covers
+// Measured with the shipped weights on these 8 scenes (models/gprnet.md): GPRNet CD 541 cm2
+// (gt->pred 71), F 0.226 at 2 cm, mIoU 0.38; the primitives CD 365 (91), F 0.272. GPRNet covers
 // the truth better (its gt->pred half is the smallest) but places its points less precisely than
 // the primitives: the "beats every baseline" is not met, and this test holds the weights
 // to what they do.
@@ -230,7 +230,7 @@ TEST(GprNet, ShippedWeightsOnHeldOutScenes) {
       primitives.gt_pred_cm2, primitives.f_score, sparse.cd_l2_cm2, sparse.gt_pred_cm2,
       sparse.f_score);
   EXPECT_LT(net.cd_l2_cm2, 600.0);
-  EXPECT_GT(net.f_score, 0.16);
+  EXPECT_GT(net.f_score, 0.2);
   EXPECT_GT(*net.miou, 0.3);
   EXPECT_LT(net.gt_pred_cm2, primitives.gt_pred_cm2);  // completes more of the truth
   EXPECT_LT(net.gt_pred_cm2, sparse.gt_pred_cm2);
@@ -270,8 +270,8 @@ int longestGap_bins(const std::vector<SparseApex>& sparse,
 
 // Two parallel pipes 30 cm apart. The primitive baseline keeps them two continuous cylinders.
 // GPRNet finds both, but (measured, models/gprnet.md) a quarter of its pipe points bridge the
-// 20 cm between them and its cylinders break into pieces: the requirement is not met by
-// these weights; the bounds below hold them to what they do.
+// 20 cm between them, so that Euclidean clustering sees one object: the requirement is
+// not met by these weights; the bounds below hold them to what they do.
 TEST(GprNet, TwoParallelPipesThirtyCentimetresApart) {
   const sim::Scene scene = twoParallelPipes();
   Rng rng(11);
@@ -309,17 +309,23 @@ TEST(GprNet, APartWithItsContextGivesTheWholeScenesPointsThere) {
       if (c.positions[i].x() < cut)
         out.push_back(
             {c.positions[i].x(), c.positions[i].y(), c.positions[i].z(), double(c.class_id[i])});
-    std::sort(out.begin(), out.end());
     return out;
   };
   const auto whole = leftOf(net.complete(all)), alone = leftOf(net.complete(part));
   ASSERT_GT(whole.size(), 100u);
   ASSERT_EQ(whole.size(), alone.size());
   // The same points up to float32 rounding (a micrometre: the network's batches differ in size,
-  // and BLAS kernels may sum in another order for another batch), and the same classes.
-  for (std::size_t i = 0; i < whole.size(); ++i) {
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(whole[i][k], alone[i][k], 1e-6);
-    EXPECT_EQ(whole[i][3], alone[i][3]);
+  // and BLAS kernels may sum in another order for another batch), and the same classes. Matched
+  // by nearest point, not by sorted order: two points with x a rounding apart may swap places.
+  for (const auto& w : whole) {
+    double best = 1e300;
+    double best_class = -1;
+    for (const auto& a : alone) {
+      const double d = std::hypot(w[0] - a[0], w[1] - a[1], w[2] - a[2]);
+      if (d < best) best = d, best_class = a[3];
+    }
+    EXPECT_LT(best, 1e-6);
+    EXPECT_EQ(w[3], best_class);
   }
 }
 
@@ -353,20 +359,26 @@ TEST(GprNet, MissingOrForeignWeightsAreOneLineErrors) {
 }
 
 TEST(GprNetTraining, LossFallsInAShortRun) {
-  GprNetTrainingOptions o;
-  o.scenes = 12;
-  o.steps = 40;
-  o.batch = 8;
-  o.learning_rate = 2e-3;
-  o.output = fs::temp_directory_path() / "gprmap_test_gprnet.pt";
-  const GprNetTrainingReport r = trainGprNet(o, [](const std::string&) {});
-  EXPECT_EQ(r.steps, 40);
-  EXPECT_LT(r.last_loss, r.first_loss);
-  const GprNet trained(o.output);  // the written weights load back
-  EXPECT_EQ(trained.variant(), GprNetVariant::kFull);
-  fs::remove(o.output);
-  o.steps = 0;
-  EXPECT_THROW(trainGprNet(o, [](const std::string&) {}), ConfigError);
+  for (ChamferLoss loss : {ChamferLoss::kSquared, ChamferLoss::kDistance}) {
+    SCOPED_TRACE(chamferLossName(loss));
+    GprNetTrainingOptions o;
+    o.scenes = 12;
+    o.steps = 40;
+    o.batch = 8;
+    o.learning_rate = 2e-3;
+    o.chamfer_loss = loss;
+    o.output = fs::temp_directory_path() / "gprmap_test_gprnet.pt";
+    const GprNetTrainingReport r = trainGprNet(o, [](const std::string&) {});
+    EXPECT_EQ(r.steps, 40);
+    EXPECT_LT(r.last_loss, r.first_loss);
+    const GprNet trained(o.output);  // the written weights load back
+    EXPECT_EQ(trained.variant(), GprNetVariant::kFull);
+    fs::remove(o.output);
+    o.steps = 0;
+    EXPECT_THROW(trainGprNet(o, [](const std::string&) {}), ConfigError);
+  }
+  EXPECT_EQ(chamferLossFromName("l1"), ChamferLoss::kDistance);
+  EXPECT_THROW(chamferLossFromName("l3"), ConfigError);
 }
 
 }  // namespace
