@@ -137,6 +137,10 @@ ChamferLoss chamferLossFromName(const std::string& name) {
   throw ConfigError(fmt::format("train gprnet: unknown Chamfer loss '{}' (known: l2, l1)", name));
 }
 
+double defaultChamferWeight(ChamferLoss loss) {
+  return loss == ChamferLoss::kSquared ? 100.0 : 40.0;
+}
+
 void GprNetTrainingOptions::validate() const {
   const char* owner = "train gprnet";
   options::requireInRange(owner, "scenes", scenes, 1, 100000);
@@ -182,7 +186,7 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
   const bool squared = o.chamfer_loss == ChamferLoss::kSquared;
   const auto chamfer = squared ? gprnet::chamferL2 : gprnet::chamferL1;
   const double chamfer_weight =
-      o.chamfer_weight > 0.0 ? o.chamfer_weight : (squared ? 100.0 : 40.0);
+      o.chamfer_weight > 0.0 ? o.chamfer_weight : defaultChamferWeight(o.chamfer_loss);
   std::vector<double> losses;
   double window_loss = 0.0, window_cd = 0.0, window_seg = 0.0;
   for (int step = 1; step <= o.steps; ++step) {

@@ -43,8 +43,8 @@ struct TrainArgs {
   std::string report;
   std::string objects = "2:8";
   std::string storage = "int8";
-  std::string chamfer = "l1";
   complete::GprNetTrainingOptions options;
+  std::string chamfer = complete::chamferLossName(options.chamfer_loss);
 };
 
 void runTrainGprNet(TrainArgs a) {
@@ -74,7 +74,9 @@ void runTrainGprNet(TrainArgs a) {
         {"first_loss", r.first_loss},
         {"last_loss", r.last_loss},
         {"chamfer_loss", a.chamfer},
-        {a.chamfer == "l2" ? "last_chamfer_cm2" : "last_chamfer_cm", r.last_chamfer},
+        {a.options.chamfer_loss == complete::ChamferLoss::kSquared ? "last_chamfer_cm2"
+                                                                   : "last_chamfer_cm",
+         r.last_chamfer},
         {"last_segmentation", r.last_segmentation},
         {"loss_per_100_steps", r.loss_per_100_steps},
         {"data_seconds", r.data_seconds},
@@ -191,10 +193,13 @@ void registerTrainGprNet(CLI::App* train) {
   cmd->add_option(
          "--chamfer", a->chamfer,
          "completion loss: l1 (distances, the shipped weights') or l2 (squared, the paper's)")
-      ->check(CLI::IsMember({"l2", "l1"}))
+      ->check(CLI::IsMember({complete::chamferLossName(complete::ChamferLoss::kSquared),
+                             complete::chamferLossName(complete::ChamferLoss::kDistance)}))
       ->capture_default_str();
   cmd->add_option("--chamfer-weight", o.chamfer_weight,
-                  "weight of the completion loss (0: 100 for l2, 40 for l1)")
+                  fmt::format("weight of the completion loss (0: {} for l2, {} for l1)",
+                              complete::defaultChamferWeight(complete::ChamferLoss::kSquared),
+                              complete::defaultChamferWeight(complete::ChamferLoss::kDistance)))
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of the initialization, patches and augmentation")

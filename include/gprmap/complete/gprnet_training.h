@@ -25,6 +25,10 @@ namespace gprmap::complete {
 enum class ChamferLoss { kSquared, kDistance };
 const char* chamferLossName(ChamferLoss loss);             ///< "l2", "l1"
 ChamferLoss chamferLossFromName(const std::string& name);  ///< throws ConfigError
+/// The loss's weight on the normalized (squared) distances: 100 for L2, 40 for L1, which give the
+/// completion term about 20 times the segmentation's at the end of a training, as the paper's L2
+/// weight does.
+double defaultChamferWeight(ChamferLoss loss);
 
 struct GprNetTrainingOptions {
   GprNetVariant variant = GprNetVariant::kFull;
@@ -35,10 +39,7 @@ struct GprNetTrainingOptions {
   int batch = 16;  ///< patches per step
   double learning_rate = 1e-3;
   ChamferLoss chamfer_loss = ChamferLoss::kDistance;
-  /// On the normalized distances (squared for L2); 0: the loss's default, 100 for L2 and 40 for
-  /// L1, which give the completion term about 20 times the segmentation's weight at the end of a
-  /// training, as the paper's L2 weight does.
-  double chamfer_weight = 0.0;
+  double chamfer_weight = 0.0;  ///< 0: defaultChamferWeight(chamfer_loss)
   double segmentation_weight = 1.0;
   double orthogonality_weight = 0.001;
   std::uint64_t seed = 1;  ///< patches, augmentation and initial weights
