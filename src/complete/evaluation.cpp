@@ -67,6 +67,8 @@ void CompletionEvalOptions::validate() const {
   options::requireInRange("eval complete", "threshold", threshold_m, 1e-4, 1.0);
   options::requireInRange("eval complete", "threads", threads, 0, 256);
   options::requirePositive("eval complete", "support_radius_m", support_radius_m);
+  options::requireInRange("eval complete", "corroboration_radius_m", corroboration_radius_m, 0.0,
+                          100.0);
   if (networks.empty() && !primitives && !sparse)
     throw ConfigError("eval complete: no method to evaluate");
 }
@@ -100,15 +102,18 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
     auto net = std::make_shared<GprNet>(weights, options.threads);
     const bool classes = net->variant() != GprNetVariant::kNoSegmentation;
     methods.push_back({name,
-                       [net, r = options.support_radius_m](const std::vector<SparseApex>& s) {
-                         return net->complete(s, r);
-                       },
+                       [net, r = options.support_radius_m, c = options.corroboration_radius_m](
+                           const std::vector<SparseApex>& s) { return net->complete(s, r, c); },
                        classes});
   }
-  if (options.primitives)
-    methods.push_back({"primitives",
-                       [](const std::vector<SparseApex>& s) { return completeWithPrimitives(s); },
-                       true});
+  if (options.primitives) {
+    PrimitiveOptions fitting;
+    fitting.corroboration_radius_m = options.corroboration_radius_m;
+    methods.push_back(
+        {"primitives",
+         [fitting](const std::vector<SparseApex>& s) { return completeWithPrimitives(s, fitting); },
+         true});
+  }
   if (options.sparse) {
     methods.push_back({"sparse",
                        [](const std::vector<SparseApex>& s) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "gprmap/complete/corroboration.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/options.h"
@@ -115,8 +116,10 @@ GprNet::GprNet(GprNet&&) noexcept = default;
 
 GprNetVariant GprNet::variant() const { return impl_->net->variant(); }
 
-DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support_radius_m) const {
+DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support_radius_m,
+                            double corroboration_radius_m) const {
   options::requirePositive("complete", "support_radius_m", support_radius_m);
+  options::requireInRange("complete", "corroboration_radius_m", corroboration_radius_m, 0.0, 100.0);
   std::vector<Eigen::Vector3d> points;
   std::vector<double> ground;  // height of the ground surface above each apex
   for (const SparseApex& a : input) {
@@ -126,6 +129,8 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
   }
   DenseCloud out;
   if (points.empty()) return out;
+  const std::vector<bool> alone = uncorroboratedPoints(points, corroboration_radius_m);
+  const double alone_reach2 = kUncorroboratedExtent_m * kUncorroboratedExtent_m;
 
   std::map<CoreKey, std::vector<std::size_t>> buckets;
   std::set<CoreKey> cores;
@@ -208,6 +213,7 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
           if (d < best) best = d, nearest = m;
         }
         if (best > support_radius_m * support_radius_m) continue;  // no apex supports it
+        if (alone[job.members[nearest]] && best > alone_reach2) continue;
         if (!segmentation) {
           out.add(p, 0, 1.0f);
           continue;

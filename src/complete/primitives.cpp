@@ -88,6 +88,7 @@ void PrimitiveOptions::validate() const {
   options::requireInRange(owner, "pipe radius", pipe_radius_m, 0.001, 2.0);
   options::requireInRange(owner, "stone radius", stone_radius_m, 0.001, 2.0);
   options::requireInRange(owner, "board spread", board_min_spread_m, 0.01, 10.0);
+  options::requireInRange(owner, "corroboration radius", corroboration_radius_m, 0.0, 100.0);
 }
 
 DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const PrimitiveOptions& o) {
@@ -101,6 +102,7 @@ DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const Pr
   for (const SparseApex& a : input)
     if (a.position.allFinite()) points.push_back(a.position);
   if (points.empty()) return out;
+  const std::vector<bool> alone = uncorroboratedPoints(points, o.corroboration_radius_m);
   const Eigen::Vector3d origin = points.front();
   const PclCloud::Ptr cloud = toPclCloud(points, origin);
   const std::vector<pcl::PointIndices> clusters =
@@ -161,9 +163,11 @@ DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const Pr
         continue;
       }
     }
-    for (int i : left)
-      addSphere(out, points[static_cast<std::size_t>(i)] - Eigen::Vector3d(0, 0, o.stone_radius_m),
-                o.stone_radius_m, stone);
+    for (int i : left) {
+      const auto k = static_cast<std::size_t>(i);
+      const double r = alone[k] ? 0.5 * kUncorroboratedExtent_m : o.stone_radius_m;
+      addSphere(out, points[k] - Eigen::Vector3d(0, 0, r), r, stone);
+    }
   }
   return out;
 }

@@ -22,6 +22,16 @@ assert abs(m[\"gprnet\"][\"cd_l2\"] - m[\"gprnet\"][\"pred_gt\"] - m[\"gprnet\"]
 assert m[\"sparse\"][\"miou\"] is None and 0 <= m[\"gprnet\"][\"f_score\"] <= 1
 assert m[\"gprnet\"][\"gt_pred\"] < m[\"sparse\"][\"gt_pred\"]
 ' '$WORK/eval.json'"
+# The 4 scenes hold 5 lone false detections: without the corroboration rule both methods
+# complete them and their far points (pred_gt) grow (measured: GPRNet 270 -> 1805 cm2, the
+# primitives 227 -> 856).
+"$GPRMAP" eval complete --data "$WORK/data" --corroboration-radius-m 0 --no-sparse --json \
+  >"$WORK/eval_off.json" 2>"$WORK/stderr"
+check "eval complete --corroboration-radius-m 0: lone apexes completed, far points grow" "$JSON_PY -c '
+import json,sys
+on=json.load(open(sys.argv[1]))[\"methods\"]; off=json.load(open(sys.argv[2]))[\"methods\"]
+for k in (\"gprnet\", \"primitives\"): assert off[k][\"pred_gt\"] > 2 * on[k][\"pred_gt\"], k
+' '$WORK/eval.json' '$WORK/eval_off.json'"
 "$GPRMAP" eval complete --data "$WORK/data" --threshold-m 0.05 --no-sparse >"$WORK/eval.txt"
 check "eval complete prints a table" 'grep -q "^gprnet" "$WORK/eval.txt" && grep -q "^primitives" "$WORK/eval.txt" && ! grep -q "^sparse" "$WORK/eval.txt"'
 

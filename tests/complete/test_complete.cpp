@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 
+#include "gprmap/complete/corroboration.h"
 #include "gprmap/complete/evaluation.h"
 #include "gprmap/complete/gprnet.h"
 #include "gprmap/complete/gprnet_training.h"
@@ -174,13 +175,35 @@ TEST(DenseCloud, NearestApexOfEveryPointInProjectedCoordinates) {
   EXPECT_TRUE(nearestApex(DenseCloud{}, apexes).empty());
 }
 
+TEST(Corroboration, AnApexAloneIsOneWithNoOtherWithinTheRadius) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Eigen::Vector3d> points = {
+      {0.0, 0.0, -0.4},  {0.25, 0.0, -0.4},  // neighbours on one pipe
+      {2.0, 2.0, -0.5},                      // alone: the nearest is 2.4 m away
+      {2.0, 2.55, -0.5},                     // 0.55 m from it: corroborates it at 0.6 m
+      {nan, 0.0, 0.0},                       // not a point
+      {5.0, 5.0, -1.0},  {5.0, 5.0, -1.0}};  // two at one place corroborate each other
+  const std::vector<bool> alone = uncorroboratedPoints(points, 0.6);
+  EXPECT_EQ(alone, (std::vector<bool>{false, false, false, false, false, false, false}));
+  const std::vector<bool> at_half = uncorroboratedPoints(points, 0.5);
+  EXPECT_EQ(at_half, (std::vector<bool>{false, false, true, true, false, false, false}));
+  EXPECT_EQ(uncorroboratedPoints(points, 0.0), std::vector<bool>(points.size(), false));
+  EXPECT_EQ(uncorroboratedPoints({Eigen::Vector3d(1.0, 2.0, 3.0)}, 0.6), std::vector<bool>{true});
+  // Far from the origin (UTM-sized coordinates) the cells still find the neighbour.
+  const Eigen::Vector3d far(512345.6, 5412345.6, 320.0);
+  EXPECT_EQ(uncorroboratedPoints({far, far + Eigen::Vector3d(0.59, 0.0, 0.0)}, 0.6),
+            (std::vector<bool>{false, false}));
+}
+
 TEST(Primitives, ApexesAlongALineBecomeAPipeAndALoneApexAStone) {
   std::vector<SparseApex> sparse;
   for (int i = 0; i < 8; ++i) sparse.push_back(at(1.0, 0.2 + 0.25 * i, -0.40));
   sparse.push_back(at(2.5, 1.0, -0.30));
+  sparse.push_back(at(2.5, 1.3, -0.32));  // a stone two lines saw
+  sparse.push_back(at(0.3, 2.4, -0.70));  // an apex alone (1.0 m from the pipe's last)
   const DenseCloud dense = completeWithPrimitives(sparse);
   ASSERT_GT(dense.size(), 500u);
-  int pipe = 0, stone = 0;
+  int pipe = 0, stone = 0, alone = 0;
   for (std::size_t i = 0; i < dense.size(); ++i) {
     const Eigen::Vector3d& p = dense.positions[i];
     if (dense.class_id[i] == classId("pipe")) {
@@ -189,14 +212,35 @@ TEST(Primitives, ApexesAlongALineBecomeAPipeAndALoneApexAStone) {
       EXPECT_NEAR(std::hypot(p.x() - 1.0, p.z() + 0.46), 0.06, 1e-6);
       EXPECT_GE(p.y(), 0.2 - 1e-6);
       EXPECT_LE(p.y(), 1.95 + 1e-6);
-    } else {
-      EXPECT_EQ(dense.class_id[i], classId("stone"));
+      continue;
+    }
+    EXPECT_EQ(dense.class_id[i], classId("stone"));
+    if (p.y() < 2.0) {
+      // 6 cm spheres whose tops are the two corroborated apexes.
       ++stone;
-      EXPECT_NEAR((p - Eigen::Vector3d(2.5, 1.0, -0.36)).norm(), 0.06, 1e-6);
+      const double d = std::min((p - Eigen::Vector3d(2.5, 1.0, -0.36)).norm(),
+                                (p - Eigen::Vector3d(2.5, 1.3, -0.38)).norm());
+      EXPECT_NEAR(d, 0.06, 1e-6);
+    } else {
+      // The lone apex's sphere reaches only kUncorroboratedExtent_m below it.
+      ++alone;
+      EXPECT_NEAR((p - Eigen::Vector3d(0.3, 2.4, -0.725)).norm(), 0.025, 1e-6);
     }
   }
   EXPECT_GT(pipe, 400);
-  EXPECT_GT(stone, 20);
+  EXPECT_GT(stone, 40);
+  EXPECT_GT(alone, 3);
+  // Without the rule the lone apex is a 6 cm stone like the others.
+  PrimitiveOptions every_apex;
+  every_apex.corroboration_radius_m = 0.0;
+  const DenseCloud without = completeWithPrimitives(sparse, every_apex);
+  int lone_points = 0;
+  for (const auto& p : without.positions)
+    if (p.y() > 2.0) {
+      ++lone_points;
+      EXPECT_NEAR((p - Eigen::Vector3d(0.3, 2.4, -0.76)).norm(), 0.06, 1e-6);
+    }
+  EXPECT_GT(lone_points, 4 * alone);
   EXPECT_EQ(completeWithPrimitives({}).size(), 0u);
 }
 
@@ -210,11 +254,11 @@ std::vector<CompletionExample> heldOut(int count) {
   return out;
 }
 
-// Measured with the shipped weights on these 8 scenes (models/gprnet.md): GPRNet CD 541 cm2
-// (gt->pred 71), F 0.226 at 2 cm, mIoU 0.38; the primitives CD 365 (91), F 0.272. GPRNet covers
-// the truth better (its gt->pred half is the smallest) but places its points less precisely than
-// the primitives: the "beats every baseline" is not met, and this test holds the weights
-// to what they do.
+// Measured with the shipped weights on these 8 scenes (models/gprnet.md): GPRNet CD 153 cm2
+// (gt->pred 83), F 0.232 at 2 cm, mIoU 0.38; the primitives CD 264 (98), F 0.262. GPRNet has the
+// smaller CD and covers the truth better (both halves smaller), but places its points less
+// precisely than the primitives at 2 cm: the "beats every baseline" is met on CD, not on
+// F at 2 cm, and this test holds the weights to what they do.
 TEST(GprNet, ShippedWeightsOnHeldOutScenes) {
   CompletionEvalOptions o;
   o.networks = {{"gprnet", defaultGprNetWeights()}};
@@ -229,7 +273,9 @@ TEST(GprNet, ShippedWeightsOnHeldOutScenes) {
       net.cd_l2_cm2, net.gt_pred_cm2, net.f_score, net.miou.value_or(-1), primitives.cd_l2_cm2,
       primitives.gt_pred_cm2, primitives.f_score, sparse.cd_l2_cm2, sparse.gt_pred_cm2,
       sparse.f_score);
-  EXPECT_LT(net.cd_l2_cm2, 600.0);
+  EXPECT_LT(net.cd_l2_cm2, 200.0);
+  EXPECT_LT(net.cd_l2_cm2, primitives.cd_l2_cm2);
+  EXPECT_LT(net.pred_gt_cm2, primitives.pred_gt_cm2);
   EXPECT_GT(net.f_score, 0.2);
   EXPECT_GT(*net.miou, 0.3);
   EXPECT_LT(net.gt_pred_cm2, primitives.gt_pred_cm2);  // completes more of the truth
@@ -335,8 +381,19 @@ TEST(GprNet, BadInputGivesEmptyOrSensibleResults) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(net.complete({at(nan, 0.0, -0.5)}).size(), 0u);
   EXPECT_EQ(net.complete({{Eigen::Vector3d(1.0, 1.0, -0.4), nan}}).size(), 0u);
+  // A single apex is uncorroborated: its completion stays within kUncorroboratedExtent_m of it;
+  // without the rule it reaches the support radius.
   const DenseCloud one = net.complete({at(1.0, 1.0, -0.4)});
-  for (const auto& p : one.positions) EXPECT_LT((p - Eigen::Vector3d(1.0, 1.0, -0.4)).norm(), 1.0);
+  ASSERT_GT(one.size(), 0u);
+  for (const auto& p : one.positions)
+    EXPECT_LT((p - Eigen::Vector3d(1.0, 1.0, -0.4)).norm(), kUncorroboratedExtent_m + 1e-9);
+  const DenseCloud unruled = net.complete({at(1.0, 1.0, -0.4)}, kSupportRadius_m, 0.0);
+  double reach = 0.0;
+  for (const auto& p : unruled.positions)
+    reach = std::max(reach, (p - Eigen::Vector3d(1.0, 1.0, -0.4)).norm());
+  EXPECT_GT(unruled.size(), one.size());
+  EXPECT_GT(reach, 2 * kUncorroboratedExtent_m);
+  EXPECT_LT(reach, kSupportRadius_m + kDenseVoxel_m);
   // Far from the scene frame's origin (UTM-sized coordinates): points stay near their input.
   const Eigen::Vector3d far(512345.6, 5412345.6, 320.0);
   std::vector<SparseApex> line;

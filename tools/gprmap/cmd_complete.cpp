@@ -143,6 +143,11 @@ void registerEvalComplete(CLI::App* eval) {
                   "networks: keep a completed point only with an apex this near")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--corroboration-radius-m", a->options.corroboration_radius_m,
+                  "networks and primitives: complete an apex with no other this near only within "
+                  "5 cm of it (0 = off)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   cmd->add_flag("--no-primitives", a->no_primitives, "leave out the primitive-fitting baseline");
   cmd->add_flag("--no-sparse", a->no_sparse, "leave out the sparse input baseline");
   cmd->add_option("--threads", a->options.threads, "libtorch threads (0 = all cores)")

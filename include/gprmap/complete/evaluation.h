@@ -26,7 +26,9 @@ struct CompletionEvalOptions {
   bool primitives = true, sparse = true;
   int threads = 1;
   double support_radius_m = kSupportRadius_m;  ///< the networks' (gprnet.h)
-  void validate() const;                       ///< throws ConfigError
+  /// Networks' and primitives' (corroboration.h); 0: no rule.
+  double corroboration_radius_m = kCorroborationRadius_m;
+  void validate() const;  ///< throws ConfigError
 };
 
 struct MethodResult {

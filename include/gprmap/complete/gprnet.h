@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "gprmap/complete/corroboration.h"
 #include "gprmap/complete/dense_cloud.h"
 
 namespace gprmap::complete {
@@ -64,10 +65,12 @@ class GprNet {
 
   /// Dense points for a sparse cloud (any metric frame, z up), thinned to one point per
   /// kDenseVoxel_m cube (the centroid, the majority class); a point needs an apex within
-  /// `support_radius_m` (> 0). Non-finite apexes are ignored; an empty input gives an empty
-  /// result.
+  /// `support_radius_m` (> 0), and within kUncorroboratedExtent_m where that apex has no other
+  /// within `corroboration_radius_m` (corroboration.h; 0: no such rule). Non-finite apexes are
+  /// ignored; an empty input gives an empty result.
   DenseCloud complete(const std::vector<SparseApex>& sparse,
-                      double support_radius_m = kSupportRadius_m) const;
+                      double support_radius_m = kSupportRadius_m,
+                      double corroboration_radius_m = kCorroborationRadius_m) const;
 
  private:
   struct Impl;
