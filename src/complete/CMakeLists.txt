@@ -1,5 +1,5 @@
 gprmap_add_module(complete
-  SOURCES corroboration.cpp dense_cloud.cpp sparse_synthesis.cpp gprnet_model.cpp gprnet.cpp gprnet_training.cpp metrics.cpp pcl_points.cpp
+  SOURCES apex_lines.cpp corroboration.cpp dense_cloud.cpp sparse_synthesis.cpp gprnet_model.cpp gprnet.cpp gprnet_training.cpp metrics.cpp pcl_points.cpp
           primitives.cpp evaluation.cpp
   PUBLIC_DEPS gprmap::core gprmap::io gprmap::sim
   PRIVATE_DEPS gprmap::nn gprmap_pcl)

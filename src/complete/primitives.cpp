@@ -1,20 +1,14 @@
 #include "gprmap/complete/primitives.h"
 
-#include <pcl/console/print.h>
-#include <pcl/point_types.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
+#include "apex_lines.h"
 #include "gprmap/complete/sparse_synthesis.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/options.h"
 #include "gprmap/sim/ground_truth.h"
-#include "pcl_points.h"
 
 namespace gprmap::complete {
 namespace {
@@ -63,20 +57,6 @@ void addBoard(DenseCloud& out, const std::vector<Eigen::Vector3d>& points, std::
       out.add(mean + s * e1 + t * e2, class_id, 1.0f);
 }
 
-/// PCL's console verbosity lowered to its minimum for the lifetime of the object.
-class QuietPcl {
- public:
-  QuietPcl() : previous_(pcl::console::getVerbosityLevel()) {
-    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  }
-  ~QuietPcl() { pcl::console::setVerbosityLevel(previous_); }
-  QuietPcl(const QuietPcl&) = delete;
-  QuietPcl& operator=(const QuietPcl&) = delete;
-
- private:
-  pcl::console::VERBOSITY_LEVEL previous_;
-};
-
 }  // namespace
 
 void PrimitiveOptions::validate() const {
@@ -93,64 +73,25 @@ void PrimitiveOptions::validate() const {
 
 DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const PrimitiveOptions& o) {
   o.validate();
-  // RANSAC's refinement reports lines through two points as errors on the console; they are
-  // expected here (the line is then rejected by its length or point count), so PCL stays quiet
-  // for the duration of the call.
-  const QuietPcl quiet;
   DenseCloud out;
   std::vector<Eigen::Vector3d> points;
   for (const SparseApex& a : input)
     if (a.position.allFinite()) points.push_back(a.position);
   if (points.empty()) return out;
   const std::vector<bool> alone = uncorroboratedPoints(points, o.corroboration_radius_m);
-  const Eigen::Vector3d origin = points.front();
-  const PclCloud::Ptr cloud = toPclCloud(points, origin);
-  const std::vector<pcl::PointIndices> clusters =
-      euclideanClusters(cloud, o.cluster_tolerance_m, 1);
+  const ApexGroups groups = groupApexes(points, o);
 
   const int pipe = classId("pipe"), stone = classId("stone");
   const auto board = static_cast<std::uint8_t>(classId("board"));
-  for (const pcl::PointIndices& cluster : clusters) {
-    std::vector<int> left = cluster.indices;
-    // Pipes: lines through >= min_line_points apexes, taken out one after another.
-    while (static_cast<int>(left.size()) >= o.min_line_points) {
-      PclCloud::Ptr part(new PclCloud);
-      for (int i : left) part->push_back((*cloud)[static_cast<std::size_t>(i)]);
-      pcl::SACSegmentation<pcl::PointXYZ> sac;
-      sac.setModelType(pcl::SACMODEL_LINE);
-      sac.setMethodType(pcl::SAC_RANSAC);
-      sac.setDistanceThreshold(o.line_inlier_m);
-      sac.setMaxIterations(200);
-      sac.setInputCloud(part);
-      pcl::PointIndices inliers;
-      pcl::ModelCoefficients line;
-      sac.segment(inliers, line);
-      if (static_cast<int>(inliers.indices.size()) < o.min_line_points || line.values.size() < 6)
-        break;
-      const Eigen::Vector3d p0(line.values[0], line.values[1], line.values[2]);
-      const Eigen::Vector3d d =
-          Eigen::Vector3d(line.values[3], line.values[4], line.values[5]).normalized();
-      double lo = 1e9, hi = -1e9;
-      for (int k : inliers.indices) {
-        const Eigen::Vector3d q =
-            (*part)[static_cast<std::size_t>(k)].getVector3fMap().cast<double>();
-        lo = std::min(lo, (q - p0).dot(d)), hi = std::max(hi, (q - p0).dot(d));
-      }
-      if (hi - lo < o.min_line_length_m) break;
-      const Eigen::Vector3d down(0.0, 0.0, -o.pipe_radius_m);  // the apexes are the tops
-      addCylinder(out, origin + p0 + lo * d + down, origin + p0 + hi * d + down, o.pipe_radius_m,
-                  pipe);
-      std::vector<bool> used(left.size(), false);
-      for (int k : inliers.indices) used[static_cast<std::size_t>(k)] = true;
-      std::vector<int> rest;
-      for (std::size_t k = 0; k < left.size(); ++k)
-        if (!used[k]) rest.push_back(left[k]);
-      left.swap(rest);
-    }
-    // Boards: what is left spreads in both horizontal directions.
+  // Pipes: each line a cylinder whose top runs along it (the apexes are the tops).
+  const Eigen::Vector3d down(0.0, 0.0, -o.pipe_radius_m);
+  for (const ApexLine& line : groups.lines)
+    addCylinder(out, line.start + down, line.end + down, o.pipe_radius_m, pipe);
+  for (const std::vector<std::size_t>& left : groups.rest) {
+    // Boards: what is left of a cluster spreads in both horizontal directions.
     if (left.size() >= 3) {
       std::vector<Eigen::Vector3d> group;
-      for (int i : left) group.push_back(points[static_cast<std::size_t>(i)]);
+      for (std::size_t i : left) group.push_back(points[i]);
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
       for (const auto& p : group) mean += p.head<2>();
       mean /= static_cast<double>(group.size());
@@ -163,8 +104,7 @@ DenseCloud completeWithPrimitives(const std::vector<SparseApex>& input, const Pr
         continue;
       }
     }
-    for (int i : left) {
-      const auto k = static_cast<std::size_t>(i);
+    for (std::size_t k : left) {
       const double r = alone[k] ? 0.5 * kUncorroboratedExtent_m : o.stone_radius_m;
       addSphere(out, points[k] - Eigen::Vector3d(0, 0, r), r, stone);
     }
