@@ -4,6 +4,10 @@
 #include <pcl/console/print.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "gprmap/core/units.h"
 #include "pcl_points.h"
 
 namespace gprmap::complete {
@@ -74,6 +78,76 @@ ApexGroups groupApexes(const std::vector<Eigen::Vector3d>& points, const Primiti
     groups.rest.push_back(std::move(left));
   }
   return groups;
+}
+
+namespace {
+
+struct PlanLine {
+  Eigen::Vector2d start, direction;
+  double length, z_start, z_end;
+};
+
+constexpr double kBeyondEnds_m = 0.1, kHeight_m = 0.5;
+
+/// Horizontal distance from p to each line that reaches it, -1 for the others.
+void planDistances(const Eigen::Vector3d& p, const std::vector<PlanLine>& plan,
+                   std::vector<double>& distance) {
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const PlanLine& l = plan[k];
+    const Eigen::Vector2d q = p.head<2>() - l.start;
+    const double t = q.dot(l.direction);
+    const double z = l.z_start + std::clamp(t / l.length, 0.0, 1.0) * (l.z_end - l.z_start);
+    const bool reaches =
+        t > -kBeyondEnds_m && t < l.length + kBeyondEnds_m && std::fabs(p.z() - z) <= kHeight_m;
+    distance[k] = reaches ? std::fabs(l.direction.x() * q.y() - l.direction.y() * q.x()) : -1.0;
+  }
+}
+
+/// The nearest line of `distance` (-1: none reaches) and, where p is in the middle of the gap
+/// between it and an open line side by side with it, that line; plan.size() for none.
+std::pair<std::size_t, std::size_t> gapAt(const std::vector<double>& distance,
+                                          const std::vector<PlanLine>& plan,
+                                          const std::vector<std::vector<bool>>& open) {
+  const std::size_t none = plan.size();
+  std::size_t nearest = none;
+  for (std::size_t k = 0; k < plan.size(); ++k)
+    if (distance[k] >= 0.0 && (nearest == none || distance[k] < distance[nearest])) nearest = k;
+  if (nearest == none) return {none, none};
+  const double parallel = std::cos(kSideBySideAngle_deg * units::kPi / 180.0);
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    if (k == nearest || distance[k] < 0.0 || !open[nearest][k]) continue;
+    if (std::fabs(plan[k].direction.dot(plan[nearest].direction)) < parallel) continue;
+    if (distance[nearest] > kGapShare * (distance[nearest] + distance[k])) return {nearest, k};
+  }
+  return {nearest, none};
+}
+
+}  // namespace
+
+void clearGapsBetweenLines(DenseCloud& cloud, const std::vector<ApexLine>& lines,
+                           const std::vector<Eigen::Vector3d>& apexes) {
+  std::vector<PlanLine> plan;
+  for (const ApexLine& l : lines) {
+    const Eigen::Vector2d along = (l.end - l.start).head<2>();
+    if (along.norm() < kBeyondEnds_m) continue;  // steep: no plan direction to speak of
+    plan.push_back({l.start.head<2>(), along.normalized(), along.norm(), l.start.z(), l.end.z()});
+  }
+  if (plan.size() < 2) return;
+  // A gap with an apex in its middle is no gap (the rows of apexes of a board or a slab).
+  std::vector<std::vector<bool>> open(plan.size(), std::vector<bool>(plan.size(), true));
+  std::vector<double> distance(plan.size());
+  for (const Eigen::Vector3d& a : apexes) {
+    planDistances(a, plan, distance);
+    const auto [i, j] = gapAt(distance, plan, open);
+    if (j < plan.size()) open[i][j] = open[j][i] = false;
+  }
+  DenseCloud kept;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    planDistances(cloud.positions[i], plan, distance);
+    if (gapAt(distance, plan, open).second == plan.size())
+      kept.add(cloud.positions[i], cloud.class_id[i], cloud.confidence[i]);
+  }
+  cloud = std::move(kept);
 }
 
 }  // namespace gprmap::complete

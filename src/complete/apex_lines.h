@@ -26,4 +26,20 @@ struct ApexGroups {
 /// must be finite.
 ApexGroups groupApexes(const std::vector<Eigen::Vector3d>& points, const PrimitiveOptions& options);
 
+/// Apex lines at most this far from parallel in plan run side by side [deg].
+inline constexpr double kSideBySideAngle_deg = 20.0;
+/// The share of the gap between two lines side by side that belongs to neither: with d1 a point's
+/// horizontal distance to the nearer line and d2 to the other, it is dropped where d1 > kGapShare
+/// (d1 + d2), the middle third of the gap.
+inline constexpr double kGapShare = 1.0 / 3.0;
+
+/// Drops the points of `cloud` in the middle of the gap between two apex lines side by side, both
+/// reaching the point (its projection within their segments or 0.1 m beyond their ends, neither
+/// more than 0.5 m above or below it), unless one of `apexes` lies in that middle. Two lines of
+/// apexes with none between them are two objects: whatever their radii, each surface stays on its
+/// side, and the middle of the gap is soil. (A grid of apexes at one depth would be cut into
+/// strips; a flat slab gives no hyperbola at every line crossing, so none is expected.)
+void clearGapsBetweenLines(DenseCloud& cloud, const std::vector<ApexLine>& lines,
+                           const std::vector<Eigen::Vector3d>& apexes);
+
 }  // namespace gprmap::complete

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "apex_lines.h"
 #include "gprmap/complete/corroboration.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
@@ -34,7 +35,9 @@ CoreKey coreOf(double x, double y) {
 struct CoreJob {
   PatchFrame frame;
   std::vector<std::size_t> members;  ///< indices of the crop's points
-  std::vector<std::size_t> slots;    ///< kInputPoints indices into members
+  /// Indices of the points within kCore_m of the core: where its apex lines are fitted.
+  std::vector<std::size_t> neighbourhood;
+  std::vector<std::size_t> slots;  ///< kInputPoints indices into members
 };
 
 /// One point per kDenseVoxel_m cube: the centroid, the class most of its points have, their mean
@@ -150,8 +153,10 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
       for (std::int64_t dj = -1; dj <= 1; ++dj) {
         const auto it = buckets.find({key.first + di, key.second + dj});
         if (it == buckets.end()) continue;
-        for (std::size_t i : it->second)
+        for (std::size_t i : it->second) {
+          job.neighbourhood.push_back(i);
           if (inSquare(job.frame.toLocal(points[i]), kCropHalf)) job.members.push_back(i);
+        }
       }
     }
     double z = 0.0;
@@ -200,6 +205,7 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
           member_conf[m] = pa[static_cast<long>(b)][best][s];
         }
       }
+      DenseCloud core;
       for (int k = 0; k < gprnet::kFine; ++k) {
         const Eigen::Vector3d q(f[static_cast<long>(b)][k][0], f[static_cast<long>(b)][k][1],
                                 f[static_cast<long>(b)][k][2]);
@@ -215,13 +221,20 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
         if (best > support_radius_m * support_radius_m) continue;  // no apex supports it
         if (alone[job.members[nearest]] && best > alone_reach2) continue;
         if (!segmentation) {
-          out.add(p, 0, 1.0f);
+          core.add(p, 0, 1.0f);
           continue;
         }
         const int c = member_class[nearest];
         if (c <= 0) continue;  // nearest to a false detection
-        out.add(p, static_cast<std::uint8_t>(c), member_conf[nearest]);
+        core.add(p, static_cast<std::uint8_t>(c), member_conf[nearest]);
       }
+      // The network sees no radius and may give two pipes side by side flanks that meet midway.
+      // The lines come from the apexes near the core alone (kCompletionReach_m).
+      std::vector<Eigen::Vector3d> near;
+      for (std::size_t m : job.neighbourhood) near.push_back(points[m]);
+      clearGapsBetweenLines(core, groupApexes(near, PrimitiveOptions{}).lines, near);
+      for (std::size_t i = 0; i < core.size(); ++i)
+        out.add(core.positions[i], core.class_id[i], core.confidence[i]);
     }
   }
   return thinned(out);

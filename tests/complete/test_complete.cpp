@@ -315,9 +315,12 @@ int longestGap_bins(const std::vector<SparseApex>& sparse,
 }
 
 // Two parallel pipes 30 cm apart. The primitive baseline keeps them two continuous cylinders.
-// GPRNet finds both, but (measured, models/gprnet.md) a quarter of its pipe points bridge the
-// 20 cm between them, so that Euclidean clustering sees one object: the requirement is
-// not met by these weights; the bounds below hold them to what they do.
+// GPRNet finds both, and the points its network puts in the middle of the gap (692 of 2862
+// without clearGapsBetweenLines: having no radius to go by, it imagines pipes of about 12 cm
+// radius) are dropped. But its points along the pipe nearer a patch seam are sparse and a
+// phantom flank stays beside it, so that Euclidean clustering sees several pieces at 6 cm and,
+// bridged by the few points left midway, one object at 10 cm (models/gprnet.md): the issue's
+// requirement is not met by these weights; the bounds below hold them to what they do.
 TEST(GprNet, TwoParallelPipesThirtyCentimetresApart) {
   const sim::Scene scene = twoParallelPipes();
   Rng rng(11);
@@ -338,7 +341,7 @@ TEST(GprNet, TwoParallelPipesThirtyCentimetresApart) {
     EXPECT_GT(near, 200) << "pipe at x = " << x;
     EXPECT_LE(longestGap_bins(sparse, net.points, x), 4) << "pipe at x = " << x;
   }
-  EXPECT_LT(net.between, static_cast<int>(net.points.size()) / 2);
+  EXPECT_LT(net.between, static_cast<int>(net.points.size()) / 50);
 }
 
 TEST(GprNet, APartWithItsContextGivesTheWholeScenesPointsThere) {
@@ -347,7 +350,7 @@ TEST(GprNet, APartWithItsContextGivesTheWholeScenesPointsThere) {
   const double cut = 4 * kCore_m;  // a core boundary, mid-scene
   std::vector<SparseApex> part;
   for (const auto& a : all)
-    if (a.position.x() < cut + 0.5 * (kCrop_m - kCore_m)) part.push_back(a);
+    if (a.position.x() < cut + kCompletionReach_m) part.push_back(a);
   ASSERT_LT(part.size(), all.size());
   auto leftOf = [&](const DenseCloud& c) {
     std::vector<std::array<double, 4>> out;

@@ -9,12 +9,13 @@
 /// patches: square cores kCore_m on a side on a grid aligned to the frame's origin, each run with
 /// the sparse points of a square kCrop_m around it as context, and each core keeping only the
 /// points it predicts inside itself, so that the cores tile the plane without seams or overlaps;
-/// a part of a scene processed with the apexes within (kCrop_m - kCore_m) / 2 around it gives the
+/// a part of a scene processed with the apexes within kCompletionReach_m around it gives the
 /// points the whole scene gives there. A predicted point takes the
 /// class the segmentation decoder gave to the nearest input point; points nearest to an input point
 /// classed soil (a false detection), and points with no input point within kSupportRadius_m, are
 /// dropped.
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -41,6 +42,13 @@ inline constexpr double kNormalization_m = 0.64;
 /// nearer one drops the far sides of big pipes (ground truth to prediction 66 cm2 with 0.2, 96
 /// with 0.15, 47 with 0.3) and a farther one keeps the blur around each apex.
 inline constexpr double kSupportRadius_m = 0.2;
+
+/// How far from a completed point the apexes that decide it may lie [m]: the network's crop, the
+/// apex lines fitted within kCore_m around each core (apex_lines.h: the gaps between lines side
+/// by side) and the corroboration of the apexes that support it. A part of a cloud with this much
+/// of its context around it completes as the whole does.
+inline constexpr double kCompletionReach_m =
+    std::max({0.5 * (kCrop_m - kCore_m), kCore_m, kSupportRadius_m + kCorroborationRadius_m});
 
 /// Voxel of the output's thinning [m]: the store's cell and the dense truth's spacing.
 inline constexpr double kDenseVoxel_m = 0.02;
