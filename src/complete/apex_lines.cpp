@@ -60,16 +60,13 @@ ApexGroups groupApexes(const std::vector<Eigen::Vector3d>& points, const Primiti
           Eigen::Vector3d(line.values[3], line.values[4], line.values[5]).normalized();
       double lo = 1e9, hi = -1e9;
       std::vector<bool> used(left.size(), false);
-      ApexLine found;
       for (int k : inliers.indices) {
         const std::size_t i = left[static_cast<std::size_t>(k)];
         lo = std::min(lo, (points[i] - p0).dot(d)), hi = std::max(hi, (points[i] - p0).dot(d));
         used[static_cast<std::size_t>(k)] = true;
-        found.apexes.push_back(i);
       }
       if (hi - lo < o.min_line_length_m) break;
-      found.start = p0 + lo * d, found.end = p0 + hi * d;
-      groups.lines.push_back(std::move(found));
+      groups.lines.push_back({p0 + lo * d, p0 + hi * d});
       std::vector<std::size_t> rest;
       for (std::size_t k = 0; k < left.size(); ++k)
         if (!used[k]) rest.push_back(left[k]);
@@ -138,8 +135,9 @@ void clearGapsBetweenLines(DenseCloud& cloud, const std::vector<ApexLine>& lines
   std::vector<double> distance(plan.size());
   for (const Eigen::Vector3d& a : apexes) {
     planDistances(a, plan, distance);
-    const auto [i, j] = gapAt(distance, plan, open);
-    if (j < plan.size()) open[i][j] = open[j][i] = false;
+    for (auto g = gapAt(distance, plan, open); g.second < plan.size();
+         g = gapAt(distance, plan, open))
+      open[g.first][g.second] = open[g.second][g.first] = false;
   }
   DenseCloud kept;
   for (std::size_t i = 0; i < cloud.size(); ++i) {

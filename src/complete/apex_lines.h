@@ -13,7 +13,6 @@ namespace gprmap::complete {
 /// A line of apexes: the segment between its extreme inliers, projected onto the fitted line.
 struct ApexLine {
   Eigen::Vector3d start, end;
-  std::vector<std::size_t> apexes;  ///< indices of its inliers
 };
 
 struct ApexGroups {
