@@ -37,6 +37,13 @@ check "simulate reports speed" 'grep -q "million cell updates/s" "$WORK/log"'
 "$GPRMAP" plot "$REF/bscan_pipe_sand_merged.out" -o "$WORK/p.png" >/dev/null 2>&1
 check "plot a gprMax file" '[ $? -eq 0 ] && [ "$(head -c 4 "$WORK/p.png" | tail -c 3)" = "PNG" ]'
 expect_error "plot a missing file" "no such file" plot "$WORK/none.out" -o "$WORK/out.png"
+# Command lines CLI11 rejects: one line naming the command and the option, exit code 2.
+expect_usage_error "usage: a value out of range" "eval complete: --corroboration-radius-m: Value -1 not in range" eval complete --data "$WORK" --corroboration-radius-m -1
+expect_usage_error "usage: a name not among the choices" "train gprnet: --chamfer: l3 not in" train gprnet -o "$WORK/out.out" --chamfer l3
+expect_usage_error "usage: a required argument missing" "see gprmap detect --help" detect
+expect_usage_error "usage: no subcommand" "A subcommand is required (see gprmap --help)"
+"$GPRMAP" info --help >"$WORK/help.txt" 2>&1
+check "--help still prints the usage, exit code 0" '[ $? -eq 0 ] && grep -q "^Usage: gprmap info" "$WORK/help.txt"'
 
 # --- info and convert on real files ---
 REAL="$2/realdata"

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "gprmap/core/error.h"
@@ -13,7 +15,19 @@
 
 namespace {
 constexpr int kExitError = 1;
+constexpr int kExitUsage = 2;
 constexpr int kExitCancelled = 130;
+
+/// "eval complete" for `gprmap eval complete ...`: the subcommands parsed, outermost first.
+std::string subcommandPath(const CLI::App& app) {
+  std::string path;
+  for (const CLI::App* at = &app;;) {
+    const auto chosen = at->get_subcommands();
+    if (chosen.empty()) return path;
+    at = chosen.front();
+    path += (path.empty() ? "" : " ") + at->get_name();
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,7 +57,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end parsing too, and print what was asked for.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    // A usage error: one line, with where to read the command's usage.
+    const std::string where = subcommandPath(app);
+    fmt::print(stderr, "gprmap: error: {}{} (see gprmap {}--help)\n",
+               where.empty() ? "" : where + ": ", e.what(), where.empty() ? "" : where + " ");
+    return kExitUsage;
   } catch (const gprmap::CancelledError& e) {
     fmt::print(stderr, "gprmap: {}\n", e.what());
     return kExitCancelled;
