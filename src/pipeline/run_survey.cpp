@@ -17,6 +17,7 @@
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/localize/scan_describer.h"
 #include "gprmap/pipeline/survey_folder.h"
+#include "gprmap/survey/line_spacing.h"
 #include "gprmap/survey/sparse_cloud.h"
 #include "gprmap/survey/trajectory.h"
 
@@ -114,12 +115,22 @@ int fusedClass(int completed, const survey::SparsePoint& apex) {
   return completed;
 }
 
+/// How far completion looks for another apex to corroborate one (complete/corroboration.h): an
+/// object crossed by a survey whose parallel lines are `spacing` apart is seen by neighbouring
+/// lines within about twice that, and never nearer than the data sets the rule was chosen on
+/// (kCorroborationRadius_m, lines 0.15-0.3 m apart). A survey without parallel lines (one line, a
+/// star) cannot corroborate anything: 0, no rule.
+double corroborationRadiusFor(const std::optional<double>& spacing_m) {
+  if (!spacing_m) return 0.0;
+  return std::max(complete::kCorroborationRadius_m, 2.0 * *spacing_m);
+}
+
 /// What is fused: the apexes themselves, or the dense points a completion method makes of them.
 /// A dense point takes its depth below the surface and its line from the nearest apex, and its
 /// class from both (fusedClass).
 std::vector<tiles::Observation> completedObservations(
     const std::vector<survey::SparsePoint>& points, const RunOptions& options,
-    const complete::GprNet* gprnet) {
+    const complete::GprNet* gprnet, double corroboration_radius_m) {
   std::vector<tiles::Observation> out;
   if (options.complete == "none") {
     for (const survey::SparsePoint& p : points) {
@@ -136,8 +147,11 @@ std::vector<tiles::Observation> completedObservations(
   if (points.empty()) return out;
   std::vector<complete::SparseApex> sparse;
   for (const survey::SparsePoint& p : points) sparse.push_back({p.position_P, p.depth_m});
+  complete::PrimitiveOptions fitting;
+  fitting.corroboration_radius_m = corroboration_radius_m;
   const complete::DenseCloud dense =
-      gprnet ? gprnet->complete(sparse) : complete::completeWithPrimitives(sparse);
+      gprnet ? gprnet->complete(sparse, complete::kSupportRadius_m, corroboration_radius_m)
+             : complete::completeWithPrimitives(sparse, fitting);
   const std::vector<std::size_t> nearest = complete::nearestApex(dense, sparse);
   for (std::size_t i = 0; i < dense.size(); ++i) {
     const Eigen::Vector3d& p = dense.positions[i];
@@ -188,6 +202,8 @@ json RunReport::toJson() const {
           {"descriptor_kind", descriptor_kind.empty() ? json(nullptr) : json(descriptor_kind)},
           {"completion", completion},
           {"dense_points", dense_points},
+          {"line_spacing_m", line_spacing_m ? json(*line_spacing_m) : json(nullptr)},
+          {"corroboration_radius_m", corroboration_radius_m},
           {"objects_per_class", objects_per_class},
           {"store_cells_per_class", cells_per_class},
           {"tiles_written", ingest.tiles_written},
@@ -352,8 +368,14 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   if (progress) progress->checkCancelled();
 
   report.completion = options.complete;
-  const std::vector<tiles::Observation> observations =
-      completedObservations(points, options, gprnet ? &*gprnet : nullptr);
+  std::vector<survey::PlanSegment> plan;
+  for (const DetectedLine& d : detected)
+    if (!d.poses.empty())
+      plan.push_back({d.poses.front().position_P.head<2>(), d.poses.back().position_P.head<2>()});
+  report.line_spacing_m = survey::parallelLineSpacing_m(plan);
+  report.corroboration_radius_m = corroborationRadiusFor(report.line_spacing_m);
+  const std::vector<tiles::Observation> observations = completedObservations(
+      points, options, gprnet ? &*gprnet : nullptr, report.corroboration_radius_m);
   if (options.complete != "none") report.dense_points = observations.size();
   report.times.complete_s += clock.lap_s();
   tiles::StoreOptions store_options;

@@ -300,7 +300,13 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
     EXPECT_GT(classes[obj.id][obj.class_id], static_cast<int>(errors[obj.id].size()) * 9 / 10)
         << obj.id;
   EXPECT_GT(r.dense_points, 1000u);
-  readValidatedJson(r.report_file.string(), "run_report.schema.json");
+  // The plan's four lines are 0.4 m apart: an apex is corroborated by another within 0.8 m
+  // (complete/corroboration.h; every apex here has one, as each object crosses every line).
+  ASSERT_TRUE(r.line_spacing_m);
+  EXPECT_NEAR(*r.line_spacing_m, 0.4, 0.005);
+  EXPECT_NEAR(r.corroboration_radius_m, 2 * *r.line_spacing_m, 1e-12);
+  const nlohmann::json report = readValidatedJson(r.report_file.string(), "run_report.schema.json");
+  EXPECT_NEAR(report["corroboration_radius_m"].get<double>(), r.corroboration_radius_m, 1e-12);
   // The primitive baseline runs through the same path.
   o.complete = "primitives";
   EXPECT_GT(runSurvey(f.survey, dir / "store2", o).dense_points, 1000u);

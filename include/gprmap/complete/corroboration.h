@@ -12,6 +12,7 @@ namespace gprmap::complete {
 /// line spacing the completion data sets draw (0.3 m). 0.6 m, chosen on 40 training scenes of
 /// seed 11 (models/gprnet.md): CD 2326 cm2 without the rule, 1103 with 0.4 m, 591 with 0.6 m,
 /// 593 with 0.7 m, 617 with 0.8 m; F at 5 cm 0.531, 0.549, 0.559, 0.558, 0.553.
+/// `gprmap run` uses twice its survey's line spacing where that is larger (run_survey.cpp).
 inline constexpr double kCorroborationRadius_m = 0.6;
 
 /// How far the completion of an uncorroborated apex reaches from it [m]: a stone's cap.

@@ -64,8 +64,12 @@ struct RunReport {
   std::string descriptor_kind;                     ///< of the descriptors kept; empty without
   std::optional<double> survey_velocity_m_per_ns;  ///< where the depths came from it
   std::string completion;                          ///< the method used
-  std::size_t dense_points = 0;                  ///< completed points fused (0 without completion)
-  std::map<std::string, int> objects_per_class;  ///< linked objects by class name
+  std::size_t dense_points = 0;  ///< completed points fused (0 without completion)
+  /// The survey's parallel-line spacing (survey/line_spacing.h), where it has parallel lines, and
+  /// the corroboration radius completion used from it (0: none).
+  std::optional<double> line_spacing_m;
+  double corroboration_radius_m = 0.0;
+  std::map<std::string, int> objects_per_class;        ///< linked objects by class name
   std::map<std::string, std::size_t> cells_per_class;  ///< the store's occupied cells afterwards
   tiles::IngestReport ingest;
   StageTimes times;
