@@ -45,8 +45,9 @@ inline constexpr double kSupportRadius_m = 0.2;
 
 /// How far from a completed point the apexes that decide it may lie [m]: the network's crop, the
 /// apex lines fitted within kCore_m around each core (apex_lines.h: the gaps between lines side
-/// by side) and the corroboration of the apexes that support it. A part of a cloud with this much
-/// of its context around it completes as the whole does.
+/// by side) and the corroboration of the apexes that support it (at kCorroborationRadius_m; a
+/// larger radius reaches as much farther). A part of a cloud with this much of its context around
+/// it completes as the whole does.
 inline constexpr double kCompletionReach_m =
     std::max({0.5 * (kCrop_m - kCore_m), kCore_m, kSupportRadius_m + kCorroborationRadius_m});
 
