@@ -42,6 +42,8 @@ expect_usage_error "usage: a value out of range" "eval complete: --corroboration
 expect_usage_error "usage: a name not among the choices" "train gprnet: --chamfer: l3 not in" train gprnet -o "$WORK/out.out" --chamfer l3
 expect_usage_error "usage: a required argument missing" "see gprmap detect --help" detect
 expect_usage_error "usage: no subcommand" "A subcommand is required (see gprmap --help)"
+expect_usage_error "usage: an unknown command" "unknown command 'nosuch' (see gprmap --help)" nosuch
+expect_usage_error "usage: an unknown subcommand" "unknown command 'eval nosuch' (see gprmap eval --help)" eval nosuch
 "$GPRMAP" info --help >"$WORK/help.txt" 2>&1
 check "--help still prints the usage, exit code 0" '[ $? -eq 0 ] && grep -q "^Usage: gprmap info" "$WORK/help.txt"'
 

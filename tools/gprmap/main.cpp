@@ -18,15 +18,16 @@ constexpr int kExitError = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitCancelled = 130;
 
-/// "eval complete" for `gprmap eval complete ...`: the subcommands parsed, outermost first.
-std::string subcommandPath(const CLI::App& app) {
+/// The innermost subcommand parsed (the app itself for none) and its path, "eval complete" for
+/// `gprmap eval complete ...`.
+std::pair<const CLI::App*, std::string> innermostCommand(const CLI::App& app) {
+  const CLI::App* at = &app;
   std::string path;
-  for (const CLI::App* at = &app;;) {
-    const auto chosen = at->get_subcommands();
-    if (chosen.empty()) return path;
+  for (auto chosen = at->get_subcommands(); !chosen.empty(); chosen = at->get_subcommands()) {
     at = chosen.front();
     path += (path.empty() ? "" : " ") + at->get_name();
   }
+  return {at, path};
 }
 }  // namespace
 
@@ -60,9 +61,15 @@ int main(int argc, char** argv) {
     // --help and --version end parsing too, and print what was asked for.
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
     // A usage error: one line, with where to read the command's usage.
-    const std::string where = subcommandPath(app);
-    fmt::print(stderr, "gprmap: error: {}{} (see gprmap {}--help)\n",
-               where.empty() ? "" : where + ": ", e.what(), where.empty() ? "" : where + " ");
+    const auto [command, where] = innermostCommand(app);
+    const std::string see = where.empty() ? "gprmap --help" : "gprmap " + where + " --help";
+    // A word where a subcommand belongs is a command that does not exist.
+    if (!command->get_subcommands({}).empty() && !command->remaining().empty())
+      fmt::print(stderr, "gprmap: error: unknown command '{}{}' (see {})\n",
+                 where.empty() ? "" : where + " ", command->remaining().front(), see);
+    else
+      fmt::print(stderr, "gprmap: error: {}{} (see {})\n", where.empty() ? "" : where + ": ",
+                 e.what(), see);
     return kExitUsage;
   } catch (const gprmap::CancelledError& e) {
     fmt::print(stderr, "gprmap: {}\n", e.what());
