@@ -101,19 +101,16 @@ void planDistances(const Eigen::Vector3d& p, const std::vector<PlanLine>& plan,
 }
 
 /// The nearest line of `distance` (-1: none reaches) and, where p is in the middle of the gap
-/// between it and an open line side by side with it, that line; plan.size() for none.
+/// between it and a line `open` pairs it with, that line; plan.size() for none.
 std::pair<std::size_t, std::size_t> gapAt(const std::vector<double>& distance,
-                                          const std::vector<PlanLine>& plan,
                                           const std::vector<std::vector<bool>>& open) {
-  const std::size_t none = plan.size();
+  const std::size_t none = distance.size();
   std::size_t nearest = none;
-  for (std::size_t k = 0; k < plan.size(); ++k)
+  for (std::size_t k = 0; k < distance.size(); ++k)
     if (distance[k] >= 0.0 && (nearest == none || distance[k] < distance[nearest])) nearest = k;
   if (nearest == none) return {none, none};
-  const double parallel = std::cos(kSideBySideAngle_deg * units::kPi / 180.0);
-  for (std::size_t k = 0; k < plan.size(); ++k) {
-    if (k == nearest || distance[k] < 0.0 || !open[nearest][k]) continue;
-    if (std::fabs(plan[k].direction.dot(plan[nearest].direction)) < parallel) continue;
+  for (std::size_t k = 0; k < distance.size(); ++k) {
+    if (distance[k] < 0.0 || !open[nearest][k]) continue;
     if (distance[nearest] > kGapShare * (distance[nearest] + distance[k])) return {nearest, k};
   }
   return {nearest, none};
@@ -130,19 +127,23 @@ void clearGapsBetweenLines(DenseCloud& cloud, const std::vector<ApexLine>& lines
     plan.push_back({l.start.head<2>(), along.normalized(), along.norm(), l.start.z(), l.end.z()});
   }
   if (plan.size() < 2) return;
-  // A gap with an apex in its middle is no gap (the rows of apexes of a board or a slab).
-  std::vector<std::vector<bool>> open(plan.size(), std::vector<bool>(plan.size(), true));
+  // The pairs of lines side by side whose gap can be cleared; a gap with an apex in its middle is
+  // no gap (the rows of apexes of a board or a slab).
+  const double parallel = std::cos(kSideBySideAngle_deg * units::kPi / 180.0);
+  std::vector<std::vector<bool>> open(plan.size(), std::vector<bool>(plan.size(), false));
+  for (std::size_t i = 0; i < plan.size(); ++i)
+    for (std::size_t j = 0; j < plan.size(); ++j)
+      open[i][j] = i != j && std::fabs(plan[i].direction.dot(plan[j].direction)) >= parallel;
   std::vector<double> distance(plan.size());
   for (const Eigen::Vector3d& a : apexes) {
     planDistances(a, plan, distance);
-    for (auto g = gapAt(distance, plan, open); g.second < plan.size();
-         g = gapAt(distance, plan, open))
+    for (auto g = gapAt(distance, open); g.second < plan.size(); g = gapAt(distance, open))
       open[g.first][g.second] = open[g.second][g.first] = false;
   }
   DenseCloud kept;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     planDistances(cloud.positions[i], plan, distance);
-    if (gapAt(distance, plan, open).second == plan.size())
+    if (gapAt(distance, open).second == plan.size())
       kept.add(cloud.positions[i], cloud.class_id[i], cloud.confidence[i]);
   }
   cloud = std::move(kept);

@@ -228,6 +228,7 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
         if (c <= 0) continue;  // nearest to a false detection
         core.add(p, static_cast<std::uint8_t>(c), member_conf[nearest]);
       }
+      if (core.size() == 0) continue;
       // The network sees no radius and may give two pipes side by side flanks that meet midway.
       // The lines come from the apexes near the core alone (kCompletionReach_m).
       std::vector<Eigen::Vector3d> near;
