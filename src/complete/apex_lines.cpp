@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gprmap/complete/gprnet.h"
 #include "gprmap/core/units.h"
 #include "pcl_points.h"
 
@@ -84,7 +85,11 @@ struct PlanLine {
   double length, z_start, z_end;
 };
 
-constexpr double kBeyondEnds_m = 0.1, kHeight_m = 0.5;
+/// A line reaches a point whose projection lies within its segment or up to the support radius
+/// beyond its ends (where its apexes still support points), and within kHeight_m in height.
+constexpr double kBeyondEnds_m = kSupportRadius_m, kHeight_m = 0.5;
+/// Shorter in plan than this, a line is steep: no plan direction to speak of.
+constexpr double kMinPlanLength_m = 0.1;
 
 /// Horizontal distance from p to each line that reaches it, -1 for the others.
 void planDistances(const Eigen::Vector3d& p, const std::vector<PlanLine>& plan,
@@ -123,7 +128,7 @@ void clearGapsBetweenLines(DenseCloud& cloud, const std::vector<ApexLine>& lines
   std::vector<PlanLine> plan;
   for (const ApexLine& l : lines) {
     const Eigen::Vector2d along = (l.end - l.start).head<2>();
-    if (along.norm() < kBeyondEnds_m) continue;  // steep: no plan direction to speak of
+    if (along.norm() < kMinPlanLength_m) continue;
     plan.push_back({l.start.head<2>(), along.normalized(), along.norm(), l.start.z(), l.end.z()});
   }
   if (plan.size() < 2) return;

@@ -33,10 +33,10 @@ inline constexpr double kSideBySideAngle_deg = 20.0;
 inline constexpr double kGapShare = 1.0 / 3.0;
 
 /// Drops the points of `cloud` in the middle of the gap between two apex lines side by side, both
-/// reaching the point (its projection within their segments or 0.1 m beyond their ends, neither
-/// more than 0.5 m above or below it), unless one of `apexes` lies in that middle. Two lines of
-/// apexes with none between them are two objects: whatever their radii, each surface stays on its
-/// side, and the middle of the gap is soil. (A grid of apexes at one depth would be cut into
+/// reaching the point (its projection within their segments or kSupportRadius_m beyond their ends,
+/// neither more than 0.5 m above or below it), unless one of `apexes` lies in that middle. Two
+/// lines of apexes with none between them are two objects: whatever their radii, each surface stays
+/// on its side, and the middle of the gap is soil. (A grid of apexes at one depth would be cut into
 /// strips; a flat slab gives no hyperbola at every line crossing, so none is expected.)
 void clearGapsBetweenLines(DenseCloud& cloud, const std::vector<ApexLine>& lines,
                            const std::vector<Eigen::Vector3d>& apexes);

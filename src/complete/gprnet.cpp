@@ -23,19 +23,20 @@
 namespace gprmap::complete {
 namespace {
 
-constexpr int kCoresPerBatch = 32;
+constexpr int kCellsPerBatch = 32;
 
-using CoreKey = std::pair<std::int64_t, std::int64_t>;
+using CellKey = std::pair<std::int64_t, std::int64_t>;
 
-CoreKey coreOf(double x, double y) {
-  return {static_cast<std::int64_t>(std::floor(x / kCore_m)),
-          static_cast<std::int64_t>(std::floor(y / kCore_m))};
+CellKey cellOf(double x, double y) {
+  return {static_cast<std::int64_t>(std::floor(x / kCell_m)),
+          static_cast<std::int64_t>(std::floor(y / kCell_m))};
 }
 
-struct CoreJob {
+/// The network's run for one output cell: the crop centred on it.
+struct CellJob {
   PatchFrame frame;
   std::vector<std::size_t> members;  ///< indices of the crop's points
-  /// Indices of the points within kCore_m of the core: where its apex lines are fitted.
+  /// Indices of the points within kCore_m of the cell: where its apex lines are fitted.
   std::vector<std::size_t> neighbourhood;
   std::vector<std::size_t> slots;  ///< kInputPoints indices into members
 };
@@ -135,48 +136,54 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
   const std::vector<bool> alone = uncorroboratedPoints(points, corroboration_radius_m);
   const double alone_reach2 = kUncorroboratedExtent_m * kUncorroboratedExtent_m;
 
-  std::map<CoreKey, std::vector<std::size_t>> buckets;
-  std::set<CoreKey> cores;
-  const double margin = kCoreMargin * kNormalization_m;
+  // Every cell that an apex supports (its points lie within support_radius_m of an apex).
+  std::map<CellKey, std::vector<std::size_t>> buckets;
+  std::set<CellKey> cells;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    buckets[coreOf(points[i].x(), points[i].y())].push_back(i);
-    for (double dx : {-margin, margin})
-      for (double dy : {-margin, margin})
-        cores.insert(coreOf(points[i].x() + dx, points[i].y() + dy));
+    buckets[cellOf(points[i].x(), points[i].y())].push_back(i);
+    const CellKey lo = cellOf(points[i].x() - support_radius_m, points[i].y() - support_radius_m);
+    const CellKey hi = cellOf(points[i].x() + support_radius_m, points[i].y() + support_radius_m);
+    for (std::int64_t a = lo.first; a <= hi.first; ++a)
+      for (std::int64_t b = lo.second; b <= hi.second; ++b) cells.insert({a, b});
   }
-  std::vector<CoreJob> jobs;
-  for (const CoreKey& key : cores) {
-    CoreJob job;
-    job.frame.centre = {(static_cast<double>(key.first) + 0.5) * kCore_m,
-                        (static_cast<double>(key.second) + 0.5) * kCore_m};
-    for (std::int64_t di = -1; di <= 1; ++di) {
-      for (std::int64_t dj = -1; dj <= 1; ++dj) {
+  const double neighbourhood_half = 0.5 * kCell_m + kCore_m;
+  const auto reach = static_cast<std::int64_t>(std::ceil(neighbourhood_half / kCell_m));
+  std::vector<CellJob> jobs;
+  for (const CellKey& key : cells) {
+    CellJob job;
+    job.frame.centre = {(static_cast<double>(key.first) + 0.5) * kCell_m,
+                        (static_cast<double>(key.second) + 0.5) * kCell_m};
+    for (std::int64_t di = -reach; di <= reach; ++di) {
+      for (std::int64_t dj = -reach; dj <= reach; ++dj) {
         const auto it = buckets.find({key.first + di, key.second + dj});
         if (it == buckets.end()) continue;
         for (std::size_t i : it->second) {
-          job.neighbourhood.push_back(i);
-          if (inSquare(job.frame.toLocal(points[i]), kCropHalf)) job.members.push_back(i);
+          const Eigen::Vector3d q = job.frame.toLocal(points[i]);
+          if (inSquare(q, neighbourhood_half / kNormalization_m)) job.neighbourhood.push_back(i);
+          if (inSquare(q, kCropHalf)) job.members.push_back(i);
         }
       }
     }
+    if (job.members.empty()) continue;
     double z = 0.0;
     for (std::size_t i : job.members) z += ground[i];
     job.frame.z_centre = z / static_cast<double>(job.members.size()) - kReferenceDepth_m;
-    // The same slots for the same core whatever else the cloud holds: a seed from the core key.
+    // The same slots for the same cell whatever else the cloud holds: a seed from the cell key.
     Rng rng(static_cast<std::uint64_t>(key.first) * 0x9E3779B97F4A7C15ULL ^
             static_cast<std::uint64_t>(key.second));
     job.slots = inputSlots(job.members.size(), gprnet::kInputPoints, rng);
     jobs.push_back(std::move(job));
   }
+  const double keep_half = 0.5 * kCell_m / kNormalization_m;
 
   torch::NoGradGuard no_grad;
   const bool segmentation = variant() != GprNetVariant::kNoSegmentation;
-  for (std::size_t start = 0; start < jobs.size(); start += kCoresPerBatch) {
-    const std::size_t count = std::min<std::size_t>(kCoresPerBatch, jobs.size() - start);
+  for (std::size_t start = 0; start < jobs.size(); start += kCellsPerBatch) {
+    const std::size_t count = std::min<std::size_t>(kCellsPerBatch, jobs.size() - start);
     torch::Tensor batch = torch::empty({static_cast<long>(count), 3, gprnet::kInputPoints});
     auto acc = batch.accessor<float, 3>();
     for (std::size_t b = 0; b < count; ++b) {
-      const CoreJob& job = jobs[start + b];
+      const CellJob& job = jobs[start + b];
       for (int s = 0; s < gprnet::kInputPoints; ++s) {
         const Eigen::Vector3d q =
             job.frame.toLocal(points[job.members[job.slots[static_cast<std::size_t>(s)]]]);
@@ -189,7 +196,7 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
     torch::Tensor prob;
     if (segmentation) prob = torch::softmax(result.logits, 1).contiguous();
     for (std::size_t b = 0; b < count; ++b) {
-      const CoreJob& job = jobs[start + b];
+      const CellJob& job = jobs[start + b];
       // Class and its probability per member, from the first slot that holds it.
       std::vector<int> member_class(job.members.size(), -1);
       std::vector<float> member_conf(job.members.size(), 1.0f);
@@ -205,11 +212,11 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
           member_conf[m] = pa[static_cast<long>(b)][best][s];
         }
       }
-      DenseCloud core;
+      DenseCloud kept;
       for (int k = 0; k < gprnet::kFine; ++k) {
         const Eigen::Vector3d q(f[static_cast<long>(b)][k][0], f[static_cast<long>(b)][k][1],
                                 f[static_cast<long>(b)][k][2]);
-        if (!inSquare(q, kCoreHalf)) continue;
+        if (!inSquare(q, keep_half)) continue;
         const Eigen::Vector3d p = job.frame.toWorld(q);
         std::size_t nearest = 0;
         double best = 1e300;
@@ -221,21 +228,21 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
         if (best > support_radius_m * support_radius_m) continue;  // no apex supports it
         if (alone[job.members[nearest]] && best > alone_reach2) continue;
         if (!segmentation) {
-          core.add(p, 0, 1.0f);
+          kept.add(p, 0, 1.0f);
           continue;
         }
         const int c = member_class[nearest];
         if (c <= 0) continue;  // nearest to a false detection
-        core.add(p, static_cast<std::uint8_t>(c), member_conf[nearest]);
+        kept.add(p, static_cast<std::uint8_t>(c), member_conf[nearest]);
       }
-      if (core.size() == 0) continue;
+      if (kept.size() == 0) continue;
       // The network sees no radius and may give two pipes side by side flanks that meet midway.
-      // The lines come from the apexes near the core alone (kCompletionReach_m).
+      // The lines come from the apexes near the cell alone (kCompletionReach_m).
       std::vector<Eigen::Vector3d> near;
       for (std::size_t m : job.neighbourhood) near.push_back(points[m]);
-      clearGapsBetweenLines(core, groupApexes(near, PrimitiveOptions{}).lines, near);
-      for (std::size_t i = 0; i < core.size(); ++i)
-        out.add(core.positions[i], core.class_id[i], core.confidence[i]);
+      clearGapsBetweenLines(kept, groupApexes(near, PrimitiveOptions{}).lines, near);
+      for (std::size_t i = 0; i < kept.size(); ++i)
+        out.add(kept.positions[i], kept.class_id[i], kept.confidence[i]);
     }
   }
   return thinned(out);

@@ -38,7 +38,7 @@ struct PatchFrame {
 /// Half sides of the core and the crop in normalized units.
 inline constexpr double kCoreHalf = 0.5 * kCore_m / kNormalization_m;
 inline constexpr double kCropHalf = 0.5 * kCrop_m / kNormalization_m;
-/// A core is run when an input point lies within this margin of it [normalized].
+/// A training patch is kept only with an input point within this margin of its core [normalized].
 inline constexpr double kCoreMargin = 0.1 / kNormalization_m;
 
 inline bool inSquare(const Eigen::Vector3d& local, double half) {

@@ -276,7 +276,8 @@ TEST(GprNet, ShippedWeightsOnHeldOutScenes) {
   EXPECT_LT(net.cd_l2_cm2, 200.0);
   EXPECT_LT(net.cd_l2_cm2, primitives.cd_l2_cm2);
   EXPECT_LT(net.pred_gt_cm2, primitives.pred_gt_cm2);
-  EXPECT_GT(net.f_score, 0.2);
+  EXPECT_GT(net.f_score, 0.25);
+  EXPECT_GT(net.f_score, primitives.f_score);  // at 2 cm
   EXPECT_GT(*net.miou, 0.3);
   EXPECT_LT(net.gt_pred_cm2, primitives.gt_pred_cm2);  // completes more of the truth
   EXPECT_LT(net.gt_pred_cm2, sparse.gt_pred_cm2);
@@ -314,13 +315,11 @@ int longestGap_bins(const std::vector<SparseApex>& sparse,
   return longest;
 }
 
-// Two parallel pipes 30 cm apart. The primitive baseline keeps them two continuous cylinders.
-// GPRNet finds both, and the points its network puts in the middle of the gap (692 of 2862
-// without clearGapsBetweenLines: having no radius to go by, it imagines pipes of about 12 cm
-// radius) are dropped. But its points along the pipe nearer a patch seam are sparse and a
-// phantom flank stays beside it, so that Euclidean clustering sees several pieces at 6 cm and,
-// bridged by the few points left midway, one object at 10 cm (models/gprnet.md): the issue's
-// requirement is not met by these weights; the bounds below hold them to what they do.
+// Two parallel pipes 30 cm apart stay two objects, each one continuous cylinder between the
+// first and the last line that crosses it, wherever the scene lies on the grid of output cells
+// (kCell_m). GPRNet sees no radius and imagines wider pipes whose flanks would meet midway
+// (692 of 2862 points there before clearGapsBetweenLines); with whole cores as cells the pipe
+// nearer a core's edge came out beside its apexes and in several pieces (models/gprnet.md).
 TEST(GprNet, TwoParallelPipesThirtyCentimetresApart) {
   const sim::Scene scene = twoParallelPipes();
   Rng rng(11);
@@ -330,24 +329,32 @@ TEST(GprNet, TwoParallelPipesThirtyCentimetresApart) {
   EXPECT_EQ(primitive.between, 0);
   for (double x : {1.35, 1.65}) EXPECT_EQ(longestGap_bins(sparse, primitive.points, x), 0);
 
-  const PipeSplit net = pipePoints(GprNet().complete(sparse));
-  ASSERT_GT(net.points.size(), 500u);
-  std::printf("gprnet: %zu pipe points, %d between the pipes, %d objects at 6 cm, %d at 10 cm\n",
-              net.points.size(), net.between, countObjects(net.points, 0.06, 20),
-              countObjects(net.points, 0.10, 20));
-  for (double x : {1.35, 1.65}) {
-    int near = 0;
-    for (const auto& p : net.points) near += std::fabs(p.x() - x) < 0.1;
-    EXPECT_GT(near, 200) << "pipe at x = " << x;
-    EXPECT_LE(longestGap_bins(sparse, net.points, x), 4) << "pipe at x = " << x;
+  const GprNet gprnet;
+  for (const Eigen::Vector2d shift : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.1, 0.13),
+                                      Eigen::Vector2d(0.15, 0.0), Eigen::Vector2d(0.05, 0.07)}) {
+    std::vector<SparseApex> moved = sparse;
+    for (SparseApex& a : moved) a.position.head<2>() += shift;
+    DenseCloud dense = gprnet.complete(moved);
+    for (Eigen::Vector3d& p : dense.positions) p.head<2>() -= shift;
+    const PipeSplit net = pipePoints(dense);
+    SCOPED_TRACE(testing::Message() << "scene moved by " << shift.transpose());
+    ASSERT_GT(net.points.size(), 1000u);
+    EXPECT_EQ(countObjects(net.points, 0.06, 20), 2);
+    EXPECT_EQ(countObjects(net.points, 0.10, 20), 2);
+    EXPECT_LT(net.between, static_cast<int>(net.points.size()) / 200);
+    for (double x : {1.35, 1.65}) {
+      int near = 0;
+      for (const auto& p : net.points) near += std::fabs(p.x() - x) < 0.1;
+      EXPECT_GT(near, 500) << "pipe at x = " << x;
+      EXPECT_EQ(longestGap_bins(sparse, net.points, x), 0) << "pipe at x = " << x;
+    }
   }
-  EXPECT_LT(net.between, static_cast<int>(net.points.size()) / 50);
 }
 
 TEST(GprNet, APartWithItsContextGivesTheWholeScenesPointsThere) {
   const GprNet net;
   const std::vector<SparseApex> all = sparseApexes(heldOut(1).front());
-  const double cut = 4 * kCore_m;  // a core boundary, mid-scene
+  const double cut = 12 * kCell_m;  // a cell boundary, mid-scene
   std::vector<SparseApex> part;
   for (const auto& a : all)
     if (a.position.x() < cut + kCompletionReach_m) part.push_back(a);

@@ -5,10 +5,11 @@
 /// apexes into dense, labelled object surfaces. libtorch stays inside the implementation.
 ///
 /// The network sees heights relative to the ground surface (from the apexes' depths), so that
-/// depth, which tells cables from pipes, is part of what it learns from. Big scenes are cut into
-/// patches: square cores kCore_m on a side on a grid aligned to the frame's origin, each run with
-/// the sparse points of a square kCrop_m around it as context, and each core keeping only the
-/// points it predicts inside itself, so that the cores tile the plane without seams or overlaps;
+/// depth, which tells cables from pipes, is part of what it learns from. The network is trained
+/// to predict the points of a square core kCore_m on a side from the sparse points of the square
+/// kCrop_m around it. Big scenes are cut into output cells kCell_m on a side on a grid aligned to
+/// the frame's origin, each predicted by the crop centred on it and keeping only the points it
+/// predicts inside itself, so that the cells tile the plane without seams or overlaps;
 /// a part of a scene processed with the apexes within kCompletionReach_m around it gives the
 /// points the whole scene gives there. A predicted point takes the
 /// class the segmentation decoder gave to the nearest input point; points nearest to an input point
@@ -33,6 +34,13 @@ inline constexpr int kClassCount = 6;
 inline constexpr double kCore_m = 0.64;
 inline constexpr double kCrop_m = 1.28;
 inline constexpr double kNormalization_m = 0.64;
+/// Output cell side [m]: the middle third of a core, where the crop's context reaches 0.53 m
+/// beyond the cell on every side. The network's points near the edges of its core are its worst
+/// (a pipe 7 cm inside a core's edge came out 10 cm beside its apexes, and two pipes 30 cm apart
+/// in four pieces). Chosen on the 40 training scenes of seed 11 (models/gprnet.md: Chamfer
+/// distance and F at 5 cm with whole cores as cells 591 / 0.560, halves 564 / 0.608, thirds 492
+/// / 0.616, quarters 589 / 0.611), at nine times the network's runs of whole cores.
+inline constexpr double kCell_m = kCore_m / 3;
 
 /// A predicted point is kept only with an input point (an apex) within this distance [m]: an
 /// object's surface lies near the apexes that saw it (its radius below them, half a line spacing
@@ -44,12 +52,12 @@ inline constexpr double kNormalization_m = 0.64;
 inline constexpr double kSupportRadius_m = 0.2;
 
 /// How far from a completed point the apexes that decide it may lie [m]: the network's crop, the
-/// apex lines fitted within kCore_m around each core (apex_lines.h: the gaps between lines side
+/// apex lines fitted within kCore_m around each cell (apex_lines.h: the gaps between lines side
 /// by side) and the corroboration of the apexes that support it (at kCorroborationRadius_m; a
 /// larger radius reaches as much farther). A part of a cloud with this much of its context around
 /// it completes as the whole does.
 inline constexpr double kCompletionReach_m =
-    std::max({0.5 * (kCrop_m - kCore_m), kCore_m, kSupportRadius_m + kCorroborationRadius_m});
+    std::max({0.5 * (kCrop_m - kCell_m), kCore_m, kSupportRadius_m + kCorroborationRadius_m});
 
 /// Voxel of the output's thinning [m]: the store's cell and the dense truth's spacing.
 inline constexpr double kDenseVoxel_m = 0.02;
