@@ -50,6 +50,18 @@ check "run completes with GPRNet by default: dense points fused" "$JSON_PY -c 'i
 "$GPRMAP" run "$WORK/survey" --store "$WORK/store_p" --method truth --complete primitives --out "$WORK/run_p" >"$WORK/run_p.txt"
 check "run --complete primitives" 'grep -q "completion primitives:" "$WORK/run_p.txt"'
 
+# --- a completion set from a survey's detected apexes (the sparse cloud the method makes) ---
+"$GPRMAP" dataset completion --from-surveys "$WORK/survey" -o "$WORK/detected" >"$WORK/detected.txt"
+check "dataset completion --from-surveys: ParNet's apexes of the four lines, matched to objects" "$JSON_PY -c '
+import json,sys
+d=json.load(open(sys.argv[1])); e=d[\"examples\"]
+assert len(e) == 1 and d[\"options\"][\"apexes\"] == \"parnet\" and 9 <= e[0][\"sparse_points\"] <= 13 and e[0][\"dense_points\"] > 1000
+' '$WORK/detected/completion_set.json' && grep -q 'by parnet' '$WORK/detected.txt'"
+"$GPRMAP" eval complete --data "$WORK/detected" --no-primitives --json >"$WORK/eval_detected.json"
+check "eval complete on the detected set: GPRNet covers more of the truth than the apexes" "$JSON_PY -c '
+import json,sys; m=json.load(open(sys.argv[1]))[\"methods\"]; assert m[\"gprnet\"][\"gt_pred\"] < m[\"sparse\"][\"gt_pred\"]
+' '$WORK/eval_detected.json'"
+
 # --- bad input ---
 expect_error "eval complete: no such data" "neither a completion data set" eval complete --data "$WORK/nothing"
 expect_error "eval complete: malformed --weights" "expected NAME=WEIGHTS" eval complete --data "$WORK/data" --weights justapath.pt
@@ -58,6 +70,9 @@ printf 'not a network' >"$WORK/junk.pt"
 expect_error "eval complete: weights that are not a network" "junk.pt" eval complete --data "$WORK/data" --weights "x=$WORK/junk.pt"
 expect_error "train gprnet: unknown variant" "unknown GPRNet variant" train gprnet -o "$WORK/x.pt" --variant pointnet --steps 1
 expect_error "dataset completion: impossible object counts" "objects maximum" dataset completion -o "$WORK/d2" --objects 5:2
+expect_usage_error "dataset completion: --from-surveys with a random scene's option" "excludes" dataset completion -o "$WORK/d3" --from-surveys "$WORK/survey" --seed 4
+expect_error "dataset completion: --from-surveys of no survey" "neither a data set" dataset completion -o "$WORK/d3" --from-surveys "$WORK/nothing"
+check "  ... and nothing was written" '[ ! -e "$WORK/d3" ]'
 cp -r "$WORK/data/scene_0001" "$WORK/cut"
 head -c 300 "$WORK/data/scene_0001/sparse.ply" >"$WORK/cut/sparse.ply"
 expect_error "eval complete: a truncated sparse cloud" "sparse.ply" eval complete --data "$WORK/cut"

@@ -330,7 +330,7 @@ TEST(GprNet, TwoParallelPipesThirtyCentimetresApart) {
   for (double x : {1.35, 1.65}) EXPECT_EQ(longestGap_bins(sparse, primitive.points, x), 0);
 
   const GprNet gprnet;
-  for (const Eigen::Vector2d shift : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.1, 0.13),
+  for (const Eigen::Vector2d& shift : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.1, 0.13),
                                       Eigen::Vector2d(0.15, 0.0), Eigen::Vector2d(0.05, 0.07)}) {
     std::vector<SparseApex> moved = sparse;
     for (SparseApex& a : moved) a.position.head<2>() += shift;

@@ -1,5 +1,7 @@
 // The completion commands:
 //   gprmap dataset completion -o DIR [--examples N] [--seed S] [--objects MIN:MAX] [--soil NAME]
+//   gprmap dataset completion -o DIR --from-surveys SURVEYS [--method parnet|classical|truth]
+//                             [--threads N]
 //   gprmap train gprnet -o WEIGHTS [--variant gprnet|no_tnet|no_seg|no_concat] [--scenes N]
 //                       [--data-seed S] [--steps N] [--batch N] [--lr R] [--seed S] [--threads N]
 //                       [--report REPORT.json]
@@ -20,6 +22,7 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/version.h"
+#include "gprmap/pipeline/detected_completion.h"
 
 namespace gprmap::cli {
 namespace {
@@ -30,9 +33,25 @@ struct DatasetArgs {
   std::uint64_t seed = 901;
   std::string objects = "2:8";
   complete::CompletionExampleOptions options;
+  std::string surveys;  ///< --from-surveys: the sparse clouds from a detector on these surveys
+  std::string method = "parnet";
+  int threads = 1;
 };
 
 void runDatasetCompletion(DatasetArgs a) {
+  if (!a.surveys.empty()) {
+    pipeline::DetectedCompletionOptions o;
+    o.truth_apexes = a.method == "truth";
+    if (!o.truth_apexes) o.detector.method = detect::detectMethodFromName(a.method);
+    o.detector.parnet.threads = a.threads;
+    const pipeline::DetectedCompletionSummary s =
+        pipeline::writeDetectedCompletionDataset(a.surveys, a.output, o);
+    fmt::print(
+        "wrote {} completion examples to {}: {} lines, {} apexes by {} ({} within {} m of an "
+        "object)\n",
+        s.scenes, a.output, s.lines, s.apexes, a.method, s.matched, o.instance_match_m);
+    return;
+  }
   std::tie(a.options.min_objects, a.options.max_objects) = parseMinMax(a.objects, "--objects");
   complete::writeCompletionDataset(a.output, a.seed, a.examples, a.options);
   fmt::print("wrote {} completion examples (seed {}) to {}\n", a.examples, a.seed, a.output);
@@ -168,6 +187,18 @@ void registerDatasetCompletion(CLI::App* dataset) {
       ->capture_default_str();
   cmd->add_option("--objects", a->objects, "objects per scene MIN:MAX")->capture_default_str();
   cmd->add_option("--soil", a->options.soil, "soil preset (default: drawn per scene)");
+  CLI::Option* surveys = cmd->add_option(
+      "--from-surveys", a->surveys,
+      "instead: the apexes a detector finds in these simulated surveys (gprmap dataset make)");
+  for (const char* random_only : {"--examples", "--seed", "--objects", "--soil"})
+    surveys->excludes(cmd->get_option(random_only));
+  cmd->add_option("--method", a->method,
+                  "with --from-surveys: the detector (truth: the surveys' labelled apexes)")
+      ->check(CLI::IsMember({"parnet", "classical", "truth"}))
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "with --from-surveys: ParNet threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
   cmd->callback([a] { runDatasetCompletion(*a); });
 }
 

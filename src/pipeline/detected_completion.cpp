@@ -1,0 +1,241 @@
+#include "gprmap/pipeline/detected_completion.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/json_schema.h"
+#include "gprmap/core/options.h"
+#include "gprmap/core/version.h"
+#include "gprmap/io/gpr_file.h"
+#include "gprmap/io/point_cloud.h"
+#include "gprmap/pipeline/survey_folder.h"
+#include "gprmap/sim/scene.h"
+#include "gprmap/survey/sparse_cloud.h"
+
+namespace gprmap::pipeline {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct SurveyEntry {
+  fs::path folder;
+  std::uint64_t seed = 0;
+  std::string soil;
+};
+
+std::vector<SurveyEntry> surveysOf(const fs::path& folder, std::uint64_t& seed) {
+  seed = 0;
+  if (fs::exists(folder / "dataset.json")) {
+    const json index = readValidatedJson((folder / "dataset.json").string(), "dataset.schema.json");
+    seed = index.at("seed").get<std::uint64_t>();
+    std::vector<SurveyEntry> out;
+    for (const json& scene : index.at("scenes"))
+      out.push_back({folder / scene.at("folder").get<std::string>(),
+                     scene.at("seed").get<std::uint64_t>(), scene.at("soil").get<std::string>()});
+    return out;
+  }
+  if (fs::exists(folder / "manifest.json")) return {{folder, 0, ""}};
+  throw IoError(fmt::format("{}: neither a data set (dataset.json) nor a survey (manifest.json)",
+                            folder.string()));
+}
+
+/// Antenna positions per trace in the scene frame: the x_m, y_m, z_m columns of a trajectory that
+/// `gprmap simulate` wrote. A level cart: the pose's rotation leaves (0, 0, -d) as it is.
+std::vector<survey::Pose> scenePoses(const fs::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw IoError(fmt::format("{}: cannot read", csv.string()));
+  std::string line;
+  if (!std::getline(in, line)) throw FormatError(fmt::format("{}: empty file", csv.string()));
+  std::vector<std::string> names;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = line.find(',', start);
+    names.push_back(line.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  std::array<std::size_t, 3> column{};
+  const char* wanted[3] = {"x_m", "y_m", "z_m"};
+  for (int a = 0; a < 3; ++a) {
+    const auto it = std::find(names.begin(), names.end(), wanted[a]);
+    if (it == names.end())
+      throw FormatError(fmt::format("{}: no {} column (the scene frame of gprmap simulate)",
+                                    csv.string(), wanted[a]));
+    column[static_cast<std::size_t>(a)] = static_cast<std::size_t>(it - names.begin());
+  }
+  std::vector<survey::Pose> poses;
+  for (int row = 2; std::getline(in, line); ++row) {
+    std::vector<double> values;
+    for (std::size_t start = 0;;) {
+      const std::size_t comma = line.find(',', start);
+      const std::string field =
+          line.substr(start, comma == std::string::npos ? comma : comma - start);
+      try {
+        values.push_back(std::stod(field));
+      } catch (const std::exception&) {
+        values.push_back(std::numeric_limits<double>::quiet_NaN());
+      }
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    survey::Pose p;
+    for (int a = 0; a < 3; ++a) {
+      const std::size_t c = column[static_cast<std::size_t>(a)];
+      if (c >= values.size() || !std::isfinite(values[c]))
+        throw FormatError(
+            fmt::format("{}: line {}: no number in column {}", csv.string(), row, wanted[a]));
+      p.position_P[a] = values[c];
+    }
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+/// The instance of the dense truth point nearest `p` within `within_m`, else -1.
+std::int32_t instanceNear(const std::vector<io::LabelledPoint>& dense, const Eigen::Vector3d& p,
+                          double within_m) {
+  double best = within_m * within_m;
+  std::int32_t instance = -1;
+  for (const io::LabelledPoint& q : dense) {
+    const double d = (q.position_m.cast<double>() - p).squaredNorm();
+    if (d <= best) best = d, instance = q.instance;
+  }
+  return instance;
+}
+
+struct Example {
+  SurveyEntry survey;
+  sim::Scene scene;
+  std::vector<io::LabelledPoint> sparse, dense;
+  int lines = 0;
+};
+
+/// The detector's apexes of every line, read and prepared as the main job does (survey_folder.h:
+/// the plan's time zero, offset, frequency and antenna height), depths at the survey's velocity,
+/// placed with the poses.
+std::vector<io::LabelledPoint> detectedApexes(const fs::path& folder,
+                                              const detect::HyperbolaDetector& detector,
+                                              const DetectedCompletionOptions& options,
+                                              const std::vector<io::LabelledPoint>& dense,
+                                              int& line_count) {
+  const SurveyInput in = readSurveyFolder(folder);
+  detect::BscanPrepOptions prep;
+  prep.time_zero_ns = in.time_zero_ns;
+  prep.offset_m = in.offset_m;
+  prep.frequency_hz = in.frequency_hz;
+  prep.antenna_height_m = in.antenna_height_m.value_or(0.0);
+  std::vector<detect::DetectionResult> results;
+  for (const SurveyLineInput& line : in.lines) {
+    io::GprFile file = io::readGprFile(line.bscan);
+    results.push_back(detector.detect(file.channels.at(0), prep, line.bscan.string()));
+  }
+  std::vector<detect::DetectionResult*> pooled;
+  for (detect::DetectionResult& r : results) pooled.push_back(&r);
+  detect::applySurveyVelocity(pooled, options.detector.survey_velocity);
+  std::vector<io::LabelledPoint> out;
+  for (std::size_t k = 0; k < in.lines.size(); ++k) {
+    const std::vector<survey::Pose> poses = scenePoses(in.lines[k].trajectory);
+    const std::size_t traces = results[k].bscan.x_m.size();
+    if (poses.size() != traces)
+      throw FormatError(fmt::format("{}: {} rows for {} traces", in.lines[k].trajectory.string(),
+                                    poses.size(), traces));
+    for (const survey::SparsePoint& s : survey::pointsFromDetections(
+             results[k].detections, poses, in.lines[k].id, prep.antenna_height_m)) {
+      io::LabelledPoint p;
+      p.position_m = s.position_P.cast<float>();
+      if (!s.class_probability.empty())
+        p.class_id = static_cast<std::uint8_t>(
+            1 + std::max_element(s.class_probability.begin(), s.class_probability.end()) -
+            s.class_probability.begin());
+      p.confidence = s.confidence;
+      p.instance = instanceNear(dense, s.position_P, options.instance_match_m);
+      out.push_back(p);
+    }
+  }
+  line_count = static_cast<int>(in.lines.size());
+  return out;
+}
+
+Example surveyExample(const SurveyEntry& entry, const detect::HyperbolaDetector* detector,
+                      const DetectedCompletionOptions& options) {
+  Example e;
+  e.survey = entry;
+  const json manifest =
+      readValidatedJson((entry.folder / "manifest.json").string(), "survey_manifest.schema.json");
+  e.scene = sim::Scene::load(entry.folder / "scene.json");
+  e.dense = io::readPly(entry.folder / manifest.value("dense_truth", "objects_dense.ply"));
+  if (detector) {
+    e.sparse = detectedApexes(entry.folder, *detector, options, e.dense, e.lines);
+  } else {
+    e.sparse = io::readPly(entry.folder / manifest.value("sparse_truth", "apexes_sparse.ply"));
+    e.lines = static_cast<int>(manifest.at("lines").size());
+  }
+  return e;
+}
+
+}  // namespace
+
+void DetectedCompletionOptions::validate() const {
+  options::requireInRange("dataset completion", "instance_match_m", instance_match_m, 0.0, 10.0);
+}
+
+DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys,
+                                                         const fs::path& output,
+                                                         const DetectedCompletionOptions& options) {
+  options.validate();
+  std::uint64_t seed = 0;
+  const std::vector<SurveyEntry> entries = surveysOf(surveys, seed);
+  std::unique_ptr<detect::HyperbolaDetector> detector;
+  if (!options.truth_apexes)
+    detector = std::make_unique<detect::HyperbolaDetector>(options.detector);
+  // Everything is read and detected before the first file is written.
+  std::vector<Example> examples;
+  for (const SurveyEntry& entry : entries)
+    examples.push_back(surveyExample(entry, detector.get(), options));
+  const std::string source =
+      options.truth_apexes ? "truth" : detect::detectMethodName(options.detector.method);
+
+  DetectedCompletionSummary summary;
+  json index = {{"writer", fmt::format("gprmap {}", versionString())},
+                {"seed", seed},
+                {"options",
+                 {{"surveys", fs::absolute(surveys).string()},
+                  {"apexes", source},
+                  {"instance_match_m", options.instance_match_m}}},
+                {"examples", json::array()}};
+  for (std::size_t i = 0; i < examples.size(); ++i) {
+    const Example& e = examples[i];
+    const std::string name = fmt::format("scene_{:04d}", i);
+    const fs::path dir = output / name;
+    fs::create_directories(dir);
+    e.scene.save(dir / "scene.json");
+    const std::string frame = "scene frame (x, y horizontal, z up), metres";
+    io::writePly(e.sparse, dir / "sparse.ply",
+                 frame + "; apexes of " + detect::detectMethodName(options.detector.method));
+    io::writePly(e.dense, dir / "dense.ply", frame);
+    index["examples"].push_back(
+        {{"folder", name},
+         {"seed", e.survey.seed},
+         {"objects", e.scene.objects.size()},
+         {"soil", e.survey.soil.empty() ? e.scene.soil.preset : e.survey.soil},
+         {"sparse_points", e.sparse.size()},
+         {"dense_points", e.dense.size()}});
+    ++summary.scenes;
+    summary.lines += e.lines;
+    summary.apexes += static_cast<int>(e.sparse.size());
+    for (const io::LabelledPoint& p : e.sparse) summary.matched += p.instance >= 0;
+  }
+  writeFileAtomically(output / "completion_set.json", index.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace gprmap::pipeline
