@@ -151,6 +151,7 @@ void GprNetTrainingOptions::validate() const {
   options::requireInRange(owner, "chamfer weight", chamfer_weight, 0.0, 1e6);
   options::requireInRange(owner, "segmentation weight", segmentation_weight, 0.0, 1e6);
   options::requireInRange(owner, "orthogonality weight", orthogonality_weight, 0.0, 1e6);
+  options::requireInRange(owner, "detected share", detected_share, 0.0, 1.0);
   if (output.empty()) throw ConfigError("train gprnet: no output weights file given");
   examples.validate();
 }
@@ -163,6 +164,11 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
+  // The detected sets first: a folder that is not one fails before the scenes are made.
+  std::vector<TrainingScene> detected;
+  for (const std::filesystem::path& folder : o.detected_data)
+    for (const CompletionExample& e : readCompletionDataset(folder))
+      detected.push_back(fromExample(e));
   std::vector<TrainingScene> scenes(static_cast<std::size_t>(o.scenes));
   parallelFor(o.scenes, 0, [&](int i) {
     scenes[static_cast<std::size_t>(i)] = fromExample(
@@ -171,6 +177,9 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
   GprNetTrainingReport report;
   report.data_seconds = elapsed();
   log(fmt::format("{} training scenes made in {:.1f} s", o.scenes, report.data_seconds));
+  if (!o.detected_data.empty())
+    log(fmt::format("{} scenes of detected apexes, {:.0f} % of the patches", detected.size(),
+                    100.0 * o.detected_share));
 
   nn::setThreads(o.threads);
   // Keep the step's large temporaries (the Chamfer distance matrices) in the heap instead of
@@ -196,8 +205,9 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
       static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     std::vector<Patch> patches(static_cast<std::size_t>(o.batch));
     for (Patch& p : patches) {
+      const bool from_detected = !detected.empty() && rng.uniform() < o.detected_share;
       int attempt = 0;
-      while (!samplePatch(scenes, rng, p)) {
+      while (!samplePatch(from_detected ? detected : scenes, rng, p)) {
         if (++attempt > kAttempts * o.batch)
           throw ConfigError("train gprnet: the training scenes hold no patch with objects");
       }

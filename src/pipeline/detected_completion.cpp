@@ -100,16 +100,16 @@ std::vector<survey::Pose> scenePoses(const fs::path& csv) {
   return poses;
 }
 
-/// The instance of the dense truth point nearest `p` within `within_m`, else -1.
-std::int32_t instanceNear(const std::vector<io::LabelledPoint>& dense, const Eigen::Vector3d& p,
-                          double within_m) {
+/// The dense truth point nearest `p` within `within_m`, if any.
+const io::LabelledPoint* truthNear(const std::vector<io::LabelledPoint>& dense,
+                                   const Eigen::Vector3d& p, double within_m) {
   double best = within_m * within_m;
-  std::int32_t instance = -1;
+  const io::LabelledPoint* nearest = nullptr;
   for (const io::LabelledPoint& q : dense) {
     const double d = (q.position_m.cast<double>() - p).squaredNorm();
-    if (d <= best) best = d, instance = q.instance;
+    if (d <= best) best = d, nearest = &q;
   }
-  return instance;
+  return nearest;
 }
 
 struct Example {
@@ -150,14 +150,15 @@ std::vector<io::LabelledPoint> detectedApexes(const fs::path& folder,
                                     poses.size(), traces));
     for (const survey::SparsePoint& s : survey::pointsFromDetections(
              results[k].detections, poses, in.lines[k].id, prep.antenna_height_m)) {
+      // Labelled as the synthetic sets are: the class and instance of the object the apex lies
+      // on (what training learns to segment), soil and -1 for a false detection.
       io::LabelledPoint p;
       p.position_m = s.position_P.cast<float>();
-      if (!s.class_probability.empty())
-        p.class_id = static_cast<std::uint8_t>(
-            1 + std::max_element(s.class_probability.begin(), s.class_probability.end()) -
-            s.class_probability.begin());
       p.confidence = s.confidence;
-      p.instance = instanceNear(dense, s.position_P, options.instance_match_m);
+      if (const io::LabelledPoint* t = truthNear(dense, s.position_P, options.instance_match_m)) {
+        p.class_id = t->class_id;
+        p.instance = t->instance;
+      }
       out.push_back(p);
     }
   }

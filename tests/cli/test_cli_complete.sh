@@ -61,6 +61,10 @@ assert len(e) == 1 and d[\"options\"][\"apexes\"] == \"parnet\" and 9 <= e[0][\"
 check "eval complete on the detected set: GPRNet covers more of the truth than the apexes" "$JSON_PY -c '
 import json,sys; m=json.load(open(sys.argv[1]))[\"methods\"]; assert m[\"gprnet\"][\"gt_pred\"] < m[\"sparse\"][\"gt_pred\"]
 ' '$WORK/eval_detected.json'"
+"$GPRMAP" train gprnet -o "$WORK/mixed.pt" --scenes 4 --steps 3 --batch 4 --detected-data "$WORK/detected" \
+  --detected-share 0.5 --report "$WORK/mixed.json" >"$WORK/mixed.txt"
+check "train gprnet --detected-data mixes the detected set in" "[ -s '$WORK/mixed.pt' ] && grep -q '1 scenes of detected apexes, 50 %' '$WORK/mixed.txt' && $JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"detected_share\"] == 0.5 and len(r[\"detected_data\"]) == 1' '$WORK/mixed.json'"
+expect_error "train gprnet: a detected set that is not one" "sparse.ply: no such file" train gprnet -o "$WORK/x.pt" --steps 1 --detected-data "$WORK/survey"
 
 # --- bad input ---
 expect_error "eval complete: no such data" "neither a completion data set" eval complete --data "$WORK/nothing"

@@ -3,7 +3,8 @@
 //   gprmap dataset completion -o DIR --from-surveys SURVEYS [--method parnet|classical|truth]
 //                             [--threads N]
 //   gprmap train gprnet -o WEIGHTS [--variant gprnet|no_tnet|no_seg|no_concat] [--scenes N]
-//                       [--data-seed S] [--steps N] [--batch N] [--lr R] [--seed S] [--threads N]
+//                       [--data-seed S] [--detected-data DIR ... [--detected-share F]]
+//                       [--steps N] [--batch N] [--lr R] [--seed S] [--threads N]
 //                       [--report REPORT.json]
 //   gprmap eval complete --data DIR [--weights NAME=WEIGHTS ...] [--threshold-m T]
 //                        [--support-radius-m R] [--no-primitives] [--no-sparse] [--threads N]
@@ -86,6 +87,13 @@ void runTrainGprNet(TrainArgs a) {
         {"variant", a.variant},
         {"scenes", a.options.scenes},
         {"data_seed", a.options.data_seed},
+        {"detected_data",
+         [&] {
+           std::vector<std::string> folders;
+           for (const auto& f : a.options.detected_data) folders.push_back(f.string());
+           return folders;
+         }()},
+        {"detected_share", a.options.detected_share},
         {"seed", a.options.seed},
         {"steps", r.steps},
         {"batch", a.options.batch},
@@ -217,6 +225,14 @@ void registerTrainGprNet(CLI::App* train) {
                   "seed of the training scenes (keep apart from eval seeds)")
       ->capture_default_str();
   cmd->add_option("--objects", a->objects, "objects per scene MIN:MAX")->capture_default_str();
+  cmd->add_option("--detected-data", o.detected_data,
+                  "completion set of detected apexes to mix in (dataset completion --from-surveys; "
+                  "repeatable)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--detected-share", o.detected_share,
+                  "with --detected-data: the share of patches taken from it")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd->add_option("--steps", o.steps, "optimizer steps")
       ->check(CLI::Range(1, 10000000))
       ->capture_default_str();

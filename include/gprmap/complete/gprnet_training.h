@@ -35,6 +35,11 @@ struct GprNetTrainingOptions {
   int scenes = 300;              ///< training examples
   std::uint64_t data_seed = 11;  ///< of the examples (held-out sets use other seeds)
   CompletionExampleOptions examples;
+  /// Completion data sets whose sparse clouds a detector made from simulated surveys (`gprmap
+  /// dataset completion --from-surveys`, the way the method makes them), mixed into the
+  /// geometric scenes above: each patch comes from them with probability `detected_share`.
+  std::vector<std::filesystem::path> detected_data;
+  double detected_share = 0.3;
   int steps = 3000;
   int batch = 16;  ///< patches per step
   double learning_rate = 1e-3;

@@ -5,7 +5,8 @@
 /// through a detector, depths at the survey's velocity (pooled over its lines), each apex placed
 /// with its line's poses, (x, y, z) = R_t (0, 0, -d) + P_t, in the scene frame. The dense truth is
 /// the survey's own (objects_dense.ply). An apex within `instance_match_m` of an object's surface
-/// is that object's (the object counts as seen); the others are false detections (instance -1).
+/// is that object's, with its class (the object counts as seen); the others are false detections
+/// (soil, instance -1), as in the synthetic sets, so that GPRNet can train on these too.
 /// With `truth_apexes` the survey's own reflection points at the labelled apexes
 /// (apexes_sparse.ply, what a perfect detector would place) stand in for the detector's: the
 /// same scenes with and without the detector's errors.
