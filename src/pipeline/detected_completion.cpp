@@ -14,6 +14,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
+#include "gprmap/core/text.h"
 #include "gprmap/core/version.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/io/point_cloud.h"
@@ -56,13 +57,7 @@ std::vector<survey::Pose> scenePoses(const fs::path& csv) {
   if (!in) throw IoError(fmt::format("{}: cannot read", csv.string()));
   std::string line;
   if (!std::getline(in, line)) throw FormatError(fmt::format("{}: empty file", csv.string()));
-  std::vector<std::string> names;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = line.find(',', start);
-    names.push_back(line.substr(start, comma == std::string::npos ? comma : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<std::string> names = text::splitCsv(line);
   std::array<std::size_t, 3> column{};
   const char* wanted[3] = {"x_m", "y_m", "z_m"};
   for (int a = 0; a < 3; ++a) {
@@ -75,17 +70,12 @@ std::vector<survey::Pose> scenePoses(const fs::path& csv) {
   std::vector<survey::Pose> poses;
   for (int row = 2; std::getline(in, line); ++row) {
     std::vector<double> values;
-    for (std::size_t start = 0;;) {
-      const std::size_t comma = line.find(',', start);
-      const std::string field =
-          line.substr(start, comma == std::string::npos ? comma : comma - start);
+    for (const std::string& field : text::splitCsv(line)) {
       try {
         values.push_back(std::stod(field));
       } catch (const std::exception&) {
         values.push_back(std::numeric_limits<double>::quiet_NaN());
       }
-      if (comma == std::string::npos) break;
-      start = comma + 1;
     }
     survey::Pose p;
     for (int a = 0; a < 3; ++a) {

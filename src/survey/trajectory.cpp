@@ -28,15 +28,6 @@ std::string readText(const std::filesystem::path& path) {
   return s.str();
 }
 
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) out.push_back(text::trim(field));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 double parseNumber(const std::string& s, const std::string& where, const std::string& column) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
@@ -89,7 +80,7 @@ Trajectory readTrajectoryCsv(const std::filesystem::path& path, const ProjectedC
   std::string header_line;
   if (!std::getline(in, header_line)) throw FormatError(fmt::format("{}: empty trajectory", name));
   std::map<std::string, std::size_t> col;
-  const std::vector<std::string> header = splitCsv(header_line);
+  const std::vector<std::string> header = text::splitCsv(header_line);
   for (std::size_t i = 0; i < header.size(); ++i) col[text::toLower(header[i])] = i;
   auto has = [&](const char* c) { return col.count(c) > 0; };
   const bool geodetic = has("latitude_deg") && has("longitude_deg");
@@ -112,7 +103,7 @@ Trajectory readTrajectoryCsv(const std::filesystem::path& path, const ProjectedC
   for (std::string line; std::getline(in, line);) {
     ++line_no;
     if (text::trim(line).empty()) continue;
-    const std::vector<std::string> f = splitCsv(line);
+    const std::vector<std::string> f = text::splitCsv(line);
     const std::string where = fmt::format("{}:{}", name, line_no);
     if (f.size() < header.size()) {
       throw FormatError(
@@ -231,9 +222,9 @@ std::optional<Geodetic> firstGeodeticPosition(const std::filesystem::path& path)
     std::string header_line, first;
     if (!std::getline(in, header_line) || !std::getline(in, first)) return std::nullopt;
     std::map<std::string, std::size_t> col;
-    const auto header = splitCsv(header_line);
+    const auto header = text::splitCsv(header_line);
     for (std::size_t i = 0; i < header.size(); ++i) col[text::toLower(header[i])] = i;
-    const auto f = splitCsv(first);
+    const auto f = text::splitCsv(first);
     if (!col.count("latitude_deg") || !col.count("longitude_deg") || f.size() < header.size()) {
       return std::nullopt;
     }

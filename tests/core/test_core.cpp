@@ -12,6 +12,7 @@
 #include "gprmap/core/options.h"
 #include "gprmap/core/progress.h"
 #include "gprmap/core/radargram.h"
+#include "gprmap/core/text.h"
 
 namespace gprmap {
 namespace {
@@ -102,6 +103,14 @@ TEST(Options, ChecksNameTheField) {
   EXPECT_NO_THROW(options::requireInRange("FooOptions", "threads", 4, 0, 8));
   EXPECT_THROW(options::requireInRange("FooOptions", "threads", 9, 0, 8), ConfigError);
   EXPECT_THROW(options::requireNonNegative("FooOptions", "x", -1), ConfigError);
+}
+
+TEST(Text, SplitsCsvFieldsTrimmed) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(text::splitCsv("trace, x_m ,y_m"), (V{"trace", "x_m", "y_m"}));
+  EXPECT_EQ(text::splitCsv("1,,2,"), (V{"1", "", "2", ""}));
+  EXPECT_EQ(text::splitCsv("0.5\r"), (V{"0.5"}));
+  EXPECT_TRUE(text::splitCsv("").empty());
 }
 
 TEST(Logging, ParsesLevels) {

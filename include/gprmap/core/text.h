@@ -3,6 +3,7 @@
 /// Small string helpers shared by the parsers (ASCII only: file headers and commands).
 
 #include <string>
+#include <vector>
 
 namespace gprmap::text {
 
@@ -10,5 +11,8 @@ namespace gprmap::text {
 std::string trim(const std::string& s);
 std::string toLower(std::string s);
 std::string toUpper(std::string s);
+/// The comma-separated fields of one CSV line, each trimmed (no quoting); a trailing comma ends
+/// with an empty field.
+std::vector<std::string> splitCsv(const std::string& line);
 
 }  // namespace gprmap::text
