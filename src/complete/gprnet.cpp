@@ -136,13 +136,15 @@ DenseCloud GprNet::complete(const std::vector<SparseApex>& input, double support
   const std::vector<bool> alone = uncorroboratedPoints(points, corroboration_radius_m);
   const double alone_reach2 = kUncorroboratedExtent_m * kUncorroboratedExtent_m;
 
-  // Every cell that an apex supports (its points lie within support_radius_m of an apex).
+  // Every cell that an apex supports (its points lie within support_radius_m of an apex); a cell
+  // farther than half a crop from every apex sees none of them, whatever the support radius.
   std::map<CellKey, std::vector<std::size_t>> buckets;
   std::set<CellKey> cells;
+  const double reach_m = std::min(support_radius_m, 0.5 * kCrop_m);
   for (std::size_t i = 0; i < points.size(); ++i) {
     buckets[cellOf(points[i].x(), points[i].y())].push_back(i);
-    const CellKey lo = cellOf(points[i].x() - support_radius_m, points[i].y() - support_radius_m);
-    const CellKey hi = cellOf(points[i].x() + support_radius_m, points[i].y() + support_radius_m);
+    const CellKey lo = cellOf(points[i].x() - reach_m, points[i].y() - reach_m);
+    const CellKey hi = cellOf(points[i].x() + reach_m, points[i].y() + reach_m);
     for (std::int64_t a = lo.first; a <= hi.first; ++a)
       for (std::int64_t b = lo.second; b <= hi.second; ++b) cells.insert({a, b});
   }
