@@ -119,19 +119,28 @@ HyperbolaLabel nearApexPart(const HyperbolaLabel& label, double moveout_ns) {
   return part;
 }
 
-std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder) {
-  std::vector<LabelledLine> out;
+std::vector<DatasetSurvey> datasetSurveys(const std::filesystem::path& folder,
+                                          std::uint64_t* dataset_seed) {
+  if (dataset_seed) *dataset_seed = 0;
   if (std::filesystem::exists(folder / "dataset.json")) {
     const nlohmann::json index =
         readValidatedJson((folder / "dataset.json").string(), "dataset.schema.json");
+    if (dataset_seed) *dataset_seed = index.at("seed").get<std::uint64_t>();
+    std::vector<DatasetSurvey> out;
     for (const nlohmann::json& scene : index.at("scenes"))
-      loadSurvey(folder / scene.at("folder").get<std::string>(), scene.at("soil"), out);
-  } else if (std::filesystem::exists(folder / "manifest.json")) {
-    loadSurvey(folder, "", out);
-  } else {
-    throw IoError(fmt::format("{}: neither a data set (dataset.json) nor a survey (manifest.json)",
-                              folder.string()));
+      out.push_back({folder / scene.at("folder").get<std::string>(),
+                     scene.at("seed").get<std::uint64_t>(), scene.at("soil").get<std::string>()});
+    return out;
   }
+  if (std::filesystem::exists(folder / "manifest.json")) return {{folder, 0, ""}};
+  throw IoError(fmt::format("{}: neither a data set (dataset.json) nor a survey (manifest.json)",
+                            folder.string()));
+}
+
+std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder) {
+  std::vector<LabelledLine> out;
+  for (const DatasetSurvey& survey : datasetSurveys(folder))
+    loadSurvey(survey.folder, survey.soil, out);
   return out;
 }
 

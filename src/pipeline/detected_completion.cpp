@@ -16,6 +16,7 @@
 #include "gprmap/core/options.h"
 #include "gprmap/core/text.h"
 #include "gprmap/core/version.h"
+#include "gprmap/detect/labelled_lines.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/io/point_cloud.h"
 #include "gprmap/pipeline/survey_folder.h"
@@ -27,28 +28,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-struct SurveyEntry {
-  fs::path folder;
-  std::uint64_t seed = 0;
-  std::string soil;
-};
-
-std::vector<SurveyEntry> surveysOf(const fs::path& folder, std::uint64_t& seed) {
-  seed = 0;
-  if (fs::exists(folder / "dataset.json")) {
-    const json index = readValidatedJson((folder / "dataset.json").string(), "dataset.schema.json");
-    seed = index.at("seed").get<std::uint64_t>();
-    std::vector<SurveyEntry> out;
-    for (const json& scene : index.at("scenes"))
-      out.push_back({folder / scene.at("folder").get<std::string>(),
-                     scene.at("seed").get<std::uint64_t>(), scene.at("soil").get<std::string>()});
-    return out;
-  }
-  if (fs::exists(folder / "manifest.json")) return {{folder, 0, ""}};
-  throw IoError(fmt::format("{}: neither a data set (dataset.json) nor a survey (manifest.json)",
-                            folder.string()));
-}
 
 /// Antenna positions per trace in the scene frame: the x_m, y_m, z_m columns of a trajectory that
 /// `gprmap simulate` wrote. A level cart: the pose's rotation leaves (0, 0, -d) as it is.
@@ -103,7 +82,7 @@ const io::LabelledPoint* truthNear(const std::vector<io::LabelledPoint>& dense,
 }
 
 struct Example {
-  SurveyEntry survey;
+  detect::DatasetSurvey survey;
   sim::Scene scene;
   std::vector<io::LabelledPoint> sparse, dense;
   int lines = 0;
@@ -156,7 +135,7 @@ std::vector<io::LabelledPoint> detectedApexes(const fs::path& folder,
   return out;
 }
 
-Example surveyExample(const SurveyEntry& entry, const detect::HyperbolaDetector* detector,
+Example surveyExample(const detect::DatasetSurvey& entry, const detect::HyperbolaDetector* detector,
                       const DetectedCompletionOptions& options) {
   Example e;
   e.survey = entry;
@@ -184,13 +163,13 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
                                                          const DetectedCompletionOptions& options) {
   options.validate();
   std::uint64_t seed = 0;
-  const std::vector<SurveyEntry> entries = surveysOf(surveys, seed);
+  const std::vector<detect::DatasetSurvey> entries = detect::datasetSurveys(surveys, &seed);
   std::unique_ptr<detect::HyperbolaDetector> detector;
   if (!options.truth_apexes)
     detector = std::make_unique<detect::HyperbolaDetector>(options.detector);
   // Everything is read and detected before the first file is written.
   std::vector<Example> examples;
-  for (const SurveyEntry& entry : entries)
+  for (const detect::DatasetSurvey& entry : entries)
     examples.push_back(surveyExample(entry, detector.get(), options));
   const std::string source =
       options.truth_apexes ? "truth" : detect::detectMethodName(options.detector.method);
@@ -210,8 +189,7 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
     fs::create_directories(dir);
     e.scene.save(dir / "scene.json");
     const std::string frame = "scene frame (x, y horizontal, z up), metres";
-    io::writePly(e.sparse, dir / "sparse.ply",
-                 frame + "; apexes of " + detect::detectMethodName(options.detector.method));
+    io::writePly(e.sparse, dir / "sparse.ply", frame + "; apexes: " + source);
     io::writePly(e.dense, dir / "dense.ply", frame);
     index["examples"].push_back(
         {{"folder", name},

@@ -98,7 +98,6 @@ TEST(DetectedCompletion, BadSurveysAreOneLineErrorsAndWriteNothing) {
   const fs::path bad = gprmap::testing::processTempFolder("gprmap_detected_completion_bad");
   fs::copy(streetCrossingSurvey(), bad, fs::copy_options::recursive);
   DetectedCompletionOptions o;
-  o.truth_apexes = false;
   const fs::path out = bad / "out";
   // A trajectory without the scene frame's columns.
   {

@@ -4,6 +4,7 @@
 /// every line of a survey folder (sim/survey.h), or of every survey of a data set folder
 /// (`gprmap dataset make`, dataset.json).
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -43,6 +44,18 @@ struct LabelledLine {
   std::string soil;
   std::vector<HyperbolaLabel> hyperbolas;
 };
+
+/// One survey of a data set: its folder, and the scene's seed and soil from dataset.json.
+struct DatasetSurvey {
+  std::filesystem::path folder;
+  std::uint64_t seed = 0;  ///< 0 for a lone survey folder
+  std::string soil;        ///< empty for a lone survey folder
+};
+/// The surveys of a data set folder (dataset.json) or the survey folder itself (manifest.json);
+/// `dataset_seed` gets the data set's seed (0 for a lone survey). Throws IoError for a folder that
+/// is neither, FormatError for a malformed index.
+std::vector<DatasetSurvey> datasetSurveys(const std::filesystem::path& folder,
+                                          std::uint64_t* dataset_seed = nullptr);
 
 /// Lines of a survey folder (manifest.json) or of a data set folder (dataset.json). Throws
 /// IoError / FormatError naming the file for anything missing or malformed.
