@@ -9,7 +9,7 @@ add_custom_command(
   COMMENT "Embedding schemas/*.json")
 gprmap_add_module(core
   SOURCES atomic_file.cpp classes.cpp file_checksum.cpp crs.cpp geodesy.cpp json_schema.cpp logging.cpp parallel.cpp progress.cpp random.cpp
-          text.cpp
+          text.cpp csv_table.cpp
           radargram.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/version.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp
   PUBLIC_DEPS Eigen3::Eigen fmt::fmt Threads::Threads nlohmann_json::nlohmann_json

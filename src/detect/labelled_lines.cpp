@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gprmap/core/classes.h"
+#include "gprmap/core/csv_table.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/detect/bscan_prep.h"
@@ -33,20 +34,7 @@ ImagePoint keypoint(const nlohmann::json& k, double time_zero_ns) {
 
 /// z of the trajectory's antenna midpoint at every trace (scene frame), from line_NNN.csv.
 std::vector<double> trajectoryHeights(const std::filesystem::path& csv) {
-  std::ifstream in(csv);
-  if (!in) throw IoError(fmt::format("{}: cannot open", csv.string()));
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<double> z;
-  while (std::getline(in, line)) {
-    std::size_t pos = 0;
-    for (int field = 0; field < 4 && pos != std::string::npos; ++field)
-      pos = line.find(',', pos) + 1;
-    if (pos == 0 || pos >= line.size())
-      throw FormatError(fmt::format("{}: malformed row '{}'", csv.string(), line));
-    z.push_back(std::stod(line.substr(pos)));
-  }
-  return z;
+  return csv::readColumns(csv, {"z_m"})[0];
 }
 
 void loadSurvey(const std::filesystem::path& folder, const std::string& soil,

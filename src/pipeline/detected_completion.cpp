@@ -2,19 +2,14 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <fstream>
-#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "gprmap/core/atomic_file.h"
+#include "gprmap/core/csv_table.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
-#include "gprmap/core/text.h"
 #include "gprmap/core/version.h"
 #include "gprmap/detect/labelled_lines.h"
 #include "gprmap/io/gpr_file.h"
@@ -32,40 +27,10 @@ namespace {
 /// Antenna positions per trace in the scene frame: the x_m, y_m, z_m columns of a trajectory that
 /// `gprmap simulate` wrote. A level cart: the pose's rotation leaves (0, 0, -d) as it is.
 std::vector<survey::Pose> scenePoses(const fs::path& csv) {
-  std::ifstream in(csv);
-  if (!in) throw IoError(fmt::format("{}: cannot read", csv.string()));
-  std::string line;
-  if (!std::getline(in, line)) throw FormatError(fmt::format("{}: empty file", csv.string()));
-  const std::vector<std::string> names = text::splitCsv(line);
-  std::array<std::size_t, 3> column{};
-  const char* wanted[3] = {"x_m", "y_m", "z_m"};
-  for (int a = 0; a < 3; ++a) {
-    const auto it = std::find(names.begin(), names.end(), wanted[a]);
-    if (it == names.end())
-      throw FormatError(fmt::format("{}: no {} column (the scene frame of gprmap simulate)",
-                                    csv.string(), wanted[a]));
-    column[static_cast<std::size_t>(a)] = static_cast<std::size_t>(it - names.begin());
-  }
-  std::vector<survey::Pose> poses;
-  for (int row = 2; std::getline(in, line); ++row) {
-    std::vector<double> values;
-    for (const std::string& field : text::splitCsv(line)) {
-      try {
-        values.push_back(std::stod(field));
-      } catch (const std::exception&) {
-        values.push_back(std::numeric_limits<double>::quiet_NaN());
-      }
-    }
-    survey::Pose p;
-    for (int a = 0; a < 3; ++a) {
-      const std::size_t c = column[static_cast<std::size_t>(a)];
-      if (c >= values.size() || !std::isfinite(values[c]))
-        throw FormatError(
-            fmt::format("{}: line {}: no number in column {}", csv.string(), row, wanted[a]));
-      p.position_P[a] = values[c];
-    }
-    poses.push_back(p);
-  }
+  const std::vector<std::vector<double>> xyz = csv::readColumns(csv, {"x_m", "y_m", "z_m"});
+  std::vector<survey::Pose> poses(xyz[0].size());
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    poses[i].position_P = {xyz[0][i], xyz[1][i], xyz[2][i]};
   return poses;
 }
 

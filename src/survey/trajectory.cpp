@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "gprmap/core/csv_table.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/text.h"
 #include "gprmap/core/units.h"
@@ -26,15 +27,6 @@ std::string readText(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-double parseNumber(const std::string& s, const std::string& where, const std::string& column) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) {
-    throw FormatError(fmt::format("{}: column '{}' is not a number: '{}'", where, column, s));
-  }
-  return v;
 }
 
 Eigen::Quaterniond yawPitchRoll(double yaw_rad, double pitch_rad, double roll_rad) {
@@ -109,7 +101,7 @@ Trajectory readTrajectoryCsv(const std::filesystem::path& path, const ProjectedC
       throw FormatError(
           fmt::format("{}: {} fields, the header has {}", where, f.size(), header.size()));
     }
-    auto value = [&](const char* c) { return parseNumber(f[col.at(c)], where, c); };
+    auto value = [&](const char* c) { return csv::numberField(f[col.at(c)], where, c); };
     TrajectorySample s;
     if (has("trace")) s.trace = value("trace");
     if (has("time_s")) s.time_s = value("time_s");
@@ -229,8 +221,8 @@ std::optional<Geodetic> firstGeodeticPosition(const std::filesystem::path& path)
       return std::nullopt;
     }
     const std::string where = path.string() + ":2";
-    return Geodetic{parseNumber(f[col["latitude_deg"]], where, "latitude_deg"),
-                    parseNumber(f[col["longitude_deg"]], where, "longitude_deg"), 0.0};
+    return Geodetic{csv::numberField(f[col["latitude_deg"]], where, "latitude_deg"),
+                    csv::numberField(f[col["longitude_deg"]], where, "longitude_deg"), 0.0};
   }
   for (std::string line; std::getline(in, line);) {
     if (auto fix = io::parseGga(line)) return Geodetic{fix->latitude_deg, fix->longitude_deg, 0.0};

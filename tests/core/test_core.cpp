@@ -1,4 +1,4 @@
-// core: Radargram invariants, atomic writes, progress and cancellation, option checks.
+// core: Radargram invariants, atomic writes, CSV numbers, progress and cancellation, option checks.
 
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "gprmap/core/atomic_file.h"
+#include "gprmap/core/csv_table.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/logging.h"
 #include "gprmap/core/options.h"
@@ -111,6 +112,50 @@ TEST(Text, SplitsCsvFieldsTrimmed) {
   EXPECT_EQ(text::splitCsv("1,,2,"), (V{"1", "", "2", ""}));
   EXPECT_EQ(text::splitCsv("0.5\r"), (V{"0.5"}));
   EXPECT_TRUE(text::splitCsv("").empty());
+}
+
+TEST(Csv, NumbersAreWholeFiniteFields) {
+  EXPECT_DOUBLE_EQ(csv::numberField(" -1.5e-2 ", "f:2", "x_m"), -0.015);
+  for (const char* bad : {"", "1.5abc", "nan", "inf", "1,5", "x"}) {
+    EXPECT_THROW(csv::numberField(bad, "f:2", "x_m"), FormatError) << bad;
+  }
+  try {
+    csv::numberField("1.5abc", "f.csv:7", "z_m");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_STREQ(e.what(), "f.csv:7: column 'z_m' is not a number: '1.5abc'");
+  }
+}
+
+TEST(Csv, ReadsNamedColumnsByHeader) {
+  const fs::path dir = fs::temp_directory_path() / "gprmap_csv_test";
+  fs::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  const fs::path good = write("good.csv", "trace,Z_m,x_m,y_m\n0,0.1,1,2\n\n1,0.2,1.5,2\n");
+  const auto cols = csv::readColumns(good, {"x_m", "z_m"});
+  ASSERT_EQ(cols.size(), 2u);
+  EXPECT_EQ(cols[0], (std::vector<double>{1.0, 1.5}));
+  EXPECT_EQ(cols[1], (std::vector<double>{0.1, 0.2}));
+  auto message = [&](const fs::path& p, const std::vector<std::string>& names) -> std::string {
+    try {
+      csv::readColumns(p, names);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(message(good, {"x_m", "w_m"}), good.string() + ": no column 'w_m'");
+  const fs::path bad = write("bad.csv", "x_m,y_m\n1,2\n1,2abc\n");
+  EXPECT_EQ(message(bad, {"y_m"}), bad.string() + ":3: column 'y_m' is not a number: '2abc'");
+  const fs::path short_row = write("short.csv", "x_m,y_m\n1\n");
+  EXPECT_EQ(message(short_row, {"x_m"}), short_row.string() + ":2: 1 fields, the header has 2");
+  EXPECT_EQ(message(write("empty.csv", ""), {"x_m"}),
+            (dir / "empty.csv").string() + ": empty file");
+  EXPECT_THROW(csv::readColumns(dir / "missing.csv", {"x_m"}), IoError);
+  fs::remove_all(dir);
 }
 
 TEST(Logging, ParsesLevels) {
