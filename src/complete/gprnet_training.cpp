@@ -178,8 +178,9 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
   report.data_seconds = elapsed();
   log(fmt::format("{} training scenes made in {:.1f} s", o.scenes, report.data_seconds));
   if (!o.detected_data.empty())
-    log(fmt::format("{} scenes of detected apexes, {:.0f} % of the patches", detected.size(),
-                    100.0 * o.detected_share));
+    log(fmt::format("{} scenes of detected apexes, {:.0f} % of the patches{}", detected.size(),
+                    100.0 * o.detected_share,
+                    o.detected_completion_loss ? "" : " (segmentation loss only)"));
 
   nn::setThreads(o.threads);
   // Keep the step's large temporaries (the Chamfer distance matrices) in the heap instead of
@@ -204,20 +205,30 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
     for (auto& group : optimizer.param_groups())
       static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     std::vector<Patch> patches(static_cast<std::size_t>(o.batch));
-    for (Patch& p : patches) {
+    std::vector<std::int64_t> completion_rows;  // the patches that count in the completion loss
+    for (std::size_t k = 0; k < patches.size(); ++k) {
       const bool from_detected = !detected.empty() && rng.uniform() < o.detected_share;
       int attempt = 0;
-      while (!samplePatch(from_detected ? detected : scenes, rng, p)) {
+      while (!samplePatch(from_detected ? detected : scenes, rng, patches[k])) {
         if (++attempt > kAttempts * o.batch)
           throw ConfigError("train gprnet: the training scenes hold no patch with objects");
       }
+      if (!from_detected || o.detected_completion_loss)
+        completion_rows.push_back(static_cast<std::int64_t>(k));
     }
     const torch::Tensor input = stack(patches, &Patch::points, {3, gprnet::kInputPoints});
     const gprnet::GprNetOutput out = net->forward(input);
-    const torch::Tensor cd =
-        chamfer(out.fine, stack(patches, &Patch::fine, {gprnet::kFine, 3})) +
-        chamfer(out.middle, stack(patches, &Patch::middle, {gprnet::kMiddle, 3})) +
-        chamfer(out.coarse, stack(patches, &Patch::coarse, {gprnet::kCoarse, 3}));
+    torch::Tensor cd = torch::zeros({});
+    if (!completion_rows.empty()) {
+      const torch::Tensor rows = torch::tensor(completion_rows, torch::kInt64);
+      const auto completionLoss = [&](const torch::Tensor& predicted, auto member, std::int64_t n) {
+        return chamfer(predicted.index_select(0, rows),
+                       stack(patches, member, {n, 3}).index_select(0, rows));
+      };
+      cd = completionLoss(out.fine, &Patch::fine, gprnet::kFine) +
+           completionLoss(out.middle, &Patch::middle, gprnet::kMiddle) +
+           completionLoss(out.coarse, &Patch::coarse, gprnet::kCoarse);
+    }
     torch::Tensor loss = chamfer_weight * cd;
     torch::Tensor seg = torch::zeros({});
     if (segmentation) {

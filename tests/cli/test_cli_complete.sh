@@ -64,6 +64,9 @@ import json,sys; m=json.load(open(sys.argv[1]))[\"methods\"]; assert m[\"gprnet\
 "$GPRMAP" train gprnet -o "$WORK/mixed.pt" --scenes 4 --steps 3 --batch 4 --detected-data "$WORK/detected" \
   --detected-share 0.5 --report "$WORK/mixed.json" >"$WORK/mixed.txt"
 check "train gprnet --detected-data mixes the detected set in" "[ -s '$WORK/mixed.pt' ] && grep -q '1 scenes of detected apexes, 50 %' '$WORK/mixed.txt' && $JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"detected_share\"] == 0.5 and len(r[\"detected_data\"]) == 1' '$WORK/mixed.json'"
+"$GPRMAP" train gprnet -o "$WORK/seg_only.pt" --scenes 4 --steps 3 --batch 4 --detected-data "$WORK/detected" \
+  --detected-share 1 --detected-loss segmentation --report "$WORK/seg_only.json" >"$WORK/seg_only.txt"
+check "train gprnet --detected-loss segmentation: detected patches add no completion loss" "grep -q '(segmentation loss only)' '$WORK/seg_only.txt' && $JSON_PY -c 'import json,sys; s=json.load(open(sys.argv[1])); m=json.load(open(sys.argv[2])); assert s[\"detected_loss\"] == \"segmentation\" and s[\"last_chamfer_cm\"] == 0 and s[\"last_segmentation\"] > 0 and m[\"detected_loss\"] == \"all\" and m[\"last_chamfer_cm\"] > 0' '$WORK/seg_only.json' '$WORK/mixed.json'"
 expect_error "train gprnet: a detected set that is not one" "sparse.ply: no such file" train gprnet -o "$WORK/x.pt" --steps 1 --detected-data "$WORK/survey"
 
 # --- bad input ---

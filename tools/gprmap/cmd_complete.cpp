@@ -63,6 +63,7 @@ struct TrainArgs {
   std::string report;
   std::string objects = "2:8";
   std::string storage = "int8";
+  std::string detected_loss = "all";
   complete::GprNetTrainingOptions options;
   std::string chamfer = complete::chamferLossName(options.chamfer_loss);
 };
@@ -70,6 +71,7 @@ struct TrainArgs {
 void runTrainGprNet(TrainArgs a) {
   a.options.variant = complete::variantFromName(a.variant);
   a.options.int8_weights = a.storage == "int8";
+  a.options.detected_completion_loss = a.detected_loss == "all";
   a.options.chamfer_loss = complete::chamferLossFromName(a.chamfer);
   std::tie(a.options.examples.min_objects, a.options.examples.max_objects) =
       parseMinMax(a.objects, "--objects");
@@ -94,6 +96,7 @@ void runTrainGprNet(TrainArgs a) {
            return folders;
          }()},
         {"detected_share", a.options.detected_share},
+        {"detected_loss", a.options.detected_completion_loss ? "all" : "segmentation"},
         {"seed", a.options.seed},
         {"steps", r.steps},
         {"batch", a.options.batch},
@@ -232,6 +235,11 @@ void registerTrainGprNet(CLI::App* train) {
   cmd->add_option("--detected-share", o.detected_share,
                   "with --detected-data: the share of patches taken from it")
       ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--detected-loss", a->detected_loss,
+                  "with --detected-data: the losses its patches count in: all, or segmentation "
+                  "only (not the completion's)")
+      ->check(CLI::IsMember({"all", "segmentation"}))
       ->capture_default_str();
   cmd->add_option("--steps", o.steps, "optimizer steps")
       ->check(CLI::Range(1, 10000000))

@@ -40,6 +40,10 @@ struct GprNetTrainingOptions {
   /// geometric scenes above: each patch comes from them with probability `detected_share`.
   std::vector<std::filesystem::path> detected_data;
   double detected_share = 0.3;
+  /// Whether the detected patches count in the completion loss too, or only in the
+  /// segmentation's (their apexes lie farther apart than the geometric scenes': completing from
+  /// them teaches the network to grow whole objects from single apexes).
+  bool detected_completion_loss = true;
   int steps = 3000;
   int batch = 16;  ///< patches per step
   double learning_rate = 1e-3;
