@@ -22,6 +22,22 @@ double numberField(const std::string& field, const std::string& where, const std
   return v;
 }
 
+void forEachRow(std::istream& in, const std::string& file, std::size_t header_fields,
+                const std::function<void(const std::vector<std::string>& fields,
+                                         const std::string& where)>& row) {
+  std::string line;
+  for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
+    if (text::trim(line).empty()) continue;
+    const std::vector<std::string> fields = text::splitCsv(line);
+    const std::string where = fmt::format("{}:{}", file, line_no);
+    if (fields.size() < header_fields) {
+      throw FormatError(
+          fmt::format("{}: {} fields, the header has {}", where, fields.size(), header_fields));
+    }
+    row(fields, where);
+  }
+}
+
 std::vector<std::vector<double>> readColumns(const std::filesystem::path& csv,
                                              const std::vector<std::string>& names) {
   const std::string file = csv.string();
@@ -38,17 +54,11 @@ std::vector<std::vector<double>> readColumns(const std::filesystem::path& csv,
     column.push_back(static_cast<std::size_t>(it - header.begin()));
   }
   std::vector<std::vector<double>> values(names.size());
-  for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
-    if (text::trim(line).empty()) continue;
-    const std::vector<std::string> fields = text::splitCsv(line);
-    const std::string where = fmt::format("{}:{}", file, line_no);
-    if (fields.size() < header.size()) {
-      throw FormatError(
-          fmt::format("{}: {} fields, the header has {}", where, fields.size(), header.size()));
-    }
-    for (std::size_t k = 0; k < names.size(); ++k)
-      values[k].push_back(numberField(fields[column[k]], where, names[k]));
-  }
+  forEachRow(in, file, header.size(),
+             [&](const std::vector<std::string>& fields, const std::string& where) {
+               for (std::size_t k = 0; k < names.size(); ++k)
+                 values[k].push_back(numberField(fields[column[k]], where, names[k]));
+             });
   return values;
 }
 

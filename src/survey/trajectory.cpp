@@ -91,47 +91,40 @@ Trajectory readTrajectoryCsv(const std::filesystem::path& path, const ProjectedC
   Trajectory t;
   t.source = name;
   t.has_attitude = quaternion || heading;
-  std::size_t line_no = 1;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (text::trim(line).empty()) continue;
-    const std::vector<std::string> f = text::splitCsv(line);
-    const std::string where = fmt::format("{}:{}", name, line_no);
-    if (f.size() < header.size()) {
-      throw FormatError(
-          fmt::format("{}: {} fields, the header has {}", where, f.size(), header.size()));
-    }
-    auto value = [&](const char* c) { return csv::numberField(f[col.at(c)], where, c); };
-    TrajectorySample s;
-    if (has("trace")) s.trace = value("trace");
-    if (has("time_s")) s.time_s = value("time_s");
-    Geodetic g;
-    if (geodetic) {
-      g = {value("latitude_deg"), value("longitude_deg"), value("height_m")};
-      try {
-        s.position_P = crs.toProjected(g);
-      } catch (const ConfigError& e) {
-        throw FormatError(fmt::format("{}: {}", where, e.what()));
-      }
-    } else {
-      s.position_P = {value("easting_m"), value("northing_m"), value("height_m")};
-      g = crs.toGeodetic(s.position_P);
-    }
-    if (quaternion) {
-      Eigen::Quaterniond q_enu_b(value("qw"), value("qx"), value("qy"), value("qz"));
-      if (!(q_enu_b.norm() > 0.5)) {
-        throw FormatError(fmt::format("{}: quaternion qw,qx,qy,qz is not a rotation", where));
-      }
-      q_enu_b.normalize();
-      s.q_P_B =
-          Eigen::AngleAxisd(crs.convergence_deg(g) * kDegToRad, Eigen::Vector3d::UnitZ()) * q_enu_b;
-    } else if (heading) {
-      s.q_P_B = attitudeFromHeading(crs, g, value("heading_deg"),
-                                    has("pitch_deg") ? value("pitch_deg") : 0.0,
-                                    has("roll_deg") ? value("roll_deg") : 0.0);
-    }
-    t.samples.push_back(s);
-  }
+  csv::forEachRow(
+      in, name, header.size(), [&](const std::vector<std::string>& f, const std::string& where) {
+        auto value = [&](const char* c) { return csv::numberField(f[col.at(c)], where, c); };
+        TrajectorySample s;
+        if (has("trace")) s.trace = value("trace");
+        if (has("time_s")) s.time_s = value("time_s");
+        Geodetic g;
+        if (geodetic) {
+          g = {value("latitude_deg"), value("longitude_deg"), value("height_m")};
+          try {
+            s.position_P = crs.toProjected(g);
+          } catch (const ConfigError& e) {
+            throw FormatError(fmt::format("{}: {}", where, e.what()));
+          }
+        } else {
+          s.position_P = {value("easting_m"), value("northing_m"), value("height_m")};
+          g = crs.toGeodetic(s.position_P);
+        }
+        if (quaternion) {
+          Eigen::Quaterniond q_enu_b(value("qw"), value("qx"), value("qy"), value("qz"));
+          if (!(q_enu_b.norm() > 0.5)) {
+            throw FormatError(fmt::format("{}: quaternion qw,qx,qy,qz is not a rotation", where));
+          }
+          q_enu_b.normalize();
+          s.q_P_B =
+              Eigen::AngleAxisd(crs.convergence_deg(g) * kDegToRad, Eigen::Vector3d::UnitZ()) *
+              q_enu_b;
+        } else if (heading) {
+          s.q_P_B = attitudeFromHeading(crs, g, value("heading_deg"),
+                                        has("pitch_deg") ? value("pitch_deg") : 0.0,
+                                        has("roll_deg") ? value("roll_deg") : 0.0);
+        }
+        t.samples.push_back(s);
+      });
   if (t.samples.empty()) throw FormatError(fmt::format("{}: trajectory has no samples", name));
   if (!t.has_attitude) attitudesFromTrack(t.samples);
   return t;
