@@ -19,7 +19,7 @@ namespace {
 constexpr int kAttemptsPerObject = 60;
 constexpr double kClearance_m = 0.05;  // between the bounds of two random objects
 
-Soil randomSoil(Rng& rng, const std::string& preset_name) {
+Soil randomSoil(Rng& rng, const std::string& preset_name, const RandomSceneOptions& options) {
   const auto& presets = soilPresets();
   const SoilPreset& p = preset_name.empty() ? presets[static_cast<std::size_t>(rng.integer(0, 5))]
                                             : soilPreset(preset_name);
@@ -27,8 +27,8 @@ Soil randomSoil(Rng& rng, const std::string& preset_name) {
   s.preset = p.name;
   s.medium = {p.eps_r, p.sigma_S_per_m, false};
   Heterogeneity h;
-  h.eps_r_std = rng.uniform(0.05, 0.15);
-  h.sigma_std = rng.uniform(0.1, 0.3);
+  h.eps_r_std = rng.uniform(options.min_heterogeneity, options.max_heterogeneity);
+  h.sigma_std = rng.uniform(2.0 * options.min_heterogeneity, 2.0 * options.max_heterogeneity);
   h.spectral_exponent = rng.uniform(2.5, 3.5);
   h.min_wavelength_m = 0.05;
   h.max_wavelength_m = rng.uniform(1.0, 3.0);
@@ -127,6 +127,9 @@ bool separated(const SceneObject& o, const std::vector<SceneObject>& others) {
 void RandomSceneOptions::validate() const {
   options::requireInRange("scene random", "objects minimum", min_objects, 0, 200);
   options::requireInRange("scene random", "objects maximum", max_objects, min_objects, 200);
+  options::requireInRange("scene random", "heterogeneity minimum", min_heterogeneity, 0.0, 0.5);
+  options::requireInRange("scene random", "heterogeneity maximum", max_heterogeneity,
+                          min_heterogeneity, 0.5);
   options::requireInRange("scene random", "extent x", extent_m.x(), 0.5, 1000.0);
   options::requireInRange("scene random", "extent y", extent_m.y(), 0.5, 1000.0);
   options::requireInRange("scene random", "extent depth", extent_m.z(), 0.5, 20.0);
@@ -139,9 +142,9 @@ Scene randomScene(const RandomSceneOptions& options) {
   Scene s;
   s.name = fmt::format("random scene, seed {}", options.seed);
   s.extent_m = options.extent_m;
-  s.soil = randomSoil(rng, options.soil);
+  s.soil = randomSoil(rng, options.soil, options);
   if (rng.uniform() < 0.4) {
-    s.layers.push_back({rng.uniform(0.4, 0.8) * s.extent_m.z(), randomSoil(rng, "")});
+    s.layers.push_back({rng.uniform(0.4, 0.8) * s.extent_m.z(), randomSoil(rng, "", options)});
   }
   if (rng.uniform() < 0.5) {
     s.ground.rough = true;

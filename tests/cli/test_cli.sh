@@ -99,6 +99,9 @@ echo '{"extent": ' >"$WORK/broken_scene.json"
 expect_error "malformed scene JSON" "broken_scene.json: malformed JSON" simulate "$WORK/broken_scene.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
 "$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast -o "$WORK/ds" >"$WORK/log" 2>&1
 check "dataset make (fast mode)" 'grep -q "traces/s" "$WORK/log" && [ -f "$WORK/ds/dataset.json" ] && [ -f "$WORK/ds/scene_0000/manifest.json" ]'
+"$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast --heterogeneity-percent 0:0 -o "$WORK/ds0" >"$WORK/log" 2>&1
+check "dataset make with homogeneous soils" 'grep -q "\"heterogeneity_percent\": \[" "$WORK/ds0/dataset.json" && grep -q "\"eps_r_std\": 0.0" "$WORK/ds0/scene_0000/scene.json"'
+expect_error "impossible heterogeneity range" "heterogeneity maximum" dataset make --scenes 1 --seed 2 --heterogeneity-percent 20:10 -o "$WORK/ds_bad"
 "$GPRMAP" simulate "$WORK/scene_ok.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out" --mode slow >/dev/null 2>&1
 check "unknown survey mode refused" '[ $? -ne 0 ] && [ ! -e "$WORK/out.out" ]'
 expect_error "scene without a plan" "needs --plan" simulate "$WORK/scene_ok.json" -o "$WORK/out.out"

@@ -142,6 +142,34 @@ TEST(Scene, RandomScenesAreReproducibleAndValid) {
   EXPECT_THROW(randomScene(o), ConfigError);
 }
 
+TEST(Scene, RandomSoilsDrawTheirHeterogeneityFromTheGivenRange) {
+  RandomSceneOptions o;
+  o.min_objects = 2;
+  o.max_objects = 4;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    o.seed = seed;
+    o.min_heterogeneity = 0.05;
+    o.max_heterogeneity = 0.15;
+    const Scene usual = randomScene(o);
+    ASSERT_TRUE(usual.soil.heterogeneity.has_value());
+    EXPECT_GE(usual.soil.heterogeneity->eps_r_std, 0.05);
+    EXPECT_LE(usual.soil.heterogeneity->eps_r_std, 0.15);
+    o.min_heterogeneity = o.max_heterogeneity = 0.0;
+    const Scene homogeneous = randomScene(o);
+    EXPECT_EQ(homogeneous.soil.heterogeneity->eps_r_std, 0.0) << seed;
+    EXPECT_EQ(homogeneous.soil.heterogeneity->sigma_std, 0.0) << seed;
+    for (const auto& layer : homogeneous.layers)
+      EXPECT_EQ(layer.soil.heterogeneity->eps_r_std, 0.0) << seed;
+    // Only the soils' variation differs: the same objects and the same soil preset.
+    EXPECT_EQ(homogeneous.objects.size(), usual.objects.size()) << seed;
+    EXPECT_EQ(homogeneous.soil.preset, usual.soil.preset) << seed;
+    EXPECT_EQ(homogeneous.layers.size(), usual.layers.size()) << seed;
+  }
+  o.min_heterogeneity = 0.2;
+  o.max_heterogeneity = 0.1;
+  EXPECT_THROW(randomScene(o), ConfigError);
+}
+
 TEST(Scene, PlansExpandGridsAndRefuseLinesOutside) {
   const Scene s = Scene::fromJson(baseScene(), "scene.json");
   const SurveyPlan plan = SurveyPlan::fromJson(SurveyPlan::defaultPlanJson(s, 0.3), s, "plan.json");

@@ -1,5 +1,5 @@
 // gprmap dataset make --scenes N --seed S -o DIR [--soil NAME] [--objects MIN:MAX] [--lines K]
-//                     [--threads N]
+//                     [--heterogeneity-percent MIN:MAX] [--threads N]
 // Random scenes and their simulated surveys for training: DIR/scene_NNNN/ holds each survey folder
 // (survey.h), DIR/dataset.json lists them with the seeds that reproduce them.
 
@@ -28,6 +28,7 @@ struct DatasetArgs {
   std::uint64_t seed = 1;
   std::string soil;
   std::string objects = "2:6";
+  std::string heterogeneity_percent = "5:15";
   int lines_per_direction = 2;
   double frequency_mhz = 800.0;
   double extent_m = 3.0;
@@ -45,6 +46,9 @@ void runDataset(const DatasetArgs& a) {
   scene_options.extent_m = {a.extent_m, a.extent_m, 1.0};
   std::tie(scene_options.min_objects, scene_options.max_objects) =
       parseMinMax(a.objects, "--objects");
+  const auto [h_lo, h_hi] = parseMinMax(a.heterogeneity_percent, "--heterogeneity-percent");
+  scene_options.min_heterogeneity = h_lo / 100.0;
+  scene_options.max_heterogeneity = h_hi / 100.0;
   scene_options.validate();
   std::error_code ec;
   std::filesystem::create_directories(a.output, ec);
@@ -54,6 +58,7 @@ void runDataset(const DatasetArgs& a) {
   nlohmann::json index = {{"writer", fmt::format("gprmap {}", versionString())},
                           {"seed", a.seed},
                           {"mode", a.mode},
+                          {"heterogeneity_percent", {h_lo, h_hi}},
                           {"scenes", nlohmann::json::array()}};
   std::size_t traces = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -100,6 +105,9 @@ void registerDataset(CLI::App& app) {
   make->add_option("-o,--output", args->output, "folder to write")->required();
   make->add_option("--soil", args->soil, "soil preset (default: drawn per scene)");
   make->add_option("--objects", args->objects, "objects per scene, MIN:MAX")->capture_default_str();
+  make->add_option("--heterogeneity-percent", args->heterogeneity_percent,
+                   "soil permittivity std in per cent of it, MIN:MAX (drawn per soil)")
+      ->capture_default_str();
   make->add_option(
           "--lines", args->lines_per_direction,
           "lines each way, evenly from 0.2 m inside one edge to 0.2 m inside the other (>= 2)")

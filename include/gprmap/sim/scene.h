@@ -143,6 +143,9 @@ struct RandomSceneOptions {
   std::uint64_t seed = 1;
   std::string soil;  ///< empty: drawn from the presets
   int min_objects = 2, max_objects = 6;
+  /// The soils' permittivity heterogeneity (the standard deviation of eps_r as a fraction of it)
+  /// is drawn uniformly from [min, max]; the conductivity's from twice that range.
+  double min_heterogeneity = 0.05, max_heterogeneity = 0.15;
   Eigen::Vector3d extent_m = Eigen::Vector3d(4.0, 4.0, 1.5);
   void validate() const;
 };
