@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -100,6 +101,11 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
   std::vector<TrainingLine> lines;
   for (const auto& folder : o.data)
     for (LabelledLine& l : loadLabelledLines(folder)) {
+      const std::vector<float>& samples = l.radargram.data();
+      if (std::none_of(samples.begin(), samples.end(), [](float v) { return v != 0.0f; })) {
+        ++report.silent_lines;  // nothing to learn, and no image to make of it
+        continue;
+      }
       report.hyperbolas += l.hyperbolas.size();
       const double f = lineFrequency_hz(l);
       lines.push_back({std::move(l), f});

@@ -318,7 +318,20 @@ TEST(ParNetTraining, LossFallsInAFewSteps) {
   o.batch = 4;
   o.threads = 1;
   o.seed = 3;
+  // A copy of the survey with one line's samples all zeroed (a fast-mode line over a homogeneous
+  // soil with nothing beneath it records nothing): that line is left out, not an error.
+  const auto silent = folder.parent_path() / (folder.filename().string() + "_silent");
+  std::filesystem::remove_all(silent);
+  std::filesystem::copy(folder, silent, std::filesystem::copy_options::recursive);
+  io::GprMaxOutput zeroed = io::readGprMaxOutput(silent / "line_000.out");
+  for (auto& rx : zeroed.rxs)
+    for (auto& [name, samples] : rx.components) std::fill(samples.begin(), samples.end(), 0.0f);
+  io::writeGprMaxOutput(zeroed, silent / "line_000.out");
+  o.data.push_back(silent);
   const ParNetTrainingReport r = trainParNet(o);
+  EXPECT_EQ(r.silent_lines, 1u);
+  EXPECT_EQ(r.lines, 2 * loadLabelledLines(folder).size() - 1);
+  std::filesystem::remove_all(silent);
   ASSERT_EQ(r.step_loss.size(), 40u);
   double first = 0, last = 0;
   for (int i = 0; i < 10; ++i) {

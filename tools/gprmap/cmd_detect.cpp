@@ -28,7 +28,7 @@ struct DetectArgs {
   std::size_t channel = 0;
   bool json = false;
   int threads = 1;
-  double score_threshold = 0.3;
+  double score_threshold = detect::ParNetOptions{}.score_threshold;
   bool keep_echoes = false;
   std::optional<double> trace_spacing_m, velocity_m_per_ns, time_zero_ns, frequency_mhz, offset_m;
   double antenna_height_m = 0.0;

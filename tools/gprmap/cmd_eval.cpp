@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "gprmap/detect/detector.h"
 #include "gprmap/detect/evaluation.h"
 
 namespace gprmap::cli {
@@ -19,8 +20,9 @@ struct EvalArgs {
   bool no_classes = false;
   bool json = false;
   int threads = 1;
-  double score_threshold = 0.3;
+  double score_threshold = detect::ParNetOptions{}.score_threshold;
   bool keep_echoes = false;
+  double unfitted_min_score = detect::DetectorOptions{}.unfitted_min_score;
   bool candidates = false;
   double min_label_contrast = 0.0;
   bool score_apexes_outside_line = false;
@@ -64,6 +66,7 @@ void runEvalDetect(const EvalArgs& a) {
     options.parnet.score_threshold = a.score_threshold;
     options.survey_velocity.quantile = a.velocity_quantile;
     if (a.keep_echoes) options.echo_traces = 0.0;
+    options.unfitted_min_score = a.unfitted_min_score;
     detect::EvaluationOptions eval = scoring;
     eval.raw_candidates = a.candidates;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
@@ -118,6 +121,10 @@ void registerEval(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   addKeepEchoesFlag(detect, args->keep_echoes);
+  detect
+      ->add_option("--unfitted-min-score", args->unfitted_min_score,
+                   "ParNet candidates this confident stay, unfitted, where the fit fails")
+      ->capture_default_str();
   detect->add_flag("--candidates", args->candidates,
                    "score the detectors' candidates before the physical fit (apexes only)");
   detect

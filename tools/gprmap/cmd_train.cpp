@@ -39,6 +39,8 @@ void runTrainParNet(TrainArgs a) {
       });
   fmt::print("wrote {}: {} steps on {} lines ({} hyperbolas) in {:.0f} s\n",
              a.options.output.string(), r.steps, r.lines, r.hyperbolas, r.seconds);
+  if (r.silent_lines > 0)
+    fmt::print("left out {} line(s) without any signal (every sample zero)\n", r.silent_lines);
   if (!a.report.empty()) {
     nlohmann::json doc = {{"writer", fmt::format("gprmap {}", versionString())},
                           {"data", a.data},
@@ -48,6 +50,7 @@ void runTrainParNet(TrainArgs a) {
                           {"learning_rate", a.options.learning_rate},
                           {"steps", r.steps},
                           {"lines", r.lines},
+                          {"silent_lines", r.silent_lines},
                           {"hyperbolas", r.hyperbolas},
                           {"seconds", r.seconds},
                           {"epoch_loss", r.epoch_loss}};

@@ -40,8 +40,9 @@ struct DetectorOptions {
   LineVelocityOptions survey_velocity = {0.35};
   /// A candidate at least this confident whose physical fit fails (too few picks along a faint
   /// or crowded flank) stays a detection, unfitted: its apex where the detector put it, its depth
-  /// from the given or the line's velocity (none: it is dropped). Above 1: never.
-  double unfitted_min_score = 0.6;
+  /// from the given or the line's velocity (none: it is dropped). Above 1: never. 0.9, chosen with
+  /// ParNetOptions::score_threshold (models/parnet.md).
+  double unfitted_min_score = 0.9;
   /// A reflection beneath another (apexes this many traces apart or closer, at least two periods
   /// later) that curves about as sharply as a repeat of the upper one's curve would is its echo
   /// (a multiple, ringing): it is dropped. A deeper object at the same velocity curves less and

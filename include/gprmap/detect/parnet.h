@@ -14,7 +14,9 @@
 namespace gprmap::detect {
 
 struct ParNetOptions {
-  double score_threshold = 0.3;  ///< objectness below this is dropped
+  /// Objectness below this is dropped: 0.7, chosen with DetectorOptions::unfitted_min_score on
+  /// training scenes 0-11 and the seed-111 scenes (models/parnet.md).
+  double score_threshold = 0.7;
   double nms_iou = 0.45;
   int threads = 1;  ///< libtorch intra-op threads (0 = all cores)
   void validate() const;

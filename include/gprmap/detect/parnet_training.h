@@ -40,6 +40,9 @@ struct ParNetTrainingOptions {
 
 struct ParNetTrainingReport {
   std::size_t lines = 0, hyperbolas = 0;
+  /// Lines left out because every sample is zero: a fast-mode line over a homogeneous soil with
+  /// nothing beneath it records no signal at all.
+  std::size_t silent_lines = 0;
   int steps = 0;
   std::vector<double> step_loss;   ///< total loss of every step
   std::vector<double> epoch_loss;  ///< mean total loss of every epoch
