@@ -24,15 +24,11 @@ void checkUsable(const Radargram& rg, const std::string& what) {
     throw FormatError(fmt::format(
         "{}: {} traces x {} samples is too small to detect hyperbolas (need at least {} x {})",
         what, rg.traces(), rg.samples(), kMinTraces, kMinSamples));
-  bool any = false;
-  for (std::size_t i = 0; i < rg.data().size(); ++i) {
-    const float v = rg.data()[i];
-    if (!std::isfinite(v))
+  for (std::size_t i = 0; i < rg.data().size(); ++i)
+    if (!std::isfinite(rg.data()[i]))
       throw FormatError(fmt::format("{}: sample {} of trace {} is not a finite number", what,
                                     i % rg.samples(), i / rg.samples()));
-    any = any || v != 0.0f;
-  }
-  if (!any) throw FormatError(fmt::format("{}: every sample is zero (no signal)", what));
+  if (!hasSignal(rg)) throw FormatError(fmt::format("{}: every sample is zero (no signal)", what));
 }
 
 /// Subtracts, at every sample, the interquartile mean over the traces (the mean of the middle
@@ -217,6 +213,10 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
     }
   }
   return out;
+}
+
+bool hasSignal(const Radargram& rg) {
+  return std::any_of(rg.data().begin(), rg.data().end(), [](float v) { return v != 0.0f; });
 }
 
 PreparedBscan withoutData(PreparedBscan b) {

@@ -101,8 +101,7 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
   std::vector<TrainingLine> lines;
   for (const auto& folder : o.data)
     for (LabelledLine& l : loadLabelledLines(folder)) {
-      const std::vector<float>& samples = l.radargram.data();
-      if (std::none_of(samples.begin(), samples.end(), [](float v) { return v != 0.0f; })) {
+      if (!hasSignal(l.radargram)) {
         ++report.silent_lines;  // nothing to learn, and no image to make of it
         continue;
       }

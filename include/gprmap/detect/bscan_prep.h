@@ -74,6 +74,9 @@ struct PreparedBscan {
 /// once the detections are made (trace positions, offset, time zero, frequency, antenna height).
 PreparedBscan withoutData(PreparedBscan b);
 
+/// Whether any sample of `rg` is non-zero (prepareBscan refuses a radargram without any).
+bool hasSignal(const Radargram& rg);
+
 /// Conditions `raw`. Throws FormatError naming `what` for data a detector cannot use: fewer than 8
 /// traces or 16 samples, non-finite samples, or all zeros (no signal at all).
 PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options,
