@@ -68,9 +68,14 @@ std::vector<io::LabelledPoint> detectedApexes(const fs::path& folder,
   prep.frequency_hz = in.frequency_hz;
   prep.antenna_height_m = in.antenna_height_m.value_or(0.0);
   std::vector<detect::DetectionResult> results;
+  std::vector<std::size_t> traces;
   for (const SurveyLineInput& line : in.lines) {
     io::GprFile file = io::readGprFile(line.bscan);
-    results.push_back(detector.detect(file.channels.at(0), prep, line.bscan.string()));
+    const Radargram& rg = file.channels.at(0);
+    traces.push_back(rg.traces());
+    // A line that recorded nothing (every sample zero) saw no object: no apexes, as in the run.
+    results.push_back(detect::hasSignal(rg) ? detector.detect(rg, prep, line.bscan.string())
+                                            : detect::DetectionResult{});
   }
   std::vector<detect::DetectionResult*> pooled;
   for (detect::DetectionResult& r : results) pooled.push_back(&r);
@@ -78,10 +83,9 @@ std::vector<io::LabelledPoint> detectedApexes(const fs::path& folder,
   std::vector<io::LabelledPoint> out;
   for (std::size_t k = 0; k < in.lines.size(); ++k) {
     const std::vector<survey::Pose> poses = scenePoses(in.lines[k].trajectory);
-    const std::size_t traces = results[k].bscan.x_m.size();
-    if (poses.size() != traces)
+    if (poses.size() != traces[k])
       throw FormatError(fmt::format("{}: {} rows for {} traces", in.lines[k].trajectory.string(),
-                                    poses.size(), traces));
+                                    poses.size(), traces[k]));
     for (const survey::SparsePoint& s : survey::pointsFromDetections(
              results[k].detections, poses, in.lines[k].id, prep.antenna_height_m)) {
       // Labelled as the synthetic sets are: the class and instance of the object the apex lies

@@ -196,6 +196,7 @@ json RunReport::toJson() const {
           {"lines", lines},
           {"traces", traces},
           {"detections", detections},
+          {"silent_lines", silent_lines},
           {"survey_velocity_m_per_ns",
            survey_velocity_m_per_ns ? json(*survey_velocity_m_per_ns) : json(nullptr)},
           {"descriptors", descriptors},
@@ -295,7 +296,12 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     DetectedLine& d = detected.emplace_back();
     d.id = line.id;
     double time_zero_s = units::nsToS(options.time_zero_ns.value_or(in.time_zero_ns.value_or(0.0)));
-    if (options.method == "truth") {
+    // A line that recorded nothing at all (every sample zero) has no reflections to detect and no
+    // A-scans to describe: it is listed in the report, the others are mapped.
+    const bool silent = !detect::hasSignal(rg);
+    if (silent) {
+      report.silent_lines.push_back(line.id);
+    } else if (options.method == "truth") {
       d.result.detections = truthDetections(line.ground_truth, radii);
     } else {
       detect::BscanPrepOptions prep;
@@ -312,7 +318,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     report.detections += d.result.detections.size();
     report.times.detect_s += clock.lap_s();
 
-    if (describer) {
+    if (describer && !silent) {
       const auto described = describer->describe(rg, time_zero_s, what);
       if (!descriptor_kind.empty() && described.kind != descriptor_kind) {
         throw FormatError(

@@ -13,6 +13,7 @@
 #include "gprmap/complete/gprnet.h"
 #include "gprmap/complete/sparse_synthesis.h"
 #include "gprmap/core/error.h"
+#include "gprmap/io/gpr_file.h"
 #include "gprmap/pipeline/detected_completion.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/survey.h"
@@ -92,6 +93,25 @@ TEST(DetectedCompletion, ParNetApexesLieOnTheObjectsTheySaw) {
     EXPECT_LT(net.gt_pred_cm2, sparse.gt_pred_cm2);
     EXPECT_GT(net.f_score, sparse.f_score);
   }
+}
+
+TEST(DetectedCompletion, ASilentLineGivesNoApexesAndTheOthersTheirs) {
+  const fs::path dir = gprmap::testing::processTempFolder("gprmap_detected_completion_silent");
+  fs::copy(streetCrossingSurvey(), dir / "survey", fs::copy_options::recursive);
+  const fs::path bscan = dir / "survey" / "line_001.out";
+  io::GprFile file = io::readGprFile(bscan);
+  std::fill(file.channels[0].data().begin(), file.channels[0].data().end(), 0.0f);
+  io::writeGprFile(file.channels[0], bscan, io::GprFormat::kGprMax);
+  DetectedCompletionOptions o;
+  o.detector.method = detect::DetectMethod::kClassical;
+  const DetectedCompletionSummary full =
+      writeDetectedCompletionDataset(streetCrossingSurvey(), dir / "full", o);
+  const DetectedCompletionSummary s =
+      writeDetectedCompletionDataset(dir / "survey", dir / "silent", o);
+  EXPECT_EQ(s.lines, 4);
+  EXPECT_GT(s.apexes, 0);
+  EXPECT_LT(s.apexes, full.apexes);
+  ASSERT_EQ(complete::readCompletionDataset(dir / "silent").size(), 1u);
 }
 
 TEST(DetectedCompletion, BadSurveysAreOneLineErrorsAndWriteNothing) {

@@ -3,6 +3,7 @@
 // against the true pipe tops (without completion), the completed cells against the objects'
 // surfaces, every object present with its class, re-runs, bad input.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "../support/temp_folder.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/io/gpr_file.h"
 #include "gprmap/localize/localizer.h"
 #include "gprmap/pipeline/run_survey.h"
 #include "gprmap/sim/scene.h"
@@ -356,6 +358,39 @@ TEST(RunSurvey, DefaultRunMapsEveryObjectWithItsClass) {
   // No linked utility's cell is a stone.
   for (const sim::SceneObject& obj : f.scene.objects)
     EXPECT_EQ(classes[obj.id][classId("stone")], 0) << obj.id;
+}
+
+/// A copy of the survey in `folder` whose line `id` recorded nothing (every sample zero).
+fs::path surveyWithSilentLine(const fs::path& survey, const fs::path& folder, int id) {
+  fs::copy(survey, folder, fs::copy_options::recursive);
+  const fs::path bscan = folder / fmt::format("line_{:03d}.out", id);
+  io::GprFile file = io::readGprFile(bscan);
+  std::fill(file.channels[0].data().begin(), file.channels[0].data().end(), 0.0f);
+  io::writeGprFile(file.channels[0], bscan, io::GprFormat::kGprMax);
+  return folder;
+}
+
+TEST(RunSurvey, ASilentLineIsListedAndTheOthersMapped) {
+  const Fixture& f = streetCrossingSurvey();
+  const auto dir = gprmap::testing::freshTempFolder("run_silent");
+  RunOptions o;
+  o.complete = "none";
+  o.method = "classical";
+  o.descriptors = "correlation";
+  const RunReport full = runSurvey(f.survey, dir / "store_full", o);
+  const RunReport r =
+      runSurvey(surveyWithSilentLine(f.survey, dir / "silent", 2), dir / "store", o);
+  EXPECT_TRUE(full.silent_lines.empty());
+  EXPECT_EQ(r.silent_lines, std::vector<int>{2});
+  EXPECT_EQ(r.lines, 4u);
+  // The silent line's hyperbolas and descriptors are gone, the other three lines' kept.
+  EXPECT_GT(r.detections, 0u);
+  EXPECT_LT(r.detections, full.detections);
+  EXPECT_EQ(r.descriptors, full.descriptors / 4 * 3);
+  EXPECT_EQ(tiles::TileStore::open(dir / "store").cellsOfClass(classId("pipe")).empty(),
+            tiles::TileStore::open(dir / "store_full").cellsOfClass(classId("pipe")).empty());
+  const nlohmann::json report = readValidatedJson(r.report_file.string(), "run_report.schema.json");
+  EXPECT_EQ(report.at("silent_lines"), nlohmann::json::array({2}));
 }
 
 TEST(RunSurvey, BadInputLeavesTheStoreUnchanged) {

@@ -53,6 +53,9 @@ void runRun(RunArgs& a) {
   }
   fmt::print("survey {} ({} line(s), {} traces, {}): {} hyperbola(s)\n", r.survey_id, r.lines,
              r.traces, r.crs, r.detections);
+  if (!r.silent_lines.empty())
+    fmt::print("  line(s) {} recorded no signal (every sample zero): not detected or described\n",
+               fmt::join(r.silent_lines, ", "));
   if (r.survey_velocity_m_per_ns)
     fmt::print("  depths at the survey's velocity {:.4f} m/ns\n", *r.survey_velocity_m_per_ns);
   for (const auto& [name, n] : r.objects_per_class) fmt::print("  {:6s} {} object(s)\n", name, n);

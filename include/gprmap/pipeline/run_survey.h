@@ -61,6 +61,9 @@ struct RunReport {
   std::string survey_id;
   std::string crs;
   std::size_t lines = 0, traces = 0, detections = 0, descriptors = 0;
+  /// The ids of the lines whose every sample is zero (nothing recorded): neither detected nor
+  /// described, the others mapped as usual.
+  std::vector<int> silent_lines;
   std::string descriptor_kind;                     ///< of the descriptors kept; empty without
   std::optional<double> survey_velocity_m_per_ns;  ///< where the depths came from it
   std::string completion;                          ///< the method used
