@@ -137,6 +137,26 @@ ChamferLoss chamferLossFromName(const std::string& name) {
   throw ConfigError(fmt::format("train gprnet: unknown Chamfer loss '{}' (known: l2, l1)", name));
 }
 
+const char* detectedLossName(DetectedLoss loss) {
+  switch (loss) {
+    case DetectedLoss::kAll:
+      return "all";
+    case DetectedLoss::kSegmentation:
+      return "segmentation";
+    case DetectedLoss::kCompletion:
+      return "completion";
+  }
+  return "?";
+}
+
+DetectedLoss detectedLossFromName(const std::string& name) {
+  for (DetectedLoss loss :
+       {DetectedLoss::kAll, DetectedLoss::kSegmentation, DetectedLoss::kCompletion})
+    if (name == detectedLossName(loss)) return loss;
+  throw ConfigError(fmt::format(
+      "train gprnet: unknown detected loss '{}' (known: all, segmentation, completion)", name));
+}
+
 double defaultChamferWeight(ChamferLoss loss) {
   return loss == ChamferLoss::kSquared ? 100.0 : 40.0;
 }
@@ -180,7 +200,9 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
   if (!o.detected_data.empty())
     log(fmt::format("{} scenes of detected apexes, {:.0f} % of the patches{}", detected.size(),
                     100.0 * o.detected_share,
-                    o.detected_completion_loss ? "" : " (segmentation loss only)"));
+                    o.detected_loss == DetectedLoss::kAll
+                        ? ""
+                        : fmt::format(" ({} loss only)", detectedLossName(o.detected_loss))));
 
   nn::setThreads(o.threads);
   // Keep the step's large temporaries (the Chamfer distance matrices) in the heap instead of
@@ -205,7 +227,8 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
     for (auto& group : optimizer.param_groups())
       static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     std::vector<Patch> patches(static_cast<std::size_t>(o.batch));
-    std::vector<std::int64_t> completion_rows;  // the patches that count in the completion loss
+    // The patches that count in the completion loss, and in the segmentation's.
+    std::vector<std::int64_t> completion_rows, segmentation_rows;
     for (std::size_t k = 0; k < patches.size(); ++k) {
       const bool from_detected = !detected.empty() && rng.uniform() < o.detected_share;
       int attempt = 0;
@@ -213,8 +236,11 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
         if (++attempt > kAttempts * o.batch)
           throw ConfigError("train gprnet: the training scenes hold no patch with objects");
       }
-      if (!from_detected || o.detected_completion_loss)
-        completion_rows.push_back(static_cast<std::int64_t>(k));
+      const auto row = static_cast<std::int64_t>(k);
+      if (!from_detected || o.detected_loss != DetectedLoss::kSegmentation)
+        completion_rows.push_back(row);
+      if (!from_detected || o.detected_loss != DetectedLoss::kCompletion)
+        segmentation_rows.push_back(row);
     }
     const torch::Tensor input = stack(patches, &Patch::points, {3, gprnet::kInputPoints});
     const gprnet::GprNetOutput out = net->forward(input);
@@ -231,12 +257,15 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
     }
     torch::Tensor loss = chamfer_weight * cd;
     torch::Tensor seg = torch::zeros({});
-    if (segmentation) {
+    if (segmentation && !segmentation_rows.empty()) {
       std::vector<std::int64_t> labels;
-      for (const Patch& p : patches) labels.insert(labels.end(), p.labels.begin(), p.labels.end());
+      for (std::int64_t k : segmentation_rows)
+        labels.insert(labels.end(), patches[k].labels.begin(), patches[k].labels.end());
+      const auto n = static_cast<std::int64_t>(segmentation_rows.size());
       const torch::Tensor target =
-          torch::from_blob(labels.data(), {o.batch, gprnet::kInputPoints}, torch::kInt64).clone();
-      seg = torch::nn::functional::cross_entropy(out.logits, target);
+          torch::from_blob(labels.data(), {n, gprnet::kInputPoints}, torch::kInt64).clone();
+      const torch::Tensor rows = torch::tensor(segmentation_rows, torch::kInt64);
+      seg = torch::nn::functional::cross_entropy(out.logits.index_select(0, rows), target);
       loss = loss + o.segmentation_weight * seg;
     }
     if (out.feature_transform.defined())

@@ -67,6 +67,9 @@ check "train gprnet --detected-data mixes the detected set in" "[ -s '$WORK/mixe
 "$GPRMAP" train gprnet -o "$WORK/seg_only.pt" --scenes 4 --steps 3 --batch 4 --detected-data "$WORK/detected" \
   --detected-share 1 --detected-loss segmentation --report "$WORK/seg_only.json" >"$WORK/seg_only.txt"
 check "train gprnet --detected-loss segmentation: detected patches add no completion loss" "grep -q '(segmentation loss only)' '$WORK/seg_only.txt' && $JSON_PY -c 'import json,sys; s=json.load(open(sys.argv[1])); m=json.load(open(sys.argv[2])); assert s[\"detected_loss\"] == \"segmentation\" and s[\"last_chamfer_cm\"] == 0 and s[\"last_segmentation\"] > 0 and m[\"detected_loss\"] == \"all\" and m[\"last_chamfer_cm\"] > 0' '$WORK/seg_only.json' '$WORK/mixed.json'"
+"$GPRMAP" train gprnet -o "$WORK/cd_only.pt" --scenes 4 --steps 3 --batch 4 --detected-data "$WORK/detected" \
+  --detected-share 1 --detected-loss completion --report "$WORK/cd_only.json" >"$WORK/cd_only.txt"
+check "train gprnet --detected-loss completion: detected patches add no segmentation loss" "grep -q '(completion loss only)' '$WORK/cd_only.txt' && $JSON_PY -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s[\"detected_loss\"] == \"completion\" and s[\"last_segmentation\"] == 0 and s[\"last_chamfer_cm\"] > 0' '$WORK/cd_only.json'"
 expect_error "train gprnet: a detected set that is not one" "sparse.ply: no such file" train gprnet -o "$WORK/x.pt" --steps 1 --detected-data "$WORK/survey"
 
 # --- bad input ---

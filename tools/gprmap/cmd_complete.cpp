@@ -71,7 +71,7 @@ struct TrainArgs {
 void runTrainGprNet(TrainArgs a) {
   a.options.variant = complete::variantFromName(a.variant);
   a.options.int8_weights = a.storage == "int8";
-  a.options.detected_completion_loss = a.detected_loss == "all";
+  a.options.detected_loss = complete::detectedLossFromName(a.detected_loss);
   a.options.chamfer_loss = complete::chamferLossFromName(a.chamfer);
   std::tie(a.options.examples.min_objects, a.options.examples.max_objects) =
       parseMinMax(a.objects, "--objects");
@@ -96,7 +96,7 @@ void runTrainGprNet(TrainArgs a) {
            return folders;
          }()},
         {"detected_share", a.options.detected_share},
-        {"detected_loss", a.options.detected_completion_loss ? "all" : "segmentation"},
+        {"detected_loss", a.detected_loss},
         {"seed", a.options.seed},
         {"steps", r.steps},
         {"batch", a.options.batch},
@@ -237,9 +237,9 @@ void registerTrainGprNet(CLI::App* train) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--detected-loss", a->detected_loss,
-                  "with --detected-data: the losses its patches count in: all, or segmentation "
-                  "only (not the completion's)")
-      ->check(CLI::IsMember({"all", "segmentation"}))
+                  "with --detected-data: the losses its patches count in: all, segmentation only "
+                  "or completion only")
+      ->check(CLI::IsMember({"all", "segmentation", "completion"}))
       ->capture_default_str();
   cmd->add_option("--steps", o.steps, "optimizer steps")
       ->check(CLI::Range(1, 10000000))

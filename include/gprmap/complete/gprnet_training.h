@@ -30,6 +30,11 @@ ChamferLoss chamferLossFromName(const std::string& name);  ///< throws ConfigErr
 /// weight does.
 double defaultChamferWeight(ChamferLoss loss);
 
+/// Which losses a patch of detected apexes counts in (GprNetTrainingOptions::detected_loss).
+enum class DetectedLoss { kAll, kSegmentation, kCompletion };
+const char* detectedLossName(DetectedLoss loss);  ///< "all", "segmentation", "completion"
+DetectedLoss detectedLossFromName(const std::string& name);  ///< throws ConfigError
+
 struct GprNetTrainingOptions {
   GprNetVariant variant = GprNetVariant::kFull;
   int scenes = 300;              ///< training examples
@@ -40,10 +45,11 @@ struct GprNetTrainingOptions {
   /// geometric scenes above: each patch comes from them with probability `detected_share`.
   std::vector<std::filesystem::path> detected_data;
   double detected_share = 0.3;
-  /// Whether the detected patches count in the completion loss too, or only in the
-  /// segmentation's (their apexes lie farther apart than the geometric scenes': completing from
-  /// them teaches the network to grow whole objects from single apexes).
-  bool detected_completion_loss = true;
+  /// The losses the detected patches count in: both; only the segmentation's (their apexes lie
+  /// farther apart than the geometric scenes': completing from them teaches the network to grow
+  /// whole objects from single apexes); or only the completion's (at such spacings a pipe's and a
+  /// cable's apexes look alike, and learning their classes there blurs the two on denser clouds).
+  DetectedLoss detected_loss = DetectedLoss::kAll;
   int steps = 3000;
   int batch = 16;  ///< patches per step
   double learning_rate = 1e-3;
