@@ -41,6 +41,11 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     const BscanPrepOptions prep = prepOptions(line);
     const auto start = std::chrono::steady_clock::now();
     DetectionResult r;
+    if (!hasSignal(line.radargram)) {  // recorded nothing: no detections, as in the run
+      ++s.silent_lines;
+      results.push_back(std::move(r));
+      continue;
+    }
     if (options.labelled_candidates) {
       r.bscan = prepareBscan(line.radargram, prep, line.bscan.string());
       for (const HyperbolaLabel& h : line.hyperbolas) {
@@ -77,8 +82,8 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     const DetectionResult& r = results[line_index];
     ++s.lines;
     // Each label's contrast, where the threshold or the details need it.
-    std::vector<double> contrast(line.hyperbolas.size(), 0.0);
-    if (options.min_label_contrast > 0 || options.details)
+    std::vector<double> contrast(line.hyperbolas.size(), 0.0);  // 0 on a silent line
+    if ((options.min_label_contrast > 0 || options.details) && !r.bscan.x_m.empty())
       for (std::size_t i = 0; i < contrast.size(); ++i)
         contrast[i] = labelContrast(r.bscan, line.hyperbolas[i]);
     std::vector<bool> left_out(line.hyperbolas.size());
@@ -173,6 +178,7 @@ nlohmann::json toJson(const DetectionScores& s) {
                         {"hits", s.hits},
                         {"faint_labels_left_out", s.faint_labels},
                         {"apex_outside_line_labels_left_out", s.outside_labels},
+                        {"silent_lines", s.silent_lines},
                         {"min_label_contrast", s.min_label_contrast},
                         {"precision", s.precision},
                         {"recall", s.recall},

@@ -223,6 +223,34 @@ TEST(ShippedParNet, BeatsTheClassicalDetectorOnAHeldOutScene) {
   EXPECT_GT(parnet.f1, classical.f1 + 0.05);
 }
 
+// A line that recorded nothing (every sample zero) is scored as a line without detections: its
+// labels are misses, the other lines score as before.
+TEST(Detectors, ASilentLineIsScoredWithoutDetections) {
+  const auto folder =
+      testing::simulatedSurvey("heldout", 901002706, "", 3.0, (3.0 - 0.4) / 3, 3, 10);
+  std::vector<LabelledLine> lines = loadLabelledLines(folder);
+  DetectorOptions options;
+  options.method = DetectMethod::kClassical;
+  const HyperbolaDetector detector(options);
+  EvaluationOptions eval;
+  eval.survey_velocity = false;  // each line on its own: the other lines' scores cannot move
+  const DetectionScores full = evaluateDetector(detector, lines, eval);
+  std::size_t k = 0;
+  while (k < lines.size() && lines[k].hyperbolas.empty()) ++k;
+  ASSERT_LT(k, lines.size());
+  std::vector<LabelledLine> one{lines[k]};
+  const DetectionScores alone = evaluateDetector(detector, one, eval);
+  std::fill(lines[k].radargram.data().begin(), lines[k].radargram.data().end(), 0.0f);
+  const DetectionScores silent = evaluateDetector(detector, lines, eval);
+  EXPECT_EQ(full.silent_lines, 0u);
+  EXPECT_EQ(silent.silent_lines, 1u);
+  EXPECT_EQ(silent.lines, lines.size());
+  EXPECT_EQ(silent.labels, full.labels);
+  EXPECT_EQ(silent.hits, full.hits - alone.hits);
+  EXPECT_EQ(silent.detections, full.detections - alone.detections);
+  EXPECT_EQ(toJson(silent).at("silent_lines"), 1);
+}
+
 // The survey's velocity on the same held-out scene: the fits of its eight lines pooled
 // (applySurveyVelocity) against each line's own few. Measured: survey velocity 0.1028 m/ns against
 // the labels' median 0.1069 (-3.8 %); median depth error 1.07 cm against 2.56 cm line by line,

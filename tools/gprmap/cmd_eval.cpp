@@ -81,6 +81,9 @@ void runEvalDetect(const EvalArgs& a) {
   if (!scores.empty() && scores.front().faint_labels > 0)
     fmt::print(" ({} fainter than {} row RMS left out)", scores.front().faint_labels,
                a.min_label_contrast);
+  if (!scores.empty() && scores.front().silent_lines > 0)
+    fmt::print(" ({} line(s) without any signal, scored without detections)",
+               scores.front().silent_lines);
   if (!scores.empty() && scores.front().outside_labels > 0)
     fmt::print(" ({} with the apex at or beyond the line's end left out)",
                scores.front().outside_labels);
