@@ -137,6 +137,10 @@ ChamferLoss chamferLossFromName(const std::string& name) {
   throw ConfigError(fmt::format("train gprnet: unknown Chamfer loss '{}' (known: l2, l1)", name));
 }
 
+double defaultChamferWeight(ChamferLoss loss) {
+  return loss == ChamferLoss::kSquared ? 100.0 : 40.0;
+}
+
 const char* detectedLossName(DetectedLoss loss) {
   switch (loss) {
     case DetectedLoss::kAll:
@@ -155,10 +159,6 @@ DetectedLoss detectedLossFromName(const std::string& name) {
     if (name == detectedLossName(loss)) return loss;
   throw ConfigError(fmt::format(
       "train gprnet: unknown detected loss '{}' (known: all, segmentation, completion)", name));
-}
-
-double defaultChamferWeight(ChamferLoss loss) {
-  return loss == ChamferLoss::kSquared ? 100.0 : 40.0;
 }
 
 void GprNetTrainingOptions::validate() const {
@@ -260,7 +260,8 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
     if (segmentation && !segmentation_rows.empty()) {
       std::vector<std::int64_t> labels;
       for (std::int64_t k : segmentation_rows)
-        labels.insert(labels.end(), patches[k].labels.begin(), patches[k].labels.end());
+        labels.insert(labels.end(), patches[static_cast<std::size_t>(k)].labels.begin(),
+                      patches[static_cast<std::size_t>(k)].labels.end());
       const auto n = static_cast<std::int64_t>(segmentation_rows.size());
       const torch::Tensor target =
           torch::from_blob(labels.data(), {n, gprnet::kInputPoints}, torch::kInt64).clone();

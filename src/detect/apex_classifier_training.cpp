@@ -83,6 +83,7 @@ ApexClassifierTrainingReport trainApexClassifier(
   for (int round = 0; round < o.rounds; ++round) {
     for (std::size_t i = 0; i < lines.size(); ++i) {
       const LabelledLine& original = lines[i];
+      if (!hasSignal(original.radargram)) continue;  // nothing recorded: no patch to learn from
       const double f = frequencies_hz[i];
       const LabelledLine line =
           o.augment && round > 0 ? augmentLine(original, f, augmentation, rng) : original;
@@ -175,6 +176,7 @@ ApexClassifierScores scoreApexClassifier(const ApexClassifier& classifier,
   };
   std::map<std::string, ObjectVotes> objects;  // by survey folder and object id
   for (const LabelledLine& line : lines) {
+    if (!hasSignal(line.radargram)) continue;  // nothing recorded: no apex to class
     const PreparedBscan b = prepareLabelled(line, lineFrequency_hz(line));
     std::vector<ApexPatch> patches;
     std::vector<const HyperbolaLabel*> labels;

@@ -166,7 +166,8 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   s.median_velocity_bias = quantile(velocity_bias, 0.5);
   s.median_depth_bias_cm = quantile(depth_bias, 0.5);
   s.p95_velocity_error = quantile(velocity, 0.95);
-  s.seconds_per_bscan = s.lines ? seconds / double(s.lines) : 0.0;
+  const std::size_t timed = s.lines - s.silent_lines;
+  s.seconds_per_bscan = timed ? seconds / double(timed) : 0.0;
   return s;
 }
 

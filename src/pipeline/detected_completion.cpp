@@ -50,17 +50,17 @@ struct Example {
   detect::DatasetSurvey survey;
   sim::Scene scene;
   std::vector<io::LabelledPoint> sparse, dense;
-  int lines = 0;
+  int lines = 0, silent_lines = 0;
 };
 
 /// The detector's apexes of every line, read and prepared as the main job does (survey_folder.h:
 /// the plan's time zero, offset, frequency and antenna height), depths at the survey's velocity,
-/// placed with the poses.
+/// placed with the poses. Counts the lines and the silent ones among them.
 std::vector<io::LabelledPoint> detectedApexes(const fs::path& folder,
                                               const detect::HyperbolaDetector& detector,
                                               const DetectedCompletionOptions& options,
                                               const std::vector<io::LabelledPoint>& dense,
-                                              int& line_count) {
+                                              int& line_count, int& silent_count) {
   const SurveyInput in = readSurveyFolder(folder);
   detect::BscanPrepOptions prep;
   prep.time_zero_ns = in.time_zero_ns;
@@ -74,8 +74,10 @@ std::vector<io::LabelledPoint> detectedApexes(const fs::path& folder,
     const Radargram& rg = file.channels.at(0);
     traces.push_back(rg.traces());
     // A line that recorded nothing (every sample zero) saw no object: no apexes, as in the run.
-    results.push_back(detect::hasSignal(rg) ? detector.detect(rg, prep, line.bscan.string())
-                                            : detect::DetectionResult{});
+    const bool silent = !detect::hasSignal(rg);
+    silent_count += silent;
+    results.push_back(silent ? detect::DetectionResult{}
+                             : detector.detect(rg, prep, line.bscan.string()));
   }
   std::vector<detect::DetectionResult*> pooled;
   for (detect::DetectionResult& r : results) pooled.push_back(&r);
@@ -113,7 +115,7 @@ Example surveyExample(const detect::DatasetSurvey& entry, const detect::Hyperbol
   e.scene = sim::Scene::load(entry.folder / "scene.json");
   e.dense = io::readPly(entry.folder / manifest.value("dense_truth", "objects_dense.ply"));
   if (detector) {
-    e.sparse = detectedApexes(entry.folder, *detector, options, e.dense, e.lines);
+    e.sparse = detectedApexes(entry.folder, *detector, options, e.dense, e.lines, e.silent_lines);
   } else {
     e.sparse = io::readPly(entry.folder / manifest.value("sparse_truth", "apexes_sparse.ply"));
     e.lines = static_cast<int>(manifest.at("lines").size());
@@ -169,6 +171,7 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
          {"dense_points", e.dense.size()}});
     ++summary.scenes;
     summary.lines += e.lines;
+    summary.silent_lines += e.silent_lines;
     summary.apexes += static_cast<int>(e.sparse.size());
     for (const io::LabelledPoint& p : e.sparse) summary.matched += p.instance >= 0;
   }

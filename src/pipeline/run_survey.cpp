@@ -297,13 +297,13 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     d.id = line.id;
     double time_zero_s = units::nsToS(options.time_zero_ns.value_or(in.time_zero_ns.value_or(0.0)));
     // A line that recorded nothing at all (every sample zero) has no reflections to detect and no
-    // A-scans to describe: it is listed in the report, the others are mapped.
+    // A-scans to describe: it is listed in the report, the others are mapped. (The oracle reads
+    // the ground truth, not the data.)
     const bool silent = !detect::hasSignal(rg);
-    if (silent) {
-      report.silent_lines.push_back(line.id);
-    } else if (options.method == "truth") {
+    if (silent) report.silent_lines.push_back(line.id);
+    if (options.method == "truth") {
       d.result.detections = truthDetections(line.ground_truth, radii);
-    } else {
+    } else if (!silent) {
       detect::BscanPrepOptions prep;
       prep.trace_spacing_m = options.trace_spacing_m;
       prep.time_zero_ns = options.time_zero_ns ? options.time_zero_ns : in.time_zero_ns;

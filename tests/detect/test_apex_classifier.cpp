@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -108,6 +109,18 @@ TEST(ShippedApexClassifier, ClassesTheUtilitiesOfAHeldOutScene) {
   EXPECT_EQ(s.objects.accuracy(), 1.0);
   EXPECT_EQ(parnet.classes.total(), parnet.hits);
   EXPECT_GE(parnet.classes.pipeCableAccuracy(), 0.9);
+
+  // A line that recorded nothing is passed over: the other lines' apexes are scored as before.
+  std::vector<LabelledLine> with_silent = lines;
+  std::size_t k = 0;
+  while (k < with_silent.size() && with_silent[k].hyperbolas.empty()) ++k;
+  ASSERT_LT(k, with_silent.size());
+  auto& data = with_silent[k].radargram.data();
+  std::fill(data.begin(), data.end(), 0.0f);
+  const ApexClassifierScores alone =
+      scoreApexClassifier(classifier, std::vector<LabelledLine>{lines[k]}, 2.0);
+  const ApexClassifierScores rest = scoreApexClassifier(classifier, with_silent, 2.0);
+  EXPECT_EQ(rest.apexes.total(), s.apexes.total() - alone.apexes.total());
 }
 
 TEST(ApexClassifierTraining, LossFallsInAFewSteps) {

@@ -109,6 +109,8 @@ TEST(DetectedCompletion, ASilentLineGivesNoApexesAndTheOthersTheirs) {
   const DetectedCompletionSummary s =
       writeDetectedCompletionDataset(dir / "survey", dir / "silent", o);
   EXPECT_EQ(s.lines, 4);
+  EXPECT_EQ(full.silent_lines, 0);
+  EXPECT_EQ(s.silent_lines, 1);
   EXPECT_GT(s.apexes, 0);
   EXPECT_LT(s.apexes, full.apexes);
   ASSERT_EQ(complete::readCompletionDataset(dir / "silent").size(), 1u);

@@ -386,9 +386,10 @@ TEST(RunSurvey, ASilentLineIsListedAndTheOthersMapped) {
   // The silent line's hyperbolas and descriptors are gone, the other three lines' kept.
   EXPECT_GT(r.detections, 0u);
   EXPECT_LT(r.detections, full.detections);
-  EXPECT_EQ(r.descriptors, full.descriptors / 4 * 3);
-  EXPECT_EQ(tiles::TileStore::open(dir / "store").cellsOfClass(classId("pipe")).empty(),
-            tiles::TileStore::open(dir / "store_full").cellsOfClass(classId("pipe")).empty());
+  EXPECT_EQ(r.traces, full.traces);
+  const std::size_t silent_traces =
+      io::readGprFile(dir / "silent" / "line_002.out").channels.at(0).traces();
+  EXPECT_EQ(r.descriptors, full.descriptors - silent_traces);
   const nlohmann::json report = readValidatedJson(r.report_file.string(), "run_report.schema.json");
   EXPECT_EQ(report.at("silent_lines"), nlohmann::json::array({2}));
 }

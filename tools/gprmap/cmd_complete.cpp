@@ -49,8 +49,9 @@ void runDatasetCompletion(DatasetArgs a) {
         pipeline::writeDetectedCompletionDataset(a.surveys, a.output, o);
     fmt::print(
         "wrote {} completion examples to {}: {} lines, {} apexes by {} ({} within {} m of an "
-        "object)\n",
-        s.scenes, a.output, s.lines, s.apexes, a.method, s.matched, o.instance_match_m);
+        "object){}\n",
+        s.scenes, a.output, s.lines, s.apexes, a.method, s.matched, o.instance_match_m,
+        s.silent_lines > 0 ? fmt::format("; {} line(s) without any signal", s.silent_lines) : "");
     return;
   }
   std::tie(a.options.min_objects, a.options.max_objects) = parseMinMax(a.objects, "--objects");
@@ -96,7 +97,7 @@ void runTrainGprNet(TrainArgs a) {
            return folders;
          }()},
         {"detected_share", a.options.detected_share},
-        {"detected_loss", a.detected_loss},
+        {"detected_loss", complete::detectedLossName(a.options.detected_loss)},
         {"seed", a.options.seed},
         {"steps", r.steps},
         {"batch", a.options.batch},

@@ -81,12 +81,12 @@ void runEvalDetect(const EvalArgs& a) {
   if (!scores.empty() && scores.front().faint_labels > 0)
     fmt::print(" ({} fainter than {} row RMS left out)", scores.front().faint_labels,
                a.min_label_contrast);
-  if (!scores.empty() && scores.front().silent_lines > 0)
-    fmt::print(" ({} line(s) without any signal, scored without detections)",
-               scores.front().silent_lines);
   if (!scores.empty() && scores.front().outside_labels > 0)
     fmt::print(" ({} with the apex at or beyond the line's end left out)",
                scores.front().outside_labels);
+  if (!scores.empty() && scores.front().silent_lines > 0)
+    fmt::print(" ({} line(s) without any signal, scored without detections)",
+               scores.front().silent_lines);
   fmt::print("\n");
   fmt::print("{:<10} {:>6} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}\n", "method", "prec",
              "recall", "F1", "dx50 cm", "dz50 cm", "dz95 cm", "dz95 rel", "dv50", "ms/bscan");

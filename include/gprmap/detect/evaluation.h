@@ -53,7 +53,9 @@ struct DetectionScores {
   std::size_t lines = 0, labels = 0, detections = 0, hits = 0;
   std::size_t faint_labels = 0;    ///< left out (below min_label_contrast)
   std::size_t outside_labels = 0;  ///< left out (apex at or beyond the line's end)
-  std::size_t silent_lines = 0;    ///< lines whose every sample is zero: scored without detections
+  /// Lines whose every sample is zero, scored without detections: their labels are misses, or
+  /// faint ones left out where min_label_contrast is set (the data shows none of them).
+  std::size_t silent_lines = 0;
   double min_label_contrast = 0.0;
   double precision = 0, recall = 0, f1 = 0;
   double median_horizontal_error_cm = 0, median_depth_error_cm = 0;

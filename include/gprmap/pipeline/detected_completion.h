@@ -26,7 +26,8 @@ struct DetectedCompletionOptions {
 
 struct DetectedCompletionSummary {
   int scenes = 0, lines = 0, apexes = 0;
-  int matched = 0;  ///< apexes within instance_match_m of an object's surface
+  int silent_lines = 0;  ///< lines whose every sample is zero: no apexes (not with truth apexes)
+  int matched = 0;       ///< apexes within instance_match_m of an object's surface
 };
 
 /// Reads `surveys` (a data set of `gprmap dataset make`, dataset.json, or one survey folder,
