@@ -4,11 +4,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "../support/silent_line.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/units.h"
@@ -112,11 +112,8 @@ TEST(ShippedApexClassifier, ClassesTheUtilitiesOfAHeldOutScene) {
 
   // A line that recorded nothing is passed over: the other lines' apexes are scored as before.
   std::vector<LabelledLine> with_silent = lines;
-  std::size_t k = 0;
-  while (k < with_silent.size() && with_silent[k].hyperbolas.empty()) ++k;
+  const std::size_t k = gprmap::testing::silenceFirstLabelledLine(with_silent);
   ASSERT_LT(k, with_silent.size());
-  auto& data = with_silent[k].radargram.data();
-  std::fill(data.begin(), data.end(), 0.0f);
   const ApexClassifierScores alone =
       scoreApexClassifier(classifier, std::vector<LabelledLine>{lines[k]}, 2.0);
   const ApexClassifierScores rest = scoreApexClassifier(classifier, with_silent, 2.0);

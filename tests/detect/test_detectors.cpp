@@ -10,6 +10,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "../support/silent_line.h"
 #include "gprmap/core/error.h"
 #include "gprmap/detect/detector.h"
 #include "gprmap/detect/evaluation.h"
@@ -235,12 +236,11 @@ TEST(Detectors, ASilentLineIsScoredWithoutDetections) {
   EvaluationOptions eval;
   eval.survey_velocity = false;  // each line on its own: the other lines' scores cannot move
   const DetectionScores full = evaluateDetector(detector, lines, eval);
-  std::size_t k = 0;
-  while (k < lines.size() && lines[k].hyperbolas.empty()) ++k;
+  const std::vector<LabelledLine> before = lines;
+  const std::size_t k = gprmap::testing::silenceFirstLabelledLine(lines);
   ASSERT_LT(k, lines.size());
-  std::vector<LabelledLine> one{lines[k]};
-  const DetectionScores alone = evaluateDetector(detector, one, eval);
-  std::fill(lines[k].radargram.data().begin(), lines[k].radargram.data().end(), 0.0f);
+  const DetectionScores alone =
+      evaluateDetector(detector, std::vector<LabelledLine>{before[k]}, eval);
   const DetectionScores silent = evaluateDetector(detector, lines, eval);
   EXPECT_EQ(full.silent_lines, 0u);
   EXPECT_EQ(silent.silent_lines, 1u);
@@ -351,10 +351,7 @@ TEST(ParNetTraining, LossFallsInAFewSteps) {
   const auto silent = folder.parent_path() / (folder.filename().string() + "_silent");
   std::filesystem::remove_all(silent);
   std::filesystem::copy(folder, silent, std::filesystem::copy_options::recursive);
-  io::GprMaxOutput zeroed = io::readGprMaxOutput(silent / "line_000.out");
-  for (auto& rx : zeroed.rxs)
-    for (auto& [name, samples] : rx.components) std::fill(samples.begin(), samples.end(), 0.0f);
-  io::writeGprMaxOutput(zeroed, silent / "line_000.out");
+  gprmap::testing::silenceGprMaxFile(silent / "line_000.out");
   o.data.push_back(silent);
   const ParNetTrainingReport r = trainParNet(o);
   EXPECT_EQ(r.silent_lines, 1u);

@@ -8,12 +8,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../support/silent_line.h"
 #include "../support/temp_folder.h"
 #include "gprmap/complete/evaluation.h"
 #include "gprmap/complete/gprnet.h"
 #include "gprmap/complete/sparse_synthesis.h"
 #include "gprmap/core/error.h"
-#include "gprmap/io/gpr_file.h"
 #include "gprmap/pipeline/detected_completion.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/survey.h"
@@ -98,10 +98,7 @@ TEST(DetectedCompletion, ParNetApexesLieOnTheObjectsTheySaw) {
 TEST(DetectedCompletion, ASilentLineGivesNoApexesAndTheOthersTheirs) {
   const fs::path dir = gprmap::testing::processTempFolder("gprmap_detected_completion_silent");
   fs::copy(streetCrossingSurvey(), dir / "survey", fs::copy_options::recursive);
-  const fs::path bscan = dir / "survey" / "line_001.out";
-  io::GprFile file = io::readGprFile(bscan);
-  std::fill(file.channels[0].data().begin(), file.channels[0].data().end(), 0.0f);
-  io::writeGprFile(file.channels[0], bscan, io::GprFormat::kGprMax);
+  gprmap::testing::silenceGprMaxFile(dir / "survey" / "line_001.out");
   DetectedCompletionOptions o;
   o.detector.method = detect::DetectMethod::kClassical;
   const DetectedCompletionSummary full =

@@ -12,6 +12,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "../support/silent_line.h"
 #include "../support/temp_folder.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/json_schema.h"
@@ -363,10 +364,7 @@ TEST(RunSurvey, DefaultRunMapsEveryObjectWithItsClass) {
 /// A copy of the survey in `folder` whose line `id` recorded nothing (every sample zero).
 fs::path surveyWithSilentLine(const fs::path& survey, const fs::path& folder, int id) {
   fs::copy(survey, folder, fs::copy_options::recursive);
-  const fs::path bscan = folder / fmt::format("line_{:03d}.out", id);
-  io::GprFile file = io::readGprFile(bscan);
-  std::fill(file.channels[0].data().begin(), file.channels[0].data().end(), 0.0f);
-  io::writeGprFile(file.channels[0], bscan, io::GprFormat::kGprMax);
+  gprmap::testing::silenceGprMaxFile(folder / fmt::format("line_{:03d}.out", id));
   return folder;
 }
 
