@@ -10,3 +10,5 @@ set_tests_properties(cli_map PROPERTIES TIMEOUT 300)
 add_test(NAME cli_complete
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_complete.sh $<TARGET_FILE:gprmap> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_complete PROPERTIES TIMEOUT 300)
+add_test(NAME tools_ablation_seeds
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_ablation_seeds.sh ${PROJECT_SOURCE_DIR})
