@@ -83,8 +83,8 @@ def print_table(path, report):
                 continue
             better = sum(1 for a, b in pairs if (a > b if higher_better else a < b))
             diff = sum(a - b for a, b in pairs) / len(pairs)
-            parts.append(f"{label} {better}/{len(pairs)} ({diff:+.3f})" if abs(diff) < 10 else
-                         f"{label} {better}/{len(pairs)} ({diff:+.0f})")
+            diff_text = f"{diff:+.3f}" if higher_better else f"{diff:+.0f}"
+            parts.append(f"{label} {better}/{len(pairs)} ({diff_text})")
         print(f"- {variant}: " + ", ".join(parts))
     print()
 
