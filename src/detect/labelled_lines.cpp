@@ -72,10 +72,13 @@ void loadSurvey(const std::filesystem::path& folder, const std::string& soil,
       label.object = h.value("object", std::string());
       label.velocity_m_per_ns = h.at("velocity_m_per_ns").get<double>();
       label.apex_in_line = h.value("apex_in_line", true);
-      const std::size_t apex_trace = static_cast<std::size_t>(
-          std::clamp(std::lround(label.apex.trace), 0l, static_cast<long>(z.size()) - 1));
-      label.depth_m = z[apex_trace] - height_m - h.at("apex_point_m").at(2).get<double>();
-      label.x_m = distanceAtTrace(x_m, label.apex.trace);
+      // Where the object is (its top), which in a heterogeneous soil lies a few traces from the
+      // B-scan's apex (ground_truth.h): what the depth and horizontal errors are measured against.
+      const double object_trace = h.value("object_trace", label.apex.trace);
+      const std::size_t top_trace = static_cast<std::size_t>(
+          std::clamp(std::lround(object_trace), 0l, static_cast<long>(z.size()) - 1));
+      label.depth_m = z[top_trace] - height_m - h.at("apex_point_m").at(2).get<double>();
+      label.x_m = distanceAtTrace(x_m, object_trace);
       for (const nlohmann::json& point : h.at("curve"))
         label.curve.push_back(
             {point.at(0).get<double>(), point.at(1).get<double>() + line.time_zero_ns});

@@ -38,6 +38,12 @@ struct PathTime {
   Cell point{0, 0};
 };
 
+/// Half-width of the square over which the soil's index is averaged for the rays, in wavelengths
+/// in the soil at the centre frequency: the waves average the permittivity over about their first
+/// Fresnel zone, not along a line. Chosen on training scenes 0-11 and the seed-111 scenes
+/// (models/parnet.md, "Labels in heterogeneous soils").
+constexpr double kIndexSmoothingWavelengths = 1.0;
+
 /// A reflection's earliest times: the traces around the minimum whose time lies within
 /// `tolerance_s` of it, its ends interpolated to where the curve crosses that level.
 struct ApexRun {
@@ -71,6 +77,69 @@ ApexRun earliestRun(const std::vector<PathTime>& per_trace, int apex, double tol
   return run;
 }
 
+/// The soil's refractive index sqrt(eps_r) at every cell (CellGrid layout), averaged over the soil
+/// cells of the square of half-width `half_cells` around it; NaN where the cell is not soil (air,
+/// an object). A wave does not see structure much finer than its wavelength.
+std::vector<float> smoothedSoilIndex(const LineModel& lm, int half_cells) {
+  const int nx = lm.cells.nx, ny = lm.cells.ny;
+  const auto soil = [&](std::size_t idx) {
+    return lm.object_of_cell[idx] < 0 && lm.cells.eps_r[idx] > 1.0f;
+  };
+  // Summed-area tables of the index and of the soil cells, (nx + 1) x (ny + 1).
+  std::vector<double> sum(static_cast<std::size_t>(nx + 1) * (ny + 1), 0.0);
+  std::vector<double> count(sum.size(), 0.0);
+  const auto at = [&](int i, int j) { return static_cast<std::size_t>(i) * (ny + 1) + j; };
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t idx = static_cast<std::size_t>(i) * ny + j;
+      const bool is_soil = soil(idx);
+      sum[at(i + 1, j + 1)] = (is_soil ? std::sqrt(double(lm.cells.eps_r[idx])) : 0.0) +
+                              sum[at(i, j + 1)] + sum[at(i + 1, j)] - sum[at(i, j)];
+      count[at(i + 1, j + 1)] =
+          (is_soil ? 1.0 : 0.0) + count[at(i, j + 1)] + count[at(i + 1, j)] - count[at(i, j)];
+    }
+  std::vector<float> out(static_cast<std::size_t>(nx) * ny,
+                         std::numeric_limits<float>::quiet_NaN());
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t idx = static_cast<std::size_t>(i) * ny + j;
+      if (!soil(idx)) continue;
+      const int i0 = std::max(0, i - half_cells), i1 = std::min(nx, i + half_cells + 1);
+      const int j0 = std::max(0, j - half_cells), j1 = std::min(ny, j + half_cells + 1);
+      const double s = sum[at(i1, j1)] - sum[at(i0, j1)] - sum[at(i1, j0)] + sum[at(i0, j0)];
+      const double n =
+          count[at(i1, j1)] - count[at(i0, j1)] - count[at(i1, j0)] + count[at(i0, j0)];
+      out[idx] = static_cast<float>(s / n);
+    }
+  return out;
+}
+
+/// The mean of `index` (smoothedSoilIndex) along the straight ray from (x0, y0) to (x1, y1)
+/// (model coordinates; the ray's soil part starts at height `y_ground`), sampled every cell
+/// through soil cells; `fallback` where the ray crosses none.
+double rayIndex(const LineModel& lm, const std::vector<float>& index, double x0, double y0,
+                double x1, double y1, double y_ground, double fallback) {
+  const double d = lm.cell_m;
+  const int nx = lm.cells.nx, ny = lm.cells.ny;
+  const double s0 =
+      y0 > y_ground && y0 != y1 ? std::clamp((y0 - y_ground) / (y0 - y1), 0.0, 1.0) : 0.0;
+  const double length = std::hypot(x1 - x0, y1 - y0) * (1.0 - s0);
+  const int samples = std::max(1, static_cast<int>(std::ceil(length / d)));
+  double sum = 0.0;
+  int count = 0;
+  for (int k = 0; k < samples; ++k) {
+    const double s = s0 + (1.0 - s0) * (k + 0.5) / samples;
+    const int i = static_cast<int>(std::floor((x0 + s * (x1 - x0)) / d));
+    const int j = static_cast<int>(std::floor((y0 + s * (y1 - y0)) / d));
+    if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
+    const float n = index[static_cast<std::size_t>(i) * ny + j];
+    if (std::isnan(n)) continue;
+    sum += n;
+    ++count;
+  }
+  return count ? sum / count : fallback;
+}
+
 }  // namespace
 
 std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel& lm,
@@ -85,6 +154,9 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
   const double y_antenna = roundHalfDown(lm.spec.sources[0].position_m.y() / d) * d;
   const int ny = lm.cells.ny;
   const double frequency_hz = lm.spec.waveforms.at(0).frequency_hz;
+  const double wavelength_m = c / (frequency_hz * std::sqrt(scene.soil.medium.eps_r));
+  const std::vector<float> soil_index = smoothedSoilIndex(
+      lm, static_cast<int>(std::lround(kIndexSmoothingWavelengths * wavelength_m / d)));
 
   for (int k = 0; k < static_cast<int>(scene.objects.size()); ++k) {
     const std::vector<Cell> cells = boundary(lm, k);
@@ -111,24 +183,32 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     const double alpha = 0.5 * sigma_soil * units::kZ0_ohm / n_soil;  // low-loss attenuation [Np/m]
 
     std::vector<PathTime> per_trace(static_cast<std::size_t>(lm.traces));
+    // The same at the soil's velocity over the column above the top alone: where the object is
+    // (its reflection point at that apex, apex_point_m), apart from what the field does to times.
+    std::vector<PathTime> per_trace_column(per_trace.size());
     for (int t = 0; t < lm.traces; ++t) {
       const double xa = (tx0 + t * step) * d, xb = (rx0 + t * step) * d;
       const Eigen::Vector3d mid = lm.scenePoint(0.5 * (xa + xb), 0);
       const double y_ground = lm.y_ground_m + scene.groundHeight_m(mid.x(), mid.y());
-      PathTime best;
+      PathTime best, best_column;
       for (const Cell& p : cells) {
-        double time = 0.0, soil = 0.0, total = 0.0;
+        double time = 0.0, time_column = 0.0, soil = 0.0, total = 0.0;
         for (const double xant : {xa, xb}) {
           const double len = std::hypot(p.x - xant, p.y - y_antenna);
           const double air_fraction =
               std::clamp((y_antenna - y_ground) / std::max(1e-9, y_antenna - p.y), 0.0, 1.0);
-          time += len * air_fraction / c + len * (1.0 - air_fraction) / v;
+          const double n_ray =
+              rayIndex(lm, soil_index, xant, y_antenna, p.x, p.y, y_ground, n_soil);
+          time += len * air_fraction / c + len * (1.0 - air_fraction) * n_ray / c;
+          time_column += len * air_fraction / c + len * (1.0 - air_fraction) / v;
           soil += len * (1.0 - air_fraction);
           total += len;
         }
         if (time < best.time_s) best = {time, soil, total, p};
+        if (time_column < best_column.time_s) best_column = {time_column, soil, total, p};
       }
       per_trace[static_cast<std::size_t>(t)] = best;
+      per_trace_column[static_cast<std::size_t>(t)] = best_column;
     }
     const auto apex_it =
         std::min_element(per_trace.begin(), per_trace.end(),
@@ -144,7 +224,15 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     const ApexRun run = earliestRun(per_trace, apex, kApexTolerancePeriods / frequency_hz);
     h.apex_trace = run.middle;
     h.apex_in_line = run.inside;
-    const Cell& apex_cell = per_trace[static_cast<std::size_t>(std::lround(run.middle))].point;
+    const int column_apex = static_cast<int>(
+        std::min_element(per_trace_column.begin(), per_trace_column.end(),
+                         [](const PathTime& a, const PathTime& b) { return a.time_s < b.time_s; }) -
+        per_trace_column.begin());
+    const ApexRun column_run =
+        earliestRun(per_trace_column, column_apex, kApexTolerancePeriods / frequency_hz);
+    h.object_trace = column_run.middle;
+    const Cell& apex_cell =
+        per_trace_column[static_cast<std::size_t>(std::lround(column_run.middle))].point;
     h.apex_point_m = lm.scenePoint(apex_cell.x, apex_cell.y);
     auto amplitude = [&](const PathTime& p) {
       return std::exp(-alpha * p.soil_path_m) / std::sqrt(p.total_path_m);
@@ -196,6 +284,7 @@ nlohmann::json toJson(const std::vector<HyperbolaTruth>& truth) {
           }()},
          {"apex_in_line", h.apex_in_line},
          {"velocity_m_per_ns", h.velocity_m_per_ns},
+         {"object_trace", h.object_trace},
          {"apex_point_m", {h.apex_point_m.x(), h.apex_point_m.y(), h.apex_point_m.z()}}});
   }
   return list;

@@ -118,6 +118,36 @@ io::GprMaxOutput simulateFast(const LineModel& lm, Progress* progress) {
   return out;
 }
 
+/// The Ricker pulse's delay after the simulation's time zero: the data's time zero [ns].
+double pulseDelay_ns(const SurveyPlan& plan) {
+  return Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
+}
+
+/// Writes a line's ground truth file and adds its apexes' reflection points to `sparse`.
+void writeLineTruth(const fs::path& path, std::size_t line, double pulse_delay_ns,
+                    const std::vector<HyperbolaTruth>& truth,
+                    std::vector<io::LabelledPoint>& sparse) {
+  writeFileAtomically(
+      path, json{{"line", line},
+                 {"time_zero_ns", pulse_delay_ns},
+                 {"note",
+                  "times are two-way travel times from the pulse's departure; in the B-scan "
+                  "they lie time_zero_ns later"},
+                 {"hyperbolas", toJson(truth)}}
+                    .dump(2) +
+                "\n");
+  for (const HyperbolaTruth& h : truth) {
+    sparse.push_back({h.apex_point_m.cast<float>(), static_cast<std::uint8_t>(h.class_id), 1.0f,
+                      static_cast<std::int32_t>(h.object)});
+  }
+}
+
+void writeSparseTruth(const std::vector<io::LabelledPoint>& sparse, const fs::path& folder) {
+  io::writePly(sparse, folder / "apexes_sparse.ply",
+               "gprmap ground truth: reflection points at the hyperbola apexes of every line, "
+               "scene frame (m)");
+}
+
 }  // namespace
 
 Geodetic SurveyPlan::toGeodetic(const Eigen::Vector3d& p) const {
@@ -188,7 +218,8 @@ SurveyPlan SurveyPlan::load(const fs::path& path, const Scene& scene) {
 }
 
 json SurveyPlan::defaultPlanJson(const Scene& scene, double spacing_m) {
-  if (!(spacing_m > 0.0)) spacing_m = std::max(0.25, 0.25 * std::min(scene.extent_m.x(), scene.extent_m.y()));
+  if (!(spacing_m > 0.0))
+    spacing_m = std::max(0.25, 0.25 * std::min(scene.extent_m.x(), scene.extent_m.y()));
   return {{"grid", {{"spacing_m", spacing_m}, {"directions", {"x", "y"}}, {"margin_m", 0.2}}},
           {"trace_spacing_m", 0.02},
           {"frequency_mhz", 800},
@@ -247,24 +278,10 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                          mid.z(), g.latitude_deg, g.longitude_deg, g.height_m, azimuth);
     }
     writeFileAtomically(folder / (stem + ".csv"), csv);
-    const double pulse_delay_ns =
-        Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
+    const double pulse_delay_ns = pulseDelay_ns(plan);
     // A reflection is recorded while its travel time plus the pulse's delay fits the window.
     const auto truth = lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9 - pulse_delay_ns);
-    writeFileAtomically(
-        folder / (stem + "_truth.json"),
-        json{{"line", l},
-             {"time_zero_ns", pulse_delay_ns},
-             {"note",
-              "times are two-way travel times from the pulse's departure; in the B-scan "
-              "they lie time_zero_ns later"},
-             {"hyperbolas", toJson(truth)}}
-                .dump(2) +
-            "\n");
-    for (const HyperbolaTruth& h : truth) {
-      sparse.push_back({h.apex_point_m.cast<float>(), static_cast<std::uint8_t>(h.class_id), 1.0f,
-                        static_cast<std::int32_t>(h.object)});
-    }
+    writeLineTruth(folder / (stem + "_truth.json"), l, pulse_delay_ns, truth, sparse);
     manifest["lines"].push_back(
         {{"id", l},
          {"bscan", stem + ".out"},
@@ -279,9 +296,7 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
   }
   io::writePly(objectSurfacePoints(scene, kSurfaceSpacing_m), folder / "objects_dense.ply",
                "gprmap ground truth: object surfaces, scene frame (m)");
-  io::writePly(sparse, folder / "apexes_sparse.ply",
-               "gprmap ground truth: reflection points at the hyperbola apexes of every line, "
-               "scene frame (m)");
+  writeSparseTruth(sparse, folder);
   manifest["dense_truth"] = "objects_dense.ply";
   manifest["sparse_truth"] = "apexes_sparse.ply";
   scene.save(folder / "scene.json");
@@ -290,6 +305,40 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                (folder / "manifest.json").string());
   writeFileAtomically(folder / "manifest.json", manifest.dump(2) + "\n");
   return total;
+}
+
+SurveyTruth surveyTruth(const fs::path& folder) {
+  const fs::path manifest_path = folder / "manifest.json";
+  const json manifest = readValidatedJson(manifest_path.string(), "survey_manifest.schema.json");
+  const Scene scene = Scene::load(folder / manifest.at("scene").get<std::string>());
+  const SurveyPlan plan = SurveyPlan::load(folder / manifest.at("plan").get<std::string>(), scene);
+  const json& lines = manifest.at("lines");
+  if (lines.size() != plan.lines.size()) {
+    throw FormatError(fmt::format("{}: {} lines, but its plan has {}", manifest_path.string(),
+                                  lines.size(), plan.lines.size()));
+  }
+  SurveyTruth out;
+  out.folder = folder;
+  out.pulse_delay_ns = pulseDelay_ns(plan);
+  for (std::size_t l = 0; l < plan.lines.size(); ++l) {
+    const LineModel lm = buildLineModel(scene, plan.lines[l], plan.antenna, plan.model);
+    const int traces = lines[l].at("traces").get<int>();
+    if (lm.traces != traces) {
+      throw FormatError(fmt::format("{}: line {} has {} traces, but its plan gives {}",
+                                    manifest_path.string(), l, traces, lm.traces));
+    }
+    out.files.push_back(lines[l].at("ground_truth").get<std::string>());
+    out.lines.push_back(
+        lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9 - out.pulse_delay_ns));
+  }
+  return out;
+}
+
+void writeSurveyTruth(const SurveyTruth& truth) {
+  std::vector<io::LabelledPoint> sparse;
+  for (std::size_t l = 0; l < truth.lines.size(); ++l)
+    writeLineTruth(truth.folder / truth.files[l], l, truth.pulse_delay_ns, truth.lines[l], sparse);
+  writeSparseTruth(sparse, truth.folder);
 }
 
 }  // namespace gprmap::sim

@@ -6,6 +6,8 @@
 // BM_FastLine: the same line in fast mode (exploding reflector, one run); counters: traces/s and
 //   the correlation of its background-removed envelope section with the full mode's.
 // BM_LineModelOnly: sampling the scene on the line's plane (the part before the FDTD).
+// BM_LineGroundTruth: the line's labels (ground_truth.h: every trace's rays to every boundary cell
+//   of the pipe, through the smoothed heterogeneous index), the part after the FDTD.
 
 #include <benchmark/benchmark.h>
 
@@ -13,6 +15,7 @@
 
 #include "gprmap/io/gprmax_output.h"
 #include "gprmap/proc/filters.h"
+#include "gprmap/sim/ground_truth.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/simulation.h"
 #include "gprmap/sim/survey_line.h"
@@ -106,6 +109,16 @@ void BM_LineModelOnly(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LineModelOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_LineGroundTruth(benchmark::State& state) {
+  const Scene scene = typicalScene();
+  const LineModel lm = typicalLineModel(scene);
+  for (auto _ : state) {
+    const std::vector<HyperbolaTruth> truth = lineGroundTruth(scene, lm, 25.0);
+    benchmark::DoNotOptimize(truth.data());
+  }
+}
+BENCHMARK(BM_LineGroundTruth)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -102,6 +102,16 @@ check "dataset make (fast mode)" 'grep -q "traces/s" "$WORK/log" && [ -f "$WORK/
 "$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast --heterogeneity-percent 0:0 -o "$WORK/ds0" >"$WORK/log" 2>&1
 check "dataset make with homogeneous soils" 'grep -q "\"heterogeneity_percent\": \[" "$WORK/ds0/dataset.json" && grep -q "\"eps_r_std\": 0.0" "$WORK/ds0/scene_0000/scene.json"'
 expect_error "impossible heterogeneity range" "heterogeneity maximum" dataset make --scenes 1 --seed 2 --heterogeneity-percent 20:10 -o "$WORK/ds_bad"
+# dataset relabel writes the ground truth again from the scenes and plans: the same files as made.
+cp -r "$WORK/ds" "$WORK/ds_rl"
+rm "$WORK/ds_rl/scene_0000/line_000_truth.json"
+"$GPRMAP" dataset relabel "$WORK/ds_rl" >"$WORK/log" 2>&1
+check "dataset relabel reproduces the data set's truth" 'grep -q "relabelled .*: 1 survey(s)" "$WORK/log" && [ -z "$(for f in "$WORK"/ds/scene_0000/line_*_truth.json "$WORK/ds/scene_0000/apexes_sparse.ply"; do cmp -s "$f" "$WORK/ds_rl/scene_0000/$(basename "$f")" || echo "$f"; done)" ]'
+"$GPRMAP" dataset relabel "$WORK/ds_rl/scene_0000" >"$WORK/log" 2>&1
+check "dataset relabel of one survey folder" 'grep -q "1 survey(s)" "$WORK/log" && cmp -s "$WORK/ds/scene_0000/line_001_truth.json" "$WORK/ds_rl/scene_0000/line_001_truth.json"'
+/usr/bin/python3 -c 'import json,sys; p=sys.argv[1]; d=json.load(open(p)); d["grid"]["spacing_m"]=0.2; json.dump(d,open(p,"w"))' "$WORK/ds_rl/scene_0000/plan.json"
+expect_error "dataset relabel: a plan that disagrees with the survey" "lines, but its plan has" dataset relabel "$WORK/ds_rl/scene_0000"
+expect_error "dataset relabel: neither a data set nor a survey" "dataset.json" dataset relabel "$WORK"
 "$GPRMAP" simulate "$WORK/scene_ok.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out" --mode slow >/dev/null 2>&1
 check "unknown survey mode refused" '[ $? -ne 0 ] && [ ! -e "$WORK/out.out" ]'
 expect_error "scene without a plan" "needs --plan" simulate "$WORK/scene_ok.json" -o "$WORK/out.out"

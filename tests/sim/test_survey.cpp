@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -70,22 +71,29 @@ SimulatedLine simulateLine(const Scene& scene, const SurveyPlan& plan, std::size
 /// Kinematic rather than by amplitude, so that a neighbour's crossing flank cannot pass for the
 /// apex. Of a curved reflection, the vertex of a parabola fitted to those times within
 /// kFitHalfWidth traces; of a flat one (a board's top), the middle of the traces whose time stays
-/// within a quarter period of the earliest (the labels take the middle of the flat top,
-/// ground_truth.h; in the data the envelope's peak wanders over it by a few tenths of a period as
-/// the reflections of the board's top and bottom interfere, earliest at its edges) and that
-/// earliest time.
+/// within a tenth of a period of the earliest, as the detector takes a flat reflection's apex
+/// (physical_fit.h), and that earliest time. (A quarter period, as before 2026-12-21, spans the
+/// whole top; but in a heterogeneous soil the top's times tilt, in the labels (ground_truth.h) as
+/// in the data, and the earliest run lies toward one end: field_stones_boards' board has its
+/// earliest data at trace 43, labelled 43.9, while the quarter-period run is centred on 46.5.)
 constexpr double kTrack_ns = 0.75;
 constexpr int kFitHalfWidth = 6;  // traces each side of the labelled apex for the parabola
 
-void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bool fast = false) {
-  const Scene scene = Scene::load(scene_file);
-  const SurveyPlan plan = SurveyPlan::load(plan_file, scene);
-  for (std::size_t l = 0; l < plan.lines.size(); ++l) {
+/// `lines`: the plan's lines to check (empty: all); `objects`: the objects to check (empty: all).
+void expectApexesAgree(const Scene& scene, const SurveyPlan& plan, const std::string& name,
+                       bool fast, std::vector<std::size_t> lines = {},
+                       const std::vector<std::string>& objects = {}) {
+  if (lines.empty())
+    for (std::size_t l = 0; l < plan.lines.size(); ++l) lines.push_back(l);
+  for (const std::size_t l : lines) {
     const SimulatedLine line = simulateLine(scene, plan, l, fast);
     ASSERT_FALSE(line.truth.empty());
     const double dt_ns = line.bscan.dt_s() * 1e9;
     const int traces = static_cast<int>(line.bscan.traces());
     for (const HyperbolaTruth& h : line.truth) {
+      if (!objects.empty() &&
+          std::find(objects.begin(), objects.end(), h.object_id) == objects.end())
+        continue;
       const int centre = static_cast<int>(std::lround(h.apex_trace));
       const auto tracked = [&](int t) {
         const double label = h.curve_time_ns[static_cast<std::size_t>(t)] + line.pulse_delay_ns;
@@ -110,7 +118,7 @@ void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bo
         std::vector<double> time;
         for (int t = first; t <= last; ++t) time.push_back(tracked(t));
         const auto earliest = std::min_element(time.begin(), time.end()) - time.begin();
-        const double level = time[earliest] + 0.25e9 / plan.antenna.frequency_hz;
+        const double level = time[earliest] + 0.1e9 / plan.antenna.frequency_hz;
         auto lo = earliest, hi = earliest;
         while (lo > 0 && time[lo - 1] <= level) --lo;
         while (hi + 1 < static_cast<long>(time.size()) && time[hi + 1] <= level) ++hi;
@@ -131,13 +139,19 @@ void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bo
         vertex = -p(1) / (2.0 * p(0));
         vertex_time = p(2) - p(1) * p(1) / (4.0 * p(0));
       }
-      std::cout << (fast ? "[fast] " : "") << scene_file.filename().string() << " line " << l << " "
-                << h.object_id << ": apex trace " << h.apex_trace << " (data " << vertex
-                << "), time " << h.apex_time_ns << " ns (data " << vertex_time << ")\n";
+      std::cout << (fast ? "[fast] " : "") << name << " line " << l << " " << h.object_id
+                << ": apex trace " << h.apex_trace << " (data " << vertex << "), time "
+                << h.apex_time_ns << " ns (data " << vertex_time << ")\n";
       EXPECT_LE(std::fabs(vertex - h.apex_trace), kMaxTraceError) << h.object_id;
       EXPECT_LE(std::fabs(vertex_time - h.apex_time_ns), kMaxTimeError_ns) << h.object_id;
     }
   }
+}
+
+void expectApexesAgree(const fs::path& scene_file, const fs::path& plan_file, bool fast = false) {
+  const Scene scene = Scene::load(scene_file);
+  expectApexesAgree(scene, SurveyPlan::load(plan_file, scene), scene_file.filename().string(),
+                    fast);
 }
 
 TEST(Survey, GroundTruthApexesMatchTheDataTwoPipes) {
@@ -162,6 +176,38 @@ TEST(Survey, FastModeKeepsTheKinematics) {
                     kExamples / "surveys" / "two_parallel_pipes_line.json", true);
   expectApexesAgree(kExamples / "scenes" / "field_stones_boards.json",
                     kExamples / "surveys" / "field_stones_boards_line.json", true);
+}
+
+// In a heterogeneous soil the reflection's travel times follow the permittivity the waves cross,
+// not the soil's at the object alone: the field tilts and skews a hyperbola by several traces.
+// Held-out scene 9 of `gprmap dataset make --seed 901 --objects 3:10 --lines 4 --mode fast`
+// (loamy sand, permittivity std 9.6 %), line 5: a pipe crossing 49 degrees off the line,
+// whose labels once lay 3 traces from the data's apex (models/parnet.md), and two cables; the
+// void at 15 ns is too faint in the data to track (its envelope does not curve there).
+TEST(Survey, GroundTruthApexesFollowAHeterogeneousSoil) {
+  RandomSceneOptions options;
+  options.extent_m = {3.0, 3.0, 1.0};
+  options.min_objects = 3;
+  options.max_objects = 10;
+  options.seed = 901ull * 1000003ull + 9ull;  // as dataset make seeds its scene 9
+  const Scene scene = randomScene(options);
+  ASSERT_TRUE(scene.soil.heterogeneity.has_value());
+  const SurveyPlan plan =
+      SurveyPlan::fromJson(SurveyPlan::defaultPlanJson(scene, 2.6 / 3.0), scene, "plan");
+  expectApexesAgree(scene, plan, "heldout scene 9", true, {5}, {"pipe0", "cable1", "cable4"});
+  // Where the object is stays the geometry's: the pipe's reflection point at the apex is the top
+  // of its cross-section (on its surface, above its axis), not where the field moved the apex.
+  const LineModel lm = buildLineModel(scene, plan.lines[5], plan.antenna, plan.model);
+  const std::vector<HyperbolaTruth> truth =
+      lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9);
+  const auto pipe = std::find_if(truth.begin(), truth.end(),
+                                 [](const HyperbolaTruth& h) { return h.object_id == "pipe0"; });
+  ASSERT_NE(pipe, truth.end());
+  const SceneObject& o = scene.objects[static_cast<std::size_t>(pipe->object)];
+  const Eigen::Vector3d axis = (o.p2_m - o.p1_m).normalized();
+  const Eigen::Vector3d foot = o.p1_m + axis * axis.dot(pipe->apex_point_m - o.p1_m);
+  EXPECT_NEAR((pipe->apex_point_m - foot).norm(), o.radius_m, 0.01);
+  EXPECT_GT(pipe->apex_point_m.z() - foot.z(), 0.9 * o.radius_m);
 }
 
 // The apex convention, from geometry alone: a horizontal board's top is flat, so every trace over

@@ -2,6 +2,8 @@
 //                     [--heterogeneity-percent MIN:MAX] [--threads N]
 // Random scenes and their simulated surveys for training: DIR/scene_NNNN/ holds each survey folder
 // (survey.h), DIR/dataset.json lists them with the seeds that reproduce them.
+// gprmap dataset relabel DIR: the ground truth of a data set (or of one survey folder) written
+// again from its scenes and plans, without simulating.
 
 #include <fmt/format.h>
 
@@ -9,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <tuple>
+#include <vector>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -92,6 +95,33 @@ void runDataset(const DatasetArgs& a) {
              traces, seconds, traces / seconds);
 }
 
+/// The survey folders of a data set (its dataset.json's scenes), or the folder itself when it is
+/// one survey (a manifest.json).
+std::vector<std::filesystem::path> surveyFolders(const std::string& dir) {
+  const std::filesystem::path root(dir);
+  if (std::filesystem::exists(root / "manifest.json")) return {root};
+  const nlohmann::json index =
+      readValidatedJson((root / "dataset.json").string(), "dataset.schema.json");
+  std::vector<std::filesystem::path> folders;
+  for (const nlohmann::json& scene : index.at("scenes"))
+    folders.push_back(root / scene.at("folder").get<std::string>());
+  return folders;
+}
+
+void runRelabel(const std::string& dir) {
+  // Every survey's truth first, so that a survey that disagrees with its plan leaves all as they
+  // were.
+  std::vector<sim::SurveyTruth> truths;
+  std::size_t hyperbolas = 0;
+  for (const auto& folder : surveyFolders(dir)) {
+    truths.push_back(sim::surveyTruth(folder));
+    hyperbolas += truths.back().hyperbolas();
+  }
+  for (const sim::SurveyTruth& t : truths) sim::writeSurveyTruth(t);
+  const std::size_t surveys = truths.size();
+  fmt::print("relabelled {}: {} survey(s), {} hyperbolas\n", dir, surveys, hyperbolas);
+}
+
 }  // namespace
 
 void registerDataset(CLI::App& app) {
@@ -123,6 +153,11 @@ void registerDataset(CLI::App& app) {
       ->check(CLI::IsMember({"full", "fast"}))
       ->capture_default_str();
   make->callback([args] { runDataset(*args); });
+  auto relabel_dir = std::make_shared<std::string>();
+  CLI::App* relabel = dataset->add_subcommand(
+      "relabel", "Write a data set's ground truth again from its scenes and plans (no simulation)");
+  relabel->add_option("DIR", *relabel_dir, "data set (dataset.json) or survey folder")->required();
+  relabel->callback([relabel_dir] { runRelabel(*relabel_dir); });
   registerDatasetCompletion(dataset);
 }
 

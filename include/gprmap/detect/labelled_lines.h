@@ -21,8 +21,8 @@ struct HyperbolaLabel {
   int class_id = 0;
   std::string object;              ///< the scene object's id (one per object across lines)
   double velocity_m_per_ns = 0.0;  ///< of the soil at the object
-  double depth_m = 0.0;            ///< of the reflection point below the ground surface
-  double x_m = 0.0;                ///< apex position along the line
+  double depth_m = 0.0;            ///< of the object's top (apex_point_m) below the ground surface
+  double x_m = 0.0;                ///< the object's top along the line (truth's object_trace)
   /// False where the apex lies at or beyond the line's end (the data shows only a flank).
   bool apex_in_line = true;
   /// The reflection's time at every trace of the line (ground truth), on the data's time axis.

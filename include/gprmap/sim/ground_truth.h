@@ -4,8 +4,12 @@
 /// the line's plane cuts, the hyperbola its reflection draws in the B-scan.
 ///
 /// Travel times follow straight rays from the antennas to the object's cross-section in the line
-/// plane (the part the 2D simulation sees), with the air part at c and the soil part at the soil's
-/// velocity at the object, c / sqrt(eps_r). Times are two-way travel times from the moment the
+/// plane (the part the 2D simulation sees), with the air part at c and the soil part at the mean
+/// index sqrt(eps_r) along the ray of the soil's index averaged over about a wavelength (the
+/// model's heterogeneous permittivity and layers, which the simulated waves cross and average over
+/// their Fresnel zone; to first order a smooth field's travel time is the straight ray's). The
+/// velocity reported is the soil's over the column above the object's top, c / mean sqrt(eps_r)
+/// there. Times are two-way travel times from the moment the
 /// pulse leaves the Tx (the Ricker peak, at sqrt(2) / f after the simulation's time zero).
 /// The apex is the trace of shortest time (fractional: a parabola through the minimum and its
 /// neighbours). The ends are where the reflection leaves the time window or its amplitude, modelled
@@ -42,8 +46,14 @@ struct HyperbolaTruth {
   /// Two-way time of the reflection at every trace of the line [ns] (also outside the ends).
   std::vector<double> curve_time_ns;
   double velocity_m_per_ns = 0.0;  ///< of the soil at the object
-  Eigen::Vector3d apex_point_m =
-      Eigen::Vector3d::Zero();  ///< scene point of the reflection at the apex
+  /// Fractional trace of the object's top (the apex of the times at the column's velocity alone,
+  /// by the same convention): where the object is along the line; apex_trace is where the data's
+  /// apex is, a few traces away in a heterogeneous soil.
+  double object_trace = 0.0;
+  /// Scene point of the reflection at the apex, from the times at the column's velocity alone
+  /// (where the object is: its top, whatever the field does to the times and to the B-scan's
+  /// apex above).
+  Eigen::Vector3d apex_point_m = Eigen::Vector3d::Zero();
 };
 
 /// Hyperbolas of every object the line model's plane cuts; `time_window_ns` is the longest travel

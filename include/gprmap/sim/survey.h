@@ -24,6 +24,7 @@
 
 #include "gprmap/core/geodesy.h"
 #include "gprmap/core/progress.h"
+#include "gprmap/sim/ground_truth.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/survey_line.h"
 
@@ -64,5 +65,24 @@ struct SurveySimulationOptions {
 std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan,
                            const nlohmann::json& plan_json, const std::filesystem::path& folder,
                            const SurveySimulationOptions& options, Progress* progress = nullptr);
+
+/// The ground truth of every line of a survey folder computed again from its scene.json and
+/// plan.json, without simulating (`gprmap dataset relabel`: for data made before a change of
+/// ground_truth.h). Throws where the folder's manifest, scene or plan are unreadable or disagree
+/// (another line count, another trace count).
+struct SurveyTruth {
+  std::filesystem::path folder;
+  std::vector<std::string> files;  ///< each line's truth file, relative to the folder
+  std::vector<std::vector<HyperbolaTruth>> lines;
+  double pulse_delay_ns = 0.0;
+  std::size_t hyperbolas() const {
+    std::size_t n = 0;
+    for (const auto& l : lines) n += l.size();
+    return n;
+  }
+};
+SurveyTruth surveyTruth(const std::filesystem::path& folder);
+/// Writes each line's truth file and apexes_sparse.ply (atomically, file by file).
+void writeSurveyTruth(const SurveyTruth& truth);
 
 }  // namespace gprmap::sim
