@@ -57,6 +57,14 @@ struct ApexRun {
 /// its traces).
 constexpr double kApexTolerancePeriods = 0.05;
 
+/// The trace of the shortest time.
+int earliestTrace(const std::vector<PathTime>& per_trace) {
+  return static_cast<int>(
+      std::min_element(per_trace.begin(), per_trace.end(),
+                       [](const PathTime& a, const PathTime& b) { return a.time_s < b.time_s; }) -
+      per_trace.begin());
+}
+
 ApexRun earliestRun(const std::vector<PathTime>& per_trace, int apex, double tolerance_s) {
   const int n = static_cast<int>(per_trace.size());
   const double level = per_trace[static_cast<std::size_t>(apex)].time_s + tolerance_s;
@@ -210,26 +218,20 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
       per_trace[static_cast<std::size_t>(t)] = best;
       per_trace_column[static_cast<std::size_t>(t)] = best_column;
     }
-    const auto apex_it =
-        std::min_element(per_trace.begin(), per_trace.end(),
-                         [](const PathTime& a, const PathTime& b) { return a.time_s < b.time_s; });
-    const int apex = static_cast<int>(apex_it - per_trace.begin());
-    if (apex_it->time_s * 1e9 > window_ns) continue;  // the reflection never enters the window
+    const int apex = earliestTrace(per_trace);
+    const PathTime& earliest = per_trace[static_cast<std::size_t>(apex)];
+    if (earliest.time_s * 1e9 > window_ns) continue;  // the reflection never enters the window
     HyperbolaTruth h;
     h.object = k;
     h.object_id = scene.objects[static_cast<std::size_t>(k)].id;
     h.class_id = scene.objects[static_cast<std::size_t>(k)].class_id;
     h.velocity_m_per_ns = v * 1e-9;
-    h.apex_time_ns = apex_it->time_s * 1e9;
+    h.apex_time_ns = earliest.time_s * 1e9;
     const ApexRun run = earliestRun(per_trace, apex, kApexTolerancePeriods / frequency_hz);
     h.apex_trace = run.middle;
     h.apex_in_line = run.inside;
-    const int column_apex = static_cast<int>(
-        std::min_element(per_trace_column.begin(), per_trace_column.end(),
-                         [](const PathTime& a, const PathTime& b) { return a.time_s < b.time_s; }) -
-        per_trace_column.begin());
-    const ApexRun column_run =
-        earliestRun(per_trace_column, column_apex, kApexTolerancePeriods / frequency_hz);
+    const ApexRun column_run = earliestRun(per_trace_column, earliestTrace(per_trace_column),
+                                           kApexTolerancePeriods / frequency_hz);
     h.object_trace = column_run.middle;
     const Cell& apex_cell =
         per_trace_column[static_cast<std::size_t>(std::lround(column_run.middle))].point;
@@ -237,7 +239,7 @@ std::vector<HyperbolaTruth> lineGroundTruth(const Scene& scene, const LineModel&
     auto amplitude = [&](const PathTime& p) {
       return std::exp(-alpha * p.soil_path_m) / std::sqrt(p.total_path_m);
     };
-    const double a_apex = amplitude(*apex_it);
+    const double a_apex = amplitude(earliest);
     auto visible = [&](int t) {
       const PathTime& p = per_trace[static_cast<std::size_t>(t)];
       return p.time_s * 1e9 <= window_ns && amplitude(p) >= kEndAmplitude * a_apex;

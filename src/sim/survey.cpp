@@ -123,6 +123,13 @@ double pulseDelay_ns(const SurveyPlan& plan) {
   return Waveform{"p", WaveformType::kRicker, 1.0, plan.antenna.frequency_hz}.onset_s() * 1e9;
 }
 
+/// A line's ground truth: a reflection is recorded while its travel time plus the pulse's delay
+/// fits the window.
+std::vector<HyperbolaTruth> planLineTruth(const Scene& scene, const LineModel& lm,
+                                          const SurveyPlan& plan) {
+  return lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9 - pulseDelay_ns(plan));
+}
+
 /// Writes a line's ground truth file and adds its apexes' reflection points to `sparse`.
 void writeLineTruth(const fs::path& path, std::size_t line, double pulse_delay_ns,
                     const std::vector<HyperbolaTruth>& truth,
@@ -278,10 +285,8 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                          mid.z(), g.latitude_deg, g.longitude_deg, g.height_m, azimuth);
     }
     writeFileAtomically(folder / (stem + ".csv"), csv);
-    const double pulse_delay_ns = pulseDelay_ns(plan);
-    // A reflection is recorded while its travel time plus the pulse's delay fits the window.
-    const auto truth = lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9 - pulse_delay_ns);
-    writeLineTruth(folder / (stem + "_truth.json"), l, pulse_delay_ns, truth, sparse);
+    writeLineTruth(folder / (stem + "_truth.json"), l, pulseDelay_ns(plan),
+                   planLineTruth(scene, lm, plan), sparse);
     manifest["lines"].push_back(
         {{"id", l},
          {"bscan", stem + ".out"},
@@ -328,8 +333,7 @@ SurveyTruth surveyTruth(const fs::path& folder) {
                                     manifest_path.string(), l, traces, lm.traces));
     }
     out.files.push_back(lines[l].at("ground_truth").get<std::string>());
-    out.lines.push_back(
-        lineGroundTruth(scene, lm, plan.model.time_window_s * 1e9 - out.pulse_delay_ns));
+    out.lines.push_back(planLineTruth(scene, lm, plan));
   }
   return out;
 }

@@ -19,6 +19,7 @@
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
 #include "gprmap/core/version.h"
+#include "gprmap/detect/labelled_lines.h"
 #include "gprmap/sim/scene.h"
 #include "gprmap/sim/survey.h"
 #include "progress_bar.h"
@@ -95,26 +96,13 @@ void runDataset(const DatasetArgs& a) {
              traces, seconds, traces / seconds);
 }
 
-/// The survey folders of a data set (its dataset.json's scenes), or the folder itself when it is
-/// one survey (a manifest.json).
-std::vector<std::filesystem::path> surveyFolders(const std::string& dir) {
-  const std::filesystem::path root(dir);
-  if (std::filesystem::exists(root / "manifest.json")) return {root};
-  const nlohmann::json index =
-      readValidatedJson((root / "dataset.json").string(), "dataset.schema.json");
-  std::vector<std::filesystem::path> folders;
-  for (const nlohmann::json& scene : index.at("scenes"))
-    folders.push_back(root / scene.at("folder").get<std::string>());
-  return folders;
-}
-
 void runRelabel(const std::string& dir) {
   // Every survey's truth first, so that a survey that disagrees with its plan leaves all as they
   // were.
   std::vector<sim::SurveyTruth> truths;
   std::size_t hyperbolas = 0;
-  for (const auto& folder : surveyFolders(dir)) {
-    truths.push_back(sim::surveyTruth(folder));
+  for (const detect::DatasetSurvey& survey : detect::datasetSurveys(dir)) {
+    truths.push_back(sim::surveyTruth(survey.folder));
     hyperbolas += truths.back().hyperbolas();
   }
   for (const sim::SurveyTruth& t : truths) sim::writeSurveyTruth(t);
