@@ -7,6 +7,7 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/core/parallel.h"
 #include "gprmap/core/units.h"
 #include "gprmap/core/version.h"
 #include "gprmap/io/gprmax_output.h"
@@ -256,14 +257,17 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                    {"scene", "scene.json"},
                    {"plan", "plan.json"},
                    {"lines", json::array()}};
-  std::size_t total = 0;
-  std::vector<io::LabelledPoint> sparse;  // the reflection points at the apexes, all lines
-  for (std::size_t l = 0; l < plan.lines.size(); ++l) {
+  const bool fast = options.mode == SurveySimulationOptions::Mode::kFast;
+  struct LineOutput {
+    json manifest_entry;
+    std::vector<io::LabelledPoint> sparse;  // the reflection points at the line's apexes
+    std::size_t traces = 0;
+  };
+  std::vector<LineOutput> lines(plan.lines.size());
+  const auto simulateLine = [&](std::size_t l) {
     const LineSpec& line = plan.lines[l];
     const LineModel lm = buildLineModel(scene, line, plan.antenna, plan.model);
-    io::GprMaxOutput out = options.mode == SurveySimulationOptions::Mode::kFast
-                               ? simulateFast(lm, progress)
-                               : simulateFull(lm, options, progress);
+    io::GprMaxOutput out = fast ? simulateFast(lm, progress) : simulateFull(lm, options, progress);
     // Time zero of the data is the simulation's start; the pulse peaks sqrt(2) / f later.
     if (plan.samples > 0) resample(out, plan.samples, (out.iterations - 1) * out.dt_s);
     const std::string stem = fmt::format("line_{:03d}", l);
@@ -285,19 +289,34 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
                          mid.z(), g.latitude_deg, g.longitude_deg, g.height_m, azimuth);
     }
     writeFileAtomically(folder / (stem + ".csv"), csv);
+    LineOutput& o = lines[l];
     writeLineTruth(folder / (stem + "_truth.json"), l, pulseDelay_ns(plan),
-                   planLineTruth(scene, lm, plan), sparse);
-    manifest["lines"].push_back(
-        {{"id", l},
-         {"bscan", stem + ".out"},
-         {"trajectory", stem + ".csv"},
-         {"ground_truth", stem + "_truth.json"},
-         {"traces", lm.traces},
-         {"start_m", {line.start_m.x(), line.start_m.y()}},
-         {"end_m", {line.end_m.x(), line.end_m.y()}},
-         {"cell_m", lm.cell_m},
-         {"mode", options.mode == SurveySimulationOptions::Mode::kFast ? "fast" : "full"}});
-    total += static_cast<std::size_t>(lm.traces);
+                   planLineTruth(scene, lm, plan), o.sparse);
+    o.manifest_entry = {{"id", l},
+                        {"bscan", stem + ".out"},
+                        {"trajectory", stem + ".csv"},
+                        {"ground_truth", stem + "_truth.json"},
+                        {"traces", lm.traces},
+                        {"start_m", {line.start_m.x(), line.start_m.y()}},
+                        {"end_m", {line.end_m.x(), line.end_m.y()}},
+                        {"cell_m", lm.cell_m},
+                        {"mode", fast ? "fast" : "full"}};
+    o.traces = static_cast<std::size_t>(lm.traces);
+  };
+  // A fast-mode line is one FDTD run on one thread: its lines run side by side. A full-mode line
+  // runs its traces in parallel, one line after the other.
+  if (fast) {
+    parallelFor(static_cast<int>(lines.size()), options.threads,
+                [&](int l) { simulateLine(static_cast<std::size_t>(l)); });
+  } else {
+    for (std::size_t l = 0; l < lines.size(); ++l) simulateLine(l);
+  }
+  std::size_t total = 0;
+  std::vector<io::LabelledPoint> sparse;  // the reflection points at the apexes, all lines
+  for (LineOutput& o : lines) {
+    manifest["lines"].push_back(std::move(o.manifest_entry));
+    sparse.insert(sparse.end(), o.sparse.begin(), o.sparse.end());
+    total += o.traces;
   }
   io::writePly(objectSurfacePoints(scene, kSurfaceSpacing_m), folder / "objects_dense.ply",
                "gprmap ground truth: object surfaces, scene frame (m)");

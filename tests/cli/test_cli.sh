@@ -99,6 +99,20 @@ echo '{"extent": ' >"$WORK/broken_scene.json"
 expect_error "malformed scene JSON" "broken_scene.json: malformed JSON" simulate "$WORK/broken_scene.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out"
 "$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast -o "$WORK/ds" >"$WORK/log" 2>&1
 check "dataset make (fast mode)" 'grep -q "traces/s" "$WORK/log" && [ -f "$WORK/ds/dataset.json" ] && [ -f "$WORK/ds/scene_0000/manifest.json" ]'
+# Fast-mode lines run side by side: the same files on one thread as on two (HDF5 by value).
+"$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast --threads 1 -o "$WORK/ds1" >"$WORK/log" 2>&1
+"$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast --threads 2 -o "$WORK/ds2" >>"$WORK/log" 2>&1
+same_survey() {
+  local a="$1" b="$2" f
+  for f in "$a"/*; do
+    case "$f" in
+      *.out) h5diff -q "$f" "$b/$(basename "$f")" >/dev/null || return 1 ;;
+      *) cmp -s "$f" "$b/$(basename "$f")" || return 1 ;;
+    esac
+  done
+  [ "$(ls "$a" | wc -l)" -eq "$(ls "$b" | wc -l)" ] && [ "$(ls "$a"/*.out | wc -l)" -eq 4 ]
+}
+check "fast-mode lines in parallel write what one thread writes" 'same_survey "$WORK/ds1/scene_0000" "$WORK/ds2/scene_0000"'
 "$GPRMAP" dataset make --scenes 1 --seed 2 --extent-m 1.2 --lines 2 --objects 1:2 --mode fast --heterogeneity-percent 0:0 -o "$WORK/ds0" >"$WORK/log" 2>&1
 check "dataset make with homogeneous soils" 'grep -q "\"heterogeneity_percent\": \[" "$WORK/ds0/dataset.json" && grep -q "\"eps_r_std\": 0.0" "$WORK/ds0/scene_0000/scene.json"'
 expect_error "impossible heterogeneity range" "heterogeneity maximum" dataset make --scenes 1 --seed 2 --heterogeneity-percent 20:10 -o "$WORK/ds_bad"

@@ -56,7 +56,7 @@ struct SurveySimulationOptions {
   /// (explodingReflectorModel; its departure from kFull is measured in BENCHMARKS.md).
   enum class Mode { kFull, kFast };
   Mode mode = Mode::kFull;
-  int threads = 0;  ///< full mode: the traces of a line run in parallel
+  int threads = 0;  ///< full mode: the traces of a line run in parallel; fast mode: its lines
 };
 
 /// Simulates every line of `plan` and writes the survey folder (created if missing; an existing
