@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces models/parnet.pt: the training and held-out data sets, the training run and the
-# evaluation recorded in models/parnet.md. Takes about 2 h on 2 cores (75 min of data, about
-# 37 min of training on one core, a few minutes of evaluation).
+# evaluation recorded in models/parnet.md. Takes about 2 h on 2 cores (75 min of data with one
+# line at a time, less now that fast-mode lines run side by side; about 37 min of training on one
+# core; a few minutes of evaluation).
 # usage: tools/train_parnet.sh [WORK_DIR]   (default: /tmp/gprmap_parnet)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
