@@ -122,11 +122,15 @@ std::vector<std::array<float, kApexClasses>> ApexClassifier::classify(
 void ApexClassifier::classify(const PreparedBscan& bscan,
                               std::vector<Detection>& detections) const {
   std::vector<ApexPatch> patches;
-  for (const Detection& d : detections)
-    patches.push_back(apexPatch(bscan, {d.apex_trace, d.apex_time_ns}, d.velocity_m_per_ns));
+  std::vector<Detection*> unclassed;
+  for (Detection& d : detections)
+    if (d.velocity_source != VelocitySource::kNone && d.class_probability.empty()) {
+      patches.push_back(apexPatch(bscan, {d.apex_trace, d.apex_time_ns}, d.velocity_m_per_ns));
+      unclassed.push_back(&d);
+    }
   const auto probabilities = classify(patches);
-  for (std::size_t i = 0; i < detections.size(); ++i)
-    detections[i].class_probability.assign(probabilities[i].begin(), probabilities[i].end());
+  for (std::size_t i = 0; i < unclassed.size(); ++i)
+    unclassed[i]->class_probability.assign(probabilities[i].begin(), probabilities[i].end());
 }
 
 }  // namespace gprmap::detect

@@ -219,11 +219,11 @@ bool hasSignal(const Radargram& rg) {
   return std::any_of(rg.data().begin(), rg.data().end(), [](float v) { return v != 0.0f; });
 }
 
-PreparedBscan withoutData(PreparedBscan b) {
+PreparedBscan withoutData(PreparedBscan b, bool keep_image) {
   b.conditioned = Radargram();
   b.envelope = {};
   b.row_gain = {};
-  b.image = {};
+  if (!keep_image) b.image = {};
   return b;
 }
 

@@ -41,6 +41,8 @@ const char* velocitySourceName(VelocitySource source) {
       return "survey";
     case VelocitySource::kGiven:
       return "given";
+    case VelocitySource::kNone:
+      return "none";
   }
   return "own_fit";
 }

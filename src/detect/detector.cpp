@@ -105,12 +105,17 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
     velocity = lineVelocity(bscan, kept);
     if (velocity) applyLineVelocity(bscan, *velocity, kept);
   }
-  // Flat reflections (physical_fit.h) take their depth from a velocity: none, no depth.
-  if (!velocity)
+  // Flat reflections (physical_fit.h) and unfitted candidates take their depth from a velocity:
+  // with none, they wait for the survey's (DetectorOptions::defer_to_survey_velocity) or go.
+  const bool keep_unfitted = velocity || options_.defer_to_survey_velocity;
+  if (!keep_unfitted)
     kept.erase(
         std::remove_if(kept.begin(), kept.end(), [](const Detection& d) { return !d.fitted; }),
         kept.end());
-  if (velocity) {
+  if (!velocity)
+    for (Detection& d : kept)
+      if (!d.fitted) d.velocity_source = VelocitySource::kNone;
+  if (keep_unfitted) {
     std::stable_sort(unfitted.begin(), unfitted.end(),
                      [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
     for (const Candidate& c : unfitted) {
@@ -121,10 +126,14 @@ std::vector<Detection> HyperbolaDetector::fitCandidates(
       d.apex_trace = c.apex().trace;
       d.apex_time_ns = c.apex().time_ns;
       d.x_m = distanceAtTrace(bscan.x_m, d.apex_trace);
-      d.depth_m = depthFromApexTime(bscan, d.x_m, units::nsToS(d.apex_time_ns), *velocity);
-      d.velocity_m_per_ns = *velocity;
-      d.velocity_source =
-          options_.fit.velocity_m_per_ns ? VelocitySource::kGiven : VelocitySource::kLine;
+      if (velocity) {
+        d.depth_m = depthFromApexTime(bscan, d.x_m, units::nsToS(d.apex_time_ns), *velocity);
+        d.velocity_m_per_ns = *velocity;
+        d.velocity_source =
+            options_.fit.velocity_m_per_ns ? VelocitySource::kGiven : VelocitySource::kLine;
+      } else {
+        d.velocity_source = VelocitySource::kNone;
+      }
       kept.push_back(d);
     }
   }
@@ -155,6 +164,21 @@ std::optional<double> applySurveyVelocity(const std::vector<DetectionResult*>& l
   const double velocity = quantile(std::move(v), options.quantile);
   for (DetectionResult* line : lines)
     applyLineVelocity(line->bscan, velocity, line->detections, VelocitySource::kSurvey);
+  return velocity;
+}
+
+std::optional<double> HyperbolaDetector::applySurveyVelocity(
+    const std::vector<DetectionResult*>& lines) const {
+  const std::optional<double> velocity =
+      detect::applySurveyVelocity(lines, options_.survey_velocity);
+  for (DetectionResult* line : lines) {
+    auto& d = line->detections;
+    d.erase(std::remove_if(
+                d.begin(), d.end(),
+                [](const Detection& x) { return x.velocity_source == VelocitySource::kNone; }),
+            d.end());
+    if (classifier_ && !line->bscan.image.empty()) classifier_->classify(line->bscan, d);
+  }
   return velocity;
 }
 

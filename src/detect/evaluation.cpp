@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
 #include "gprmap/detect/label_contrast.h"
 #include "numeric.h"
 
@@ -15,13 +16,13 @@ namespace gprmap::detect {
 namespace {
 
 /// The lines of one survey (one folder) get the survey's velocity.
-void applySurveyVelocities(const std::vector<LabelledLine>& lines,
-                           const LineVelocityOptions& options,
+void applySurveyVelocities(const HyperbolaDetector& detector,
+                           const std::vector<LabelledLine>& lines,
                            std::vector<DetectionResult>& results) {
   std::map<std::filesystem::path, std::vector<DetectionResult*>> surveys;
   for (std::size_t i = 0; i < lines.size(); ++i)
     surveys[lines[i].bscan.parent_path()].push_back(&results[i]);
-  for (const auto& [folder, members] : surveys) applySurveyVelocity(members, options);
+  for (const auto& [folder, members] : surveys) detector.applySurveyVelocity(members);
 }
 
 }  // namespace
@@ -74,9 +75,13 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     results.push_back(std::move(r));
   }
-  if (options.survey_velocity && !options.raw_candidates &&
-      !detector.options().fit.velocity_m_per_ns)
-    applySurveyVelocities(lines, detector.options().survey_velocity, results);
+  if (!options.raw_candidates && !detector.options().fit.velocity_m_per_ns) {
+    if (options.survey_velocity)
+      applySurveyVelocities(detector, lines, results);
+    else if (detector.options().defer_to_survey_velocity)
+      throw ConfigError(
+          "eval detect: the detector leaves depths to the survey's velocity, which is off");
+  }
   for (std::size_t line_index = 0; line_index < lines.size(); ++line_index) {
     const LabelledLine& line = lines[line_index];
     const DetectionResult& r = results[line_index];

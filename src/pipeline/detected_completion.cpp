@@ -81,7 +81,7 @@ std::vector<io::LabelledPoint> detectedApexes(const fs::path& folder,
   }
   std::vector<detect::DetectionResult*> pooled;
   for (detect::DetectionResult& r : results) pooled.push_back(&r);
-  detect::applySurveyVelocity(pooled, options.detector.survey_velocity);
+  detector.applySurveyVelocity(pooled);
   std::vector<io::LabelledPoint> out;
   for (std::size_t k = 0; k < in.lines.size(); ++k) {
     const std::vector<survey::Pose> poses = scenePoses(in.lines[k].trajectory);
@@ -136,8 +136,11 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
   std::uint64_t seed = 0;
   const std::vector<detect::DatasetSurvey> entries = detect::datasetSurveys(surveys, &seed);
   std::unique_ptr<detect::HyperbolaDetector> detector;
-  if (!options.truth_apexes)
-    detector = std::make_unique<detect::HyperbolaDetector>(options.detector);
+  if (!options.truth_apexes) {
+    detect::DetectorOptions detector_options = options.detector;
+    detector_options.defer_to_survey_velocity = true;  // surveyExample applies the survey's
+    detector = std::make_unique<detect::HyperbolaDetector>(detector_options);
+  }
   // Everything is read and detected before the first file is written.
   std::vector<Example> examples;
   for (const detect::DatasetSurvey& entry : entries)

@@ -258,6 +258,9 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   detect::DetectorOptions detector_options = options.detector;
   if (options.method != "truth")
     detector_options.method = detect::detectMethodFromName(options.method);
+  const bool survey_velocity =
+      options.velocity_from == "survey" && !detector_options.fit.velocity_m_per_ns;
+  detector_options.defer_to_survey_velocity = survey_velocity;
   std::optional<detect::HyperbolaDetector> detector;
   if (options.method != "truth") detector.emplace(detector_options);
   const double antenna_height_m =
@@ -311,11 +314,14 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       prep.frequency_hz = in.frequency_hz;
       prep.antenna_height_m = antenna_height_m;
       d.result = detector->detect(rg, prep, what);
-      d.result.bscan = detect::withoutData(std::move(d.result.bscan));
+      const auto& found = d.result.detections;
+      const bool waits = std::any_of(found.begin(), found.end(), [](const detect::Detection& x) {
+        return x.velocity_source == detect::VelocitySource::kNone;
+      });
+      d.result.bscan = detect::withoutData(std::move(d.result.bscan), waits);
       d.result.candidates.clear();
       time_zero_s = d.result.bscan.time_zero_s;
     }
-    report.detections += d.result.detections.size();
     report.times.detect_s += clock.lap_s();
 
     if (describer && !silent) {
@@ -342,12 +348,12 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     report.traces += rg.traces();
     if (progress) progress->advance();
   }
-  if (detector && options.velocity_from == "survey" && !detector_options.fit.velocity_m_per_ns) {
+  if (detector && survey_velocity) {
     std::vector<detect::DetectionResult*> results;
     for (DetectedLine& d : detected) results.push_back(&d.result);
-    report.survey_velocity_m_per_ns =
-        detect::applySurveyVelocity(results, detector_options.survey_velocity);
+    report.survey_velocity_m_per_ns = detector->applySurveyVelocity(results);
   }
+  for (const DetectedLine& d : detected) report.detections += d.result.detections.size();
   report.times.detect_s += clock.lap_s();
   std::vector<survey::SparsePoint> points;
   for (const DetectedLine& d : detected) {

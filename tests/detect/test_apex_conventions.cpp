@@ -90,6 +90,27 @@ TEST(FlatReflection, ABoardIsFoundAtTheMiddleOfItsTop) {
   EXPECT_NEAR(flat.depth_m,
               depthFromApexTime(b, flat.x_m, flat.apex_time_ns * 1e-9, flat.velocity_m_per_ns),
               1e-9);
+
+  // Alone on a line of a survey, it waits for the survey's velocity: another line's pipe gives
+  // it (here the same B-scan stands for that line); a survey without any fit drops it.
+  detector_options.defer_to_survey_velocity = true;
+  const HyperbolaDetector surveying(detector_options);
+  DetectionResult alone{b, {c}, surveying.fitCandidates(b, {c})};
+  ASSERT_EQ(alone.detections.size(), 1u);
+  EXPECT_EQ(alone.detections[0].velocity_source, VelocitySource::kNone);
+  DetectionResult other{b, {p}, surveying.fitCandidates(b, {p})};
+  ASSERT_EQ(other.detections.size(), 1u);
+  EXPECT_TRUE(other.detections[0].fitted);
+  DetectionResult unplaced = alone;
+  const std::optional<double> v = surveying.applySurveyVelocity({&alone, &other});
+  ASSERT_TRUE(v.has_value());
+  ASSERT_EQ(alone.detections.size(), 1u);
+  const Detection& placed = alone.detections[0];
+  EXPECT_EQ(placed.velocity_source, VelocitySource::kSurvey);
+  EXPECT_EQ(placed.velocity_m_per_ns, *v);
+  EXPECT_NEAR(placed.depth_m, board->depth_m, 0.03);
+  EXPECT_FALSE(surveying.applySurveyVelocity({&unplaced}).has_value());
+  EXPECT_TRUE(unplaced.detections.empty());
 }
 
 // A label whose apex lies at or beyond the line's end (its flank alone is in the data) is left

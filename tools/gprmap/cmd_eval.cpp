@@ -51,6 +51,7 @@ void runEvalDetect(const EvalArgs& a) {
     detect::DetectorOptions options;
     options.method = detect::DetectMethod::kClassical;
     options.survey_velocity.quantile = a.velocity_quantile;
+    options.defer_to_survey_velocity = scoring.survey_velocity;
     detect::EvaluationOptions eval = scoring;
     eval.labelled_candidates = true;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));
@@ -67,6 +68,7 @@ void runEvalDetect(const EvalArgs& a) {
     options.survey_velocity.quantile = a.velocity_quantile;
     if (a.keep_echoes) options.echo_traces = 0.0;
     options.unfitted_min_score = a.unfitted_min_score;
+    options.defer_to_survey_velocity = scoring.survey_velocity;
     detect::EvaluationOptions eval = scoring;
     eval.raw_candidates = a.candidates;
     scores.push_back(detect::evaluateDetector(detect::HyperbolaDetector(options), lines, eval));

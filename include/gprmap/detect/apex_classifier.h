@@ -78,7 +78,8 @@ class ApexClassifier {
   std::vector<std::array<float, kApexClasses>> classify(
       const std::vector<ApexPatch>& patches) const;
 
-  /// Sets Detection::class_probability of every detection of `bscan`.
+  /// Sets Detection::class_probability of every detection of `bscan` that has a velocity (the
+  /// patch draws its curve) and no probabilities yet.
   void classify(const PreparedBscan& bscan, std::vector<Detection>& detections) const;
 
  private:

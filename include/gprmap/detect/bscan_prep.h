@@ -72,7 +72,9 @@ struct PreparedBscan {
 
 /// `b` without its data (conditioned traces, envelope, network image): what depths need of it
 /// once the detections are made (trace positions, offset, time zero, frequency, antenna height).
-PreparedBscan withoutData(PreparedBscan b);
+/// `keep_image`: the network image stays, for the apex classifier's patches of detections that
+/// wait for the survey's velocity (HyperbolaDetector::applySurveyVelocity).
+PreparedBscan withoutData(PreparedBscan b, bool keep_image = false);
 
 /// Whether any sample of `rg` is non-zero (prepareBscan refuses a radargram without any).
 bool hasSignal(const Radargram& rg);

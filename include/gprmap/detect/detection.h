@@ -36,6 +36,8 @@ enum class VelocitySource {
   kSurvey,  ///< the survey's, from the hyperbolas of all its lines (detector.h,
             ///< applySurveyVelocity)
   kGiven,   ///< given by the user
+  /// None yet, no depth: waits for the survey's (DetectorOptions::defer_to_survey_velocity)
+  kNone,
 };
 const char* velocitySourceName(VelocitySource source);
 

@@ -49,6 +49,11 @@ struct DetectorOptions {
   /// stays (detector.cpp, echoBeneath, has the test). Where either is unfitted the curvature
   /// cannot tell, and the lower one is dropped. 0: keep every reflection.
   double echo_traces = 3.0;
+  /// The caller gives the survey's velocity afterwards (HyperbolaDetector::applySurveyVelocity):
+  /// on a line whose own fits give no velocity, flat reflections and confident unfitted
+  /// candidates are kept without a depth (VelocitySource::kNone) for the survey's to place, not
+  /// dropped. Off (a single B-scan): they are dropped.
+  bool defer_to_survey_velocity = false;
 };
 
 struct DetectionResult {
@@ -70,6 +75,11 @@ class HyperbolaDetector {
   /// cannot confirm are kept unfitted (DetectorOptions::unfitted_min_score).
   std::vector<Detection> fitCandidates(const PreparedBscan& bscan,
                                        const std::vector<Candidate>& candidates) const;
+  /// Gives every detection of a survey's `lines` the survey's velocity (the free
+  /// applySurveyVelocity below, with DetectorOptions::survey_velocity) and classes the detections
+  /// that waited for it (DetectorOptions::defer_to_survey_velocity); where the survey has no
+  /// velocity, those are dropped.
+  std::optional<double> applySurveyVelocity(const std::vector<DetectionResult*>& lines) const;
   const DetectorOptions& options() const { return options_; }
 
  private:
