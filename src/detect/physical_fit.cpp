@@ -202,6 +202,7 @@ void PhysicalFitOptions::validate() const {
     options::requireInRange("detect", "velocity_m_per_ns", *velocity_m_per_ns, 0.01, 0.3);
   options::requireInRange("detect", "min_relative_amplitude", min_relative_amplitude, 0.0, 1.0);
   options::requireInRange("detect", "min_picks", min_picks, 4, 100000);
+  options::requireInRange("detect", "min_picks_each_side", min_picks_each_side, 0, 100000);
 }
 
 std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c,
@@ -303,6 +304,11 @@ std::optional<Detection> fitDetection(const PreparedBscan& b, const Candidate& c
   if (fit.x0_m < x_lo - b.trace_spacing_m || fit.x0_m > x_hi + b.trace_spacing_m)
     return std::nullopt;
   d.apex_trace = traceOfDistance(b.x_m, fit.x0_m);
+  const auto before_apex = std::count_if(
+      picks.begin(), picks.end(), [&](const Pick& p) { return double(p.trace) < d.apex_trace; });
+  const auto after_apex = std::count_if(
+      picks.begin(), picks.end(), [&](const Pick& p) { return double(p.trace) > d.apex_trace; });
+  if (std::min(before_apex, after_apex) < options.min_picks_each_side) return std::nullopt;
   d.apex_time_ns = units::sToNs(fit.timeAt(fit.x0_m, d.radius_m ? radius_options : fit_options));
   d.x_m = fit.x0_m;
   d.depth_m = depthFromApexTime(b, d.x_m, units::nsToS(d.apex_time_ns), fit.velocity_m_per_ns);

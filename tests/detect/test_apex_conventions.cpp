@@ -113,6 +113,74 @@ TEST(FlatReflection, ABoardIsFoundAtTheMiddleOfItsTop) {
   EXPECT_TRUE(unplaced.detections.empty());
 }
 
+/// One line over two steel pipes in loamy sand, fast mode at 800 MHz: one 4 cm from the line's
+/// start, one in mid-line; written once per process.
+std::filesystem::path pipeNearTheStartSurvey() {
+  return testing::fastSurveyOf("pipe_near_start", R"({
+    "name": "a pipe near the line's start", "extent": {"x_m": 3.0, "y_m": 2.0, "depth_m": 1.0},
+    "ground": {"type": "flat"}, "soil": {"preset": "loamy_sand"},
+    "objects": [
+      {"id": "edge", "class": "pipe", "shape": "cylinder", "p1_m": [0.34, 0.2, -0.45],
+       "p2_m": [0.34, 1.8, -0.45], "radius_m": 0.03, "material": "steel"},
+      {"id": "middle", "class": "pipe", "shape": "cylinder", "p1_m": [2.1, 0.2, -0.3],
+       "p2_m": [2.1, 1.8, -0.3], "radius_m": 0.03, "material": "steel"}]})",
+                               R"({
+    "lines": [{"start_m": [0.3, 1.0], "end_m": [2.7, 1.0]}], "trace_spacing_m": 0.02,
+    "frequency_mhz": 800, "offset_m": 0.05, "height_m": 0.02, "time_window_ns": 20,
+    "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0,
+               "heading_deg": 0.0}})");
+}
+
+// A pipe 2 traces inside the line: the fit from its label's keypoints has picks on one flank
+// only, its apex extrapolated. Refused, the detector keeps the confident candidate unfitted at
+// its own apex, its depth from the line's velocity (the other pipe's fit, both flanks picked).
+// Measured: the one-sided fit's apex 2.45 (label 2.50), its velocity 0.088 m/ns (label 0.106).
+TEST(OneSidedFit, AnApexNearTheLinesEndRestsOnTheCandidate) {
+  const std::vector<LabelledLine> lines = loadLabelledLines(pipeNearTheStartSurvey());
+  ASSERT_EQ(lines.size(), 1u);
+  const auto label = [&](const std::string& id) {
+    const auto h = std::find_if(lines[0].hyperbolas.begin(), lines[0].hyperbolas.end(),
+                                [&](const HyperbolaLabel& x) { return x.object == id; });
+    EXPECT_NE(h, lines[0].hyperbolas.end());
+    Candidate c;
+    c.keypoints = {h->left, h->apex, h->right};
+    c.box = h->box;
+    c.score = 0.95;
+    return std::make_pair(*h, c);
+  };
+  const auto [edge, edge_candidate] = label("edge");
+  const auto [middle, middle_candidate] = label("middle");
+  EXPECT_NEAR(edge.apex.trace, 2.0, 1.0);
+  const PreparedBscan b = prepareBscan(lines[0].radargram, prepOptions(lines[0]), "edge line");
+  PhysicalFitOptions options;
+  EXPECT_FALSE(fitDetection(b, edge_candidate, options).has_value());
+  const std::optional<Detection> mid = fitDetection(b, middle_candidate, options);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_NEAR(mid->apex_trace, middle.apex.trace, 1.0);
+  options.min_picks_each_side = 0;
+  const std::optional<Detection> extrapolated = fitDetection(b, edge_candidate, options);
+  ASSERT_TRUE(extrapolated.has_value());
+  std::cout << "one-sided fit: apex trace " << extrapolated->apex_trace << " (label "
+            << edge.apex.trace << "), velocity " << extrapolated->apparent_velocity_m_per_ns
+            << " (label " << edge.velocity_m_per_ns << ")\n";
+
+  DetectorOptions detector_options;
+  detector_options.method = DetectMethod::kClassical;
+  detector_options.classify_apexes = false;
+  const HyperbolaDetector detector(detector_options);
+  const std::vector<Detection> found =
+      detector.fitCandidates(b, {edge_candidate, middle_candidate});
+  ASSERT_EQ(found.size(), 2u);
+  const Detection& kept = found[0];  // by apex trace
+  EXPECT_FALSE(kept.fitted);
+  EXPECT_EQ(kept.apex_trace, edge.apex.trace);
+  EXPECT_EQ(kept.velocity_source, VelocitySource::kLine);
+  EXPECT_EQ(kept.velocity_m_per_ns, found[1].velocity_m_per_ns);
+  EXPECT_NEAR(kept.depth_m,
+              depthFromApexTime(b, kept.x_m, kept.apex_time_ns * 1e-9, kept.velocity_m_per_ns),
+              1e-9);
+}
+
 // A label whose apex lies at or beyond the line's end (its flank alone is in the data) is left
 // out of the score like a faint one: missing it is no miss, a detection matched to it neither a
 // hit nor a false alarm; `score_apexes_outside_line` scores it as before.

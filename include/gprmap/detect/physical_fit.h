@@ -18,6 +18,12 @@ struct PhysicalFitOptions {
   std::optional<double> velocity_m_per_ns;  ///< given: only x0, depth (and r) are fitted
   double min_relative_amplitude = 0.15;     ///< picks weaker than this times the apex's are dropped
   int min_picks = 5;
+  /// Picks needed on either side of the fitted apex: with fewer, the apex is extrapolated from
+  /// one flank, its position traded against the velocity (a flank near the line's end, or one
+  /// lost in clutter), and the fit is refused (the detector keeps a confident candidate unfitted
+  /// at its own apex: detector.h, unfitted_min_score). 4, chosen on training scenes 0-11 and the
+  /// seed-111 scenes (models/parnet.md, "One-sided fits"). 0: every fit stands.
+  int min_picks_each_side = 4;
   /// With antennas above the ground, a reflection the refracted-ray model cannot fit is fitted
   /// again with the straight-ray one (hyperbola_fit.h, AirGap). The refracted model fails on
   /// high-permittivity soils and low frequencies, where the air gap is a small fraction of a
@@ -66,7 +72,8 @@ void applyLineVelocity(const PreparedBscan& bscan, double velocity_m_per_ns,
                        VelocitySource source = VelocitySource::kLine);
 
 /// nullopt when the reflection cannot be picked on enough traces or the fit fails or lands
-/// outside the data (no velocity in (0.01, 0.3) m/ns, apex outside the line), except a flat
+/// outside the data (no velocity in (0.01, 0.3) m/ns, apex outside the line) or rests on one flank
+/// (PhysicalFitOptions::min_picks_each_side), except a flat
 /// reflection (PhysicalFitOptions::flat_reflections): unfitted, with no depth unless a velocity
 /// is given (HyperbolaDetector::fitCandidates gives it the line's).
 std::optional<Detection> fitDetection(const PreparedBscan& bscan, const Candidate& candidate,
