@@ -162,8 +162,12 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   }
   out.trace_spacing_m = medianSpacing(out.x_m);
   out.antenna_height_m = options.antenna_height_m;
-  out.time_zero_s = options.time_zero_ns ? units::nsToS(*options.time_zero_ns)
-                                         : directWaveTimeZero_s(raw, out.offset_m);
+  if (options.time_zero_ns)
+    out.time_zero_s = units::nsToS(*options.time_zero_ns);
+  else if (raw.antenna().pulse_departure_s)
+    out.time_zero_s = *raw.antenna().pulse_departure_s;
+  else
+    out.time_zero_s = directWaveTimeZero_s(raw, out.offset_m);
 
   out.conditioned = raw;
   proc::removeDc(out.conditioned);

@@ -118,6 +118,7 @@ void writeGprFile(const Radargram& rg, const fs::path& path, GprFormat format) {
   out.traces = static_cast<std::int64_t>(rg.traces());
   out.merged = rg.traces() > 1;
   out.dt_s = rg.dt_s();
+  out.pulse_departure_s = rg.antenna().pulse_departure_s;
   GprMaxReceiver rx;
   rx.name = "rx1";
   std::vector<float> values(rg.samples() * rg.traces());

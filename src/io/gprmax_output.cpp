@@ -261,6 +261,13 @@ GprMaxOutput readInProcess(const fs::path& path) {
   out.dt_s = r.numbers<double>(root, "dt", 1)[0];
   if (out.iterations <= 0) r.fail(fmt::format("Iterations is {}", out.iterations));
   if (!(out.dt_s > 0)) r.fail(fmt::format("dt is {}", out.dt_s));
+  if (r.hasAttr(root, "PulseDeparture")) {
+    out.pulse_departure_s = r.numbers<double>(root, "PulseDeparture", 1)[0];
+    const double window_s = static_cast<double>(out.iterations) * out.dt_s;
+    if (!(*out.pulse_departure_s >= 0 && *out.pulse_departure_s < window_s))
+      r.fail(fmt::format("PulseDeparture is {} s, outside the time window (0 to {} s)",
+                         *out.pulse_departure_s, window_s));
+  }
   // gprMax 3.0 named these 'dx, dy, dz' and 'nx, ny, nz'.
   for (const char* name : {"dx_dy_dz", "dx, dy, dz"}) {
     if (!out.dx_dy_dz_m && r.hasAttr(root, name)) {
@@ -359,6 +366,7 @@ void writeGprMaxOutput(const GprMaxOutput& out, const fs::path& path) {
     w.string(root, "Title", out.title);
     w.numbers(root, "Iterations", &out.iterations, 1, true);
     w.numbers(root, "dt", &out.dt_s, 1, true);
+    if (out.pulse_departure_s) w.numbers(root, "PulseDeparture", &*out.pulse_departure_s, 1, true);
     if (out.dx_dy_dz_m) w.numbers(root, "dx_dy_dz", out.dx_dy_dz_m->data(), 3, false);
     if (out.nx_ny_nz) w.numbers(root, "nx_ny_nz", out.nx_ny_nz->data(), 3, false);
     w.numbers(root, "nrx", &nrx, 1, true);
@@ -461,6 +469,8 @@ void serialize(const GprMaxOutput& o, Sink& s) {
   s.put(o.traces);
   s.put(o.merged);
   s.put(o.dt_s);
+  s.put(o.pulse_departure_s.has_value());
+  if (o.pulse_departure_s) s.put(*o.pulse_departure_s);
   s.put(o.dx_dy_dz_m.has_value());
   if (o.dx_dy_dz_m) s.put(*o.dx_dy_dz_m);
   s.put(o.nx_ny_nz.has_value());
@@ -496,6 +506,7 @@ GprMaxOutput deserialize(Source& s) {
   o.traces = s.get<std::int64_t>();
   o.merged = s.get<bool>();
   o.dt_s = s.get<double>();
+  if (s.get<bool>()) o.pulse_departure_s = s.get<double>();
   if (s.get<bool>()) o.dx_dy_dz_m = s.get<std::array<double, 3>>();
   if (s.get<bool>()) o.nx_ny_nz = s.get<std::array<std::int64_t, 3>>();
   o.srcsteps = s.get<std::array<std::int64_t, 3>>();
@@ -648,6 +659,7 @@ Radargram toRadargram(const GprMaxOutput& out, const std::string& source_path,
     rg.antenna().name = src->type;
     rg.antenna().separation_m = (rx.position_m - src->position_m).norm();
   }
+  rg.antenna().pulse_departure_s = out.pulse_departure_s;
   const std::string software = out.writer.empty() ? "gprMax " + out.gprmax_version : out.writer;
   rg.provenance() = {source_path, "gprMax HDF5", software, out.title};
   return rg;

@@ -268,6 +268,8 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
     const LineSpec& line = plan.lines[l];
     const LineModel lm = buildLineModel(scene, line, plan.antenna, plan.model);
     io::GprMaxOutput out = fast ? simulateFast(lm, progress) : simulateFull(lm, options, progress);
+    // A fast line has no direct wave to find time zero from: its file states it.
+    if (fast) out.pulse_departure_s = pulseDelay_ns(plan) * 1e-9;
     // Time zero of the data is the simulation's start; the pulse peaks sqrt(2) / f later.
     if (plan.samples > 0) resample(out, plan.samples, (out.iterations - 1) * out.dt_s);
     const std::string stem = fmt::format("line_{:03d}", l);

@@ -54,6 +54,16 @@ printf '%s\n' '{"lines": [{"start_m": [0.1, 0.6], "end_m": [1.1, 0.6]}], "trace_
   "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0, "heading_deg": 0.0}}' >"$WORK/plan.json"
 "$GPRMAP" simulate "$WORK/scene.json" --plan "$WORK/plan.json" --mode fast -o "$WORK/survey" >/dev/null 2>&1
 check "simulate a one-line survey" '[ -f "$WORK/survey/manifest.json" ]'
+# A fast-mode file has no direct wave; it states its time zero, and detect takes it from there.
+"$GPRMAP" detect "$WORK/survey/line_000.out" --json >"$WORK/fast.json" 2>"$WORK/stderr"
+"$GPRMAP" detect "$WORK/survey/line_000.out" >"$WORK/fast.txt" 2>"$WORK/stderr"
+check "detect on a fast-mode file: the file's time zero, the pipe where the truth has it" \
+  "grep -q 'time zero 1.768 ns' '$WORK/fast.txt' && $JSON_PY - '$WORK/fast.json' '$WORK/survey/line_000_truth.json' <<'PY'
+import json, sys
+found = json.load(open(sys.argv[1]))
+truth = json.load(open(sys.argv[2]))['hyperbolas'][0]
+assert len(found) == 1 and abs(found[0]['apex_trace'] - truth['apex']['trace']) < 1.0, (found, truth)
+PY"
 "$GPRMAP" eval detect --data "$WORK/survey" --json >"$WORK/eval.json" 2>"$WORK/stderr"
 check "eval detect --json: both methods scored, the classical finds the pipe" "$JSON_PY - '$WORK/eval.json' <<'PY'
 import json, sys

@@ -76,10 +76,16 @@ check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import jso
 check "localize: a single A-scan by its NetVLAD descriptor" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"][\"trace\"] == 40 and r[\"record\"][\"line\"] == 1 and r[\"method\"] == \"single\" and r[\"descriptors\"] == \"netvlad\", r' '$WORK/single.json'"
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_002.out" --prior "$PRIOR" --radius-m 3 \
   --trace 10 --method single --json >"$WORK/own_t0.json" 2>"$WORK/stderr"
-check "localize: time zero from the simulated survey folder, as run takes it" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"time_zero_from\"] == \"survey folder\" and abs(r[\"time_zero_ns\"] - 1.7678) < 1e-3 and r[\"record\"][\"line\"] == 2 and r[\"record\"][\"trace\"] == 10, r' '$WORK/own_t0.json'"
-cp "$WORK/survey/line_002.out" "$WORK/lone_line.out"
+check "localize: time zero from the fast-mode file itself" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"time_zero_from\"] == \"file\" and abs(r[\"time_zero_ns\"] - 1.7678) < 1e-3 and r[\"record\"][\"line\"] == 2 and r[\"record\"][\"trace\"] == 10, r' '$WORK/own_t0.json'"
+# A SEG-Y copy does not carry the file's time zero: inside the survey folder the folder's is
+# taken, as run takes it; out of it, the (absent) direct wave's.
+"$GPRMAP" convert "$WORK/survey/line_002.out" -o "$WORK/survey/line_002_copy.sgy" >/dev/null 2>&1
+"$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_002_copy.sgy" --prior "$PRIOR" \
+  --radius-m 3 --trace 10 --method single --json >"$WORK/folder_t0.json" 2>"$WORK/stderr"
+check "localize: time zero from the simulated survey folder, as run takes it" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"time_zero_from\"] == \"survey folder\" and abs(r[\"time_zero_ns\"] - 1.7678) < 1e-3 and r[\"record\"][\"line\"] == 2 and r[\"record\"][\"trace\"] == 10, r' '$WORK/folder_t0.json'"
+mv "$WORK/survey/line_002_copy.sgy" "$WORK/lone_line.sgy"
 expect_error "localize: a line out of its folder, time zero from its (absent) direct wave" "--time-zero-ns" localize \
-  --store "$WORK/store" --scan "$WORK/lone_line.out" --prior "$PRIOR" --radius-m 3 --method single
+  --store "$WORK/store" --scan "$WORK/lone_line.sgy" --prior "$PRIOR" --radius-m 3 --method single
 "$GPRMAP" localize --store "$WORK/merged" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --traces 8 --spacing-m 0.02 --descriptors correlation --time-zero-ns 1.7677 --json >"$WORK/corr.json" 2>"$WORK/stderr"
 check "localize --descriptors correlation: the merged store's correlation survey" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"repeat\", \"line\": 1, \"trace\": 40} and r[\"descriptors\"] == \"correlation\", r' '$WORK/corr.json'"

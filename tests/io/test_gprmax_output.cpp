@@ -107,6 +107,31 @@ TEST(GprMaxOutput, MergedRoundTripKeepsTracePositions) {
   EXPECT_FLOAT_EQ(rg.at(1, 2), 5.0f - 5.5f);  // (iteration 1, trace 2) = element 1 * 3 + 2
 }
 
+// gprmap's fast mode states the pulse's departure (it records no direct wave); gprMax's files do
+// not. A departure outside the time window is a malformed file.
+TEST(GprMaxOutput, ThePulseDepartureRoundTripsAndIsChecked) {
+  TempDir dir;
+  EXPECT_FALSE(toRadargram(readGprMaxOutput(kReference / "bscan_pipe_sand_merged.out"), "ref")
+                   .antenna()
+                   .pulse_departure_s.has_value());
+  GprMaxOutput out = smallBscan();
+  out.pulse_departure_s = 1.5 * out.dt_s;
+  writeGprMaxOutput(out, dir / "t0.out");
+  const GprMaxOutput back = readGprMaxOutput(dir / "t0.out");
+  ASSERT_TRUE(back.pulse_departure_s.has_value());
+  EXPECT_DOUBLE_EQ(*back.pulse_departure_s, 1.5 * out.dt_s);
+  EXPECT_DOUBLE_EQ(*toRadargram(back, "t0.out").antenna().pulse_departure_s, 1.5 * out.dt_s);
+  out.pulse_departure_s = double(out.iterations) * out.dt_s;  // at the window's end
+  writeGprMaxOutput(out, dir / "late.out");
+  try {
+    readGprMaxOutput(dir / "late.out");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("late.out"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("PulseDeparture"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GprMaxOutput, RejectsInconsistentDataWithoutWriting) {
   TempDir dir;
   GprMaxOutput out = smallBscan();

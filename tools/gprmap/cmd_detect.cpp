@@ -125,7 +125,8 @@ void registerDetect(CLI::App& app) {
       ->check(CLI::Range(0.01, 0.3));
   cmd->add_option(
          "--time-zero-ns", args->time_zero_ns,
-         "time of the pulse's departure on the data's axis (default: from the direct wave)")
+         "time of the pulse's departure on the data's axis (default: the file's, else from the "
+         "direct wave)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--offset-m", args->offset_m,
                   "Tx-Rx separation (default: the file's antenna or positions, else 0)")

@@ -36,8 +36,8 @@ struct LocalizeArgs {
 };
 
 /// The scan's time zero found as `gprmap run` finds a survey's: given (--time-zero-ns), else the
-/// simulated survey folder's the scan lies in (the pulse's onset, survey_folder.h), else from the
-/// direct wave.
+/// file's own (a fast-mode simulation states it), else the simulated survey folder's the scan
+/// lies in (the pulse's onset, survey_folder.h), else from the direct wave.
 struct TimeZero {
   double s = 0.0;
   const char* source = "";
@@ -45,6 +45,7 @@ struct TimeZero {
 
 TimeZero queryTimeZero(const LocalizeArgs& a, const Radargram& rg) {
   if (a.time_zero_ns) return {units::nsToS(*a.time_zero_ns), "given"};
+  if (rg.antenna().pulse_departure_s) return {*rg.antenna().pulse_departure_s, "file"};
   const std::filesystem::path folder = std::filesystem::path(a.scan).parent_path();
   if (std::filesystem::exists(folder / "manifest.json")) {
     const pipeline::SurveyInput survey = pipeline::readSurveyFolder(folder);

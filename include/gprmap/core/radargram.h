@@ -16,6 +16,9 @@ struct AntennaInfo {
   std::string name;                    ///< e.g. "400MHz", "Hertzian dipole"
   std::optional<double> frequency_hz;  ///< centre frequency, when known
   std::optional<double> separation_m;  ///< Tx-Rx offset, when known
+  /// The pulse's departure on the data's time axis (sample index times dt), where the source
+  /// states it: gprmap's fast-mode simulations, which record no direct wave to find it from.
+  std::optional<double> pulse_departure_s;
 };
 
 /// Where the data came from, so that every later product can name its sources.

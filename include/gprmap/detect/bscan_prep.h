@@ -29,8 +29,9 @@ struct BscanPrepOptions {
   std::optional<double> trace_spacing_m;  ///< used where the file has no positions or spacing
   std::optional<double> frequency_hz;     ///< else the antenna's, else the spectrum's peak
   std::optional<double> offset_m;         ///< Tx-Rx separation; else the antenna's, else positions
-  /// Time of the pulse's departure on the data's time axis [ns]; else picked on the direct wave:
-  /// its envelope peak on the mean trace less the offset's air time.
+  /// Time of the pulse's departure on the data's time axis [ns]; else the file's statement
+  /// (AntennaInfo::pulse_departure_s: fast-mode simulations); else picked on the direct wave: its
+  /// envelope peak on the mean trace less the offset's air time.
   std::optional<double> time_zero_ns;
   /// Antenna height above the ground [m]: the air time 2 h / c is taken out of the fit, so that
   /// depths are below the ground surface.

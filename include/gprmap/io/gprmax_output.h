@@ -45,6 +45,9 @@ struct GprMaxOutput {
   std::string gprmax_version = "3.1.7";  ///< value of the `gprMax` attribute
   std::string writer;  ///< extra root attribute `Writer` ("gprmap X.Y.Z"); empty in gprMax's files
   std::string title;
+  /// Extra root attribute `PulseDeparture` [s], the pulse's departure on the time axis: written by
+  /// gprmap's fast mode (no direct wave); absent in gprMax's files.
+  std::optional<double> pulse_departure_s;
   std::int64_t iterations = 0;
   std::int64_t traces = 1;  ///< 1 for a single run, N for a merged B-scan
   bool merged = false;      ///< (Iterations, traces) datasets rather than (Iterations,)
