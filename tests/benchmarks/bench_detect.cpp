@@ -100,9 +100,12 @@ void BM_ApexClassifier(benchmark::State& state) {
   const detect::DetectionResult r =
       detect::HyperbolaDetector(o).detect(l.radargram, l.prep, "bench");
   const detect::ApexClassifier classifier(detect::defaultApexClassifierWeights(), 1);
-  std::vector<detect::Detection> detections = r.detections;
-  for (auto _ : state) classifier.classify(r.bscan, detections);
-  state.counters["hyperbolas"] = static_cast<double>(detections.size());
+  for (auto _ : state) {
+    std::vector<detect::Detection> detections = r.detections;  // unclassed: classify skips none
+    classifier.classify(r.bscan, detections);
+    benchmark::DoNotOptimize(detections.data());
+  }
+  state.counters["hyperbolas"] = static_cast<double>(r.detections.size());
   setLabel(state, l);
 }
 
