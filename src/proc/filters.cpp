@@ -82,6 +82,11 @@ std::size_t correctTimeZero(Radargram& rg, const TimeZeroOptions& o) {
   out.gnss() = rg.gnss();
   out.traceSpacing_m() = rg.traceSpacing_m();
   out.antenna() = rg.antenna();
+  // A stated pulse departure moves with the cut; cut past, it is no longer on the axis.
+  if (auto& departure = out.antenna().pulse_departure_s) {
+    *departure -= static_cast<double>(first) * rg.dt_s();
+    if (*departure < 0.0) departure.reset();
+  }
   out.provenance() = rg.provenance();
   rg = std::move(out);
   return pick;

@@ -50,6 +50,16 @@ TEST(Filters, TimeZeroPicksTheDirectWaveAndCutsBeforeIt) {
   correctTimeZero(c, offset);
   EXPECT_EQ(c.samples(), 373u);
   EXPECT_NEAR(c.timeZero_s(), -0.05e-9, 1e-15);
+  // A stated pulse departure stays on the same sample; one the cut removes is dropped.
+  Radargram d = rg;
+  d.antenna().pulse_departure_s = 2.9e-9;  // sample 29
+  correctTimeZero(d, peak);                // cuts 30 samples
+  EXPECT_FALSE(d.antenna().pulse_departure_s.has_value());
+  Radargram e = rg;
+  e.antenna().pulse_departure_s = 3.5e-9;  // sample 35
+  correctTimeZero(e, peak);
+  ASSERT_TRUE(e.antenna().pulse_departure_s.has_value());
+  EXPECT_NEAR(*e.antenna().pulse_departure_s, 0.5e-9, 1e-15);
 }
 
 TEST(Filters, DewowAndDcRemoveSlowComponents) {

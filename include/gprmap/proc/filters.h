@@ -24,7 +24,9 @@ struct TimeZeroOptions {
   double offset_ns = 0.0;
   void validate() const;
 };
-/// Returns the picked sample index (before trimming).
+/// Returns the picked sample index (before trimming). A stated pulse departure
+/// (AntennaInfo::pulse_departure_s) moves with the trimmed samples, or is dropped when they held
+/// it.
 std::size_t correctTimeZero(Radargram& rg, const TimeZeroOptions& options = {});
 
 /// Dewow: subtracts a centred running mean of `window_ns` from every trace (removes the slowly
