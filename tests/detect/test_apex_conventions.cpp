@@ -27,11 +27,7 @@ std::filesystem::path boardSurvey() {
        "size_m": [0.6, 0.3, 0.04], "material": "wood"},
       {"id": "pipe", "class": "pipe", "shape": "cylinder", "p1_m": [0.9, 0.2, -0.3],
        "p2_m": [0.9, 1.8, -0.3], "radius_m": 0.03, "material": "steel"}]})",
-                               R"({
-    "lines": [{"start_m": [0.3, 1.0], "end_m": [2.7, 1.0]}], "trace_spacing_m": 0.02,
-    "frequency_mhz": 800, "offset_m": 0.05, "height_m": 0.02, "time_window_ns": 20,
-    "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0,
-               "heading_deg": 0.0}})");
+                               testing::oneLinePlan({0.3, 1.0}, {2.7, 1.0}, 20));
 }
 
 // The board's top draws a flat reflection, flatter than any soil's hyperbola: the point fit runs
@@ -41,28 +37,25 @@ std::filesystem::path boardSurvey() {
 TEST(FlatReflection, ABoardIsFoundAtTheMiddleOfItsTop) {
   const std::vector<LabelledLine> lines = loadLabelledLines(boardSurvey());
   ASSERT_EQ(lines.size(), 1u);
-  const auto board = std::find_if(lines[0].hyperbolas.begin(), lines[0].hyperbolas.end(),
-                                  [](const HyperbolaLabel& h) { return h.object == "board"; });
-  ASSERT_NE(board, lines[0].hyperbolas.end());
-  EXPECT_NEAR(board->x_m, 1.9 - 0.3, 0.03);  // the label: the top's middle
+  const HyperbolaLabel& board = testing::labelOf(lines[0], "board");
+  EXPECT_NEAR(board.x_m, 1.9 - 0.3, 0.03);  // the label: the top's middle
 
   const PreparedBscan b = prepareBscan(lines[0].radargram, prepOptions(lines[0]), "board line");
-  Candidate c;  // the label's keypoints, its apex moved 20 cm towards the board's left edge
-  c.keypoints = {board->left, {board->apex.trace - 10.0, board->apex.time_ns}, board->right};
-  c.box = board->box;
-  c.score = 0.5;
+  // The label's keypoints, its apex moved 20 cm towards the board's left edge.
+  Candidate c = testing::candidateOf(board, 0.5);
+  c.keypoints[1].trace -= 10.0;
   PhysicalFitOptions options;
   const std::optional<Detection> kept = fitDetection(b, c, options);
   ASSERT_TRUE(kept.has_value());
   std::cout << toJson(*kept).dump() << "\n";
   EXPECT_FALSE(kept->fitted);
   EXPECT_TRUE(kept->flat);
-  EXPECT_NEAR(kept->apex_trace, board->apex.trace, 3.0);
-  EXPECT_NEAR(kept->apex_time_ns, board->apex.time_ns, 0.5);
-  options.velocity_m_per_ns = board->velocity_m_per_ns;
+  EXPECT_NEAR(kept->apex_trace, board.apex.trace, 3.0);
+  EXPECT_NEAR(kept->apex_time_ns, board.apex.time_ns, 0.5);
+  options.velocity_m_per_ns = board.velocity_m_per_ns;
   const std::optional<Detection> deep = fitDetection(b, c, options);
   ASSERT_TRUE(deep.has_value());
-  EXPECT_NEAR(deep->depth_m, board->depth_m, 0.02);
+  EXPECT_NEAR(deep->depth_m, board.depth_m, 0.02);
   options = PhysicalFitOptions{};
   options.flat_reflections = false;
   EXPECT_FALSE(fitDetection(b, c, options).has_value());
@@ -74,13 +67,7 @@ TEST(FlatReflection, ABoardIsFoundAtTheMiddleOfItsTop) {
   detector_options.classify_apexes = false;
   const HyperbolaDetector detector(detector_options);
   EXPECT_TRUE(detector.fitCandidates(b, {c}).empty());
-  const auto pipe = std::find_if(lines[0].hyperbolas.begin(), lines[0].hyperbolas.end(),
-                                 [](const HyperbolaLabel& h) { return h.object == "pipe"; });
-  ASSERT_NE(pipe, lines[0].hyperbolas.end());
-  Candidate p;
-  p.keypoints = {pipe->left, pipe->apex, pipe->right};
-  p.box = pipe->box;
-  p.score = 0.9;
+  const Candidate p = testing::candidateOf(testing::labelOf(lines[0], "pipe"), 0.9);
   const std::vector<Detection> both = detector.fitCandidates(b, {p, c});
   ASSERT_EQ(both.size(), 2u);
   const Detection& flat = both[1];  // by apex trace
@@ -108,7 +95,7 @@ TEST(FlatReflection, ABoardIsFoundAtTheMiddleOfItsTop) {
   const Detection& placed = alone.detections[0];
   EXPECT_EQ(placed.velocity_source, VelocitySource::kSurvey);
   EXPECT_EQ(placed.velocity_m_per_ns, *v);
-  EXPECT_NEAR(placed.depth_m, board->depth_m, 0.03);
+  EXPECT_NEAR(placed.depth_m, board.depth_m, 0.03);
   EXPECT_FALSE(surveying.applySurveyVelocity({&unplaced}).has_value());
   EXPECT_TRUE(unplaced.detections.empty());
 }
@@ -124,11 +111,7 @@ std::filesystem::path pipeNearTheStartSurvey() {
        "p2_m": [0.34, 1.8, -0.45], "radius_m": 0.03, "material": "steel"},
       {"id": "middle", "class": "pipe", "shape": "cylinder", "p1_m": [2.1, 0.2, -0.3],
        "p2_m": [2.1, 1.8, -0.3], "radius_m": 0.03, "material": "steel"}]})",
-                               R"({
-    "lines": [{"start_m": [0.3, 1.0], "end_m": [2.7, 1.0]}], "trace_spacing_m": 0.02,
-    "frequency_mhz": 800, "offset_m": 0.05, "height_m": 0.02, "time_window_ns": 20,
-    "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0,
-               "heading_deg": 0.0}})");
+                               testing::oneLinePlan({0.3, 1.0}, {2.7, 1.0}, 20));
 }
 
 // A pipe 2 traces inside the line: the fit from its label's keypoints has picks on one flank
@@ -138,18 +121,10 @@ std::filesystem::path pipeNearTheStartSurvey() {
 TEST(OneSidedFit, AnApexNearTheLinesEndRestsOnTheCandidate) {
   const std::vector<LabelledLine> lines = loadLabelledLines(pipeNearTheStartSurvey());
   ASSERT_EQ(lines.size(), 1u);
-  const auto label = [&](const std::string& id) {
-    const auto h = std::find_if(lines[0].hyperbolas.begin(), lines[0].hyperbolas.end(),
-                                [&](const HyperbolaLabel& x) { return x.object == id; });
-    EXPECT_NE(h, lines[0].hyperbolas.end());
-    Candidate c;
-    c.keypoints = {h->left, h->apex, h->right};
-    c.box = h->box;
-    c.score = 0.95;
-    return std::make_pair(*h, c);
-  };
-  const auto [edge, edge_candidate] = label("edge");
-  const auto [middle, middle_candidate] = label("middle");
+  const HyperbolaLabel& edge = testing::labelOf(lines[0], "edge");
+  const HyperbolaLabel& middle = testing::labelOf(lines[0], "middle");
+  const Candidate edge_candidate = testing::candidateOf(edge, 0.95);
+  const Candidate middle_candidate = testing::candidateOf(middle, 0.95);
   EXPECT_NEAR(edge.apex.trace, 2.0, 1.0);
   const PreparedBscan b = prepareBscan(lines[0].radargram, prepOptions(lines[0]), "edge line");
   PhysicalFitOptions options;

@@ -24,30 +24,15 @@ std::filesystem::path echoSurvey() {
        "p2_m": [0.9, 1.8, -0.35], "radius_m": 0.05, "material": "steel"},
       {"id": "stone", "class": "stone", "shape": "sphere", "centre_m": [0.9, 1.0, -0.8],
        "radius_m": 0.05, "material": "stone"}]})",
-                               R"({
-    "lines": [{"start_m": [0.3, 1.0], "end_m": [1.7, 1.0]}], "trace_spacing_m": 0.02,
-    "frequency_mhz": 800, "offset_m": 0.05, "height_m": 0.02, "time_window_ns": 25,
-    "anchor": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0,
-               "heading_deg": 0.0}})");
-}
-
-const HyperbolaLabel& labelOf(const LabelledLine& line, const std::string& object) {
-  const auto h = std::find_if(line.hyperbolas.begin(), line.hyperbolas.end(),
-                              [&](const HyperbolaLabel& l) { return l.object == object; });
-  if (h == line.hyperbolas.end()) throw std::runtime_error("no label for " + object);
-  return *h;
+                               testing::oneLinePlan({0.3, 1.0}, {1.7, 1.0}, 25));
 }
 
 /// A candidate on the label's near-apex part (three periods of moveout at 800 MHz), delayed.
 Candidate candidateAt(const HyperbolaLabel& label, double delay_ns, double score) {
-  const HyperbolaLabel h = nearApexPart(label, 3.75);
-  Candidate c;
-  c.keypoints = {h.left, h.apex, h.right};
+  Candidate c = testing::candidateOf(nearApexPart(label, 3.75), score);
   for (ImagePoint& k : c.keypoints) k.time_ns += delay_ns;
-  c.box = h.box;
   c.box.time_min_ns += delay_ns;
   c.box.time_max_ns += delay_ns;
-  c.score = score;
   return c;
 }
 
@@ -67,7 +52,8 @@ TEST(Echoes, ARepeatedCurveIsDroppedAndAStoneBeneathAPipeStays) {
   const std::vector<LabelledLine> lines = loadLabelledLines(echoSurvey());
   ASSERT_EQ(lines.size(), 1u);
   const LabelledLine& line = lines[0];
-  const HyperbolaLabel &steel = labelOf(line, "steel"), &stone = labelOf(line, "stone");
+  const HyperbolaLabel &steel = testing::labelOf(line, "steel"),
+                       &stone = testing::labelOf(line, "stone");
   const double delay_ns = 3.5;
   Radargram echoed = line.radargram;
   const auto delay = static_cast<std::size_t>(std::lround(delay_ns * 1e-9 / echoed.dt_s()));
