@@ -103,6 +103,7 @@ void BscanPrepOptions::validate() const {
   if (offset_m) options::requireNonNegative("detect", "offset_m", *offset_m);
   options::requireInRange("detect", "antenna_height_m", antenna_height_m, 0.0, 10.0);
   options::requireInRange("detect", "rows_per_period", rows_per_period, 2.0, 64.0);
+  options::requireInRange("detect", "pick_lag_periods", pick_lag_periods, 0.0, 1.0);
   options::requireNonNegative("detect", "column_spacing_m_mhz", column_spacing_m_mhz);
 }
 
@@ -162,6 +163,7 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   }
   out.trace_spacing_m = medianSpacing(out.x_m);
   out.antenna_height_m = options.antenna_height_m;
+  out.pick_lag_s = options.pick_lag_periods / out.frequency_hz;
   if (options.time_zero_ns)
     out.time_zero_s = units::nsToS(*options.time_zero_ns);
   else if (raw.antenna().pulse_departure_s)

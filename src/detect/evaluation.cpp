@@ -39,7 +39,8 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   double seconds = 0.0;
   std::vector<DetectionResult> results;
   for (const LabelledLine& line : lines) {
-    const BscanPrepOptions prep = prepOptions(line);
+    BscanPrepOptions prep = prepOptions(line);
+    prep.pick_lag_periods = options.pick_lag_periods;
     const auto start = std::chrono::steady_clock::now();
     DetectionResult r;
     if (!hasSignal(line.radargram)) {  // recorded nothing: no detections, as in the run

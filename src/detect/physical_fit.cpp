@@ -130,11 +130,12 @@ std::vector<HyperbolaPoint> fitPoints(const PreparedBscan& b, const std::vector<
   return points;
 }
 
-/// The fit model's geometry of the B-scan: offset, time zero, antenna height.
+/// The fit model's geometry of the B-scan: offset, time zero, antenna height. Picked times lag
+/// the arrivals by the envelope's lag: to the model, time zero is that much later.
 HyperbolaFitOptions geometryOf(const PreparedBscan& b) {
   HyperbolaFitOptions o;
   o.offset_m = b.offset_m;
-  o.time_zero_s = b.time_zero_s;
+  o.time_zero_s = b.time_zero_s + b.pick_lag_s;
   o.antenna_height_m = b.antenna_height_m;
   return o;
 }

@@ -92,21 +92,48 @@ int clayObjectsFound(const DetectionResult& r, double depth_tolerance_m) {
   return found;
 }
 
-DetectionResult detectMixedClay(bool straight_fallback) {
+DetectionResult detectMixedClay(bool straight_fallback,
+                                double pick_lag_periods = BscanPrepOptions{}.pick_lag_periods) {
   io::GprFile gpr = io::readGprFile(kReference + "bscan_mixed_clay_merged.out");
   DetectorOptions options;
   options.fit.straight_air_gap_fallback = straight_fallback;
   BscanPrepOptions prep;
+  prep.pick_lag_periods = pick_lag_periods;
   prep.trace_spacing_m = 0.03;
   prep.offset_m = 0.06;
   prep.antenna_height_m = 0.01;
   return HyperbolaDetector(options).detect(gpr.channels.at(0), prep, "bscan_mixed_clay");
 }
 
-// All four objects, velocity +5 %. Depths (measured): pipe +1.1, PVC +2.4, stone +1.4, board
-// +3.1 cm: the 2 cm is met for two of four; the bound records where the fit stands.
+// All four objects, within the 2 cm, velocity +6 %. Depths (measured): pipe +0.4, PVC
+// +1.8, stone +0.5, board +1.4 cm (before the envelope lag, bscan_prep.h: +1.1, +2.4, +1.4,
+// +1.9).
 TEST(GprMaxReference, ShippedParNetFindsEveryObjectInMixedClay) {
-  EXPECT_EQ(clayObjectsFound(detectMixedClay(true), 0.035), 4);
+  EXPECT_EQ(clayObjectsFound(detectMixedClay(true), 0.02), 4);
+}
+
+// Reflection times picked on the envelope lag the arrivals: taken as they are, every top comes
+// out deeper (measured: 1.7 cm in the mean, against 1.0 with the lag taken out).
+TEST(GprMaxReference, TheEnvelopeLagBringsTheClayTopsUp) {
+  const auto meanDepthError = [](const DetectionResult& r) {
+    double sum = 0.0;
+    int n = 0;
+    for (const ClayObject& o : kMixedClay)
+      for (const Detection& d : r.detections)
+        if (std::abs(d.apex_trace - o.trace) <= (o.trace > 34 ? 3.5 : 1.0)) {
+          sum += d.depth_m - o.depth_m;
+          ++n;
+          break;
+        }
+    EXPECT_EQ(n, 4);
+    return sum / std::max(n, 1);
+  };
+  const double taken_out = meanDepthError(detectMixedClay(true));
+  const double as_picked = meanDepthError(detectMixedClay(true, 0.0));
+  std::cout << "mean depth error: lag taken out " << taken_out << " m, as picked " << as_picked
+            << " m\n";
+  EXPECT_GT(as_picked, taken_out + 0.003);
+  EXPECT_LT(std::abs(taken_out), 0.012);
 }
 
 // Without the straight-ray fallback the refracted model cannot fit the clay's reflections (an

@@ -1,6 +1,7 @@
 // gprmap detect FILE [--method classical|parnet] [--weights W] [--classifier-weights W]
 //               [--no-classes] [--trace-spacing-m D]
-//               [--velocity V] [--time-zero-ns T] [--antenna-height-m H] [--frequency-mhz F]
+//               [--velocity V] [--time-zero-ns T] [--antenna-height-m H] [--pick-lag-periods P]
+//               [--frequency-mhz F]
 //               [--keep-echoes] [--channel N] [--json] [--overlay OUT.png]
 
 #include <fmt/format.h>
@@ -32,6 +33,7 @@ struct DetectArgs {
   bool keep_echoes = false;
   std::optional<double> trace_spacing_m, velocity_m_per_ns, time_zero_ns, frequency_mhz, offset_m;
   double antenna_height_m = 0.0;
+  double pick_lag_periods = detect::BscanPrepOptions{}.pick_lag_periods;
 };
 
 std::vector<io::ImageMarker> detectionMarkers(const detect::DetectionResult& r,
@@ -70,6 +72,7 @@ void runDetect(const DetectArgs& a) {
   prep.time_zero_ns = a.time_zero_ns;
   prep.offset_m = a.offset_m;
   prep.antenna_height_m = a.antenna_height_m;
+  prep.pick_lag_periods = a.pick_lag_periods;
   if (a.frequency_mhz) prep.frequency_hz = units::mhzToHz(*a.frequency_mhz);
   const detect::DetectionResult r = detector.detect(rg, prep, a.input);
   if (!a.overlay.empty()) {
@@ -133,6 +136,10 @@ void registerDetect(CLI::App& app) {
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--antenna-height-m", args->antenna_height_m, "antenna height above the ground")
       ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--pick-lag-periods", args->pick_lag_periods,
+                  "how much later than a reflection's arrival its envelope peaks [periods]")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--frequency-mhz", args->frequency_mhz,
                   "dominant frequency (default: the file's antenna, else the spectrum's peak)")

@@ -29,6 +29,7 @@ struct EvalArgs {
   bool details = false;
   std::string velocity_from = "survey";
   double velocity_quantile = detect::DetectorOptions{}.survey_velocity.quantile;
+  double pick_lag_periods = detect::BscanPrepOptions{}.pick_lag_periods;
 };
 
 void runEvalDetect(const EvalArgs& a) {
@@ -47,6 +48,7 @@ void runEvalDetect(const EvalArgs& a) {
   scoring.score_apexes_outside_line = a.score_apexes_outside_line;
   scoring.details = a.details;
   scoring.survey_velocity = a.velocity_from == "survey";
+  scoring.pick_lag_periods = a.pick_lag_periods;
   if (a.method == "fit-only") {
     detect::DetectorOptions options;
     options.method = detect::DetectMethod::kClassical;
@@ -150,6 +152,11 @@ void registerEval(CLI::App& app) {
   detect
       ->add_option("--velocity-quantile", args->velocity_quantile,
                    "with --velocity-from survey: the quantile of the pooled fits' velocities")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  detect
+      ->add_option("--pick-lag-periods", args->pick_lag_periods,
+                   "how much later than a reflection's arrival its envelope peaks [periods]")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   detect->add_flag("--details", args->details,

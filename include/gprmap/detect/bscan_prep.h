@@ -36,6 +36,13 @@ struct BscanPrepOptions {
   /// Antenna height above the ground [m]: the air time 2 h / c is taken out of the fit, so that
   /// depths are below the ground surface.
   double antenna_height_m = 0.0;
+  /// How much later than a reflection's arrival its envelope peaks, where reflection times are
+  /// picked [periods of the dominant frequency]. Measured: the apexes picked on fast-mode
+  /// simulations lie 0.18 periods (median) after their labelled arrival, on gprMax's own clay
+  /// B-scan at its known velocity 0.15-0.36 ns (0.12-0.29 periods) after the objects' tops.
+  /// 0.12, chosen on training scenes 0-11 and the seed-111 scenes (models/parnet.md, "Envelope
+  /// lag"). The physical fit takes it out of the picked times.
+  double pick_lag_periods = 0.12;
   double rows_per_period = 6.0;
   /// Image column spacing times the dominant frequency [m MHz]: 16 = 2 cm at 800 MHz. 0 = one
   /// column per trace.
@@ -53,6 +60,8 @@ struct PreparedBscan {
   double frequency_hz = 0.0;
   double antenna_height_m = 0.0;
   double trace_spacing_m = 0.0;  ///< median spacing of x_m
+  /// Envelope peak less arrival of a reflection [s] (BscanPrepOptions::pick_lag_periods).
+  double pick_lag_s = 0.0;
 
   // The network image: rows x cols per channel, row-major, channel-major.
   int rows = 0, cols = 0;

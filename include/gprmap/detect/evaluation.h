@@ -34,6 +34,8 @@ struct EvaluationOptions {
   /// Depths from the survey's velocity (detector.h, applySurveyVelocity, with the detector's
   /// options) instead of each line's: the lines of one folder are one survey.
   bool survey_velocity = true;
+  /// Every line prepared with this envelope lag (BscanPrepOptions::pick_lag_periods).
+  double pick_lag_periods = BscanPrepOptions{}.pick_lag_periods;
 };
 
 /// What a detector got wrong on one line (EvaluationOptions::details).
