@@ -75,6 +75,7 @@ s = d['methods']['classical']
 # Found where it is; its depth is not yet within 2 cm here (a pipe multiple drags the line
 # velocity down: see the issue note), so only the position is held to the truth.
 assert s['hits'] == 1 and s['median_horizontal_error_cm'] < 3, s
+assert d['pick_lag_periods'] == 0.12, d['pick_lag_periods']  # what the depths were made with
 PY"
 "$GPRMAP" eval detect --data "$WORK/survey" --method classical --min-label-contrast 1 --json \
   >"$WORK/eval_visible.json" 2>"$WORK/stderr"

@@ -41,6 +41,7 @@ void runEvalDetect(const EvalArgs& a) {
   nlohmann::json out = {{"data", a.data},
                         {"lines", lines.size()},
                         {"velocity_from", a.velocity_from},
+                        {"pick_lag_periods", a.pick_lag_periods},
                         {"methods", nlohmann::json::object()}};
   std::vector<detect::DetectionScores> scores;
   detect::EvaluationOptions scoring;  // what every method is scored with
