@@ -38,8 +38,9 @@ struct BscanPrepOptions {
   double antenna_height_m = 0.0;
   /// How much later than a reflection's arrival its envelope peaks, where reflection times are
   /// picked [periods of the dominant frequency]. Measured: the apexes picked on fast-mode
-  /// simulations lie 0.18 periods (median) after their labelled arrival, on gprMax's own clay
-  /// B-scan at its known velocity 0.15-0.36 ns (0.12-0.29 periods) after the objects' tops.
+  /// simulations lie 0.18 periods (median) after their labelled arrival; on gprMax's own clay
+  /// B-scan at its known velocity the steel pipe's, the stone's and the board's lie 0.15-0.36 ns
+  /// (0.12-0.29 periods) after their tops (the air-filled PVC pipe's 0.76 ns).
   /// 0.12, chosen on training scenes 0-11 and the seed-111 scenes (models/parnet.md, "Envelope
   /// lag"). The physical fit takes it out of the picked times.
   double pick_lag_periods = 0.12;
