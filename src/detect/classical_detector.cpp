@@ -136,7 +136,7 @@ std::vector<Candidate> detectClassical(const PreparedBscan& b, const ClassicalOp
   std::vector<Candidate> candidates;
   HyperbolaFitOptions fit_options;
   fit_options.offset_m = b.offset_m;
-  fit_options.time_zero_s = b.time_zero_s + b.pick_lag_s;  // as the physical fit (bscan_prep.h)
+  fit_options.time_zero_s = b.pickedTimeZero_s();
   for (std::size_t t = 0; t < peaks.size(); ++t) {
     for (const Peak& head : peaks[t]) {
       if (head.has_previous) continue;

@@ -135,7 +135,7 @@ std::vector<HyperbolaPoint> fitPoints(const PreparedBscan& b, const std::vector<
 HyperbolaFitOptions geometryOf(const PreparedBscan& b) {
   HyperbolaFitOptions o;
   o.offset_m = b.offset_m;
-  o.time_zero_s = b.time_zero_s + b.pick_lag_s;
+  o.time_zero_s = b.pickedTimeZero_s();
   o.antenna_height_m = b.antenna_height_m;
   return o;
 }

@@ -76,15 +76,20 @@ const ClayObject kMixedClay[] = {{"steel pipe", 6.0, 0.17},
                                  {"stone", 29.3, 0.10},
                                  {"board", 37.5, 0.32}};
 
+/// The first detection at the object (nullptr: none).
+const Detection* clayHit(const DetectionResult& r, const ClayObject& o) {
+  const auto hit = std::find_if(r.detections.begin(), r.detections.end(), [&](const Detection& d) {
+    // The board is found by its middle (its edges diffract faintly).
+    return std::abs(d.apex_trace - o.trace) <= (o.trace > 34 ? 3.5 : 1.0);
+  });
+  return hit == r.detections.end() ? nullptr : &*hit;
+}
+
 int clayObjectsFound(const DetectionResult& r, double depth_tolerance_m) {
   int found = 0;
   for (const ClayObject& o : kMixedClay) {
-    const auto hit =
-        std::find_if(r.detections.begin(), r.detections.end(), [&](const Detection& d) {
-          // The board is found by its middle (its edges diffract faintly).
-          return std::abs(d.apex_trace - o.trace) <= (o.trace > 34 ? 3.5 : 1.0);
-        });
-    if (hit == r.detections.end()) continue;
+    const Detection* hit = clayHit(r, o);
+    if (!hit) continue;
     ++found;
     EXPECT_NEAR(hit->depth_m, o.depth_m, depth_tolerance_m) << o.name;
     EXPECT_NEAR(hit->velocity_m_per_ns, 0.0948, 0.1 * 0.0948) << o.name;
@@ -119,12 +124,10 @@ TEST(GprMaxReference, TheEnvelopeLagBringsTheClayTopsUp) {
     double sum = 0.0;
     int n = 0;
     for (const ClayObject& o : kMixedClay)
-      for (const Detection& d : r.detections)
-        if (std::abs(d.apex_trace - o.trace) <= (o.trace > 34 ? 3.5 : 1.0)) {
-          sum += d.depth_m - o.depth_m;
-          ++n;
-          break;
-        }
+      if (const Detection* hit = clayHit(r, o)) {
+        sum += hit->depth_m - o.depth_m;
+        ++n;
+      }
     EXPECT_EQ(n, 4);
     return sum / std::max(n, 1);
   };

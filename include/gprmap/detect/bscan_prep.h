@@ -70,6 +70,8 @@ struct PreparedBscan {
   double column_traces = 1.0;  ///< traces per image column
   std::vector<float> image;
 
+  /// Time zero of the picked reflection times [s]: the pulse's departure plus the envelope's lag.
+  double pickedTimeZero_s() const { return time_zero_s + pick_lag_s; }
   float envelopeAt(std::size_t sample, std::size_t trace) const {
     return envelope[trace * conditioned.samples() + sample];
   }
