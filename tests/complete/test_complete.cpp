@@ -254,11 +254,9 @@ std::vector<CompletionExample> heldOut(int count) {
   return out;
 }
 
-// Measured with the shipped weights on these 8 scenes (models/gprnet.md): GPRNet CD 153 cm2
-// (gt->pred 83), F 0.232 at 2 cm, mIoU 0.38; the primitives CD 264 (98), F 0.262. GPRNet has the
-// smaller CD and covers the truth better (both halves smaller), but places its points less
-// precisely than the primitives at 2 cm: the "beats every baseline" is met on CD, not on
-// F at 2 cm, and this test holds the weights to what they do.
+// Measured with the shipped weights on these 8 scenes (2026-12-21, models/gprnet.md): GPRNet CD
+// 143 cm2 (gt->pred 54), F 0.273 at 2 cm, mIoU 0.31; the primitives CD 264 (98), F 0.262; the
+// sparse input CD 477 (277), F 0.012 (the weights before: CD 159 (82), F 0.273, mIoU 0.38).
 TEST(GprNet, ShippedWeightsOnHeldOutScenes) {
   CompletionEvalOptions o;
   o.networks = {{"gprnet", defaultGprNetWeights()}};
@@ -331,7 +329,7 @@ TEST(GprNet, TwoParallelPipesThirtyCentimetresApart) {
 
   const GprNet gprnet;
   for (const Eigen::Vector2d& shift : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.1, 0.13),
-                                      Eigen::Vector2d(0.15, 0.0), Eigen::Vector2d(0.05, 0.07)}) {
+                                       Eigen::Vector2d(0.15, 0.0), Eigen::Vector2d(0.05, 0.07)}) {
     std::vector<SparseApex> moved = sparse;
     for (SparseApex& a : moved) a.position.head<2>() += shift;
     DenseCloud dense = gprnet.complete(moved);

@@ -36,7 +36,8 @@ constexpr double kOracleTolerance_m = 0.02;
 // only the steel main's oblique hyperbola sets it: 4-7 cm). The 5 cm.
 constexpr double kDetectorMedianTolerance_m = 0.05;
 // Completed cells (GPRNet on the oracle's apexes) against the true object surfaces: measured
-// medians 2.2 (PVC), 3.7 (main) and 4.6 cm (cable, 1.5 cm radius) for the cells within 10 cm.
+// with the shipped weights (2026-12-21) medians 1.9 (main), 1.8 (PVC) and 2.5 cm (cable, 1.5 cm
+// radius) for the 965-1017 cells within 10 cm of each (the weights before: 1.9, 2.1, 4.5 cm).
 constexpr double kCompletedSurfaceMedian_m = 0.05;
 
 struct Fixture {
