@@ -127,6 +127,7 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
   CompletionEvaluation result;
   result.threshold_m = options.threshold_m;
   result.examples = static_cast<int>(data.size());
+  for (const CompletionExample& e : data) result.example_names.push_back(e.name);
   // Every method sees the same inputs and truths, made once.
   struct Prepared {
     std::vector<SparseApex> apexes;
@@ -142,6 +143,8 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
     prepared.push_back(std::move(p));
   }
   for (const Method& method : methods) {
+    MethodResult r;
+    r.name = method.name;
     CloudMeans all, missing;
     double seconds = 0.0;
     for (const Prepared& e : prepared) {
@@ -152,9 +155,8 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
           completionMetrics(prediction, e.truth, e.input, options.threshold_m, method.classes);
       all.add(m.all);
       missing.add(m.missing);
+      r.per_example.push_back(m.all);
     }
-    MethodResult r;
-    r.name = method.name;
     r.mean.all = all.value(method.classes);
     r.mean.missing = missing.value(method.classes);
     r.ms_per_example = 1e3 * seconds / static_cast<double>(data.size());
@@ -171,6 +173,13 @@ nlohmann::json toJson(const CompletionEvaluation& e) {
     m["missing"] = cloudJson(r.mean.missing);
     m["ms_per_example"] = r.ms_per_example;
     m["ms_per_tile"] = r.ms_per_tile;
+    nlohmann::json per_example = nlohmann::json::array();
+    for (std::size_t i = 0; i < r.per_example.size(); ++i) {
+      nlohmann::json x = cloudJson(r.per_example[i]);
+      x["example"] = i < e.example_names.size() ? e.example_names[i] : std::to_string(i);
+      per_example.push_back(x);
+    }
+    m["per_example"] = per_example;
     methods[r.name] = m;
   }
   return {{"threshold_m", e.threshold_m},

@@ -22,6 +22,16 @@ assert abs(m[\"gprnet\"][\"cd_l2\"] - m[\"gprnet\"][\"pred_gt\"] - m[\"gprnet\"]
 assert m[\"sparse\"][\"miou\"] is None and 0 <= m[\"gprnet\"][\"f_score\"] <= 1
 assert m[\"gprnet\"][\"gt_pred\"] < m[\"sparse\"][\"gt_pred\"]
 ' '$WORK/eval.json'"
+check "eval complete --json: each example's metrics, whose mean is the method's" "$JSON_PY -c '
+import json,sys
+m=json.load(open(sys.argv[1]))[\"methods\"]
+for name, r in m.items():
+    x=r[\"per_example\"]
+    assert [e[\"example\"] for e in x] == [\"scene_%04d\" % i for i in range(4)], name
+    for k in (\"cd_l2\", \"f_score\"):
+        v=[e[k] for e in x if e[k] is not None]
+        assert v and abs(sum(v) / len(v) - r[k]) < 1e-9 * max(1, r[k]), (name, k)
+' '$WORK/eval.json'"
 # The 4 scenes hold 5 lone false detections: without the corroboration rule both methods
 # complete them and their far points (pred_gt) grow (measured: GPRNet 270 -> 1805 cm2, the
 # primitives 227 -> 856).

@@ -34,12 +34,16 @@ struct CompletionEvalOptions {
 struct MethodResult {
   std::string name;
   CompletionMetrics mean;
+  /// Each example's metrics against its whole truth, in the data set's order (where a mean's
+  /// error comes from: CD follows a few scenes' far points).
+  std::vector<CloudMetrics> per_example;
   double ms_per_example = 0.0, ms_per_tile = 0.0;
 };
 
 struct CompletionEvaluation {
   double threshold_m = 0.0;
   int examples = 0;
+  std::vector<std::string> example_names;  ///< CompletionExample::name, in order
   std::vector<MethodResult> methods;
 };
 
@@ -52,7 +56,8 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
                                         const CompletionEvalOptions& options);
 
 /// {"threshold_m", "examples", "units", "methods": {name: {"cd_l2", "pred_gt", "gt_pred",
-/// "f_score", "precision", "recall", "miou", "missing": {...}, "ms_per_tile", ...}}}
+/// "f_score", "precision", "recall", "miou", "missing": {...}, "ms_per_tile", ...,
+/// "per_example": [{"example": name, "cd_l2", ...}, ...]}}}
 nlohmann::json toJson(const CompletionEvaluation& evaluation);
 
 }  // namespace gprmap::complete
