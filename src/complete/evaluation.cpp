@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -9,8 +10,10 @@
 
 #include "gprmap/complete/gprnet.h"
 #include "gprmap/complete/primitives.h"
+#include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/options.h"
+#include "gprmap/io/point_cloud.h"
 
 namespace gprmap::complete {
 namespace {
@@ -61,6 +64,30 @@ nlohmann::json cloudJson(const CloudMetrics& m) {
           {"miou", m.miou ? number(*m.miou) : nlohmann::json()}};
 }
 
+/// `name` with every character outside letters, digits, '_', '-' and '.' replaced by '_'.
+std::string plainName(const std::string& name) {
+  std::string out = name;
+  for (char& c : out)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  return out;
+}
+
+/// A name usable as one path component.
+bool plainFileName(const std::string& name) {
+  return !name.empty() && name != "." && name != ".." && plainName(name) == name;
+}
+
+void writePrediction(const DenseCloud& cloud, const std::filesystem::path& path,
+                     const std::string& comment) {
+  std::vector<io::LabelledPoint> points(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    points[i].position_m = cloud.positions[i].cast<float>();
+    points[i].class_id = cloud.class_id[i];
+    points[i].confidence = cloud.confidence[i];
+  }
+  io::writePly(points, path, comment);
+}
+
 }  // namespace
 
 void CompletionEvalOptions::validate() const {
@@ -71,6 +98,23 @@ void CompletionEvalOptions::validate() const {
                           100.0);
   if (networks.empty() && !primitives && !sparse)
     throw ConfigError("eval complete: no method to evaluate");
+  std::set<std::string> names;
+  for (const auto& [name, weights] : networks)
+    if (!names.insert(name).second || name == "primitives" || name == "sparse")
+      throw ConfigError(fmt::format(
+          "eval complete: method name '{}' used twice (primitives and sparse name the baselines)",
+          name));
+  if (!predictions.empty()) {
+    if (std::filesystem::exists(predictions))
+      throw ConfigError(
+          fmt::format("eval complete: predictions folder {} already exists", predictions.string()));
+    requireOutputFolder(predictions);  // the folder that will hold it must exist
+    for (const auto& [name, weights] : networks)
+      if (!plainFileName(name))
+        throw ConfigError(fmt::format(
+            "eval complete: network name '{}' is no plain file name (letters, digits, _ - .)",
+            name));
+  }
 }
 
 std::vector<SparseApex> sparseApexes(const CompletionExample& example) {
@@ -133,14 +177,19 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
     std::vector<SparseApex> apexes;
     std::vector<Eigen::Vector3d> input;
     std::vector<io::LabelledPoint> truth;
+    std::string file;  ///< the example's prediction file name
   };
   std::vector<Prepared> prepared;
   double area = 0.0;
   for (const CompletionExample& e : data) {
     area += e.scene.extent_m.x() * e.scene.extent_m.y();
-    Prepared p{sparseApexes(e), {}, seenTruth(e)};
+    Prepared p{sparseApexes(e), {}, seenTruth(e), plainName(e.name) + ".ply"};
     for (const SparseApex& a : p.apexes) p.input.push_back(a.position);
     prepared.push_back(std::move(p));
+  }
+  if (!options.predictions.empty()) {
+    for (const Method& method : methods)
+      std::filesystem::create_directories(options.predictions / method.name);
   }
   for (const Method& method : methods) {
     MethodResult r;
@@ -151,6 +200,9 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
       const auto t0 = std::chrono::steady_clock::now();
       const DenseCloud prediction = method.run(e.apexes);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!options.predictions.empty())
+        writePrediction(prediction, options.predictions / method.name / e.file,
+                        fmt::format("scene frame; {} completion", method.name));
       const CompletionMetrics m =
           completionMetrics(prediction, e.truth, e.input, options.threshold_m, method.classes);
       all.add(m.all);
@@ -162,6 +214,14 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
     r.ms_per_example = 1e3 * seconds / static_cast<double>(data.size());
     r.ms_per_tile = area > 0.0 ? 1e3 * seconds / area * kTileArea_m2 : 0.0;
     result.methods.push_back(r);
+  }
+  if (!options.predictions.empty()) {
+    nlohmann::json index = {{"methods", nlohmann::json::array()},
+                            {"examples", nlohmann::json::array()}};
+    for (const Method& method : methods) index["methods"].push_back(method.name);
+    for (std::size_t i = 0; i < data.size(); ++i)
+      index["examples"].push_back({{"example", data[i].name}, {"file", prepared[i].file}});
+    writeFileAtomically(options.predictions / "predictions.json", index.dump(2) + "\n");
   }
   return result;
 }

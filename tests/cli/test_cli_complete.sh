@@ -44,6 +44,25 @@ for k in (\"gprnet\", \"primitives\"): assert off[k][\"pred_gt\"] > 2 * on[k][\"
 ' '$WORK/eval.json' '$WORK/eval_off.json'"
 "$GPRMAP" eval complete --data "$WORK/data" --threshold-m 0.05 --no-sparse >"$WORK/eval.txt"
 check "eval complete prints a table" 'grep -q "^gprnet" "$WORK/eval.txt" && grep -q "^primitives" "$WORK/eval.txt" && ! grep -q "^sparse" "$WORK/eval.txt"'
+"$GPRMAP" eval complete --data "$WORK/data" --no-sparse --predictions "$WORK/pred" >/dev/null 2>"$WORK/stderr"
+check "eval complete --predictions: each method's completion of each example as PLY, index last" "$JSON_PY -c '
+import json,os,sys
+d=sys.argv[1]; index=json.load(open(os.path.join(d, \"predictions.json\")))
+assert index[\"methods\"] == [\"gprnet\", \"primitives\"], index
+assert [e[\"example\"] for e in index[\"examples\"]] == [\"scene_%04d\" % i for i in range(4)]
+for m in index[\"methods\"]:
+    for e in index[\"examples\"]:
+        head=open(os.path.join(d, m, e[\"file\"]), \"rb\").read(400).decode(\"latin-1\")
+        n=int(head.split(\"element vertex \")[1].split()[0])
+        assert head.startswith(\"ply\") and n > 0, (m, e, n)
+' '$WORK/pred'"
+expect_error "eval complete --predictions into an existing folder" "predictions folder $WORK/pred already exists" \
+  eval complete --data "$WORK/data" --no-sparse --predictions "$WORK/pred"
+expect_error "eval complete --predictions with a network name that is no file name" "network name 'a/b' is no plain file name" \
+  eval complete --data "$WORK/data" --weights "a/b=$SRC/models/gprnet.pt" --predictions "$WORK/pred2"
+check "... and nothing written for it" '[ ! -e "$WORK/pred2" ]'
+expect_error "eval complete with a network name given twice" "method name 'primitives' used twice" \
+  eval complete --data "$WORK/data" --weights "primitives=$SRC/models/gprnet.pt"
 
 # --- training smoke test ---
 "$GPRMAP" train gprnet -o "$WORK/smoke.pt" --variant no_tnet --scenes 4 --steps 3 --batch 4 \

@@ -8,7 +8,7 @@
 //                       [--report REPORT.json]
 //   gprmap eval complete --data DIR [--weights NAME=WEIGHTS ...] [--threshold-m T]
 //                        [--support-radius-m R] [--no-primitives] [--no-sparse] [--threads N]
-//                        [--json]
+//                        [--json] [--predictions DIR]
 
 #include <fmt/format.h>
 
@@ -184,6 +184,9 @@ void registerEvalComplete(CLI::App* eval) {
   cmd->add_option("--threads", a->options.threads, "libtorch threads (0 = all cores)")
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "print the results as JSON");
+  cmd->add_option("--predictions", a->options.predictions,
+                  "write every method's completion of every example as PLY into this new folder "
+                  "(METHOD/EXAMPLE.ply, predictions.json last)");
   cmd->callback([a] { runEvalComplete(*a); });
 }
 

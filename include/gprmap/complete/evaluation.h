@@ -28,6 +28,10 @@ struct CompletionEvalOptions {
   double support_radius_m = kSupportRadius_m;  ///< the networks' (gprnet.h)
   /// Networks' and primitives' (corroboration.h); 0: no rule.
   double corroboration_radius_m = kCorroborationRadius_m;
+  /// Non-empty: every method's completion of every example written there as labelled PLY
+  /// (METHOD/EXAMPLE.ply, scene frame, each file atomic), with predictions.json (the methods and
+  /// examples) last. The folder must not exist yet; method names must be plain file names.
+  std::filesystem::path predictions;
   void validate() const;  ///< throws ConfigError
 };
 
