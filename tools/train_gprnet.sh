@@ -10,7 +10,7 @@
 #
 # The data step simulates 30 survey sets of 4 scenes (lines 0.22-0.29 m apart, fast mode, 800
 # MHz) and runs ParNet on them: about 4 s a scene and 3 s a scene's ParNet alone with two threads
-# (35 s a scene beside two trainings); sets already made are kept, so an interrupted run resumes.
+# on an idle machine (35 s a scene when they were first made, under a load not recorded); sets already made are kept, so an interrupted run resumes.
 # It reproduces the shipped weights' sets exactly (seed 14's first scene: h5diff finds no
 # difference in the B-scans, the ParNet sparse cloud is byte-identical). Training: 12-23 min a network at one thread, two side by side.
 # usage: tools/train_gprnet.sh [WORK_DIR [SEED...]]
