@@ -9,10 +9,11 @@
 # tools/ablation_seeds.py's tables.
 #
 # The data step simulates 30 survey sets of 4 scenes (lines 0.22-0.29 m apart, fast mode, 800
-# MHz) and runs ParNet on them: about 4 s a scene and 3 s a scene's ParNet alone with two threads
-# on an idle machine (35 s a scene when they were first made, under a load not recorded); sets already made are kept, so an interrupted run resumes.
-# It reproduces the shipped weights' sets exactly (seed 14's first scene: h5diff finds no
-# difference in the B-scans, the ParNet sparse cloud is byte-identical). Training: 12-23 min a network at one thread, two side by side.
+# MHz) and runs ParNet on them: about 4 s a scene and 3 s of ParNet with two threads on an idle
+# machine (35 s a scene when first made, under a load not recorded); sets already made are kept,
+# so an interrupted run resumes. It reproduces the shipped weights' sets exactly (seed 14's first
+# scene: h5diff finds no difference in the B-scans, the ParNet sparse cloud is byte-identical).
+# Training: 12-23 min a network at one thread, two side by side.
 # usage: tools/train_gprnet.sh [WORK_DIR [SEED...]]
 #   writes WORK_DIR/sv_S, det_svS (surveys and their ParNet sets), dense_heldout,
 #   VARIANT_sSEED.{pt,json,log}, eval_901{,_5cm}.json, eval_dense_5cm.json, seeds.md;
