@@ -15,7 +15,7 @@
 # scene: h5diff finds no difference in the B-scans, the ParNet sparse cloud is byte-identical).
 # Training: 12-23 min a network at one thread, two side by side.
 # usage: tools/train_gprnet.sh [WORK_DIR [SEED...]]
-#   writes WORK_DIR/sv_S, det_svS (surveys and their ParNet sets), dense_heldout,
+#   writes WORK_DIR/sv_S, det_svS (surveys and their ParNet sets),
 #   VARIANT_sSEED.{pt,json,log}, eval_901{,_5cm}.json, eval_dense_5cm.json, seeds.md;
 #   models/gprnet.pt is gprnet_s1.pt
 set -euo pipefail
@@ -45,24 +45,6 @@ for s in "${TRAIN_SETS[@]}"; do
 done
 for s in 902 903; do detected_set "$s"; done
 
-# The two held-out survey sets as one completion set (links to their scenes).
-rm -rf "$WORK/dense_heldout"
-mkdir -p "$WORK/dense_heldout"
-/usr/bin/python3 - "$WORK" <<'PY'
-import json, os, sys
-work = sys.argv[1]
-merged = {"examples": [], "options": {"apexes": "parnet", "surveys": "sv_902 + sv_903"},
-          "seed": 902, "writer": "tools/train_gprnet.sh"}
-for s in (902, 903):
-    part = json.load(open(os.path.join(work, f"det_sv{s}", "completion_set.json")))
-    for example in part["examples"]:
-        link = f"det_sv{s}_{example['folder']}"
-        os.symlink(os.path.join(work, f"det_sv{s}", example["folder"]),
-                   os.path.join(work, "dense_heldout", link))
-        merged["examples"].append(dict(example, folder=link))
-json.dump(merged, open(os.path.join(work, "dense_heldout", "completion_set.json"), "w"), indent=2)
-PY
-
 weights=()
 for seed in "${SEEDS[@]}"; do
   for pair in "gprnet no_tnet" "no_seg no_concat"; do
@@ -82,8 +64,9 @@ done
   >"$WORK/eval_901.json"
 "$GPRMAP" eval complete --data "$WORK/heldout_901" "${weights[@]}" --threads 2 --threshold-m 0.05 \
   --json >"$WORK/eval_901_5cm.json"
-"$GPRMAP" eval complete --data "$WORK/dense_heldout" "${weights[@]}" --threads 2 \
-  --threshold-m 0.05 --json >"$WORK/eval_dense_5cm.json"
+# The two held-out survey sets scored as one.
+"$GPRMAP" eval complete --data "$WORK/det_sv902" --data "$WORK/det_sv903" "${weights[@]}" \
+  --threads 2 --threshold-m 0.05 --json >"$WORK/eval_dense_5cm.json"
 "$ROOT/tools/ablation_seeds.py" "$WORK/eval_901.json" "$WORK/eval_901_5cm.json" \
   "$WORK/eval_dense_5cm.json" >"$WORK/seeds.md"
 cat "$WORK/seeds.md"

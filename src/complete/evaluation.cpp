@@ -99,21 +99,20 @@ void CompletionEvalOptions::validate() const {
   if (networks.empty() && !primitives && !sparse)
     throw ConfigError("eval complete: no method to evaluate");
   std::set<std::string> names;
-  for (const auto& [name, weights] : networks)
+  for (const auto& [name, weights] : networks) {
     if (!names.insert(name).second || name == "primitives" || name == "sparse")
       throw ConfigError(fmt::format(
           "eval complete: method name '{}' used twice (primitives and sparse name the baselines)",
           name));
+    if (!predictions.empty() && !plainFileName(name))
+      throw ConfigError(fmt::format(
+          "eval complete: network name '{}' is no plain file name (letters, digits, _ - .)", name));
+  }
   if (!predictions.empty()) {
     if (std::filesystem::exists(predictions))
       throw ConfigError(
           fmt::format("eval complete: predictions folder {} already exists", predictions.string()));
     requireOutputFolder(predictions);  // the folder that will hold it must exist
-    for (const auto& [name, weights] : networks)
-      if (!plainFileName(name))
-        throw ConfigError(fmt::format(
-            "eval complete: network name '{}' is no plain file name (letters, digits, _ - .)",
-            name));
   }
 }
 
@@ -171,7 +170,6 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
   CompletionEvaluation result;
   result.threshold_m = options.threshold_m;
   result.examples = static_cast<int>(data.size());
-  for (const CompletionExample& e : data) result.example_names.push_back(e.name);
   // Every method sees the same inputs and truths, made once.
   struct Prepared {
     std::vector<SparseApex> apexes;
@@ -182,6 +180,7 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
   std::vector<Prepared> prepared;
   double area = 0.0;
   for (const CompletionExample& e : data) {
+    result.example_names.push_back(e.name);
     area += e.scene.extent_m.x() * e.scene.extent_m.y();
     Prepared p{sparseApexes(e), {}, seenTruth(e), plainName(e.name) + ".ply"};
     for (const SparseApex& a : p.apexes) p.input.push_back(a.position);

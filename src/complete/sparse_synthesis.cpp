@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
@@ -280,6 +281,26 @@ std::vector<CompletionExample> readCompletionDataset(const std::filesystem::path
       fmt::format("{}: neither a completion data set (completion_set.json) nor an "
                   "example folder (scene.json, sparse.ply, dense.ply)",
                   folder.string()));
+}
+
+std::vector<CompletionExample> readCompletionDatasets(
+    const std::vector<std::filesystem::path>& folders) {
+  if (folders.size() == 1) return readCompletionDataset(folders.front());
+  std::vector<CompletionExample> out;
+  std::set<std::string> names;
+  for (const std::filesystem::path& folder : folders) {
+    const std::filesystem::path normal = folder.lexically_normal();
+    const std::string set_name =
+        (normal.has_filename() ? normal : normal.parent_path()).filename().string();
+    for (CompletionExample& e : readCompletionDataset(folder)) {
+      e.name = set_name + "/" + e.name;
+      if (!names.insert(e.name).second)
+        throw ConfigError(
+            fmt::format("{}: example {} is already in another data set", folder.string(), e.name));
+      out.push_back(std::move(e));
+    }
+  }
+  return out;
 }
 
 }  // namespace gprmap::complete

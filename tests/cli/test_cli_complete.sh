@@ -63,6 +63,18 @@ expect_error "eval complete --predictions with a network name that is no file na
 check "... and nothing written for it" '[ ! -e "$WORK/pred2" ]'
 expect_error "eval complete with a network name given twice" "method name 'primitives' used twice" \
   eval complete --data "$WORK/data" --weights "primitives=$SRC/models/gprnet.pt"
+"$GPRMAP" dataset completion -o "$WORK/more" --examples 1 --seed 904 >/dev/null
+"$GPRMAP" eval complete --data "$WORK/data" --data "$WORK/more/" --no-primitives --json \
+  >"$WORK/eval_two.json" 2>"$WORK/stderr"
+check "eval complete with two --data: scored as one set, examples named by their set" "$JSON_PY -c '
+import json,sys
+one=json.load(open(sys.argv[1])); two=json.load(open(sys.argv[2]))
+x=two[\"methods\"][\"gprnet\"][\"per_example\"]
+assert two[\"examples\"] == 5 and [e[\"example\"] for e in x] == [\"data/scene_%04d\" % i for i in range(4)] + [\"more/scene_0000\"]
+assert [e[\"cd_l2\"] for e in x[:4]] == [e[\"cd_l2\"] for e in one[\"methods\"][\"gprnet\"][\"per_example\"]]
+' '$WORK/eval.json' '$WORK/eval_two.json'"
+expect_error "eval complete with the same data set twice" "example data/scene_0000 is already in another data set" \
+  eval complete --data "$WORK/data" --data "$WORK/data"
 
 # --- training smoke test ---
 "$GPRMAP" train gprnet -o "$WORK/smoke.pt" --variant no_tnet --scenes 4 --steps 3 --batch 4 \

@@ -6,8 +6,9 @@
 //                       [--data-seed S] [--detected-data DIR ... [--detected-share F]]
 //                       [--steps N] [--batch N] [--lr R] [--seed S] [--threads N]
 //                       [--report REPORT.json]
-//   gprmap eval complete --data DIR [--weights NAME=WEIGHTS ...] [--threshold-m T]
-//                        [--support-radius-m R] [--no-primitives] [--no-sparse] [--threads N]
+//   gprmap eval complete --data DIR [--data DIR ...] [--weights NAME=WEIGHTS ...]
+//                        [--threshold-m T] [--support-radius-m R] [--no-primitives] [--no-sparse]
+//                        [--threads N]
 //                        [--json] [--predictions DIR]
 
 #include <fmt/format.h>
@@ -117,7 +118,7 @@ void runTrainGprNet(TrainArgs a) {
 }
 
 struct EvalArgs {
-  std::string data;
+  std::vector<std::string> data;
   std::vector<std::string> weights;
   bool no_primitives = false, no_sparse = false, json = false;
   complete::CompletionEvalOptions options;
@@ -138,7 +139,7 @@ void runEvalComplete(EvalArgs a) {
   }
   a.options.primitives = !a.no_primitives;
   a.options.sparse = !a.no_sparse;
-  const auto data = complete::readCompletionDataset(a.data);
+  const auto data = complete::readCompletionDatasets({a.data.begin(), a.data.end()});
   const nlohmann::json doc = complete::toJson(complete::evaluateCompletion(data, a.options));
   if (a.json) {
     fmt::print("{}\n", doc.dump(2));
@@ -163,7 +164,9 @@ void registerEvalComplete(CLI::App* eval) {
   auto a = std::make_shared<EvalArgs>();
   CLI::App* cmd = eval->add_subcommand(
       "complete", "Score GPRNet, its ablations and the baselines on a completion data set");
-  cmd->add_option("--data", a->data, "completion data set (gprmap dataset completion)")->required();
+  cmd->add_option("--data", a->data,
+                  "completion data set (gprmap dataset completion; repeatable: scored as one)")
+      ->required();
   cmd->add_option(
       "--weights", a->weights,
       "NAME=WEIGHTS of a network to score (repeatable; default gprnet=models/gprnet.pt)");

@@ -70,5 +70,10 @@ void writeCompletionDataset(const std::filesystem::path& folder, std::uint64_t s
 /// Reads a data set folder, or a single example folder (scene.json, sparse.ply, dense.ply).
 /// Throws IoError/FormatError naming the file.
 std::vector<CompletionExample> readCompletionDataset(const std::filesystem::path& folder);
+/// Several data sets as one, in order. With more than one, each example's name is prefixed by
+/// its data set's folder name ("det_sv902/scene_0000"); throws ConfigError if two examples end up
+/// with the same name.
+std::vector<CompletionExample> readCompletionDatasets(
+    const std::vector<std::filesystem::path>& folders);
 
 }  // namespace gprmap::complete
