@@ -26,32 +26,6 @@ struct Method {
   bool classes = true;
 };
 
-/// Mean of the finite values.
-struct Mean {
-  double sum = 0.0;
-  int n = 0;
-  void add(double v) {
-    if (std::isfinite(v)) sum += v, ++n;
-  }
-  double value() const { return n ? sum / n : std::numeric_limits<double>::quiet_NaN(); }
-};
-
-struct CloudMeans {
-  Mean cd, pred_gt, gt_pred, precision, recall, f_score, miou;
-  void add(const CloudMetrics& m) {
-    cd.add(m.cd_l2_cm2), pred_gt.add(m.pred_gt_cm2), gt_pred.add(m.gt_pred_cm2);
-    precision.add(m.precision), recall.add(m.recall), f_score.add(m.f_score);
-    if (m.miou) miou.add(*m.miou);
-  }
-  CloudMetrics value(bool classes) const {
-    CloudMetrics m;
-    m.cd_l2_cm2 = cd.value(), m.pred_gt_cm2 = pred_gt.value(), m.gt_pred_cm2 = gt_pred.value();
-    m.precision = precision.value(), m.recall = recall.value(), m.f_score = f_score.value();
-    if (classes) m.miou = miou.value();
-    return m;
-  }
-};
-
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 nlohmann::json cloudJson(const CloudMetrics& m) {
@@ -193,7 +167,7 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
   for (const Method& method : methods) {
     MethodResult r;
     r.name = method.name;
-    CloudMeans all, missing;
+    std::vector<CloudMetrics> missing;
     double seconds = 0.0;
     for (const Prepared& e : prepared) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -204,12 +178,11 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
                         fmt::format("scene frame; {} completion", method.name));
       const CompletionMetrics m =
           completionMetrics(prediction, e.truth, e.input, options.threshold_m, method.classes);
-      all.add(m.all);
-      missing.add(m.missing);
+      missing.push_back(m.missing);
       r.per_example.push_back(m.all);
     }
-    r.mean.all = all.value(method.classes);
-    r.mean.missing = missing.value(method.classes);
+    r.mean.all = meanMetrics(r.per_example, method.classes);
+    r.mean.missing = meanMetrics(missing, method.classes);
     r.ms_per_example = 1e3 * seconds / static_cast<double>(data.size());
     r.ms_per_tile = area > 0.0 ? 1e3 * seconds / area * kTileArea_m2 : 0.0;
     result.methods.push_back(r);

@@ -11,6 +11,16 @@ namespace {
 
 double harmonic(double a, double b) { return a + b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }
 
+/// Mean of the finite values.
+struct Mean {
+  double sum = 0.0;
+  int n = 0;
+  void add(double v) {
+    if (std::isfinite(v)) sum += v, ++n;
+  }
+  double value() const { return n ? sum / n : std::numeric_limits<double>::quiet_NaN(); }
+};
+
 }  // namespace
 
 CompletionMetrics completionMetrics(const DenseCloud& prediction,
@@ -88,6 +98,21 @@ CompletionMetrics completionMetrics(const DenseCloud& prediction,
   fill(m.all, pred_all, gt_all, confusion);
   fill(m.missing, pred_missing, gt_missing, confusion_missing);
   return m;
+}
+
+CloudMetrics meanMetrics(const std::vector<CloudMetrics>& metrics, bool with_classes) {
+  Mean cd, pred_gt, gt_pred, precision, recall, f_score, miou;
+  CloudMetrics out;
+  for (const CloudMetrics& m : metrics) {
+    cd.add(m.cd_l2_cm2), pred_gt.add(m.pred_gt_cm2), gt_pred.add(m.gt_pred_cm2);
+    precision.add(m.precision), recall.add(m.recall), f_score.add(m.f_score);
+    if (m.miou) miou.add(*m.miou);
+    out.predicted += m.predicted, out.truth += m.truth;
+  }
+  out.cd_l2_cm2 = cd.value(), out.pred_gt_cm2 = pred_gt.value(), out.gt_pred_cm2 = gt_pred.value();
+  out.precision = precision.value(), out.recall = recall.value(), out.f_score = f_score.value();
+  if (with_classes) out.miou = miou.value();
+  return out;
 }
 
 int countObjects(const std::vector<Eigen::Vector3d>& points, double tolerance_m, int min_points) {

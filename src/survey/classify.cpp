@@ -25,23 +25,38 @@ struct DisjointSets {
   void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
 };
 
-/// Pipe or cable by the apex classes of a run's points: the larger sum of log probabilities;
-/// nullopt where no point has them.
-std::optional<int> utilityClassByApexes(const std::vector<SparsePoint>& points,
-                                        const std::vector<std::size_t>& members, int pipe,
-                                        int cable) {
-  double log_pipe = 0.0, log_cable = 0.0;
+/// The apex classifier's votes of a group's points: sums over them of the log probabilities of a
+/// pipe, a cable, a utility (pipe or cable) and anything else (stone, board or void), each
+/// probability floored so that one confident apex does not veto the group.
+struct ApexVotes {
+  double pipe = 0.0, cable = 0.0, utility = 0.0, other = 0.0;
+  int utilityClass(int pipe_id, int cable_id) const { return cable > pipe ? cable_id : pipe_id; }
+};
+
+/// nullopt where no point of `members` carries class probabilities.
+std::optional<ApexVotes> apexVotes(const std::vector<SparsePoint>& points,
+                                   const std::vector<std::size_t>& members) {
+  static const std::size_t pipe = classId("pipe") - 1, cable = classId("cable") - 1,
+                           stone = classId("stone") - 1, board = classId("board") - 1,
+                           cavity = classId("void") - 1;
+  const std::size_t needed = std::max({pipe, cable, stone, board, cavity}) + 1;
+  const auto logOf = [](double p) {
+    constexpr double kFloor = 1e-6;
+    return std::log(std::max(p, kFloor));
+  };
+  ApexVotes v;
   int voters = 0;
   for (std::size_t i : members) {
-    const std::vector<float>& p = points[i].class_probability;
-    if (p.size() < static_cast<std::size_t>(std::max(pipe, cable))) continue;
-    constexpr double kFloor = 1e-6;  // one confident apex must not veto a run
-    log_pipe += std::log(std::max<double>(p[pipe - 1], kFloor));
-    log_cable += std::log(std::max<double>(p[cable - 1], kFloor));
+    const std::vector<float>& p = points[i].class_probability;  // indexed by class id - 1
+    if (p.size() < needed) continue;
+    v.pipe += logOf(p[pipe]);
+    v.cable += logOf(p[cable]);
+    v.utility += logOf(double(p[pipe]) + p[cable]);
+    v.other += logOf(double(p[stone]) + p[board] + p[cavity]);
     ++voters;
   }
   if (voters == 0) return std::nullopt;
-  return log_cable > log_pipe ? cable : pipe;
+  return v;
 }
 
 double horizontalDistance(const SparsePoint& a, const SparsePoint& b) {
@@ -87,7 +102,10 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
   for (std::size_t i = 0; i < n; ++i) groups[sets.find(i)].push_back(i);
   int runs = 0, object = 0;
   for (const auto& [root, members] : groups) {
-    int cls = stone;
+    const std::optional<ApexVotes> votes = apexVotes(points, members);
+    // Not a run: a stone, unless its apexes' classes call it a utility (one crossed by too few
+    // lines to link into a run, or by lines too far apart).
+    int cls = votes && votes->utility > votes->other ? votes->utilityClass(pipe, cable) : stone;
     if (static_cast<int>(members.size()) >= options.min_points_for_run) {
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
       for (std::size_t i : members) mean += points[i].position_P.head<2>();
@@ -104,8 +122,8 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
       // The extent along the run: a uniform spread of length L has a standard deviation L/sqrt(12).
       const double length_m = along * std::sqrt(12.0);
       if (length_m >= options.min_run_length_m && across <= options.max_run_width_ratio * along) {
-        if (const auto by_apexes = utilityClassByApexes(points, members, pipe, cable)) {
-          cls = *by_apexes;
+        if (votes) {
+          cls = votes->utilityClass(pipe, cable);
         } else {
           std::vector<double> radii;
           for (std::size_t i : members)

@@ -107,6 +107,31 @@ mkdir -p "$WORK/mala" && cp "$REF/realdata/ImpDAR_MALA/"ten_col.* "$WORK/mala/"
 "$GPRMAP" run "$WORK/mala" --store "$WORK/mala_store" --json >"$WORK/mala.json" 2>"$WORK/stderr"
 check "run on a real MALA line georeferences it by its GNSS (Greenland: UTM 25N) and describes its traces" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"crs\"] == \"EPSG:32625\" and r[\"lines\"] == 1 and r[\"traces\"] == 10 and r[\"descriptors\"] == 10 and r[\"descriptor_kind\"].startswith(\"netvlad/2 \")' '$WORK/mala.json'"
 
+# --- eval map: the whole job scored against the survey's dense truth ---
+"$GPRMAP" eval map --data "$WORK/survey" --method truth --complete none,primitives \
+  --work "$WORK/eval_map" --json >"$WORK/eval_map.json" 2>/dev/null
+check "eval map exits 0" '[ $? -eq 0 ]'
+# The oracle's apexes lie on the three objects' tops (each cell within 5 cm of a surface), every
+# object is found with its class, and the primitives cover more of the surfaces than apexes do.
+check "eval map: every object found with its class, apexes on the surfaces" "$JSON_PY -c '
+import json,sys
+j=json.load(open(sys.argv[1])); n=j[\"methods\"][\"none\"]; p=j[\"methods\"][\"primitives\"]
+assert j[\"surveys\"] == [\"survey\"] and j[\"threshold_m\"] == 0.05
+assert n[\"objects\"] == 3 and n[\"seen\"] == 3 and n[\"found\"] == 3 and n[\"found_with_class\"] == 3, n
+assert n[\"precision\"] > 0.95 and n[\"cells\"] == 12 and n[\"miou\"] == 1.0, n
+assert p[\"recall\"] > 2 * n[\"recall\"] and p[\"gt_pred\"] < n[\"gt_pred\"], (p, n)
+assert n[\"by_class\"][\"pipe\"] == {\"objects\": 2, \"found\": 2, \"mapped_as\": {\"pipe\": 2}}
+assert len(n[\"per_survey\"]) == 1 and n[\"per_survey\"][0][\"survey\"] == \"survey\"
+' '$WORK/eval_map.json'"
+check "eval map removes the stores it made" '[ -z "$(ls -A "$WORK/eval_map")" ]'
+"$GPRMAP" eval map --data "$WORK/survey" --method truth --complete none >"$WORK/eval_map.txt" 2>/dev/null
+check "eval map prints a table and the classes" 'grep -q "^none .* 3/3 .* 3/3 .* 3/3" "$WORK/eval_map.txt" && grep -q "pipe   2/2: pipe 2" "$WORK/eval_map.txt"'
+expect_error "eval map: no such data" "nowhere" eval map --data "$WORK/nowhere"
+expect_error "eval map: a completion twice" "given twice" eval map --data "$WORK/survey" --complete none,none
+cp -r "$WORK/survey" "$WORK/no_truth"
+rm "$WORK/no_truth/objects_dense.ply"
+expect_error "eval map: a survey without dense truth" "objects_dense.ply" eval map --data "$WORK/no_truth" --method truth --complete none
+
 # --- bad input: one error line, the store unchanged ---
 cp "$WORK/store/tileset.json" "$WORK/manifest.before"
 mkdir -p "$WORK/empty"

@@ -66,6 +66,33 @@ TEST(LinkClassifier, ApexClassesDecidePipeOrCableByTheRunsProduct) {
   EXPECT_EQ(pts[0].class_id, classId("pipe"));
 }
 
+// A group that is no run (too few lines crossed it) is a stone unless its apexes' classes call
+// it a utility: p(pipe) + p(cable) against p(stone) + p(board) + p(void), multiplied over its
+// apexes; then pipe or cable as a run would be. Stones, boards and voids stay stones.
+TEST(LinkClassifier, GroupsTooSmallForARunAreUtilitiesWhereTheirApexesSaySo) {
+  const auto probabilities = [](float pipe, float cable, float stone, float board, float cavity) {
+    return std::vector<float>{pipe, cable, stone, board, cavity};
+  };
+  std::vector<SparsePoint> pts;
+  pts.push_back(at(1.0, 0.0, -0.5, 0));  // a pipe crossed by two lines: a linked pair
+  pts.push_back(at(1.0, 0.9, -0.5, 1));
+  pts[0].class_probability = probabilities(0.6f, 0.2f, 0.1f, 0.05f, 0.05f);
+  pts[1].class_probability = probabilities(0.3f, 0.3f, 0.2f, 0.1f, 0.1f);
+  pts.push_back(at(3.0, 0.0, -0.3, 0));  // a cable seen once
+  pts.back().class_probability = probabilities(0.2f, 0.5f, 0.2f, 0.05f, 0.05f);
+  pts.push_back(at(5.0, 0.0, -0.4, 0));  // a stone: the other classes together outweigh utilities
+  pts.back().class_probability = probabilities(0.3f, 0.1f, 0.3f, 0.2f, 0.1f);
+  pts.push_back(at(7.0, 0.0, -0.4, 0));  // a board by its apex: still a stone (not trusted)
+  pts.back().class_probability = probabilities(0.05f, 0.05f, 0.1f, 0.7f, 0.1f);
+  pts.push_back(at(9.0, 0.0, -0.4, 0));  // no apex classes: a stone
+  EXPECT_EQ(classifyByLinking(pts, {}), 0);
+  EXPECT_EQ(pts[0].object, pts[1].object);
+  EXPECT_EQ(pts[0].class_id, classId("pipe"));
+  EXPECT_EQ(pts[1].class_id, classId("pipe"));
+  EXPECT_EQ(pts[2].class_id, classId("cable"));
+  for (std::size_t i = 3; i < pts.size(); ++i) EXPECT_EQ(pts[i].class_id, classId("stone")) << i;
+}
+
 TEST(LinkClassifier, ParallelPipesStayApartAndCompactGroupsAreStones) {
   std::vector<SparsePoint> pts;
   for (int l = 0; l < 3; ++l) {

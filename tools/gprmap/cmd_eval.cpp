@@ -166,6 +166,7 @@ void registerEval(CLI::App& app) {
   detect->callback([args] { runEvalDetect(*args); });
   registerEvalLocalize(eval);
   registerEvalComplete(eval);
+  registerEvalMap(eval);
 }
 
 }  // namespace gprmap::cli

@@ -43,6 +43,8 @@ void registerTrainNetVlad(CLI::App* train);
 void registerDatasetCompletion(CLI::App* dataset);
 void registerTrainGprNet(CLI::App* train);
 void registerEvalComplete(CLI::App* eval);
+/// `eval map`, under the eval command.
+void registerEvalMap(CLI::App* eval);
 /// merge, export and query.
 void registerStoreCommands(CLI::App& app);
 

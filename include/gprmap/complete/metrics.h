@@ -33,6 +33,10 @@ struct CompletionMetrics {
 
 inline constexpr double kMissingRadius_m = 0.1;
 
+/// The mean of each metric over `metrics` (of several examples), over the finite values only;
+/// miou where `with_classes` (NaN where no example has one). predicted and truth are summed.
+CloudMetrics meanMetrics(const std::vector<CloudMetrics>& metrics, bool with_classes);
+
 CompletionMetrics completionMetrics(const DenseCloud& prediction,
                                     const std::vector<io::LabelledPoint>& truth,
                                     const std::vector<Eigen::Vector3d>& input, double threshold_m,

@@ -3,10 +3,15 @@
 /// Classes for sparse apex points before GPRNet segments them (complete module): the way a GPR
 /// interpreter traces utilities, by linking the hyperbolas of neighbouring lines. Points of
 /// different lines that are mutual nearest neighbours within `link_distance_m` (and at similar
-/// depth) are linked; a linked group whose points lie along a straight run is a utility, anything
-/// else a stone. A utility is a pipe or a cable by its points' apex classes
-/// (detect/apex_classifier.h: the larger product of the two probabilities over the run), or where
-/// no point carries them by its median fitted radius (a cable when small; a pipe when unknown).
+/// depth) are linked; a linked group whose points lie along a straight run is a utility. A
+/// utility is a pipe or a cable by its points' apex classes (detect/apex_classifier.h: the larger
+/// product of the two probabilities over the run), or where no point carries them by its median
+/// fitted radius (a cable when small; a pipe when unknown). Any other group is a stone, unless
+/// its points' apex classes call it a utility (the product of p(pipe) + p(cable) over its points
+/// beats that of p(stone) + p(board) + p(void)): a pipe or a cable as a run would be, crossed by
+/// too few lines, or lines too far apart, to link into a run (models/apex_classifier.md, "Groups
+/// that are no run"). Stones, boards and voids are not taken from the classifier (too few in its
+/// training data to trust).
 
 #include <vector>
 
