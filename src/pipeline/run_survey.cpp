@@ -105,15 +105,26 @@ ProjectedCrs crsForSurvey(const SurveyInput& in) {
 /// whatever the completion's patch-sized view of it suggests, so the run's class wins over those;
 /// between pipe and cable the run decides where its apexes were classed from the B-scan or its
 /// apex's fit resolved a radius (the completion sees neither, only depth and shape).
-int fusedClass(int completed, const survey::SparsePoint& apex) {
+/// With `apex_classes_win` (lines too far apart for the completion's segmentation to know better:
+/// kSparseLineSpacing_m) an apex classed from the B-scan gives its class whatever it is.
+int fusedClass(int completed, const survey::SparsePoint& apex, bool apex_classes_win) {
   static const int pipe = classId("pipe"), cable = classId("cable");
   if (completed == 0) return apex.class_id;
+  if (apex_classes_win && !apex.class_probability.empty()) return apex.class_id;
   const bool apex_utility = apex.class_id == pipe || apex.class_id == cable;
   const bool completed_utility = completed == pipe || completed == cable;
   const bool apex_evidence = apex.radius_m || !apex.class_probability.empty();
   if (apex_utility && (!completed_utility || apex_evidence)) return apex.class_id;
   return completed;
 }
+
+/// Parallel lines farther apart than this [m] cross most objects once or twice: too few apexes
+/// for their geometry (the link classifier's runs, GPRNet's segmentation) to tell the classes, so
+/// the apex classifier's B-scan evidence decides them all (survey::LinkClassifierOptions::
+/// apex_classes_for_all). Between the surveys the choice was made on (models/apex_classifier.md,
+/// "Groups that are no run"): 0.15-0.3 m apart, where GPRNet's classes are the better, and 0.87 m,
+/// where the classifier's are.
+constexpr double kSparseLineSpacing_m = 0.5;
 
 /// How far completion looks for another apex to corroborate one (complete/corroboration.h): an
 /// object crossed by a survey whose parallel lines are `spacing` apart is seen by neighbouring
@@ -158,7 +169,7 @@ std::vector<tiles::Observation> completedObservations(
     const survey::SparsePoint& apex = points[nearest[i]];
     tiles::Observation o;
     o.position_P = p;
-    o.class_id = fusedClass(dense.class_id[i], apex);
+    o.class_id = fusedClass(dense.class_id[i], apex, options.classify.apex_classes_for_all);
     o.confidence = dense.confidence[i] * apex.confidence;
     o.depth_m = static_cast<float>(std::max(0.0, apex.depth_m + (apex.position_P.z() - p.z())));
     o.line = apex.line;
@@ -363,7 +374,16 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   }
   report.times.georeference_s += clock.lap_s();
 
-  survey::classifyByLinking(points, options.classify);
+  std::vector<survey::PlanSegment> plan;
+  for (const DetectedLine& d : detected)
+    if (!d.poses.empty())
+      plan.push_back({d.poses.front().position_P.head<2>(), d.poses.back().position_P.head<2>()});
+  report.line_spacing_m = survey::parallelLineSpacing_m(plan);
+  RunOptions classified = options;
+  classified.classify.apex_classes_for_all =
+      options.classify.apex_classes_for_all ||
+      (report.line_spacing_m && *report.line_spacing_m > kSparseLineSpacing_m);
+  survey::classifyByLinking(points, classified.classify);
   std::map<std::string, std::set<int>> objects;
   for (const survey::SparsePoint& p : points) objects[className(p.class_id)].insert(p.object);
   for (const auto& [name, ids] : objects)
@@ -380,14 +400,9 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   if (progress) progress->checkCancelled();
 
   report.completion = options.complete;
-  std::vector<survey::PlanSegment> plan;
-  for (const DetectedLine& d : detected)
-    if (!d.poses.empty())
-      plan.push_back({d.poses.front().position_P.head<2>(), d.poses.back().position_P.head<2>()});
-  report.line_spacing_m = survey::parallelLineSpacing_m(plan);
   report.corroboration_radius_m = corroborationRadiusFor(report.line_spacing_m);
   const std::vector<tiles::Observation> observations = completedObservations(
-      points, options, gprnet ? &*gprnet : nullptr, report.corroboration_radius_m);
+      points, classified, gprnet ? &*gprnet : nullptr, report.corroboration_radius_m);
   if (options.complete != "none") report.dense_points = observations.size();
   report.times.complete_s += clock.lap_s();
   tiles::StoreOptions store_options;

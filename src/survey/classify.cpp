@@ -30,7 +30,12 @@ struct DisjointSets {
 /// probability floored so that one confident apex does not veto the group.
 struct ApexVotes {
   double pipe = 0.0, cable = 0.0, utility = 0.0, other = 0.0;
+  std::vector<double> by_class;  ///< every class's, indexed by class id - 1
   int utilityClass(int pipe_id, int cable_id) const { return cable > pipe ? cable_id : pipe_id; }
+  int mostLikelyClass() const {
+    return 1 +
+           static_cast<int>(std::max_element(by_class.begin(), by_class.end()) - by_class.begin());
+  }
 };
 
 /// nullopt where no point of `members` carries class probabilities.
@@ -45,6 +50,7 @@ std::optional<ApexVotes> apexVotes(const std::vector<SparsePoint>& points,
     return std::log(std::max(p, kFloor));
   };
   ApexVotes v;
+  v.by_class.assign(needed, 0.0);
   int voters = 0;
   for (std::size_t i : members) {
     const std::vector<float>& p = points[i].class_probability;  // indexed by class id - 1
@@ -53,6 +59,7 @@ std::optional<ApexVotes> apexVotes(const std::vector<SparsePoint>& points,
     v.cable += logOf(p[cable]);
     v.utility += logOf(double(p[pipe]) + p[cable]);
     v.other += logOf(double(p[stone]) + p[board] + p[cavity]);
+    for (std::size_t k = 0; k < needed; ++k) v.by_class[k] += logOf(p[k]);
     ++voters;
   }
   if (voters == 0) return std::nullopt;
@@ -104,8 +111,11 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
   for (const auto& [root, members] : groups) {
     const std::optional<ApexVotes> votes = apexVotes(points, members);
     // Not a run: a stone, unless its apexes' classes call it a utility (one crossed by too few
-    // lines to link into a run, or by lines too far apart).
-    int cls = votes && votes->utility > votes->other ? votes->utilityClass(pipe, cable) : stone;
+    // lines to link into a run, or by lines too far apart), or, where asked, whatever they say.
+    int cls = !votes                          ? stone
+              : options.apex_classes_for_all  ? votes->mostLikelyClass()
+              : votes->utility > votes->other ? votes->utilityClass(pipe, cable)
+                                              : stone;
     if (static_cast<int>(members.size()) >= options.min_points_for_run) {
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
       for (std::size_t i : members) mean += points[i].position_P.head<2>();

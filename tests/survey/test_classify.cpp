@@ -93,6 +93,35 @@ TEST(LinkClassifier, GroupsTooSmallForARunAreUtilitiesWhereTheirApexesSaySo) {
   for (std::size_t i = 3; i < pts.size(); ++i) EXPECT_EQ(pts[i].class_id, classId("stone")) << i;
 }
 
+// With apex_classes_for_all (surveys whose lines are far apart) a group that is no run takes
+// the class its apexes' probabilities make most likely, a board or a void too; runs are as
+// before.
+TEST(LinkClassifier, AllApexClassesDecideGroupsThatAreNoRunWhereAsked) {
+  const auto probabilities = [](float pipe, float cable, float stone, float board, float cavity) {
+    return std::vector<float>{pipe, cable, stone, board, cavity};
+  };
+  std::vector<SparsePoint> pts;
+  for (int l = 0; l < 3; ++l) {  // a run, its apexes leaning cable
+    pts.push_back(at(1.0, 0.5 * l, -0.4, l));
+    pts.back().class_probability = probabilities(0.2f, 0.6f, 0.1f, 0.05f, 0.05f);
+  }
+  pts.push_back(at(4.0, 0.0, -0.4, 0));  // a board by its apex
+  pts.back().class_probability = probabilities(0.05f, 0.05f, 0.1f, 0.7f, 0.1f);
+  pts.push_back(at(6.0, 0.0, -0.4, 0));  // a void
+  pts.back().class_probability = probabilities(0.3f, 0.05f, 0.1f, 0.1f, 0.45f);
+  pts.push_back(at(8.0, 0.0, -0.4, 0));  // no apex classes: a stone
+  LinkClassifierOptions all;
+  all.apex_classes_for_all = true;
+  EXPECT_EQ(classifyByLinking(pts, all), 1);
+  for (int l = 0; l < 3; ++l) EXPECT_EQ(pts[l].class_id, classId("cable"));
+  EXPECT_EQ(pts[3].class_id, classId("board"));
+  EXPECT_EQ(pts[4].class_id, classId("void"));
+  EXPECT_EQ(pts[5].class_id, classId("stone"));
+  classifyByLinking(pts, {});  // by default neither is a utility: stones
+  EXPECT_EQ(pts[3].class_id, classId("stone"));
+  EXPECT_EQ(pts[4].class_id, classId("stone"));
+}
+
 TEST(LinkClassifier, ParallelPipesStayApartAndCompactGroupsAreStones) {
   std::vector<SparsePoint> pts;
   for (int l = 0; l < 3; ++l) {

@@ -10,8 +10,8 @@
 /// its points' apex classes call it a utility (the product of p(pipe) + p(cable) over its points
 /// beats that of p(stone) + p(board) + p(void)): a pipe or a cable as a run would be, crossed by
 /// too few lines, or lines too far apart, to link into a run (models/apex_classifier.md, "Groups
-/// that are no run"). Stones, boards and voids are not taken from the classifier (too few in its
-/// training data to trust).
+/// that are no run"). Stones, boards and voids are taken from the classifier only with
+/// `apex_classes_for_all` (surveys whose lines are far apart).
 
 #include <vector>
 
@@ -28,6 +28,10 @@ struct LinkClassifierOptions {
   double max_run_width_ratio = 0.25;
   /// Runs whose median fitted radius is below this are cables [m].
   double cable_radius_m = 0.03;
+  /// A group that is no run takes the class of the largest product of its apexes' probabilities
+  /// over all five classes (where they carry them), instead of being a utility or a stone.
+  /// `gprmap run` sets it for surveys whose lines are far apart (pipeline/run_survey.cpp).
+  bool apex_classes_for_all = false;
   void validate() const;  ///< throws ConfigError
 };
 
