@@ -1,7 +1,7 @@
 #include "gprmap/pipeline/map_evaluation.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
+#include <stdlib.h>
 
 #include <chrono>
 #include <cmath>
@@ -27,41 +27,50 @@ using nlohmann::json;
 
 namespace {
 
-struct Truth {
-  Eigen::Vector3d origin_P;               ///< the scene frame's origin in the store's CRS
-  std::vector<io::LabelledPoint> points;  ///< relative to origin_P (single precision keeps mm)
-  std::set<std::int32_t> seen;            ///< objects with a labelled apex on some line
+/// A survey's truth as read from its folder, in the scene frame.
+struct SurveyTruthFiles {
+  sim::SurveyPlan plan;                  ///< its georeference places the scene frame
+  std::vector<io::LabelledPoint> dense;  ///< every object's surface (objects_dense.ply)
+  std::set<std::int32_t> seen;           ///< objects with a labelled apex on some line
 };
 
-/// The survey's dense truth file (manifest.json's dense_truth); IoError naming it where it is
-/// missing.
-fs::path denseTruthPath(const fs::path& folder) {
-  const json manifest =
-      readValidatedJson((folder / "manifest.json").string(), "survey_manifest.schema.json");
-  const fs::path path = folder / manifest.value("dense_truth", "objects_dense.ply");
-  if (!fs::exists(path))
-    throw IoError(
-        fmt::format("{}: no dense truth (a simulated survey's objects_dense.ply)", path.string()));
-  return path;
-}
-
-/// A survey's dense truth in the store's CRS, through the plan's georeference.
-Truth truthInStoreFrame(const fs::path& folder, const ProjectedCrs& crs) {
-  const json manifest =
-      readValidatedJson((folder / "manifest.json").string(), "survey_manifest.schema.json");
-  const SurveyInput in = readSurveyFolder(folder);
-  const sim::Scene scene = sim::Scene::load(in.scene);
-  const sim::SurveyPlan plan =
-      sim::SurveyPlan::load(folder / manifest.at("plan").get<std::string>(), scene);
-  Truth t{crs.toProjected(plan.toGeodetic(Eigen::Vector3d::Zero())),
-          io::readPly(denseTruthPath(folder)),
-          {}};
-  const fs::path apexes_path = folder / manifest.value("sparse_truth", "apexes_sparse.ply");
+/// Reads a simulated survey's scene, plan, dense truth and labelled apexes. Throws IoError /
+/// FormatError naming the file (a missing dense truth, an unknown class id in it).
+SurveyTruthFiles readSurveyTruth(const fs::path& folder) {
+  const fs::path manifest_path = folder / "manifest.json";
+  const json manifest = readValidatedJson(manifest_path.string(), "survey_manifest.schema.json");
+  const fs::path scene_path = folder / manifest.at("scene").get<std::string>();
+  const sim::Scene scene = sim::Scene::load(scene_path);
+  SurveyTruthFiles t{
+      sim::SurveyPlan::load(folder / manifest.at("plan").get<std::string>(), scene), {}, {}};
+  const fs::path dense_path = folder / manifest.at("dense_truth").get<std::string>();
+  if (!fs::exists(dense_path))
+    throw IoError(fmt::format("{}: no dense truth (a simulated survey's objects_dense.ply)",
+                              dense_path.string()));
+  t.dense = io::readPly(dense_path);
+  for (const io::LabelledPoint& p : t.dense)
+    if (p.class_id >= classList().size())
+      throw FormatError(fmt::format("{}: class id {} is none of schemas/classes.json's",
+                                    dense_path.string(), int(p.class_id)));
+  const fs::path apexes_path = folder / manifest.at("sparse_truth").get<std::string>();
   if (fs::exists(apexes_path))
     for (const io::LabelledPoint& p : io::readPly(apexes_path))
       if (p.instance >= 0) t.seen.insert(p.instance);
+  return t;
+}
+
+/// The dense truth in a store's CRS, relative to `origin_P` (the scene frame's origin there):
+/// single precision keeps millimetres.
+struct Truth {
+  Eigen::Vector3d origin_P;
+  std::vector<io::LabelledPoint> points;
+  const std::set<std::int32_t>& seen;
+};
+
+Truth truthInStoreFrame(const SurveyTruthFiles& files, const ProjectedCrs& crs) {
+  Truth t{crs.toProjected(files.plan.toGeodetic(Eigen::Vector3d::Zero())), files.dense, files.seen};
   for (io::LabelledPoint& p : t.points) {
-    const Eigen::Vector3d q = crs.toProjected(plan.toGeodetic(p.position_m.cast<double>()));
+    const Eigen::Vector3d q = crs.toProjected(files.plan.toGeodetic(p.position_m.cast<double>()));
     p.position_m = (q - t.origin_P).cast<float>();
   }
   return t;
@@ -72,6 +81,24 @@ std::string surveyName(const fs::path& folder) {
   fs::path p = folder.lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
   return p.filename().string();
+}
+
+/// Removes `folder` and what it holds (nothing if it does not exist); IoError naming it.
+void removeFolder(const fs::path& folder) {
+  std::error_code ec;
+  fs::remove_all(folder, ec);
+  if (ec) throw IoError(fmt::format("{}: cannot remove: {}", folder.string(), ec.message()));
+}
+
+/// A new, empty folder of the evaluation's own under the system's temporary folder.
+fs::path temporaryFolder() {
+  std::error_code ec;
+  const fs::path base = fs::temp_directory_path(ec);
+  if (ec) throw IoError(fmt::format("no temporary folder: {}", ec.message()));
+  std::string pattern = (base / "gprmap_eval_map_XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr)
+    throw IoError(fmt::format("{}: cannot create a temporary folder", pattern));
+  return pattern;
 }
 
 /// Removes a folder when it goes out of scope (the evaluation's stores, on success or error).
@@ -140,6 +167,7 @@ MapScore totalOf(const std::vector<MapScore>& scores) {
     seconds += s.seconds;
     total.objects += s.objects, total.found += s.found, total.seen += s.seen;
     total.found_seen += s.found_seen, total.found_with_class += s.found_with_class;
+    total.empty_maps += s.empty_maps;
     for (const auto& [c, o] : s.by_class) {
       ObjectCounts& t = total.by_class[c];
       t.objects += o.objects, t.found += o.found;
@@ -178,6 +206,7 @@ json scoreJson(const MapScore& s) {
           {"found_with_class", s.found_with_class},
           {"seen", s.seen},
           {"found_seen", s.found_seen},
+          {"empty_maps", s.empty_maps},
           {"by_class", byClassJson(s.by_class)}};
 }
 
@@ -204,15 +233,14 @@ MapEvaluation evaluateMaps(const std::vector<fs::path>& data, const MapEvalOptio
   for (const fs::path& d : data)
     for (const detect::DatasetSurvey& s : detect::datasetSurveys(d)) surveys.push_back(s);
   if (surveys.empty()) throw ConfigError("eval map: no survey to score");
-  for (const detect::DatasetSurvey& s : surveys) {  // every survey readable before any run
+  // Every survey and its truth read before any run.
+  std::vector<SurveyTruthFiles> truths;
+  for (const detect::DatasetSurvey& s : surveys) {
     readSurveyFolder(s.folder);
-    denseTruthPath(s.folder);
+    truths.push_back(readSurveyTruth(s.folder));
   }
   const bool temporary = options.work.empty();
-  const fs::path work = temporary
-                            ? fs::temp_directory_path() /
-                                  fmt::format("gprmap_eval_map_{}", static_cast<long>(::getpid()))
-                            : options.work;
+  const fs::path work = temporary ? temporaryFolder() : options.work;
   const RemovedAtExit temporary_work{temporary ? work : fs::path()};
   MapEvaluation out;
   out.threshold_m = options.threshold_m;
@@ -223,7 +251,7 @@ MapEvaluation evaluateMaps(const std::vector<fs::path>& data, const MapEvalOptio
     m.completion = completion;
     for (std::size_t k = 0; k < surveys.size(); ++k) {
       const RemovedAtExit store_dir{work / fmt::format("store_{}_{}", completion, k)};
-      fs::remove_all(store_dir.folder);
+      removeFolder(store_dir.folder);
       RunOptions run = options.run;
       run.complete = completion;
       run.descriptors = "none";
@@ -233,11 +261,12 @@ MapEvaluation evaluateMaps(const std::vector<fs::path>& data, const MapEvalOptio
       MapScore score;
       score.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const tiles::TileStore store = tiles::TileStore::open(store_dir.folder / "store");
-      const Truth truth = truthInStoreFrame(surveys[k].folder, store.options().crs);
+      const Truth truth = truthInStoreFrame(truths[k], store.options().crs);
       const complete::DenseCloud cells = storeCells(store, truth.origin_P);
       score.cells =
           complete::completionMetrics(cells, truth.points, {}, options.threshold_m, true).all;
       scoreObjects(cells, truth, options.found_within_m, score);
+      score.empty_maps = cells.positions.empty();
       m.per_survey.push_back(score);
       if (progress) progress->advance();
     }
@@ -268,7 +297,8 @@ json toJson(const MapEvaluation& e) {
           {"units",
            "the store's occupied cells against the survey's dense truth in the store's CRS: "
            "cd_l2, pred_gt, gt_pred in cm^2 (mean squared nearest-neighbour distance), means over "
-           "the surveys; f_score, precision, recall at threshold_m; miou of the cells' fused "
+           "the surveys with cells (empty_maps: the surveys without, whose f_score 0 is counted); "
+           "f_score, precision, recall at threshold_m; miou of the cells' fused "
            "classes; objects, found (a cell within found_within_m of its surface) and "
            "found_with_class (those cells most often of its class) summed over the surveys"},
           {"methods", methods}};

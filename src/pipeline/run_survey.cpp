@@ -110,10 +110,10 @@ ProjectedCrs crsForSurvey(const SurveyInput& in) {
 int fusedClass(int completed, const survey::SparsePoint& apex, bool apex_classes_win) {
   static const int pipe = classId("pipe"), cable = classId("cable");
   if (completed == 0) return apex.class_id;
-  if (apex_classes_win && !apex.class_probability.empty()) return apex.class_id;
+  if (apex_classes_win && apex.classedFromBscan()) return apex.class_id;
   const bool apex_utility = apex.class_id == pipe || apex.class_id == cable;
   const bool completed_utility = completed == pipe || completed == cable;
-  const bool apex_evidence = apex.radius_m || !apex.class_probability.empty();
+  const bool apex_evidence = apex.radius_m || apex.classedFromBscan();
   if (apex_utility && (!completed_utility || apex_evidence)) return apex.class_id;
   return completed;
 }
@@ -216,6 +216,7 @@ json RunReport::toJson() const {
           {"dense_points", dense_points},
           {"line_spacing_m", line_spacing_m ? json(*line_spacing_m) : json(nullptr)},
           {"corroboration_radius_m", corroboration_radius_m},
+          {"classes_from_apexes", classes_from_apexes},
           {"objects_per_class", objects_per_class},
           {"store_cells_per_class", cells_per_class},
           {"tiles_written", ingest.tiles_written},
@@ -383,6 +384,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   classified.classify.apex_classes_for_all =
       options.classify.apex_classes_for_all ||
       (report.line_spacing_m && *report.line_spacing_m > kSparseLineSpacing_m);
+  report.classes_from_apexes = classified.classify.apex_classes_for_all;
   survey::classifyByLinking(points, classified.classify);
   std::map<std::string, std::set<int>> objects;
   for (const survey::SparsePoint& p : points) objects[className(p.class_id)].insert(p.object);

@@ -25,41 +25,41 @@ struct DisjointSets {
   void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
 };
 
-/// The apex classifier's votes of a group's points: sums over them of the log probabilities of a
-/// pipe, a cable, a utility (pipe or cable) and anything else (stone, board or void), each
+/// The apex classifier's votes of a group's points: sums over them of the log probabilities of
+/// each class, of a utility (pipe or cable) and of anything else (stone, board or void), each
 /// probability floored so that one confident apex does not veto the group.
 struct ApexVotes {
-  double pipe = 0.0, cable = 0.0, utility = 0.0, other = 0.0;
-  std::vector<double> by_class;  ///< every class's, indexed by class id - 1
-  int utilityClass(int pipe_id, int cable_id) const { return cable > pipe ? cable_id : pipe_id; }
-  int mostLikelyClass() const {
+  std::vector<double> by_class;  ///< indexed by class id - 1, as the probabilities are
+  double utility = 0.0, other = 0.0;
+  int pipeOrCable() const {
+    static const int pipe = classId("pipe"), cable = classId("cable");
+    return by_class[cable - 1] > by_class[pipe - 1] ? cable : pipe;
+  }
+  int mostLikely() const {
     return 1 +
            static_cast<int>(std::max_element(by_class.begin(), by_class.end()) - by_class.begin());
   }
 };
 
-/// nullopt where no point of `members` carries class probabilities.
+/// nullopt where no point of `members` was classed from its B-scan.
 std::optional<ApexVotes> apexVotes(const std::vector<SparsePoint>& points,
                                    const std::vector<std::size_t>& members) {
   static const std::size_t pipe = classId("pipe") - 1, cable = classId("cable") - 1,
                            stone = classId("stone") - 1, board = classId("board") - 1,
                            cavity = classId("void") - 1;
-  const std::size_t needed = std::max({pipe, cable, stone, board, cavity}) + 1;
   const auto logOf = [](double p) {
     constexpr double kFloor = 1e-6;
     return std::log(std::max(p, kFloor));
   };
   ApexVotes v;
-  v.by_class.assign(needed, 0.0);
+  v.by_class.assign(detect::kApexClasses, 0.0);
   int voters = 0;
   for (std::size_t i : members) {
-    const std::vector<float>& p = points[i].class_probability;  // indexed by class id - 1
-    if (p.size() < needed) continue;
-    v.pipe += logOf(p[pipe]);
-    v.cable += logOf(p[cable]);
+    if (!points[i].classedFromBscan()) continue;
+    const std::vector<float>& p = points[i].class_probability;
+    for (std::size_t k = 0; k < v.by_class.size(); ++k) v.by_class[k] += logOf(p[k]);
     v.utility += logOf(double(p[pipe]) + p[cable]);
     v.other += logOf(double(p[stone]) + p[board] + p[cavity]);
-    for (std::size_t k = 0; k < needed; ++k) v.by_class[k] += logOf(p[k]);
     ++voters;
   }
   if (voters == 0) return std::nullopt;
@@ -113,8 +113,8 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
     // Not a run: a stone, unless its apexes' classes call it a utility (one crossed by too few
     // lines to link into a run, or by lines too far apart), or, where asked, whatever they say.
     int cls = !votes                          ? stone
-              : options.apex_classes_for_all  ? votes->mostLikelyClass()
-              : votes->utility > votes->other ? votes->utilityClass(pipe, cable)
+              : options.apex_classes_for_all  ? votes->mostLikely()
+              : votes->utility > votes->other ? votes->pipeOrCable()
                                               : stone;
     if (static_cast<int>(members.size()) >= options.min_points_for_run) {
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -133,7 +133,7 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
       const double length_m = along * std::sqrt(12.0);
       if (length_m >= options.min_run_length_m && across <= options.max_run_width_ratio * along) {
         if (votes) {
-          cls = votes->utilityClass(pipe, cable);
+          cls = votes->pipeOrCable();
         } else {
           std::vector<double> radii;
           for (std::size_t i : members)

@@ -118,13 +118,15 @@ import json,sys
 j=json.load(open(sys.argv[1])); n=j[\"methods\"][\"none\"]; p=j[\"methods\"][\"primitives\"]
 assert j[\"surveys\"] == [\"survey\"] and j[\"threshold_m\"] == 0.05
 assert n[\"objects\"] == 3 and n[\"seen\"] == 3 and n[\"found\"] == 3 and n[\"found_with_class\"] == 3, n
-assert n[\"precision\"] > 0.95 and n[\"cells\"] == 12 and n[\"miou\"] == 1.0, n
+assert n[\"precision\"] > 0.95 and n[\"cells\"] == 12 and n[\"miou\"] == 1.0 and n[\"empty_maps\"] == 0, n
 assert p[\"recall\"] > 2 * n[\"recall\"] and p[\"gt_pred\"] < n[\"gt_pred\"], (p, n)
 assert n[\"by_class\"][\"pipe\"] == {\"objects\": 2, \"found\": 2, \"mapped_as\": {\"pipe\": 2}}
 assert len(n[\"per_survey\"]) == 1 and n[\"per_survey\"][0][\"survey\"] == \"survey\"
 ' '$WORK/eval_map.json'"
-check "eval map removes the stores it made" '[ -z "$(ls -A "$WORK/eval_map")" ]'
-"$GPRMAP" eval map --data "$WORK/survey" --method truth --complete none >"$WORK/eval_map.txt" 2>/dev/null
+check "eval map removes the stores it made" '[ -d "$WORK/eval_map" ] && [ -z "$(ls -A "$WORK/eval_map")" ]'
+mkdir -p "$WORK/tmp"
+TMPDIR="$WORK/tmp" "$GPRMAP" eval map --data "$WORK/survey" --method truth --complete none >"$WORK/eval_map.txt" 2>/dev/null
+check "eval map leaves no temporary folder" '[ -z "$(ls -A "$WORK/tmp")" ]' 
 check "eval map prints a table and the classes" 'grep -q "^none .* 3/3 .* 3/3 .* 3/3" "$WORK/eval_map.txt" && grep -q "pipe   2/2: pipe 2" "$WORK/eval_map.txt"'
 expect_error "eval map: no such data" "nowhere" eval map --data "$WORK/nowhere"
 expect_error "eval map: a completion twice" "given twice" eval map --data "$WORK/survey" --complete none,none

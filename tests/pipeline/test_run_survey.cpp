@@ -320,6 +320,8 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
   EXPECT_NEAR(r.corroboration_radius_m, 2 * *r.line_spacing_m, 1e-12);
   const nlohmann::json report = readValidatedJson(r.report_file.string(), "run_report.schema.json");
   EXPECT_NEAR(report["corroboration_radius_m"].get<double>(), r.corroboration_radius_m, 1e-12);
+  EXPECT_FALSE(r.classes_from_apexes);  // lines 0.4 m apart: GPRNet's classes count
+  EXPECT_FALSE(report["classes_from_apexes"].get<bool>());
   // The primitive baseline runs through the same path.
   o.complete = "primitives";
   EXPECT_GT(runSurvey(f.survey, dir / "store2", o).dense_points, 1000u);
@@ -328,6 +330,41 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
   o.gprnet_weights = dir / "missing.pt";
   EXPECT_THROW(runSurvey(f.survey, dir / "store3", o), IoError);
   EXPECT_FALSE(fs::exists(dir / "store3" / "tileset.json"));
+}
+
+// Lines farther apart than 0.5 m (here three, 0.8 m apart) cross each object once or twice:
+// every class comes from the apex classifier (kSparseLineSpacing_m in run_survey.cpp), so every
+// dense cell has the class of an apex, whatever GPRNet's segmentation says. Measured: a pipe, a
+// cable and a void (the water-filled PVC pipe, which the classifier often takes for a water-filled
+// cavity: models/apex_classifier.md); 607, 282 and 442 cells.
+TEST(RunSurvey, SparseLinesTakeEveryClassFromTheApexes) {
+  const sim::Scene scene = sim::Scene::load(kExamples / "scenes" / "street_crossing.json");
+  nlohmann::json plan_json;
+  std::ifstream(kExamples / "surveys" / "street_crossing_grid.json") >> plan_json;
+  plan_json["lines"] = nlohmann::json::array();
+  for (double y : {0.4, 1.2, 2.0})
+    plan_json["lines"].push_back({{"start_m", {0.3, y}}, {"end_m", {2.9, y}}});
+  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "sparse plan");
+  const auto dir = gprmap::testing::freshTempFolder("run_sparse_lines");
+  sim::SurveySimulationOptions sim_options;
+  sim_options.mode = sim::SurveySimulationOptions::Mode::kFast;
+  sim::simulateSurvey(scene, plan, plan_json, dir / "survey", sim_options);
+  RunOptions o;
+  o.descriptors = "none";
+  const RunReport r = runSurvey(dir / "survey", dir / "store", o);
+  ASSERT_TRUE(r.line_spacing_m);
+  EXPECT_NEAR(*r.line_spacing_m, 0.8, 0.005);
+  EXPECT_TRUE(r.classes_from_apexes);
+  const nlohmann::json report = readValidatedJson(r.report_file.string(), "run_report.schema.json");
+  EXPECT_TRUE(report["classes_from_apexes"].get<bool>());
+  ASSERT_GT(r.dense_points, 100u);
+  std::cout << "sparse lines: objects";
+  for (const auto& [name, n] : r.objects_per_class) std::cout << " " << name << " " << n;
+  std::cout << "; cells";
+  for (const auto& [name, n] : r.cells_per_class) std::cout << " " << name << " " << n;
+  std::cout << "\n";
+  for (const auto& [name, n] : r.cells_per_class)
+    EXPECT_TRUE(r.objects_per_class.count(name)) << name << ": a class no apex has";
 }
 
 // The main job as a user runs it (ParNet, GPRNet). Measured: every cell near each object of its

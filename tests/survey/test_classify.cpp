@@ -101,9 +101,9 @@ TEST(LinkClassifier, AllApexClassesDecideGroupsThatAreNoRunWhereAsked) {
     return std::vector<float>{pipe, cable, stone, board, cavity};
   };
   std::vector<SparsePoint> pts;
-  for (int l = 0; l < 3; ++l) {  // a run, its apexes leaning cable
-    pts.push_back(at(1.0, 0.5 * l, -0.4, l));
-    pts.back().class_probability = probabilities(0.2f, 0.6f, 0.1f, 0.05f, 0.05f);
+  for (int l = 0; l < 3; ++l) {  // a run: a cable by its apexes' pipe-or-cable vote, a board
+    pts.push_back(at(1.0, 0.5 * l, -0.4, l));  // by their most likely class, which runs ignore
+    pts.back().class_probability = probabilities(0.1f, 0.3f, 0.05f, 0.5f, 0.05f);
   }
   pts.push_back(at(4.0, 0.0, -0.4, 0));  // a board by its apex
   pts.back().class_probability = probabilities(0.05f, 0.05f, 0.1f, 0.7f, 0.1f);

@@ -58,6 +58,9 @@ void runRun(RunArgs& a) {
                fmt::join(r.silent_lines, ", "));
   if (r.survey_velocity_m_per_ns)
     fmt::print("  depths at the survey's velocity {:.4f} m/ns\n", *r.survey_velocity_m_per_ns);
+  if (r.classes_from_apexes)
+    fmt::print("  lines {:.2f} m apart: every class from the apex classifier\n",
+               r.line_spacing_m.value_or(0.0));
   for (const auto& [name, n] : r.objects_per_class) fmt::print("  {:6s} {} object(s)\n", name, n);
   const std::string descriptors =
       r.descriptors == 0 ? std::string("0") : fmt::format("{} {}", r.descriptors, o.descriptors);

@@ -27,8 +27,8 @@
 namespace gprmap::pipeline {
 
 struct MapEvalOptions {
-  /// How each survey is run (the detector, its weights, the velocity); `complete` is set from
-  /// `completions` and no descriptors are kept (they do not change the cells).
+  /// How each survey is run (the detector and its weights); `complete` is set from `completions`
+  /// and no descriptors are kept (they do not change the cells).
   RunOptions run;
   std::vector<std::string> completions = {"gprnet", "primitives", "none"};
   double threshold_m = 0.05;
@@ -52,7 +52,10 @@ struct MapScore {
   /// them were found: what the lines could show.
   int seen = 0, found_seen = 0;
   std::map<int, ObjectCounts> by_class;  ///< by true class id
-  double seconds = 0.0;                  ///< the run's wall time
+  /// Surveys whose store holds no cell: their Chamfer distances are undefined and left out of
+  /// the means (their F, 0, is not).
+  int empty_maps = 0;
+  double seconds = 0.0;  ///< the run's wall time
 };
 
 struct MapMethodResult {
@@ -77,8 +80,8 @@ MapEvaluation evaluateMaps(const std::vector<std::filesystem::path>& data,
 
 /// `{"threshold_m", "found_within_m", "surveys", "units", "methods": {NAME: {"cd_l2", "pred_gt",
 /// "gt_pred", "f_score", "precision", "recall", "miou", "cells", "truth_points", "objects",
-/// "found", "found_with_class", "seen", "found_seen", "by_class": {CLASS: {"objects", "found",
-/// "mapped_as": {CLASS: n}}}, "seconds_per_survey", "per_survey": [...]}}}`
+/// "found", "found_with_class", "seen", "found_seen", "empty_maps", "by_class": {CLASS:
+/// {"objects", "found", "mapped_as": {CLASS: n}}}, "seconds_per_survey", "per_survey": [...]}}}`
 nlohmann::json toJson(const MapEvaluation& evaluation);
 
 }  // namespace gprmap::pipeline

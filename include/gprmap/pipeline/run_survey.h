@@ -72,6 +72,9 @@ struct RunReport {
   /// the corroboration radius completion used from it (0: none).
   std::optional<double> line_spacing_m;
   double corroboration_radius_m = 0.0;
+  /// Every class from the apex classifier (lines farther apart than kSparseLineSpacing_m,
+  /// survey::LinkClassifierOptions::apex_classes_for_all).
+  bool classes_from_apexes = false;
   std::map<std::string, int> objects_per_class;        ///< linked objects by class name
   std::map<std::string, std::size_t> cells_per_class;  ///< the store's occupied cells afterwards
   tiles::IngestReport ingest;

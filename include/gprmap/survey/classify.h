@@ -35,8 +35,8 @@ struct LinkClassifierOptions {
   void validate() const;  ///< throws ConfigError
 };
 
-/// Sets class_id (pipe, cable or stone) and object (the linked group, numbered from 0) of every
-/// point. Returns the number of utility runs found.
+/// Sets class_id (pipe, cable or stone; any class with apex_classes_for_all) and object (the linked
+/// group, numbered from 0) of every point. Returns the number of utility runs found.
 int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOptions& options);
 
 }  // namespace gprmap::survey

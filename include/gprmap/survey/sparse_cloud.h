@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "gprmap/core/crs.h"
+#include "gprmap/detect/apex_classifier.h"
 #include "gprmap/detect/detection.h"
 #include "gprmap/survey/poses.h"
 
@@ -35,6 +36,10 @@ struct SparsePoint {
   /// where none ran.
   std::vector<float> class_probability;
   int object = -1;  ///< the linked group it belongs to (classify.h); -1 before classification
+  /// Whether the apex classifier classed it: a probability for every one of its classes.
+  bool classedFromBscan() const {
+    return class_probability.size() >= static_cast<std::size_t>(detect::kApexClasses);
+  }
 };
 
 struct SparseCloud {
