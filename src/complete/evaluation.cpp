@@ -26,18 +26,6 @@ struct Method {
   bool classes = true;
 };
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-nlohmann::json cloudJson(const CloudMetrics& m) {
-  return {{"cd_l2", number(m.cd_l2_cm2)},
-          {"pred_gt", number(m.pred_gt_cm2)},
-          {"gt_pred", number(m.gt_pred_cm2)},
-          {"f_score", number(m.f_score)},
-          {"precision", number(m.precision)},
-          {"recall", number(m.recall)},
-          {"miou", m.miou ? number(*m.miou) : nlohmann::json()}};
-}
-
 /// `name` with every character outside letters, digits, '_', '-' and '.' replaced by '_'.
 std::string plainName(const std::string& name) {
   std::string out = name;
@@ -201,13 +189,13 @@ CompletionEvaluation evaluateCompletion(const std::vector<CompletionExample>& da
 nlohmann::json toJson(const CompletionEvaluation& e) {
   nlohmann::json methods = nlohmann::json::object();
   for (const MethodResult& r : e.methods) {
-    nlohmann::json m = cloudJson(r.mean.all);
-    m["missing"] = cloudJson(r.mean.missing);
+    nlohmann::json m = toJson(r.mean.all);
+    m["missing"] = toJson(r.mean.missing);
     m["ms_per_example"] = r.ms_per_example;
     m["ms_per_tile"] = r.ms_per_tile;
     nlohmann::json per_example = nlohmann::json::array();
     for (std::size_t i = 0; i < r.per_example.size(); ++i) {
-      nlohmann::json x = cloudJson(r.per_example[i]);
+      nlohmann::json x = toJson(r.per_example[i]);
       x["example"] = i < e.example_names.size() ? e.example_names[i] : std::to_string(i);
       per_example.push_back(x);
     }

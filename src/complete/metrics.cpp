@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "pcl_points.h"
@@ -113,6 +114,19 @@ CloudMetrics meanMetrics(const std::vector<CloudMetrics>& metrics, bool with_cla
   out.precision = precision.value(), out.recall = recall.value(), out.f_score = f_score.value();
   if (with_classes) out.miou = miou.value();
   return out;
+}
+
+nlohmann::json toJson(const CloudMetrics& m) {
+  const auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
+  return {{"cd_l2", number(m.cd_l2_cm2)},
+          {"pred_gt", number(m.pred_gt_cm2)},
+          {"gt_pred", number(m.gt_pred_cm2)},
+          {"f_score", number(m.f_score)},
+          {"precision", number(m.precision)},
+          {"recall", number(m.recall)},
+          {"miou", m.miou ? number(*m.miou) : nlohmann::json()}};
 }
 
 int countObjects(const std::vector<Eigen::Vector3d>& points, double tolerance_m, int min_points) {

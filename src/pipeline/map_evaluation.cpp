@@ -179,8 +179,6 @@ MapScore totalOf(const std::vector<MapScore>& scores) {
   return total;
 }
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(); }
-
 json byClassJson(const std::map<int, ObjectCounts>& by_class) {
   json out = json::object();
   for (const auto& [c, o] : by_class) {
@@ -192,22 +190,17 @@ json byClassJson(const std::map<int, ObjectCounts>& by_class) {
 }
 
 json scoreJson(const MapScore& s) {
-  return {{"cd_l2", number(s.cells.cd_l2_cm2)},
-          {"pred_gt", number(s.cells.pred_gt_cm2)},
-          {"gt_pred", number(s.cells.gt_pred_cm2)},
-          {"f_score", number(s.cells.f_score)},
-          {"precision", number(s.cells.precision)},
-          {"recall", number(s.cells.recall)},
-          {"miou", s.cells.miou ? number(*s.cells.miou) : json()},
-          {"cells", s.cells.predicted},
-          {"truth_points", s.cells.truth},
-          {"objects", s.objects},
-          {"found", s.found},
-          {"found_with_class", s.found_with_class},
-          {"seen", s.seen},
-          {"found_seen", s.found_seen},
-          {"empty_maps", s.empty_maps},
-          {"by_class", byClassJson(s.by_class)}};
+  json j = complete::toJson(s.cells);
+  j.update({{"cells", s.cells.predicted},
+            {"truth_points", s.cells.truth},
+            {"objects", s.objects},
+            {"found", s.found},
+            {"found_with_class", s.found_with_class},
+            {"seen", s.seen},
+            {"found_seen", s.found_seen},
+            {"empty_maps", s.empty_maps},
+            {"by_class", byClassJson(s.by_class)}});
+  return j;
 }
 
 }  // namespace
@@ -280,7 +273,7 @@ json toJson(const MapEvaluation& e) {
   json methods = json::object();
   for (const MapMethodResult& m : e.methods) {
     json j = scoreJson(m.total);
-    j["seconds_per_survey"] = number(m.total.seconds);
+    j["seconds_per_survey"] = m.total.seconds;
     json per = json::array();
     for (std::size_t k = 0; k < m.per_survey.size(); ++k) {
       json x = scoreJson(m.per_survey[k]);

@@ -138,10 +138,10 @@ double corroborationRadiusFor(const std::optional<double>& spacing_m) {
 
 /// What is fused: the apexes themselves, or the dense points a completion method makes of them.
 /// A dense point takes its depth below the surface and its line from the nearest apex, and its
-/// class from both (fusedClass).
+/// class from both (fusedClass; every class from the apexes with `classes_from_apexes`).
 std::vector<tiles::Observation> completedObservations(
     const std::vector<survey::SparsePoint>& points, const RunOptions& options,
-    const complete::GprNet* gprnet, double corroboration_radius_m) {
+    const complete::GprNet* gprnet, double corroboration_radius_m, bool classes_from_apexes) {
   std::vector<tiles::Observation> out;
   if (options.complete == "none") {
     for (const survey::SparsePoint& p : points) {
@@ -169,7 +169,7 @@ std::vector<tiles::Observation> completedObservations(
     const survey::SparsePoint& apex = points[nearest[i]];
     tiles::Observation o;
     o.position_P = p;
-    o.class_id = fusedClass(dense.class_id[i], apex, options.classify.apex_classes_for_all);
+    o.class_id = fusedClass(dense.class_id[i], apex, classes_from_apexes);
     o.confidence = dense.confidence[i] * apex.confidence;
     o.depth_m = static_cast<float>(std::max(0.0, apex.depth_m + (apex.position_P.z() - p.z())));
     o.line = apex.line;
@@ -380,12 +380,12 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     if (!d.poses.empty())
       plan.push_back({d.poses.front().position_P.head<2>(), d.poses.back().position_P.head<2>()});
   report.line_spacing_m = survey::parallelLineSpacing_m(plan);
-  RunOptions classified = options;
-  classified.classify.apex_classes_for_all =
-      options.classify.apex_classes_for_all ||
+  survey::LinkClassifierOptions classify = options.classify;
+  classify.apex_classes_for_all =
+      classify.apex_classes_for_all ||
       (report.line_spacing_m && *report.line_spacing_m > kSparseLineSpacing_m);
-  report.classes_from_apexes = classified.classify.apex_classes_for_all;
-  survey::classifyByLinking(points, classified.classify);
+  report.classes_from_apexes = classify.apex_classes_for_all;
+  survey::classifyByLinking(points, classify);
   std::map<std::string, std::set<int>> objects;
   for (const survey::SparsePoint& p : points) objects[className(p.class_id)].insert(p.object);
   for (const auto& [name, ids] : objects)
@@ -403,8 +403,9 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
 
   report.completion = options.complete;
   report.corroboration_radius_m = corroborationRadiusFor(report.line_spacing_m);
-  const std::vector<tiles::Observation> observations = completedObservations(
-      points, classified, gprnet ? &*gprnet : nullptr, report.corroboration_radius_m);
+  const std::vector<tiles::Observation> observations =
+      completedObservations(points, options, gprnet ? &*gprnet : nullptr,
+                            report.corroboration_radius_m, report.classes_from_apexes);
   if (options.complete != "none") report.dense_points = observations.size();
   report.times.complete_s += clock.lap_s();
   tiles::StoreOptions store_options;

@@ -12,6 +12,7 @@
 ///  - the same restricted to the missing region: truth points farther than `missing_radius_m` from
 ///    every input point, and the predicted points whose nearest truth point is one of them.
 
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <vector>
 
@@ -36,6 +37,10 @@ inline constexpr double kMissingRadius_m = 0.1;
 /// The mean of each metric over `metrics` (of several examples), over the finite values only;
 /// miou where `with_classes` (NaN where no example has one). predicted and truth are summed.
 CloudMetrics meanMetrics(const std::vector<CloudMetrics>& metrics, bool with_classes);
+
+/// `{"cd_l2", "pred_gt", "gt_pred", "f_score", "precision", "recall", "miou"}`, null for what is
+/// not finite (or no miou).
+nlohmann::json toJson(const CloudMetrics& metrics);
 
 CompletionMetrics completionMetrics(const DenseCloud& prediction,
                                     const std::vector<io::LabelledPoint>& truth,
