@@ -14,7 +14,6 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
-#include "gprmap/detect/labelled_lines.h"
 #include "gprmap/io/point_cloud.h"
 #include "gprmap/pipeline/survey_folder.h"
 #include "gprmap/sim/scene.h"
@@ -219,12 +218,16 @@ void MapEvalOptions::validate() const {
   options::requireInRange("eval map", "found_within", found_within_m, 1e-3, 10.0);
 }
 
-MapEvaluation evaluateMaps(const std::vector<fs::path>& data, const MapEvalOptions& options,
-                           Progress* progress) {
-  options.validate();
+std::vector<detect::DatasetSurvey> surveysToEvaluate(const std::vector<fs::path>& data) {
   std::vector<detect::DatasetSurvey> surveys;
   for (const fs::path& d : data)
     for (const detect::DatasetSurvey& s : detect::datasetSurveys(d)) surveys.push_back(s);
+  return surveys;
+}
+
+MapEvaluation evaluateMaps(const std::vector<detect::DatasetSurvey>& surveys,
+                           const MapEvalOptions& options, Progress* progress) {
+  options.validate();
   if (surveys.empty()) throw ConfigError("eval map: no survey to score");
   // Every survey and its truth read before any run.
   std::vector<SurveyTruthFiles> truths;

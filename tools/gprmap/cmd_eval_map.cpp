@@ -15,7 +15,6 @@
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/progress.h"
-#include "gprmap/detect/labelled_lines.h"
 #include "gprmap/pipeline/map_evaluation.h"
 #include "progress_bar.h"
 
@@ -40,13 +39,12 @@ void runEvalMap(EvalMapArgs& a) {
   o.run.detector.parnet_weights = a.weights;
   o.run.detector.apex_classifier_weights = a.classifier_weights;
   o.run.detector.classify_apexes = !a.no_classes;
-  std::vector<std::filesystem::path> data(a.data.begin(), a.data.end());
-  std::size_t surveys = 0;
-  for (const auto& d : data) surveys += detect::datasetSurveys(d).size();
+  const std::vector<detect::DatasetSurvey> surveys =
+      pipeline::surveysToEvaluate({a.data.begin(), a.data.end()});
   ProgressBar bar("eval map");
-  Progress progress("eval map", surveys * o.completions.size(),
+  Progress progress("eval map", surveys.size() * o.completions.size(),
                     [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
-  const pipeline::MapEvaluation e = pipeline::evaluateMaps(data, o, &progress);
+  const pipeline::MapEvaluation e = pipeline::evaluateMaps(surveys, o, &progress);
   if (a.json) {
     fmt::print("{}\n", pipeline::toJson(e).dump(2));
     return;

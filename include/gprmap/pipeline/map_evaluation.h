@@ -22,6 +22,7 @@
 
 #include "gprmap/complete/metrics.h"
 #include "gprmap/core/progress.h"
+#include "gprmap/detect/labelled_lines.h"
 #include "gprmap/pipeline/run_survey.h"
 
 namespace gprmap::pipeline {
@@ -71,11 +72,15 @@ struct MapEvaluation {
   std::vector<MapMethodResult> methods;
 };
 
-/// Scores every survey of `data` (data sets of `gprmap dataset make` or survey folders of
-/// `gprmap simulate`; detect::datasetSurveys). `progress` counts runs and may cancel. Throws
-/// IoError / FormatError naming the file for a survey that cannot be read or has no dense truth,
-/// ConfigError for bad options.
-MapEvaluation evaluateMaps(const std::vector<std::filesystem::path>& data,
+/// The surveys of data sets of `gprmap dataset make` or survey folders of `gprmap simulate`
+/// (detect::datasetSurveys of each, in order). Throws IoError / FormatError naming the folder.
+std::vector<detect::DatasetSurvey> surveysToEvaluate(
+    const std::vector<std::filesystem::path>& data);
+
+/// Scores every survey, `options.completions.size()` runs each (what `progress` counts; it may
+/// cancel). Throws IoError / FormatError naming the file for a survey that cannot be read or has
+/// no dense truth, ConfigError for bad options or no survey.
+MapEvaluation evaluateMaps(const std::vector<detect::DatasetSurvey>& surveys,
                            const MapEvalOptions& options, Progress* progress = nullptr);
 
 /// `{"threshold_m", "found_within_m", "surveys", "units", "methods": {NAME: {"cd_l2", "pred_gt",
