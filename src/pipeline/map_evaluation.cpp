@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "gprmap/complete/dense_cloud.h"
@@ -61,13 +62,15 @@ SurveyTruthFiles readSurveyTruth(const fs::path& folder) {
 /// The dense truth in a store's CRS, relative to `origin_P` (the scene frame's origin there):
 /// single precision keeps millimetres.
 struct Truth {
+  ProjectedCrs crs;
   Eigen::Vector3d origin_P;
   std::vector<io::LabelledPoint> points;
   const std::set<std::int32_t>& seen;
 };
 
 Truth truthInStoreFrame(const SurveyTruthFiles& files, const ProjectedCrs& crs) {
-  Truth t{crs.toProjected(files.plan.toGeodetic(Eigen::Vector3d::Zero())), files.dense, files.seen};
+  Truth t{crs, crs.toProjected(files.plan.toGeodetic(Eigen::Vector3d::Zero())), files.dense,
+          files.seen};
   for (io::LabelledPoint& p : t.points) {
     const Eigen::Vector3d q = crs.toProjected(files.plan.toGeodetic(p.position_m.cast<double>()));
     p.position_m = (q - t.origin_P).cast<float>();
@@ -242,6 +245,9 @@ MapEvaluation evaluateMaps(const std::vector<detect::DatasetSurvey>& surveys,
   out.threshold_m = options.threshold_m;
   out.found_within_m = options.found_within_m;
   for (const detect::DatasetSurvey& s : surveys) out.surveys.push_back(surveyName(s.folder));
+  // Each survey's truth projected once, into the CRS its first store took (every run of a
+  // survey chooses the same; projected again should one differ).
+  std::vector<std::optional<Truth>> projected(surveys.size());
   for (const std::string& completion : options.completions) {
     MapMethodResult m;
     m.completion = completion;
@@ -257,7 +263,9 @@ MapEvaluation evaluateMaps(const std::vector<detect::DatasetSurvey>& surveys,
       MapScore score;
       score.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const tiles::TileStore store = tiles::TileStore::open(store_dir.folder / "store");
-      const Truth truth = truthInStoreFrame(truths[k], store.options().crs);
+      if (!projected[k] || projected[k]->crs != store.options().crs)
+        projected[k].emplace(truthInStoreFrame(truths[k], store.options().crs));
+      const Truth& truth = *projected[k];
       const complete::DenseCloud cells = storeCells(store, truth.origin_P);
       score.cells =
           complete::completionMetrics(cells, truth.points, {}, options.threshold_m, true).all;
