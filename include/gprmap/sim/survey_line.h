@@ -75,8 +75,10 @@ LineModel buildLineModel(const Scene& scene, const LineSpec& line, const Antenna
 /// (-1 for metal), in a medium of half the velocity (eps_r and sigma times 4, which keeps the
 /// two-way attenuation); one receiver per trace at the Tx-Rx midpoint records the zero-offset
 /// section. No direct wave, no multiples, no antenna offset, amplitudes only relative: a
-/// kinematically right and much cheaper B-scan. `full` is the line's per-trace model (for the
-/// geometry); the result has one trace and `traces` receivers.
+/// kinematically right and much cheaper B-scan. Interfaces reflecting less than 1e-3 are left out:
+/// in a soil of small heterogeneity (a few per cent) only isolated spots of the field pass, which
+/// then draw weak point-like diffractions (models/parnet.md, "Near-homogeneous soils"). `full` is
+/// the line's per-trace model (for the geometry); the result has one trace and `traces` receivers.
 LineModel explodingReflectorModel(const LineModel& full);
 
 }  // namespace gprmap::sim
