@@ -48,7 +48,9 @@ struct Detection {
   /// Of the fitted curve at its apex, a picked (envelope-peak) time: it lies about the envelope's
   /// lag (BscanPrepOptions::pick_lag_periods) after the reflection's arrival, where labels and
   /// ParNet's keypoints put it (0.23 ns at 800 MHz in the median; models/parnet.md). Depths take
-  /// the lag out of it; an unfitted detection's is its keypoint's, an arrival, taken the same way.
+  /// the lag out of it. An unfitted detection's is its keypoint's, already an arrival, yet its
+  /// depth takes the lag out as well (lag * v / 2 shallow; models/parnet.md, "Apex times as
+  /// arrivals").
   double apex_time_ns = 0.0;
   double x_m = 0.0;  ///< apex position along the line
   /// Of the object's top below the ground surface; below the antennas when the B-scan's antenna
