@@ -9,6 +9,7 @@
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/options.h"
 #include "gprmap/core/parallel.h"
 #include "gprmap/core/random.h"
@@ -222,6 +223,7 @@ GprNetTrainingReport trainGprNet(const GprNetTrainingOptions& o,
   std::vector<double> losses;
   double window_loss = 0.0, window_cd = 0.0, window_seg = 0.0;
   for (int step = 1; step <= o.steps; ++step) {
+    throwIfInterrupted("train gprnet");
     const double lr = o.learning_rate * 0.5 *
                       (1.0 + std::cos(units::kPi * (step - 1) / static_cast<double>(o.steps)));
     for (auto& group : optimizer.param_groups())

@@ -10,6 +10,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
+#include "gprmap/core/staged_folder.h"
 #include "gprmap/core/units.h"
 #include "gprmap/core/version.h"
 #include "gprmap/sim/ground_truth.h"
@@ -218,11 +219,12 @@ CompletionExample makeCompletionExample(std::uint64_t seed,
   return e;
 }
 
-void writeCompletionDataset(const std::filesystem::path& folder, std::uint64_t seed, int count,
+void writeCompletionDataset(const std::filesystem::path& target, std::uint64_t seed, int count,
                             const CompletionExampleOptions& options) {
   options::requireInRange("dataset completion", "examples", count, 1, 100000);
   options.validate();
-  std::filesystem::create_directories(folder);
+  StagedFolder staged(target, "completion_set.json");  // appears whole when done
+  const std::filesystem::path& folder = staged.path();
   nlohmann::json index = {
       {"writer", fmt::format("gprmap {}", versionString())},
       {"seed", seed},
@@ -251,6 +253,7 @@ void writeCompletionDataset(const std::filesystem::path& folder, std::uint64_t s
                                  {"dense_points", e.dense.size()}});
   }
   writeFileAtomically(folder / "completion_set.json", index.dump(2) + "\n");
+  staged.commit();
 }
 
 namespace {

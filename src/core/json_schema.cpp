@@ -193,6 +193,11 @@ json readValidatedJson(const std::string& path, const std::string& schema_name) 
     const auto colon = msg.find("parse error");
     throw FormatError(fmt::format("{}: malformed JSON: {}", path,
                                   colon == std::string::npos ? msg : msg.substr(colon)));
+  } catch (const json::exception& e) {  // a number beyond double's range (1e309), ...
+    std::string msg = e.what();
+    const auto bracket = msg.find("] ");
+    throw FormatError(fmt::format("{}: unreadable JSON: {}", path,
+                                  bracket == std::string::npos ? msg : msg.substr(bracket + 2)));
   }
   validateJson(doc, embeddedSchema(schema_name), path);
   return doc;

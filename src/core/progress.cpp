@@ -18,6 +18,7 @@ void Progress::advance(std::size_t units) {
 }
 
 void Progress::checkCancelled() const {
+  throwIfInterrupted(task_);
   if (cancel_ != nullptr && cancel_->cancelled()) {
     throw CancelledError(task_.empty() ? "cancelled" : task_ + ": cancelled");
   }

@@ -59,6 +59,15 @@ float Radargram::maxAbs() const {
   return m;
 }
 
+void Radargram::requireFiniteSamples(const std::string& what) const {
+  for (std::size_t i = 0; i < data_.size(); ++i) {
+    if (!std::isfinite(data_[i])) {
+      throw FormatError(fmt::format("{}: sample {} of trace {} is not a finite number", what,
+                                    i % samples_, i / samples_));
+    }
+  }
+}
+
 void Radargram::validate(const std::string& what) const {
   if (data_.size() != samples_ * traces_) {
     throw FormatError(fmt::format("{}: radargram holds {} values, expected {} samples x {} traces",

@@ -10,6 +10,7 @@
 #include "apex_classifier_model.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/options.h"
 #include "gprmap/core/random.h"
 #include "gprmap/core/units.h"
@@ -124,6 +125,7 @@ ApexClassifierTrainingReport trainApexClassifier(
   torch::optim::Adam optimizer(net->parameters(),
                                torch::optim::AdamOptions(o.learning_rate).weight_decay(1e-4));
   for (int step = 0; step < o.steps; ++step) {
+    throwIfInterrupted("train apex classifier");
     const double progress = double(step) / double(std::max(1, o.steps - 1));
     const double lr = o.learning_rate * (0.05 + 0.95 * 0.5 * (1 + std::cos(units::kPi * progress)));
     for (auto& group : optimizer.param_groups())

@@ -24,10 +24,7 @@ void checkUsable(const Radargram& rg, const std::string& what) {
     throw FormatError(fmt::format(
         "{}: {} traces x {} samples is too small to detect hyperbolas (need at least {} x {})",
         what, rg.traces(), rg.samples(), kMinTraces, kMinSamples));
-  for (std::size_t i = 0; i < rg.data().size(); ++i)
-    if (!std::isfinite(rg.data()[i]))
-      throw FormatError(fmt::format("{}: sample {} of trace {} is not a finite number", what,
-                                    i % rg.samples(), i / rg.samples()));
+  rg.requireFiniteSamples(what);
   if (!hasSignal(rg)) throw FormatError(fmt::format("{}: every sample is zero (no signal)", what));
 }
 
@@ -98,7 +95,8 @@ double medianSpacing(const std::vector<double>& x) {
 }
 
 void BscanPrepOptions::validate() const {
-  if (trace_spacing_m) options::requirePositive("detect", "trace_spacing_m", *trace_spacing_m);
+  if (trace_spacing_m)
+    options::requireInRange("detect", "trace_spacing_m", *trace_spacing_m, 1e-5, 100.0);
   if (frequency_hz) options::requirePositive("detect", "frequency_hz", *frequency_hz);
   if (offset_m) options::requireNonNegative("detect", "offset_m", *offset_m);
   options::requireInRange("detect", "antenna_height_m", antenna_height_m, 0.0, 10.0);
@@ -148,6 +146,17 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   out.frequency_hz = options.frequency_hz         ? *options.frequency_hz
                      : raw.antenna().frequency_hz ? *raw.antenna().frequency_hz
                                                   : dominantFrequency_hz(raw);
+  const double nyquist_hz = 0.5 / raw.dt_s();
+  if (!(out.frequency_hz >= 1e6 && out.frequency_hz < nyquist_hz)) {
+    throw ConfigError(fmt::format(
+        "{}: a dominant frequency of {:g} MHz ({}) is impossible here: it must lie between 1 MHz "
+        "and the samples' Nyquist frequency, {:g} MHz",
+        what, units::hzToMhz(out.frequency_hz),
+        options.frequency_hz         ? "--frequency-mhz"
+        : raw.antenna().frequency_hz ? "the file's antenna frequency"
+                                     : "the spectrum's peak",
+        units::hzToMhz(nyquist_hz)));
+  }
   if (options.offset_m) {
     out.offset_m = *options.offset_m;
   } else if (raw.antenna().separation_m) {
@@ -190,7 +199,15 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   if (options.column_spacing_m_mhz > 0 && out.trace_spacing_m > 0)
     out.column_traces =
         options.column_spacing_m_mhz / (out.frequency_hz * 1e-6) / out.trace_spacing_m;
-  out.cols = static_cast<int>(std::floor(double(raw.traces() - 1) / out.column_traces)) + 1;
+  const double cols = std::floor(double(raw.traces() - 1) / out.column_traces) + 1;
+  constexpr double kMaxImageCells = 2e8;
+  if (!(cols * out.rows <= kMaxImageCells)) {
+    throw ConfigError(fmt::format(
+        "{}: the detector's image would have {:g} x {} cells (trace spacing {:g} m, frequency "
+        "{:g} MHz): check the trace spacing and the frequency",
+        what, cols, out.rows, out.trace_spacing_m, units::hzToMhz(out.frequency_hz)));
+  }
+  out.cols = static_cast<int>(cols);
   const std::size_t plane = static_cast<std::size_t>(out.rows) * out.cols;
   out.image.assign(2 * plane, 0.0f);
   const std::size_t n = raw.samples();

@@ -9,6 +9,7 @@
 
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/detect/label_contrast.h"
 #include "numeric.h"
 
@@ -39,6 +40,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   double seconds = 0.0;
   std::vector<DetectionResult> results;
   for (const LabelledLine& line : lines) {
+    throwIfInterrupted("eval detect");
     BscanPrepOptions prep = prepOptions(line);
     prep.pick_lag_periods = options.pick_lag_periods;
     const auto start = std::chrono::steady_clock::now();

@@ -8,6 +8,7 @@
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/options.h"
 #include "gprmap/core/random.h"
 #include "gprmap/core/units.h"
@@ -129,6 +130,7 @@ ParNetTrainingReport trainParNet(const ParNetTrainingOptions& o,
     double epoch_sum = 0.0;
     int epoch_steps = 0;
     for (int step = 0; step < steps_per_epoch && report.steps < total_steps; ++step) {
+      throwIfInterrupted("train parnet");
       const double progress = double(report.steps) / double(std::max(1, schedule_steps - 1));
       const double lr =
           o.learning_rate * (0.05 + 0.95 * 0.5 * (1 + std::cos(units::kPi * progress)));

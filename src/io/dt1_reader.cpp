@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "byte_reader.h"
@@ -151,8 +152,18 @@ GprFile readDt1(const fs::path& path) {
   info.bits = static_cast<int>(point_bytes * 8);
   info.dt_ns = rg.dt_s() * 1e9;
   info.time_window_ns = window_ns;
-  info.frequency_mhz = hd.optionalNumber("NOMINAL FREQUENCY");
-  if (const auto step = hd.optionalNumber("STEP SIZE USED")) info.trace_spacing_m = *step * unit;
+  // 0 stands for "not recorded" (a time-triggered survey has no step); below 0 is impossible.
+  const auto positiveOrAbsent = [&](const char* key) -> std::optional<double> {
+    const auto v = hd.optionalNumber(key);
+    if (!v || *v == 0.0) return std::nullopt;
+    if (!(*v > 0 && std::isfinite(*v))) {
+      throw FormatError(
+          fmt::format("{}: {} = {} is impossible (must be > 0)", hd_path.string(), key, *v));
+    }
+    return v;
+  };
+  info.frequency_mhz = positiveOrAbsent("NOMINAL FREQUENCY");
+  if (const auto step = positiveOrAbsent("STEP SIZE USED")) info.trace_spacing_m = *step * unit;
   {
     std::istringstream in(hd_text);
     std::string line;

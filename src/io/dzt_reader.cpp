@@ -20,6 +20,7 @@
 
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/logging.h"
 #include "nmea.h"
 #include "readers.h"
 
@@ -107,6 +108,12 @@ GprFile readDzt(const fs::path& path) {
   info.format = GprFormat::kDzt;
   info.samples = samples;
   info.traces = traces;
+  info.trailing_bytes = (bytes.size() - offset) % scan_bytes;
+  if (info.trailing_bytes > 0) {
+    log::warn(
+        "{}: ends {} bytes into a trace of {} (a recording cut short?); that part is left out",
+        name, info.trailing_bytes, scan_bytes);
+  }
   info.channels = nchan;
   info.bits = bits;
   info.dt_ns = static_cast<double>(range_ns) / samples;

@@ -12,6 +12,7 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/options.h"
+#include "gprmap/core/text.h"
 
 namespace gprmap::io {
 namespace {
@@ -64,9 +65,17 @@ void RadargramImageOptions::validate() const {
     options::requirePositive("RadargramImageOptions", "velocity_m_per_ns", *velocity_m_per_ns);
 }
 
+void requirePngName(const std::filesystem::path& path) {
+  if (text::toLower(path.extension().string()) != ".png") {
+    throw ConfigError(
+        fmt::format("{}: pictures are written as PNG; name the file .png", path.string()));
+  }
+}
+
 void writeRadargramPng(const Radargram& rg, const std::filesystem::path& path,
                        const RadargramImageOptions& options) {
   options.validate();
+  requirePngName(path);
   if (rg.samples() == 0 || rg.traces() == 0) {
     throw ConfigError(fmt::format("{}: cannot draw an empty radargram", path.string()));
   }

@@ -7,6 +7,7 @@
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/file_checksum.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/random.h"
 #include "gprmap/core/units.h"
 #include "gprmap/nn/checkpoint.h"
@@ -196,6 +197,7 @@ NetVladTrainingReport trainNetVlad(const NetVladTrainingSet& data,
   const auto start = std::chrono::steady_clock::now();
   std::vector<double> losses;
   for (int step = 0; step < o.steps; ++step) {
+    throwIfInterrupted("train netvlad");
     const std::vector<std::size_t> index = batchIndex(data, o, rng);
     const torch::Tensor a = net->forward(batchOf(data.anchors, index));
     const torch::Tensor p =

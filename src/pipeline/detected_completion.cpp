@@ -10,6 +10,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
+#include "gprmap/core/staged_folder.h"
 #include "gprmap/core/version.h"
 #include "gprmap/detect/labelled_lines.h"
 #include "gprmap/io/gpr_file.h"
@@ -147,6 +148,7 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
     examples.push_back(surveyExample(entry, detector.get(), options));
   const std::string source =
       options.truth_apexes ? "truth" : detect::detectMethodName(options.detector.method);
+  StagedFolder staged(output, "completion_set.json");  // appears whole when done
 
   DetectedCompletionSummary summary;
   json index = {{"writer", fmt::format("gprmap {}", versionString())},
@@ -159,7 +161,7 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
   for (std::size_t i = 0; i < examples.size(); ++i) {
     const Example& e = examples[i];
     const std::string name = fmt::format("scene_{:04d}", i);
-    const fs::path dir = output / name;
+    const fs::path dir = staged.path() / name;
     fs::create_directories(dir);
     e.scene.save(dir / "scene.json");
     const std::string frame = "scene frame (x, y horizontal, z up), metres";
@@ -178,7 +180,8 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
     summary.apexes += static_cast<int>(e.sparse.size());
     for (const io::LabelledPoint& p : e.sparse) summary.matched += p.instance >= 0;
   }
-  writeFileAtomically(output / "completion_set.json", index.dump(2) + "\n");
+  writeFileAtomically(staged.path() / "completion_set.json", index.dump(2) + "\n");
+  staged.commit();
   return summary;
 }
 

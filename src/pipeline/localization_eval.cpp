@@ -12,6 +12,7 @@
 #include "gprmap/core/crs.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/random.h"
+#include "gprmap/core/temporary_folder.h"
 #include "gprmap/core/units.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/localize/scan_describer.h"
@@ -285,10 +286,11 @@ Radargram noisyWindow(const SimulatedLine& line, int first, int count, double no
 
 LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   o.validate();
-  const fs::path work =
-      o.work.empty()
-          ? fs::temp_directory_path() / fmt::format("gprmap_eval_localize_{}_{}", o.soil, o.seed)
-          : o.work;
+  if (o.reuse_simulations && o.work.empty())
+    throw ConfigError("eval localize: --reuse-simulations needs --work (the earlier run's folder)");
+  std::optional<TemporaryFolder> temporary;
+  if (o.work.empty()) temporary.emplace(fmt::format("gprmap_eval_localize_{}_{}_", o.soil, o.seed));
+  const fs::path work = temporary ? temporary->path() : o.work;
   fs::remove_all(work / "store");
   Rng rng(o.seed);
   const Passes passes = simulatePasses(o, work, rng, o.reuse_simulations);

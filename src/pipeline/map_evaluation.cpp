@@ -1,7 +1,6 @@
 #include "gprmap/pipeline/map_evaluation.h"
 
 #include <fmt/format.h>
-#include <stdlib.h>
 
 #include <chrono>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
+#include "gprmap/core/temporary_folder.h"
 #include "gprmap/io/point_cloud.h"
 #include "gprmap/pipeline/survey_folder.h"
 #include "gprmap/sim/scene.h"
@@ -90,17 +90,6 @@ void removeFolder(const fs::path& folder) {
   std::error_code ec;
   fs::remove_all(folder, ec);
   if (ec) throw IoError(fmt::format("{}: cannot remove: {}", folder.string(), ec.message()));
-}
-
-/// A new, empty folder of the evaluation's own under the system's temporary folder.
-fs::path temporaryFolder() {
-  std::error_code ec;
-  const fs::path base = fs::temp_directory_path(ec);
-  if (ec) throw IoError(fmt::format("no temporary folder: {}", ec.message()));
-  std::string pattern = (base / "gprmap_eval_map_XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr)
-    throw IoError(fmt::format("{}: cannot create a temporary folder", pattern));
-  return pattern;
 }
 
 /// Removes a folder when it goes out of scope (the evaluation's stores, on success or error).
@@ -238,9 +227,9 @@ MapEvaluation evaluateMaps(const std::vector<detect::DatasetSurvey>& surveys,
     readSurveyFolder(s.folder);
     truths.push_back(readSurveyTruth(s.folder));
   }
-  const bool temporary = options.work.empty();
-  const fs::path work = temporary ? temporaryFolder() : options.work;
-  const RemovedAtExit temporary_work{temporary ? work : fs::path()};
+  std::optional<TemporaryFolder> temporary;
+  if (options.work.empty()) temporary.emplace("gprmap_eval_map_");
+  const fs::path work = temporary ? temporary->path() : options.work;
   MapEvaluation out;
   out.threshold_m = options.threshold_m;
   out.found_within_m = options.found_within_m;

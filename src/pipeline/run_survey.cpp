@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,7 +13,9 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/core/staged_folder.h"
 #include "gprmap/core/units.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/localize/scan_describer.h"
@@ -254,10 +257,27 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     if (report.survey_id.empty())
       report.survey_id = fs::absolute(survey_folder).parent_path().filename().string();
   }
+  // The id names the run's folder in the store: one plain name, never a path.
+  const bool plain_name =
+      !report.survey_id.empty() && report.survey_id.front() != '.' &&
+      report.survey_id.size() <= 200 &&
+      std::none_of(report.survey_id.begin(), report.survey_id.end(), [](char c) {
+        return c == '/' || c == '\\' || static_cast<unsigned char>(c) < 32;
+      });
+  if (!plain_name) {
+    throw ConfigError(fmt::format(
+        "survey id '{}' is not a plain name (no '/', '\\', control characters or leading '.'; "
+        "at most 200 characters): give --survey-id",
+        report.survey_id));
+  }
   // The store's CRS wins; a new store takes the requested one or the survey's UTM zone.
   const bool store_exists = fs::exists(store_folder / "tileset.json");
   std::optional<tiles::TileStore> existing;
   if (store_exists) existing.emplace(tiles::TileStore::open(store_folder));
+  // A new store is built in a staging folder and appears whole, or not at all.
+  std::optional<StagedFolder> new_store;
+  if (!existing) new_store.emplace(store_folder, "");
+  const fs::path store_written = new_store ? new_store->path() : store_folder;
   const ProjectedCrs crs =
       existing ? existing->options().crs : (options.crs ? *options.crs : crsForSurvey(in));
   if (existing && options.crs && *options.crs != crs) {
@@ -296,6 +316,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   std::string descriptor_kind;
   for (const SurveyLineInput& line : in.lines) {
     if (progress) progress->checkCancelled();
+    throwIfInterrupted("run");
     const std::string what = line.bscan.string();
     io::GprFile file = io::readGprFile(line.bscan);
     if (file.channels.empty()) throw FormatError(fmt::format("{}: no channels", what));
@@ -392,14 +413,8 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     report.objects_per_class[name] = static_cast<int>(ids.size());
   report.times.classify_s += clock.lap_s();
 
-  const fs::path out_folder = options.output_folder.empty()
-                                  ? store_folder / "runs" / report.survey_id
-                                  : options.output_folder;
-  std::error_code ec;
-  fs::create_directories(out_folder, ec);
-  if (ec)
-    throw IoError(fmt::format("{}: cannot create folder: {}", out_folder.string(), ec.message()));
   if (progress) progress->checkCancelled();
+  throwIfInterrupted("run");
 
   report.completion = options.complete;
   report.corroboration_radius_m = corroborationRadiusFor(report.line_spacing_m);
@@ -413,7 +428,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   store_options.tiling = options.tiling;
   store_options.fusion = options.fusion;
   tiles::TileStore store =
-      existing ? std::move(*existing) : tiles::TileStore::openOrCreate(store_folder, store_options);
+      existing ? std::move(*existing) : tiles::TileStore::create(store_written, store_options);
   // Cells and descriptors in one commit.
   const tiles::SurveyDescriptors descriptors{std::move(descriptor_records), descriptor_kind};
   report.ingest =
@@ -431,10 +446,21 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   cloud.crs = crs;
   cloud.survey_id = report.survey_id;
   cloud.points = points;
+  // The run's folder is made once the store holds the survey, so that a failed run leaves none.
+  const fs::path run_folder = fs::path("runs") / report.survey_id;
+  const fs::path out_folder =
+      options.output_folder.empty() ? store_folder / run_folder : options.output_folder;
+  const fs::path out_written =
+      options.output_folder.empty() ? store_written / run_folder : options.output_folder;
+  std::error_code ec;
+  fs::create_directories(out_written, ec);
+  if (ec)
+    throw IoError(fmt::format("{}: cannot create folder: {}", out_folder.string(), ec.message()));
   report.sparse_cloud = out_folder / "sparse.ply";
-  survey::writeSparseCloud(cloud, report.sparse_cloud);
+  survey::writeSparseCloud(cloud, out_written / "sparse.ply");
   report.report_file = out_folder / "report.json";
-  writeFileAtomically(report.report_file, report.toJson().dump(2) + "\n");
+  writeFileAtomically(out_written / "report.json", report.toJson().dump(2) + "\n");
+  if (new_store) new_store->commit();
   return report;
 }
 

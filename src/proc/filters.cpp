@@ -16,8 +16,10 @@ namespace gprmap::proc {
 namespace {
 
 /// Samples covering `ns` nanoseconds (at least 1).
+/// Samples in `ns`, at least 1 and at most twice the trace (a longer window means the same).
 int samplesFor(const Radargram& rg, double ns) {
-  return std::max(1, static_cast<int>(std::lround(ns * 1e-9 / rg.dt_s())));
+  const double samples = std::min(ns * 1e-9 / rg.dt_s(), 2.0 * double(rg.samples()) + 1.0);
+  return std::max(1, static_cast<int>(std::lround(samples)));
 }
 
 /// Time of sample s from time zero [ns].

@@ -47,6 +47,13 @@ void BandpassOptions::validate() const {
 
 void bandpass(Radargram& rg, const BandpassOptions& o) {
   o.validate();
+  const double nyquist_mhz = 0.5 / rg.dt_s() * 1e-6;
+  if (o.low_mhz >= nyquist_mhz) {
+    throw ConfigError(fmt::format(
+        "bandpass.low_mhz ({} MHz) is at or above the data's Nyquist frequency ({:.6g} MHz): the "
+        "filter would leave nothing",
+        o.low_mhz, nyquist_mhz));
+  }
   const int n = static_cast<int>(rg.samples());
   const int nfft = detail::fastFftSize(2 * n);  // padded: no wrap-around of the filter's tails
   const double df_mhz = 1.0 / (nfft * rg.dt_s()) * 1e-6;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 
 namespace gprmap::sim {
 namespace {
@@ -198,7 +199,10 @@ std::vector<ReceiverRecord> FdtdSolver::run(int trace, const CancellationToken* 
       ez_[src_index[k]] -= src_scale[k] * model_.sourceSignal(k)[n];
     }
     if ((n + 1) % kProgressChunk == 0 || n + 1 == iterations) {
-      if (cancel && cancel->cancelled()) throw CancelledError("simulation cancelled");
+      if (cancel && cancel->cancelled()) {
+        throwIfInterrupted("simulate");
+        throw CancelledError("simulation cancelled");
+      }
       if (progress) progress->advance(static_cast<std::size_t>(n + 1 - reported));
       reported = n + 1;
     }

@@ -6,8 +6,10 @@
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/parallel.h"
+#include "gprmap/core/staged_folder.h"
 #include "gprmap/core/units.h"
 #include "gprmap/core/version.h"
 #include "gprmap/io/gprmax_output.h"
@@ -243,14 +245,11 @@ json SurveyPlan::defaultPlanJson(const Scene& scene, double spacing_m) {
 }
 
 std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const json& plan_json,
-                           const fs::path& folder, const SurveySimulationOptions& options,
+                           const fs::path& target, const SurveySimulationOptions& options,
                            Progress* progress) {
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec || !fs::is_directory(folder)) {
-    throw IoError(
-        fmt::format("{}: cannot create the survey folder: {}", folder.string(), ec.message()));
-  }
+  // Written in a staging folder that replaces the target (or an earlier survey there) when done.
+  StagedFolder staged(target, "manifest.json");
+  const fs::path& folder = staged.path();
   json manifest = {{"format", "gprmap simulated survey"},
                    {"version", 1},
                    {"writer", fmt::format("gprmap {}", versionString())},
@@ -265,6 +264,7 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
   };
   std::vector<LineOutput> lines(plan.lines.size());
   const auto simulateLine = [&](std::size_t l) {
+    throwIfInterrupted("simulate");
     const LineSpec& line = plan.lines[l];
     const LineModel lm = buildLineModel(scene, line, plan.antenna, plan.model);
     io::GprMaxOutput out = fast ? simulateFast(lm, progress) : simulateFull(lm, options, progress);
@@ -328,8 +328,9 @@ std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan, const jso
   scene.save(folder / "scene.json");
   writeFileAtomically(folder / "plan.json", plan_json.dump(2) + "\n");
   validateJson(manifest, embeddedSchema("survey_manifest.schema.json"),
-               (folder / "manifest.json").string());
+               (target / "manifest.json").string());
   writeFileAtomically(folder / "manifest.json", manifest.dump(2) + "\n");
+  staged.commit();
   return total;
 }
 

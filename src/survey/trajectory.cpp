@@ -205,7 +205,8 @@ std::optional<Geodetic> firstGeodeticPosition(const std::filesystem::path& path)
   std::istringstream in(readText(path));
   if (ext == ".csv") {
     std::string header_line, first;
-    if (!std::getline(in, header_line) || !std::getline(in, first)) return std::nullopt;
+    if (!std::getline(in, header_line) || !std::getline(in, first))
+      throw FormatError(fmt::format("{}: holds no positions (no data row)", path.string()));
     std::map<std::string, std::size_t> col;
     const auto header = text::splitCsv(header_line);
     for (std::size_t i = 0; i < header.size(); ++i) col[text::toLower(header[i])] = i;
@@ -220,7 +221,7 @@ std::optional<Geodetic> firstGeodeticPosition(const std::filesystem::path& path)
   for (std::string line; std::getline(in, line);) {
     if (auto fix = io::parseGga(line)) return Geodetic{fix->latitude_deg, fix->longitude_deg, 0.0};
   }
-  return std::nullopt;
+  throw FormatError(fmt::format("{}: no GGA sentence (no position fix)", path.string()));
 }
 
 }  // namespace gprmap::survey

@@ -27,6 +27,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// `p` with its x moved into the tile's x range, so that a query reaching far beyond the tile
+/// (a radius of 1e9 m) asks for the tile's own cells rather than an index past int32.
+Eigen::Vector3d withinTileX(const TilingScheme& tiling, const TileKey& key, Eigen::Vector3d p) {
+  const double x0 = tiling.origin(key).x();
+  p.x() = std::clamp(p.x(), x0 - tiling.tile_size_m, x0 + 2 * tiling.tile_size_m);
+  return p;
+}
+
 constexpr const char* kManifest = "tileset.json";
 constexpr const char* kTileFolder = "tiles";
 
@@ -653,12 +661,15 @@ std::vector<TileKey> TileStore::tilesNear(const Eigen::Vector3d& centre_P, doubl
   return out;
 }
 
-std::vector<Cell> TileStore::cellsInBox(const Eigen::Vector3d& min_P,
-                                        const Eigen::Vector3d& max_P) const {
+std::vector<Cell> TileStore::cellsInBox(const Eigen::Vector3d& corner_a_P,
+                                        const Eigen::Vector3d& corner_b_P) const {
   std::vector<Cell> out;
   const TilingScheme& tiling = impl_->options.tiling;
+  const Eigen::Vector3d min_P = corner_a_P.cwiseMin(corner_b_P);
+  const Eigen::Vector3d max_P = corner_a_P.cwiseMax(corner_b_P);
   for (const TileKey& key : tilesInBox(min_P.head<2>(), max_P.head<2>())) {
-    const std::int32_t i0 = tiling.cellOf(key, min_P).i, i1 = tiling.cellOf(key, max_P).i;
+    const std::int32_t i0 = tiling.cellOf(key, withinTileX(tiling, key, min_P)).i;
+    const std::int32_t i1 = tiling.cellOf(key, withinTileX(tiling, key, max_P)).i;
     impl_->forCellsInSlab(key, i0, i1, [&](const Cell& c) {
       if ((c.centre_P.array() >= min_P.array()).all() &&
           (c.centre_P.array() <= max_P.array()).all()) {
@@ -706,8 +717,8 @@ std::vector<Cell> TileStore::cellsInRadius(const Eigen::Vector3d& centre_P, doub
   const TilingScheme& tiling = impl_->options.tiling;
   const Eigen::Vector3d reach = Eigen::Vector3d::Constant(radius_m);
   for (const TileKey& key : tilesNear(centre_P, radius_m)) {
-    const std::int32_t i0 = tiling.cellOf(key, centre_P - reach).i;
-    const std::int32_t i1 = tiling.cellOf(key, centre_P + reach).i;
+    const std::int32_t i0 = tiling.cellOf(key, withinTileX(tiling, key, centre_P - reach)).i;
+    const std::int32_t i1 = tiling.cellOf(key, withinTileX(tiling, key, centre_P + reach)).i;
     impl_->forCellsInSlab(key, i0, i1, [&](const Cell& c) {
       if ((c.centre_P - centre_P).norm() <= radius_m) out.push_back(c);
     });

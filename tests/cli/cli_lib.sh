@@ -20,7 +20,7 @@ expect_failure() {
   local lines
   lines=$(wc -l <"$WORK/stderr")
   if [ "$rc" -eq "$want_rc" ] && [ "$lines" -eq 1 ] && grep -qF -- "$expected" "$WORK/stderr" &&
-     [ ! -e "$WORK/out.out" ] && ! ls -A "$WORK" | grep -q '\.tmp-'; then
+     [ ! -e "$WORK/out.out" ] && ! ls -A "$WORK" | grep -q '\.tmp-\|\.partial-'; then
     ok "$name"
   else
     bad "$name (rc=$rc, $lines stderr lines: $(cat "$WORK/stderr"))"

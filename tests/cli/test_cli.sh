@@ -63,6 +63,15 @@ check "plot a MALA file" '[ "$(head -c 4 "$WORK/rd3.png" | tail -c 3)" = "PNG" ]
 head -c 5000 /dev/urandom >"$WORK/noise.dzt"
 expect_error "info on random bytes" "noise.dzt" info "$WORK/noise.dzt"
 expect_error "convert to a format gprmap does not write" "convert writes gprMax HDF5" convert "$REAL/ImpDAR_MALA/ten_col.rd3" -o "$WORK/x.dzt"
+expect_error "plot: a picture not named .png" "name the file .png" plot "$REAL/ImpDAR_MALA/ten_col.rd3" -o "$WORK/rd3.jpg"
+check "no picture after the refusal" '[ ! -e "$WORK/rd3.jpg" ]'
+# A recording cut short: the whole traces are read, the rest reported.
+head -c 532992 "$REAL/GPRPy_GSSI/FILE____032.DZT" >"$WORK/half.DZT"
+"$GPRMAP" info "$WORK/half.DZT" >"$WORK/half.txt" 2>"$WORK/half.err"
+check "info: a DZT cut mid-trace keeps its 519 whole traces and says so" 'grep -q "traces *519 (and 512 bytes of a partial trace, left out)" "$WORK/half.txt" && grep -q "half.DZT: ends 512 bytes into a trace" "$WORK/half.err"'
+cp "$REAL/GPRPy_SnS_ComOffs/XLINE00.DT1" "$WORK/neg.DT1"
+sed 's/^\(NOMINAL FREQUENCY *= *\).*/\1-50/' "$REAL/GPRPy_SnS_ComOffs/XLINE00.HD" >"$WORK/neg.HD"
+expect_error "info: a DT1 header with a negative frequency" "neg.HD: NOMINAL FREQUENCY = -50 is impossible" info "$WORK/neg.DT1"
 
 # --- process ---
 cat >"$WORK/chain.json" <<'JSON'

@@ -40,6 +40,10 @@ expect_error "detect: missing file" "no_such.out" detect "$WORK/no_such.out" --t
 head -c 5000 "$PIPE" >"$WORK/truncated.out"
 expect_error "detect: truncated file" "truncated.out" detect "$WORK/truncated.out" --trace-spacing-m 0.02
 expect_error "detect: foreign weights" "not weights of the ParNet network" detect "$PIPE" --method parnet --trace-spacing-m 0.02 --weights "$PIPE"
+expect_error "detect: a frequency the samples cannot hold" "impossible here" detect "$PIPE" --trace-spacing-m 0.02 --frequency-mhz 1e6
+expect_usage_error "detect: a time zero that is not a number" "'nan' is not a finite number" detect "$PIPE" --trace-spacing-m 0.02 --time-zero-ns nan
+expect_usage_error "detect: a zero trace spacing" "must be > 0, got 0" detect "$PIPE" --trace-spacing-m 0
+expect_error "detect: an overlay not named .png" "name the file .png" detect "$PIPE" --trace-spacing-m 0.02 --overlay "$WORK/o.jpg"
 # Flag values CLI11 checks itself: non-zero exit, the flag named.
 check "detect: unknown method" '! "$GPRMAP" detect "$PIPE" --method hough 2>&1 | grep -q "^--method: hough not in"; [ ${PIPESTATUS[0]} -ne 0 ] && "$GPRMAP" detect "$PIPE" --method hough 2>&1 | grep -q -- "--method"'
 check "detect: impossible velocity" '! "$GPRMAP" detect "$PIPE" --trace-spacing-m 0.02 --velocity 3 >/dev/null 2>&1 && "$GPRMAP" detect "$PIPE" --velocity 3 2>&1 | grep -q -- "--velocity"' 

@@ -157,7 +157,33 @@ expect_error "query: malformed manifest" "tileset.json" query "$WORK/broken"
 cp -r "$WORK/store" "$WORK/corrupt"
 for f in "$WORK/corrupt/tiles/"*.vdb; do printf 'XXXX' | dd of="$f" bs=1 seek=300 conv=notrunc 2>/dev/null; done
 expect_error "export: corrupted tile" "corrupted" export "$WORK/corrupt" --format draco -o "$WORK/drc2"
-check "no export index after the failure" '[ ! -e "$WORK/drc2/draco_index.json" ]'
+check "no export folder after the failure" '[ ! -e "$WORK/drc2" ]'
+expect_error "merge -o: a corrupted tile" "corrupted" merge "$WORK/store" "$WORK/corrupt" -o "$WORK/merged_bad"
+check "no new store after the failed merge" '[ ! -e "$WORK/merged_bad" ]'
+mkdir -p "$WORK/photos" && touch "$WORK/photos/holiday.jpg"
+expect_error "export into a folder holding other files" "holds other files" export "$WORK/store" --format draco -o "$WORK/photos"
+check "the folder is left as it was" '[ "$(ls -A "$WORK/photos")" = holiday.jpg ]'
+expect_error "run: a survey id that is a path" "not a plain name" run "$WORK/survey" --store "$WORK/s_id" --method truth --complete none --survey-id ../../evil
+check "no store after the refused id" '[ ! -e "$WORK/s_id" ] && [ ! -e "$WORK/evil" ]'
+expect_usage_error "query: nan in a box" "not a finite number" query "$WORK/store" --box nan,0,0,1,1,1
+expect_usage_error "query: two places at once" "excludes" query "$WORK/store" --box 0,0,0,1,1,1 --at 0,0,0 --radius 1
+CENTRE=$("$GPRMAP" query "$WORK/store" --class pipe --json | $JSON_PY -c 'import json,sys; p=json.load(sys.stdin)[0]["position_m"]; print(",".join(f"{v:.3f}" for v in p))')
+"$GPRMAP" query "$WORK/store" --at "$CENTRE" --radius 1e9 >"$WORK/far.txt"
+check "query: a radius of 1e9 m finds every cell" 'grep -q "^12 cell(s)" "$WORK/far.txt"'
+BOX=$(echo "$CENTRE" | $JSON_PY -c 'import sys; x,y,z=map(float,sys.stdin.read().split(",")); print(f"{x+50},{y+50},{z+5},{x-50},{y-50},{z-5}")')
+"$GPRMAP" query "$WORK/store" --box "$BOX" >"$WORK/inverted.txt"
+check "query: a box given by its corners in any order" 'grep -q "^12 cell(s)" "$WORK/inverted.txt"'
+
+# --- interruption: Ctrl-C ends with 130 and leaves no output ---
+"$GPRMAP" dataset make --scenes 40 --seed 5 --mode fast --lines 2 -o "$WORK/interrupted" >/dev/null 2>"$WORK/int.err" &
+PID=$!
+for _ in $(seq 1 200); do ls -A "$WORK" | grep -q '^\.interrupted\.partial-' && break; sleep 0.1; done
+sleep 1
+kill -INT "$PID"
+wait "$PID"
+RC=$?
+check "dataset make: Ctrl-C exits 130" '[ "$RC" -eq 130 ] && grep -q "interrupted" "$WORK/int.err"'
+check "dataset make: nothing left after Ctrl-C" '! ls -A "$WORK" | grep -q "interrupted"'
 "$GPRMAP" run "$WORK/survey" --store "$WORK/s3" --method truth --complete none --crs EPSG:32632 --out "$WORK/run3" >/dev/null
 expect_error "merge: stores in different CRS" "cannot be merged" merge "$WORK/store" "$WORK/s3"
 expect_error "query: no store" "no tile store here" query "$WORK/nowhere"

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include "gprmap/core/atomic_file.h"
@@ -54,6 +55,21 @@ TEST(Radargram, TracesCopyKeepsTheTimeAxisAntennaAndPositions) {
   EXPECT_TRUE(part.gnss().empty());
   EXPECT_NO_THROW(part.validate("part"));
   EXPECT_THROW(rg.tracesCopy(3, 2), ConfigError);
+}
+
+TEST(Radargram, RefusesSamplesThatAreNotFinite) {
+  Radargram rg(8, 3, 1e-10);
+  EXPECT_NO_THROW(rg.requireFiniteSamples("line.sgy"));
+  rg.at(5, 2) = std::numeric_limits<float>::quiet_NaN();
+  try {
+    rg.requireFiniteSamples("line.sgy");
+    FAIL() << "no FormatError";
+  } catch (const FormatError& e) {
+    EXPECT_STREQ(e.what(), "line.sgy: sample 5 of trace 2 is not a finite number");
+  }
+  rg.at(5, 2) = 0.0f;
+  rg.at(0, 1) = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(rg.requireFiniteSamples("line.sgy"), FormatError);
 }
 
 TEST(AtomicFile, ReplacesTheTargetOnlyOnCommit) {

@@ -1,15 +1,39 @@
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdlib>
+
 #include "commands.h"
 #include "gprmap/core/error.h"
 
 namespace gprmap::cli {
+
+namespace {
+CLI::Validator numberCheck(const char* description, bool (*accept)(double), const char* rule) {
+  return CLI::Validator(
+      [accept, rule](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0') return "'" + text + "' is not a number";
+        if (!std::isfinite(value)) return "'" + text + "' is not a finite number";
+        if (!accept(value)) return std::string("must be ") + rule + ", got " + text;
+        return {};
+      },
+      description);
+}
+}  // namespace
+
+const CLI::Validator kPositiveNumber = numberCheck(
+    "POSITIVE", [](double v) { return v > 0; }, "> 0");
+const CLI::Validator kNonNegativeNumber = numberCheck(
+    "NONNEGATIVE", [](double v) { return v >= 0; }, ">= 0");
 
 Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string& path) {
   if (channel >= file.channels.size()) {
     throw ConfigError(fmt::format("{}: has {} channel(s), --channel {} requested", path,
                                   file.channels.size(), channel));
   }
+  file.channels[channel].requireFiniteSamples(path);
   return std::move(file.channels[channel]);
 }
 

@@ -175,7 +175,7 @@ void registerEvalComplete(CLI::App* eval) {
       ->capture_default_str();
   cmd->add_option("--support-radius-m", a->options.support_radius_m,
                   "networks: keep a completed point only with an apex this near")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--corroboration-radius-m", a->options.corroboration_radius_m,
                   "networks and primitives: complete an apex with no other this near only within "
@@ -185,6 +185,7 @@ void registerEvalComplete(CLI::App* eval) {
   cmd->add_flag("--no-primitives", a->no_primitives, "leave out the primitive-fitting baseline");
   cmd->add_flag("--no-sparse", a->no_sparse, "leave out the sparse input baseline");
   cmd->add_option("--threads", a->options.threads, "libtorch threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "print the results as JSON");
   cmd->add_option("--predictions", a->options.predictions,
@@ -255,7 +256,7 @@ void registerTrainGprNet(CLI::App* train) {
       ->check(CLI::Range(2, 1024))
       ->capture_default_str();
   cmd->add_option("--lr", o.learning_rate, "Adam learning rate (cosine schedule)")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option(
          "--chamfer", a->chamfer,
@@ -272,6 +273,7 @@ void registerTrainGprNet(CLI::App* train) {
   cmd->add_option("--seed", o.seed, "seed of the initialization, patches and augmentation")
       ->capture_default_str();
   cmd->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd->add_option("--report", a->report, "write the losses as JSON");
   cmd->add_option("--storage", a->storage, "final weights: int8 (a scale per row) or float32")

@@ -18,6 +18,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/options.h"
+#include "gprmap/core/staged_folder.h"
 #include "gprmap/core/version.h"
 #include "gprmap/detect/labelled_lines.h"
 #include "gprmap/sim/scene.h"
@@ -54,9 +55,9 @@ void runDataset(const DatasetArgs& a) {
   scene_options.min_heterogeneity = h_lo / 100.0;
   scene_options.max_heterogeneity = h_hi / 100.0;
   scene_options.validate();
-  std::error_code ec;
-  std::filesystem::create_directories(a.output, ec);
-  if (ec) throw IoError(fmt::format("{}: cannot create folder: {}", a.output, ec.message()));
+  // Written in a staging folder that replaces the target (or an earlier data set there) when done.
+  StagedFolder staged(a.output, "dataset.json");
+  const std::filesystem::path& folder = staged.path();
 
   ProgressBar bar("dataset");
   nlohmann::json index = {{"writer", fmt::format("gprmap {}", versionString())},
@@ -78,8 +79,7 @@ void runDataset(const DatasetArgs& a) {
     sim_options.mode = a.mode == "fast" ? sim::SurveySimulationOptions::Mode::kFast
                                         : sim::SurveySimulationOptions::Mode::kFull;
     const std::string name = fmt::format("scene_{:04d}", k);
-    traces += sim::simulateSurvey(scene, plan, plan_json, std::filesystem::path(a.output) / name,
-                                  sim_options);
+    traces += sim::simulateSurvey(scene, plan, plan_json, folder / name, sim_options);
     index["scenes"].push_back({{"folder", name},
                                {"seed", scene_options.seed},
                                {"objects", scene.objects.size()},
@@ -91,7 +91,8 @@ void runDataset(const DatasetArgs& a) {
   index["traces"] = traces;
   index["seconds"] = seconds;
   validateJson(index, embeddedSchema("dataset.schema.json"), a.output + "/dataset.json");
-  writeFileAtomically(std::filesystem::path(a.output) / "dataset.json", index.dump(2) + "\n");
+  writeFileAtomically(folder / "dataset.json", index.dump(2) + "\n");
+  staged.commit();
   fmt::print("wrote {}: {} scene(s), {} traces in {:.1f} s ({:.1f} traces/s)\n", a.output, a.scenes,
              traces, seconds, traces / seconds);
 }
@@ -135,6 +136,7 @@ void registerDataset(CLI::App& app) {
   make->add_option("--extent-m", args->extent_m, "scene size (square, 1 m deep)")
       ->capture_default_str();
   make->add_option("--threads", args->threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   make->add_option("--mode", args->mode,
                    "full (one FDTD run per trace) or fast (exploding reflector)")

@@ -54,7 +54,10 @@ std::vector<io::ImageMarker> detectionMarkers(const detect::DetectionResult& r,
 }
 
 void runDetect(const DetectArgs& a) {
-  if (!a.overlay.empty()) requireOutputFolder(a.overlay);
+  if (!a.overlay.empty()) {
+    requireOutputFolder(a.overlay);
+    io::requirePngName(a.overlay);
+  }
   io::GprFile file = io::readGprFile(a.input);
   const Radargram rg = takeChannel(file, a.channel, a.input);
   detect::DetectorOptions options;
@@ -122,7 +125,7 @@ void registerDetect(CLI::App& app) {
   addApexClassifierOptions(cmd, args->classifier_weights, args->no_classes);
   cmd->add_option("--trace-spacing-m", args->trace_spacing_m,
                   "trace spacing where the file has none (gprMax merged outputs)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   cmd->add_option("--velocity", args->velocity_m_per_ns,
                   "known velocity [m/ns]: fit only position and depth")
       ->check(CLI::Range(0.01, 0.3));
@@ -130,7 +133,7 @@ void registerDetect(CLI::App& app) {
          "--time-zero-ns", args->time_zero_ns,
          "time of the pulse's departure on the data's axis (default: the file's, else from the "
          "direct wave)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   cmd->add_option("--offset-m", args->offset_m,
                   "Tx-Rx separation (default: the file's antenna or positions, else 0)")
       ->check(CLI::Range(0.0, 100.0));
@@ -143,7 +146,7 @@ void registerDetect(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--frequency-mhz", args->frequency_mhz,
                   "dominant frequency (default: the file's antenna, else the spectrum's peak)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   cmd->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();

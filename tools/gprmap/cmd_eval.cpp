@@ -124,6 +124,7 @@ void registerEval(CLI::App& app) {
   detect->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");
   addApexClassifierOptions(detect, args->classifier_weights, args->no_classes);
   detect->add_option("--threads", args->threads, "ParNet threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   detect->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
       ->check(CLI::Range(0.0, 1.0))
@@ -139,7 +140,7 @@ void registerEval(CLI::App& app) {
       ->add_option("--min-label-contrast", args->min_label_contrast,
                    "leave out labels whose apex is fainter than this (gained envelope, row RMS "
                    "units; 0 = score every label)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeNumber)
       ->capture_default_str();
   detect->add_flag("--score-apexes-outside-line", args->score_apexes_outside_line,
                    "score the labels whose apex lies at or beyond the line's end too (their flank "

@@ -38,7 +38,8 @@ void runInfo(const InfoArgs& a) {
                               {"scans_per_second", orNull(i.scans_per_second)},
                               {"has_gnss", i.has_gnss},
                               {"antenna", i.antenna},
-                              {"instrument", i.instrument}};
+                              {"instrument", i.instrument},
+                              {"trailing_bytes", i.trailing_bytes}};
     fmt::print("{}\n", j.dump(2));
     return;
   }
@@ -50,7 +51,10 @@ void runInfo(const InfoArgs& a) {
              i.frequency_mhz ? fmt::format("{:g} MHz", *i.frequency_mhz) : "unknown");
   fmt::print("channels         {}\n", i.channels);
   fmt::print("samples          {} ({} bits)\n", i.samples, i.bits);
-  fmt::print("traces           {}\n", i.traces);
+  fmt::print("traces           {}{}\n", i.traces,
+             i.trailing_bytes
+                 ? fmt::format(" (and {} bytes of a partial trace, left out)", i.trailing_bytes)
+                 : "");
   fmt::print("time window      {:g} ns (dt {:g} ns)\n", i.time_window_ns, i.dt_ns);
   fmt::print("trace spacing    {}\n",
              i.trace_spacing_m ? fmt::format("{:g} m", *i.trace_spacing_m) : "unknown");

@@ -9,10 +9,12 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/temporary_folder.h"
 #include "gprmap/core/units.h"
 #include "gprmap/detect/bscan_prep.h"
 #include "gprmap/localize/localizer.h"
@@ -215,8 +217,11 @@ void runTrainNetVlad(TrainNetVladArgs& a) {
     a.data.soils = splitCommas(a.soils);
   }
   for (const auto& soil : a.data.soils) sim::soilPreset(soil);
-  a.data.work = a.work.empty() ? std::filesystem::temp_directory_path() / "gprmap_train_netvlad"
-                               : std::filesystem::path(a.work);
+  if (a.data.reuse_simulations && a.work.empty())
+    throw ConfigError("train netvlad: --reuse-simulations needs --work (the earlier run's folder)");
+  std::optional<TemporaryFolder> temporary;
+  if (a.work.empty()) temporary.emplace("gprmap_train_netvlad_");
+  a.data.work = temporary ? temporary->path() : std::filesystem::path(a.work);
   a.training.output = a.output;
   a.training.validate();
   requireOutputFolder(a.output);
@@ -253,21 +258,22 @@ void registerTrainNetVlad(CLI::App* train) {
       ->check(CLI::Range(4, 4096))
       ->capture_default_str();
   cmd->add_option("--lr", a->training.learning_rate, "Adam learning rate")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--margin", a->training.margin, "triplet margin (cosine similarity)")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--seed", a->training.seed, "seed of the initialization and batches")
       ->capture_default_str();
   cmd->add_option("--threads", a->training.threads, "libtorch threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd->add_option("--work", a->work, "folder for the simulated surveys (default: temporary)");
   cmd->add_flag("--reuse-simulations", a->data.reuse_simulations,
                 "read the passes an earlier run simulated into --work instead of simulating again");
   cmd->add_option("--negative-exclusion-m", a->training.negative_exclusion_m,
                   "places closer than this are no negatives")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--run-length", a->training.run_length,
                   "consecutive traces of one line per run of a batch (1: random triplets)")
@@ -288,7 +294,7 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--scan", a->scan, "GPR file holding the query trace(s)")->required();
   cmd->add_option("--prior", a->prior, "prior position LAT,LON (degrees)")->required();
   cmd->add_option("--radius-m", a->radius_m, "prior uncertainty: search this far around it")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--trace", a->trace, "first query trace of the file (from 0)")
       ->capture_default_str();
@@ -297,7 +303,7 @@ void registerLocalize(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--spacing-m", a->spacing_m,
                   "distance between the query traces (default: the file's)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   cmd->add_option("--method", a->method,
                   "sequence (the traces matched jointly along the track) or single (the first "
                   "trace alone; correlation is the same)")
@@ -327,7 +333,7 @@ void registerLocalize(CLI::App& app) {
          "--time-zero-ns", a->time_zero_ns,
          "pulse departure on the data's axis (default: a simulated survey folder's, else from "
          "the direct wave, as gprmap run finds it; must match the map's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   cmd->add_flag("--json", a->json, "print JSON");
   cmd->callback([a] { runLocalize(*a); });
 }

@@ -50,11 +50,13 @@ std::vector<io::ImageMarker> truthMarkers(const std::string& path) {
 
 void runPlot(PlotArgs a) {
   requireOutputFolder(a.output);
+  io::requirePngName(a.output);
   const std::optional<proc::Chain> chain =
       a.chain.empty() ? std::nullopt : std::optional<proc::Chain>(proc::Chain::load(a.chain));
   Radargram rg;
   if (io::formatFromExtension(a.input) == io::GprFormat::kGprMax) {
     rg = io::toRadargram(io::readGprMaxOutput(a.input), a.input, a.component);
+    rg.requireFiniteSamples(a.input);
   } else {
     io::GprFile file = io::readGprFile(a.input);
     rg = takeChannel(file, a.channel, a.input);

@@ -108,25 +108,25 @@ void registerRun(CLI::App& app) {
   cmd->add_option("--crs", a->crs,
                   "CRS of a new store, EPSG:326zz / EPSG:327zz (default: UTM zone of the survey)");
   cmd->add_option("--tile-size-m", a->options.tiling.tile_size_m, "tile side of a new store")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--voxel-size-m", a->options.tiling.voxel_size_m, "cell side of a new store")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--antenna-height-m", a->options.antenna_height_m,
                   "antenna height above the ground (default: the survey plan's, else 0)")
       ->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--time-zero-ns", a->options.time_zero_ns,
                   "time of the pulse's departure (default: the plan's pulse, else the direct wave)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   cmd->add_option("--offset-m", a->options.offset_m, "Tx-Rx separation")
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--trace-spacing-m", a->options.trace_spacing_m,
                   "trace spacing where files have none")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   cmd->add_option("--trace-interval-s", a->trace_interval_s,
                   "time between traces, for trajectories keyed by time only")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   cmd->add_option("--lever-arm-m", a->lever_arm,
                   "GNSS antenna to GPR antennas in the cart frame: forward,left,up [m]");
   cmd->add_option("--velocity", a->velocity_m_per_ns, "known soil velocity [m/ns]")

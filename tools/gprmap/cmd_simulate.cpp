@@ -12,6 +12,7 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/io/gpr_file.h"
 #include "gprmap/io/gprmax_output.h"
 #include "gprmap/io/radargram_image.h"
 #include "gprmap/sim/gprmax_input.h"
@@ -61,7 +62,12 @@ void runSimulate(const SimulateArgs& a) {
   if (!a.plan.empty())
     throw ConfigError("--plan is for scenes (scene.json), not gprMax input files");
   requireOutputFolder(a.output);
-  if (!a.png.empty()) requireOutputFolder(a.png);
+  if (io::formatFromExtension(a.output) != io::GprFormat::kGprMax)
+    throw ConfigError(fmt::format("{}: simulate writes gprMax HDF5 (.out, .h5)", a.output));
+  if (!a.png.empty()) {
+    requireOutputFolder(a.png);
+    io::requirePngName(a.png);
+  }
   const sim::ModelSpec spec = sim::parseGprMaxInput(a.model);
   const sim::FdtdModel model = sim::FdtdModel::build(spec, a.traces);
   ProgressBar bar("simulate");

@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/staged_folder.h"
 #include "gprmap/export/draco_export.h"
 #include "gprmap/tiles/octomap_export.h"
 #include "gprmap/tiles/tile_store.h"
@@ -51,9 +52,22 @@ void runMerge(const MergeArgs& m) {
   if (m.out.empty()) {
     r = a.merge(b);
   } else {
-    tiles::TileStore c = tiles::TileStore::create(m.out, a.options());
-    c.merge(a);
-    r = c.merge(b);
+    // C is built in a staging folder and appears whole, or not at all.
+    StagedFolder staged(m.out, "");
+    try {
+      tiles::TileStore c = tiles::TileStore::create(staged.path(), a.options());
+      c.merge(a);
+      r = c.merge(b);
+    } catch (const CancelledError&) {
+      throw;
+    } catch (const Error& e) {  // name C, not its staging folder
+      std::string message = e.what();
+      const std::string staging = staged.path().string();
+      for (auto at = message.find(staging); at != std::string::npos; at = message.find(staging))
+        message.replace(at, staging.size(), m.out);
+      throw Error(message);
+    }
+    staged.commit();
   }
   fmt::print("merged {} survey(s) of {} into {}: {} tile(s) written\n", b.surveys().size(), m.b,
              m.out.empty() ? m.a : m.out, r.tiles_written);
@@ -77,7 +91,9 @@ void runExport(const ExportArgs& e) {
       return;
     }
     if (e.out.empty()) throw ConfigError("export: give -o DIR or --stream");
-    const auto r = exporting::exportDraco(store, e.out, e.draco);
+    StagedFolder staged(e.out, "draco_index.json");
+    const auto r = exporting::exportDraco(store, staged.path(), e.draco);
+    staged.commit();
     fmt::print(
         "wrote {} Draco tile(s) to {}: {} point(s), {} bytes (raw float32 / Draco = {:.1f})\n",
         r.tiles, e.out, r.points, r.bytes,
@@ -86,9 +102,11 @@ void runExport(const ExportArgs& e) {
   }
   if (e.stream) throw ConfigError("export: --stream is for --format draco");
   if (e.out.empty()) throw ConfigError("export: give -o DIR");
+  StagedFolder staged(e.out, "octomap_index.json");
   const auto r = tiles::exportOctomap(
-      store, e.out,
+      store, staged.path(),
       e.octomap_format == "ot" ? tiles::OctomapFormat::kFull : tiles::OctomapFormat::kBinary);
+  staged.commit();
   fmt::print("wrote {} OctoMap tree(s) (.{}) to {}: {} cell(s)\n", r.tiles, e.octomap_format, e.out,
              r.cells);
 }
@@ -218,12 +236,19 @@ void registerStoreCommands(CLI::App& app) {
   CLI::App* query =
       app.add_subcommand("query", "Cells of a tile store in a box, near a position or of a class");
   query->add_option("store", q->store, "tile store folder")->required();
-  query->add_option("--box", q->box, "E0,N0,Z0,E1,N1,Z1 in the store's CRS [m]");
-  query->add_option("--box-wgs84", q->box_wgs84,
-                    "LAT0,LON0,H0,LAT1,LON1,H1 (degrees, ellipsoidal m)");
-  query->add_option("--at", q->at, "E,N,Z in the store's CRS [m] (with --radius)");
-  query->add_option("--at-wgs84", q->at_wgs84, "LAT,LON,H (degrees, ellipsoidal m; with --radius)");
-  query->add_option("--radius", q->radius_m, "search radius [m]")->check(CLI::PositiveNumber);
+  CLI::Option* box =
+      query->add_option("--box", q->box, "E0,N0,Z0,E1,N1,Z1 in the store's CRS [m] (any corners)");
+  CLI::Option* box_wgs84 = query->add_option("--box-wgs84", q->box_wgs84,
+                                             "LAT0,LON0,H0,LAT1,LON1,H1 (degrees, ellipsoidal m)");
+  CLI::Option* at =
+      query->add_option("--at", q->at, "E,N,Z in the store's CRS [m] (with --radius)");
+  CLI::Option* at_wgs84 = query->add_option("--at-wgs84", q->at_wgs84,
+                                            "LAT,LON,H (degrees, ellipsoidal m; with --radius)");
+  // One place to search at a time.
+  box->excludes(box_wgs84)->excludes(at)->excludes(at_wgs84);
+  box_wgs84->excludes(at)->excludes(at_wgs84);
+  at->excludes(at_wgs84);
+  query->add_option("--radius", q->radius_m, "search radius [m]")->check(kPositiveNumber);
   query->add_option("--class", q->cls, "only cells of this class (pipe, cable, stone, ...)");
   query->add_flag("--json", q->json, "print JSON");
   query->callback([q] { runQuery(*q); });

@@ -122,11 +122,12 @@ void registerTrainApexClassifier(CLI::App* train) {
   cmd->add_option("--seed", o.seed, "seed of augmentation, batches and initial weights")
       ->capture_default_str();
   cmd->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd->add_flag("--no-augment", args->no_augment, "train on the lines as simulated");
   cmd->add_option("--min-label-contrast", o.min_label_contrast,
                   "leave out labels fainter than this (gained envelope, row RMS units)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--label-smoothing", o.label_smoothing, "of the cross-entropy")
       ->capture_default_str();
@@ -168,19 +169,20 @@ void registerTrain(CLI::App& app) {
   parnet->add_option("--seed", o.seed, "seed of batches, augmentation and initial weights")
       ->capture_default_str();
   parnet->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   parnet->add_flag("--no-augment", args->no_augment, "train on the lines as simulated");
   parnet
       ->add_option("--min-label-contrast", o.min_label_contrast,
                    "leave out labels whose apex is fainter than this (gained envelope, row RMS "
                    "units; 0 = keep all)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeNumber)
       ->capture_default_str();
   parnet
       ->add_option("--label-moveout-periods", o.label_moveout_periods,
                    "targets are the labels' parts within this many periods of their apex time "
                    "(0 = the labels as simulated)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeNumber)
       ->capture_default_str();
   parnet->add_option("--report", args->report, "write the loss per epoch as JSON");
   parnet->callback([args] { runTrainParNet(*args); });

@@ -11,7 +11,8 @@
 
 namespace gprmap::cli {
 
-/// The radargram of `channel` in a file read from `path`; ConfigError if there is no such channel.
+/// The radargram of `channel` in a file read from `path`; ConfigError if there is no such channel,
+/// FormatError at its first sample that is not a finite number.
 Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string& path);
 /// The comma-separated parts of `text` ("a,b,,c" gives four, the third empty).
 std::vector<std::string> splitCommas(const std::string& text);
@@ -22,6 +23,11 @@ std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag
 void addApexClassifierOptions(CLI::App* cmd, std::string& weights, bool& no_classes);
 /// --keep-echoes (detect::DetectorOptions::echo_traces 0 when set).
 void addKeepEchoesFlag(CLI::App* cmd, bool& keep_echoes);
+
+/// Checks for numeric options with short messages ("must be > 0, got 0"; "'abc' is not a
+/// number"), where CLI11's own print the whole range of a double.
+extern const CLI::Validator kPositiveNumber;
+extern const CLI::Validator kNonNegativeNumber;
 
 void registerSimulate(CLI::App& app);
 void registerPlot(CLI::App& app);

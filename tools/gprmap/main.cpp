@@ -1,15 +1,20 @@
 // gprmap: command-line front end. Each subcommand lives in its own cmd_*.cpp file.
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
 
 #include "commands.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/logging.h"
 #include "gprmap/core/version.h"
 
@@ -17,6 +22,49 @@ namespace {
 constexpr int kExitError = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitCancelled = 130;
+
+/// Ctrl-C or SIGTERM: the work stops at its next check and unwinds, removing staged outputs; a
+/// second signal ends the process at once.
+extern "C" void onInterrupt(int signal_number) {
+  if (gprmap::interruptRequested()) {
+    std::signal(signal_number, SIG_DFL);
+    std::raise(signal_number);
+    return;
+  }
+  gprmap::requestInterrupt();
+  constexpr char kMessage[] = "\ngprmap: interrupting (cleaning up; again to stop at once)\n";
+  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+}
+
+void installInterruptHandlers() {
+  struct sigaction action {};
+  action.sa_handler = onInterrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+/// Refuses a number that is not finite (nan, inf, 1e309) in any option given, alone or in a list
+/// ("1,2,nan", "5:inf"): no option of gprmap means anything with one.
+void requireFiniteNumbers(const CLI::App& command) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() == 0 || option->get_positional()) continue;
+    for (const std::string& value : option->results()) {
+      std::size_t start = 0;
+      while (start <= value.size()) {
+        const std::size_t end = std::min(value.find_first_of(",:", start), value.size());
+        const std::string token = value.substr(start, end - start);
+        char* parsed_to = nullptr;
+        const double number = std::strtod(token.c_str(), &parsed_to);
+        if (!token.empty() && *parsed_to == '\0' && !std::isfinite(number))
+          throw CLI::ValidationError(option->get_name(), "'" + token + "' is not a finite number");
+        start = end + 1;
+      }
+    }
+  }
+  for (const CLI::App* sub : command.get_subcommands()) requireFiniteNumbers(*sub);
+}
 
 /// The innermost subcommand parsed (the app itself for none) and its path, "eval complete" for
 /// `gprmap eval complete ...`.
@@ -32,6 +80,8 @@ std::pair<const CLI::App*, std::string> innermostCommand(const CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  installInterruptHandlers();
+  gprmap::startInterruptWatchdog(10.0, kExitCancelled);
   CLI::App app{"gprmap: ground-penetrating radar surveys to georeferenced 3D underground maps"};
   app.name("gprmap");
   app.set_version_flag("--version", gprmap::versionString());
@@ -39,7 +89,10 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "debug, info, warning, error or off")
       ->capture_default_str();
-  app.parse_complete_callback([&] { gprmap::log::setLevel(gprmap::log::parseLevel(log_level)); });
+  app.parse_complete_callback([&] {
+    requireFiniteNumbers(app);
+    gprmap::log::setLevel(gprmap::log::parseLevel(log_level));
+  });
 
   gprmap::cli::registerSimulate(app);
   gprmap::cli::registerPlot(app);

@@ -63,8 +63,9 @@ CompletionExample makeCompletionExample(std::uint64_t seed,
 /// Spacing of the dense ground truth's points [m].
 inline constexpr double kDenseSpacing_m = 0.02;
 
-/// A data set folder: DIR/dataset.json (kind "completion", seed, count) and per example
-/// DIR/scene_NNNN/{scene.json, sparse.ply, dense.ply}. Written atomically, the index last.
+/// A data set folder: DIR/completion_set.json (seed, options, examples) and per example
+/// DIR/scene_NNNN/{scene.json, sparse.ply, dense.ply}. Staged (core/staged_folder.h): DIR appears
+/// whole, replacing an earlier set there; a failure leaves none.
 void writeCompletionDataset(const std::filesystem::path& folder, std::uint64_t seed, int count,
                             const CompletionExampleOptions& options);
 /// Reads a data set folder, or a single example folder (scene.json, sparse.ply, dense.ply).

@@ -11,13 +11,18 @@
 #include <mutex>
 #include <string>
 
+#include "gprmap/core/interrupt.h"
+
 namespace gprmap {
 
-/// A flag that one thread sets and workers poll. Thread safe.
+/// A flag that one thread sets and workers poll; an interruption of the process (Ctrl-C) counts as
+/// set. Thread safe.
 class CancellationToken {
  public:
   void cancel() { cancelled_.store(true, std::memory_order_relaxed); }
-  bool cancelled() const { return cancelled_.load(std::memory_order_relaxed); }
+  bool cancelled() const {
+    return cancelled_.load(std::memory_order_relaxed) || interruptRequested();
+  }
 
  private:
   std::atomic<bool> cancelled_{false};
@@ -39,7 +44,7 @@ class Progress {
 
   /// Adds `units` of finished work; throws CancelledError if cancellation was requested.
   void advance(std::size_t units = 1);
-  /// Throws CancelledError if cancellation was requested.
+  /// Throws CancelledError if cancellation or an interruption was requested.
   void checkCancelled() const;
 
  private:

@@ -101,6 +101,9 @@ class Radargram {
   /// Checks the invariants (data size, dt > 0, positions and fixes empty or one per trace); throws
   /// gprmap::FormatError naming `what` otherwise.
   void validate(const std::string& what) const;
+  /// Throws gprmap::FormatError("<what>: sample S of trace T is not a finite number") at the
+  /// first NaN or infinity: no processing means anything with one.
+  void requireFiniteSamples(const std::string& what) const;
 
  private:
   std::size_t samples_ = 0;

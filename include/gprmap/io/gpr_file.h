@@ -43,6 +43,8 @@ struct GprFileInfo {
   bool has_gnss = false;
   std::string antenna;     ///< antenna name as the file gives it
   std::string instrument;  ///< recording system, when stated
+  /// Bytes after the last whole trace (a recording cut short), left out of the data.
+  std::size_t trailing_bytes = 0;
 };
 
 /// A file's content: its header facts and one Radargram per channel.

@@ -2,8 +2,8 @@
 /// \file
 /// Radargram pictures as a practitioner expects them: the section in grey (zero amplitude
 /// mid-grey, positive white, negative black, clipped at a percentile), a distance axis along the
-/// top (metres when trace positions or spacing are known, else trace indices from 0), a two-way time
-/// axis in ns on the left and, given a velocity, a depth axis in metres on the right.
+/// top (metres when trace positions or spacing are known, else trace indices from 0), a two-way
+/// time axis in ns on the left and, given a velocity, a depth axis in metres on the right.
 
 #include <filesystem>
 #include <optional>
@@ -41,6 +41,10 @@ struct RadargramImageOptions {
   std::vector<ImageMarker> markers;
   void validate() const;
 };
+
+/// Throws ConfigError unless `path` is named .png (what the writers below write); lets a long job
+/// refuse a picture's name before its work.
+void requirePngName(const std::filesystem::path& path);
 
 /// Writes `radargram` as a PNG, atomically. Throws IoError or ConfigError.
 void writeRadargramPng(const Radargram& radargram, const std::filesystem::path& path,

@@ -32,7 +32,8 @@ struct DetectedCompletionSummary {
 
 /// Reads `surveys` (a data set of `gprmap dataset make`, dataset.json, or one survey folder,
 /// manifest.json) and writes OUTPUT/scene_NNNN/{scene.json, sparse.ply, dense.ply} and
-/// OUTPUT/completion_set.json (written last, atomically like every file). Throws IoError or
+/// OUTPUT/completion_set.json, staged (core/staged_folder.h): OUTPUT appears whole, replacing an
+/// earlier set there. Throws IoError or
 /// FormatError naming the file for anything missing or malformed, before writing anything.
 DetectedCompletionSummary writeDetectedCompletionDataset(const std::filesystem::path& surveys,
                                                          const std::filesystem::path& output,

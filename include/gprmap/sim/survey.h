@@ -59,9 +59,11 @@ struct SurveySimulationOptions {
   int threads = 0;  ///< full mode: the traces of a line run in parallel; fast mode: its lines
 };
 
-/// Simulates every line of `plan` and writes the survey folder (created if missing; an existing
-/// manifest is replaced only after all lines are written). `progress`, if given, counts traces
-/// (its total should be the plan's traces) and may cancel. Returns the number of traces.
+/// Simulates every line of `plan` and writes the survey folder, staged (core/staged_folder.h):
+/// it appears whole once every line is written, replacing an earlier survey there (a folder
+/// holding a manifest.json) or an empty folder; any other existing folder is refused. `progress`,
+/// if given, counts traces (its total should be the plan's traces) and may cancel. Returns the
+/// number of traces.
 std::size_t simulateSurvey(const Scene& scene, const SurveyPlan& plan,
                            const nlohmann::json& plan_json, const std::filesystem::path& folder,
                            const SurveySimulationOptions& options, Progress* progress = nullptr);

@@ -61,7 +61,8 @@ Trajectory trajectoryFromGnss(const Radargram& line, const ProjectedCrs& crs,
 Trajectory readTrajectory(const std::filesystem::path& path, const ProjectedCrs& crs);
 
 /// Where a trajectory starts (for choosing a CRS): the first sample's WGS84 position of a file
-/// given in latitude/longitude, or nothing for one in projected coordinates.
+/// given in latitude/longitude, or nothing for one in projected coordinates; FormatError for a
+/// file with no position at all (no data row, no GGA sentence).
 std::optional<Geodetic> firstGeodeticPosition(const std::filesystem::path& path);
 
 }  // namespace gprmap::survey

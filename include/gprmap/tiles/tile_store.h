@@ -131,8 +131,9 @@ class TileStore {
   void putDescriptors(const std::string& survey_id, const std::vector<DescriptorRecord>& records,
                       const std::string& kind);
 
-  /// Occupied cells inside the box [min_P, max_P] (store CRS).
-  std::vector<Cell> cellsInBox(const Eigen::Vector3d& min_P, const Eigen::Vector3d& max_P) const;
+  /// Occupied cells inside the box between two corners, in any order (store CRS).
+  std::vector<Cell> cellsInBox(const Eigen::Vector3d& corner_a_P,
+                               const Eigen::Vector3d& corner_b_P) const;
   /// Occupied cells inside a WGS84 box: latitudes and longitudes between the corners' (degrees),
   /// ellipsoidal heights between theirs.
   std::vector<Cell> cellsInBox(const Geodetic& corner_a, const Geodetic& corner_b) const;

@@ -1,0 +1,37 @@
+#pragma once
+/// \file
+/// Folder outputs written as a whole (a simulated survey, a data set, an export, a new store):
+/// the work goes into a hidden staging folder beside the target, and only `commit()` puts it in
+/// the target's place. A failed or interrupted job removes its staging folder and leaves the
+/// target as it was, so a reader never meets half a survey or half an export.
+
+#include <filesystem>
+#include <string>
+
+namespace gprmap {
+
+class StagedFolder {
+ public:
+  /// Stages `target` (its parent folders are created). `marker`, if not empty, is the file that
+  /// marks an earlier output of the same kind ("manifest.json"): an existing target is replaced
+  /// on commit only if it is empty or holds that file; any other existing target (a file, or a
+  /// folder holding something else) is refused with an IoError before any work is done.
+  StagedFolder(std::filesystem::path target, const std::string& marker);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+
+  /// Where to write the folder's content until commit().
+  const std::filesystem::path& path() const { return staging_; }
+  const std::filesystem::path& target() const { return target_; }
+  /// Moves the staged folder onto the target (an earlier output there is removed); IoError on
+  /// failure, the target then left as it was.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path staging_;
+  bool committed_ = false;
+};
+
+}  // namespace gprmap

@@ -1,0 +1,113 @@
+// core: folder outputs written whole (StagedFolder), temporary folders of a job's own, and the
+// interruption request that unwinds long work.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
+#include "gprmap/core/progress.h"
+#include "gprmap/core/staged_folder.h"
+#include "gprmap/core/temporary_folder.h"
+
+namespace gprmap {
+namespace {
+namespace fs = std::filesystem;
+
+/// Names in `dir`, hidden ones included.
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+class StagedFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override { root_ = std::make_unique<TemporaryFolder>("gprmap_staged_test_"); }
+  fs::path root() const { return root_->path(); }
+  std::unique_ptr<TemporaryFolder> root_;
+};
+
+TEST_F(StagedFolderTest, TheTargetAppearsOnlyOnCommit) {
+  const fs::path target = root() / "survey";
+  {
+    StagedFolder staged(target, "manifest.json");
+    std::ofstream(staged.path() / "line_000.out") << "data";
+    EXPECT_FALSE(fs::exists(target));
+    staged.commit();
+  }
+  EXPECT_EQ(entries(root()), std::vector<std::string>{"survey"});
+  EXPECT_EQ(entries(target), std::vector<std::string>{"line_000.out"});
+}
+
+TEST_F(StagedFolderTest, AFailureLeavesNothing) {
+  const fs::path target = root() / "survey";
+  try {
+    StagedFolder staged(target, "manifest.json");
+    std::ofstream(staged.path() / "line_000.out") << "half";
+    throw IoError("the work failed");
+  } catch (const IoError&) {
+  }
+  EXPECT_TRUE(entries(root()).empty());
+}
+
+TEST_F(StagedFolderTest, ReplacesAnEarlierOutputWholeButRefusesOtherFolders) {
+  const fs::path target = root() / "survey";
+  fs::create_directories(target);
+  std::ofstream(target / "manifest.json") << "{}";
+  std::ofstream(target / "line_003.out") << "stale";
+  {
+    StagedFolder staged(target, "manifest.json");
+    std::ofstream(staged.path() / "manifest.json") << "{\"lines\": []}";
+    staged.commit();
+  }
+  EXPECT_EQ(entries(target), std::vector<std::string>{"manifest.json"});  // no stale line
+  EXPECT_EQ(entries(root()), std::vector<std::string>{"survey"});         // nothing set aside
+
+  const fs::path other = root() / "photos";
+  fs::create_directories(other);
+  std::ofstream(other / "holiday.jpg") << "x";
+  EXPECT_THROW(StagedFolder(other, "manifest.json"), IoError);
+  EXPECT_THROW(StagedFolder(other / "holiday.jpg", "manifest.json"), IoError);  // a file
+  EXPECT_EQ(entries(other), std::vector<std::string>{"holiday.jpg"});
+  fs::create_directories(root() / "empty");
+  EXPECT_NO_THROW(StagedFolder(root() / "empty", "manifest.json"));
+}
+
+TEST(TemporaryFolder, IsUniqueAndRemovedWithItsContent) {
+  fs::path kept;
+  {
+    TemporaryFolder a("gprmap_tmp_test_"), b("gprmap_tmp_test_");
+    EXPECT_NE(a.path(), b.path());
+    EXPECT_TRUE(fs::is_directory(a.path()));
+    std::ofstream(a.path() / "x") << "y";
+    kept = a.path();
+  }
+  EXPECT_FALSE(fs::exists(kept));
+}
+
+TEST(Interrupt, CancelsProgressAndTokensOnceRequested) {
+  CancellationToken token;
+  Progress p("work", 10, {}, &token);
+  EXPECT_NO_THROW(p.advance());
+  EXPECT_NO_THROW(throwIfInterrupted("work"));
+  requestInterrupt();  // this test's own process: gtest_discover_tests runs each test alone
+  EXPECT_TRUE(token.cancelled());
+  EXPECT_THROW(p.advance(), CancelledError);
+  try {
+    throwIfInterrupted("run");
+    FAIL() << "no CancelledError";
+  } catch (const CancelledError& e) {
+    EXPECT_STREQ(e.what(), "run: interrupted");
+  }
+}
+
+}  // namespace
+}  // namespace gprmap
