@@ -76,8 +76,13 @@ Eigen::Vector3d ProjectedCrs::toProjected(const Geodetic& position) const {
 
 Geodetic ProjectedCrs::toGeodetic(const Eigen::Vector3d& projected_m) const {
   Geodetic g;
-  GeographicLib::UTMUPS::Reverse(zone_, north_, projected_m.x(), projected_m.y(), g.latitude_deg,
-                                 g.longitude_deg);
+  try {
+    GeographicLib::UTMUPS::Reverse(zone_, north_, projected_m.x(), projected_m.y(), g.latitude_deg,
+                                   g.longitude_deg);
+  } catch (const GeographicLib::GeographicErr&) {
+    throw ConfigError(fmt::format("{}: position ({:.3f}, {:.3f}) m lies outside the zone's range",
+                                  name(), projected_m.x(), projected_m.y()));
+  }
   g.height_m = projected_m.z();
   return g;
 }
@@ -86,8 +91,13 @@ double ProjectedCrs::convergence_deg(const Geodetic& position) const {
   int zone = 0;
   bool north = false;
   double x = 0, y = 0, gamma = 0, k = 0;
-  GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x, y,
-                                 gamma, k, zone_, north_);
+  try {
+    GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x, y,
+                                   gamma, k, zone_, north_);
+  } catch (const GeographicLib::GeographicErr&) {
+    throw ConfigError(fmt::format("{}: latitude {} deg, longitude {} deg lie outside the zone",
+                                  name(), position.latitude_deg, position.longitude_deg));
+  }
   return gamma;
 }
 

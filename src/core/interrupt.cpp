@@ -15,7 +15,9 @@
 namespace gprmap {
 namespace {
 std::atomic<bool> interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+std::atomic<int> interrupt_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "the signal handler needs lock-free flags");
 
 std::mutex& registryMutex() {
   static std::mutex m;
@@ -27,7 +29,15 @@ std::set<std::filesystem::path>& registry() {
 }
 }  // namespace
 
-void requestInterrupt() noexcept { interrupted.store(true, std::memory_order_relaxed); }
+void requestInterrupt(int signal_number) noexcept {
+  interrupt_signal.store(signal_number, std::memory_order_relaxed);
+  interrupted.store(true, std::memory_order_relaxed);
+}
+
+int interruptExitCode() noexcept {
+  const int s = interrupt_signal.load(std::memory_order_relaxed);
+  return s > 0 ? 128 + s : 130;
+}
 
 bool interruptRequested() noexcept { return interrupted.load(std::memory_order_relaxed); }
 
@@ -46,8 +56,8 @@ void unregisterForRemovalOnInterrupt(const std::filesystem::path& folder) {
   registry().erase(folder);
 }
 
-void startInterruptWatchdog(double grace_s, int exit_code) {
-  std::thread([grace_s, exit_code] {
+void startInterruptWatchdog(double grace_s) {
+  std::thread([grace_s] {
     while (!interruptRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     std::this_thread::sleep_for(std::chrono::duration<double>(grace_s));
     {
@@ -61,7 +71,7 @@ void startInterruptWatchdog(double grace_s, int exit_code) {
         "gprmap: interrupted (the work did not stop by itself; unfinished outputs removed)\n",
         stderr);
     std::fflush(stderr);
-    ::_exit(exit_code);
+    ::_exit(interruptExitCode());
   }).detach();
 }
 

@@ -134,6 +134,7 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
                                                          const fs::path& output,
                                                          const DetectedCompletionOptions& options) {
   options.validate();
+  StagedFolder staged(output, "completion_set.json");  // refused now, or appears whole when done
   std::uint64_t seed = 0;
   const std::vector<detect::DatasetSurvey> entries = detect::datasetSurveys(surveys, &seed);
   std::unique_ptr<detect::HyperbolaDetector> detector;
@@ -148,7 +149,6 @@ DetectedCompletionSummary writeDetectedCompletionDataset(const fs::path& surveys
     examples.push_back(surveyExample(entry, detector.get(), options));
   const std::string source =
       options.truth_apexes ? "truth" : detect::detectMethodName(options.detector.method);
-  StagedFolder staged(output, "completion_set.json");  // appears whole when done
 
   DetectedCompletionSummary summary;
   json index = {{"writer", fmt::format("gprmap {}", versionString())},

@@ -450,8 +450,13 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   const fs::path run_folder = fs::path("runs") / report.survey_id;
   const fs::path out_folder =
       options.output_folder.empty() ? store_folder / run_folder : options.output_folder;
-  const fs::path out_written =
-      options.output_folder.empty() ? store_written / run_folder : options.output_folder;
+  // An --out inside a new store is written into its staging folder, so that it moves with it.
+  fs::path out_written = options.output_folder.empty() ? store_written / run_folder : out_folder;
+  if (new_store && !options.output_folder.empty()) {
+    const fs::path inside =
+        fs::absolute(out_folder).lexically_normal().lexically_relative(new_store->target());
+    if (!inside.empty() && *inside.begin() != "..") out_written = store_written / inside;
+  }
   std::error_code ec;
   fs::create_directories(out_written, ec);
   if (ec)

@@ -81,6 +81,34 @@ TEST_F(StagedFolderTest, ReplacesAnEarlierOutputWholeButRefusesOtherFolders) {
   EXPECT_NO_THROW(StagedFolder(root() / "empty", "manifest.json"));
 }
 
+TEST_F(StagedFolderTest, AnotherJobsOutputThatAppearedMeanwhileIsNotReplaced) {
+  const fs::path target = root() / "store";
+  StagedFolder staged(target, "");
+  std::ofstream(staged.path() / "tileset.json") << "mine";
+  fs::create_directories(target);  // another run made the store while this one worked
+  std::ofstream(target / "tileset.json") << "theirs";
+  EXPECT_THROW(staged.commit(), IoError);
+  std::ifstream in(target / "tileset.json");
+  std::string content((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(content, "theirs");
+}
+
+TEST_F(StagedFolderTest, NamesOfOneFolderAndLinksLeadToTheSameTarget) {
+  fs::create_directories(root() / "a");
+  EXPECT_EQ(StagedFolder(root() / "out" / ".", "m").target(), root() / "out");
+  EXPECT_EQ(StagedFolder(root() / "a" / ".." / "out" / "", "m").target(), root() / "out");
+  EXPECT_THROW(StagedFolder("/", "m"), IoError);
+  fs::create_directory_symlink(root() / "a", root() / "link");
+  {
+    StagedFolder staged(root() / "link", "m");
+    EXPECT_EQ(staged.target(), root() / "a");
+    std::ofstream(staged.path() / "m") << "x";
+    staged.commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(root() / "link"));
+  EXPECT_TRUE(fs::exists(root() / "a" / "m"));
+}
+
 TEST(TemporaryFolder, IsUniqueAndRemovedWithItsContent) {
   fs::path kept;
   {
@@ -98,8 +126,10 @@ TEST(Interrupt, CancelsProgressAndTokensOnceRequested) {
   Progress p("work", 10, {}, &token);
   EXPECT_NO_THROW(p.advance());
   EXPECT_NO_THROW(throwIfInterrupted("work"));
-  requestInterrupt();  // this test's own process: gtest_discover_tests runs each test alone
+  EXPECT_EQ(interruptExitCode(), 130);
+  requestInterrupt(15);  // this test's own process: gtest_discover_tests runs each test alone
   EXPECT_TRUE(token.cancelled());
+  EXPECT_EQ(interruptExitCode(), 143);
   EXPECT_THROW(p.advance(), CancelledError);
   try {
     throwIfInterrupted("run");

@@ -203,7 +203,8 @@ void registerDatasetCompletion(CLI::App* dataset) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "data seed (example i is scene seed S * 1000 + i)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kNonNegativeNumber);
   cmd->add_option("--objects", a->objects, "objects per scene MIN:MAX")->capture_default_str();
   cmd->add_option("--soil", a->options.soil, "soil preset (default: drawn per scene)");
   CLI::Option* surveys = cmd->add_option(
@@ -234,7 +235,8 @@ void registerTrainGprNet(CLI::App* train) {
       ->capture_default_str();
   cmd->add_option("--data-seed", o.data_seed,
                   "seed of the training scenes (keep apart from eval seeds)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kNonNegativeNumber);
   cmd->add_option("--objects", a->objects, "objects per scene MIN:MAX")->capture_default_str();
   cmd->add_option("--detected-data", o.detected_data,
                   "completion set of detected apexes to mix in (dataset completion --from-surveys; "
@@ -271,7 +273,8 @@ void registerTrainGprNet(CLI::App* train) {
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of the initialization, patches and augmentation")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kNonNegativeNumber);
   cmd->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();

@@ -120,7 +120,9 @@ void registerDataset(CLI::App& app) {
   CLI::App* make = dataset->add_subcommand(
       "make", "Random scenes and their simulated surveys with ground truth");
   make->add_option("--scenes", args->scenes, "number of scenes")->required();
-  make->add_option("--seed", args->seed, "seed of the whole data set")->required();
+  make->add_option("--seed", args->seed, "seed of the whole data set")
+      ->required()
+      ->check(kNonNegativeNumber);
   make->add_option("-o,--output", args->output, "folder to write")->required();
   make->add_option("--soil", args->soil, "soil preset (default: drawn per scene)");
   make->add_option("--objects", args->objects, "objects per scene, MIN:MAX")->capture_default_str();

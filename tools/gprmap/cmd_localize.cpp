@@ -121,7 +121,8 @@ void runLocalize(const LocalizeArgs& a) {
 
 struct EvalLocalizeArgs {
   pipeline::LocalizationEvalOptions options;
-  std::string method = "all", work, weights, search = "auto", seeds;
+  std::string method = "all", work, weights, search = "auto";
+  std::optional<std::string> seeds;  ///< --seeds given (even empty: refused, not the default)
   bool json = false;
 };
 
@@ -160,7 +161,7 @@ void runEvalLocalize(EvalLocalizeArgs& a) {
   if (a.method != "all") a.options.methods = {a.method};
   a.options.netvlad_weights = a.weights;
   a.options.search = localize::descriptorSearchFromName(a.search);
-  if (a.seeds.empty()) {
+  if (!a.seeds) {
     a.options.work = a.work;
     const pipeline::LocalizationEvalReport r = pipeline::evaluateLocalization(a.options);
     if (a.json) {
@@ -175,7 +176,7 @@ void runEvalLocalize(EvalLocalizeArgs& a) {
   }
   // Several scenes of the soil, one per seed, pooled.
   std::vector<pipeline::LocalizationEvalReport> scenes;
-  for (const std::uint64_t seed : parseSeeds(a.seeds)) {
+  for (const std::uint64_t seed : parseSeeds(*a.seeds)) {
     pipeline::LocalizationEvalOptions o = a.options;
     o.seed = seed;
     if (!a.work.empty()) o.work = std::filesystem::path(a.work) / fmt::format("seed_{}", seed);
@@ -250,7 +251,8 @@ void registerTrainNetVlad(CLI::App* train) {
       ->capture_default_str();
   cmd->add_option("--data-seed", a->data.seed,
                   "seed of the training scenes (keep apart from eval seeds)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kNonNegativeNumber);
   cmd->add_option("--steps", a->training.steps, "optimizer steps")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
@@ -264,7 +266,8 @@ void registerTrainNetVlad(CLI::App* train) {
       ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--seed", a->training.seed, "seed of the initialization and batches")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kNonNegativeNumber);
   cmd->add_option("--threads", a->training.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
@@ -350,7 +353,8 @@ void registerEvalLocalize(CLI::App* eval) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   cmd->add_option("--seed", a->options.seed, "seed of the scene, offsets and noise")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kNonNegativeNumber);
   cmd->add_option("--seeds", a->seeds,
                   "several scenes, one per seed (comma-separated), each scored and then pooled "
                   "(--work: one folder per seed under it)")

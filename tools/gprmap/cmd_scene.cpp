@@ -49,7 +49,9 @@ void registerScene(CLI::App& app) {
   scene->require_subcommand(1);
   auto args = std::make_shared<SceneArgs>();
   CLI::App* random = scene->add_subcommand("random", "Draw a reproducible random scene");
-  random->add_option("--seed", args->options.seed, "random seed")->required();
+  random->add_option("--seed", args->options.seed, "random seed")
+      ->required()
+      ->check(kNonNegativeNumber);
   random->add_option(
       "--soil", args->options.soil,
       "dry_sand, wet_sand, dry_clay, wet_clay, loamy_sand or wet_loamy_sand (default: drawn)");

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -30,7 +31,7 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t n, const s
     try {
       std::size_t used = 0;
       v.push_back(std::stod(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
+      if (used != part.size() || !std::isfinite(v.back())) throw std::invalid_argument(part);
     } catch (const std::exception&) {
       throw ConfigError(fmt::format("{}: '{}' is not a number", flag, part));
     }

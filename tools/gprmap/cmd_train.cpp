@@ -120,7 +120,8 @@ void registerTrainApexClassifier(CLI::App* train) {
   cmd->add_option("--batch", o.batch, "patches per step")->capture_default_str();
   cmd->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of augmentation, batches and initial weights")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kNonNegativeNumber);
   cmd->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
@@ -167,7 +168,8 @@ void registerTrain(CLI::App& app) {
   parnet->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")
       ->capture_default_str();
   parnet->add_option("--seed", o.seed, "seed of batches, augmentation and initial weights")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kNonNegativeNumber);
   parnet->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();

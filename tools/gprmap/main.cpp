@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -31,9 +32,11 @@ extern "C" void onInterrupt(int signal_number) {
     std::raise(signal_number);
     return;
   }
-  gprmap::requestInterrupt();
+  const int saved_errno = errno;
+  gprmap::requestInterrupt(signal_number);
   constexpr char kMessage[] = "\ngprmap: interrupting (cleaning up; again to stop at once)\n";
   [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  errno = saved_errno;
 }
 
 void installInterruptHandlers() {
@@ -45,12 +48,15 @@ void installInterruptHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-/// Refuses a number that is not finite (nan, inf, 1e309) in any option given, alone or in a list
-/// ("1,2,nan", "5:inf"): no option of gprmap means anything with one.
+/// Refuses a number that is not finite (nan, inf, 1e309) in a numeric option, or in a list given
+/// to a text option ("1,2,nan", "5:inf"): no option of gprmap means anything with one. A text
+/// option's single word ("--survey-id inf") is a name, not a number.
 void requireFiniteNumbers(const CLI::App& command) {
   for (const CLI::Option* option : command.get_options()) {
     if (option->count() == 0 || option->get_positional()) continue;
+    const bool text = option->get_type_name().rfind("TEXT", 0) == 0;
     for (const std::string& value : option->results()) {
+      if (text && value.find_first_of(",:") == std::string::npos) continue;
       std::size_t start = 0;
       while (start <= value.size()) {
         const std::size_t end = std::min(value.find_first_of(",:", start), value.size());
@@ -81,7 +87,7 @@ std::pair<const CLI::App*, std::string> innermostCommand(const CLI::App& app) {
 
 int main(int argc, char** argv) {
   installInterruptHandlers();
-  gprmap::startInterruptWatchdog(10.0, kExitCancelled);
+  gprmap::startInterruptWatchdog(10.0);
   CLI::App app{"gprmap: ground-penetrating radar surveys to georeferenced 3D underground maps"};
   app.name("gprmap");
   app.set_version_flag("--version", gprmap::versionString());
@@ -126,7 +132,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   } catch (const gprmap::CancelledError& e) {
     fmt::print(stderr, "gprmap: {}\n", e.what());
-    return kExitCancelled;
+    return gprmap::interruptRequested() ? gprmap::interruptExitCode() : kExitCancelled;
   } catch (const gprmap::Error& e) {
     fmt::print(stderr, "gprmap: error: {}\n", e.what());
     return kExitError;

@@ -11,9 +11,12 @@
 
 namespace gprmap {
 
-/// Async-signal-safe: sets a lock-free flag.
-void requestInterrupt() noexcept;
+/// Async-signal-safe: sets a lock-free flag and remembers the signal (0: none named).
+void requestInterrupt(int signal_number = 0) noexcept;
 bool interruptRequested() noexcept;
+/// The shell's exit status for the interruption: 128 + the signal (130 for Ctrl-C, 143 for
+/// SIGTERM); 130 when none was named.
+int interruptExitCode() noexcept;
 /// Throws CancelledError("<task>: interrupted") once an interruption was requested.
 void throwIfInterrupted(const std::string& task);
 
@@ -22,7 +25,7 @@ void registerForRemovalOnInterrupt(const std::filesystem::path& folder);
 void unregisterForRemovalOnInterrupt(const std::filesystem::path& folder);
 
 /// Starts a thread that, `grace_s` seconds after an interruption was requested and the process
-/// has not ended, removes the registered folders and ends the process with `exit_code`.
-void startInterruptWatchdog(double grace_s, int exit_code);
+/// has not ended, removes the registered folders and ends the process (interruptExitCode()).
+void startInterruptWatchdog(double grace_s);
 
 }  // namespace gprmap

@@ -12,11 +12,13 @@ namespace gprmap {
 
 class StagedFolder {
  public:
-  /// Stages `target` (its parent folders are created). `marker`, if not empty, is the file that
-  /// marks an earlier output of the same kind ("manifest.json"): an existing target is replaced
-  /// on commit only if it is empty or holds that file; any other existing target (a file, or a
-  /// folder holding something else) is refused with an IoError before any work is done.
-  StagedFolder(std::filesystem::path target, const std::string& marker);
+  /// Stages `target` (its parent folders are created; "out/", "out/." name the same folder, a
+  /// link is followed). `marker`, if not empty, is the file that marks an earlier output of the
+  /// same kind ("manifest.json"): an existing target is replaced only if it is empty or holds
+  /// that file; any other existing target (a file, or a folder holding something else) is
+  /// refused with an IoError, here before any work and again at commit (another job may have
+  /// written there meanwhile). A target that is a mount point is staged inside itself.
+  StagedFolder(std::filesystem::path target, std::string marker);
   ~StagedFolder();
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;
@@ -29,8 +31,13 @@ class StagedFolder {
   void commit();
 
  private:
+  /// IoError unless the target is absent, empty, or an earlier output (holds the marker).
+  void requireReplaceable() const;
+
   std::filesystem::path target_;
+  std::string marker_;
   std::filesystem::path staging_;
+  bool in_place_ = false;  ///< the target is a mount point: staged inside it
   bool committed_ = false;
 };
 
