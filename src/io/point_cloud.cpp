@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
 #include "byte_reader.h"
 #include "gprmap/core/atomic_file.h"
+#include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 
 namespace gprmap::io {
@@ -76,8 +78,17 @@ std::vector<LabelledPoint> readPly(const std::filesystem::path& path) {
     throw FormatError(
         fmt::format("{}: vertex properties must be x y z class confidence instance", name));
   }
-  std::vector<LabelledPoint> points(count);
   const std::size_t data = end + std::strlen("end_header\n");
+  // Every vertex takes at least kVertexBytes (binary) or 12 characters (ascii): a header that
+  // announces more than the file can hold is refused before anything is allocated.
+  const std::size_t smallest_vertex = format == "ascii" ? 12 : kVertexBytes;
+  if (count > (bytes.size() - data) / smallest_vertex) {
+    throw FormatError(
+        fmt::format("{}: the header announces {} vertices, more than the {} bytes "
+                    "after it can hold (truncated?)",
+                    name, count, bytes.size() - data));
+  }
+  std::vector<LabelledPoint> points(count);
   if (format == "binary_little_endian") {
     const detail::ByteReader r(bytes, name);
     r.require(data, count * kVertexBytes, "the vertices the header announces");
@@ -98,10 +109,20 @@ std::vector<LabelledPoint> readPly(const std::filesystem::path& path) {
         throw FormatError(
             fmt::format("{}: vertex {} of {} is missing or malformed", name, i, count));
       }
+      if (cls < 0 || cls > 255)
+        throw FormatError(fmt::format("{}: vertex {} has class {}, not a class id", name, i, cls));
       points[i].class_id = static_cast<std::uint8_t>(cls);
     }
   } else {
     throw FormatError(fmt::format("{}: PLY format '{}' is not supported", name, format));
+  }
+  const int classes = static_cast<int>(classList().size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].position_m.allFinite() || !std::isfinite(points[i].confidence))
+      throw FormatError(fmt::format("{}: vertex {} has a non-finite value", name, i));
+    if (points[i].class_id >= classes)
+      throw FormatError(fmt::format("{}: vertex {} has class {}, not a known class id", name, i,
+                                    int(points[i].class_id)));
   }
   return points;
 }

@@ -169,7 +169,8 @@ AscanDescriptors NetVladDescriptor::describe(const Radargram& line, double time_
 void NetVladTrainingOptions::validate() const {
   if (steps < 1) throw ConfigError("train netvlad: steps must be >= 1");
   if (batch < 4) throw ConfigError("train netvlad: batch must be >= 4");
-  if (!(learning_rate > 0.0)) throw ConfigError("train netvlad: learning rate must be > 0");
+  if (!(learning_rate > 0.0 && learning_rate <= 1.0))
+    throw ConfigError("train netvlad: learning rate must be in (0, 1]");
   if (!(margin > 0.0)) throw ConfigError("train netvlad: margin must be > 0");
   if (run_length < 1 || run_length > batch)
     throw ConfigError("train netvlad: run length must be 1..batch");

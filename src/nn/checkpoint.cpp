@@ -96,10 +96,30 @@ void readFlat(torch::nn::Module& module, torch::serialize::InputArchive& archive
   }
 }
 
+/// FormatError at the first parameter or buffer holding NaN or infinity (a training that
+/// diverged writes such weights; a network run on them answers nonsense without a sign).
+void requireFiniteWeights(const torch::nn::Module& module, const std::filesystem::path& path,
+                          bool saving = false) {
+  const auto check = [&](const std::string& name, const torch::Tensor& t) {
+    if (!t.is_floating_point() || torch::isfinite(t).all().item<bool>()) return;
+    if (saving) {
+      throw ConfigError(fmt::format(
+          "{}: not written: weight '{}' of the {} network holds NaN or infinity (the training "
+          "diverged; a lower --lr?)",
+          path.string(), name, module.name()));
+    }
+    throw FormatError(fmt::format("{}: weight '{}' of the {} network holds NaN or infinity",
+                                  path.string(), name, module.name()));
+  };
+  for (const auto& item : module.named_parameters()) check(item.key(), item.value());
+  for (const auto& item : module.named_buffers()) check(item.key(), item.value());
+}
+
 }  // namespace
 
 void saveModule(const torch::nn::Module& module, const std::filesystem::path& path,
                 WeightStorage storage) {
+  requireFiniteWeights(module, path, /*saving=*/true);
   AtomicFile file(path);
   try {
     torch::serialize::OutputArchive archive;
@@ -132,6 +152,7 @@ void loadModule(torch::nn::Module& module, const std::filesystem::path& path) {
     torch::Tensor marker;
     if (archive.try_read(kFlatMarker, marker, /*is_buffer=*/true)) {
       readFlat(module, archive, path);
+      requireFiniteWeights(module, path);
       return;
     }
     module.load(archive);
@@ -146,6 +167,7 @@ void loadModule(torch::nn::Module& module, const std::filesystem::path& path) {
     loaded[item.key()] = item.value().sizes().vec();
   for (const auto& item : module.named_buffers()) loaded[item.key()] = item.value().sizes().vec();
   for (const auto& [name, sizes] : expected) requireShape(path, module, name, loaded[name], sizes);
+  requireFiniteWeights(module, path);
 }
 
 std::int64_t readIntegerBuffer(const std::filesystem::path& path, const std::string& name) {

@@ -78,15 +78,16 @@ class FdtdModelBuilder {
     m_.ny_ = static_cast<int>(ny);
     m_.dt_ = 1.0 / (units::kSpeedOfLight_m_per_s *
                     std::sqrt(1.0 / (m_.dx_ * m_.dx_) + 1.0 / (m_.dy_ * m_.dy_)));
-    if (s.time_window_iterations) {
-      m_.iterations_ = static_cast<int>(*s.time_window_iterations);
-      m_.time_window_s_ = (m_.iterations_ - 1) * m_.dt_;
-    } else {
-      m_.time_window_s_ = *s.time_window_s;
-      const double it = std::ceil(m_.time_window_s_ / m_.dt_) + 1.0;
-      if (it > 1e8) fail(0, fmt::format("time window of {} iterations is too long", it));
-      m_.iterations_ = static_cast<int>(it);
+    constexpr double kMaxIterations = 1e7;  // 1e11 cell updates on a 100 x 100 grid: hours
+    const double it = s.time_window_iterations ? static_cast<double>(*s.time_window_iterations)
+                                               : std::ceil(*s.time_window_s / m_.dt_) + 1.0;
+    if (!(it <= kMaxIterations)) {
+      fail(0, fmt::format("a time window of {:.4g} iterations (dt {:.4g} ps) is too long; at most "
+                          "{:.0f}",
+                          it, m_.dt_ * 1e12, kMaxIterations));
     }
+    m_.iterations_ = static_cast<int>(it);
+    m_.time_window_s_ = s.time_window_iterations ? (m_.iterations_ - 1) * m_.dt_ : *s.time_window_s;
     for (int side = 0; side < 6; ++side) {
       if (side == 2 || side == 5) continue;  // z in 2D: no PML
       const int n = s.pml_cells[side];

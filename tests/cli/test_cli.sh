@@ -166,6 +166,12 @@ expect_error "receiver stepped out" "receiver is stepped out of the domain" simu
 model short.in "${base/5e-9/0.2e-9}
 #hertzian_dipole: z 0.2 0.3 0 w1"
 expect_error "time window too short" "is too short" simulate "$WORK/short.in" -o "$WORK/out.out"
+model long.in "${base/5e-9/1e-3}
+#hertzian_dipole: z 0.2 0.3 0 w1"
+expect_error "time window too long" "iterations (dt" simulate "$WORK/long.in" -o "$WORK/out.out"
+model long_iterations.in "${base/5e-9/4000000000}
+#hertzian_dipole: z 0.2 0.3 0 w1"
+expect_error "time window of too many iterations" "a time window of 4e+09 iterations" simulate "$WORK/long_iterations.in" -o "$WORK/out.out"
 model undefined.in "$base
 #hertzian_dipole: z 0.2 0.3 0 w1
 #cylinder: 0.25 0.15 0 0.25 0.15 0.005 0.02 steel"

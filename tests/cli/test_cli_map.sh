@@ -174,6 +174,10 @@ BOX=$(echo "$CENTRE" | $JSON_PY -c 'import sys; x,y,z=map(float,sys.stdin.read()
 "$GPRMAP" query "$WORK/store" --box "$BOX" >"$WORK/inverted.txt"
 check "query: a box given by its corners in any order" 'grep -q "^12 cell(s)" "$WORK/inverted.txt"'
 
+expect_usage_error "localize: a trace before the first" "--trace" localize --store "$WORK/store" --scan "$WORK/survey/line_000.out" --prior 52.0116,4.3571 --trace -1
+expect_usage_error "localize: a prior with trailing text" "must be LAT,LON" localize --store "$WORK/store" --scan "$WORK/survey/line_000.out" --prior 52,4x
+expect_usage_error "localize: a prior off the globe" "latitude within" localize --store "$WORK/store" --scan "$WORK/survey/line_000.out" --prior 91,4
+
 # --- interruption: Ctrl-C ends with 130 and leaves no output ---
 "$GPRMAP" dataset make --scenes 40 --seed 5 --mode fast --lines 2 -o "$WORK/interrupted" >/dev/null 2>"$WORK/int.err" &
 PID=$!

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <string>
 
 #include "gprmap/core/error.h"
 #include "gprmap/io/point_cloud.h"
@@ -42,6 +44,48 @@ TEST(PointCloud, BinaryRoundTripAndAscii) {
        {"gprmap_cloud.ply", "gprmap_ascii.ply", "gprmap_cut.ply", "gprmap_not.ply"}) {
     std::filesystem::remove(dir / f);
   }
+}
+
+/// The message readPly throws for `body` after an ascii header of `count` vertices.
+std::string asciiPlyError(const std::string& count, const std::string& body) {
+  const auto path = std::filesystem::temp_directory_path() / "gprmap_bad_values.ply";
+  std::ofstream(path) << "ply\nformat ascii 1.0\nelement vertex " << count
+                      << "\nproperty float x\nproperty float y\nproperty float z\n"
+                         "property uchar class\nproperty float confidence\nproperty int "
+                         "instance\nend_header\n"
+                      << body;
+  std::string message;
+  try {
+    readPly(path);
+  } catch (const FormatError& e) {
+    message = e.what();
+  }
+  std::filesystem::remove(path);
+  return message;
+}
+
+TEST(PointCloud, ImpossibleValuesAndCountsAreRefusedBeforeAnyWork) {
+  // iostreams do not read "nan" (malformed); a binary file can hold one.
+  EXPECT_NE(asciiPlyError("2", "1 2 3 1 0.9 0\nnan 2 3 1 0.9 0\n").find("vertex 1 of 2"),
+            std::string::npos);
+  const auto binary = std::filesystem::temp_directory_path() / "gprmap_nan.ply";
+  writePly({{{1.0f, 2.0f, 3.0f}, 1, 0.9f, 0},
+            {{std::numeric_limits<float>::quiet_NaN(), 2.0f, 3.0f}, 1, 0.9f, 0}},
+           binary, "scene frame");
+  try {
+    readPly(binary);
+    ADD_FAILURE() << "a NaN coordinate was read";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 1 has a non-finite value"), std::string::npos);
+  }
+  std::filesystem::remove(binary);
+  EXPECT_NE(asciiPlyError("1", "1 2 3 250 0.9 0\n").find("class 250, not a known class id"),
+            std::string::npos);
+  EXPECT_NE(asciiPlyError("1", "1 2 3 256 0.9 0\n").find("class 256, not a class id"),
+            std::string::npos);
+  // Two billion vertices announced in a few bytes: refused without allocating them.
+  EXPECT_NE(asciiPlyError("2000000000", "1 2 3 1 0.9 0\n").find("more than the"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -260,7 +262,7 @@ void registerTrainNetVlad(CLI::App* train) {
       ->check(CLI::Range(4, 4096))
       ->capture_default_str();
   cmd->add_option("--lr", a->training.learning_rate, "Adam learning rate")
-      ->check(kPositiveNumber)
+      ->check(kPositiveNumber & CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--margin", a->training.margin, "triplet margin (cosine similarity)")
       ->check(kPositiveNumber)
@@ -295,11 +297,25 @@ void registerLocalize(CLI::App& app) {
       "localize", "Find where a scan was taken, against a tile store's descriptors");
   cmd->add_option("--store", a->store, "tile store with descriptor records")->required();
   cmd->add_option("--scan", a->scan, "GPR file holding the query trace(s)")->required();
-  cmd->add_option("--prior", a->prior, "prior position LAT,LON (degrees)")->required();
+  cmd->add_option("--prior", a->prior, "prior position LAT,LON (degrees)")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double lat = 0, lon = 0;
+            int used = 0;
+            if (std::sscanf(text.c_str(), "%lf,%lf%n", &lat, &lon, &used) != 2 ||
+                used != static_cast<int>(text.size()))
+              return "must be LAT,LON in degrees, got '" + text + "'";
+            if (!(std::abs(lat) <= 90.0 && std::abs(lon) <= 180.0))
+              return "latitude within +-90 and longitude within +-180 degrees, got '" + text + "'";
+            return {};
+          },
+          "LAT,LON"));
   cmd->add_option("--radius-m", a->radius_m, "prior uncertainty: search this far around it")
       ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--trace", a->trace, "first query trace of the file (from 0)")
+      ->check(kNonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--traces", a->traces, "query traces (a sequence when more than one)")
       ->check(CLI::Range(1, 10000))

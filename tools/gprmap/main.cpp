@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -135,6 +136,11 @@ int main(int argc, char** argv) {
     return gprmap::interruptRequested() ? gprmap::interruptExitCode() : kExitCancelled;
   } catch (const gprmap::Error& e) {
     fmt::print(stderr, "gprmap: error: {}\n", e.what());
+    return kExitError;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr,
+               "gprmap: error: out of memory: the work needs more than this machine gives it (a "
+               "model domain, scene extent, file or image too large?)\n");
     return kExitError;
   } catch (const std::exception& e) {
     fmt::print(stderr, "gprmap: internal error: {}\n", e.what());
