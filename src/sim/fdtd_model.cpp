@@ -1,6 +1,7 @@
 #include "gprmap/sim/fdtd_model.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -73,6 +74,16 @@ class FdtdModelBuilder {
     if (nx < 3 || ny < 3) fail(0, fmt::format("the domain of {} x {} cells is too small", nx, ny));
     if (static_cast<double>(nx) * static_cast<double>(ny) > 4e8) {
       fail(0, fmt::format("the domain of {} x {} cells is too large", nx, ny));
+    }
+    // The shared grids (36 bytes a cell), one solver's fields (12) and the builder's maps (9):
+    // refused here rather than failing to allocate part way.
+    const double need_bytes = 60.0 * static_cast<double>(nx) * static_cast<double>(ny);
+    const double have_bytes = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                              static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+    if (have_bytes > 0 && need_bytes > have_bytes) {
+      fail(0, fmt::format("the domain of {} x {} cells needs about {:.1f} GiB, more than this "
+                          "machine's {:.1f} GiB",
+                          nx, ny, need_bytes / 1073741824.0, have_bytes / 1073741824.0));
     }
     m_.nx_ = static_cast<int>(nx);
     m_.ny_ = static_cast<int>(ny);
