@@ -12,6 +12,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
@@ -58,11 +59,18 @@ TimeZero queryTimeZero(const LocalizeArgs& a, const Radargram& rg) {
   return {detect::directWaveTimeZero_s(rg, rg.antenna().separation_m.value_or(0.0)), "direct wave"};
 }
 
-void runLocalize(const LocalizeArgs& a) {
+/// The latitude and longitude of a whole "LAT,LON" (degrees); nullopt for anything else.
+std::optional<std::pair<double, double>> parseLatLon(const std::string& text) {
   double lat = 0, lon = 0;
-  if (std::sscanf(a.prior.c_str(), "%lf,%lf", &lat, &lon) != 2) {
-    throw ConfigError(fmt::format("--prior must be LAT,LON in degrees, got '{}'", a.prior));
-  }
+  int used = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf%n", &lat, &lon, &used) != 2 ||
+      used != static_cast<int>(text.size()))
+    return std::nullopt;
+  return std::pair{lat, lon};
+}
+
+void runLocalize(const LocalizeArgs& a) {
+  const auto [lat, lon] = *parseLatLon(a.prior);  // checked by the option's validator
   const tiles::TileStore store = tiles::TileStore::open(a.store);
   const localize::DescriptorFamily family = localize::queryFamilyFor(
       store, a.descriptors == "auto"
@@ -301,12 +309,9 @@ void registerLocalize(CLI::App& app) {
       ->required()
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
-            double lat = 0, lon = 0;
-            int used = 0;
-            if (std::sscanf(text.c_str(), "%lf,%lf%n", &lat, &lon, &used) != 2 ||
-                used != static_cast<int>(text.size()))
-              return "must be LAT,LON in degrees, got '" + text + "'";
-            if (!(std::abs(lat) <= 90.0 && std::abs(lon) <= 180.0))
+            const auto lat_lon = parseLatLon(text);
+            if (!lat_lon) return "must be LAT,LON in degrees, got '" + text + "'";
+            if (!(std::abs(lat_lon->first) <= 90.0 && std::abs(lat_lon->second) <= 180.0))
               return "latitude within +-90 and longitude within +-180 degrees, got '" + text + "'";
             return {};
           },
