@@ -35,6 +35,14 @@ fs::path resolveTarget(const fs::path& target) {
 
 /// Whether `folder` lies on another file system than its parent (a mount point), where a
 /// rename from beside it cannot reach.
+/// `message` with every mention of `staging` replaced by `target`.
+std::string naming(std::string message, const std::string& staging, const std::string& target) {
+  for (auto at = message.find(staging); at != std::string::npos;
+       at = message.find(staging, at + target.size()))
+    message.replace(at, staging.size(), target);
+  return message;
+}
+
 bool isMountPoint(const fs::path& folder) {
   struct stat own {
   }, parent{};
@@ -123,6 +131,24 @@ void StagedFolder::commit() {
   }
   committed_ = true;
   if (!previous.empty()) fs::remove_all(previous, ec);
+}
+
+void StagedFolder::write(const std::function<void(const fs::path&)>& work) {
+  const std::string staging = staging_.string(), target = target_.string();
+  try {
+    work(staging_);
+  } catch (const CancelledError&) {
+    throw;
+  } catch (const IoError& e) {
+    throw IoError(naming(e.what(), staging, target));
+  } catch (const FormatError& e) {
+    throw FormatError(naming(e.what(), staging, target));
+  } catch (const ConfigError& e) {
+    throw ConfigError(naming(e.what(), staging, target));
+  } catch (const Error& e) {
+    throw Error(naming(e.what(), staging, target));
+  }
+  commit();
 }
 
 }  // namespace gprmap

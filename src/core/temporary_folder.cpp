@@ -26,4 +26,9 @@ TemporaryFolder::~TemporaryFolder() {
   fs::remove_all(path_, ec);
 }
 
+WorkFolder::WorkFolder(const fs::path& given, const std::string& temporary_prefix) {
+  if (given.empty()) temporary_.emplace(temporary_prefix);
+  path_ = temporary_ ? temporary_->path() : given;
+}
+
 }  // namespace gprmap

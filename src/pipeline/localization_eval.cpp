@@ -288,9 +288,8 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   o.validate();
   if (o.reuse_simulations && o.work.empty())
     throw ConfigError("eval localize: --reuse-simulations needs --work (the earlier run's folder)");
-  std::optional<TemporaryFolder> temporary;
-  if (o.work.empty()) temporary.emplace(fmt::format("gprmap_eval_localize_{}_{}_", o.soil, o.seed));
-  const fs::path work = temporary ? temporary->path() : o.work;
+  const WorkFolder work_folder(o.work, fmt::format("gprmap_eval_localize_{}_{}_", o.soil, o.seed));
+  const fs::path& work = work_folder.path();
   fs::remove_all(work / "store");
   Rng rng(o.seed);
   const Passes passes = simulatePasses(o, work, rng, o.reuse_simulations);

@@ -227,9 +227,8 @@ MapEvaluation evaluateMaps(const std::vector<detect::DatasetSurvey>& surveys,
     readSurveyFolder(s.folder);
     truths.push_back(readSurveyTruth(s.folder));
   }
-  std::optional<TemporaryFolder> temporary;
-  if (options.work.empty()) temporary.emplace("gprmap_eval_map_");
-  const fs::path work = temporary ? temporary->path() : options.work;
+  const WorkFolder work_folder(options.work, "gprmap_eval_map_");
+  const fs::path& work = work_folder.path();
   MapEvaluation out;
   out.threshold_m = options.threshold_m;
   out.found_within_m = options.found_within_m;

@@ -315,8 +315,10 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   std::vector<tiles::DescriptorRecord> descriptor_records;
   std::string descriptor_kind;
   for (const SurveyLineInput& line : in.lines) {
-    if (progress) progress->checkCancelled();
-    throwIfInterrupted("run");
+    if (progress)
+      progress->checkCancelled();  // an interruption included
+    else
+      throwIfInterrupted("run");
     const std::string what = line.bscan.string();
     io::GprFile file = io::readGprFile(line.bscan);
     if (file.channels.empty()) throw FormatError(fmt::format("{}: no channels", what));
@@ -413,8 +415,10 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     report.objects_per_class[name] = static_cast<int>(ids.size());
   report.times.classify_s += clock.lap_s();
 
-  if (progress) progress->checkCancelled();
-  throwIfInterrupted("run");
+  if (progress)
+    progress->checkCancelled();  // an interruption included
+  else
+    throwIfInterrupted("run");
 
   report.completion = options.complete;
   report.corroboration_radius_m = corroborationRadiusFor(report.line_spacing_m);

@@ -109,6 +109,45 @@ TEST_F(StagedFolderTest, NamesOfOneFolderAndLinksLeadToTheSameTarget) {
   EXPECT_TRUE(fs::exists(root() / "a" / "m"));
 }
 
+TEST_F(StagedFolderTest, WriteCommitsTheWorkOrNamesTheTargetInItsError) {
+  const fs::path target = root() / "export";
+  StagedFolder(target, "index.json").write([](const fs::path& folder) {
+    std::ofstream(folder / "index.json") << "{}";
+  });
+  EXPECT_TRUE(fs::exists(target / "index.json"));
+  fs::path staging;
+  try {
+    StagedFolder(target, "index.json").write([&](const fs::path& folder) {
+      staging = folder;
+      throw FormatError(folder.string() + "/tile_3.drc: cannot write");
+    });
+    FAIL() << "the work's error was swallowed";
+  } catch (const FormatError& e) {  // the kind kept, the staging folder's name gone
+    EXPECT_EQ(std::string(e.what()), (target / "tile_3.drc").string() + ": cannot write");
+  }
+  EXPECT_FALSE(staging.empty());
+  EXPECT_FALSE(fs::exists(staging));
+  EXPECT_EQ(entries(root()), std::vector<std::string>{"export"});  // the earlier output intact
+  EXPECT_TRUE(fs::exists(target / "index.json"));
+}
+
+TEST(WorkFolder, IsTheGivenFolderOrATemporaryOneRemovedAfter) {
+  TemporaryFolder given("gprmap_work_test_");
+  {
+    const WorkFolder kept(given.path(), "gprmap_work_test_");
+    EXPECT_EQ(kept.path(), given.path());
+  }
+  EXPECT_TRUE(fs::is_directory(given.path()));
+  fs::path temporary;
+  {
+    const WorkFolder own("", "gprmap_work_test_");
+    temporary = own.path();
+    EXPECT_TRUE(fs::is_directory(temporary));
+    EXPECT_NE(temporary, given.path());
+  }
+  EXPECT_FALSE(fs::exists(temporary));
+}
+
 TEST(TemporaryFolder, IsUniqueAndRemovedWithItsContent) {
   fs::path kept;
   {

@@ -230,9 +230,8 @@ void runTrainNetVlad(TrainNetVladArgs& a) {
   for (const auto& soil : a.data.soils) sim::soilPreset(soil);
   if (a.data.reuse_simulations && a.work.empty())
     throw ConfigError("train netvlad: --reuse-simulations needs --work (the earlier run's folder)");
-  std::optional<TemporaryFolder> temporary;
-  if (a.work.empty()) temporary.emplace("gprmap_train_netvlad_");
-  a.data.work = temporary ? temporary->path() : std::filesystem::path(a.work);
+  const WorkFolder work(a.work, "gprmap_train_netvlad_");
+  a.data.work = work.path();
   a.training.output = a.output;
   a.training.validate();
   requireOutputFolder(a.output);

@@ -54,21 +54,11 @@ void runMerge(const MergeArgs& m) {
     r = a.merge(b);
   } else {
     // C is built in a staging folder and appears whole, or not at all.
-    StagedFolder staged(m.out, "");
-    try {
-      tiles::TileStore c = tiles::TileStore::create(staged.path(), a.options());
+    StagedFolder(m.out, "").write([&](const std::filesystem::path& folder) {
+      tiles::TileStore c = tiles::TileStore::create(folder, a.options());
       c.merge(a);
       r = c.merge(b);
-    } catch (const CancelledError&) {
-      throw;
-    } catch (const Error& e) {  // name C, not its staging folder
-      std::string message = e.what();
-      const std::string staging = staged.path().string();
-      for (auto at = message.find(staging); at != std::string::npos; at = message.find(staging))
-        message.replace(at, staging.size(), m.out);
-      throw Error(message);
-    }
-    staged.commit();
+    });
   }
   fmt::print("merged {} survey(s) of {} into {}: {} tile(s) written\n", b.surveys().size(), m.b,
              m.out.empty() ? m.a : m.out, r.tiles_written);
@@ -92,9 +82,10 @@ void runExport(const ExportArgs& e) {
       return;
     }
     if (e.out.empty()) throw ConfigError("export: give -o DIR or --stream");
-    StagedFolder staged(e.out, "draco_index.json");
-    const auto r = exporting::exportDraco(store, staged.path(), e.draco);
-    staged.commit();
+    exporting::DracoExportReport r;
+    StagedFolder(e.out, "draco_index.json").write([&](const std::filesystem::path& folder) {
+      r = exporting::exportDraco(store, folder, e.draco);
+    });
     fmt::print(
         "wrote {} Draco tile(s) to {}: {} point(s), {} bytes (raw float32 / Draco = {:.1f})\n",
         r.tiles, e.out, r.points, r.bytes,
@@ -103,11 +94,12 @@ void runExport(const ExportArgs& e) {
   }
   if (e.stream) throw ConfigError("export: --stream is for --format draco");
   if (e.out.empty()) throw ConfigError("export: give -o DIR");
-  StagedFolder staged(e.out, "octomap_index.json");
-  const auto r = tiles::exportOctomap(
-      store, staged.path(),
-      e.octomap_format == "ot" ? tiles::OctomapFormat::kFull : tiles::OctomapFormat::kBinary);
-  staged.commit();
+  tiles::OctomapExportReport r;
+  StagedFolder(e.out, "octomap_index.json").write([&](const std::filesystem::path& folder) {
+    r = tiles::exportOctomap(
+        store, folder,
+        e.octomap_format == "ot" ? tiles::OctomapFormat::kFull : tiles::OctomapFormat::kBinary);
+  });
   fmt::print("wrote {} OctoMap tree(s) (.{}) to {}: {} cell(s)\n", r.tiles, e.octomap_format, e.out,
              r.cells);
 }

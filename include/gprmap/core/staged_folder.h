@@ -6,6 +6,7 @@
 /// target as it was, so a reader never meets half a survey or half an export.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace gprmap {
@@ -29,6 +30,10 @@ class StagedFolder {
   /// Moves the staged folder onto the target (an earlier output there is removed); IoError on
   /// failure, the target then left as it was.
   void commit();
+  /// Runs `work(path())`, then commit(): the folder appears whole, or not at all. An error the
+  /// work raises names the target where it named the staging folder (its kind kept), so that a
+  /// message points at the folder the user asked for.
+  void write(const std::function<void(const std::filesystem::path&)>& work);
 
  private:
   /// IoError unless the target is absent, empty, or an earlier output (holds the marker).

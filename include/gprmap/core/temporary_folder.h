@@ -5,6 +5,7 @@
 /// on success, error or interruption.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace gprmap {
@@ -20,6 +21,18 @@ class TemporaryFolder {
   const std::filesystem::path& path() const { return path_; }
 
  private:
+  std::filesystem::path path_;
+};
+
+/// The folder a job works in: the one the user gave (`--work`: kept, to look at or reuse), or,
+/// where none is given (empty), a TemporaryFolder of its own.
+class WorkFolder {
+ public:
+  WorkFolder(const std::filesystem::path& given, const std::string& temporary_prefix);
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::optional<TemporaryFolder> temporary_;
   std::filesystem::path path_;
 };
 
