@@ -52,6 +52,15 @@ ProjectedCrs ProjectedCrs::utmFor(const Geodetic& position) {
   return ProjectedCrs(zone, position.latitude_deg >= 0.0);
 }
 
+double ProjectedCrs::hemisphereShift_m(bool position_north) const {
+  // UTM's false northing is 0 in the north and 10 000 km in the south: a position across the
+  // equator from the store's hemisphere keeps the store's (a negative northing in a north store,
+  // one beyond 10 000 km in a south one), so that every position of a store lies on one grid.
+  constexpr double kFalseNorthingSouth_m = 10'000'000.0;
+  if (position_north == north_) return 0.0;
+  return north_ ? -kFalseNorthingSouth_m : kFalseNorthingSouth_m;
+}
+
 std::string ProjectedCrs::name() const { return fmt::format("EPSG:{}", epsg()); }
 
 Eigen::Vector3d ProjectedCrs::toProjected(const Geodetic& position) const {
@@ -69,9 +78,14 @@ Eigen::Vector3d ProjectedCrs::toProjected(const Geodetic& position) const {
   int zone = 0;
   bool north = false;
   double x = 0, y = 0, gamma = 0, k = 0;
-  GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x, y,
-                                 gamma, k, zone_, north_);
-  return {x, y, position.height_m};
+  try {
+    GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x,
+                                   y, gamma, k, zone_);
+  } catch (const GeographicLib::GeographicErr&) {
+    throw ConfigError(fmt::format("{}: latitude {} deg, longitude {} deg lie outside the zone",
+                                  name(), position.latitude_deg, position.longitude_deg));
+  }
+  return {x, y + hemisphereShift_m(north), position.height_m};
 }
 
 Geodetic ProjectedCrs::toGeodetic(const Eigen::Vector3d& projected_m) const {
@@ -93,7 +107,7 @@ double ProjectedCrs::convergence_deg(const Geodetic& position) const {
   double x = 0, y = 0, gamma = 0, k = 0;
   try {
     GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x, y,
-                                   gamma, k, zone_, north_);
+                                   gamma, k, zone_);
   } catch (const GeographicLib::GeographicErr&) {
     throw ConfigError(fmt::format("{}: latitude {} deg, longitude {} deg lie outside the zone",
                                   name(), position.latitude_deg, position.longitude_deg));

@@ -53,6 +53,34 @@ TEST(Crs, ProjectionMatchesGeoConvert) {
   EXPECT_THROW(crs.toProjected({52.0, 20.0, 0}), ConfigError);
 }
 
+// `echo "0.5 3" | GeoConvert -u -p 4`: 31n 500000.0000 55265.0371 (and 31s 9944734.9629 for
+// -0.5); `echo "52 8.95" | GeoConvert -u -z 31 -p 4`: 908292.5870 5777770.5738.
+constexpr double kHalfDegreeNorthing_m = 55265.0371;
+constexpr double kFalseNorthingSouth_m = 10'000'000.0;
+
+TEST(Crs, PositionsAcrossTheEquatorStayOnTheStoresGrid) {
+  const ProjectedCrs north(31, true), south(31, false);
+  // A north store keeps a southern position on its own grid: a negative northing.
+  const Eigen::Vector3d s_in_n = north.toProjected({-0.5, 3.0, 0});
+  EXPECT_NEAR(s_in_n.y(), -kHalfDegreeNorthing_m, kProjectionTolerance_m);
+  EXPECT_NEAR(north.toGeodetic(s_in_n).latitude_deg, -0.5, 1e-10);
+  // A south store keeps a northern position beyond its false northing.
+  const Eigen::Vector3d n_in_s = south.toProjected({0.5, 3.0, 0});
+  EXPECT_NEAR(n_in_s.y(), kFalseNorthingSouth_m + kHalfDegreeNorthing_m, kProjectionTolerance_m);
+  EXPECT_NEAR(south.toGeodetic(n_in_s).latitude_deg, 0.5, 1e-10);
+  // Two points 0.2 m apart on either side of the equator are 0.2 m apart in either store.
+  for (const ProjectedCrs& crs : {north, south}) {
+    const Eigen::Vector3d a = crs.toProjected({0.0000009, 3.0, 0});
+    const Eigen::Vector3d b = crs.toProjected({-0.0000009, 3.0, 0});
+    EXPECT_NEAR((a - b).norm(), 0.199, 0.002) << crs.name();
+  }
+  // Up to 3 degrees beyond the zone's edge, in either hemisphere alike (not MGRS's limits).
+  const Eigen::Vector3d far = north.toProjected({52.0, 8.95, 0});
+  EXPECT_NEAR(far.x(), 908292.5870, kProjectionTolerance_m);
+  EXPECT_NEAR(far.y(), 5777770.5738, kProjectionTolerance_m);
+  EXPECT_NEAR(south.toProjected({-52.0, 8.95, 0}).x(), 908292.5870, kProjectionTolerance_m);
+}
+
 TEST(Trajectory, HeadingFollowsConvergence) {
   // A cart heading true east, east of zone 31's central meridian: in grid terms it heads
   // convergence degrees north of grid east, as the track along the parallel shows.

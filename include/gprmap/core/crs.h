@@ -29,8 +29,10 @@ class ProjectedCrs {
   int epsg() const { return (north_ ? 32600 : 32700) + zone_; }
   std::string name() const;  ///< "EPSG:32617"
 
-  /// (easting, northing, ellipsoidal height) [m] of a WGS84 position, in this CRS's zone.
-  /// Throws ConfigError for a latitude outside [-80, 84] or a position too far from the zone.
+  /// (easting, northing, ellipsoidal height) [m] of a WGS84 position, in this CRS's zone and
+  /// hemisphere (a position across the equator gets a negative northing in a north store, one
+  /// above 10 000 km in a south one; toGeodetic takes either back). Throws ConfigError for a
+  /// latitude outside [-80, 84] or a position too far from the zone.
   Eigen::Vector3d toProjected(const Geodetic& position) const;
   Geodetic toGeodetic(const Eigen::Vector3d& projected_m) const;
   /// Meridian convergence at a position [deg]: grid north's azimuth from true north, clockwise
@@ -43,6 +45,10 @@ class ProjectedCrs {
   bool operator!=(const ProjectedCrs& other) const { return !(*this == other); }
 
  private:
+  /// What to add to a northing computed in the position's own hemisphere to have it in this
+  /// CRS's hemisphere.
+  double hemisphereShift_m(bool position_north) const;
+
   int zone_;
   bool north_;
 };
