@@ -195,6 +195,9 @@ void RunOptions::validate() const {
   if (velocity_from != "survey" && velocity_from != "line")
     throw ConfigError(
         fmt::format("velocity must come from survey or line, got '{}'", velocity_from));
+  tiles::TilingScheme tiling;  // a new store's (an existing store's are checked against it)
+  if (tile_size_m) tiling.tile_size_m = *tile_size_m;
+  if (voxel_size_m) tiling.voxel_size_m = *voxel_size_m;
   tiling.validate();
   fusion.validate();
   poses.validate();
@@ -284,6 +287,24 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     throw ConfigError(fmt::format("{}: the store is in {}, not {}", store_folder.string(),
                                   crs.name(), options.crs->name()));
   }
+  tiles::TilingScheme tiling = existing ? existing->options().tiling : tiles::TilingScheme{};
+  if (existing) {
+    const auto requireStores = [&](const std::optional<double>& given, double stores,
+                                   const char* what) {
+      if (given && *given != stores)
+        throw ConfigError(fmt::format("{}: the store has {} m {}, not {} m", store_folder.string(),
+                                      stores, what, *given));
+    };
+    requireStores(options.tile_size_m, tiling.tile_size_m, "tiles");
+    requireStores(options.voxel_size_m, tiling.voxel_size_m, "cells");
+  } else {
+    if (options.tile_size_m) tiling.tile_size_m = *options.tile_size_m;
+    if (options.voxel_size_m) tiling.voxel_size_m = *options.voxel_size_m;
+    tiling.validate();
+  }
+  const std::string source = fs::absolute(survey_folder).lexically_normal().string();
+  if (existing && !options.replace_other_source)
+    existing->requireSameSource(report.survey_id, source);
   report.crs = crs.name();
   report.times.read_s += clock.lap_s();
 
@@ -429,15 +450,15 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   report.times.complete_s += clock.lap_s();
   tiles::StoreOptions store_options;
   store_options.crs = crs;
-  store_options.tiling = options.tiling;
+  store_options.tiling = tiling;
   store_options.fusion = options.fusion;
   tiles::TileStore store =
       existing ? std::move(*existing) : tiles::TileStore::create(store_written, store_options);
   // Cells and descriptors in one commit.
   const tiles::SurveyDescriptors descriptors{std::move(descriptor_records), descriptor_kind};
   report.ingest =
-      store.ingest(report.survey_id, fs::absolute(survey_folder).lexically_normal().string(),
-                   observations, nullptr, describer ? &descriptors : nullptr);
+      store.ingest(report.survey_id, source, observations, nullptr,
+                   describer ? &descriptors : nullptr, options.replace_other_source);
   report.descriptors = describer ? descriptors.records.size() : 0;
   if (describer) report.descriptor_kind = descriptors.kind;
   for (const tiles::TileInfo& t : store.tiles()) {

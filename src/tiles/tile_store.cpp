@@ -499,9 +499,11 @@ std::vector<SurveyInfo> TileStore::surveys() const {
 
 IngestReport TileStore::ingest(const std::string& survey_id, const std::string& source,
                                const std::vector<Observation>& observations, Progress* progress,
-                               const SurveyDescriptors* descriptors) {
+                               const SurveyDescriptors* descriptors,
+                               bool replace_other_source) {
   if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
   const auto lock = impl_->beginWrite();
+  if (!replace_other_source) requireSameSource(survey_id, source);
   const StoreOptions& o = impl_->options;
   Impl::Change change;
   IngestReport counts;
@@ -546,6 +548,17 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
   return report;
 }
 
+void TileStore::requireSameSource(const std::string& survey_id, const std::string& source) const {
+  const auto it = impl_->surveys.find(survey_id);
+  if (it == impl_->surveys.end() || it->second.source.empty() || source.empty() ||
+      it->second.source == source)
+    return;
+  throw ConfigError(fmt::format(
+      "{}: survey '{}' in the store came from {}; {} is another survey under the same id (give it "
+      "its own id, or replace the earlier one on purpose)",
+      impl_->folder.string(), survey_id, it->second.source, source));
+}
+
 bool TileStore::removeSurvey(const std::string& survey_id) {
   const auto lock = impl_->beginWrite();
   if (!impl_->surveys.count(survey_id)) return false;
@@ -565,13 +578,24 @@ bool TileStore::removeSurvey(const std::string& survey_id) {
 
 IngestReport TileStore::merge(const TileStore& other, Progress* progress) {
   const StoreOptions& o = impl_->options;
-  if (other.options().crs != o.crs || !(other.options().tiling == o.tiling)) {
-    throw ConfigError(fmt::format("{} ({}, {} m cells) and {} ({}, {} m cells) cannot be merged",
-                                  other.folder().string(), other.options().crs.name(),
-                                  other.options().tiling.voxel_size_m, impl_->folder.string(),
-                                  o.crs.name(), o.tiling.voxel_size_m));
+  const StoreOptions& theirs = other.options();
+  const auto describe = [](const StoreOptions& s) {
+    return fmt::format("{}, {} m tiles of {} m cells, heights {} to {} m", s.crs.name(),
+                       s.tiling.tile_size_m, s.tiling.voxel_size_m, s.tiling.z_min_m,
+                       s.tiling.z_max_m);
+  };
+  if (theirs.crs != o.crs || !(theirs.tiling == o.tiling)) {
+    throw ConfigError(fmt::format("{} ({}) and {} ({}) cannot be merged", other.folder().string(),
+                                  describe(theirs), impl_->folder.string(), describe(o)));
+  }
+  // Contributions were clamped by their own store's settings: merging them equals ingesting the
+  // surveys here only under the same ones.
+  if (!(theirs.fusion == o.fusion)) {
+    throw ConfigError(fmt::format("{} and {} cannot be merged: their fusion settings differ",
+                                  other.folder().string(), impl_->folder.string()));
   }
   const auto lock = impl_->beginWrite();
+  for (const SurveyInfo& s : other.surveys()) requireSameSource(s.id, s.source);
   Impl::Change change;
   IngestReport counts;
   auto contentFor = [&](const TileKey& key) -> detail::TileContent& {

@@ -54,6 +54,23 @@ check "merge -o: a new store with both surveys" "[ \"\$('$GPRMAP' query '$WORK/m
 "$GPRMAP" query "$WORK/merged" --class pipe --json >"$WORK/merged_pipe.json"
 check "merged: the same cells, more evidence" "$JSON_PY -c 'import json,sys; c=json.load(open(sys.argv[1])); assert len(c) == 8 and all(x[\"occupancy_log_odds\"] > 1.6 for x in c)' '$WORK/merged_pipe.json'"
 
+# A survey is its id and its folder: another folder under the same id is refused, unless asked.
+mkdir -p "$WORK/copy" && cp -r "$WORK/survey" "$WORK/copy/survey"
+expect_error "run: another survey under a stored survey's id" "another survey under the same id" \
+  run "$WORK/copy/survey" --store "$WORK/store" --method truth --complete none --survey-id grid
+cp -r "$WORK/other" "$WORK/other_copy"
+"$GPRMAP" run "$WORK/copy/survey" --store "$WORK/other_copy" --method truth --complete none \
+  --survey-id repeat --replace-survey --no-descriptors >"$WORK/replace.txt"
+check "run --replace-survey: the other folder takes the id" 'grep -q "replacing the survey" "$WORK/replace.txt"'
+expect_error "merge: the same id from another folder" "another survey under the same id" \
+  merge "$WORK/merged" "$WORK/other_copy"
+expect_error "run: an existing store's cells are not the ones asked for" "the store has 0.02 m cells, not 0.05 m" \
+  run "$WORK/survey" --store "$WORK/store" --method truth --complete none --survey-id grid --voxel-size-m 0.05
+"$GPRMAP" run "$WORK/survey" --store "$WORK/with_runs" --method truth --complete none --survey-id third \
+  --no-descriptors >/dev/null
+"$GPRMAP" merge "$WORK/other" "$WORK/with_runs" -o "$WORK/merged_runs" >/dev/null
+check "merge -o keeps the surveys' run reports" '[ -s "$WORK/merged_runs/runs/third/report.json" ]'
+
 # --- export ---
 "$GPRMAP" export "$WORK/store" --format draco -o "$WORK/drc" >"$WORK/export.txt"
 check "export draco: files and index" '[ -f "$WORK/drc/draco_index.json" ] && ls "$WORK/drc/"*.drc >/dev/null && grep -q "raw float32 / Draco" "$WORK/export.txt"'

@@ -124,6 +124,33 @@ TEST(TileStore, ReingestReplacesAndMergeEqualsIngestingBoth) {
   EXPECT_FALSE(both.removeSurvey("s1"));
 }
 
+TEST(TileStore, ASurveyIdFromAnotherSourceIsRefusedNotReplaced) {
+  const auto dir = gprmap::testing::freshTempFolder("same_id");
+  TileStore a = TileStore::create(dir / "a", delftStore());
+  a.ingest("survey", "/data/2024/survey", pipeAndStone(0.0));
+  const auto before = allCells(a);
+  // Another folder of the same name: another survey, refused before anything is written.
+  EXPECT_THROW(a.ingest("survey", "/data/2025/survey", pipeAndStone(0.5)), ConfigError);
+  expectSameCells(allCells(a), before);
+  TileStore b = TileStore::create(dir / "b", delftStore());
+  b.ingest("survey", "/data/2025/survey", pipeAndStone(0.5));
+  EXPECT_THROW(a.merge(b), ConfigError);
+  expectSameCells(allCells(TileStore::open(dir / "a")), before);
+  EXPECT_EQ(a.surveys().at(0).source, "/data/2024/survey");
+  // The same folder again replaces its earlier ingest; another one only when asked to.
+  EXPECT_TRUE(a.ingest("survey", "/data/2024/survey", pipeAndStone(0.0)).replaced);
+  EXPECT_TRUE(a.ingest("survey", "/data/2025/survey", pipeAndStone(0.5), nullptr, nullptr,
+                       /*replace_other_source=*/true)
+                  .replaced);
+  expectSameCells(allCells(a), allCells(b));
+  // Stores whose fusion settings differ clamped their evidence differently: not merged.
+  StoreOptions other = delftStore();
+  other.fusion.max_log_odds = 10.0;
+  TileStore c = TileStore::create(dir / "c", other);
+  c.ingest("s3", "/data/s3", pipeAndStone(1.0));
+  EXPECT_THROW(a.merge(c), ConfigError);
+}
+
 TEST(TileStore, QueriesByBoxRadiusAndClass) {
   const auto dir = gprmap::testing::freshTempFolder("query");
   TileStore s = TileStore::create(dir / "s", delftStore());

@@ -3,7 +3,7 @@
 //            [--crs EPSG:326zz] [--tile-size-m S] [--voxel-size-m V] [--antenna-height-m H]
 //            [--time-zero-ns T] [--offset-m S] [--trace-spacing-m D] [--trace-interval-s T]
 //            [--lever-arm-m F,L,U] [--velocity V] [--weights W] [--classifier-weights W]
-//            [--no-classes] [--out DIR]
+//            [--no-classes] [--out DIR] [--replace-survey]
 //            [--descriptors netvlad|correlation|none] [--netvlad-weights W] [--json]
 
 #include <fmt/format.h>
@@ -107,12 +107,18 @@ void registerRun(CLI::App& app) {
                   "the survey's id in the store (default: folder name)");
   cmd->add_option("--crs", a->crs,
                   "CRS of a new store, EPSG:326zz / EPSG:327zz (default: UTM zone of the survey)");
-  cmd->add_option("--tile-size-m", a->options.tiling.tile_size_m, "tile side of a new store")
-      ->check(kPositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--voxel-size-m", a->options.tiling.voxel_size_m, "cell side of a new store")
-      ->check(kPositiveNumber)
-      ->capture_default_str();
+  cmd->add_option("--tile-size-m", a->options.tile_size_m,
+                  fmt::format("tile side of a new store (default {}; an existing store's must be "
+                              "this)",
+                              tiles::TilingScheme{}.tile_size_m))
+      ->check(kPositiveNumber);
+  cmd->add_option("--voxel-size-m", a->options.voxel_size_m,
+                  fmt::format("cell side of a new store (default {}; an existing store's must be "
+                              "this)",
+                              tiles::TilingScheme{}.voxel_size_m))
+      ->check(kPositiveNumber);
+  cmd->add_flag("--replace-survey", a->options.replace_other_source,
+                "replace a survey of the same id from another folder (by default refused)");
   cmd->add_option("--antenna-height-m", a->options.antenna_height_m,
                   "antenna height above the ground (default: the survey plan's, else 0)")
       ->check(CLI::Range(0.0, 10.0));

@@ -7,6 +7,7 @@
 //                 [--class NAME] [--json]     (no filter: a summary of the store)
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -46,22 +47,53 @@ struct MergeArgs {
   std::string a, b, out;
 };
 
+/// Copies the run reports (STORE/runs/ID, what `gprmap run` wrote) of `from`'s surveys into
+/// `into`, replacing a report of the same survey there: they are not part of the store's format,
+/// but a merged store should keep them beside the surveys they describe.
+void copyRunReports(const tiles::TileStore& from, const std::filesystem::path& into) {
+  namespace fs = std::filesystem;
+  for (const tiles::SurveyInfo& s : from.surveys()) {
+    const fs::path report = from.folder() / "runs" / s.id;
+    std::error_code ec;
+    if (!fs::is_directory(report, ec)) continue;
+    const fs::path target = into / "runs" / s.id;
+    fs::remove_all(target, ec);
+    fs::create_directories(target.parent_path(), ec);
+    fs::copy(report, target, fs::copy_options::recursive, ec);
+    if (ec)
+      throw IoError(fmt::format("{}: cannot copy the run report of survey {}: {}", into.string(),
+                                s.id, ec.message()));
+  }
+}
+
 void runMerge(const MergeArgs& m) {
   tiles::TileStore b = tiles::TileStore::open(m.b);
   tiles::TileStore a = tiles::TileStore::open(m.a);
+  std::vector<std::string> replaced;  // surveys of A that B's ingest of the same source replaces
+  const std::vector<tiles::SurveyInfo> ours = a.surveys();
+  for (const tiles::SurveyInfo& s : b.surveys())
+    if (std::any_of(ours.begin(), ours.end(),
+                    [&](const tiles::SurveyInfo& x) { return x.id == s.id; }))
+      replaced.push_back(s.id);
   tiles::IngestReport r;
   if (m.out.empty()) {
     r = a.merge(b);
+    copyRunReports(b, a.folder());
   } else {
     // C is built in a staging folder and appears whole, or not at all.
     StagedFolder(m.out, "").write([&](const std::filesystem::path& folder) {
       tiles::TileStore c = tiles::TileStore::create(folder, a.options());
       c.merge(a);
       r = c.merge(b);
+      copyRunReports(a, folder);
+      copyRunReports(b, folder);
     });
   }
-  fmt::print("merged {} survey(s) of {} into {}: {} tile(s) written\n", b.surveys().size(), m.b,
-             m.out.empty() ? m.a : m.out, r.tiles_written);
+  fmt::print("merged {} survey(s) of {} into {}: {} tile(s) written{}\n", b.surveys().size(), m.b,
+             m.out.empty() ? m.a : m.out, r.tiles_written,
+             replaced.empty() ? ""
+                              : fmt::format(" (replacing the earlier ingest of {})",
+                                            fmt::join(replaced, ", ")));
 }
 
 // ---- export ----

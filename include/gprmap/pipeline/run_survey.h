@@ -32,8 +32,13 @@ struct RunOptions {
   std::string velocity_from = "survey";
   std::string survey_id;            ///< empty: the survey folder's name
   std::optional<ProjectedCrs> crs;  ///< for a new store; empty: the UTM zone of the first position
-  tiles::TilingScheme tiling;
+  /// Tile and cell sides of a new store (absent: tiles::TilingScheme's defaults); an existing
+  /// store's must be the ones given (ConfigError otherwise), as its CRS must be `crs`.
+  std::optional<double> tile_size_m, voxel_size_m;
   tiles::FusionOptions fusion;
+  /// A survey already in the store under the same id from another folder is replaced (else that
+  /// is a ConfigError before any work; the same folder again always replaces its earlier ingest).
+  bool replace_other_source = false;
   survey::PoseOptions poses;
   survey::LinkClassifierOptions classify;
   /// Override what the survey folder says (survey_folder.h).

@@ -17,6 +17,10 @@ struct FusionOptions {
   double max_log_odds = 3.5;       ///< (about p = 0.97)
   double occupied_log_odds = 0.0;  ///< cells above this are occupied (p > 0.5)
   void validate() const;           ///< throws ConfigError
+  bool operator==(const FusionOptions& o) const {
+    return hit_log_odds == o.hit_log_odds && min_log_odds == o.min_log_odds &&
+           max_log_odds == o.max_log_odds && occupied_log_odds == o.occupied_log_odds;
+  }
 };
 
 /// One observation of something at a position of the project CRS.

@@ -117,13 +117,22 @@ class TileStore {
   /// StoreLockedError when another writer holds the lock.
   /// With `descriptors`, the survey's descriptor records are replaced in the same commit (see
   /// putDescriptors), so that a killed writer never leaves cells without their descriptors.
+  /// A survey is known by its id and its source: the same id from another (non-empty) source is
+  /// another survey that would take the first one's place, a ConfigError unless
+  /// `replace_other_source` (requireSameSource).
   IngestReport ingest(const std::string& survey_id, const std::string& source,
                       const std::vector<Observation>& observations, Progress* progress = nullptr,
-                      const SurveyDescriptors* descriptors = nullptr);
+                      const SurveyDescriptors* descriptors = nullptr,
+                      bool replace_other_source = false);
+  /// ConfigError naming both sources when the store holds `survey_id` from a source other than
+  /// `source` (either empty counts as the same: a source not recorded).
+  void requireSameSource(const std::string& survey_id, const std::string& source) const;
   /// Removes a survey's contribution (cells, descriptors, record); false if it was not there.
   bool removeSurvey(const std::string& survey_id);
-  /// Brings every survey of `other` into this store (a survey present in both takes `other`'s
-  /// contribution, as a re-ingest would). Same CRS and tiling required (ConfigError).
+  /// Brings every survey of `other` into this store (a survey present in both, from the same
+  /// source, takes `other`'s contribution, as a re-ingest would; the same id from another source
+  /// is a ConfigError before anything is written). Same CRS, tiling and fusion settings required
+  /// (ConfigError).
   IngestReport merge(const TileStore& other, Progress* progress = nullptr);
   /// Replaces the descriptor records of `survey_id` with `records` (each kept in the tile that
   /// holds its position); `kind` says what the vectors are (kept in the manifest's survey entry and
