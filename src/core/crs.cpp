@@ -79,8 +79,8 @@ Eigen::Vector3d ProjectedCrs::toProjected(const Geodetic& position) const {
   bool north = false;
   double x = 0, y = 0, gamma = 0, k = 0;
   try {
-    GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x,
-                                   y, gamma, k, zone_);
+    GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x, y,
+                                   gamma, k, zone_);
   } catch (const GeographicLib::GeographicErr&) {
     throw ConfigError(fmt::format("{}: latitude {} deg, longitude {} deg lie outside the zone",
                                   name(), position.latitude_deg, position.longitude_deg));

@@ -456,9 +456,8 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       existing ? std::move(*existing) : tiles::TileStore::create(store_written, store_options);
   // Cells and descriptors in one commit.
   const tiles::SurveyDescriptors descriptors{std::move(descriptor_records), descriptor_kind};
-  report.ingest =
-      store.ingest(report.survey_id, source, observations, nullptr,
-                   describer ? &descriptors : nullptr, options.replace_other_source);
+  report.ingest = store.ingest(report.survey_id, source, observations, nullptr,
+                               describer ? &descriptors : nullptr, options.replace_other_source);
   report.descriptors = describer ? descriptors.records.size() : 0;
   if (describer) report.descriptor_kind = descriptors.kind;
   for (const tiles::TileInfo& t : store.tiles()) {

@@ -499,8 +499,7 @@ std::vector<SurveyInfo> TileStore::surveys() const {
 
 IngestReport TileStore::ingest(const std::string& survey_id, const std::string& source,
                                const std::vector<Observation>& observations, Progress* progress,
-                               const SurveyDescriptors* descriptors,
-                               bool replace_other_source) {
+                               const SurveyDescriptors* descriptors, bool replace_other_source) {
   if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
   const auto lock = impl_->beginWrite();
   if (!replace_other_source) requireSameSource(survey_id, source);

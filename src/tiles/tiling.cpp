@@ -10,13 +10,35 @@ namespace gprmap::tiles {
 namespace {
 // Sizes that agree to a nanometre are the same (they come from JSON as decimals).
 constexpr double kSizeTolerance_m = 1e-9;
+// Tile keys are 32-bit: over UTM's coordinates (northings up to about 1e7 m, more across the
+// equator) tiles must be at least this big.
+constexpr double kMinTileSize_m = 0.01;
+
+// A coordinate within this many cells below a cell boundary is on it: k * tile_size_m, a tile's
+// own origin, computed in binary from decimal sizes, can lie an ulp below the boundary it means
+// (UTM coordinates are up to 5e8 cells of 2 cm, so doubles resolve about 1e-7 cells).
+constexpr double kBoundarySnap_cells = 1e-6;
+
+/// Index of the cell holding coordinate `v` along one axis, counted from 0 m.
+std::int64_t globalCell(double v, double voxel_size_m) {
+  return static_cast<std::int64_t>(std::floor(v / voxel_size_m + kBoundarySnap_cells));
+}
+
+/// floor(a / b) for b > 0.
+std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
+  const std::int64_t q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
 }  // namespace
 
 std::string TileKey::name() const { return fmt::format("{}_{}", x, y); }
 
 void TilingScheme::validate() const {
-  if (!(tile_size_m > 0.0 && std::isfinite(tile_size_m))) {
-    throw ConfigError(fmt::format("tile size must be > 0 m, got {}", tile_size_m));
+  if (!(tile_size_m >= kMinTileSize_m && std::isfinite(tile_size_m))) {
+    throw ConfigError(
+        fmt::format("tile size must be at least {} m (32-bit tile keys over UTM's "
+                    "range), got {}",
+                    kMinTileSize_m, tile_size_m));
   }
   if (!(voxel_size_m > 0.0 && voxel_size_m <= tile_size_m)) {
     throw ConfigError(fmt::format("voxel size must be in (0, tile size], got {}", voxel_size_m));
@@ -36,9 +58,13 @@ std::int32_t TilingScheme::cellsPerSide() const {
   return static_cast<std::int32_t>(std::lround(tile_size_m / voxel_size_m));
 }
 
+// A position's tile and cell both come from its global cell index (cells counted from 0 m), so
+// that they agree at a tile's edge: rounding (p - origin) / voxel and p / tile separately can put a
+// position a few ulp from the edge in one tile with the other tile's cell index (-1 or n).
 TileKey TilingScheme::tileOf(const Eigen::Vector3d& p) const {
-  return {static_cast<std::int32_t>(std::floor(p.x() / tile_size_m)),
-          static_cast<std::int32_t>(std::floor(p.y() / tile_size_m))};
+  const std::int64_t n = cellsPerSide();
+  return {static_cast<std::int32_t>(floorDiv(globalCell(p.x(), voxel_size_m), n)),
+          static_cast<std::int32_t>(floorDiv(globalCell(p.y(), voxel_size_m), n))};
 }
 
 Eigen::Vector3d TilingScheme::origin(const TileKey& key) const {
@@ -46,10 +72,10 @@ Eigen::Vector3d TilingScheme::origin(const TileKey& key) const {
 }
 
 CellIndex TilingScheme::cellOf(const TileKey& key, const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d local = (p - origin(key)) / voxel_size_m;
-  return {static_cast<std::int32_t>(std::floor(local.x())),
-          static_cast<std::int32_t>(std::floor(local.y())),
-          static_cast<std::int32_t>(std::floor(local.z()))};
+  const std::int64_t n = cellsPerSide();
+  return {static_cast<std::int32_t>(globalCell(p.x(), voxel_size_m) - key.x * n),
+          static_cast<std::int32_t>(globalCell(p.y(), voxel_size_m) - key.y * n),
+          static_cast<std::int32_t>(globalCell(p.z(), voxel_size_m))};
 }
 
 Eigen::Vector3d TilingScheme::cellCentre(const TileKey& key, const CellIndex& c) const {

@@ -124,6 +124,27 @@ TEST(TileStore, ReingestReplacesAndMergeEqualsIngestingBoth) {
   EXPECT_FALSE(both.removeSurvey("s1"));
 }
 
+TEST(Tiling, ATilesEdgeBelongsToOneTileAndCell) {
+  const TilingScheme t = delftStore().tiling;
+  const std::int32_t n = t.cellsPerSide();
+  for (std::int32_t k = 23160; k < 23260; ++k) {  // eastings around Delft's
+    const double edge = t.origin({k, 225100}).x();
+    for (double x : {std::nextafter(edge, 0.0), edge, std::nextafter(edge, 1e9), edge - 1e-10}) {
+      const Eigen::Vector3d p(x, 5763197.8, 44.0);
+      const TileKey key = t.tileOf(p);
+      const CellIndex c = t.cellOf(key, p);
+      ASSERT_GE(c.i, 0) << x;
+      ASSERT_LT(c.i, n) << x;
+      // The same point's tile and cell name the same place: the edge's own cell or the one before.
+      EXPECT_NEAR(t.cellCentre(key, c).x(), edge + (c.i == 0 ? 0.5 : -0.5) * t.voxel_size_m, 1e-6);
+    }
+    EXPECT_EQ(t.tileOf(t.origin({k, 225100})).x, k);  // a tile's origin lies in that tile
+  }
+  TilingScheme tiny = t;
+  tiny.tile_size_m = tiny.voxel_size_m = 0.002;  // keys would overflow over UTM's northings
+  EXPECT_THROW(tiny.validate(), ConfigError);
+}
+
 TEST(TileStore, ASurveyIdFromAnotherSourceIsRefusedNotReplaced) {
   const auto dir = gprmap::testing::freshTempFolder("same_id");
   TileStore a = TileStore::create(dir / "a", delftStore());

@@ -91,9 +91,9 @@ void runMerge(const MergeArgs& m) {
   }
   fmt::print("merged {} survey(s) of {} into {}: {} tile(s) written{}\n", b.surveys().size(), m.b,
              m.out.empty() ? m.a : m.out, r.tiles_written,
-             replaced.empty() ? ""
-                              : fmt::format(" (replacing the earlier ingest of {})",
-                                            fmt::join(replaced, ", ")));
+             replaced.empty()
+                 ? ""
+                 : fmt::format(" (replacing the earlier ingest of {})", fmt::join(replaced, ", ")));
 }
 
 // ---- export ----
