@@ -710,16 +710,26 @@ std::vector<Cell> TileStore::cellsInBox(const Geodetic& a, const Geodetic& b) co
   const double lon0 = std::min(a.longitude_deg, b.longitude_deg),
                lon1 = std::max(a.longitude_deg, b.longitude_deg);
   const double h0 = std::min(a.height_m, b.height_m), h1 = std::max(a.height_m, b.height_m);
-  // The projected box around the four corners holds the geodetic box (its edges bulge by
-  // millimetres over a city block, so a margin of a metre is plenty); then the exact test.
+  // The projected box around the geodetic box's edges, then the exact test. The edges are curves
+  // in the projection (a parallel bulges toward the equator at the central meridian, by about
+  // 470 m over two degrees at 52 N, so the corners alone do not bound it): each edge is sampled,
+  // the central meridian's crossing included, and the samples' box widened by a metre (the
+  // sagitta between samples is below a millimetre for boxes of a few degrees).
+  constexpr int kSamplesPerEdge = 64;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-  for (double lat : {lat0, lat1}) {
-    for (double lon : {lon0, lon1}) {
-      const Eigen::Vector3d p = crs.toProjected({lat, lon, 0.0});
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
+  const auto include = [&](double lat, double lon) {
+    const Eigen::Vector3d p = crs.toProjected({lat, lon, 0.0});
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  const double central_lon = 6.0 * crs.utmZone() - 183.0;
+  for (int k = 0; k <= kSamplesPerEdge; ++k) {
+    const double f = double(k) / kSamplesPerEdge;
+    for (double lat : {lat0, lat1}) include(lat, lon0 + f * (lon1 - lon0));
+    for (double lon : {lon0, lon1}) include(lat0 + f * (lat1 - lat0), lon);
   }
+  if (central_lon > lon0 && central_lon < lon1)
+    for (double lat : {lat0, lat1}) include(lat, central_lon);
   lo -= Eigen::Vector3d(1.0, 1.0, 0.0);
   hi += Eigen::Vector3d(1.0, 1.0, 0.0);
   lo.z() = h0;

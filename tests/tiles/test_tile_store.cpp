@@ -145,6 +145,27 @@ TEST(Tiling, ATilesEdgeBelongsToOneTileAndCell) {
   EXPECT_THROW(tiny.validate(), ConfigError);
 }
 
+TEST(TileStore, AWgs84BoxAcrossTheCentralMeridianFindsWhatItHolds) {
+  const auto dir = gprmap::testing::freshTempFolder("cm_box");
+  TileStore s = TileStore::create(dir / "s", delftStore());  // zone 31: central meridian 3 E
+  // Two pipe cells 2 m inside the box's south edge (51.99 N), on and beside the central meridian,
+  // where the parallel bulges south of the line between the box's corners.
+  std::vector<Observation> obs;
+  for (double lon : {3.0, 2.97}) {
+    Observation o;
+    o.position_P = s.options().crs.toProjected({51.99 + 2.0 / 111250.0, lon, 44.0});
+    o.class_id = classId("pipe");
+    obs.push_back(o);
+  }
+  s.ingest("s", "test", obs);
+  for (double half_width_deg : {0.001, 0.1, 1.0})
+    EXPECT_EQ(s.cellsInBox(Geodetic{51.99, 3.0 - half_width_deg, 0.0},
+                           Geodetic{52.0, 3.0 + half_width_deg, 100.0})
+                  .size(),
+              half_width_deg < 0.01 ? 1u : 2u)
+        << half_width_deg;
+}
+
 TEST(TileStore, ASurveyIdFromAnotherSourceIsRefusedNotReplaced) {
   const auto dir = gprmap::testing::freshTempFolder("same_id");
   TileStore a = TileStore::create(dir / "a", delftStore());
