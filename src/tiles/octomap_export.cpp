@@ -54,17 +54,28 @@ OctomapExportReport exportOctomap(const TileStore& store, const std::filesystem:
   for (const TileInfo& info : store.tiles()) {
     const std::vector<Cell> cells = store.cellsOfTile(info.key);
     if (cells.empty()) continue;
+    // The tree's origin on a cell boundary (so that OctoMap's voxels are the store's cells): the
+    // tile's middle horizontally (keys reach +-32768 cells, as many as a tile's widest side
+    // holds), the cell boundary at or below the lowest cell's floor vertically.
     double z_min = cells.front().centre_P.z();
     for (const Cell& c : cells) z_min = std::min(z_min, c.centre_P.z());
-    const double z_reference_m = std::floor(z_min);
-    const Eigen::Vector3d origin = tiling.origin(info.key) + Eigen::Vector3d(0, 0, z_reference_m);
-    octomap::OcTree tree(tiling.voxel_size_m);
+    const double voxel = tiling.voxel_size_m;
+    const double z_reference_m = std::floor(z_min / voxel) * voxel;
+    const double half_tile = static_cast<double>(tiling.cellsPerSide() / 2) * voxel;
+    const Eigen::Vector3d origin =
+        tiling.origin(info.key) + Eigen::Vector3d(half_tile, half_tile, z_reference_m);
+    octomap::OcTree tree(voxel);
     for (const Cell& c : cells) {
       const Eigen::Vector3d local = c.centre_P - origin;
-      tree.setNodeValue(
-          octomap::point3d(static_cast<float>(local.x()), static_cast<float>(local.y()),
-                           static_cast<float>(local.z())),
-          c.log_odds, true);
+      if (tree.setNodeValue(
+              octomap::point3d(static_cast<float>(local.x()), static_cast<float>(local.y()),
+                               static_cast<float>(local.z())),
+              c.log_odds, true) == nullptr) {
+        throw ConfigError(fmt::format(
+            "tile {}: its cells span more than OctoMap's 65536 cells ({:.1f} m) vertically; "
+            "cell at height {:.3f} m, the lowest at {:.3f} m",
+            info.key.name(), 65536 * voxel, c.centre_P.z(), z_min));
+      }
     }
     tree.updateInnerOccupancy();
     const std::string name = fmt::format("{}.{}", info.key.name(), ext);

@@ -1,6 +1,7 @@
 // Tile files as other tools see them: OpenVDB's vdb_print, OctoMap's library and tools, and the
 // golden store of tiles/golden/ that keeps the format stable.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -91,6 +92,54 @@ TEST(TileFiles, OctomapTreesReadBackInOctomap) {
   readValidatedJson((dir / "bt" / "octomap_index.json").string(), "octomap_index.schema.json");
   const OctomapExportReport full = exportOctomap(s, dir / "ot", OctomapFormat::kFull);
   EXPECT_EQ(full.cells, r.cells);
+}
+
+/// Every occupied leaf of the trees `exportOctomap` wrote into `folder`, put back in the store's
+/// CRS with the index's origins; the number of leaves that are exactly (to 0.1 mm) a store cell.
+std::size_t leavesOnStoreCells(const TileStore& s, const fs::path& folder, std::size_t* leaves) {
+  const auto index =
+      readValidatedJson((folder / "octomap_index.json").string(), "octomap_index.schema.json");
+  std::vector<Cell> cells;
+  for (const TileInfo& t : s.tiles()) {
+    const auto c = s.cellsOfTile(t.key);
+    cells.insert(cells.end(), c.begin(), c.end());
+  }
+  std::size_t on_cells = 0;
+  *leaves = 0;
+  for (const auto& t : index.at("tiles")) {
+    octomap::OcTree tree((folder / t.at("file").get<std::string>()).string());
+    const Eigen::Vector3d origin(t.at("origin_m").at(0).get<double>(),
+                                 t.at("origin_m").at(1).get<double>(),
+                                 t.at("origin_m").at(2).get<double>());
+    for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      ++*leaves;
+      const Eigen::Vector3d p = origin + Eigen::Vector3d(it.getX(), it.getY(), it.getZ());
+      on_cells += std::any_of(cells.begin(), cells.end(),
+                              [&](const Cell& c) { return (c.centre_P - p).norm() < 1e-4; });
+    }
+  }
+  return on_cells;
+}
+
+TEST(TileFiles, OctomapVoxelsAreTheStoresCellsForAnyTiling) {
+  const auto dir = gprmap::testing::freshTempFolder("octomap_tilings");
+  // The largest tiles (65536 cells of 2 cm: cells up to 1310 m from a tile's corner) and cells
+  // that do not divide a metre (3 cm): every leaf must come back on its cell.
+  for (const auto& [tile_m, voxel_m] : {std::pair{1310.72, 0.02}, std::pair{25.5, 0.03}}) {
+    StoreOptions o = testing::delftStore();
+    o.tiling.tile_size_m = tile_m;
+    o.tiling.voxel_size_m = voxel_m;
+    const fs::path store = dir / fmt::format("s{}", voxel_m);
+    TileStore s = TileStore::create(store, o);
+    s.ingest("s1", "test", testing::pipeAndStone());
+    const fs::path out = dir / fmt::format("bt{}", voxel_m);
+    const OctomapExportReport r = exportOctomap(s, out, OctomapFormat::kBinary);
+    std::size_t leaves = 0;
+    EXPECT_EQ(leavesOnStoreCells(s, out, &leaves), r.cells) << tile_m;
+    EXPECT_EQ(leaves, r.cells) << tile_m;
+    EXPECT_GT(r.cells, 100u);
+  }
 }
 
 TEST(TileFiles, GoldenStoreReadsBack) {

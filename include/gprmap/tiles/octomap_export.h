@@ -1,11 +1,13 @@
 #pragma once
 /// \file
 /// Tiles as OctoMap octrees, readable by OctoMap's own tools (octovis, convert_octree, bt2vrml).
-/// One tree per tile at the store's voxel size, holding the fused occupancy as log-odds. OctoMap
-/// keys span +-32768 cells around the tree's origin (+-655 m at 2 cm), too little for ellipsoidal
-/// heights, so each tree's origin is its tile's origin raised to `z_reference_m` (the lowest
-/// occupied cell's height rounded down to a metre); `octomap_index.json` lists the tiles with
-/// their CRS, origin and reference height so a reader can put them back in place.
+/// One tree per tile at the store's voxel size, holding the fused occupancy as log-odds, each
+/// OctoMap voxel one of the store's cells. OctoMap keys span +-32768 cells around the tree's
+/// origin (+-655 m at 2 cm): too little for ellipsoidal heights or for a tile's corner as origin
+/// with the largest tiles, so each tree's origin is the cell boundary nearest its tile's middle,
+/// raised to `z_reference_m` (the lowest occupied cell's floor). A tile whose cells span more than
+/// 65536 cells vertically is refused (ConfigError), never cut. `octomap_index.json` lists the
+/// tiles with their CRS, origin and reference height so a reader can put them back in place.
 
 #include <filesystem>
 #include <string>
@@ -25,7 +27,7 @@ struct OctomapExportReport {
 };
 
 /// Writes one file per tile of the store into `folder` (created if missing), each atomically,
-/// then `octomap_index.json`. Throws IoError.
+/// then `octomap_index.json`. Throws IoError, or ConfigError for a tile OctoMap cannot hold.
 OctomapExportReport exportOctomap(const TileStore& store, const std::filesystem::path& folder,
                                   OctomapFormat format);
 
