@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -36,6 +37,9 @@ Eigen::Vector3d withinTileX(const TilingScheme& tiling, const TileKey& key, Eige
 }
 
 constexpr const char* kManifest = "tileset.json";
+/// How long a superseded tile version stays for readers that opened the store before the commit
+/// that replaced it (tiles/README.md): longer than any export, query or merge takes.
+constexpr std::chrono::minutes kSupersededGrace{10};
 constexpr const char* kTileFolder = "tiles";
 
 /// Drops the records of one survey; returns how many there were.
@@ -213,7 +217,8 @@ struct TileStore::Impl {
     if (it != tiles.end()) {
       const fs::path path = folder / it->second.file;
       if (!fs::exists(path)) {
-        throw FormatError(fmt::format("{}: tile {} is missing", path.string(), key.name()));
+        throw FormatError(
+            fmt::format("{}: tile {} is missing: {}", path.string(), key.name(), missingReason()));
       }
       if (fileChecksum(path) != it->second.checksum) {
         throw FormatError(fmt::format("{}: tile file is corrupted (checksum differs from {})",
@@ -251,10 +256,11 @@ struct TileStore::Impl {
     const auto it = tiles.find(key);
     if (it != tiles.end() && !it->second.descriptor_file.empty()) {
       const fs::path path = folder / it->second.descriptor_file;
-      if (!fs::exists(path) || fileChecksum(path) != it->second.descriptor_checksum) {
+      if (!fs::exists(path))
         throw FormatError(
-            fmt::format("{}: descriptor file is missing or corrupted", path.string()));
-      }
+            fmt::format("{}: descriptor file is missing: {}", path.string(), missingReason()));
+      if (fileChecksum(path) != it->second.descriptor_checksum)
+        throw FormatError(fmt::format("{}: descriptor file is corrupted", path.string()));
       records = detail::readDescriptorFile(path, options.tiling.origin(key));
       for (DescriptorRecord& r : records) {
         const auto s = surveys.find(r.survey);
@@ -264,7 +270,9 @@ struct TileStore::Impl {
     return descriptor_cache.emplace(key, std::move(records)).first->second;
   }
 
-  /// Files under tiles/ that the manifest does not name: leftovers of a writer that died.
+  /// Files under tiles/ that the manifest does not name and that were last touched more than
+  /// kSupersededGrace ago: versions a commit superseded (touched then, so that readers that opened
+  /// the store before it can still read them), and leftovers of a writer that died.
   void removeLeftovers() const {
     const fs::path dir = folder / kTileFolder;
     if (!fs::exists(dir)) return;
@@ -273,10 +281,35 @@ struct TileStore::Impl {
       named.insert(t.file);
       if (!t.descriptor_file.empty()) named.insert(t.descriptor_file);
     }
+    const auto now = fs::file_time_type::clock::now();
     for (const auto& entry : fs::directory_iterator(dir)) {
       const std::string rel = std::string(kTileFolder) + "/" + entry.path().filename().string();
-      if (!named.count(rel)) fs::remove(entry.path());
+      if (named.count(rel)) continue;
+      std::error_code ec;
+      const auto touched = fs::last_write_time(entry.path(), ec);
+      if (ec || now - touched > kSupersededGrace) fs::remove(entry.path(), ec);
     }
+  }
+
+  /// The revision the manifest on disk has now (nullopt if it cannot be read).
+  std::optional<std::int64_t> revisionOnDisk() const {
+    try {
+      std::ifstream in(manifestPath());
+      return json::parse(in).at("revision").get<std::int64_t>();
+    } catch (...) {
+      return std::nullopt;
+    }
+  }
+
+  /// Why a file the manifest names is not there: the store was rewritten since this object read
+  /// its manifest (and the file has been removed since), or it is damaged.
+  std::string missingReason() const {
+    const std::optional<std::int64_t> now = revisionOnDisk();
+    if (now && *now != revision)
+      return fmt::format(
+          "the store was rewritten since it was opened (revision {}, now {}): open it again",
+          revision, *now);
+    return "the store is damaged";
   }
 
   /// A pending write: new contents and descriptor lists of some tiles, and the survey records.
@@ -381,9 +414,11 @@ struct TileStore::Impl {
       content_cache[k] = std::move(c);
     }
     for (auto& [k, d] : change.descriptors) descriptor_cache[k] = std::move(d);
+    // Superseded versions stay for readers that opened the store before this commit; a later
+    // writer removes them once kSupersededGrace has passed (removeLeftovers).
     for (const fs::path& p : superseded) {
       std::error_code ec;
-      fs::remove(p, ec);
+      fs::last_write_time(p, fs::file_time_type::clock::now(), ec);
     }
     return report;
   }

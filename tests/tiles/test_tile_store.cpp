@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <GeographicLib/UTMUPS.hpp>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -31,6 +32,18 @@ std::vector<Cell> allCells(const TileStore& s) {
     out.insert(out.end(), c.begin(), c.end());
   }
   return out;
+}
+
+std::size_t regularFiles(const fs::path& dir) {
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  return files;
+}
+
+/// Makes every file in `dir` look 11 minutes old (past a superseded version's grace period).
+void ageFiles(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    fs::last_write_time(e.path(), fs::file_time_type::clock::now() - std::chrono::minutes(11));
 }
 
 void expectSameCells(const std::vector<Cell>& a, const std::vector<Cell>& b) {
@@ -316,17 +329,40 @@ TEST(TileStore, KilledWriterLeavesThePreviousStore) {
   ASSERT_TRUE(WIFSIGNALED(status));
   EXPECT_EQ(WTERMSIG(status), SIGKILL);
   // A leftover tile file is there, but the store reads as before.
-  std::size_t files = 0;
-  for (const auto& e : fs::directory_iterator(dir / "s" / "tiles")) files += e.is_regular_file();
-  EXPECT_EQ(files, 4u);  // three tiles and one new file
+  EXPECT_EQ(regularFiles(dir / "s" / "tiles"), 4u);  // three tiles and one new file
   TileStore s = TileStore::open(dir / "s");
   EXPECT_EQ(s.revision(), revision);
   expectSameCells(allCells(s), before);
-  // The next writer clears the leftovers (the lock died with the killed process).
+  // A writer clears leftovers (the lock died with the killed process) once they are older than
+  // a superseded version's grace period: a fresh one could be a version a reader still reads.
   s.ingest("s2", "test", {});
-  files = 0;
-  for (const auto& e : fs::directory_iterator(dir / "s" / "tiles")) files += e.is_regular_file();
-  EXPECT_EQ(files, 3u);
+  EXPECT_EQ(regularFiles(dir / "s" / "tiles"), 4u);
+  ageFiles(dir / "s" / "tiles");
+  s.ingest("s3", "test", {});
+  EXPECT_EQ(regularFiles(dir / "s" / "tiles"), 3u);
+}
+
+TEST(TileStore, AReaderReadsOnWhileAWriterCommits) {
+  const auto dir = gprmap::testing::freshTempFolder("reader");
+  TileStore::create(dir / "s", delftStore()).ingest("s1", "test", pipeAndStone(0.0));
+  const TileStore reader = TileStore::open(dir / "s");
+  const auto before = allCells(TileStore::open(dir / "s"));
+  // Another process rewrites every tile (a second survey over the same cells).
+  TileStore::open(dir / "s").ingest("s2", "test", pipeAndStone(0.0));
+  expectSameCells(allCells(reader), before);  // the versions it opened are still there
+  // Once the grace period has passed, the next write removes them; a reader that stayed open
+  // that long is told to open the store again.
+  const TileStore late = TileStore::open(dir / "s");
+  TileStore::open(dir / "s").ingest("s3", "test", pipeAndStone(0.0));  // supersedes late's files
+  ageFiles(dir / "s" / "tiles");
+  TileStore::open(dir / "s").ingest("s4", "test", {});  // removes them
+  try {
+    allCells(late);
+    FAIL() << "a removed version was read";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("rewritten since it was opened"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(TileStore, SecondWriterIsRefused) {

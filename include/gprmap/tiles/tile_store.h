@@ -6,9 +6,10 @@
 ///
 /// Writes (ingest, removeSurvey, merge, putDescriptors) take an exclusive lock on STORE/.lock,
 /// write every changed tile as a new versioned file (atomically), then the manifest (atomically),
-/// and only then delete the superseded files: a writer killed at any point leaves the store as it
-/// was before, readable, and the next writer removes its leftovers. A reader sees either the old or
-/// the new manifest, and the files it names are never modified in place.
+/// and only then marks the superseded files: a writer killed at any point leaves the store as it
+/// was before, readable. A reader sees either the old or the new manifest, and the files it names
+/// are never modified in place; superseded ones stay for 10 minutes (a later writer removes them
+/// and any leftovers), so a reader that opened the store before a commit reads on meanwhile.
 ///
 /// Thread safety: one TileStore object per thread; several processes may read while one writes.
 
