@@ -38,6 +38,7 @@ include(dep_geographiclib)
 include(dep_openvdb)
 include(dep_octomap)
 include(dep_draco)
+include(dep_gdal)
 include(dep_pcl)
 include(dep_faiss)
 

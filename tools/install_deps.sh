@@ -24,8 +24,8 @@ PACKAGES=(
   libpcl-dev
   # localize: FAISS (the approximate nearest-neighbour index over a tile's descriptors)
   libfaiss-dev
-  # export: Draco (and its command-line tools)
-  libdraco-dev draco
+  # export: Draco (and its command-line tools); GDAL for GeoJSON and GeoPackage (ogrinfo checks them)
+  libdraco-dev draco libgdal-dev gdal-bin
 )
 
 missing=()

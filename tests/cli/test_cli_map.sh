@@ -79,6 +79,19 @@ check "draco_decoder (Debian's draco) decodes the tiles" 'for f in "$WORK/drc/"*
 check "export --stream: framed tiles on stdout" '[ "$(head -c 8 "$WORK/stream.bin")" = "GPRMDRC1" ] && grep -q "streamed" "$WORK/stream.err"'
 "$GPRMAP" export "$WORK/store" --format octomap -o "$WORK/octo" >/dev/null
 check "export octomap: convert_octree reads the .bt files" 'for f in "$WORK/octo/"*.bt; do convert_octree "$f" "$WORK/x.ot" >/dev/null 2>&1 || exit 1; done'
+# GIS vector export of a completed store (the classical run's, GPRNet-completed): GDAL's ogrinfo
+# reads both files, with as many features as the export reports, the utilities as 3D lines.
+"$GPRMAP" export "$WORK/classical" --format gpkg -o "$WORK/objects.gpkg" >"$WORK/gpkg.txt"
+"$GPRMAP" export "$WORK/classical" --format geojson -o "$WORK/objects.geojson" >"$WORK/geojson.txt"
+LINES=$(sed -n 's/.*: \([0-9]*\) utility line(s), \([0-9]*\) other.*/\1/p' "$WORK/gpkg.txt")
+POINTS=$(sed -n 's/.*: \([0-9]*\) utility line(s), \([0-9]*\) other.*/\2/p' "$WORK/gpkg.txt")
+check "export gpkg: utility lines found" '[ -n "$LINES" ] && [ "$LINES" -ge 2 ]'
+ogrinfo -ro -so -al "$WORK/objects.gpkg" >"$WORK/ogr_gpkg.txt" 2>&1
+check "ogrinfo reads the GeoPackage: its layers, counts and CRS" 'grep -A3 "Layer name: utility_lines" "$WORK/ogr_gpkg.txt" | grep -q "3D Line String" && grep -q "Feature Count: $LINES" "$WORK/ogr_gpkg.txt" && grep -q "Feature Count: $POINTS" "$WORK/ogr_gpkg.txt" && grep -q "EPSG\",32631" "$WORK/ogr_gpkg.txt"'
+ogrinfo -ro -so -al "$WORK/objects.geojson" >"$WORK/ogr_geojson.txt" 2>&1
+check "ogrinfo reads the GeoJSON: every object, in WGS84" "grep -q \"Feature Count: \$((LINES + POINTS))\" '$WORK/ogr_geojson.txt' && grep -q 'EPSG\",4326' '$WORK/ogr_geojson.txt'"
+expect_error "export gpkg: a file not named .gpkg" "a GeoPackage is named .gpkg" export "$WORK/classical" --format gpkg -o "$WORK/objects.json"
+check "no file after the refused export" '[ ! -e "$WORK/objects.json" ]'
 
 # --- localize: a sequence of line 1 against the store's descriptors ---
 PRIOR=$($JSON_PY -c "

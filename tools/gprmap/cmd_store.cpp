@@ -2,6 +2,7 @@
 //   gprmap merge A B [-o C]            bring B's surveys into A (or into a new store C)
 //   gprmap export STORE --format draco|octomap -o DIR [--stream] [--quantization-bits N]
 //                 [--speed S] [--octomap-format bt|ot]
+//   gprmap export STORE --format geojson|gpkg -o FILE [--link-distance-m L] [--vertex-spacing-m S]
 //   gprmap query STORE [--box E0,N0,Z0,E1,N1,Z1 | --box-wgs84 LAT0,LON0,H0,LAT1,LON1,H1]
 //                 [--at E,N,Z | --at-wgs84 LAT,LON,H --radius R]
 //                 [--class NAME] [--json]     (no filter: a summary of the store)
@@ -20,6 +21,7 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/staged_folder.h"
 #include "gprmap/export/draco_export.h"
+#include "gprmap/export/vector_export.h"
 #include "gprmap/tiles/octomap_export.h"
 #include "gprmap/tiles/tile_store.h"
 
@@ -101,6 +103,7 @@ struct ExportArgs {
   std::string store, format, out, octomap_format = "bt";
   bool stream = false;
   exporting::DracoOptions draco;
+  exporting::MappedObjectOptions objects;
 };
 
 void runExport(const ExportArgs& e) {
@@ -125,6 +128,13 @@ void runExport(const ExportArgs& e) {
     return;
   }
   if (e.stream) throw ConfigError("export: --stream is for --format draco");
+  if (e.format == "geojson" || e.format == "gpkg") {
+    if (e.out.empty()) throw ConfigError("export: give -o FILE");
+    const auto r =
+        exporting::exportVector(store, e.out, exporting::vectorFormatFromName(e.format), e.objects);
+    fmt::print("wrote {}: {} utility line(s), {} other object(s)\n", e.out, r.lines, r.points);
+    return;
+  }
   if (e.out.empty()) throw ConfigError("export: give -o DIR");
   tiles::OctomapExportReport r;
   StagedFolder(e.out, "octomap_index.json").write([&](const std::filesystem::path& folder) {
@@ -238,12 +248,16 @@ void registerStoreCommands(CLI::App& app) {
 
   auto e = std::make_shared<ExportArgs>();
   CLI::App* exp =
-      app.add_subcommand("export", "Export a tile store: Draco point tiles or OctoMap trees");
+      app.add_subcommand("export",
+                         "Export a tile store: Draco point tiles, OctoMap trees, or its objects "
+                         "as GeoJSON or a GeoPackage");
   exp->add_option("store", e->store, "tile store folder")->required();
-  exp->add_option("--format", e->format, "draco or octomap")
+  exp->add_option("--format", e->format,
+                  "draco, octomap (folders of tiles), geojson (WGS84) or gpkg (the store's CRS): "
+                  "utility lines and objects")
       ->required()
-      ->check(CLI::IsMember({"draco", "octomap"}));
-  exp->add_option("-o,--output", e->out, "output folder");
+      ->check(CLI::IsMember({"draco", "octomap", "geojson", "gpkg"}));
+  exp->add_option("-o,--output", e->out, "output folder (draco, octomap) or file (geojson, gpkg)");
   exp->add_flag("--stream", e->stream,
                 "Draco: write the length-prefixed stream to standard output");
   exp->add_option("--quantization-bits", e->draco.position_quantization_bits, "Draco position bits")
@@ -254,6 +268,14 @@ void registerStoreCommands(CLI::App& app) {
       ->capture_default_str();
   exp->add_option("--octomap-format", e->octomap_format, "bt (occupancy) or ot (full tree)")
       ->check(CLI::IsMember({"bt", "ot"}))
+      ->capture_default_str();
+  exp->add_option("--link-distance-m", e->objects.link_distance_m,
+                  "geojson, gpkg: cells of a class this close form one object")
+      ->check(CLI::Range(1e-3, 10.0))
+      ->capture_default_str();
+  exp->add_option("--vertex-spacing-m", e->objects.vertex_spacing_m,
+                  "geojson, gpkg: between a utility line's vertices")
+      ->check(CLI::Range(1e-3, 1000.0))
       ->capture_default_str();
   exp->callback([e] { runExport(*e); });
 

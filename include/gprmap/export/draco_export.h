@@ -29,7 +29,7 @@ struct DracoOptions {
   /// Draco's encoding speed, 0 (smallest) .. 10 (fastest). Up to 4 the k-d tree coder compresses
   /// gprmap's tiles 12x against raw float32, from 5 on only 3x (BENCHMARKS.md), hence 4.
   int speed = 4;
-  void validate() const;                 ///< throws ConfigError
+  void validate() const;  ///< throws ConfigError
 };
 
 /// One encoded tile.

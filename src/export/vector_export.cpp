@@ -1,0 +1,195 @@
+#include "gprmap/export/vector_export.h"
+
+#include <cpl_error.h>
+#include <fmt/format.h>
+#include <gdal.h>
+#include <ogr_api.h>
+#include <ogr_srs_api.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "gprmap/core/atomic_file.h"
+#include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+
+namespace gprmap::exporting {
+namespace fs = std::filesystem;
+namespace {
+
+/// GDAL reports through a global handler that prints to stderr: quiet while we write, its last
+/// message folded into our own error.
+class QuietGdal {
+ public:
+  QuietGdal() {
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    CPLErrorReset();
+  }
+  ~QuietGdal() { CPLPopErrorHandler(); }
+};
+
+[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+  const std::string gdal = CPLGetLastErrorMsg();
+  throw IoError(fmt::format("{}: {}{}", file.string(), what, gdal.empty() ? "" : ": " + gdal));
+}
+
+/// A spatial reference in longitude-latitude (easting-northing) order.
+class SpatialReference {
+ public:
+  explicit SpatialReference(int epsg) : h_(OSRNewSpatialReference(nullptr)) {
+    OSRImportFromEPSG(h_, epsg);
+    OSRSetAxisMappingStrategy(h_, OAMS_TRADITIONAL_GIS_ORDER);
+  }
+  ~SpatialReference() { OSRRelease(h_); }
+  SpatialReference(const SpatialReference&) = delete;
+  SpatialReference& operator=(const SpatialReference&) = delete;
+  OGRSpatialReferenceH get() const { return h_; }
+
+ private:
+  OGRSpatialReferenceH h_;
+};
+
+/// An open dataset, closed (and flushed) by close() or, after an error, by the destructor.
+class Dataset {
+ public:
+  Dataset(const char* driver_name, const fs::path& path, const fs::path& shown) {
+    GDALDriverH driver = GDALGetDriverByName(driver_name);
+    if (driver == nullptr) fail(shown, fmt::format("GDAL has no {} driver", driver_name));
+    h_ = GDALCreate(driver, path.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
+    if (h_ == nullptr) fail(shown, "GDAL cannot create the file");
+  }
+  ~Dataset() {
+    if (h_ != nullptr) GDALClose(h_);
+  }
+  Dataset(const Dataset&) = delete;
+  Dataset& operator=(const Dataset&) = delete;
+  GDALDatasetH get() const { return h_; }
+  void close() {
+    GDALClose(h_);
+    h_ = nullptr;
+  }
+
+ private:
+  GDALDatasetH h_ = nullptr;
+};
+
+constexpr const char* kIntegerFields[] = {"object_id", "cells"};
+constexpr const char* kRealFields[] = {"length_m",         "depth_min_m",    "depth_max_m",
+                                       "confidence",       "extent_along_m", "extent_across_m",
+                                       "extent_vertical_m"};
+
+OGRLayerH createLayer(GDALDatasetH ds, const char* name, const SpatialReference& srs,
+                      OGRwkbGeometryType type, char** options, const fs::path& shown) {
+  OGRLayerH layer = GDALDatasetCreateLayer(ds, name, srs.get(), type, options);
+  if (layer == nullptr) fail(shown, fmt::format("cannot create layer {}", name));
+  const auto addField = [&](const char* field, OGRFieldType kind) {
+    OGRFieldDefnH f = OGR_Fld_Create(field, kind);
+    const OGRErr err = OGR_L_CreateField(layer, f, TRUE);
+    OGR_Fld_Destroy(f);
+    if (err != OGRERR_NONE) fail(shown, fmt::format("cannot create field {}", field));
+  };
+  addField("object_id", OFTInteger);
+  addField("class", OFTString);
+  addField("cells", OFTInteger);
+  for (const char* f : kRealFields) addField(f, OFTReal);
+  return layer;
+}
+
+/// `to_output` maps a store position to the file's coordinates.
+template <class ToOutput>
+void writeFeature(OGRLayerH layer, const MappedObject& m, const ToOutput& to_output,
+                  const fs::path& shown) {
+  OGRFeatureH f = OGR_F_Create(OGR_L_GetLayerDefn(layer));
+  const auto field = [&](const char* name) { return OGR_F_GetFieldIndex(f, name); };
+  OGR_F_SetFieldInteger(f, field(kIntegerFields[0]), m.id);
+  OGR_F_SetFieldInteger(f, field(kIntegerFields[1]), static_cast<int>(m.cells));
+  OGR_F_SetFieldString(f, field("class"), className(m.class_id).c_str());
+  const double reals[] = {m.length_m,       m.depth_min_m,     m.depth_max_m,      m.confidence,
+                          m.extent_along_m, m.extent_across_m, m.extent_vertical_m};
+  for (std::size_t k = 0; k < std::size(kRealFields); ++k)
+    OGR_F_SetFieldDouble(f, field(kRealFields[k]), reals[k]);
+  OGRGeometryH g = OGR_G_CreateGeometry(m.line ? wkbLineString25D : wkbPoint25D);
+  for (const Eigen::Vector3d& v : m.vertices_P) {
+    const Eigen::Vector3d out = to_output(v);
+    if (m.line)
+      OGR_G_AddPoint(g, out.x(), out.y(), out.z());
+    else
+      OGR_G_SetPoint(g, 0, out.x(), out.y(), out.z());
+  }
+  OGR_F_SetGeometryDirectly(f, g);
+  const OGRErr err = OGR_L_CreateFeature(layer, f);
+  OGR_F_Destroy(f);
+  if (err != OGRERR_NONE) fail(shown, fmt::format("cannot write object {}", m.id));
+}
+
+std::string lowerExtension(const fs::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+VectorFormat vectorFormatFromName(const std::string& name) {
+  if (name == "geojson") return VectorFormat::kGeoJson;
+  if (name == "gpkg") return VectorFormat::kGeoPackage;
+  throw ConfigError(fmt::format("unknown vector format '{}' (known: geojson, gpkg)", name));
+}
+
+VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& file,
+                                VectorFormat format, const MappedObjectOptions& options) {
+  const std::string ext = lowerExtension(file);
+  if (format == VectorFormat::kGeoJson && ext != ".geojson" && ext != ".json")
+    throw ConfigError(fmt::format("{}: a GeoJSON file is named .geojson or .json", file.string()));
+  if (format == VectorFormat::kGeoPackage && ext != ".gpkg")
+    throw ConfigError(fmt::format("{}: a GeoPackage is named .gpkg", file.string()));
+  const std::vector<MappedObject> objects = mappedObjects(store, options);
+  const ProjectedCrs& crs = store.options().crs;
+  VectorExportReport report;
+  AtomicFile out(file);
+  {
+    const QuietGdal quiet;
+    GDALAllRegister();
+    if (format == VectorFormat::kGeoJson) {
+      Dataset ds("GeoJSON", out.tempPath(), file);
+      const SpatialReference wgs84(4326);
+      const char* layer_options[] = {"RFC7946=YES", "COORDINATE_PRECISION=9", nullptr};
+      OGRLayerH layer = createLayer(ds.get(), "mapped_objects", wgs84, wkbUnknown,
+                                    const_cast<char**>(layer_options), file);
+      for (const MappedObject& m : objects) {
+        writeFeature(
+            layer, m,
+            [&](const Eigen::Vector3d& p) {
+              const Geodetic g = crs.toGeodetic(p);
+              return Eigen::Vector3d(g.longitude_deg, g.latitude_deg, g.height_m);
+            },
+            file);
+        ++(m.line ? report.lines : report.points);
+      }
+      ds.close();
+    } else {
+      Dataset ds("GPKG", out.tempPath(), file);
+      const SpatialReference projected(crs.epsg());
+      OGRLayerH lines =
+          createLayer(ds.get(), "utility_lines", projected, wkbLineString25D, nullptr, file);
+      OGRLayerH points = createLayer(ds.get(), "objects", projected, wkbPoint25D, nullptr, file);
+      if (GDALDatasetStartTransaction(ds.get(), FALSE) != OGRERR_NONE)
+        fail(file, "cannot start a transaction");
+      for (const MappedObject& m : objects) {
+        writeFeature(
+            m.line ? lines : points, m, [](const Eigen::Vector3d& p) { return p; }, file);
+        ++(m.line ? report.lines : report.points);
+      }
+      if (GDALDatasetCommitTransaction(ds.get()) != OGRERR_NONE)
+        fail(file, "cannot commit the features");
+      ds.close();
+    }
+    if (CPLGetLastErrorType() == CE_Failure || CPLGetLastErrorType() == CE_Fatal)
+      fail(file, "GDAL reported an error while writing");
+  }
+  out.commit();
+  return report;
+}
+
+}  // namespace gprmap::exporting
