@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <GeographicLib/TransverseMercator.hpp>
 #include <GeographicLib/UTMUPS.hpp>
 #include <cmath>
 
@@ -15,6 +16,16 @@ namespace {
 constexpr double kMaxDegreesOutsideZone = 3.0;
 
 double zoneCentralMeridian_deg(int zone) { return -183.0 + 6.0 * zone; }
+
+// UTM's false easting (its false northing: ProjectedCrs::falseNorthing_m).
+constexpr double kFalseEasting_m = 500'000.0;
+// Beyond this from a zone's origin (in either grid direction) a position is not in the zone.
+constexpr double kMaxOffset_m = 12'000'000.0;
+
+/// GeographicLib's transverse Mercator with UTM's scale (the Krueger series UTMUPS uses, without
+/// UTMUPS's easting limits of 0..1000 km, which near the equator allow only about 1.5 degrees
+/// beyond a zone's edge).
+const GeographicLib::TransverseMercator& utm() { return GeographicLib::TransverseMercator::UTM(); }
 
 }  // namespace
 
@@ -52,15 +63,6 @@ ProjectedCrs ProjectedCrs::utmFor(const Geodetic& position) {
   return ProjectedCrs(zone, position.latitude_deg >= 0.0);
 }
 
-double ProjectedCrs::hemisphereShift_m(bool position_north) const {
-  // UTM's false northing is 0 in the north and 10 000 km in the south: a position across the
-  // equator from the store's hemisphere keeps the store's (a negative northing in a north store,
-  // one beyond 10 000 km in a south one), so that every position of a store lies on one grid.
-  constexpr double kFalseNorthingSouth_m = 10'000'000.0;
-  if (position_north == north_) return 0.0;
-  return north_ ? -kFalseNorthingSouth_m : kFalseNorthingSouth_m;
-}
-
 std::string ProjectedCrs::name() const { return fmt::format("EPSG:{}", epsg()); }
 
 Eigen::Vector3d ProjectedCrs::toProjected(const Geodetic& position) const {
@@ -69,31 +71,31 @@ Eigen::Vector3d ProjectedCrs::toProjected(const Geodetic& position) const {
     throw ConfigError(
         fmt::format("{}: latitude {} deg is outside UTM's -80..84", name(), position.latitude_deg));
   }
-  double lon_offset =
+  const double lon_offset =
       std::remainder(position.longitude_deg - zoneCentralMeridian_deg(zone_), 360.0);
   if (std::abs(lon_offset) > 3.0 + kMaxDegreesOutsideZone) {
     throw ConfigError(fmt::format("{}: longitude {} deg is more than {} deg outside UTM zone {}",
                                   name(), position.longitude_deg, kMaxDegreesOutsideZone, zone_));
   }
-  int zone = 0;
-  bool north = false;
   double x = 0, y = 0, gamma = 0, k = 0;
-  try {
-    GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x, y,
-                                   gamma, k, zone_);
-  } catch (const GeographicLib::GeographicErr&) {
-    throw ConfigError(fmt::format("{}: latitude {} deg, longitude {} deg lie outside the zone",
-                                  name(), position.latitude_deg, position.longitude_deg));
-  }
-  return {x, y + hemisphereShift_m(north), position.height_m};
+  utm().Forward(zoneCentralMeridian_deg(zone_), position.latitude_deg, position.longitude_deg, x, y,
+                gamma, k);
+  return {x + kFalseEasting_m, y + falseNorthing_m(), position.height_m};
 }
 
 Geodetic ProjectedCrs::toGeodetic(const Eigen::Vector3d& projected_m) const {
+  const double x = projected_m.x() - kFalseEasting_m, y = projected_m.y() - falseNorthing_m();
   Geodetic g;
-  try {
-    GeographicLib::UTMUPS::Reverse(zone_, north_, projected_m.x(), projected_m.y(), g.latitude_deg,
-                                   g.longitude_deg);
-  } catch (const GeographicLib::GeographicErr&) {
+  double gamma = 0, k = 0;
+  // The series is accurate to nanometres a few degrees beyond a zone; far outside (an easting
+  // thousands of km off) its result means nothing.
+  if (std::isfinite(x) && std::isfinite(y) && std::abs(x) < kMaxOffset_m &&
+      std::abs(y) < kMaxOffset_m)
+    utm().Reverse(zoneCentralMeridian_deg(zone_), x, y, g.latitude_deg, g.longitude_deg, gamma, k);
+  const double lon_offset = std::remainder(g.longitude_deg - zoneCentralMeridian_deg(zone_), 360.0);
+  if (!(std::abs(x) < kMaxOffset_m && std::abs(y) < kMaxOffset_m) ||
+      !(std::abs(g.latitude_deg) <= 90.0) ||
+      !(std::abs(lon_offset) <= 3.0 + kMaxDegreesOutsideZone + 1e-6)) {
     throw ConfigError(fmt::format("{}: position ({:.3f}, {:.3f}) m lies outside the zone's range",
                                   name(), projected_m.x(), projected_m.y()));
   }
@@ -102,16 +104,10 @@ Geodetic ProjectedCrs::toGeodetic(const Eigen::Vector3d& projected_m) const {
 }
 
 double ProjectedCrs::convergence_deg(const Geodetic& position) const {
-  int zone = 0;
-  bool north = false;
+  toProjected(position);  // the same range checks
   double x = 0, y = 0, gamma = 0, k = 0;
-  try {
-    GeographicLib::UTMUPS::Forward(position.latitude_deg, position.longitude_deg, zone, north, x, y,
-                                   gamma, k, zone_);
-  } catch (const GeographicLib::GeographicErr&) {
-    throw ConfigError(fmt::format("{}: latitude {} deg, longitude {} deg lie outside the zone",
-                                  name(), position.latitude_deg, position.longitude_deg));
-  }
+  utm().Forward(zoneCentralMeridian_deg(zone_), position.latitude_deg, position.longitude_deg, x, y,
+                gamma, k);
   return gamma;
 }
 

@@ -79,6 +79,13 @@ TEST(Crs, PositionsAcrossTheEquatorStayOnTheStoresGrid) {
   EXPECT_NEAR(far.x(), 908292.5870, kProjectionTolerance_m);
   EXPECT_NEAR(far.y(), 5777770.5738, kProjectionTolerance_m);
   EXPECT_NEAR(south.toProjected({-52.0, 8.95, 0}).x(), 908292.5870, kProjectionTolerance_m);
+  // Near the equator too (where UTM's easting limits of 1000 km allow only 1.5 degrees):
+  // `echo "0.5 8.9" | TransverseMercatorProj -k 0.9996 -l 3`: 657668.4552 55561.3295.
+  const Eigen::Vector3d equatorial = north.toProjected({0.5, 8.9, 0});
+  EXPECT_NEAR(equatorial.x(), 500000.0 + 657668.4552, kProjectionTolerance_m);
+  EXPECT_NEAR(equatorial.y(), 55561.3295, kProjectionTolerance_m);
+  EXPECT_NEAR(north.toGeodetic(equatorial).longitude_deg, 8.9, 1e-10);
+  EXPECT_THROW(north.toGeodetic({5e9, 0.0, 0.0}), ConfigError);
 }
 
 TEST(Trajectory, HeadingFollowsConvergence) {

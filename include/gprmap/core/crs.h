@@ -45,9 +45,9 @@ class ProjectedCrs {
   bool operator!=(const ProjectedCrs& other) const { return !(*this == other); }
 
  private:
-  /// What to add to a northing computed in the position's own hemisphere to have it in this
-  /// CRS's hemisphere.
-  double hemisphereShift_m(bool position_north) const;
+  /// The store's false northing: 0 in the north, 10 000 km in the south, whichever side of the
+  /// equator a position lies.
+  double falseNorthing_m() const { return north_ ? 0.0 : 10'000'000.0; }
 
   int zone_;
   bool north_;
