@@ -34,4 +34,11 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
+bool isPlainName(const std::string& s) {
+  return !s.empty() && s.front() != '.' && s.size() <= 200 &&
+         std::none_of(s.begin(), s.end(), [](char c) {
+           return c == '/' || c == '\\' || static_cast<unsigned char>(c) < 32;
+         });
+}
+
 }  // namespace gprmap::text

@@ -15,7 +15,9 @@
 #include "gprmap/core/error.h"
 #include "gprmap/core/interrupt.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/core/options.h"
 #include "gprmap/core/staged_folder.h"
+#include "gprmap/core/text.h"
 #include "gprmap/core/units.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/localize/scan_describer.h"
@@ -195,10 +197,10 @@ void RunOptions::validate() const {
   if (velocity_from != "survey" && velocity_from != "line")
     throw ConfigError(
         fmt::format("velocity must come from survey or line, got '{}'", velocity_from));
-  tiles::TilingScheme tiling;  // a new store's (an existing store's are checked against it)
-  if (tile_size_m) tiling.tile_size_m = *tile_size_m;
-  if (voxel_size_m) tiling.voxel_size_m = *voxel_size_m;
-  tiling.validate();
+  // The sizes alone here: whether they make a tiling is checked for a new store (runSurvey), an
+  // existing store's own being the one that counts otherwise.
+  if (tile_size_m) options::requirePositive("run", "tile_size_m", *tile_size_m);
+  if (voxel_size_m) options::requirePositive("run", "voxel_size_m", *voxel_size_m);
   fusion.validate();
   poses.validate();
   classify.validate();
@@ -261,13 +263,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       report.survey_id = fs::absolute(survey_folder).parent_path().filename().string();
   }
   // The id names the run's folder in the store: one plain name, never a path.
-  const bool plain_name =
-      !report.survey_id.empty() && report.survey_id.front() != '.' &&
-      report.survey_id.size() <= 200 &&
-      std::none_of(report.survey_id.begin(), report.survey_id.end(), [](char c) {
-        return c == '/' || c == '\\' || static_cast<unsigned char>(c) < 32;
-      });
-  if (!plain_name) {
+  if (!text::isPlainName(report.survey_id)) {
     throw ConfigError(fmt::format(
         "survey id '{}' is not a plain name (no '/', '\\', control characters or leading '.'; "
         "at most 200 characters): give --survey-id",
@@ -302,7 +298,10 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     if (options.voxel_size_m) tiling.voxel_size_m = *options.voxel_size_m;
     tiling.validate();
   }
-  const std::string source = fs::absolute(survey_folder).lexically_normal().string();
+  std::error_code canonical_error;  // the folder was read above: it exists
+  const fs::path canonical = fs::canonical(survey_folder, canonical_error);
+  const std::string source =
+      (canonical_error ? fs::absolute(survey_folder).lexically_normal() : canonical).string();
   if (existing && !options.replace_other_source)
     existing->requireSameSource(report.survey_id, source);
   report.crs = crs.name();

@@ -587,6 +587,9 @@ void TileStore::requireSameSource(const std::string& survey_id, const std::strin
   if (it == impl_->surveys.end() || it->second.source.empty() || source.empty() ||
       it->second.source == source)
     return;
+  // One folder under two names (a trailing slash, a link, a mount) is one source.
+  std::error_code ec;
+  if (fs::equivalent(it->second.source, source, ec) && !ec) return;
   throw ConfigError(fmt::format(
       "{}: survey '{}' in the store came from {}; {} is another survey under the same id (give it "
       "its own id, or replace the earlier one on purpose)",

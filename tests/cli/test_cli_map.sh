@@ -70,6 +70,12 @@ expect_error "run: an existing store's cells are not the ones asked for" "the st
   --no-descriptors >/dev/null
 "$GPRMAP" merge "$WORK/other" "$WORK/with_runs" -o "$WORK/merged_runs" >/dev/null
 check "merge -o keeps the surveys' run reports" '[ -s "$WORK/merged_runs/runs/third/report.json" ]'
+ln -s "$WORK/survey" "$WORK/survey_link"
+"$GPRMAP" run "$WORK/survey_link/" --store "$WORK/with_runs" --method truth --complete none \
+  --survey-id third --no-descriptors --voxel-size-m 0.02 >"$WORK/same.txt"
+check "run: the same folder through a link and a slash is the same survey" 'grep -q "replacing the survey" "$WORK/same.txt"'
+"$GPRMAP" merge "$WORK/with_runs" "$WORK/with_runs" >/dev/null
+check "merge of a store with itself keeps its run reports" '[ -s "$WORK/with_runs/runs/third/report.json" ]'
 
 # --- export ---
 "$GPRMAP" export "$WORK/store" --format draco -o "$WORK/drc" >"$WORK/export.txt"

@@ -20,6 +20,7 @@
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/staged_folder.h"
+#include "gprmap/core/text.h"
 #include "gprmap/export/draco_export.h"
 #include "gprmap/export/vector_export.h"
 #include "gprmap/tiles/octomap_export.h"
@@ -52,19 +53,32 @@ struct MergeArgs {
 /// Copies the run reports (STORE/runs/ID, what `gprmap run` wrote) of `from`'s surveys into
 /// `into`, replacing a report of the same survey there: they are not part of the store's format,
 /// but a merged store should keep them beside the surveys they describe.
+/// The copy is made beside the target and renamed onto it, so that a failed copy leaves the
+/// earlier report; ids that are not plain names (another tool's store) are left out.
 void copyRunReports(const tiles::TileStore& from, const std::filesystem::path& into) {
   namespace fs = std::filesystem;
+  std::error_code same_error;
+  if (fs::equivalent(from.folder(), into, same_error)) return;  // a store merged into itself
   for (const tiles::SurveyInfo& s : from.surveys()) {
+    if (!text::isPlainName(s.id)) continue;
     const fs::path report = from.folder() / "runs" / s.id;
     std::error_code ec;
     if (!fs::is_directory(report, ec)) continue;
     const fs::path target = into / "runs" / s.id;
-    fs::remove_all(target, ec);
+    const fs::path partial = into / "runs" / ("." + s.id + ".partial");
     fs::create_directories(target.parent_path(), ec);
-    fs::copy(report, target, fs::copy_options::recursive, ec);
-    if (ec)
+    fs::remove_all(partial, ec);
+    fs::copy(report, partial, fs::copy_options::recursive, ec);
+    if (!ec) {
+      fs::remove_all(target, ec);
+      fs::rename(partial, target, ec);
+    }
+    if (ec) {
+      std::error_code cleanup;
+      fs::remove_all(partial, cleanup);
       throw IoError(fmt::format("{}: cannot copy the run report of survey {}: {}", into.string(),
                                 s.id, ec.message()));
+    }
   }
 }
 
@@ -80,7 +94,11 @@ void runMerge(const MergeArgs& m) {
   tiles::IngestReport r;
   if (m.out.empty()) {
     r = a.merge(b);
-    copyRunReports(b, a.folder());
+    try {  // the merge is committed: a report that cannot follow is worth a warning, not a failure
+      copyRunReports(b, a.folder());
+    } catch (const IoError& e) {
+      fmt::print(stderr, "gprmap: warning: {}\n", e.what());
+    }
   } else {
     // C is built in a staging folder and appears whole, or not at all.
     StagedFolder(m.out, "").write([&](const std::filesystem::path& folder) {

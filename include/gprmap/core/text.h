@@ -14,5 +14,9 @@ std::string toUpper(std::string s);
 /// The comma-separated fields of one CSV line, each trimmed (no quoting); a trailing comma ends
 /// with an empty field.
 std::vector<std::string> splitCsv(const std::string& line);
+/// Whether `s` can name one file or folder inside another and nothing else: not empty, at most
+/// 200 characters, no '/', '\\' or control characters, no leading '.' (so neither "." nor "..",
+/// nor a hidden name).
+bool isPlainName(const std::string& s);
 
 }  // namespace gprmap::text
