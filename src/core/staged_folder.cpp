@@ -43,6 +43,22 @@ std::string naming(std::string message, const std::string& staging, const std::s
   return message;
 }
 
+/// Inside a catch block: raises the error being handled again, of its kind (the known ones),
+/// with every mention of `staging` replaced by `target`.
+[[noreturn]] void rethrowNamingTarget(const std::string& staging, const std::string& target) {
+  try {
+    throw;
+  } catch (const IoError& e) {
+    throw IoError(naming(e.what(), staging, target));
+  } catch (const FormatError& e) {
+    throw FormatError(naming(e.what(), staging, target));
+  } catch (const ConfigError& e) {
+    throw ConfigError(naming(e.what(), staging, target));
+  } catch (const Error& e) {
+    throw Error(naming(e.what(), staging, target));
+  }
+}
+
 bool isMountPoint(const fs::path& folder) {
   struct stat own {
   }, parent{};
@@ -139,14 +155,11 @@ void StagedFolder::write(const std::function<void(const fs::path&)>& work) {
     work(staging_);
   } catch (const CancelledError&) {
     throw;
-  } catch (const IoError& e) {
-    throw IoError(naming(e.what(), staging, target));
-  } catch (const FormatError& e) {
-    throw FormatError(naming(e.what(), staging, target));
-  } catch (const ConfigError& e) {
-    throw ConfigError(naming(e.what(), staging, target));
   } catch (const Error& e) {
-    throw Error(naming(e.what(), staging, target));
+    // An error that does not name the staging folder goes on as it is (its own kind, a
+    // StoreLockedError say); one that does is raised again naming the target.
+    if (std::string(e.what()).find(staging) == std::string::npos) throw;
+    rethrowNamingTarget(staging, target);
   }
   commit();
 }

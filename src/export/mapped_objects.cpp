@@ -39,27 +39,38 @@ Bucket bucketOf(const Eigen::Vector3d& p, double size) {
 }
 
 /// Indices of `cells` grouped into objects: same class, linked through neighbours closer than
-/// `link_m` (a grid of buckets of that size, each cell compared with its 27 neighbouring buckets).
+/// `link_m`. Cells are put in buckets of side link_m / sqrt(3), whose cells all lie within link_m
+/// of each other (joined at once); two buckets up to two apart are joined where any pair of their
+/// cells of one class is close enough, looked for only while they are not one group yet, so that
+/// dense objects cost about one comparison per bucket pair.
 std::vector<std::vector<std::size_t>> linkCells(const std::vector<tiles::Cell>& cells,
                                                 double link_m) {
-  std::map<Bucket, std::vector<std::size_t>> buckets;
+  const double side = link_m / std::sqrt(3.0);
+  std::map<std::pair<int, Bucket>, std::vector<std::size_t>> buckets;  // by class, then place
   for (std::size_t i = 0; i < cells.size(); ++i)
-    buckets[bucketOf(cells[i].centre_P, link_m)].push_back(i);
+    buckets[{cells[i].class_id, bucketOf(cells[i].centre_P, side)}].push_back(i);
   Groups groups(cells.size());
+  for (const auto& [key, members] : buckets)
+    for (std::size_t i : members) groups.join(i, members.front());
   const double link2 = link_m * link_m;
   for (const auto& [key, members] : buckets) {
-    const auto& [bx, by, bz] = key;
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto other = buckets.find({bx + dx, by + dy, bz + dz});
-          if (other == buckets.end() || other->first < key) continue;  // each pair of buckets once
-          const bool same_bucket = other->first == key;
-          for (std::size_t i : members)
-            for (std::size_t j : other->second)
-              if ((!same_bucket || i < j) && cells[i].class_id == cells[j].class_id &&
-                  (cells[i].centre_P - cells[j].centre_P).squaredNorm() <= link2)
-                groups.join(i, j);
+    const auto& [cls, place] = key;
+    const auto& [bx, by, bz] = place;
+    for (std::int64_t dx = -2; dx <= 2; ++dx)
+      for (std::int64_t dy = -2; dy <= 2; ++dy)
+        for (std::int64_t dz = -2; dz <= 2; ++dz) {
+          const std::pair<int, Bucket> neighbour{cls, {bx + dx, by + dy, bz + dz}};
+          if (!(key < neighbour)) continue;  // each pair of buckets once
+          const auto other = buckets.find(neighbour);
+          if (other == buckets.end()) continue;
+          if (groups.root(members.front()) == groups.root(other->second.front())) continue;
+          const auto close = [&] {
+            for (std::size_t i : members)
+              for (std::size_t j : other->second)
+                if ((cells[i].centre_P - cells[j].centre_P).squaredNorm() <= link2) return true;
+            return false;
+          };
+          if (close()) groups.join(members.front(), other->second.front());
         }
   }
   std::map<std::size_t, std::vector<std::size_t>> by_root;
@@ -122,7 +133,7 @@ MappedObject describe(const std::vector<tiles::Cell>& all, const std::vector<std
     // One vertex per stretch of vertex_spacing_m along the axis: the mean position of its cells,
     // at the height of the highest; the end vertices moved out to the run's ends.
     const int stretches = std::max(1, int(std::ceil((t_hi - t_lo) / o.vertex_spacing_m)));
-    const double step = (t_hi - t_lo) / stretches;
+    const double step = std::max((t_hi - t_lo) / stretches, 1e-9);
     struct Stretch {
       Eigen::Vector2d sum = Eigen::Vector2d::Zero();
       double top = -1e300, t_sum = 0.0;
@@ -174,10 +185,14 @@ std::vector<MappedObject> mappedObjects(const tiles::TileStore& store,
   for (const tiles::TileInfo& t : store.tiles())
     for (const tiles::Cell& c : store.cellsOfTile(t.key))
       if (c.class_id != soil) cells.push_back(c);
+  // Neighbouring cells, diagonal ones included (1.73 cells apart), are always linked: the link
+  // distance is at least 1.8 cells in a store of coarse cells.
+  const double voxel_m = store.options().tiling.voxel_size_m;
+  const double link_m = std::max(options.link_distance_m, 1.8 * voxel_m);
   std::vector<MappedObject> out;
-  for (const std::vector<std::size_t>& members : linkCells(cells, options.link_distance_m)) {
+  for (const std::vector<std::size_t>& members : linkCells(cells, link_m)) {
     if (members.size() < options.min_cells) continue;
-    out.push_back(describe(cells, members, store.options().tiling.voxel_size_m, options));
+    out.push_back(describe(cells, members, voxel_m, options));
   }
   std::sort(out.begin(), out.end(), [](const MappedObject& a, const MappedObject& b) {
     return std::make_tuple(a.class_id, a.vertices_P.front().x(), a.vertices_P.front().y()) <

@@ -1,13 +1,17 @@
 #include "gprmap/export/vector_export.h"
 
 #include <cpl_error.h>
+#include <cpl_vsi.h>
 #include <fmt/format.h>
 #include <gdal.h>
 #include <ogr_api.h>
 #include <ogr_srs_api.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
+#include <cstdint>
+#include <memory>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
@@ -29,15 +33,20 @@ class QuietGdal {
 };
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
-  const std::string gdal = CPLGetLastErrorMsg();
+  // GDAL's message, its first line and at most 200 characters (SQLite's can be pages of SQL).
+  std::string gdal = CPLGetLastErrorMsg();
+  gdal = gdal.substr(0, std::min(gdal.find('\n'), std::size_t{200}));
   throw IoError(fmt::format("{}: {}{}", file.string(), what, gdal.empty() ? "" : ": " + gdal));
 }
 
 /// A spatial reference in longitude-latitude (easting-northing) order.
 class SpatialReference {
  public:
-  explicit SpatialReference(int epsg) : h_(OSRNewSpatialReference(nullptr)) {
-    OSRImportFromEPSG(h_, epsg);
+  SpatialReference(int epsg, const fs::path& shown) : h_(OSRNewSpatialReference(nullptr)) {
+    if (OSRImportFromEPSG(h_, epsg) != OGRERR_NONE) {
+      OSRRelease(h_);
+      fail(shown, fmt::format("GDAL does not know EPSG:{}", epsg));
+    }
     OSRSetAxisMappingStrategy(h_, OAMS_TRADITIONAL_GIS_ORDER);
   }
   ~SpatialReference() { OSRRelease(h_); }
@@ -99,7 +108,9 @@ OGRLayerH createLayer(GDALDatasetH ds, const char* name, const SpatialReference&
 template <class ToOutput>
 void writeFeature(OGRLayerH layer, const MappedObject& m, const ToOutput& to_output,
                   const fs::path& shown) {
-  OGRFeatureH f = OGR_F_Create(OGR_L_GetLayerDefn(layer));
+  const std::unique_ptr<void, decltype(&OGR_F_Destroy)> owned(
+      OGR_F_Create(OGR_L_GetLayerDefn(layer)), &OGR_F_Destroy);
+  OGRFeatureH f = owned.get();
   const auto field = [&](const char* name) { return OGR_F_GetFieldIndex(f, name); };
   OGR_F_SetFieldInteger(f, field(kIntegerFields[0]), m.id);
   OGR_F_SetFieldInteger(f, field(kIntegerFields[1]), static_cast<int>(m.cells));
@@ -109,6 +120,7 @@ void writeFeature(OGRLayerH layer, const MappedObject& m, const ToOutput& to_out
   for (std::size_t k = 0; k < std::size(kRealFields); ++k)
     OGR_F_SetFieldDouble(f, field(kRealFields[k]), reals[k]);
   OGRGeometryH g = OGR_G_CreateGeometry(m.line ? wkbLineString25D : wkbPoint25D);
+  OGR_F_SetGeometryDirectly(f, g);  // the feature owns it from here
   for (const Eigen::Vector3d& v : m.vertices_P) {
     const Eigen::Vector3d out = to_output(v);
     if (m.line)
@@ -116,10 +128,8 @@ void writeFeature(OGRLayerH layer, const MappedObject& m, const ToOutput& to_out
     else
       OGR_G_SetPoint(g, 0, out.x(), out.y(), out.z());
   }
-  OGR_F_SetGeometryDirectly(f, g);
-  const OGRErr err = OGR_L_CreateFeature(layer, f);
-  OGR_F_Destroy(f);
-  if (err != OGRERR_NONE) fail(shown, fmt::format("cannot write object {}", m.id));
+  if (OGR_L_CreateFeature(layer, f) != OGRERR_NONE)
+    fail(shown, fmt::format("cannot write object {}", m.id));
 }
 
 std::string lowerExtension(const fs::path& file) {
@@ -147,17 +157,22 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
   const std::vector<MappedObject> objects = mappedObjects(store, options);
   const ProjectedCrs& crs = store.options().crs;
   VectorExportReport report;
-  AtomicFile out(file);
-  {
-    const QuietGdal quiet;
-    GDALAllRegister();
-    if (format == VectorFormat::kGeoJson) {
-      Dataset ds("GeoJSON", out.tempPath(), file);
-      const SpatialReference wgs84(4326);
+  for (const MappedObject& m : objects) ++(m.line ? report.lines : report.points);
+  const QuietGdal quiet;
+  GDALAllRegister();
+  if (format == VectorFormat::kGeoJson) {
+    // GDAL's GeoJSON writer does not check its writes (a full disk would leave a cut file it
+    // calls written): it writes into memory, and the file is written, checked, from there.
+    static std::atomic<int> serial{0};
+    const std::string memory = fmt::format("/vsimem/gprmap_export_{}_{}.geojson",
+                                           reinterpret_cast<std::uintptr_t>(&store), ++serial);
+    {
+      Dataset ds("GeoJSON", memory, file);
+      const SpatialReference wgs84(4326, file);
       const char* layer_options[] = {"RFC7946=YES", "COORDINATE_PRECISION=9", nullptr};
       OGRLayerH layer = createLayer(ds.get(), "mapped_objects", wgs84, wkbUnknown,
                                     const_cast<char**>(layer_options), file);
-      for (const MappedObject& m : objects) {
+      for (const MappedObject& m : objects)
         writeFeature(
             layer, m,
             [&](const Eigen::Vector3d& p) {
@@ -165,28 +180,47 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
               return Eigen::Vector3d(g.longitude_deg, g.latitude_deg, g.height_m);
             },
             file);
-        ++(m.line ? report.lines : report.points);
-      }
-      ds.close();
-    } else {
-      Dataset ds("GPKG", out.tempPath(), file);
-      const SpatialReference projected(crs.epsg());
-      OGRLayerH lines =
-          createLayer(ds.get(), "utility_lines", projected, wkbLineString25D, nullptr, file);
-      OGRLayerH points = createLayer(ds.get(), "objects", projected, wkbPoint25D, nullptr, file);
-      if (GDALDatasetStartTransaction(ds.get(), FALSE) != OGRERR_NONE)
-        fail(file, "cannot start a transaction");
-      for (const MappedObject& m : objects) {
-        writeFeature(
-            m.line ? lines : points, m, [](const Eigen::Vector3d& p) { return p; }, file);
-        ++(m.line ? report.lines : report.points);
-      }
-      if (GDALDatasetCommitTransaction(ds.get()) != OGRERR_NONE)
-        fail(file, "cannot commit the features");
       ds.close();
     }
-    if (CPLGetLastErrorType() == CE_Failure || CPLGetLastErrorType() == CE_Fatal)
-      fail(file, "GDAL reported an error while writing");
+    vsi_l_offset length = 0;
+    GByte* bytes = VSIGetMemFileBuffer(memory.c_str(), &length, TRUE);  // ours to free
+    if (bytes == nullptr) fail(file, "GDAL wrote no GeoJSON");
+    const std::string text(reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(length));
+    VSIFree(bytes);
+    VSIUnlink(memory.c_str());
+    writeFileAtomically(file, text);
+    return report;
+  }
+  AtomicFile out(file);
+  {
+    Dataset ds("GPKG", out.tempPath(), file);
+    const SpatialReference projected(crs.epsg(), file);
+    OGRLayerH lines =
+        createLayer(ds.get(), "utility_lines", projected, wkbLineString25D, nullptr, file);
+    OGRLayerH points = createLayer(ds.get(), "objects", projected, wkbPoint25D, nullptr, file);
+    if (GDALDatasetStartTransaction(ds.get(), FALSE) != OGRERR_NONE)
+      fail(file, "cannot start a transaction");
+    for (const MappedObject& m : objects)
+      writeFeature(
+          m.line ? lines : points, m, [](const Eigen::Vector3d& p) { return p; }, file);
+    if (GDALDatasetCommitTransaction(ds.get()) != OGRERR_NONE)
+      fail(file, "cannot commit the features");
+    ds.close();
+  }
+  // SQLite reports its failed writes; read back as well, so that a file GDAL calls written but
+  // that does not hold every object is never put in place.
+  {
+    GDALDatasetH back = GDALOpenEx(out.tempPath().c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY,
+                                   nullptr, nullptr, nullptr);
+    if (back == nullptr) fail(file, "the GeoPackage written cannot be read back");
+    const auto count = [&](const char* name) {
+      OGRLayerH layer = GDALDatasetGetLayerByName(back, name);
+      return layer ? OGR_L_GetFeatureCount(layer, TRUE) : GIntBig{-1};
+    };
+    const bool whole = count("utility_lines") == GIntBig(report.lines) &&
+                       count("objects") == GIntBig(report.points);
+    GDALClose(back);
+    if (!whole) fail(file, "the GeoPackage written does not hold every object");
   }
   out.commit();
   return report;

@@ -72,9 +72,9 @@ OctomapExportReport exportOctomap(const TileStore& store, const std::filesystem:
                                static_cast<float>(local.z())),
               c.log_odds, true) == nullptr) {
         throw ConfigError(fmt::format(
-            "tile {}: its cells span more than OctoMap's 65536 cells ({:.1f} m) vertically; "
-            "cell at height {:.3f} m, the lowest at {:.3f} m",
-            info.key.name(), 65536 * voxel, c.centre_P.z(), z_min));
+            "tile {}: its cells span more than OctoMap's 32768 cells ({:.1f} m) above the "
+            "lowest vertically; cell at height {:.3f} m, the lowest at {:.3f} m",
+            info.key.name(), 32768 * voxel, c.centre_P.z(), z_min));
       }
     }
     tree.updateInnerOccupancy();

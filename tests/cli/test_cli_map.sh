@@ -92,8 +92,9 @@ check "export octomap: convert_octree reads the .bt files" 'for f in "$WORK/octo
 LINES=$(sed -n 's/.*: \([0-9]*\) utility line(s), \([0-9]*\) other.*/\1/p' "$WORK/gpkg.txt")
 POINTS=$(sed -n 's/.*: \([0-9]*\) utility line(s), \([0-9]*\) other.*/\2/p' "$WORK/gpkg.txt")
 check "export gpkg: utility lines found" '[ -n "$LINES" ] && [ "$LINES" -ge 2 ]'
-ogrinfo -ro -so -al "$WORK/objects.gpkg" >"$WORK/ogr_gpkg.txt" 2>&1
-check "ogrinfo reads the GeoPackage: its layers, counts and CRS" 'grep -A3 "Layer name: utility_lines" "$WORK/ogr_gpkg.txt" | grep -q "3D Line String" && grep -q "Feature Count: $LINES" "$WORK/ogr_gpkg.txt" && grep -q "Feature Count: $POINTS" "$WORK/ogr_gpkg.txt" && grep -q "EPSG\",32631" "$WORK/ogr_gpkg.txt"'
+ogrinfo -ro -so "$WORK/objects.gpkg" utility_lines >"$WORK/ogr_lines.txt" 2>&1
+ogrinfo -ro -so "$WORK/objects.gpkg" objects >"$WORK/ogr_points.txt" 2>&1
+check "ogrinfo reads the GeoPackage: each layer's geometry, count and CRS" 'grep -q "Geometry: 3D Line String" "$WORK/ogr_lines.txt" && grep -q "Feature Count: $LINES\$" "$WORK/ogr_lines.txt" && grep -q "EPSG\",32631" "$WORK/ogr_lines.txt" && grep -q "Geometry: 3D Point" "$WORK/ogr_points.txt" && grep -q "Feature Count: $POINTS\$" "$WORK/ogr_points.txt"'
 ogrinfo -ro -so -al "$WORK/objects.geojson" >"$WORK/ogr_geojson.txt" 2>&1
 check "ogrinfo reads the GeoJSON: every object, in WGS84" "grep -q \"Feature Count: \$((LINES + POINTS))\" '$WORK/ogr_geojson.txt' && grep -q 'EPSG\",4326' '$WORK/ogr_geojson.txt'"
 expect_error "export gpkg: a file not named .gpkg" "a GeoPackage is named .gpkg" export "$WORK/classical" --format gpkg -o "$WORK/objects.json"

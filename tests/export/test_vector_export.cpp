@@ -29,7 +29,8 @@ constexpr double kCell_m = 0.02;
 // extreme cells: within a cell and a half of the drawn axis.
 constexpr double kPositionTolerance_m = 0.03;
 // One degree of latitude is 111.25 km at 52 N; of longitude 68.5 km.
-constexpr double kDegreesPerMetre = 1.0 / 68500.0;
+constexpr double kLatitudeDegreesPerMetre = 1.0 / 111250.0;
+constexpr double kLongitudeDegreesPerMetre = 1.0 / 68500.0;
 
 struct Scene {
   Eigen::Vector3d origin_P;  ///< the first pipe's western end, on its axis
@@ -57,16 +58,30 @@ void addTube(Scene& s, const Eigen::Vector3d& start, const Eigen::Vector3d& run,
   }
 }
 
+constexpr double kPipeRadius_m = 0.08;
+constexpr double kTileSize_m = 25.6;  // tiles::testing::delftStore()'s
+
+/// The first pipe's start 1.5 m west of a tile's edge, so that both pipes cross it.
+Eigen::Vector3d originBesideATileEdge() {
+  Eigen::Vector3d p = ProjectedCrs(31, true).toProjected({52.0116, 4.3571, 44.5});
+  p.x() = (std::floor(p.x() / kTileSize_m) + 1.0) * kTileSize_m - 1.5;
+  return p;
+}
+
+/// A cable 2 m long running due north with a 6 cm gap in its middle: still one cable.
+void addCable(Scene& s) {
+  addTube(s, s.origin_P + Eigen::Vector3d(-1.0, -2.5, 0.1), Eigen::Vector3d(0.0, 2.0, 0.0), 0.0,
+          "cable", 0.5, 0.97, 1.03);
+}
+
 Scene knownScene() {
   Scene s;
-  s.origin_P = ProjectedCrs(31, true).toProjected({52.0116, 4.3571, 44.5});
-  addTube(s, s.origin_P, s.pipe_direction, 0.04, "pipe", 0.6);
-  // A second pipe 30 cm beside the first (horizontally, across its run).
+  s.origin_P = originBesideATileEdge();
+  addTube(s, s.origin_P, s.pipe_direction, kPipeRadius_m, "pipe", 0.6);
+  // A second pipe 30 cm beside the first, axis to axis (14 cm between their surfaces).
   const Eigen::Vector3d across = s.pipe_direction.normalized().cross(Eigen::Vector3d::UnitZ());
-  addTube(s, s.origin_P - 0.30 * across, s.pipe_direction, 0.04, "pipe", 0.6);
-  // A cable 2 m long with a 6 cm gap in its middle: still one cable.
-  addTube(s, s.origin_P + Eigen::Vector3d(0.0, -2.0, 0.1), Eigen::Vector3d(2.0, 0.0, 0.0), 0.0,
-          "cable", 0.5, 0.97, 1.03);
+  addTube(s, s.origin_P - 0.30 * across, s.pipe_direction, kPipeRadius_m, "pipe", 0.6);
+  addCable(s);
   // A stone 1.5 m south-east.
   for (double x = -0.08; x <= 0.081; x += kCell_m)
     for (double y = -0.08; y <= 0.081; y += kCell_m)
@@ -101,8 +116,8 @@ TEST_F(VectorExport, ObjectsComeOutAsDrawn) {
   EXPECT_EQ(objects[1].class_id, classId("pipe"));
   EXPECT_EQ(objects[2].class_id, classId("cable"));
   EXPECT_EQ(objects[3].class_id, classId("stone"));
-  // The first pipe by easting is the one 30 cm south-west... both run the drawn direction and
-  // length, their tops 4 cm above the axis.
+  // Both pipes run the drawn direction and length, across the tile edge, their tops a radius
+  // above the axis.
   for (int k = 0; k < 2; ++k) {
     const MappedObject& pipe = objects[static_cast<std::size_t>(k)];
     ASSERT_TRUE(pipe.line);
@@ -112,8 +127,10 @@ TEST_F(VectorExport, ObjectsComeOutAsDrawn) {
     EXPECT_NEAR(std::atan2(run.y(), run.x()),
                 std::atan2(scene_.pipe_direction.y(), scene_.pipe_direction.x()), 0.01);
     for (const Eigen::Vector3d& v : pipe.vertices_P)
-      EXPECT_NEAR(v.z(), scene_.origin_P.z() + 0.04, kPositionTolerance_m);
-    EXPECT_NEAR(pipe.depth_min_m, 0.56, kPositionTolerance_m);
+      EXPECT_NEAR(v.z(), scene_.origin_P.z() + kPipeRadius_m, kPositionTolerance_m);
+    EXPECT_NEAR(pipe.depth_min_m, 0.6 - kPipeRadius_m, kPositionTolerance_m);
+    EXPECT_LT(pipe.vertices_P.front().x(), scene_.origin_P.x() + 1.5);  // west of the edge
+    EXPECT_GT(pipe.vertices_P.back().x(), scene_.origin_P.x() + 1.5);   // and east of it
   }
   // The pipe on the drawn axis starts where it was drawn; the other 30 cm across.
   const Eigen::Vector3d across = scene_.pipe_direction.normalized().cross(Eigen::Vector3d::UnitZ());
@@ -124,7 +141,15 @@ TEST_F(VectorExport, ObjectsComeOutAsDrawn) {
   EXPECT_LT((on_axis.vertices_P.front() - scene_.origin_P).head<2>().norm(), kPositionTolerance_m);
   EXPECT_LT((beside.vertices_P.front() - (scene_.origin_P - 0.30 * across)).head<2>().norm(),
             kPositionTolerance_m);
-  EXPECT_NEAR(objects[2].length_m, 2.0, 2 * kPositionTolerance_m);
+  // The cable runs due north, from its southern end.
+  const MappedObject& cable = objects[2];
+  EXPECT_NEAR(cable.length_m, 2.0, 2 * kPositionTolerance_m);
+  EXPECT_LT((cable.vertices_P.front() - (scene_.origin_P + Eigen::Vector3d(-1.0, -2.5, 0.1)))
+                .head<2>()
+                .norm(),
+            kPositionTolerance_m);
+  EXPECT_NEAR(cable.vertices_P.back().y() - cable.vertices_P.front().y(), 2.0,
+              2 * kPositionTolerance_m);
   const MappedObject& stone = objects[3];
   ASSERT_FALSE(stone.line);
   EXPECT_LT((stone.vertices_P.front() - (scene_.origin_P + Eigen::Vector3d(1.5, -1.0, -0.3)))
@@ -132,10 +157,30 @@ TEST_F(VectorExport, ObjectsComeOutAsDrawn) {
                 .norm(),
             kPositionTolerance_m);
   EXPECT_NEAR(stone.extent_along_m, 0.18, 2 * kCell_m);
-  // Linked across more than the cable's gap only when asked: at 4 cm it falls into two.
+  // The link distance decides both: at 4 cm the cable falls into two, at 16 cm the pipes merge.
   MappedObjectOptions tight;
   tight.link_distance_m = 0.04;
   EXPECT_EQ(mappedObjects(*store_, tight).size(), 5u);
+  MappedObjectOptions loose;
+  loose.link_distance_m = 0.16;
+  EXPECT_EQ(mappedObjects(*store_, loose).size(), 3u);
+}
+
+TEST(VectorExportCoarseCells, NeighbouringCellsAreAlwaysOneObject) {
+  // In a store of 10 cm cells the default 0.1 m is one cell: neighbours, diagonal ones too, are
+  // linked whatever the distance says.
+  const auto dir = gprmap::testing::freshTempFolder("vector_coarse");
+  tiles::StoreOptions o = tiles::testing::delftStore();
+  o.tiling.voxel_size_m = 0.1;
+  Scene s;
+  s.origin_P = originBesideATileEdge();
+  addTube(s, s.origin_P, Eigen::Vector3d(1.5, 1.5, 0.0), 0.0, "cable", 0.5);  // diagonal cells
+  addCable(s);
+  tiles::TileStore store = tiles::TileStore::create(dir / "s", o);
+  store.ingest("s1", "test", s.observations);
+  const std::vector<MappedObject> objects = mappedObjects(store);
+  ASSERT_EQ(objects.size(), 2u);
+  for (const MappedObject& m : objects) EXPECT_TRUE(m.line);
 }
 
 TEST_F(VectorExport, GeoJsonIsRfc7946InWgs84) {
@@ -157,10 +202,10 @@ TEST_F(VectorExport, GeoJsonIsRfc7946InWgs84) {
     const auto& first = g.at("coordinates").at(0);  // [lon, lat, height]
     ASSERT_EQ(first.size(), 3u);
     found_start |= std::abs(first.at(0).get<double>() - start.longitude_deg) <
-                       kPositionTolerance_m * kDegreesPerMetre &&
+                       kPositionTolerance_m * kLongitudeDegreesPerMetre &&
                    std::abs(first.at(1).get<double>() - start.latitude_deg) <
-                       kPositionTolerance_m * kDegreesPerMetre;
-    EXPECT_NEAR(first.at(2).get<double>(), 44.54, kPositionTolerance_m);
+                       kPositionTolerance_m * kLatitudeDegreesPerMetre;
+    EXPECT_NEAR(first.at(2).get<double>(), start.height_m + kPipeRadius_m, kPositionTolerance_m);
     EXPECT_GT(f.at("properties").at("length_m").get<double>(), 2.9);
   }
   EXPECT_TRUE(found_start);
@@ -190,6 +235,21 @@ TEST_F(VectorExport, GeoPackageReadsBackThroughGdalInTheStoresCrs) {
   EXPECT_NEAR(OGR_G_GetX(g, 0), scene_.origin_P.x() + 1.5, kPositionTolerance_m);
   EXPECT_NEAR(OGR_G_GetY(g, 0), scene_.origin_P.y() - 1.0, kPositionTolerance_m);
   OGR_F_Destroy(stone);
+  // The pipe on the drawn axis starts at its start, at its top's height.
+  bool found_start = false;
+  OGR_L_ResetReading(lines);
+  while (OGRFeatureH f = OGR_L_GetNextFeature(lines)) {
+    OGRGeometryH line = OGR_F_GetGeometryRef(f);
+    const Eigen::Vector3d first(OGR_G_GetX(line, 0), OGR_G_GetY(line, 0), OGR_G_GetZ(line, 0));
+    if ((first - scene_.origin_P).head<2>().norm() < kPositionTolerance_m) {
+      found_start = true;
+      EXPECT_NEAR(first.z(), scene_.origin_P.z() + kPipeRadius_m, kPositionTolerance_m);
+      EXPECT_STREQ(OGR_F_GetFieldAsString(f, OGR_F_GetFieldIndex(f, "class")), "pipe");
+      EXPECT_GE(OGR_G_GetPointCount(line), 10);
+    }
+    OGR_F_Destroy(f);
+  }
+  EXPECT_TRUE(found_start);
   GDALClose(ds);
 }
 

@@ -5,8 +5,8 @@
 /// OctoMap voxel one of the store's cells. OctoMap keys span +-32768 cells around the tree's
 /// origin (+-655 m at 2 cm): too little for ellipsoidal heights or for a tile's corner as origin
 /// with the largest tiles, so each tree's origin is the cell boundary nearest its tile's middle,
-/// raised to `z_reference_m` (the lowest occupied cell's floor). A tile whose cells span more than
-/// 65536 cells vertically is refused (ConfigError), never cut. `octomap_index.json` lists the
+/// raised to `z_reference_m` (the lowest occupied cell's floor). A tile whose cells reach more
+/// than 32768 cells above its lowest is refused (ConfigError), never cut. `octomap_index.json` lists the
 /// tiles with their CRS, origin and reference height so a reader can put them back in place.
 
 #include <filesystem>
