@@ -13,6 +13,8 @@ constexpr double kSizeTolerance_m = 1e-9;
 // Tile keys are 32-bit: over UTM's coordinates (northings up to about 1e7 m, more across the
 // equator) tiles must be at least this big.
 constexpr double kMinTileSize_m = 0.01;
+// Cell indices are 32-bit too (heights up to 9 km), and the boundary snap must stay above an ulp.
+constexpr double kMinVoxelSize_m = 1e-3;
 
 // A coordinate within this many cells below a cell boundary is on it: k * tile_size_m, a tile's
 // own origin, computed in binary from decimal sizes, can lie an ulp below the boundary it means
@@ -40,11 +42,14 @@ void TilingScheme::validate() const {
                     "range), got {}",
                     kMinTileSize_m, tile_size_m));
   }
-  if (!(voxel_size_m > 0.0 && voxel_size_m <= tile_size_m)) {
-    throw ConfigError(fmt::format("voxel size must be in (0, tile size], got {}", voxel_size_m));
+  if (!(voxel_size_m >= kMinVoxelSize_m && voxel_size_m <= tile_size_m)) {
+    throw ConfigError(fmt::format("voxel size must be in [{} m, tile size], got {}",
+                                  kMinVoxelSize_m, voxel_size_m));
   }
+  // Whole to a part in 1e9: cells are placed on the grid of n voxels a tile, origins at
+  // key * tile_size_m, and the two must agree to far less than a cell over UTM's range.
   const double cells = tile_size_m / voxel_size_m;
-  if (std::abs(cells - std::round(cells)) > 1e-6 || std::round(cells) > 65536.0) {
+  if (std::abs(cells - std::round(cells)) > 1e-9 * cells || std::round(cells) > 65536.0) {
     throw ConfigError(
         fmt::format("tile size {} m must be a whole number (at most 65536) of voxels of {} m",
                     tile_size_m, voxel_size_m));
