@@ -77,6 +77,7 @@ bench() {
   "$BUILD/tests/benchmarks/bench_survey" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_detect" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_tiles" --benchmark_counters_tabular=true "$@"
+  "$BUILD/tests/benchmarks/bench_objects" --benchmark_counters_tabular=true "$@"
   OMP_NUM_THREADS=1 "$BUILD/tests/benchmarks/bench_localize" --benchmark_counters_tabular=true "$@"
   "$BUILD/tests/benchmarks/bench_complete" --benchmark_counters_tabular=true "$@"
 }

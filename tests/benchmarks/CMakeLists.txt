@@ -19,3 +19,6 @@ target_link_libraries(bench_localize PRIVATE gprmap::localize gprmap::tiles benc
 add_executable(bench_complete bench_complete.cpp)
 target_link_libraries(bench_complete PRIVATE gprmap::complete benchmark::benchmark gprmap_warnings
                       gprmap_arch)
+add_executable(bench_objects bench_objects.cpp)
+target_link_libraries(bench_objects PRIVATE gprmap::export gprmap::tiles gprmap_pcl
+                      benchmark::benchmark gprmap_warnings gprmap_arch)
