@@ -40,11 +40,14 @@ demo() {
   "$BUILD/gprmap" detect "$out/bscan.out" --method parnet --antenna-height-m 0.005 \
     --overlay "$out/bscan_detect.png" | tee "$out/bscan_detect.txt"
   # The main job: every line detected, georeferenced (EPSG:32631 from the plan's anchor in Delft)
-  # and fused into the local tile store; then the store as Draco tiles and OctoMap trees.
+  # and fused into the local tile store; then the store as Draco tiles and OctoMap trees, and its
+  # objects for a GIS (utility lines and points: GeoJSON in WGS84, a GeoPackage in EPSG:32631).
   "$BUILD/gprmap" run "$out/survey" --store "$out/store" --survey-id street_crossing \
     --out "$out/run" | tee "$out/run.txt"
   "$BUILD/gprmap" export "$out/store" --format draco -o "$out/export/draco"
   "$BUILD/gprmap" export "$out/store" --format octomap -o "$out/export/octomap"
+  "$BUILD/gprmap" export "$out/store" --format geojson -o "$out/export/objects.geojson"
+  "$BUILD/gprmap" export "$out/store" --format gpkg -o "$out/export/objects.gpkg"
   "$BUILD/gprmap" query "$out/store"
   # Where was a scan taken? Eight traces of line 1 matched against the store's NetVLAD descriptors
   # from a prior 1.5 m east and 0.6 m north of the scene's origin (2 m radius); time zero from the
@@ -65,6 +68,7 @@ demo() {
   echo "  $out/localize.txt        where eight traces of line 1 were taken, found in the store"
   echo "  $out/export/draco/       Draco point tiles + draco_index.json"
   echo "  $out/export/octomap/     OctoMap .bt trees + octomap_index.json"
+  echo "  $out/export/objects.*    the mapped objects for a GIS: .geojson (WGS84), .gpkg (EPSG:32631)"
 }
 
 run_tests() {
