@@ -149,9 +149,19 @@ Trajectory readTrajectoryNmea(const std::filesystem::path& path, const Projected
   Trajectory t;
   t.source = name;
   t.has_attitude = !course_by_time_cs.empty();
+  // NMEA times are times of day (UTC): a log that runs past midnight (an evening survey in the
+  // Americas) starts again at 0. A time more than 12 hours before the previous one is the next
+  // day's.
+  constexpr double kDay_s = 86400.0;
+  double day_offset_s = 0.0;
+  std::optional<double> previous_s;
   for (const auto& [gga, unused] : fixes) {
     TrajectorySample s;
-    s.time_s = *gga.fix.time_of_day_s;
+    const double time_of_day_s = *gga.fix.time_of_day_s;
+    if (previous_s && time_of_day_s + day_offset_s < *previous_s - 0.5 * kDay_s)
+      day_offset_s += kDay_s;
+    s.time_s = time_of_day_s + day_offset_s;
+    previous_s = s.time_s;
     const Geodetic g{gga.fix.latitude_deg, gga.fix.longitude_deg,
                      gga.fix.height_m + gga.geoid_separation_m};
     try {
@@ -159,7 +169,7 @@ Trajectory readTrajectoryNmea(const std::filesystem::path& path, const Projected
     } catch (const ConfigError& e) {
       throw FormatError(fmt::format("{}: {}", name, e.what()));
     }
-    const auto c = course_by_time_cs.find(std::lround(*s.time_s * 100.0));
+    const auto c = course_by_time_cs.find(std::lround(time_of_day_s * 100.0));
     if (c != course_by_time_cs.end()) s.q_P_B = attitudeFromHeading(crs, g, c->second);
     t.samples.push_back(s);
   }

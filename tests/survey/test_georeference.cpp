@@ -195,6 +195,28 @@ TEST(Trajectory, NmeaGgaAndRmc) {
   EXPECT_THROW(posesPerTrace(t, 12, o, "l"), FormatError);  // 1.1 s of traces, 1.0 s of fixes
 }
 
+TEST(Trajectory, NmeaPastMidnightRunsOn) {
+  // An evening survey in the Americas crosses midnight UTC: times of day 23:59:59, 00:00:00,
+  // 00:00:01 are one second apart each, and the course of 00:00:00 still belongs to its fix.
+  const auto dir = gprmap::testing::freshTempFolder("nmea_midnight");
+  const auto path = dir / "line.nmea";
+  writeText(path,
+            "$GPGGA,235959.00,5200.6960,N,00421.4260,E,4,12,0.8,2.0,M,43.0,M,,\n"
+            "$GPGGA,000000.00,5200.6960,N,00421.4265,E,4,12,0.8,2.0,M,43.0,M,,\n"
+            "$GPRMC,000000.00,A,5200.6960,N,00421.4265,E,1.94,90.0,151226,,,A\n"
+            "$GPGGA,000001.00,5200.6960,N,00421.4270,E,4,12,0.8,2.0,M,43.0,M,,\n");
+  const ProjectedCrs crs(31, true);
+  const Trajectory t = readTrajectoryNmea(path, crs);
+  ASSERT_EQ(t.samples.size(), 3u);
+  EXPECT_DOUBLE_EQ(*t.samples[0].time_s, 86399.0);
+  EXPECT_DOUBLE_EQ(*t.samples[1].time_s, 86400.0);
+  EXPECT_DOUBLE_EQ(*t.samples[2].time_s, 86401.0);
+  EXPECT_TRUE(t.has_attitude);
+  PoseOptions o;
+  o.trace_interval_s = 0.1;
+  EXPECT_EQ(posesPerTrace(t, 21, o, "l").size(), 21u);  // 2 s of traces over 2 s of fixes
+}
+
 TEST(SparseCloud, PlyAndPcdFiles) {
   const auto dir = gprmap::testing::freshTempFolder("cloud");
   SparseCloud c;
