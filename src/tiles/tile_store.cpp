@@ -592,7 +592,7 @@ void TileStore::requireSameSource(const std::string& survey_id, const std::strin
   if (fs::equivalent(it->second.source, source, ec) && !ec) return;
   throw ConfigError(fmt::format(
       "{}: survey '{}' in the store came from {}; {} is another survey under the same id (give it "
-      "its own id, or replace the earlier one on purpose)",
+      "its own id, or replace the earlier one on purpose: --replace-survey)",
       impl_->folder.string(), survey_id, it->second.source, source));
 }
 
@@ -613,7 +613,8 @@ bool TileStore::removeSurvey(const std::string& survey_id) {
   return true;
 }
 
-IngestReport TileStore::merge(const TileStore& other, Progress* progress) {
+IngestReport TileStore::merge(const TileStore& other, Progress* progress,
+                              bool replace_other_source) {
   const StoreOptions& o = impl_->options;
   const StoreOptions& theirs = other.options();
   const auto describe = [](const StoreOptions& s) {
@@ -632,7 +633,8 @@ IngestReport TileStore::merge(const TileStore& other, Progress* progress) {
                                   other.folder().string(), impl_->folder.string()));
   }
   const auto lock = impl_->beginWrite();
-  for (const SurveyInfo& s : other.surveys()) requireSameSource(s.id, s.source);
+  if (!replace_other_source)
+    for (const SurveyInfo& s : other.surveys()) requireSameSource(s.id, s.source);
   Impl::Change change;
   IngestReport counts;
   auto contentFor = [&](const TileKey& key) -> detail::TileContent& {

@@ -64,6 +64,8 @@ cp -r "$WORK/other" "$WORK/other_copy"
 check "run --replace-survey: the other folder takes the id" 'grep -q "replacing the survey" "$WORK/replace.txt"'
 expect_error "merge: the same id from another folder" "another survey under the same id" \
   merge "$WORK/merged" "$WORK/other_copy"
+"$GPRMAP" merge "$WORK/merged" "$WORK/other_copy" -o "$WORK/merged_replaced" --replace-survey >"$WORK/mr.txt"
+check "merge --replace-survey: the other source takes the id" "grep -q 'replacing the earlier ingest of repeat' '$WORK/mr.txt' && grep -q 'copy/survey' '$WORK/merged_replaced/tileset.json'"
 expect_error "run: an existing store's cells are not the ones asked for" "the store has 0.02 m cells, not 0.05 m" \
   run "$WORK/survey" --store "$WORK/store" --method truth --complete none --survey-id grid --voxel-size-m 0.05
 "$GPRMAP" run "$WORK/survey" --store "$WORK/with_runs" --method truth --complete none --survey-id third \

@@ -1,5 +1,5 @@
 // Commands on tile stores:
-//   gprmap merge A B [-o C]            bring B's surveys into A (or into a new store C)
+//   gprmap merge A B [-o C] [--replace-survey]   bring B's surveys into A (or into a new store C)
 //   gprmap export STORE --format draco|octomap -o DIR [--stream] [--quantization-bits N]
 //                 [--speed S] [--octomap-format bt|ot]
 //   gprmap export STORE --format geojson|gpkg -o FILE [--link-distance-m L] [--vertex-spacing-m S]
@@ -48,6 +48,7 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t n, const s
 // ---- merge ----
 struct MergeArgs {
   std::string a, b, out;
+  bool replace_survey = false;
 };
 
 /// Copies the run reports (STORE/runs/ID, what `gprmap run` wrote) of `from`'s surveys into
@@ -93,7 +94,7 @@ void runMerge(const MergeArgs& m) {
       replaced.push_back(s.id);
   tiles::IngestReport r;
   if (m.out.empty()) {
-    r = a.merge(b);
+    r = a.merge(b, nullptr, m.replace_survey);
     try {  // the merge is committed: a report that cannot follow is worth a warning, not a failure
       copyRunReports(b, a.folder());
     } catch (const IoError& e) {
@@ -104,7 +105,7 @@ void runMerge(const MergeArgs& m) {
     StagedFolder(m.out, "").write([&](const std::filesystem::path& folder) {
       tiles::TileStore c = tiles::TileStore::create(folder, a.options());
       c.merge(a);
-      r = c.merge(b);
+      r = c.merge(b, nullptr, m.replace_survey);
       copyRunReports(a, folder);
       copyRunReports(b, folder);
     });
@@ -262,6 +263,9 @@ void registerStoreCommands(CLI::App& app) {
   merge->add_option("a", m->a, "store A (receives B's surveys unless -o is given)")->required();
   merge->add_option("b", m->b, "store B")->required();
   merge->add_option("-o,--output", m->out, "new store C = A + B (A and B stay as they are)");
+  merge->add_flag("--replace-survey", m->replace_survey,
+                  "B's survey takes the place of A's of the same id from another source (by "
+                  "default refused)");
   merge->callback([m] { runMerge(*m); });
 
   auto e = std::make_shared<ExportArgs>();

@@ -132,9 +132,10 @@ class TileStore {
   bool removeSurvey(const std::string& survey_id);
   /// Brings every survey of `other` into this store (a survey present in both, from the same
   /// source, takes `other`'s contribution, as a re-ingest would; the same id from another source
-  /// is a ConfigError before anything is written). Same CRS, tiling and fusion settings required
-  /// (ConfigError).
-  IngestReport merge(const TileStore& other, Progress* progress = nullptr);
+  /// is a ConfigError before anything is written, unless `replace_other_source`: then `other`'s
+  /// takes its place). Same CRS, tiling and fusion settings required (ConfigError).
+  IngestReport merge(const TileStore& other, Progress* progress = nullptr,
+                     bool replace_other_source = false);
   /// Replaces the descriptor records of `survey_id` with `records` (each kept in the tile that
   /// holds its position); `kind` says what the vectors are (kept in the manifest's survey entry and
   /// handed back with every record). All vectors must have the same length.
