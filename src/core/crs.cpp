@@ -15,8 +15,6 @@ namespace {
 // transverse Mercator grows past a part in a thousand and the store should use another zone.
 constexpr double kMaxDegreesOutsideZone = 3.0;
 
-double zoneCentralMeridian_deg(int zone) { return -183.0 + 6.0 * zone; }
-
 // UTM's false easting (its false northing: ProjectedCrs::falseNorthing_m).
 constexpr double kFalseEasting_m = 500'000.0;
 // Beyond this from a zone's origin (in either grid direction) a position is not in the zone.
@@ -71,15 +69,14 @@ Eigen::Vector3d ProjectedCrs::toProjected(const Geodetic& position) const {
     throw ConfigError(
         fmt::format("{}: latitude {} deg is outside UTM's -80..84", name(), position.latitude_deg));
   }
-  const double lon_offset =
-      std::remainder(position.longitude_deg - zoneCentralMeridian_deg(zone_), 360.0);
+  const double lon_offset = std::remainder(position.longitude_deg - centralMeridian_deg(), 360.0);
   if (std::abs(lon_offset) > 3.0 + kMaxDegreesOutsideZone) {
     throw ConfigError(fmt::format("{}: longitude {} deg is more than {} deg outside UTM zone {}",
                                   name(), position.longitude_deg, kMaxDegreesOutsideZone, zone_));
   }
   double x = 0, y = 0, gamma = 0, k = 0;
-  utm().Forward(zoneCentralMeridian_deg(zone_), position.latitude_deg, position.longitude_deg, x, y,
-                gamma, k);
+  utm().Forward(centralMeridian_deg(), position.latitude_deg, position.longitude_deg, x, y, gamma,
+                k);
   return {x + kFalseEasting_m, y + falseNorthing_m(), position.height_m};
 }
 
@@ -91,8 +88,8 @@ Geodetic ProjectedCrs::toGeodetic(const Eigen::Vector3d& projected_m) const {
   // thousands of km off) its result means nothing.
   if (std::isfinite(x) && std::isfinite(y) && std::abs(x) < kMaxOffset_m &&
       std::abs(y) < kMaxOffset_m)
-    utm().Reverse(zoneCentralMeridian_deg(zone_), x, y, g.latitude_deg, g.longitude_deg, gamma, k);
-  const double lon_offset = std::remainder(g.longitude_deg - zoneCentralMeridian_deg(zone_), 360.0);
+    utm().Reverse(centralMeridian_deg(), x, y, g.latitude_deg, g.longitude_deg, gamma, k);
+  const double lon_offset = std::remainder(g.longitude_deg - centralMeridian_deg(), 360.0);
   if (!(std::abs(x) < kMaxOffset_m && std::abs(y) < kMaxOffset_m) ||
       !(std::abs(g.latitude_deg) <= 90.0) ||
       !(std::abs(lon_offset) <= 3.0 + kMaxDegreesOutsideZone + 1e-6)) {
@@ -106,8 +103,8 @@ Geodetic ProjectedCrs::toGeodetic(const Eigen::Vector3d& projected_m) const {
 double ProjectedCrs::convergence_deg(const Geodetic& position) const {
   toProjected(position);  // the same range checks
   double x = 0, y = 0, gamma = 0, k = 0;
-  utm().Forward(zoneCentralMeridian_deg(zone_), position.latitude_deg, position.longitude_deg, x, y,
-                gamma, k);
+  utm().Forward(centralMeridian_deg(), position.latitude_deg, position.longitude_deg, x, y, gamma,
+                k);
   return gamma;
 }
 

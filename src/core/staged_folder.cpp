@@ -33,8 +33,6 @@ fs::path resolveTarget(const fs::path& target) {
   return p;
 }
 
-/// Whether `folder` lies on another file system than its parent (a mount point), where a
-/// rename from beside it cannot reach.
 /// `message` with every mention of `staging` replaced by `target`.
 std::string naming(std::string message, const std::string& staging, const std::string& target) {
   for (auto at = message.find(staging); at != std::string::npos;
@@ -59,6 +57,8 @@ std::string naming(std::string message, const std::string& staging, const std::s
   }
 }
 
+/// Whether `folder` lies on another file system than its parent (a mount point), where a
+/// rename from beside it cannot reach.
 bool isMountPoint(const fs::path& folder) {
   struct stat own {
   }, parent{};

@@ -136,7 +136,7 @@ MappedObject describe(const std::vector<tiles::Cell>& all, const std::vector<std
     const double step = std::max((t_hi - t_lo) / stretches, 1e-9);
     struct Stretch {
       Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-      double top = -1e300, t_sum = 0.0;
+      double top = -1e300;
       std::size_t n = 0;
     };
     std::vector<Stretch> stretch(static_cast<std::size_t>(stretches));
@@ -145,7 +145,6 @@ MappedObject describe(const std::vector<tiles::Cell>& all, const std::vector<std
       const double t = d.dot(along);
       const auto k = static_cast<std::size_t>(std::clamp(int((t - t_lo) / step), 0, stretches - 1));
       stretch[k].sum += all[i].centre_P.head<2>();
-      stretch[k].t_sum += t;
       stretch[k].top = std::max(stretch[k].top, all[i].centre_P.z());
       ++stretch[k].n;
     }

@@ -82,7 +82,6 @@ class Dataset {
   GDALDatasetH h_ = nullptr;
 };
 
-constexpr const char* kIntegerFields[] = {"object_id", "cells"};
 constexpr const char* kRealFields[] = {"length_m",         "depth_min_m",    "depth_max_m",
                                        "confidence",       "extent_along_m", "extent_across_m",
                                        "extent_vertical_m"};
@@ -112,8 +111,8 @@ void writeFeature(OGRLayerH layer, const MappedObject& m, const ToOutput& to_out
       OGR_F_Create(OGR_L_GetLayerDefn(layer)), &OGR_F_Destroy);
   OGRFeatureH f = owned.get();
   const auto field = [&](const char* name) { return OGR_F_GetFieldIndex(f, name); };
-  OGR_F_SetFieldInteger(f, field(kIntegerFields[0]), m.id);
-  OGR_F_SetFieldInteger(f, field(kIntegerFields[1]), static_cast<int>(m.cells));
+  OGR_F_SetFieldInteger(f, field("object_id"), m.id);
+  OGR_F_SetFieldInteger(f, field("cells"), static_cast<int>(m.cells));
   OGR_F_SetFieldString(f, field("class"), className(m.class_id).c_str());
   const double reals[] = {m.length_m,       m.depth_min_m,     m.depth_max_m,      m.confidence,
                           m.extent_along_m, m.extent_across_m, m.extent_vertical_m};

@@ -246,6 +246,13 @@ json RunReport::toJson() const {
 RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
                     const RunOptions& options, Progress* progress) {
   options.validate();
+  // Cancellation (the caller's Progress, which includes an interruption) or Ctrl-C.
+  const auto stopIfAsked = [progress] {
+    if (progress)
+      progress->checkCancelled();
+    else
+      throwIfInterrupted("run");
+  };
   RunReport report;
   Stopwatch clock;
   const SurveyInput in = readSurveyFolder(survey_folder);
@@ -335,10 +342,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   std::vector<tiles::DescriptorRecord> descriptor_records;
   std::string descriptor_kind;
   for (const SurveyLineInput& line : in.lines) {
-    if (progress)
-      progress->checkCancelled();  // an interruption included
-    else
-      throwIfInterrupted("run");
+    stopIfAsked();
     const std::string what = line.bscan.string();
     io::GprFile file = io::readGprFile(line.bscan);
     if (file.channels.empty()) throw FormatError(fmt::format("{}: no channels", what));
@@ -435,10 +439,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     report.objects_per_class[name] = static_cast<int>(ids.size());
   report.times.classify_s += clock.lap_s();
 
-  if (progress)
-    progress->checkCancelled();  // an interruption included
-  else
-    throwIfInterrupted("run");
+  stopIfAsked();
 
   report.completion = options.complete;
   report.corroboration_radius_m = corroborationRadiusFor(report.line_spacing_m);

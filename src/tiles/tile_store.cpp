@@ -762,7 +762,7 @@ std::vector<Cell> TileStore::cellsInBox(const Geodetic& a, const Geodetic& b) co
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   };
-  const double central_lon = 6.0 * crs.utmZone() - 183.0;
+  const double central_lon = crs.centralMeridian_deg();
   for (int k = 0; k <= kSamplesPerEdge; ++k) {
     const double f = double(k) / kSamplesPerEdge;
     for (double lat : {lat0, lat1}) include(lat, lon0 + f * (lon1 - lon0));

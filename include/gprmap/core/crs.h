@@ -28,6 +28,8 @@ class ProjectedCrs {
   bool north() const { return north_; }
   int epsg() const { return (north_ ? 32600 : 32700) + zone_; }
   std::string name() const;  ///< "EPSG:32617"
+  /// Longitude of the zone's central meridian [deg east].
+  double centralMeridian_deg() const { return 6.0 * zone_ - 183.0; }
 
   /// (easting, northing, ellipsoidal height) [m] of a WGS84 position, in this CRS's zone and
   /// hemisphere (a position across the equator gets a negative northing in a north store, one
