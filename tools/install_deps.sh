@@ -26,6 +26,8 @@ PACKAGES=(
   libfaiss-dev
   # export: Draco (and its command-line tools); GDAL for GeoJSON and GeoPackage (ogrinfo checks them)
   libdraco-dev draco libgdal-dev gdal-bin
+  # export tests: a headless browser that loads the 3D Tiles export in CesiumJS
+  chromium
 )
 
 missing=()
@@ -52,13 +54,21 @@ else
   $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-# The reference Draco decoder in JavaScript (npm's draco3d), pinned, beside the checkout in
-# .cache/ (git-ignored); the export tests decode our .drc files with it.
+# JavaScript the export tests run, pinned, beside the checkout in .cache/node (git-ignored): the
+# reference Draco decoder (npm's draco3d) decodes our .drc files, the Khronos glTF-Validator
+# (gltf-validator) checks our .glb tiles, and CesiumJS (cesium, its prebuilt browser files) driven
+# in Debian's Chromium by playwright-core loads the 3D Tiles export. No install scripts run (nothing
+# is downloaded but the packages).
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 NODE_PREFIX="$ROOT/.cache/node"
-if [ ! -f "$NODE_PREFIX/node_modules/draco3d/package.json" ]; then
-  echo "install_deps: installing draco3d (npm) into $NODE_PREFIX"
-  mkdir -p "$NODE_PREFIX"
-  npm install --prefix "$NODE_PREFIX" --no-audit --no-fund --loglevel=error draco3d@1.5.7
-fi
+for package in draco3d@1.5.7 gltf-validator@2.0.0-dev.3.10 cesium@1.148.0 playwright-core@1.66.1; do
+  name="${package%@*}"
+  version="${package##*@}"
+  if ! grep -q "\"version\": *\"$version\"" "$NODE_PREFIX/node_modules/$name/package.json" 2>/dev/null; then
+    echo "install_deps: installing $package (npm) into $NODE_PREFIX"
+    mkdir -p "$NODE_PREFIX"
+    npm install --prefix "$NODE_PREFIX" --no-audit --no-fund --loglevel=error --ignore-scripts \
+      --omit=dev "$package"
+  fi
+done
 

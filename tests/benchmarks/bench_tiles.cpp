@@ -1,6 +1,7 @@
 // Mapping speed: observations fused per second into tiles (against OctoMap's own log-odds
 // updates of the same points), query latency (against a scan of all cells), and Draco's encode
-// rate and size (against zlib on the raw float32 records).
+// rate and size (against zlib on the raw float32 records), and the 3D Tiles glTF encoding (exact
+// geodesy per cell) against Draco's of the same tiles.
 
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
@@ -12,6 +13,7 @@
 
 #include "gprmap/core/classes.h"
 #include "gprmap/export/draco_export.h"
+#include "gprmap/export/tiles3d_export.h"
 #include "gprmap/tiles/tile_store.h"
 
 namespace {
@@ -161,6 +163,26 @@ void BM_DracoEncode(benchmark::State& state) {
   state.counters["bytes_per_point"] = static_cast<double>(bytes) / static_cast<double>(points);
 }
 BENCHMARK(BM_DracoEncode)->Arg(0)->Arg(3)->Arg(4)->Arg(5)->Arg(10)->Unit(benchmark::kMillisecond);
+
+// The 3D Tiles content of the same tiles: every cell centre through UTM -> WGS84 -> ECEF -> the
+// tile's east-north-up frame, then float32 glTF points. Compare with BM_DracoEncode/4.
+void BM_GlbEncode(benchmark::State& state) {
+  QueryFixture& f = queryFixture();
+  std::size_t bytes = 0, points = 0;
+  for (auto _ : state) {
+    bytes = points = 0;
+    for (const auto& t : f.store.tiles()) {
+      const auto tile =
+          exporting::encodeGlbTile(f.store.cellsOfTile(t.key), t.key, f.store.options());
+      bytes += tile.bytes.size();
+      points += tile.points;
+    }
+  }
+  state.counters["points_per_s"] = benchmark::Counter(
+      static_cast<double>(points) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["bytes_per_point"] = static_cast<double>(bytes) / static_cast<double>(points);
+}
+BENCHMARK(BM_GlbEncode)->Unit(benchmark::kMillisecond);
 
 // Baseline: zlib (level 6) on the same points as raw little-endian float32 xyz + uint8 class +
 // float32 confidence + float32 depth.

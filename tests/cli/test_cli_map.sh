@@ -102,6 +102,23 @@ check "ogrinfo reads the GeoJSON: every object, in WGS84" "grep -q \"Feature Cou
 expect_error "export gpkg: a file not named .gpkg" "a GeoPackage is named .gpkg" export "$WORK/classical" --format gpkg -o "$WORK/objects.json"
 check "no file after the refused export" '[ ! -e "$WORK/objects.json" ]'
 
+# 3D Tiles for web viewers: a tileset.json of glTF point tiles, each valid by the Khronos
+# glTF-Validator; a tile store's folder (its manifest is also a tileset.json) is never replaced.
+"$GPRMAP" export "$WORK/classical" --format 3dtiles -o "$WORK/3dtiles" >"$WORK/3dtiles.txt"
+GLBS=$(sed -n 's/.*tileset.json: \([0-9]*\) glTF tile(s).*/\1/p' "$WORK/3dtiles.txt")
+check "export 3dtiles: a 3D Tiles 1.1 tileset with a child per glTF tile" "$JSON_PY -c 'import json,sys; t=json.load(open(sys.argv[1])); c=t[\"root\"][\"children\"]; assert t[\"asset\"][\"version\"] == \"1.1\" and len(c) == int(sys.argv[2]) > 0 and all(x[\"content\"][\"uri\"].endswith(\".glb\") for x in c), t' '$WORK/3dtiles/tileset.json' '$GLBS'"
+NODE_PATH="$SRC/.cache/node/node_modules" node "$SRC/tests/export/validate_gltf.js" "$WORK/3dtiles/tiles/"*.glb >"$WORK/gltf_valid.json" 2>&1
+check "glTF-Validator: no error or warning in any tile" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r) == int(sys.argv[2]) and all(x[\"errors\"] == 0 and x[\"warnings\"] == 0 for x in r), r' '$WORK/gltf_valid.json' '$GLBS'"
+CELLS3D=$(sed -n 's/.*glTF tile(s), \([0-9]*\) point(s).*/\1/p' "$WORK/3dtiles.txt")
+node "$SRC/tests/export/cesium_check_tileset.js" "$WORK/3dtiles" "$SRC/.cache/node/node_modules" "$CELLS3D" \
+  >"$WORK/cesium.json" 2>"$WORK/cesium.err"
+check "CesiumJS in headless Chromium loads and draws every point of the 3D Tiles export" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"ok\"] and r[\"statistics\"][\"numberOfPointsLoaded\"] == int(sys.argv[2]) and r[\"pixelsFromTileset\"] > 0 and not r[\"warnings\"] and abs(r[\"boundingSphere\"][\"lat\"] - 52.0116) < 1e-3, r' '$WORK/cesium.json' '$CELLS3D' || { cat '$WORK/cesium.err' | tail -5; false; }"
+expect_error "export 3dtiles: never over a tile store" "no gprmap_3dtiles.json of an earlier output" \
+  export "$WORK/classical" --format 3dtiles -o "$WORK/store"
+check "the store is still a store" "\"$GPRMAP\" query \"$WORK/store\" >/dev/null"
+"$GPRMAP" export "$WORK/classical" --format 3dtiles -o "$WORK/3dtiles" >/dev/null
+check "export 3dtiles: an earlier export is replaced" '[ -f "$WORK/3dtiles/gprmap_3dtiles.json" ]'
+
 # --- localize: a sequence of line 1 against the store's descriptors ---
 PRIOR=$($JSON_PY -c "
 import math

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../support/run_command.h"
 #include "../support/temp_folder.h"
 #include "../tiles/store_fixtures.h"
 #include "gprmap/core/json_schema.h"
@@ -21,16 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 // Positions: 16 bits over each tile's point extent (< 25.6 m) is < 0.4 mm.
 constexpr double kPositionTolerance_m = 1e-3;
-
-std::string run(const std::string& command, int* status) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  *status = ::pclose(pipe);
-  return out;
-}
 
 TEST(Draco, TilesDecodeWithTheDraco3dPackage) {
   const fs::path node_modules = fs::path(GPRMAP_SOURCE_DIR) / ".cache" / "node" / "node_modules";
@@ -46,9 +37,10 @@ TEST(Draco, TilesDecodeWithTheDraco3dPackage) {
   for (const tiles::TileInfo& t : store.tiles())
     files += " " + (dir / "drc" / (t.key.name() + ".drc")).string();
   int status = -1;
-  const std::string out = run("NODE_PATH=" + node_modules.string() + " node " + GPRMAP_SOURCE_DIR +
-                                  "/tests/export/decode_draco.js" + files,
-                              &status);
+  const std::string out =
+      gprmap::testing::runCommand("NODE_PATH=" + node_modules.string() + " node " +
+                                      GPRMAP_SOURCE_DIR + "/tests/export/decode_draco.js" + files,
+                                  &status);
   ASSERT_EQ(status, 0) << out;
   const auto decoded = nlohmann::json::parse(out);
   ASSERT_EQ(decoded.size(), store.tiles().size());

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "../support/run_command.h"
 #include "../support/temp_folder.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/tiles/octomap_export.h"
@@ -23,16 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 const fs::path kGolden = fs::path(GPRMAP_SOURCE_DIR) / "tiles" / "golden" / "v1";
-
-std::string run(const std::string& command, int* status) {
-  std::string out;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  *status = ::pclose(pipe);
-  return out;
-}
 
 /// The golden store's content: two surveys, a short pipe, a stone and descriptors.
 void fillGolden(TileStore& s) {
@@ -54,7 +45,8 @@ TEST(TileFiles, VdbPrintListsTheGridsAndMetadata) {
   s.ingest("s1", "test", testing::pipeAndStone());
   for (const TileInfo& t : s.tiles()) {
     int status = -1;
-    const std::string out = run("vdb_print -l " + s.tilePath(t.key).string(), &status);
+    const std::string out = gprmap::testing::runCommand(
+        "vdb_print -l " + s.tilePath(t.key).string() + " 2>&1", &status);
     ASSERT_EQ(status, 0) << out;
     for (const char* needle : {"Name: occupancy", "Name: class", "Name: confidence",
                                "Name: depth_m", "crs: EPSG:32631", "gprmap_tile_format: 1"}) {
@@ -84,8 +76,8 @@ TEST(TileFiles, OctomapTreesReadBackInOctomap) {
     for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it)
       occupied += tree.isNodeOccupied(*it);
     int status = -1;
-    const std::string out =
-        run("convert_octree " + bt.string() + " " + (dir / "x.ot").string(), &status);
+    const std::string out = gprmap::testing::runCommand(
+        "convert_octree " + bt.string() + " " + (dir / "x.ot").string() + " 2>&1", &status);
     EXPECT_EQ(status, 0) << out;
   }
   EXPECT_EQ(occupied, r.cells);

@@ -3,6 +3,7 @@
 //   gprmap export STORE --format draco|octomap -o DIR [--stream] [--quantization-bits N]
 //                 [--speed S] [--octomap-format bt|ot]
 //   gprmap export STORE --format geojson|gpkg -o FILE [--link-distance-m L] [--vertex-spacing-m S]
+//   gprmap export STORE --format 3dtiles -o DIR
 //   gprmap query STORE [--box E0,N0,Z0,E1,N1,Z1 | --box-wgs84 LAT0,LON0,H0,LAT1,LON1,H1]
 //                 [--at E,N,Z | --at-wgs84 LAT,LON,H --radius R]
 //                 [--class NAME] [--json]     (no filter: a summary of the store)
@@ -22,6 +23,7 @@
 #include "gprmap/core/staged_folder.h"
 #include "gprmap/core/text.h"
 #include "gprmap/export/draco_export.h"
+#include "gprmap/export/tiles3d_export.h"
 #include "gprmap/export/vector_export.h"
 #include "gprmap/tiles/octomap_export.h"
 #include "gprmap/tiles/tile_store.h"
@@ -155,6 +157,16 @@ void runExport(const ExportArgs& e) {
     return;
   }
   if (e.out.empty()) throw ConfigError("export: give -o DIR");
+  if (e.format == "3dtiles") {
+    exporting::Tiles3dExportReport r;
+    StagedFolder(e.out, "gprmap_3dtiles.json").write([&](const std::filesystem::path& folder) {
+      r = exporting::exportTiles3d(store, folder);
+    });
+    fmt::print(
+        "wrote a 3D Tiles tileset to {}/tileset.json: {} glTF tile(s), {} point(s), {} bytes\n",
+        e.out, r.tiles, r.points, r.bytes);
+    return;
+  }
   tiles::OctomapExportReport r;
   StagedFolder(e.out, "octomap_index.json").write([&](const std::filesystem::path& folder) {
     r = tiles::exportOctomap(
@@ -271,15 +283,17 @@ void registerStoreCommands(CLI::App& app) {
   auto e = std::make_shared<ExportArgs>();
   CLI::App* exp =
       app.add_subcommand("export",
-                         "Export a tile store: Draco point tiles, OctoMap trees, or its objects "
-                         "as GeoJSON or a GeoPackage");
+                         "Export a tile store: Draco point tiles, OctoMap trees, 3D Tiles for web "
+                         "viewers, or its objects as GeoJSON or a GeoPackage");
   exp->add_option("store", e->store, "tile store folder")->required();
   exp->add_option("--format", e->format,
-                  "draco, octomap (folders of tiles), geojson (WGS84) or gpkg (the store's CRS): "
-                  "utility lines and objects")
+                  "draco, octomap, 3dtiles (folders of tiles: Draco point clouds, OctoMap trees, "
+                  "a 3D Tiles 1.1 tileset of glTF points), geojson (WGS84) or gpkg (the store's "
+                  "CRS): utility lines and objects")
       ->required()
-      ->check(CLI::IsMember({"draco", "octomap", "geojson", "gpkg"}));
-  exp->add_option("-o,--output", e->out, "output folder (draco, octomap) or file (geojson, gpkg)");
+      ->check(CLI::IsMember({"draco", "octomap", "3dtiles", "geojson", "gpkg"}));
+  exp->add_option("-o,--output", e->out,
+                  "output folder (draco, octomap, 3dtiles) or file (geojson, gpkg)");
   exp->add_flag("--stream", e->stream,
                 "Draco: write the length-prefixed stream to standard output");
   exp->add_option("--quantization-bits", e->draco.position_quantization_bits, "Draco position bits")
