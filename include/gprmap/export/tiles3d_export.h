@@ -15,6 +15,9 @@
 /// Per point: POSITION (float32), COLOR_0 (RGBA8, the class's colour, `classColour`), and the
 /// application attributes `_CLASS_ID` (uint8, schemas/classes.json), `_CONFIDENCE` and `_DEPTH`
 /// (float32; metres below the ground surface). Materials are unlit (KHR_materials_unlit).
+/// CesiumJS names an application attribute's shader variable by its name without the underscore,
+/// lowercased: a name that is then a GLSL reserved word (`_CLASS` -> `class`) stops its rendering,
+/// hence `_CLASS_ID`.
 ///
 /// `exportTiles3d` writes the folder's files atomically each and `gprmap_3dtiles.json` last
 /// (schemas/tiles3d_index.schema.json): the export's index, and the marker by which a later export
