@@ -47,6 +47,7 @@ demo() {
   "$BUILD/gprmap" export "$out/store" --format draco -o "$out/export/draco"
   "$BUILD/gprmap" export "$out/store" --format octomap -o "$out/export/octomap"
   "$BUILD/gprmap" export "$out/store" --format 3dtiles -o "$out/export/3dtiles"
+  "$BUILD/gprmap" export "$out/store" --format las -o "$out/export/cells.las"
   "$BUILD/gprmap" export "$out/store" --format geojson -o "$out/export/objects.geojson"
   "$BUILD/gprmap" export "$out/store" --format gpkg -o "$out/export/objects.gpkg"
   "$BUILD/gprmap" query "$out/store"
@@ -70,6 +71,7 @@ demo() {
   echo "  $out/export/draco/       Draco point tiles + draco_index.json"
   echo "  $out/export/octomap/     OctoMap .bt trees + octomap_index.json"
   echo "  $out/export/3dtiles/     3D Tiles 1.1 for web viewers: tileset.json + glTF point tiles"
+  echo "  $out/export/cells.las    the cells as a LAS 1.4 point cloud (EPSG:32631)"
   echo "  $out/export/objects.*    the mapped objects for a GIS: .geojson (WGS84), .gpkg (EPSG:32631)"
 }
 

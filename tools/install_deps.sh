@@ -57,12 +57,14 @@ fi
 # JavaScript the export tests run, pinned, beside the checkout in .cache/node (git-ignored): the
 # reference Draco decoder (npm's draco3d) decodes our .drc files, the Khronos glTF-Validator
 # (gltf-validator) checks our .glb tiles, and CesiumJS (cesium, its prebuilt browser files) driven
-# in Debian's Chromium by playwright-core loads the 3D Tiles export. No install scripts run (nothing
+# in Debian's Chromium by playwright-core loads the 3D Tiles export, and vis.gl's LAS reader
+# (@loaders.gl/las) reads the LAS export. No install scripts run (nothing
 # is downloaded but the packages).
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 NODE_PREFIX="$ROOT/.cache/node"
-for package in draco3d@1.5.7 gltf-validator@2.0.0-dev.3.10 cesium@1.148.0 playwright-core@1.66.1; do
-  name="${package%@*}"
+for package in draco3d@1.5.7 gltf-validator@2.0.0-dev.3.10 cesium@1.148.0 playwright-core@1.66.1 \
+  @loaders.gl/las@4.5.1; do
+  name="${package%@*}"  # a scoped name keeps its leading @
   version="${package##*@}"
   if ! grep -q "\"version\": *\"$version\"" "$NODE_PREFIX/node_modules/$name/package.json" 2>/dev/null; then
     echo "install_deps: installing $package (npm) into $NODE_PREFIX"

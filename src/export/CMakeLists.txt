@@ -1,6 +1,6 @@
 gprmap_add_module(export
-  SOURCES draco_export.cpp glb_container.cpp mapped_objects.cpp tiles3d_export.cpp
-    vector_export.cpp
+  SOURCES draco_export.cpp gdal_support.cpp glb_container.cpp las_export.cpp mapped_objects.cpp
+    tiles3d_export.cpp vector_export.cpp
   PUBLIC_DEPS gprmap::core gprmap::tiles
   PRIVATE_DEPS draco::draco GDAL::GDAL)
 # GCC 12 reports false "may be used uninitialized" warnings inside Eigen's AVX-512 kernels

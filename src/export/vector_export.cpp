@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "gdal_support.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
@@ -21,51 +22,14 @@ namespace gprmap::exporting {
 namespace fs = std::filesystem;
 namespace {
 
-/// GDAL reports through a global handler that prints to stderr: quiet while we write, its last
-/// message folded into our own error.
-class QuietGdal {
- public:
-  QuietGdal() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-  }
-  ~QuietGdal() { CPLPopErrorHandler(); }
-};
-
-[[noreturn]] void fail(const fs::path& file, const std::string& what) {
-  // GDAL's message, its first line and at most 200 characters (SQLite's can be pages of SQL).
-  std::string gdal = CPLGetLastErrorMsg();
-  gdal = gdal.substr(0, std::min(gdal.find('\n'), std::size_t{200}));
-  throw IoError(fmt::format("{}: {}{}", file.string(), what, gdal.empty() ? "" : ": " + gdal));
-}
-
-/// A spatial reference in longitude-latitude (easting-northing) order.
-class SpatialReference {
- public:
-  SpatialReference(int epsg, const fs::path& shown) : h_(OSRNewSpatialReference(nullptr)) {
-    if (OSRImportFromEPSG(h_, epsg) != OGRERR_NONE) {
-      OSRRelease(h_);
-      fail(shown, fmt::format("GDAL does not know EPSG:{}", epsg));
-    }
-    OSRSetAxisMappingStrategy(h_, OAMS_TRADITIONAL_GIS_ORDER);
-  }
-  ~SpatialReference() { OSRRelease(h_); }
-  SpatialReference(const SpatialReference&) = delete;
-  SpatialReference& operator=(const SpatialReference&) = delete;
-  OGRSpatialReferenceH get() const { return h_; }
-
- private:
-  OGRSpatialReferenceH h_;
-};
-
 /// An open dataset, closed (and flushed) by close() or, after an error, by the destructor.
 class Dataset {
  public:
   Dataset(const char* driver_name, const fs::path& path, const fs::path& shown) {
     GDALDriverH driver = GDALGetDriverByName(driver_name);
-    if (driver == nullptr) fail(shown, fmt::format("GDAL has no {} driver", driver_name));
+    if (driver == nullptr) gdalFail(shown, fmt::format("GDAL has no {} driver", driver_name));
     h_ = GDALCreate(driver, path.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
-    if (h_ == nullptr) fail(shown, "GDAL cannot create the file");
+    if (h_ == nullptr) gdalFail(shown, "GDAL cannot create the file");
   }
   ~Dataset() {
     if (h_ != nullptr) GDALClose(h_);
@@ -89,12 +53,12 @@ constexpr const char* kRealFields[] = {"length_m",         "depth_min_m",    "de
 OGRLayerH createLayer(GDALDatasetH ds, const char* name, const SpatialReference& srs,
                       OGRwkbGeometryType type, char** options, const fs::path& shown) {
   OGRLayerH layer = GDALDatasetCreateLayer(ds, name, srs.get(), type, options);
-  if (layer == nullptr) fail(shown, fmt::format("cannot create layer {}", name));
+  if (layer == nullptr) gdalFail(shown, fmt::format("cannot create layer {}", name));
   const auto addField = [&](const char* field, OGRFieldType kind) {
     OGRFieldDefnH f = OGR_Fld_Create(field, kind);
     const OGRErr err = OGR_L_CreateField(layer, f, TRUE);
     OGR_Fld_Destroy(f);
-    if (err != OGRERR_NONE) fail(shown, fmt::format("cannot create field {}", field));
+    if (err != OGRERR_NONE) gdalFail(shown, fmt::format("cannot create field {}", field));
   };
   addField("object_id", OFTInteger);
   addField("class", OFTString);
@@ -128,7 +92,7 @@ void writeFeature(OGRLayerH layer, const MappedObject& m, const ToOutput& to_out
       OGR_G_SetPoint(g, 0, out.x(), out.y(), out.z());
   }
   if (OGR_L_CreateFeature(layer, f) != OGRERR_NONE)
-    fail(shown, fmt::format("cannot write object {}", m.id));
+    gdalFail(shown, fmt::format("cannot write object {}", m.id));
 }
 
 std::string lowerExtension(const fs::path& file) {
@@ -183,7 +147,7 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
     }
     vsi_l_offset length = 0;
     GByte* bytes = VSIGetMemFileBuffer(memory.c_str(), &length, TRUE);  // ours to free
-    if (bytes == nullptr) fail(file, "GDAL wrote no GeoJSON");
+    if (bytes == nullptr) gdalFail(file, "GDAL wrote no GeoJSON");
     const std::string text(reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(length));
     VSIFree(bytes);
     VSIUnlink(memory.c_str());
@@ -198,12 +162,12 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
         createLayer(ds.get(), "utility_lines", projected, wkbLineString25D, nullptr, file);
     OGRLayerH points = createLayer(ds.get(), "objects", projected, wkbPoint25D, nullptr, file);
     if (GDALDatasetStartTransaction(ds.get(), FALSE) != OGRERR_NONE)
-      fail(file, "cannot start a transaction");
+      gdalFail(file, "cannot start a transaction");
     for (const MappedObject& m : objects)
       writeFeature(
           m.line ? lines : points, m, [](const Eigen::Vector3d& p) { return p; }, file);
     if (GDALDatasetCommitTransaction(ds.get()) != OGRERR_NONE)
-      fail(file, "cannot commit the features");
+      gdalFail(file, "cannot commit the features");
     ds.close();
   }
   // SQLite reports its failed writes; read back as well, so that a file GDAL calls written but
@@ -211,7 +175,7 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
   {
     GDALDatasetH back = GDALOpenEx(out.tempPath().c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY,
                                    nullptr, nullptr, nullptr);
-    if (back == nullptr) fail(file, "the GeoPackage written cannot be read back");
+    if (back == nullptr) gdalFail(file, "the GeoPackage written cannot be read back");
     const auto count = [&](const char* name) {
       OGRLayerH layer = GDALDatasetGetLayerByName(back, name);
       return layer ? OGR_L_GetFeatureCount(layer, TRUE) : GIntBig{-1};
@@ -219,7 +183,7 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
     const bool whole = count("utility_lines") == GIntBig(report.lines) &&
                        count("objects") == GIntBig(report.points);
     GDALClose(back);
-    if (!whole) fail(file, "the GeoPackage written does not hold every object");
+    if (!whole) gdalFail(file, "the GeoPackage written does not hold every object");
   }
   out.commit();
   return report;

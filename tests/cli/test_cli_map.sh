@@ -119,6 +119,13 @@ check "the store is still a store" "\"$GPRMAP\" query \"$WORK/store\" >/dev/null
 "$GPRMAP" export "$WORK/classical" --format 3dtiles -o "$WORK/3dtiles" >/dev/null
 check "export 3dtiles: an earlier export is replaced" '[ -f "$WORK/3dtiles/gprmap_3dtiles.json" ]'
 
+# LAS 1.4 of the cells: vis.gl's reader (@loaders.gl/las) reads as many points as were written.
+"$GPRMAP" export "$WORK/classical" --format las -o "$WORK/cells.las" >"$WORK/las.txt"
+LASPOINTS=$(sed -n 's/.*: \([0-9]*\) point(s), .*LAS 1.4.*/\1/p' "$WORK/las.txt")
+node "$SRC/tests/export/read_las.mjs" "$SRC/.cache/node/node_modules" "$WORK/cells.las" >"$WORK/las.json" 2>"$WORK/las.err"
+check "export las: a LAS 1.4 file that loaders.gl reads point for point" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"version\"] == \"1.4\" and r[\"points\"] == int(sys.argv[2]) > 0, r' '$WORK/las.json' '$LASPOINTS'"
+expect_error "export las: a file not named .las" "a LAS file is named .las" export "$WORK/classical" --format las -o "$WORK/cells.laz"
+
 # --- localize: a sequence of line 1 against the store's descriptors ---
 PRIOR=$($JSON_PY -c "
 import math

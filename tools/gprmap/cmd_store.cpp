@@ -4,6 +4,7 @@
 //                 [--speed S] [--octomap-format bt|ot]
 //   gprmap export STORE --format geojson|gpkg -o FILE [--link-distance-m L] [--vertex-spacing-m S]
 //   gprmap export STORE --format 3dtiles -o DIR
+//   gprmap export STORE --format las -o FILE.las
 //   gprmap query STORE [--box E0,N0,Z0,E1,N1,Z1 | --box-wgs84 LAT0,LON0,H0,LAT1,LON1,H1]
 //                 [--at E,N,Z | --at-wgs84 LAT,LON,H --radius R]
 //                 [--class NAME] [--json]     (no filter: a summary of the store)
@@ -23,6 +24,7 @@
 #include "gprmap/core/staged_folder.h"
 #include "gprmap/core/text.h"
 #include "gprmap/export/draco_export.h"
+#include "gprmap/export/las_export.h"
 #include "gprmap/export/tiles3d_export.h"
 #include "gprmap/export/vector_export.h"
 #include "gprmap/tiles/octomap_export.h"
@@ -156,6 +158,13 @@ void runExport(const ExportArgs& e) {
     fmt::print("wrote {}: {} utility line(s), {} other object(s)\n", e.out, r.lines, r.points);
     return;
   }
+  if (e.format == "las") {
+    if (e.out.empty()) throw ConfigError("export: give -o FILE.las");
+    const auto r = exporting::exportLas(store, e.out);
+    fmt::print("wrote {}: {} point(s), {} bytes (LAS 1.4, point format 6, {})\n", e.out, r.points,
+               r.bytes, store.options().crs.name());
+    return;
+  }
   if (e.out.empty()) throw ConfigError("export: give -o DIR");
   if (e.format == "3dtiles") {
     exporting::Tiles3dExportReport r;
@@ -284,16 +293,16 @@ void registerStoreCommands(CLI::App& app) {
   CLI::App* exp =
       app.add_subcommand("export",
                          "Export a tile store: Draco point tiles, OctoMap trees, 3D Tiles for web "
-                         "viewers, or its objects as GeoJSON or a GeoPackage");
+                         "viewers, a LAS point cloud, or its objects as GeoJSON or a GeoPackage");
   exp->add_option("store", e->store, "tile store folder")->required();
   exp->add_option("--format", e->format,
                   "draco, octomap, 3dtiles (folders of tiles: Draco point clouds, OctoMap trees, "
-                  "a 3D Tiles 1.1 tileset of glTF points), geojson (WGS84) or gpkg (the store's "
-                  "CRS): utility lines and objects")
+                  "a 3D Tiles 1.1 tileset of glTF points), las (one LAS 1.4 file of the cells), "
+                  "geojson (WGS84) or gpkg (the store's CRS): utility lines and objects")
       ->required()
-      ->check(CLI::IsMember({"draco", "octomap", "3dtiles", "geojson", "gpkg"}));
+      ->check(CLI::IsMember({"draco", "octomap", "3dtiles", "las", "geojson", "gpkg"}));
   exp->add_option("-o,--output", e->out,
-                  "output folder (draco, octomap, 3dtiles) or file (geojson, gpkg)");
+                  "output folder (draco, octomap, 3dtiles) or file (las, geojson, gpkg)");
   exp->add_flag("--stream", e->stream,
                 "Draco: write the length-prefixed stream to standard output");
   exp->add_option("--quantization-bits", e->draco.position_quantization_bits, "Draco position bits")
