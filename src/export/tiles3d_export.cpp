@@ -15,6 +15,7 @@
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/geodesy.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/version.h"
 
 namespace gprmap::exporting {
@@ -126,7 +127,11 @@ json glTFDocument(std::size_t n, const Eigen::Vector3f& gl_min, const Eigen::Vec
       {"meshes",
        {{{"primitives",
           {{{"attributes",
-             {{"POSITION", 0}, {"COLOR_0", 1}, {"_CLASS_ID", 2}, {"_CONFIDENCE", 3}, {"_DEPTH", 4}}},
+             {{"POSITION", 0},
+              {"COLOR_0", 1},
+              {"_CLASS_ID", 2},
+              {"_CONFIDENCE", 3},
+              {"_DEPTH", 4}}},
             {"material", 0},
             {"mode", kPointsMode}}}}}}},
       {"accessors", accessors},
@@ -182,7 +187,11 @@ class RegionBounds {
   double south_ = west_, north_ = -west_, low_ = west_, high_ = -west_;
 };
 
-void addBoxCorners(const GlbTile& t, RegionBounds& bounds) {
+/// A leaf's region: its box's corners and its cells' own extent (a tangent-plane box's lowest and
+/// northernmost points need not be corners: on a big tile the middle of its floor lies lower).
+void addLeaf(const GlbTile& t, RegionBounds& bounds) {
+  bounds.add(t.cells_low_sw);
+  bounds.add(t.cells_high_ne);
   const Eigen::Map<const Eigen::Matrix4d> transform(t.transform.data());
   const Eigen::Vector3d centre(t.box[0], t.box[1], t.box[2]);
   const Eigen::Vector3d half(t.box[3], t.box[7], t.box[11]);
@@ -218,7 +227,13 @@ struct Quadtree {
 
   std::pair<json, RegionBounds> node(const std::vector<const Leaf*>& leaves, std::int64_t x0,
                                      std::int64_t y0, std::int64_t span) const {
-    if (leaves.size() == 1) return {leaves.front()->node, leaves.front()->bounds};
+    if (leaves.size() == 1) {
+      // A tile alone in a big quadrant opens with its neighbourhood's tiles (under an error of
+      // two tiles), not as soon as the big quadrant does.
+      const Leaf& leaf = *leaves.front();
+      if (span <= 2) return {leaf.node, leaf.bounds};
+      return {parentOf(json::array({leaf.node}), leaf.bounds, 2), leaf.bounds};
+    }
     const std::int64_t half = span / 2;
     RegionBounds bounds(reference_deg);
     json children = json::array();
@@ -237,6 +252,18 @@ struct Quadtree {
     return {parentOf(std::move(children), bounds, span), bounds};
   }
 };
+
+/// glTF's COLOR_0 is linear; a class colour is sRGB (IEC 61966-2-1's transfer function undone),
+/// so that a viewer, which turns linear colours back to sRGB, shows the class colour.
+std::array<std::uint8_t, 4> linearColour(int class_id) {
+  std::array<std::uint8_t, 4> rgba = classColour(class_id);
+  for (int i = 0; i < 3; ++i) {
+    const double v = rgba[i] / 255.0;
+    const double linear = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+    rgba[i] = static_cast<std::uint8_t>(std::lround(255.0 * linear));
+  }
+  return rgba;
+}
 
 }  // namespace
 
@@ -261,7 +288,8 @@ GlbTile encodeGlbTile(const std::vector<tiles::Cell>& cells, const tiles::TileKe
       throw ConfigError(fmt::format("tile {}: cell of tile {} given", key.name(), c.tile.name()));
     }
   }
-  const EnuFrame frame = enuFrameAt(store.crs.toGeodetic(frameOrigin_P(cells, key, store)));
+  const Geodetic frame_origin = store.crs.toGeodetic(frameOrigin_P(cells, key, store));
+  const EnuFrame frame = enuFrameAt(frame_origin);
   std::string positions, attributes;
   positions.reserve(12 * cells.size());
   attributes.reserve(kAttributeStride * cells.size());
@@ -269,8 +297,15 @@ GlbTile encodeGlbTile(const std::vector<tiles::Cell>& cells, const tiles::TileKe
   Eigen::Vector3f gl_max = -gl_min;
   Eigen::Vector3d enu_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d enu_max = -enu_min;
+  const double frame_lon = frame_origin.longitude_deg;
+  Eigen::Vector3d geo_min = enu_min, geo_max = enu_max;  // latitude, longitude from the frame's, h
   for (const tiles::Cell& c : cells) {
-    const Eigen::Vector3d ecef = geodeticToEcef(store.crs.toGeodetic(c.centre_P));
+    const Geodetic g = store.crs.toGeodetic(c.centre_P);
+    const Eigen::Vector3d geo(g.latitude_deg, std::remainder(g.longitude_deg - frame_lon, 360.0),
+                              g.height_m);
+    geo_min = geo_min.cwiseMin(geo);
+    geo_max = geo_max.cwiseMax(geo);
+    const Eigen::Vector3d ecef = geodeticToEcef(g);
     const Eigen::Vector3d enu = frame.axes.transpose() * (ecef - frame.origin_ecef);
     enu_min = enu_min.cwiseMin(enu);
     enu_max = enu_max.cwiseMax(enu);
@@ -279,7 +314,7 @@ GlbTile encodeGlbTile(const std::vector<tiles::Cell>& cells, const tiles::TileKe
     gl_min = gl_min.cwiseMin(gl);
     gl_max = gl_max.cwiseMax(gl);
     for (int i = 0; i < 3; ++i) append(positions, gl[i]);
-    const auto rgba = classColour(c.class_id);
+    const auto rgba = linearColour(c.class_id);
     attributes.append(reinterpret_cast<const char*>(rgba.data()), rgba.size());
     append(attributes, static_cast<std::uint8_t>(c.class_id));
     attributes.append(3, '\0');
@@ -296,6 +331,15 @@ GlbTile encodeGlbTile(const std::vector<tiles::Cell>& cells, const tiles::TileKe
   const Eigen::Vector3d centre = 0.5 * (enu_min + enu_max);
   const Eigen::Vector3d half = 0.5 * (enu_max - enu_min) + Eigen::Vector3d::Constant(margin);
   tile.box = {centre.x(), centre.y(), centre.z(), half.x(), 0, 0, 0, half.y(), 0, 0, 0, half.z()};
+  // The margin in degrees, on the smallest radius of curvature the ellipsoid has (6335 km).
+  const double margin_deg = margin / 6.335e6 / kRadiansPerDegree;
+  const double lon_margin_deg =
+      margin_deg /
+      std::cos(std::max(std::abs(geo_min.x()), std::abs(geo_max.x())) * kRadiansPerDegree);
+  tile.cells_low_sw = {geo_min.x() - margin_deg, frame_lon + geo_min.y() - lon_margin_deg,
+                       geo_min.z() - margin};
+  tile.cells_high_ne = {geo_max.x() + margin_deg, frame_lon + geo_max.y() + lon_margin_deg,
+                        geo_max.z() + margin};
   tile.bytes = glbContainer(glTFDocument(cells.size(), gl_min, gl_max), positions + attributes);
   return tile;
 }
@@ -304,6 +348,13 @@ Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
                                   const std::filesystem::path& folder) {
   const tiles::StoreOptions& options = store.options();
   std::error_code ec;
+  if (std::filesystem::exists(folder / "tileset.json", ec) &&
+      !std::filesystem::exists(folder / "gprmap_3dtiles.json", ec)) {
+    throw IoError(fmt::format(
+        "{}: holds a tileset.json that is no 3D Tiles export of gprmap's (a tile store?); give "
+        "another folder",
+        folder.string()));
+  }
   std::filesystem::create_directories(folder / "tiles", ec);
   if (ec) throw IoError(fmt::format("{}: cannot create folder: {}", folder.string(), ec.message()));
   Tiles3dExportReport report;
@@ -311,6 +362,7 @@ Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
   std::vector<Leaf> leaves;
   json index_tiles = json::array();
   for (const tiles::TileInfo& info : store.tiles()) {
+    throwIfInterrupted("export 3dtiles");
     const std::vector<tiles::Cell> cells = store.cellsOfTile(info.key);
     if (cells.empty()) continue;
     const GlbTile tile = encodeGlbTile(cells, info.key, options);
@@ -322,7 +374,7 @@ Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
                {"geometricError", 0.0},
                {"content", {{"uri", file}}}},
               RegionBounds(reference_deg)};
-    addBoxCorners(tile, leaf.bounds);
+    addLeaf(tile, leaf.bounds);
     leaves.push_back(std::move(leaf));
     index_tiles.push_back({{"key", {info.key.x, info.key.y}},
                            {"file", file},
@@ -356,7 +408,8 @@ Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
                           {"tilesetVersion", std::to_string(store.revision())}}},
                         {"geometricError", root["geometricError"]},
                         {"root", root}};
-  writeFileAtomically(folder / "tileset.json", tileset.dump(1) + "\n");
+  throwIfInterrupted("export 3dtiles");
+  writeFileAtomically(folder / "tileset.json", tileset.dump() + "\n");
   json classes = json::array();
   for (const ClassInfo& c : classList()) {
     const auto rgba = classColour(c.id);

@@ -106,7 +106,12 @@ check "no file after the refused export" '[ ! -e "$WORK/objects.json" ]'
 # glTF-Validator; a tile store's folder (its manifest is also a tileset.json) is never replaced.
 "$GPRMAP" export "$WORK/classical" --format 3dtiles -o "$WORK/3dtiles" >"$WORK/3dtiles.txt"
 GLBS=$(sed -n 's/.*tileset.json: \([0-9]*\) glTF tile(s).*/\1/p' "$WORK/3dtiles.txt")
-check "export 3dtiles: a 3D Tiles 1.1 tileset with a child per glTF tile" "$JSON_PY -c 'import json,sys; t=json.load(open(sys.argv[1])); c=t[\"root\"][\"children\"]; assert t[\"asset\"][\"version\"] == \"1.1\" and len(c) == int(sys.argv[2]) > 0 and all(x[\"content\"][\"uri\"].endswith(\".glb\") for x in c), t' '$WORK/3dtiles/tileset.json' '$GLBS'"
+check "export 3dtiles: a 3D Tiles 1.1 tileset with a leaf per glTF tile" "$JSON_PY -c '
+import json, sys
+t = json.load(open(sys.argv[1]))
+def leaves(n): return ([n] if \"content\" in n else []) + [l for c in n.get(\"children\", []) for l in leaves(c)]
+found = leaves(t[\"root\"])
+assert t[\"asset\"][\"version\"] == \"1.1\" and len(found) == int(sys.argv[2]) > 0 and all(x[\"content\"][\"uri\"].endswith(\".glb\") for x in found), t' '$WORK/3dtiles/tileset.json' '$GLBS'"
 NODE_PATH="$SRC/.cache/node/node_modules" node "$SRC/tests/export/validate_gltf.js" "$WORK/3dtiles/tiles/"*.glb >"$WORK/gltf_valid.json" 2>&1
 check "glTF-Validator: no error or warning in any tile" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert len(r) == int(sys.argv[2]) and all(x[\"errors\"] == 0 and x[\"warnings\"] == 0 for x in r), r' '$WORK/gltf_valid.json' '$GLBS'"
 CELLS3D=$(sed -n 's/.*glTF tile(s), \([0-9]*\) point(s).*/\1/p' "$WORK/3dtiles.txt")
@@ -116,8 +121,10 @@ check "CesiumJS in headless Chromium loads and draws every point of the 3D Tiles
 expect_error "export 3dtiles: never over a tile store" "no gprmap_3dtiles.json of an earlier output" \
   export "$WORK/classical" --format 3dtiles -o "$WORK/store"
 check "the store is still a store" "\"$GPRMAP\" query \"$WORK/store\" >/dev/null"
+rm "$WORK/3dtiles/tiles/"*.glb
 "$GPRMAP" export "$WORK/classical" --format 3dtiles -o "$WORK/3dtiles" >/dev/null
-check "export 3dtiles: an earlier export is replaced" '[ -f "$WORK/3dtiles/gprmap_3dtiles.json" ]'
+REEXPORT=$?
+check "export 3dtiles: an earlier export is replaced" '[ "$REEXPORT" -eq 0 ] && [ "$(ls "$WORK/3dtiles/tiles/"*.glb | wc -l)" -eq "$GLBS" ]'
 
 # LAS 1.4 of the cells: vis.gl's reader (@loaders.gl/las) reads as many points as were written.
 "$GPRMAP" export "$WORK/classical" --format las -o "$WORK/cells.las" >"$WORK/las.txt"

@@ -37,6 +37,11 @@ const expectedPoints = argv[2] !== undefined ? Number(argv[2]) : null;
 const cesiumDir = path.join(nodeModules, 'cesium', 'Build', 'Cesium');
 const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
 const timeoutMs = Number(process.env.TIMEOUT_S || 90) * 1000;
+// A hard stop past the deadline, should the browser or a page call hang.
+setTimeout(() => {
+  process.stderr.write(`check_tileset: no result ${timeoutMs / 1000 + 30} s after the start\n`);
+  process.exit(1);
+}, timeoutMs + 30000).unref();
 const verbose = process.env.VERBOSE === '1';
 const [vw, vh] = (process.env.VIEWPORT || '800x600').split('x').map(Number);
 

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/UTMUPS.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include "../tiles/store_fixtures.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/export/tiles3d_export.h"
 
@@ -136,6 +138,23 @@ std::vector<ExportedPoint> readExport(const fs::path& dir, json* tileset,
   return out;
 }
 
+/// sRGB to linear bytes (IEC 61966-2-1), as glTF's COLOR_0 holds them.
+std::array<std::uint8_t, 4> linearised(std::array<std::uint8_t, 4> rgba) {
+  for (int i = 0; i < 3; ++i) {
+    const double c = rgba[i] / 255.0;
+    rgba[i] = static_cast<std::uint8_t>(
+        std::lround(255.0 * (c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4))));
+  }
+  return rgba;
+}
+
+tiles::Observation pipeCell(const Eigen::Vector3d& position_P) {
+  tiles::Observation o;
+  o.position_P = position_P;
+  o.class_id = classId("pipe");
+  return o;
+}
+
 bool insideBox(const json& box, const Eigen::Vector3d& local) {
   for (int a = 0; a < 3; ++a) {
     const double half = box[3 + 4 * a].get<double>();
@@ -190,7 +209,7 @@ TEST(Tiles3d, EveryCellIsWhereGeographicLibPutsIt) {
     EXPECT_EQ(p.class_id, all[best].class_id);
     EXPECT_FLOAT_EQ(p.confidence, all[best].confidence);
     EXPECT_FLOAT_EQ(p.depth, all[best].depth_m);
-    EXPECT_EQ(p.rgba, classColour(all[best].class_id));
+    EXPECT_EQ(p.rgba, linearised(classColour(all[best].class_id)));
     EXPECT_TRUE(insideBox((*leaves[p.child])["boundingVolume"]["box"], p.local));
   }
   for (int h : hits) EXPECT_EQ(h, 1);
@@ -221,13 +240,8 @@ TEST(Tiles3d, ARegionAcrossTheAntimeridianRunsEastOverIt) {
   o.crs = ProjectedCrs(60, false);
   tiles::TileStore store = tiles::TileStore::create(dir / "s", o);
   std::vector<tiles::Observation> obs;
-  for (double lon : {179.9998, -179.9998}) {
-    tiles::Observation ob;
-    ob.position_P = o.crs.toProjected({-16.8, lon, 10.0});
-    ob.class_id = classId("pipe");
-    ob.confidence = 1.0f;
-    obs.push_back(ob);
-  }
+  for (double lon : {179.9998, -179.9998})
+    obs.push_back(pipeCell(o.crs.toProjected({-16.8, lon, 10.0})));
   store.ingest("fiji", "test", obs);
   exportTiles3d(store, dir / "3d");
   json tileset;
@@ -349,19 +363,21 @@ TEST(Tiles3d, TheKhronosValidatorFindsNoErrorOrWarning) {
 // to its cells (maximum screen-space error 1 pixel): all 41 points, no error, no warning.
 TEST(Tiles3d, CesiumLoadsEveryLeafOfTheQuadtree) {
   const fs::path node_modules = fs::path(GPRMAP_SOURCE_DIR) / ".cache" / "node" / "node_modules";
-  ASSERT_TRUE(fs::exists(node_modules / "cesium") && fs::exists(node_modules / "playwright-core"))
-      << "tools/install_deps.sh installs cesium and playwright-core";
+  ASSERT_TRUE(fs::exists(node_modules / "cesium") && fs::exists(node_modules / "playwright-core") &&
+              fs::exists("/usr/bin/chromium"))
+      << "tools/install_deps.sh installs cesium, playwright-core and chromium";
   const auto dir = gprmap::testing::freshTempFolder("tiles3d_cesium");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
   fillFortyOneTiles(store);
   exportTiles3d(store, dir / "3d");
   int status = 0;
+  const fs::path log = dir / "cesium.log";
   const std::string out = gprmap::testing::runCommand(
       "MAX_SSE=1 node " + std::string(GPRMAP_SOURCE_DIR) +
           "/tests/export/cesium_check_tileset.js " + (dir / "3d").string() + " " +
-          node_modules.string() + " 41 2>/dev/null",
+          node_modules.string() + " 41 2>" + log.string(),
       &status);
-  ASSERT_FALSE(out.empty());
+  ASSERT_FALSE(out.empty()) << "no result; its log:\n" << readBytes(log);
   const json r = json::parse(out);
   EXPECT_EQ(status, 0) << out;
   EXPECT_TRUE(r["ok"].get<bool>()) << r["errors"].dump();
@@ -369,6 +385,88 @@ TEST(Tiles3d, CesiumLoadsEveryLeafOfTheQuadtree) {
   EXPECT_EQ(r["statistics"]["numberOfTilesWithContentReady"], 41);
   EXPECT_TRUE(r["warnings"].empty()) << r["warnings"].dump();
   EXPECT_NEAR(r["boundingSphere"]["lat"].get<double>(), 52.013, 0.01);
+}
+
+/// Every point of `leaf` inside each region on its way from the root.
+void checkPointsInRegions(const json& node, std::vector<std::vector<double>>* ancestors,
+                          const std::vector<ExportedPoint>& points,
+                          const std::vector<const json*>& leaves) {
+  if (node.contains("content")) {
+    const auto at = std::find(leaves.begin(), leaves.end(), &node) - leaves.begin();
+    for (const ExportedPoint& p : points) {
+      if (p.child != static_cast<std::size_t>(at)) continue;
+      double lat = 0, lon = 0, h = 0;
+      GeographicLib::Geocentric::WGS84().Reverse(p.ecef.x(), p.ecef.y(), p.ecef.z(), lat, lon, h);
+      for (const auto& r : *ancestors) {
+        EXPECT_GE(lon * kRadiansPerDegree, r[0]);
+        EXPECT_LE(lon * kRadiansPerDegree, r[2]);
+        EXPECT_GE(lat * kRadiansPerDegree, r[1]);
+        EXPECT_LE(lat * kRadiansPerDegree, r[3]);
+        EXPECT_GE(h, r[4]) << "a cell below its ancestor's region";
+        EXPECT_LE(h, r[5]);
+      }
+    }
+    return;
+  }
+  ancestors->push_back(node["boundingVolume"]["region"].get<std::vector<double>>());
+  for (const json& child : node["children"]) checkPointsInRegions(child, ancestors, points, leaves);
+  ancestors->pop_back();
+}
+
+// The biggest tiles (1310.72 m of 2 cm cells) far north: a tangent-plane box's corners are not
+// its lowest or northernmost points, the regions must hold the cells themselves.
+TEST(Tiles3d, RegionsHoldTheCellsOfBigTilesFarNorth) {
+  const auto dir = gprmap::testing::freshTempFolder("tiles3d_big");
+  tiles::StoreOptions o;
+  o.crs = ProjectedCrs(33, true);
+  o.tiling.tile_size_m = 1310.72;
+  tiles::TileStore store = tiles::TileStore::create(dir / "s", o);
+  const Eigen::Vector3d corner =
+      o.tiling.origin(o.tiling.tileOf(o.crs.toProjected({70.0, 15.0, 10.0})));
+  std::vector<tiles::Observation> obs;
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j)
+      obs.push_back(pipeCell(corner + Eigen::Vector3d(1.0 + 327.17 * i, 1.0 + 327.17 * j, 10.0)));
+  store.ingest("north", "test", obs);
+  exportTiles3d(store, dir / "3d");
+  json tileset;
+  std::vector<const json*> leaves;
+  const std::vector<ExportedPoint> points = readExport(dir / "3d", &tileset, &leaves);
+  ASSERT_EQ(points.size(), 25u);
+  std::vector<std::vector<double>> ancestors;
+  checkPointsInRegions(tileset["root"], &ancestors, points, leaves);
+}
+
+// An interrupted export throws, and leaves no tileset (run in a child process: the interruption
+// is process-wide).
+TEST(Tiles3d, AnInterruptedExportStopsAndWritesNoTileset) {
+  const auto dir = gprmap::testing::freshTempFolder("tiles3d_stop");
+  tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
+  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  // Threadsafe: the child runs this test anew rather than a fork of a process with threads.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        requestInterrupt(2);
+        try {
+          exportTiles3d(store, dir / "3d");
+        } catch (const CancelledError&) {
+          std::exit(fs::exists(dir / "3d" / "tileset.json") ? 3 : 0);
+        }
+        std::exit(2);
+      },
+      ::testing::ExitedWithCode(0), "");
+}
+
+TEST(Tiles3d, ATileStoresFolderIsNeverWrittenInto) {
+  const auto dir = gprmap::testing::freshTempFolder("tiles3d_store");
+  tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
+  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  EXPECT_THROW(exportTiles3d(store, dir / "s"), IoError);
+  EXPECT_EQ(tiles::TileStore::open(dir / "s").tiles().size(), store.tiles().size());
+  EXPECT_FALSE(fs::exists(dir / "s" / "gprmap_3dtiles.json"));
+  for (const auto& e : fs::recursive_directory_iterator(dir / "s"))
+    EXPECT_NE(e.path().extension(), ".glb") << e.path();
 }
 
 TEST(Tiles3d, AnEmptyStoreOrAStrayCellIsRefused) {

@@ -12,7 +12,8 @@
 /// not approximated by one rotation). glTF is y-up: a point at (east, north, up) is stored as
 /// (east, up, -north), which 3D Tiles turns back. Heights are ellipsoidal, as in the store.
 ///
-/// Per point: POSITION (float32), COLOR_0 (RGBA8, the class's colour, `classColour`), and the
+/// Per point: POSITION (float32), COLOR_0 (RGBA8, the class's colour `classColour`, which is sRGB,
+/// in glTF's linear colour space, so that a viewer shows it as given), and the
 /// application attributes `_CLASS_ID` (uint8, schemas/classes.json), `_CONFIDENCE` and `_DEPTH`
 /// (float32; metres below the ground surface). Materials are unlit (KHR_materials_unlit).
 /// CesiumJS names an application attribute's shader variable by its name without the underscore,
@@ -30,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "gprmap/core/geodesy.h"
 #include "gprmap/tiles/tile_store.h"
 
 namespace gprmap::exporting {
@@ -45,7 +47,10 @@ struct GlbTile {
   std::size_t points = 0;
   std::array<double, 16> transform{};  ///< column-major ENU -> ECEF, the tile's `transform`
   std::array<double, 12> box{};        ///< the child's boundingVolume.box in its frame (z up) [m]
-  std::string bytes;                   ///< the .glb content
+  /// The cells' WGS84 extent (their centres widened by half a cell's diagonal): its lowest
+  /// south-west and highest north-east, longitudes within 180 degrees of the tile's.
+  Geodetic cells_low_sw, cells_high_ne;
+  std::string bytes;  ///< the .glb content
 };
 
 /// Encodes the cells of one tile (all of `cells` must belong to `key` and at least one be given:
