@@ -35,10 +35,15 @@ SpatialReference::SpatialReference(int epsg, const std::filesystem::path& shown)
 
 SpatialReference::~SpatialReference() { OSRRelease(h_); }
 
-std::string SpatialReference::wkt1(const std::filesystem::path& shown) const {
+std::string SpatialReference::wkt1WithEllipsoidalHeights(const std::filesystem::path& shown) const {
+  OGRSpatialReferenceH three_d = OSRClone(h_);
   char* text = nullptr;
-  const char* const options[] = {"FORMAT=WKT1_GDAL", nullptr};
-  if (OSRExportToWktEx(h_, &text, options) != OGRERR_NONE || text == nullptr) {
+  const char* const options[] = {"FORMAT=WKT1_GDAL", "ALLOW_ELLIPSOIDAL_HEIGHT_AS_VERTICAL_CRS=YES",
+                                 nullptr};
+  const bool ok = OSRPromoteTo3D(three_d, nullptr) == OGRERR_NONE &&
+                  OSRExportToWktEx(three_d, &text, options) == OGRERR_NONE && text != nullptr;
+  OSRRelease(three_d);
+  if (!ok) {
     CPLFree(text);
     gdalFail(shown, "GDAL cannot write the CRS as WKT");
   }

@@ -31,8 +31,9 @@ class SpatialReference {
   SpatialReference(const SpatialReference&) = delete;
   SpatialReference& operator=(const SpatialReference&) = delete;
   OGRSpatialReferenceH get() const { return h_; }
-  /// OGC WKT 1 (OGC 01-009), as LAS 1.4 asks.
-  std::string wkt1(const std::filesystem::path& shown) const;
+  /// OGC WKT 1 (OGC 01-009), as LAS 1.4 asks, of this CRS with ellipsoidal heights: a COMPD_CS of
+  /// it and a vertical CRS on the ellipsoid (vertical datum type 2002), as GDAL writes it.
+  std::string wkt1WithEllipsoidalHeights(const std::filesystem::path& shown) const;
 
  private:
   OGRSpatialReferenceH h_;

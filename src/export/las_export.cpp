@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -34,6 +35,7 @@ constexpr std::uint16_t kGlobalEncodingWkt = 1u << 4;
 constexpr std::size_t kExtraBytesDescriptor = 192;
 constexpr std::uint8_t kExtraBytesFloat = 9;
 constexpr int kUserClassCodes = 64;
+constexpr std::uint32_t kVlrCount = 3;  // projection, classification lookup, extra bytes
 
 /// Little-endian fields into a byte string (LAS is little-endian throughout).
 class Bytes {
@@ -63,6 +65,9 @@ class Bytes {
 
 std::string vlr(const std::string& user, std::uint16_t record, const std::string& description,
                 const std::string& payload) {
+  if (payload.size() > std::numeric_limits<std::uint16_t>::max())
+    throw Error(
+        fmt::format("LAS record {} of {} bytes exceeds a VLR's 65535", record, payload.size()));
   Bytes b;
   b.put<std::uint16_t>(0).text(user, 16).put<std::uint16_t>(record);
   b.put(static_cast<std::uint16_t>(payload.size())).text(description, 32);
@@ -87,6 +92,19 @@ std::string extraBytesDescriptor(const std::string& name, const std::string& des
   b.put(0.0).zeros(16).put(0.0).zeros(16);                     // scale, offset: unused
   b.text(description, 32);
   return b.str();
+}
+
+/// The coarsest scale of the form {1, 0.5, 0.25} x 10^-k (the steps LAS software expects) that
+/// divides `half_cell_m` a whole number of times: 0.01 for 2 cm cells, 0.005 for 3 cm ones.
+double coordinateScale(double half_cell_m) {
+  for (int k = 0; k <= 9; ++k) {
+    for (double m : {1.0, 0.5, 0.25}) {
+      const double scale = m * std::pow(10.0, -k);
+      const double steps = half_cell_m / scale;
+      if (steps >= 1.0 - 1e-9 && std::abs(steps - std::round(steps)) < 1e-6) return scale;
+    }
+  }
+  return half_cell_m;
 }
 
 struct Frame {
@@ -124,7 +142,11 @@ std::string header(const Frame& f, const Totals& t, std::uint32_t point_offset,
 
 }  // namespace
 
-int lasClassCode(int class_id) { return kUserClassCodes + class_id; }
+int lasClassCode(int class_id) {
+  if (class_id < 0 || class_id > 255 - kUserClassCodes)
+    throw ConfigError(fmt::format("class id {} has no LAS classification code", class_id));
+  return kUserClassCodes + class_id;
+}
 
 LasExportReport exportLas(const tiles::TileStore& store, const fs::path& file) {
   if (text::toLower(file.extension().string()) != ".las")
@@ -133,13 +155,14 @@ LasExportReport exportLas(const tiles::TileStore& store, const fs::path& file) {
   std::string wkt;
   {
     const QuietGdal quiet;
-    wkt = SpatialReference(options.crs.epsg(), file).wkt1(file);
+    wkt = SpatialReference(options.crs.epsg(), file).wkt1WithEllipsoidalHeights(file);
   }
   const std::vector<tiles::TileInfo> tiles = store.tiles();
-  // Half a cell: every cell centre, an odd number of half cells from a tile corner (a whole
-  // number of cells), is an exact integer; the offset is the south-west tile corner.
+  // Every cell centre, an odd number of half cells from a tile corner (a whole number of cells),
+  // is an exact integer at a scale that divides half a cell; the offset is the south-west tile
+  // corner.
   Frame frame;
-  frame.scale = Eigen::Vector3d::Constant(0.5 * options.tiling.voxel_size_m);
+  frame.scale = Eigen::Vector3d::Constant(coordinateScale(0.5 * options.tiling.voxel_size_m));
   frame.offset = Eigen::Vector3d::Zero();
   if (!tiles.empty()) {
     frame.offset.x() = frame.offset.y() = std::numeric_limits<double>::infinity();
@@ -159,9 +182,10 @@ LasExportReport exportLas(const tiles::TileStore& store, const fs::path& file) {
 
   AtomicFile out_file(file);
   std::ofstream out(out_file.tempPath(), std::ios::binary | std::ios::trunc);
-  if (!out) throw IoError(fmt::format("{}: cannot be written", file.string()));
+  if (!out)
+    throw IoError(fmt::format("{}: cannot be written: {}", file.string(), std::strerror(errno)));
   Totals totals;
-  out << header(frame, totals, point_offset, 3) << vlrs;
+  out << header(frame, totals, point_offset, kVlrCount) << vlrs;
   const double limit = static_cast<double>(std::numeric_limits<std::int32_t>::max());
   for (const tiles::TileInfo& info : tiles) {
     throwIfInterrupted("export las");
@@ -187,12 +211,13 @@ LasExportReport exportLas(const tiles::TileStore& store, const fs::path& file) {
       records.put(c.confidence).put(c.depth_m);
     }
     out << records.str();
-    if (!out) throw IoError(fmt::format("{}: write failed", file.string()));
+    if (!out)
+      throw IoError(fmt::format("{}: write failed: {}", file.string(), std::strerror(errno)));
   }
   out.seekp(0);
-  out << header(frame, totals, point_offset, 3);
+  out << header(frame, totals, point_offset, kVlrCount);
   out.close();
-  if (!out) throw IoError(fmt::format("{}: write failed", file.string()));
+  if (!out) throw IoError(fmt::format("{}: write failed: {}", file.string(), std::strerror(errno)));
   out_file.commit();
   return {static_cast<std::size_t>(totals.points),
           point_offset + static_cast<std::size_t>(totals.points) * kRecordLength};

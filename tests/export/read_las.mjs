@@ -1,6 +1,7 @@
-// Reads a LAS file with vis.gl's loaders.gl (npm @loaders.gl/las, its laz-rs decoder, which reads
-// LAS 1.4 point formats 0-10) and prints what the tests compare, as one JSON object: version,
-// point format, point count, bounds, a histogram of classifications.
+// Reads a LAS file with vis.gl's loaders.gl (npm @loaders.gl/las, the parser of its laz-rs
+// variant, which reads LAS 1.4 point formats 0-10; an uncompressed file needs no WebAssembly) and
+// prints what the tests compare, as one JSON object: version, point format, the header's count and
+// the points decoded, bounds, a histogram of classifications.
 // Usage: node read_las.mjs NODE_MODULES FILE.las
 import fs from 'fs';
 import path from 'path';
@@ -11,9 +12,6 @@ const dist = path.join(nodeModules, '@loaders.gl', 'las', 'dist');
 const url = (p) => pathToFileURL(path.join(dist, p)).href;
 
 try {
-  // The loader's own parse fetches its WebAssembly by URL, which Node cannot; it is given here.
-  const { default: initLazRs } = await import(url('libs/laz-rs-wasm/laz_rs_wasm.js'));
-  await initLazRs({ module_or_path: fs.readFileSync(path.join(dist, 'libs/laz-rs-wasm/laz_rs_wasm_bg.wasm')) });
   const { parseLAS } = await import(url('lib/laz-rs-wasm/parse-las.js'));
   const data = fs.readFileSync(file);
   const buffer = data.buffer.slice(data.byteOffset, data.byteOffset + data.length);
@@ -30,7 +28,8 @@ try {
     }
   }
   console.log(JSON.stringify({
-    version: header.versionAsString, format: header.pointsFormatId, points: mesh.header.vertexCount,
+    version: header.versionAsString, format: header.pointsFormatId, points: header.pointsCount,
+    decoded: positions.length / 3,
     min, max, classes,
   }));
 } catch (e) {

@@ -1,7 +1,7 @@
 // LAS export against a store of known cells, read back field by field as LAS 1.4 R15 lays them out:
 // the header's counts, scales, offsets and bounds, the CRS's WKT, the class names, the extra-bytes
 // descriptors, and every cell once at its exact centre with its class, intensity, confidence and
-// depth; vis.gl's LAS reader (npm @loaders.gl/las, the laz-rs decoder) reads the same points; bad
+// depth; vis.gl's LAS reader (npm @loaders.gl/las) decodes the same points; bad
 // names and folders write nothing.
 
 #include <gtest/gtest.h>
@@ -64,7 +64,7 @@ LasFile readLas(const fs::path& file) {
   f.bytes = readBytes(file);
   const std::string& b = f.bytes;
   EXPECT_EQ(b.substr(0, 4), "LASF");
-  EXPECT_EQ(at<std::uint16_t>(b, 6) & 16, 16) << "global encoding: WKT";
+  EXPECT_EQ(at<std::uint16_t>(b, 6), 16) << "global encoding: WKT only (GPS week time)";
   EXPECT_EQ(at<std::uint8_t>(b, 24), 1);
   EXPECT_EQ(at<std::uint8_t>(b, 25), 4);
   EXPECT_EQ(at<std::uint16_t>(b, 94), 375);
@@ -72,7 +72,11 @@ LasFile readLas(const fs::path& file) {
   const std::uint32_t vlr_count = at<std::uint32_t>(b, 100);
   EXPECT_EQ(at<std::uint8_t>(b, 104), 6);
   f.record_length = at<std::uint16_t>(b, 105);
-  EXPECT_EQ(at<std::uint32_t>(b, 107), 0u) << "legacy count is zero for format 6";
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(at<std::uint32_t>(b, 107 + 4 * i), 0u) << "legacy counts are zero for format 6";
+  EXPECT_EQ(at<std::uint64_t>(b, 227), 0u) << "no waveforms";
+  EXPECT_EQ(at<std::uint64_t>(b, 235), 0u) << "no EVLRs";
+  EXPECT_EQ(at<std::uint32_t>(b, 243), 0u) << "EVLR count";
   for (int a = 0; a < 3; ++a) {
     f.scale[a] = at<double>(b, 131 + 8 * a);
     f.offset[a] = at<double>(b, 155 + 8 * a);
@@ -81,9 +85,12 @@ LasFile readLas(const fs::path& file) {
   }
   f.points = at<std::uint64_t>(b, 247);
   EXPECT_EQ(at<std::uint64_t>(b, 255), f.points) << "points of return 1";
+  for (int r = 1; r < 15; ++r)
+    EXPECT_EQ(at<std::uint64_t>(b, 255 + 8 * r), 0u) << "return " << r + 1;
   std::size_t pos = 375;
   for (std::uint32_t i = 0; i < vlr_count; ++i) {
     Vlr v;
+    EXPECT_EQ(at<std::uint16_t>(b, pos), 0) << "VLR reserved";
     v.user = textAt(b, pos + 2, 16);
     v.record = at<std::uint16_t>(b, pos + 18);
     const std::uint16_t length = at<std::uint16_t>(b, pos + 20);
@@ -124,17 +131,28 @@ TEST(LasExport, EveryCellAtItsCentreWithItsClassAndAttributes) {
   const Vlr* wkt = findVlr(f, "LASF_Projection", 2112);
   ASSERT_NE(wkt, nullptr);
   EXPECT_NE(wkt->payload.find("UTM zone 31N"), std::string::npos) << wkt->payload;
+  EXPECT_EQ(wkt->payload.rfind("COMPD_CS[", 0), 0u) << "heights declared: " << wkt->payload;
+  EXPECT_NE(wkt->payload.find("VERT_DATUM[\"Ellipsoid\",2002"), std::string::npos) << wkt->payload;
   EXPECT_EQ(wkt->payload.back(), '\0');
   const Vlr* lookup = findVlr(f, "LASF_Spec", 0);
   ASSERT_NE(lookup, nullptr);
   ASSERT_EQ(lookup->payload.size(), 256u * 16u);
-  EXPECT_EQ(at<std::uint8_t>(lookup->payload, 16 * 65), 65);
+  for (int code = 0; code < 256; ++code) {
+    EXPECT_EQ(at<std::uint8_t>(lookup->payload, 16 * code), code);
+    const int id = code - 64;
+    EXPECT_EQ(textAt(lookup->payload, 16 * code + 1, 15),
+              id >= 0 && id < static_cast<int>(classList().size()) ? className(id) : "");
+  }
   EXPECT_EQ(textAt(lookup->payload, 16 * 65 + 1, 15), "pipe");
-  EXPECT_EQ(textAt(lookup->payload, 16 * 67 + 1, 15), "stone");
   const Vlr* extra = findVlr(f, "LASF_Spec", 4);
   ASSERT_NE(extra, nullptr);
   ASSERT_EQ(extra->payload.size(), 2u * 192u);
-  EXPECT_EQ(at<std::uint8_t>(extra->payload, 2), 9) << "float";
+  for (int d = 0; d < 2; ++d) {
+    EXPECT_EQ(at<std::uint16_t>(extra->payload, 192 * d), 0) << "reserved";
+    EXPECT_EQ(at<std::uint8_t>(extra->payload, 192 * d + 2), 9) << "float";
+    EXPECT_EQ(at<std::uint8_t>(extra->payload, 192 * d + 3), 0)
+        << "no no_data, min, max, scale, offset";
+  }
   EXPECT_EQ(textAt(extra->payload, 4, 32), "confidence");
   EXPECT_EQ(textAt(extra->payload, 192 + 4, 32), "depth_m");
 
@@ -147,6 +165,7 @@ TEST(LasExport, EveryCellAtItsCentreWithItsClassAndAttributes) {
   for (const tiles::Cell& c : cells) by_position[key(c.centre_P)] = &c;
   ASSERT_EQ(by_position.size(), cells.size());
   std::map<int, int> classes;
+  Eigen::Vector3d lowest = Eigen::Vector3d::Constant(1e300), highest = -lowest;
   for (std::uint64_t i = 0; i < f.points; ++i) {
     const std::size_t p = f.point_offset + i * f.record_length;
     Eigen::Vector3d xyz;
@@ -159,6 +178,12 @@ TEST(LasExport, EveryCellAtItsCentreWithItsClassAndAttributes) {
     EXPECT_TRUE((xyz.array() >= f.min.array() - 1e-9).all() &&
                 (xyz.array() <= f.max.array() + 1e-9).all());
     EXPECT_EQ(at<std::uint8_t>(f.bytes, p + 14), 0x11) << "return 1 of 1";
+    EXPECT_EQ(at<std::uint8_t>(f.bytes, p + 15), 0)
+        << "no flags (synthetic, key-point, withheld, overlap)";
+    for (std::size_t z = 17; z < 30; ++z)
+      EXPECT_EQ(at<std::uint8_t>(f.bytes, p + z), 0) << "byte " << z;
+    lowest = lowest.cwiseMin(xyz);
+    highest = highest.cwiseMax(xyz);
     EXPECT_EQ(at<std::uint8_t>(f.bytes, p + 16), lasClassCode(c.class_id));
     EXPECT_EQ(at<std::uint16_t>(f.bytes, p + 12), std::lround(c.confidence * 65535.0f));
     EXPECT_FLOAT_EQ(at<float>(f.bytes, p + 30), c.confidence);
@@ -168,6 +193,38 @@ TEST(LasExport, EveryCellAtItsCentreWithItsClassAndAttributes) {
   }
   EXPECT_TRUE(by_position.empty());
   EXPECT_EQ(classes[lasClassCode(classId("stone"))], 1);
+  EXPECT_LT((lowest - f.min).norm(), 1e-9) << "the header's bounds are the points' extent";
+  EXPECT_LT((highest - f.max).norm(), 1e-9);
+}
+
+// 3 cm cells: half a cell, 0.015 m, is no step LAS software expects; 0.005 m divides it.
+TEST(LasExport, CoarseCellsGetACommonScaleThatKeepsCentresExact) {
+  const auto dir = gprmap::testing::freshTempFolder("las_coarse");
+  tiles::StoreOptions o = tiles::testing::delftStore();
+  o.tiling.voxel_size_m = 0.03;
+  o.tiling.tile_size_m = 25.8;
+  tiles::TileStore store = tiles::TileStore::create(dir / "s", o);
+  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  exportLas(store, dir / "coarse.las");
+  const LasFile f = readLas(dir / "coarse.las");
+  EXPECT_DOUBLE_EQ(f.scale.x(), 0.005);
+  std::vector<tiles::Cell> cells;
+  for (const tiles::TileInfo& t : store.tiles()) {
+    const auto c = store.cellsOfTile(t.key);
+    cells.insert(cells.end(), c.begin(), c.end());
+  }
+  ASSERT_EQ(f.points, cells.size());
+  for (std::uint64_t i = 0; i < f.points; ++i) {
+    const std::size_t p = f.point_offset + i * f.record_length;
+    Eigen::Vector3d xyz;
+    for (int a = 0; a < 3; ++a)
+      xyz[a] = at<std::int32_t>(f.bytes, p + 4 * a) * f.scale[a] + f.offset[a];
+    double nearest = 1e9;
+    for (const tiles::Cell& c : cells) nearest = std::min(nearest, (c.centre_P - xyz).norm());
+    EXPECT_LT(nearest, 1e-6);
+  }
+  EXPECT_THROW(lasClassCode(192), ConfigError);
+  EXPECT_EQ(lasClassCode(191), 255);
 }
 
 TEST(LasExport, VisGlsReaderReadsTheSamePoints) {
@@ -186,6 +243,7 @@ TEST(LasExport, VisGlsReaderReadsTheSamePoints) {
   ASSERT_EQ(status, 0) << out;
   const nlohmann::json j = nlohmann::json::parse(out);
   EXPECT_EQ(j["points"], r.points);
+  EXPECT_EQ(j["decoded"], r.points);
   EXPECT_EQ(j["version"], "1.4");
   EXPECT_EQ(j["format"], 6);
   EXPECT_EQ(j["classes"][std::to_string(lasClassCode(classId("pipe")))], r.points - 1);

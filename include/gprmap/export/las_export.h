@@ -1,10 +1,11 @@
 #pragma once
 /// \file
 /// The store's occupied cells as one ASPRS LAS 1.4 point cloud (R15), the point-cloud format of
-/// GIS, CAD and survey software (QGIS and ArcGIS through PDAL, CloudCompare, LAStools): point data
-/// record format 6, coordinates the cell centres in the store's CRS (its OGC WKT in the
-/// LASF_Projection VLR; heights ellipsoidal), scaled by half a cell so that every centre is an
-/// exact integer, offset to the store's south-west tile corner.
+/// GIS, CAD and survey software (QGIS through PDAL, ArcGIS, CloudCompare, LAStools): point data
+/// record format 6, coordinates the cell centres in the store's CRS (in the LASF_Projection VLR
+/// its OGC WKT 1 compounded with ellipsoidal heights), at the coarsest scale of {1, 0.5, 0.25} x
+/// 10^-k that divides half a cell, so that every centre is an exact integer, offset to the
+/// store's south-west tile corner.
 ///
 /// Per point: classification `lasClassCode` (ASPRS's user-definable codes from 64 on, named in a
 /// Classification Lookup VLR: 64 soil, 65 pipe, 66 cable, 67 stone, 68 board, 69 void), intensity
@@ -20,7 +21,8 @@
 
 namespace gprmap::exporting {
 
-/// The LAS classification code of a gprmap class (schemas/classes.json): 64 + its id.
+/// The LAS classification code of a gprmap class (schemas/classes.json): 64 + its id; ConfigError
+/// for an id outside 0..191.
 int lasClassCode(int class_id);
 
 struct LasExportReport {
