@@ -210,13 +210,45 @@ struct Leaf {
   RegionBounds bounds;
 };
 
+/// Quadrants of this many tiles a side (820 m of 25.6 m tiles, up to 1024 leaves, about 1 MB)
+/// below the root are external tilesets of their own, so that a viewer reads only the parts of a
+/// big store's hierarchy it opens.
+constexpr std::int64_t kExternalSpan = 32;
+
+/// Content URIs are relative to the tileset file that holds them: those of an external tileset in
+/// `tilesets/` reach the tiles through "../".
+void rebase(json& node) {
+  if (node.contains("content"))
+    node["content"]["uri"] = "../" + node["content"]["uri"].get<std::string>();
+  if (node.contains("children"))
+    for (json& child : node["children"]) rebase(child);
+}
+
+/// A tileset file of the export other than tileset.json: its name in the folder and content.
+struct ExternalTileset {
+  std::string file;
+  json tileset;
+};
+
+json tilesetDocument(const json& root, std::int64_t revision) {
+  return {{"asset",
+           {{"version", "1.1"},
+            {"generator", std::string("gprmap ") + versionString()},
+            {"tilesetVersion", std::to_string(revision)}}},
+          {"geometricError", root["geometricError"]},
+          {"root", root}};
+}
+
 /// The tileset's hierarchy: a quadtree over the store's tile keys. A node holding more than one
 /// tile splits its square of keys into four; inner nodes have no content, only the region of what
 /// lies below them and a geometric error of their side, so that a viewer opens only the parts of
-/// a city-sized store that are in view and near enough.
+/// a city-sized store that are in view and near enough. Quadrants of kExternalSpan tiles below
+/// the root go to external tilesets (`tilesets/<x>_<y>.json`), referenced by a node's content.
 struct Quadtree {
   double tile_size_m;
   double reference_deg;
+  std::int64_t revision;
+  std::vector<ExternalTileset>* external;
 
   json parentOf(json children, const RegionBounds& bounds, std::int64_t span) const {
     return {{"boundingVolume", {{"region", bounds.region()}}},
@@ -226,7 +258,7 @@ struct Quadtree {
   }
 
   std::pair<json, RegionBounds> node(const std::vector<const Leaf*>& leaves, std::int64_t x0,
-                                     std::int64_t y0, std::int64_t span) const {
+                                     std::int64_t y0, std::int64_t span, int depth = 0) const {
     if (leaves.size() == 1) {
       // A tile alone in a big quadrant opens with its neighbourhood's tiles (under an error of
       // two tiles), not as soon as the big quadrant does.
@@ -245,11 +277,20 @@ struct Quadtree {
           inside.push_back(l);
       }
       if (inside.empty()) continue;
-      auto [child, child_bounds] = node(inside, qx, qy, half);
+      auto [child, child_bounds] = node(inside, qx, qy, half, depth + 1);
       children.push_back(std::move(child));
       bounds.add(child_bounds);
     }
-    return {parentOf(std::move(children), bounds, span), bounds};
+    json inner = parentOf(std::move(children), bounds, span);
+    if (depth == 0 || span != kExternalSpan) return {inner, bounds};
+    const std::string file = fmt::format("tilesets/{}_{}.json", x0, y0);
+    json reference = {{"boundingVolume", inner["boundingVolume"]},
+                      {"geometricError", inner["geometricError"]},
+                      {"refine", "ADD"},
+                      {"content", {{"uri", file}}}};
+    rebase(inner);
+    external->push_back({file, tilesetDocument(inner, revision)});
+    return {reference, bounds};
   }
 };
 
@@ -399,17 +440,20 @@ Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
   while (span < std::max(x_max - x_min, y_max - y_min) + 1) span *= 2;
   std::vector<const Leaf*> all;
   for (const Leaf& l : leaves) all.push_back(&l);
-  const Quadtree tree{options.tiling.tile_size_m, reference_deg};
+  std::vector<ExternalTileset> external;
+  const Quadtree tree{options.tiling.tile_size_m, reference_deg, store.revision(), &external};
   json root = tree.node(all, x_min, y_min, span).first;
   if (leaves.size() == 1) root = tree.parentOf(json::array({root}), leaves.front().bounds, 1);
-  const json tileset = {{"asset",
-                         {{"version", "1.1"},
-                          {"generator", std::string("gprmap ") + versionString()},
-                          {"tilesetVersion", std::to_string(store.revision())}}},
-                        {"geometricError", root["geometricError"]},
-                        {"root", root}};
+  json external_files = json::array();
+  if (!external.empty()) std::filesystem::create_directories(folder / "tilesets", ec);
+  for (const ExternalTileset& e : external) {
+    throwIfInterrupted("export 3dtiles");
+    writeFileAtomically(folder / e.file, e.tileset.dump() + "\n");
+    external_files.push_back(e.file);
+  }
   throwIfInterrupted("export 3dtiles");
-  writeFileAtomically(folder / "tileset.json", tileset.dump() + "\n");
+  writeFileAtomically(folder / "tileset.json",
+                      tilesetDocument(root, store.revision()).dump() + "\n");
   json classes = json::array();
   for (const ClassInfo& c : classList()) {
     const auto rgba = classColour(c.id);
@@ -420,6 +464,7 @@ Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
                       {"crs", options.crs.name()},
                       {"store_revision", store.revision()},
                       {"tileset", "tileset.json"},
+                      {"external_tilesets", external_files},
                       {"attributes", {"_CLASS_ID", "_CONFIDENCE", "_DEPTH"}},
                       {"classes", classes},
                       {"tiles", index_tiles}};

@@ -101,6 +101,25 @@ struct ExportedPoint {
   std::size_t child = 0;
 };
 
+/// `node` with its external tilesets put in place: a node whose content is a tileset file becomes
+/// that tileset's root (its asset checked), and every content URI is made relative to `dir`.
+json inlineExternal(const fs::path& dir, json node, const fs::path& from = "") {
+  if (node.contains("content")) {
+    const fs::path uri = (from / node["content"]["uri"].get<std::string>()).lexically_normal();
+    if (uri.extension() == ".json") {
+      EXPECT_FALSE(node.contains("children")) << "a tile with external content has no children";
+      const json external = json::parse(readBytes(dir / uri));
+      EXPECT_EQ(external["asset"]["version"], "1.1");
+      EXPECT_EQ(external["geometricError"], node["geometricError"]);
+      return inlineExternal(dir, external["root"], uri.parent_path());
+    }
+    node["content"]["uri"] = uri.string();
+  }
+  if (node.contains("children"))
+    for (json& child : node["children"]) child = inlineExternal(dir, child, from);
+  return node;
+}
+
 /// The tileset's leaves (nodes with content), depth first.
 void collectLeaves(const json& node, std::vector<const json*>* leaves) {
   if (node.contains("content")) leaves->push_back(&node);
@@ -111,6 +130,7 @@ void collectLeaves(const json& node, std::vector<const json*>* leaves) {
 std::vector<ExportedPoint> readExport(const fs::path& dir, json* tileset,
                                       std::vector<const json*>* leaves) {
   *tileset = json::parse(readBytes(dir / "tileset.json"));
+  (*tileset)["root"] = inlineExternal(dir, (*tileset)["root"]);
   std::vector<ExportedPoint> out;
   collectLeaves((*tileset)["root"], leaves);
   for (std::size_t c = 0; c < leaves->size(); ++c) {
@@ -324,7 +344,13 @@ TEST(Tiles3d, ManyTilesHangInAQuadtree) {
   fillFortyOneTiles(store);
   const Tiles3dExportReport r = exportTiles3d(store, dir / "3d");
   EXPECT_EQ(r.tiles, 41u);
-  const json tileset = json::parse(readBytes(dir / "3d" / "tileset.json"));
+  json tileset = json::parse(readBytes(dir / "3d" / "tileset.json"));
+  const json index = json::parse(readBytes(dir / "3d" / "gprmap_3dtiles.json"));
+  EXPECT_GE(index["external_tilesets"].size(), 2u)
+      << "quadrants of 32 tiles are tilesets of their own";
+  for (const json& file : index["external_tilesets"])
+    EXPECT_TRUE(fs::exists(dir / "3d" / file.get<std::string>())) << file;
+  tileset["root"] = inlineExternal(dir / "3d", tileset["root"]);
   int max_depth = 0;
   std::size_t leaves = 0;
   checkNode(tileset["root"], 0, &max_depth, &leaves);

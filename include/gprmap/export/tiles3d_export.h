@@ -4,7 +4,9 @@
 /// `tileset.json` whose leaves are the store's non-empty tiles, each with a binary glTF 2.0
 /// (`tiles/<x>_<y>.glb`) holding the tile's occupied cells as one POINTS primitive, under a
 /// quadtree of the tile keys (inner nodes without content: a WGS84 region and a geometric error
-/// of their side; refinement by addition), so that a viewer opens only what is in view.
+/// of their side; refinement by addition), so that a viewer opens only what is in view. Quadrants
+/// of 32 x 32 tiles below the root are external tilesets (`tilesets/<x>_<y>.json`, listed in the
+/// index), so that a viewer reads only the parts of a big store's hierarchy it opens.
 ///
 /// Placement: a child's `transform` is the east-north-up frame at its tile's middle (ECEF, WGS84;
 /// the frame CesiumJS calls eastNorthUpToFixedFrame), and each point is its cell centre's exact
@@ -20,7 +22,8 @@
 /// lowercased: a name that is then a GLSL reserved word (`_CLASS` -> `class`) stops its rendering,
 /// hence `_CLASS_ID`.
 ///
-/// `exportTiles3d` writes the folder's files atomically each and `gprmap_3dtiles.json` last
+/// `exportTiles3d` writes the folder's files atomically each (the tiles, the external tilesets,
+/// tileset.json) and `gprmap_3dtiles.json` last
 /// (schemas/tiles3d_index.schema.json): the export's index, and the marker by which a later export
 /// may replace the folder (never a tile store, whose manifest is also called tileset.json).
 
