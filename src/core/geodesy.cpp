@@ -12,6 +12,8 @@ constexpr double kE2 = kF * (2.0 - kF);     // first eccentricity squared
 constexpr double kB = kA * (1.0 - kF);
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
+}  // namespace
+
 Eigen::Matrix3d ecefToEnuRotation(const Geodetic& o) {
   const double lat = o.latitude_deg * kDeg, lon = o.longitude_deg * kDeg;
   Eigen::Matrix3d r;
@@ -20,8 +22,6 @@ Eigen::Matrix3d ecefToEnuRotation(const Geodetic& o) {
       std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat);
   return r;
 }
-
-}  // namespace
 
 Eigen::Vector3d geodeticToEcef(const Geodetic& g) {
   const double lat = g.latitude_deg * kDeg, lon = g.longitude_deg * kDeg;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
+#include "byte_writer.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/version.h"
@@ -30,12 +31,6 @@ json tileHeader(const DracoTile& t, const tiles::StoreOptions& store) {
       {"key", {t.key.x, t.key.y}}, {"file", t.key.name() + ".drc"},
       {"crs", store.crs.name()},   {"origin_m", {t.origin_m.x(), t.origin_m.y(), t.origin_m.z()}},
       {"points", t.points},        {"bytes", t.bytes.size()}};
-}
-
-void putU32(std::ostream& out, std::uint32_t v) {
-  char b[4];
-  for (int i = 0; i < 4; ++i) b[i] = static_cast<char>((v >> (8 * i)) & 0xff);
-  out.write(b, 4);
 }
 
 template <typename Sink>
@@ -163,9 +158,11 @@ DracoExportReport streamDraco(const tiles::TileStore& store, std::ostream& out,
                               const DracoOptions& options) {
   out.write(kStreamMagic, sizeof(kStreamMagic));
   auto frame = [&](const std::string& header, const std::string& payload) {
-    putU32(out, static_cast<std::uint32_t>(header.size()));
-    out.write(header.data(), static_cast<std::streamsize>(header.size()));
-    putU32(out, static_cast<std::uint32_t>(payload.size()));
+    ByteWriter lengths_and_header;
+    lengths_and_header.put(static_cast<std::uint32_t>(header.size())).bytes(header);
+    lengths_and_header.put(static_cast<std::uint32_t>(payload.size()));
+    out.write(lengths_and_header.str().data(),
+              static_cast<std::streamsize>(lengths_and_header.size()));
     out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
     out.flush();
     if (!out) throw IoError("the Draco stream could not be written");

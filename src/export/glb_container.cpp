@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
+#include "byte_writer.h"
 #include "gprmap/core/error.h"
 
 namespace gprmap::exporting {
@@ -12,10 +13,6 @@ constexpr std::uint32_t kMagic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t kVersion = 2;
 constexpr std::uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
 constexpr std::uint32_t kBinChunk = 0x004E4942;   // "BIN\0"
-
-void putU32(std::string& out, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
 
 std::string padded(std::string s, char fill) {
   s.append((4 - s.size() % 4) % 4, fill);
@@ -29,20 +26,13 @@ std::string glbContainer(const nlohmann::json& gltf, const std::string& bin) {
   const std::string bin_chunk = padded(bin, '\0');
   const std::size_t total = 12 + 8 + json_chunk.size() + (bin.empty() ? 0 : 8 + bin_chunk.size());
   if (total > UINT32_MAX) throw Error("a glTF tile over 4 GiB cannot be written as GLB");
-  std::string out;
+  ByteWriter out;
   out.reserve(total);
-  putU32(out, kMagic);
-  putU32(out, kVersion);
-  putU32(out, static_cast<std::uint32_t>(total));
-  putU32(out, static_cast<std::uint32_t>(json_chunk.size()));
-  putU32(out, kJsonChunk);
-  out += json_chunk;
-  if (!bin.empty()) {
-    putU32(out, static_cast<std::uint32_t>(bin_chunk.size()));
-    putU32(out, kBinChunk);
-    out += bin_chunk;
-  }
-  return out;
+  out.put(kMagic).put(kVersion).put(static_cast<std::uint32_t>(total));
+  out.put(static_cast<std::uint32_t>(json_chunk.size())).put(kJsonChunk).bytes(json_chunk);
+  if (!bin.empty())
+    out.put(static_cast<std::uint32_t>(bin_chunk.size())).put(kBinChunk).bytes(bin_chunk);
+  return out.str();
 }
 
 }  // namespace gprmap::exporting

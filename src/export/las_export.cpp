@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 
+#include "byte_writer.h"
 #include "gdal_support.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
@@ -26,56 +27,28 @@ namespace fs = std::filesystem;
 
 // LAS 1.4 R15 sizes.
 constexpr std::uint16_t kHeaderSize = 375;
-constexpr std::size_t kVlrHeaderSize = 54;
 constexpr std::uint8_t kPointFormat = 6;
 constexpr std::size_t kFormat6Size = 30;
 constexpr std::size_t kExtraBytes = 8;  // confidence, depth_m: float32 each
 constexpr std::uint16_t kRecordLength = kFormat6Size + kExtraBytes;
 constexpr std::uint16_t kGlobalEncodingWkt = 1u << 4;
-constexpr std::size_t kExtraBytesDescriptor = 192;
 constexpr std::uint8_t kExtraBytesFloat = 9;
 constexpr int kUserClassCodes = 64;
 constexpr std::uint32_t kVlrCount = 3;  // projection, classification lookup, extra bytes
-
-/// Little-endian fields into a byte string (LAS is little-endian throughout).
-class Bytes {
- public:
-  template <typename T>
-  Bytes& put(T v) {
-    char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    s_.append(b, sizeof(T));
-    return *this;
-  }
-  /// A fixed-size character field, zero-padded (and cut to `n`).
-  Bytes& text(const std::string& t, std::size_t n) {
-    s_.append(t.substr(0, n));
-    s_.append(n - std::min(n, t.size()), '\0');
-    return *this;
-  }
-  Bytes& zeros(std::size_t n) {
-    s_.append(n, '\0');
-    return *this;
-  }
-  const std::string& str() const { return s_; }
-
- private:
-  std::string s_;
-};
 
 std::string vlr(const std::string& user, std::uint16_t record, const std::string& description,
                 const std::string& payload) {
   if (payload.size() > std::numeric_limits<std::uint16_t>::max())
     throw Error(
         fmt::format("LAS record {} of {} bytes exceeds a VLR's 65535", record, payload.size()));
-  Bytes b;
+  ByteWriter b;
   b.put<std::uint16_t>(0).text(user, 16).put<std::uint16_t>(record);
   b.put(static_cast<std::uint16_t>(payload.size())).text(description, 32);
   return b.str() + payload;
 }
 
 std::string classificationLookup() {
-  Bytes b;
+  ByteWriter b;
   for (int code = 0; code < 256; ++code) {
     std::string name;
     const int id = code - kUserClassCodes;
@@ -86,7 +59,7 @@ std::string classificationLookup() {
 }
 
 std::string extraBytesDescriptor(const std::string& name, const std::string& description) {
-  Bytes b;
+  ByteWriter b;
   b.zeros(2).put(kExtraBytesFloat).put<std::uint8_t>(0).text(name, 32).zeros(4);
   b.zeros(8).zeros(16).zeros(8).zeros(16).zeros(8).zeros(16);  // no_data, min, max: unused
   b.put(0.0).zeros(16).put(0.0).zeros(16);                     // scale, offset: unused
@@ -122,7 +95,7 @@ std::string header(const Frame& f, const Totals& t, std::uint32_t point_offset,
   const std::time_t now = std::time(nullptr);
   std::tm utc{};
   gmtime_r(&now, &utc);
-  Bytes b;
+  ByteWriter b;
   b.text("LASF", 4).put<std::uint16_t>(0).put(kGlobalEncodingWkt).zeros(16);
   b.put<std::uint8_t>(1).put<std::uint8_t>(4);
   b.text("gprmap tile store export", 32).text(std::string("gprmap ") + versionString(), 32);
@@ -189,7 +162,7 @@ LasExportReport exportLas(const tiles::TileStore& store, const fs::path& file) {
   const double limit = static_cast<double>(std::numeric_limits<std::int32_t>::max());
   for (const tiles::TileInfo& info : tiles) {
     throwIfInterrupted("export las");
-    Bytes records;
+    ByteWriter records;
     for (const tiles::Cell& c : store.cellsOfTile(info.key)) {
       const Eigen::Vector3d q =
           ((c.centre_P - frame.offset).array() / frame.scale.array()).round().matrix();

@@ -5,17 +5,18 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "byte_writer.h"
 #include "glb_container.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/geodesy.h"
 #include "gprmap/core/interrupt.h"
+#include "gprmap/core/units.h"
 #include "gprmap/core/version.h"
 
 namespace gprmap::exporting {
@@ -33,8 +34,7 @@ constexpr int kPointsMode = 0;
 // attribute starts on 4 bytes), confidence and depth as float32.
 constexpr std::size_t kAttributeStride = 16;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadiansPerDegree = kPi / 180.0;
+constexpr double kRadiansPerDegree = units::kPi / 180.0;
 
 /// The east-north-up frame at a WGS84 position: its origin and axes (columns) in ECEF.
 struct EnuFrame {
@@ -43,16 +43,7 @@ struct EnuFrame {
 };
 
 EnuFrame enuFrameAt(const Geodetic& g) {
-  const double lat = g.latitude_deg * kRadiansPerDegree;
-  const double lon = g.longitude_deg * kRadiansPerDegree;
-  EnuFrame f;
-  f.origin_ecef = geodeticToEcef(g);
-  f.axes.col(0) = Eigen::Vector3d(-std::sin(lon), std::cos(lon), 0.0);
-  f.axes.col(1) = Eigen::Vector3d(-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon),
-                                  std::cos(lat));
-  f.axes.col(2) =
-      Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
-  return f;
+  return {geodeticToEcef(g), ecefToEnuRotation(g).transpose()};
 }
 
 std::array<double, 16> columnMajor(const EnuFrame& f) {
@@ -62,13 +53,6 @@ std::array<double, 16> columnMajor(const EnuFrame& f) {
   for (int r = 0; r < 3; ++r) m[12 + r] = f.origin_ecef[r];
   m[15] = 1.0;
   return m;
-}
-
-template <typename T>
-void append(std::string& bin, const T& value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  bin.append(bytes, sizeof(T));
 }
 
 /// The tile's middle, at the middle of its cells' heights: the origin of its frame.
@@ -331,7 +315,7 @@ GlbTile encodeGlbTile(const std::vector<tiles::Cell>& cells, const tiles::TileKe
   }
   const Geodetic frame_origin = store.crs.toGeodetic(frameOrigin_P(cells, key, store));
   const EnuFrame frame = enuFrameAt(frame_origin);
-  std::string positions, attributes;
+  ByteWriter positions, attributes;
   positions.reserve(12 * cells.size());
   attributes.reserve(kAttributeStride * cells.size());
   Eigen::Vector3f gl_min = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
@@ -354,13 +338,9 @@ GlbTile encodeGlbTile(const std::vector<tiles::Cell>& cells, const tiles::TileKe
                              static_cast<float>(-enu.y()));
     gl_min = gl_min.cwiseMin(gl);
     gl_max = gl_max.cwiseMax(gl);
-    for (int i = 0; i < 3; ++i) append(positions, gl[i]);
-    const auto rgba = linearColour(c.class_id);
-    attributes.append(reinterpret_cast<const char*>(rgba.data()), rgba.size());
-    append(attributes, static_cast<std::uint8_t>(c.class_id));
-    attributes.append(3, '\0');
-    append(attributes, c.confidence);
-    append(attributes, c.depth_m);
+    positions.put(gl.x()).put(gl.y()).put(gl.z());
+    attributes.put(linearColour(c.class_id)).put(static_cast<std::uint8_t>(c.class_id)).zeros(3);
+    attributes.put(c.confidence).put(c.depth_m);
   }
   GlbTile tile;
   tile.key = key;
@@ -381,7 +361,8 @@ GlbTile encodeGlbTile(const std::vector<tiles::Cell>& cells, const tiles::TileKe
                        geo_min.z() - margin};
   tile.cells_high_ne = {geo_max.x() + margin_deg, frame_lon + geo_max.y() + lon_margin_deg,
                         geo_max.z() + margin};
-  tile.bytes = glbContainer(glTFDocument(cells.size(), gl_min, gl_max), positions + attributes);
+  tile.bytes =
+      glbContainer(glTFDocument(cells.size(), gl_min, gl_max), positions.str() + attributes.str());
   return tile;
 }
 

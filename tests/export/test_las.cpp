@@ -8,11 +8,10 @@
 
 #include <Eigen/Core>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "../support/file_bytes.h"
 #include "../support/run_command.h"
 #include "../support/temp_folder.h"
 #include "../tiles/store_fixtures.h"
@@ -24,13 +23,6 @@ namespace gprmap::exporting {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string readBytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 template <typename T>
 T at(const std::string& b, std::size_t offset) {
@@ -61,7 +53,7 @@ struct LasFile {
 
 LasFile readLas(const fs::path& file) {
   LasFile f;
-  f.bytes = readBytes(file);
+  f.bytes = gprmap::testing::fileBytes(file);
   const std::string& b = f.bytes;
   EXPECT_EQ(b.substr(0, 4), "LASF");
   EXPECT_EQ(at<std::uint16_t>(b, 6), 16) << "global encoding: WKT only (GPS week time)";
@@ -116,11 +108,7 @@ TEST(LasExport, EveryCellAtItsCentreWithItsClassAndAttributes) {
   const LasExportReport r = exportLas(store, dir / "cells.las");
   const LasFile f = readLas(dir / "cells.las");
 
-  std::vector<tiles::Cell> cells;
-  for (const tiles::TileInfo& t : store.tiles()) {
-    const auto c = store.cellsOfTile(t.key);
-    cells.insert(cells.end(), c.begin(), c.end());
-  }
+  const std::vector<tiles::Cell> cells = tiles::testing::allCells(store);
   ASSERT_GT(cells.size(), 1000u);
   EXPECT_EQ(r.points, cells.size());
   EXPECT_EQ(f.points, cells.size());
@@ -208,11 +196,7 @@ TEST(LasExport, CoarseCellsGetACommonScaleThatKeepsCentresExact) {
   exportLas(store, dir / "coarse.las");
   const LasFile f = readLas(dir / "coarse.las");
   EXPECT_DOUBLE_EQ(f.scale.x(), 0.005);
-  std::vector<tiles::Cell> cells;
-  for (const tiles::TileInfo& t : store.tiles()) {
-    const auto c = store.cellsOfTile(t.key);
-    cells.insert(cells.end(), c.begin(), c.end());
-  }
+  const std::vector<tiles::Cell> cells = tiles::testing::allCells(store);
   ASSERT_EQ(f.points, cells.size());
   for (std::uint64_t i = 0; i < f.points; ++i) {
     const std::size_t p = f.point_offset + i * f.record_length;

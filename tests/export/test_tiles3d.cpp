@@ -14,11 +14,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <set>
 
+#include "../support/file_bytes.h"
 #include "../support/run_command.h"
 #include "../support/temp_folder.h"
 #include "../tiles/store_fixtures.h"
@@ -37,13 +36,6 @@ using nlohmann::json;
 // float32 positions within 13 m of the frame's origin: steps of 1 micrometre.
 constexpr double kPositionTolerance_m = 1e-4;
 constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
-
-std::string readBytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::uint32_t u32(const std::string& b, std::size_t at) {
   std::uint32_t v = 0;
@@ -108,7 +100,7 @@ json inlineExternal(const fs::path& dir, json node, const fs::path& from = "") {
     const fs::path uri = (from / node["content"]["uri"].get<std::string>()).lexically_normal();
     if (uri.extension() == ".json") {
       EXPECT_FALSE(node.contains("children")) << "a tile with external content has no children";
-      const json external = json::parse(readBytes(dir / uri));
+      const json external = json::parse(gprmap::testing::fileBytes(dir / uri));
       EXPECT_EQ(external["asset"]["version"], "1.1");
       EXPECT_EQ(external["geometricError"], node["geometricError"]);
       return inlineExternal(dir, external["root"], uri.parent_path());
@@ -129,7 +121,7 @@ void collectLeaves(const json& node, std::vector<const json*>* leaves) {
 
 std::vector<ExportedPoint> readExport(const fs::path& dir, json* tileset,
                                       std::vector<const json*>* leaves) {
-  *tileset = json::parse(readBytes(dir / "tileset.json"));
+  *tileset = json::parse(gprmap::testing::fileBytes(dir / "tileset.json"));
   (*tileset)["root"] = inlineExternal(dir, (*tileset)["root"]);
   std::vector<ExportedPoint> out;
   collectLeaves((*tileset)["root"], leaves);
@@ -137,7 +129,8 @@ std::vector<ExportedPoint> readExport(const fs::path& dir, json* tileset,
     const json& child = *(*leaves)[c];
     const auto m = child["transform"].get<std::vector<double>>();
     const Eigen::Map<const Eigen::Matrix4d> transform(m.data());
-    const Glb g = parseGlb(readBytes(dir / child["content"]["uri"].get<std::string>()));
+    const Glb g =
+        parseGlb(gprmap::testing::fileBytes(dir / child["content"]["uri"].get<std::string>()));
     const json& primitive = g.gltf["meshes"][0]["primitives"][0];
     EXPECT_EQ(primitive["mode"], 0);
     const json& att = primitive["attributes"];
@@ -197,16 +190,12 @@ TEST(Tiles3d, EveryCellIsWhereGeographicLibPutsIt) {
   EXPECT_EQ(tileset["root"]["refine"], "ADD");
   EXPECT_FALSE(tileset["root"].contains("content"));
 
-  std::size_t cells_in_store = 0, tiles_with_cells = 0;
-  std::map<std::pair<int, int>, int> matched;  // tile, cell number -> times matched
   const auto& options = store.options();
-  std::vector<tiles::Cell> all;
-  for (const tiles::TileInfo& info : store.tiles()) {
-    const auto cells = store.cellsOfTile(info.key);
-    if (!cells.empty()) ++tiles_with_cells;
-    cells_in_store += cells.size();
-    all.insert(all.end(), cells.begin(), cells.end());
-  }
+  const std::vector<tiles::Cell> all = tiles::testing::allCells(store);
+  const std::size_t cells_in_store = all.size();
+  std::set<tiles::TileKey> keys;
+  for (const tiles::Cell& c : all) keys.insert(c.tile);
+  const std::size_t tiles_with_cells = keys.size();
   ASSERT_GE(tiles_with_cells, 2u) << "the fixture's pipe crosses a tile border";
   EXPECT_EQ(r.tiles, tiles_with_cells);
   EXPECT_EQ(r.points, cells_in_store);
@@ -344,8 +333,8 @@ TEST(Tiles3d, ManyTilesHangInAQuadtree) {
   fillFortyOneTiles(store);
   const Tiles3dExportReport r = exportTiles3d(store, dir / "3d");
   EXPECT_EQ(r.tiles, 41u);
-  json tileset = json::parse(readBytes(dir / "3d" / "tileset.json"));
-  const json index = json::parse(readBytes(dir / "3d" / "gprmap_3dtiles.json"));
+  json tileset = json::parse(gprmap::testing::fileBytes(dir / "3d" / "tileset.json"));
+  const json index = json::parse(gprmap::testing::fileBytes(dir / "3d" / "gprmap_3dtiles.json"));
   EXPECT_GE(index["external_tilesets"].size(), 2u)
       << "quadrants of 32 tiles are tilesets of their own";
   for (const json& file : index["external_tilesets"])
@@ -403,7 +392,7 @@ TEST(Tiles3d, CesiumLoadsEveryLeafOfTheQuadtree) {
           "/tests/export/cesium_check_tileset.js " + (dir / "3d").string() + " " +
           node_modules.string() + " 41 2>" + log.string(),
       &status);
-  ASSERT_FALSE(out.empty()) << "no result; its log:\n" << readBytes(log);
+  ASSERT_FALSE(out.empty()) << "no result; its log:\n" << gprmap::testing::fileBytes(log);
   const json r = json::parse(out);
   EXPECT_EQ(status, 0) << out;
   EXPECT_TRUE(r["ok"].get<bool>()) << r["errors"].dump();

@@ -37,4 +37,14 @@ inline std::vector<Observation> pipeAndStone(double east_shift_m = 0.0) {
   return out;
 }
 
+/// Every fused cell of the store, tile by tile.
+inline std::vector<Cell> allCells(const TileStore& s) {
+  std::vector<Cell> out;
+  for (const TileInfo& t : s.tiles()) {
+    const auto c = s.cellsOfTile(t.key);
+    out.insert(out.end(), c.begin(), c.end());
+  }
+  return out;
+}
+
 }  // namespace gprmap::tiles::testing

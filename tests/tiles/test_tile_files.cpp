@@ -91,11 +91,7 @@ TEST(TileFiles, OctomapTreesReadBackInOctomap) {
 std::size_t leavesOnStoreCells(const TileStore& s, const fs::path& folder, std::size_t* leaves) {
   const auto index =
       readValidatedJson((folder / "octomap_index.json").string(), "octomap_index.schema.json");
-  std::vector<Cell> cells;
-  for (const TileInfo& t : s.tiles()) {
-    const auto c = s.cellsOfTile(t.key);
-    cells.insert(cells.end(), c.begin(), c.end());
-  }
+  const std::vector<Cell> cells = testing::allCells(s);
   std::size_t on_cells = 0;
   *leaves = 0;
   for (const auto& t : index.at("tiles")) {

@@ -21,18 +21,10 @@
 namespace gprmap::tiles {
 namespace {
 
+using testing::allCells;
 using testing::delftStore;
 using testing::pipeAndStone;
 namespace fs = std::filesystem;
-
-std::vector<Cell> allCells(const TileStore& s) {
-  std::vector<Cell> out;
-  for (const TileInfo& t : s.tiles()) {
-    const auto c = s.cellsOfTile(t.key);
-    out.insert(out.end(), c.begin(), c.end());
-  }
-  return out;
-}
 
 std::size_t regularFiles(const fs::path& dir) {
   std::size_t files = 0;

@@ -16,6 +16,9 @@ struct Geodetic {
 
 Eigen::Vector3d geodeticToEcef(const Geodetic& g);
 Geodetic ecefToGeodetic(const Eigen::Vector3d& ecef);
+/// The rotation from ECEF to the east-north-up tangent frame at `origin`: its rows are the east,
+/// north and up unit vectors in ECEF.
+Eigen::Matrix3d ecefToEnuRotation(const Geodetic& origin);
 /// East, north, up of `point` in the tangent frame at `origin` [m].
 Eigen::Vector3d geodeticToEnu(const Geodetic& origin, const Geodetic& point);
 Geodetic enuToGeodetic(const Geodetic& origin, const Eigen::Vector3d& enu);
