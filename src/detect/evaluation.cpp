@@ -16,17 +16,53 @@
 namespace gprmap::detect {
 namespace {
 
-/// The lines of one survey (one folder) get the survey's velocity.
-void applySurveyVelocities(const HyperbolaDetector& detector,
-                           const std::vector<LabelledLine>& lines,
-                           std::vector<DetectionResult>& results) {
+/// The lines of one survey (one folder) get the survey's velocity; one outcome a survey, in
+/// folder order, without its labels yet.
+std::vector<SurveyVelocityOutcome> applySurveyVelocities(const HyperbolaDetector& detector,
+                                                         const std::vector<LabelledLine>& lines,
+                                                         std::vector<DetectionResult>& results) {
   std::map<std::filesystem::path, std::vector<DetectionResult*>> surveys;
   for (std::size_t i = 0; i < lines.size(); ++i)
     surveys[lines[i].bscan.parent_path()].push_back(&results[i]);
-  for (const auto& [folder, members] : surveys) detector.applySurveyVelocity(members);
+  std::vector<SurveyVelocityOutcome> outcomes;
+  for (const auto& [folder, members] : surveys) {
+    SurveyVelocityOutcome o;
+    o.survey = folder.string();
+    for (const DetectionResult* r : members)
+      o.evidence +=
+          velocityEvidence(r->bscan, r->detections, detector.options().survey_velocity).size();
+    o.velocity_m_per_ns = detector.applySurveyVelocity(members);
+    outcomes.push_back(std::move(o));
+  }
+  return outcomes;
+}
+
+/// Each survey's scored labels' median velocity, and the surveys' median error.
+void scoreSurveyVelocities(const std::map<std::string, std::vector<double>>& label_velocities,
+                           DetectionScores& s) {
+  std::vector<double> errors;
+  for (SurveyVelocityOutcome& o : s.surveys) {
+    const auto found = label_velocities.find(o.survey);
+    if (found != label_velocities.end() && !found->second.empty()) {
+      o.labels = found->second.size();
+      o.label_median_m_per_ns = quantile(found->second, 0.5);
+    }
+    if (!o.velocity_m_per_ns) {
+      ++s.surveys_without_velocity;
+      continue;
+    }
+    ++s.surveys_with_velocity;
+    if (o.labels) errors.push_back(o.relativeError());
+  }
+  s.median_survey_velocity_error = quantile(errors, 0.5);
 }
 
 }  // namespace
+
+double SurveyVelocityOutcome::relativeError() const {
+  if (!velocity_m_per_ns || labels == 0 || label_median_m_per_ns <= 0) return 0.0;
+  return std::abs(*velocity_m_per_ns - label_median_m_per_ns) / label_median_m_per_ns;
+}
 
 DetectionScores evaluateDetector(const HyperbolaDetector& detector,
                                  const std::vector<LabelledLine>& lines,
@@ -80,11 +116,12 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   }
   if (!options.raw_candidates && !detector.options().fit.velocity_m_per_ns) {
     if (options.survey_velocity)
-      applySurveyVelocities(detector, lines, results);
+      s.surveys = applySurveyVelocities(detector, lines, results);
     else if (detector.options().defer_to_survey_velocity)
       throw ConfigError(
           "eval detect: the detector leaves depths to the survey's velocity, which is off");
   }
+  std::map<std::string, std::vector<double>> label_velocities;  // scored labels, by survey
   for (std::size_t line_index = 0; line_index < lines.size(); ++line_index) {
     const LabelledLine& line = lines[line_index];
     const DetectionResult& r = results[line_index];
@@ -106,6 +143,10 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
     }
     s.labels += line.hyperbolas.size() -
                 static_cast<std::size_t>(std::count(left_out.begin(), left_out.end(), true));
+    for (std::size_t i = 0; i < left_out.size(); ++i)
+      if (!left_out[i])
+        label_velocities[line.bscan.parent_path().string()].push_back(
+            line.hyperbolas[i].velocity_m_per_ns);
     s.detections += r.detections.size();
     // Closest pairs first, one to one.
     struct Pair {
@@ -174,6 +215,7 @@ DetectionScores evaluateDetector(const HyperbolaDetector& detector,
   s.median_velocity_bias = quantile(velocity_bias, 0.5);
   s.median_depth_bias_cm = quantile(depth_bias, 0.5);
   s.p95_velocity_error = quantile(velocity, 0.95);
+  scoreSurveyVelocities(label_velocities, s);
   const std::size_t timed = s.lines - s.silent_lines;
   s.seconds_per_bscan = timed ? seconds / double(timed) : 0.0;
   return s;
@@ -202,8 +244,24 @@ nlohmann::json toJson(const DetectionScores& s) {
                         {"median_velocity_bias", s.median_velocity_bias},
                         {"median_depth_bias_cm", s.median_depth_bias_cm},
                         {"p95_velocity_error", s.p95_velocity_error},
+                        {"median_survey_velocity_error", s.median_survey_velocity_error},
+                        {"surveys_with_velocity", s.surveys_with_velocity},
+                        {"surveys_without_velocity", s.surveys_without_velocity},
                         {"seconds_per_bscan", s.seconds_per_bscan}};
   if (s.classes.total() > 0) out["classes"] = toJson(s.classes);
+  if (!s.surveys.empty()) {
+    nlohmann::json surveys = nlohmann::json::array();
+    for (const SurveyVelocityOutcome& o : s.surveys)
+      surveys.push_back(
+          {{"survey", o.survey},
+           {"velocity_m_per_ns",
+            o.velocity_m_per_ns ? nlohmann::json(*o.velocity_m_per_ns) : nlohmann::json(nullptr)},
+           {"evidence", o.evidence},
+           {"labels", o.labels},
+           {"label_median_velocity_m_per_ns", o.label_median_m_per_ns},
+           {"relative_error", o.relativeError()}});
+    out["surveys"] = surveys;
+  }
   if (s.outcomes.empty()) return out;
   nlohmann::json lines = nlohmann::json::array();
   for (const LineOutcome& o : s.outcomes) {

@@ -320,6 +320,28 @@ TEST(ShippedParNet, TheSurveysVelocitySteadiesTheDepthsOfAHeldOutScene) {
   EXPECT_EQ(survey_scores.hits, line_scores.hits);  // the same detections, other depths
   EXPECT_LT(survey_scores.median_depth_error_cm, line_scores.median_depth_error_cm);
   EXPECT_LE(survey_scores.median_velocity_error, 0.05);
+  // The survey's own line in the scores: its velocity against its scored labels' median.
+  std::vector<double> scored;
+  for (const LabelledLine& line : lines)
+    for (const HyperbolaLabel& h : line.hyperbolas)
+      if (h.apex_in_line) scored.push_back(h.velocity_m_per_ns);
+  std::sort(scored.begin(), scored.end());
+  const double scored_median =
+      scored.size() % 2 ? scored[scored.size() / 2]
+                        : 0.5 * (scored[scored.size() / 2 - 1] + scored[scored.size() / 2]);
+  ASSERT_EQ(survey_scores.surveys.size(), 1u);
+  const SurveyVelocityOutcome& outcome = survey_scores.surveys.front();
+  EXPECT_EQ(outcome.survey, folder.string());
+  ASSERT_TRUE(outcome.velocity_m_per_ns.has_value());
+  EXPECT_DOUBLE_EQ(*outcome.velocity_m_per_ns, *v);
+  EXPECT_GE(outcome.evidence, 3u);
+  EXPECT_EQ(outcome.labels, scored.size());
+  EXPECT_NEAR(outcome.label_median_m_per_ns, scored_median, 1e-12);
+  EXPECT_NEAR(survey_scores.median_survey_velocity_error,
+              std::abs(*v - scored_median) / scored_median, 1e-12);
+  EXPECT_LE(survey_scores.median_survey_velocity_error, 0.05);
+  EXPECT_EQ(survey_scores.surveys_with_velocity, 1u);
+  EXPECT_TRUE(line_scores.surveys.empty());  // line by line: no survey velocity
 }
 
 // Labels the data does not show are left out of the score when asked, and listed among the

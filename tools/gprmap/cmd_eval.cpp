@@ -101,6 +101,13 @@ void runEvalDetect(const EvalArgs& a) {
                s.median_depth_error_cm, s.p95_depth_error_cm, s.p95_relative_depth_error,
                s.median_velocity_error, s.seconds_per_bscan * 1e3);
   for (const detect::DetectionScores& s : scores)
+    if (s.surveys_with_velocity > 0)
+      fmt::print(
+          "{}: survey velocities of {} surveys {:.3f} off their labels' in the median ({} "
+          "without one)\n",
+          s.method, s.surveys_with_velocity, s.median_survey_velocity_error,
+          s.surveys_without_velocity);
+  for (const detect::DetectionScores& s : scores)
     if (s.classes.total() > 0)
       fmt::print("{}: classes of {} hits {:.3f} right, pipe vs cable {:.3f}\n", s.method,
                  s.classes.total(), s.classes.accuracy(), s.classes.pipeCableAccuracy());

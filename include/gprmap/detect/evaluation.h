@@ -8,6 +8,7 @@
 /// matched to one is neither a hit nor a false alarm.
 
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,18 @@ struct EvaluationOptions {
   bool survey_velocity = true;
   /// Every line prepared with this envelope lag (BscanPrepOptions::pick_lag_periods).
   double pick_lag_periods = BscanPrepOptions{}.pick_lag_periods;
+};
+
+/// One survey's velocity (EvaluationOptions::survey_velocity: the lines of one folder) against
+/// its labels': the error that every depth of the survey shares.
+struct SurveyVelocityOutcome {
+  std::string survey;                       ///< the folder
+  std::optional<double> velocity_m_per_ns;  ///< none where no fit gave evidence
+  std::size_t evidence = 0;                 ///< fits pooled (physical_fit.h, velocityEvidence)
+  std::size_t labels = 0;                   ///< scored labels of its lines
+  double label_median_m_per_ns = 0;         ///< their true velocities' median
+  /// |velocity - median| / median; 0 without a velocity or labels.
+  double relativeError() const;
 };
 
 /// What a detector got wrong on one line (EvaluationOptions::details).
@@ -69,10 +82,15 @@ struct DetectionScores {
   double median_velocity_bias = 0;        ///< signed, (v - v_true) / v_true
   double median_depth_bias_cm = 0;        ///< signed: detection minus label (+: too deep)
   double p95_velocity_error = 0;
+  /// Median over the surveys with a velocity and labels of SurveyVelocityOutcome::relativeError:
+  /// how far the surveys' own velocities are from their soils', apart from each object's.
+  double median_survey_velocity_error = 0;
+  std::size_t surveys_with_velocity = 0, surveys_without_velocity = 0;
   double seconds_per_bscan = 0;
   /// Labelled class against the apex classifier's (apex_classifier.h) over the hits it classed.
   ClassConfusion classes;
   std::vector<LineOutcome> outcomes;  ///< lines with a miss or a false alarm (details only)
+  std::vector<SurveyVelocityOutcome> surveys;  ///< with survey_velocity, one a folder
 };
 
 /// Runs `detector` on every line (with the line's known time zero and antenna height).
