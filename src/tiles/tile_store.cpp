@@ -274,21 +274,30 @@ struct TileStore::Impl {
   /// kSupersededGrace ago: versions a commit superseded (touched then, so that readers that opened
   /// the store before it can still read them), and leftovers of a writer that died.
   void removeLeftovers() const {
+    const auto now = fs::file_time_type::clock::now();
+    for (const fs::path& path : unnamedFiles()) {
+      std::error_code ec;
+      const auto touched = fs::last_write_time(path, ec);
+      if (ec || now - touched > kSupersededGrace) fs::remove(path, ec);
+    }
+  }
+
+  /// Files under tiles/ that the manifest does not name.
+  std::vector<fs::path> unnamedFiles() const {
+    std::vector<fs::path> out;
     const fs::path dir = folder / kTileFolder;
-    if (!fs::exists(dir)) return;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return out;
     std::set<std::string> named;
     for (const auto& [key, t] : tiles) {
       named.insert(t.file);
       if (!t.descriptor_file.empty()) named.insert(t.descriptor_file);
     }
-    const auto now = fs::file_time_type::clock::now();
-    for (const auto& entry : fs::directory_iterator(dir)) {
-      const std::string rel = std::string(kTileFolder) + "/" + entry.path().filename().string();
-      if (named.count(rel)) continue;
-      std::error_code ec;
-      const auto touched = fs::last_write_time(entry.path(), ec);
-      if (ec || now - touched > kSupersededGrace) fs::remove(entry.path(), ec);
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string rel = std::string(kTileFolder) + "/" + it->path().filename().string();
+      if (!named.count(rel)) out.push_back(it->path());
     }
+    return out;
   }
 
   /// The revision the manifest on disk has now (nullopt if it cannot be read).
@@ -824,6 +833,14 @@ std::vector<DescriptorRecord> TileStore::descriptorsNear(const Eigen::Vector3d& 
 
 const std::vector<DescriptorRecord>& TileStore::descriptorsOfTile(const TileKey& key) const {
   return impl_->descriptors(key);
+}
+
+std::vector<fs::path> TileStore::unnamedFiles() const { return impl_->unnamedFiles(); }
+
+void TileStore::dropCaches() const {
+  impl_->content_cache.clear();
+  impl_->descriptor_cache.clear();
+  impl_->fused_cache.clear();
 }
 
 fs::path TileStore::tilePath(const TileKey& key) const {

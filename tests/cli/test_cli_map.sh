@@ -54,6 +54,36 @@ check "merge -o: a new store with both surveys" "[ \"\$('$GPRMAP' query '$WORK/m
 "$GPRMAP" query "$WORK/merged" --class pipe --json >"$WORK/merged_pipe.json"
 check "merged: the same cells, more evidence" "$JSON_PY -c 'import json,sys; c=json.load(open(sys.argv[1])); assert len(c) == 8 and all(x[\"occupancy_log_odds\"] > 1.6 for x in c)' '$WORK/merged_pipe.json'"
 
+# --- verify, remove ---
+"$GPRMAP" verify "$WORK/merged" >"$WORK/verify.txt"
+rc=$?
+check "verify: an intact store, one summary line, exit 0" "[ $rc -eq 0 ] && [ \$(wc -l <'$WORK/verify.txt') -eq 1 ] && grep -q 'descriptor record(s) read' '$WORK/verify.txt'"
+"$GPRMAP" verify "$WORK/merged" --json >"$WORK/verify.json"
+check "verify --json: counts as the store's" "$JSON_PY -c 'import json,sys; v=json.load(open(sys.argv[1])); assert v[\"ok\"] and v[\"problems\"] == [] and v[\"cells\"] >= 12 and v[\"descriptors\"] > 0' '$WORK/verify.json'"
+cp -r "$WORK/merged" "$WORK/damaged"
+TILE=$($JSON_PY -c 'import json,sys; print(json.load(open(sys.argv[1]))["tiles"][0]["file"])' "$WORK/damaged/tileset.json")
+$JSON_PY -c 'import sys; f=open(sys.argv[1], "r+b"); f.seek(100); b=f.read(1)[0]; f.seek(100); f.write(bytes([b ^ 0x5a]))' "$WORK/damaged/$TILE"
+"$GPRMAP" verify "$WORK/damaged" >"$WORK/damaged.txt" 2>"$WORK/damaged.err"
+rc=$?
+check "verify: a damaged tile is a problem naming it, exit 1" "[ $rc -eq 1 ] && grep -q '$TILE: tile file is corrupted' '$WORK/damaged.txt' && grep -q '1 problem(s) found' '$WORK/damaged.err'"
+# Two surveys whose run reports the store keeps (no --out: STORE/runs/ID).
+for id in grid repeat; do
+  "$GPRMAP" run "$WORK/survey" --store "$WORK/pruned" --method truth --complete none --survey-id $id \
+    --no-descriptors >/dev/null
+done
+[ -d "$WORK/pruned/runs/repeat" ] && [ -d "$WORK/pruned/runs/grid" ] && had_reports=1 || had_reports=0
+"$GPRMAP" remove "$WORK/pruned" --survey repeat >"$WORK/remove.txt"
+check "remove: the survey and its run report are gone, the other stays" "[ $had_reports = 1 ] && [ ! -e '$WORK/pruned/runs/repeat' ] && [ -d '$WORK/pruned/runs/grid' ] && $JSON_PY -c 'import json,sys; s=json.load(sys.stdin); assert s[\"surveys\"] == [\"grid\"] and s[\"cells_per_class\"][\"pipe\"] == 8' < <('$GPRMAP' query '$WORK/pruned' --json) && '$GPRMAP' verify '$WORK/pruned' >/dev/null"
+expect_error "remove: a survey the store does not hold" "no survey 'nope' (the store holds: grid)" \
+  remove "$WORK/pruned" --survey nope
+"$GPRMAP" run "$WORK/survey" --store "$WORK/pruned" --method truth --complete none --survey-id repeat \
+  --no-descriptors >/dev/null
+exec 9>"$WORK/pruned/.lock" && flock -n 9
+expect_error "remove: a store another writer holds is left as it is" "another process is writing" \
+  remove "$WORK/pruned" --survey repeat
+exec 9>&-
+check "remove: the locked store still holds the survey and its report" "[ -d '$WORK/pruned/runs/repeat' ] && '$GPRMAP' query '$WORK/pruned' --json | $JSON_PY -c 'import json,sys; assert sorted(json.load(sys.stdin)[\"surveys\"]) == [\"grid\", \"repeat\"]'"
+
 # A survey is its id and its folder: another folder under the same id is refused, unless asked.
 mkdir -p "$WORK/copy" && cp -r "$WORK/survey" "$WORK/copy/survey"
 expect_error "run: another survey under a stored survey's id" "another survey under the same id" \

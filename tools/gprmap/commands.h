@@ -53,5 +53,6 @@ void registerEvalComplete(CLI::App* eval);
 void registerEvalMap(CLI::App* eval);
 /// merge, export and query.
 void registerStoreCommands(CLI::App& app);
+void registerStoreMaintenance(CLI::App& app);
 
 }  // namespace gprmap::cli

@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
   gprmap::cli::registerRun(app);
   gprmap::cli::registerLocalize(app);
   gprmap::cli::registerStoreCommands(app);
+  gprmap::cli::registerStoreMaintenance(app);
 
   try {
     app.parse(argc, argv);

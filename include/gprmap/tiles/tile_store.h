@@ -169,6 +169,12 @@ class TileStore {
 
   /// Path of a tile's current OpenVDB file (for exporters and validators).
   std::filesystem::path tilePath(const TileKey& key) const;
+  /// Files under tiles/ that the manifest does not name: superseded versions within their grace
+  /// period and a dead writer's leftovers (a write removes those past the grace period).
+  std::vector<std::filesystem::path> unnamedFiles() const;
+  /// Forgets the tiles and descriptor records read so far (a pass over every tile need not hold
+  /// them all); later queries read them again. References from descriptorsOfTile become invalid.
+  void dropCaches() const;
 
   struct Impl;
 

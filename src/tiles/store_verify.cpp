@@ -1,0 +1,136 @@
+#include "gprmap/tiles/store_verify.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <exception>
+#include <filesystem>
+#include <set>
+
+#include "gprmap/core/text.h"
+
+namespace gprmap::tiles {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kManifest = "tileset.json";
+
+/// A problem of our own finding, its line naming the file as the store's readers' errors do.
+StoreProblem problemOf(const TileStore& store, const std::string& file, const std::string& what) {
+  return {file, fmt::format("{}: {}", (store.folder() / file).string(), what)};
+}
+
+/// Whether a manifest's file name is one file directly under tiles/, as the store writes them:
+/// any other spelling reads a file outside the store, or one that the next write would take for
+/// a leftover and remove.
+bool underTiles(const std::string& file) {
+  const std::string prefix = "tiles/";
+  return file.size() > prefix.size() && file.compare(0, prefix.size(), prefix) == 0 &&
+         text::isPlainName(file.substr(prefix.size()));
+}
+
+/// A descriptor record's position is kept as float offsets from its tile's origin: one on the
+/// tile's border may come back a little across it (a few float steps of the tile's size).
+bool nearTile(const TilingScheme& tiling, const TileKey& key, const Eigen::Vector3d& position_P) {
+  const double slack = std::max(1e-3, 8.0 * FLT_EPSILON * tiling.tile_size_m);
+  const Eigen::Vector3d o = tiling.origin(key);
+  const double size = tiling.tile_size_m;
+  return position_P.x() >= o.x() - slack && position_P.x() <= o.x() + size + slack &&
+         position_P.y() >= o.y() - slack && position_P.y() <= o.y() + size + slack;
+}
+
+void checkCells(const TileStore& store, const TileInfo& t, StoreVerification& v) {
+  std::vector<Cell> cells;
+  try {
+    cells = store.cellsOfTile(t.key);
+  } catch (const std::exception& e) {
+    v.problems.push_back({t.file, e.what()});
+    return;
+  }
+  const std::size_t before = v.problems.size();
+  if (cells.size() != t.cells)
+    v.problems.push_back(
+        problemOf(store, t.file,
+                  fmt::format("{} occupied cells, the manifest says {}", cells.size(), t.cells)));
+  const TilingScheme& tiling = store.options().tiling;
+  const auto stray = std::count_if(cells.begin(), cells.end(), [&](const Cell& c) {
+    return tiling.tileOf(c.centre_P) != t.key || !tiling.inVerticalRange(c.centre_P.z());
+  });
+  if (stray > 0)
+    v.problems.push_back(problemOf(
+        store, t.file,
+        fmt::format("{} cell(s) outside tile {} or the store's heights", stray, t.key.name())));
+  if (v.problems.size() > before) return;
+  ++v.tiles;
+  v.cells += cells.size();
+}
+
+void checkDescriptors(const TileStore& store, const TileInfo& t, StoreVerification& v) {
+  if (t.descriptor_file.empty()) return;
+  try {
+    const std::vector<DescriptorRecord>& records = store.descriptorsOfTile(t.key);
+    const std::size_t before = v.problems.size();
+    if (records.size() != t.descriptors)
+      v.problems.push_back(problemOf(store, t.descriptor_file,
+                                     fmt::format("{} descriptor records, the manifest says {}",
+                                                 records.size(), t.descriptors)));
+    const TilingScheme& tiling = store.options().tiling;
+    const auto stray = std::count_if(
+        records.begin(), records.end(),
+        [&](const DescriptorRecord& r) { return !nearTile(tiling, t.key, r.position_P); });
+    if (stray > 0)
+      v.problems.push_back(
+          problemOf(store, t.descriptor_file,
+                    fmt::format("{} descriptor record(s) outside tile {}", stray, t.key.name())));
+    if (v.problems.size() == before) v.descriptors += records.size();
+  } catch (const std::exception& e) {
+    v.problems.push_back({t.descriptor_file, e.what()});
+  }
+}
+
+}  // namespace
+
+StoreVerification verifyStore(const TileStore& store) {
+  StoreVerification v;
+  std::set<std::string> surveys;
+  for (const SurveyInfo& s : store.surveys()) surveys.insert(s.id);
+  std::set<std::string> named;
+  for (const TileInfo& t : store.tiles()) {
+    bool names_ok = true;
+    for (const std::string* file : {&t.file, &t.descriptor_file}) {
+      if (file->empty()) continue;
+      if (!underTiles(*file)) {
+        v.problems.push_back(
+            problemOf(store, kManifest,
+                      fmt::format("tile {} names '{}', not a file directly under tiles/",
+                                  t.key.name(), *file)));
+        names_ok = false;
+      } else if (!named.insert(*file).second) {
+        v.problems.push_back(problemOf(
+            store, kManifest, fmt::format("'{}' is named twice (tile {})", *file, t.key.name())));
+        names_ok = false;
+      }
+    }
+    for (const std::string& s : t.surveys)
+      if (!surveys.count(s))
+        v.problems.push_back(
+            problemOf(store, kManifest,
+                      fmt::format("tile {} names survey '{}', which the manifest does not list",
+                                  t.key.name(), s)));
+    if (!names_ok) continue;
+    checkCells(store, t, v);
+    checkDescriptors(store, t, v);
+    store.dropCaches();  // one tile at a time in memory
+  }
+  for (const fs::path& path : store.unnamedFiles()) {
+    ++v.unnamed_files;
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    if (!ec) v.unnamed_bytes += size;
+  }
+  return v;
+}
+
+}  // namespace gprmap::tiles

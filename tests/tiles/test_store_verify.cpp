@@ -1,0 +1,233 @@
+// verifyStore (gprmap verify): an intact store reads without a problem and its counts are the
+// manifest's; each damaged file is one problem naming it, the rest still read; files the
+// manifest does not name are counted, not reported.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../support/temp_folder.h"
+#include "gprmap/tiles/store_verify.h"
+#include "store_fixtures.h"
+
+namespace gprmap::tiles {
+namespace {
+
+using testing::allCells;
+using testing::delftStore;
+using testing::pipeAndStone;
+namespace fs = std::filesystem;
+
+/// Two surveys whose pipe crosses a tile border, and descriptor records along the first.
+TileStore twoSurveyStore(const fs::path& folder) {
+  TileStore s = TileStore::create(folder, delftStore());
+  s.ingest("s1", "test", pipeAndStone(0.0));
+  s.ingest("s2", "test", pipeAndStone(0.5));
+  std::vector<DescriptorRecord> records;
+  const std::vector<Observation> obs = pipeAndStone(0.0);
+  for (std::size_t i = 0; i < obs.size(); i += 100) {
+    DescriptorRecord r;
+    r.position_P = obs[i].position_P;
+    r.survey = "s1";
+    r.trace = static_cast<std::int32_t>(i);
+    r.vector = {1.0f, float(i)};
+    records.push_back(r);
+  }
+  s.putDescriptors("s1", records, "test-vector/1");
+  return s;
+}
+
+std::size_t descriptorsInManifest(const TileStore& s) {
+  std::size_t n = 0;
+  for (const TileInfo& t : s.tiles()) n += t.descriptors;
+  return n;
+}
+
+TEST(VerifyStore, AnIntactStoreReadsWithoutAProblem) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  twoSurveyStore(dir);
+  const TileStore store = TileStore::open(dir);
+  ASSERT_GE(store.tiles().size(), 2u);  // the pipe crosses a tile border
+  const StoreVerification v = verifyStore(store);
+  EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front().problem);
+  EXPECT_EQ(v.tiles, store.tiles().size());
+  EXPECT_EQ(v.cells, allCells(store).size());
+  EXPECT_EQ(v.descriptors, 31u);  // every 100th of 3001 observations (the pipe and the stone)
+  EXPECT_EQ(v.descriptors, descriptorsInManifest(store));
+}
+
+TEST(VerifyStore, EachDamagedFileIsOneProblemNamingIt) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  twoSurveyStore(dir);
+  const std::vector<TileInfo> tiles = TileStore::open(dir).tiles();
+  const auto with_descriptors = std::find_if(
+      tiles.begin(), tiles.end(), [](const TileInfo& t) { return !t.descriptor_file.empty(); });
+  ASSERT_NE(with_descriptors, tiles.end());
+  const TileInfo& flipped = tiles.front();
+  {  // one byte of one tile file changed
+    std::fstream f(dir / flipped.file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(200);
+    char c = 0;
+    f.read(&c, 1);
+    c = static_cast<char>(c ^ 0x5a);
+    f.seekp(200);
+    f.write(&c, 1);
+  }
+  fs::remove(dir / with_descriptors->descriptor_file);
+  const StoreVerification v = verifyStore(TileStore::open(dir));
+  ASSERT_EQ(v.problems.size(), 2u);
+  EXPECT_EQ(v.problems[0].file, flipped.file);
+  EXPECT_NE(v.problems[0].problem.find((dir / flipped.file).string()), std::string::npos);
+  EXPECT_NE(v.problems[0].problem.find("corrupted"), std::string::npos) << v.problems[0].problem;
+  EXPECT_EQ(v.problems[1].file, with_descriptors->descriptor_file);
+  EXPECT_NE(v.problems[1].problem.find("missing"), std::string::npos) << v.problems[1].problem;
+  EXPECT_EQ(v.problems[0].problem.find('\n'), std::string::npos);  // one line each
+  EXPECT_EQ(v.tiles, tiles.size() - 1);                            // the others still read
+  EXPECT_FALSE(v.ok());
+}
+
+TEST(VerifyStore, AManifestThatDisagreesWithItsFilesIsAProblem) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  twoSurveyStore(dir);
+  // The manifest's cell count of one tile and the survey list of another edited by hand.
+  nlohmann::json manifest;
+  std::ifstream(dir / "tileset.json") >> manifest;
+  ASSERT_GE(manifest.at("tiles").size(), 2u);
+  const std::size_t cells = manifest["tiles"][0].at("cells").get<std::size_t>();
+  manifest["tiles"][0]["cells"] = cells + 1;
+  manifest["tiles"][1]["surveys"].push_back("ghost");
+  std::ofstream(dir / "tileset.json") << manifest.dump();
+  const StoreVerification v = verifyStore(TileStore::open(dir));
+  ASSERT_EQ(v.problems.size(), 2u);
+  bool count = false, ghost = false;
+  for (const StoreProblem& p : v.problems) {
+    count |= p.problem.find(fmt::format("{} occupied cells, the manifest says {}", cells,
+                                        cells + 1)) != std::string::npos;
+    ghost |= p.file == "tileset.json" && p.problem.find("'ghost'") != std::string::npos;
+  }
+  EXPECT_TRUE(count && ghost) << v.problems[0].problem << " / " << v.problems[1].problem;
+}
+
+/// The manifest of the store in `dir`, edited by `edit` and written back.
+template <typename Edit>
+void editManifest(const fs::path& dir, Edit edit) {
+  nlohmann::json manifest;
+  std::ifstream(dir / "tileset.json") >> manifest;
+  edit(manifest);
+  std::ofstream(dir / "tileset.json") << manifest.dump();
+}
+
+TEST(VerifyStore, ManifestNamesOutsideTilesOrNamedTwiceAreProblems) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  twoSurveyStore(dir);
+  const std::vector<TileInfo> tiles = TileStore::open(dir).tiles();
+  ASSERT_GE(tiles.size(), 2u);
+  // A live tile spelled another way (the next write would take the real name for a leftover),
+  // a tile read from outside the store (a copy with the right checksum), and a descriptor file
+  // named by two tiles.
+  fs::copy_file(dir / tiles[1].file, dir.parent_path() / "outside.vdb");
+  editManifest(dir, [&](nlohmann::json& m) {
+    for (nlohmann::json& t : m["tiles"]) {
+      const std::string file = t["file"];
+      if (file == tiles[0].file) t["file"] = "tiles/./" + file.substr(6);
+      if (file == tiles[1].file) t["file"] = (dir.parent_path() / "outside.vdb").string();
+    }
+  });
+  StoreVerification v = verifyStore(TileStore::open(dir));
+  ASSERT_EQ(v.problems.size(), 2u);
+  for (const StoreProblem& p : v.problems) {
+    EXPECT_EQ(p.file, "tileset.json");
+    EXPECT_NE(p.problem.find("not a file directly under tiles/"), std::string::npos) << p.problem;
+  }
+  EXPECT_EQ(v.tiles, tiles.size() - 2);
+
+  const fs::path dir2 = gprmap::testing::freshTempFolder("verify") / "s2";
+  twoSurveyStore(dir2);
+  std::string shared;
+  editManifest(dir2, [&](nlohmann::json& m) {
+    for (nlohmann::json& t : m["tiles"])
+      if (t.contains("descriptors")) {
+        if (shared.empty())
+          shared = t["descriptors"]["file"];
+        else
+          t["descriptors"]["file"] = shared;
+      }
+  });
+  ASSERT_FALSE(shared.empty());
+  v = verifyStore(TileStore::open(dir2));
+  const auto twice = std::find_if(v.problems.begin(), v.problems.end(), [&](const StoreProblem& p) {
+    return p.problem.find("'" + shared + "' is named twice") != std::string::npos;
+  });
+  EXPECT_NE(twice, v.problems.end()) << (v.problems.empty() ? "" : v.problems.front().problem);
+}
+
+TEST(VerifyStore, DescriptorCountsAreCheckedAndBorderRecordsPass) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  {
+    TileStore s = TileStore::create(dir, delftStore());
+    s.ingest("s1", "test", pipeAndStone(0.0));
+    // Records on a tile's west border and a micrometre inside its east one: float offsets
+    // from the origin bring them back a little across, and they are still the tile's.
+    const TileKey key = s.tiles().front().key;
+    const Eigen::Vector3d o = s.options().tiling.origin(key);
+    const double size = s.options().tiling.tile_size_m;
+    std::vector<DescriptorRecord> records;
+    for (const double x : {0.0, size - 1e-6})
+      for (const double y : {0.0, 0.5 * size, size - 1e-6}) {
+        DescriptorRecord r;
+        r.position_P = o + Eigen::Vector3d(x, y, 44.0);
+        r.survey = "s1";
+        r.vector = {1.0f};
+        records.push_back(r);
+      }
+    s.putDescriptors("s1", records, "test-vector/1");
+  }
+  StoreVerification v = verifyStore(TileStore::open(dir));
+  EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front().problem);
+  EXPECT_EQ(v.descriptors, 6u);
+  // The manifest's count of the tile's records off by one.
+  std::string first_file;
+  editManifest(dir, [&](nlohmann::json& m) {
+    for (nlohmann::json& t : m["tiles"])
+      if (t.contains("descriptors")) {
+        first_file = t["descriptors"]["file"];
+        t["descriptors"]["count"] = t["descriptors"]["count"].get<int>() + 1;
+      }
+  });
+  v = verifyStore(TileStore::open(dir));
+  ASSERT_EQ(v.problems.size(), 1u);
+  EXPECT_EQ(v.problems[0].file, first_file);
+  EXPECT_NE(v.problems[0].problem.find("6 descriptor records, the manifest says 7"),
+            std::string::npos)
+      << v.problems[0].problem;
+  EXPECT_EQ(v.descriptors, 0u);  // counted only where the file is right
+}
+
+TEST(VerifyStore, AnEmptyStoreHasNothingToRead) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  TileStore::create(dir, delftStore());
+  fs::remove_all(dir / "tiles");
+  const StoreVerification v = verifyStore(TileStore::open(dir));
+  EXPECT_TRUE(v.ok());
+  EXPECT_EQ(v.tiles + v.cells + v.descriptors + v.unnamed_files, 0u);
+}
+
+TEST(VerifyStore, FilesTheManifestDoesNotNameAreCountedNotReported) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  TileStore s = TileStore::create(dir, delftStore());
+  s.ingest("s1", "test", pipeAndStone(0.0));
+  const std::size_t before = verifyStore(s).unnamed_files;
+  s.ingest("s1", "test", pipeAndStone(0.2));  // supersedes every tile: old versions stay a while
+  std::ofstream(dir / "tiles" / "stray.bin") << "12345";
+  const StoreVerification v = verifyStore(TileStore::open(dir));
+  EXPECT_TRUE(v.ok());
+  EXPECT_EQ(before, 0u);
+  EXPECT_GE(v.unnamed_files, s.tiles().size() + 1);  // the superseded versions and the stray
+  EXPECT_GT(v.unnamed_bytes, 5u);
+}
+
+}  // namespace
+}  // namespace gprmap::tiles
