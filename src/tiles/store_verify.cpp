@@ -8,8 +8,6 @@
 #include <filesystem>
 #include <set>
 
-#include "gprmap/core/text.h"
-
 namespace gprmap::tiles {
 namespace fs = std::filesystem;
 
@@ -20,15 +18,6 @@ constexpr const char* kManifest = "tileset.json";
 /// A problem of our own finding, its line naming the file as the store's readers' errors do.
 StoreProblem problemOf(const TileStore& store, const std::string& file, const std::string& what) {
   return {file, fmt::format("{}: {}", (store.folder() / file).string(), what)};
-}
-
-/// Whether a manifest's file name is one file directly under tiles/, as the store writes them:
-/// any other spelling reads a file outside the store, or one that the next write would take for
-/// a leftover and remove.
-bool underTiles(const std::string& file) {
-  const std::string prefix = "tiles/";
-  return file.size() > prefix.size() && file.compare(0, prefix.size(), prefix) == 0 &&
-         text::isPlainName(file.substr(prefix.size()));
 }
 
 /// A descriptor record's position is kept as float offsets from its tile's origin: one on the
@@ -96,30 +85,13 @@ StoreVerification verifyStore(const TileStore& store) {
   StoreVerification v;
   std::set<std::string> surveys;
   for (const SurveyInfo& s : store.surveys()) surveys.insert(s.id);
-  std::set<std::string> named;
   for (const TileInfo& t : store.tiles()) {
-    bool names_ok = true;
-    for (const std::string* file : {&t.file, &t.descriptor_file}) {
-      if (file->empty()) continue;
-      if (!underTiles(*file)) {
-        v.problems.push_back(
-            problemOf(store, kManifest,
-                      fmt::format("tile {} names '{}', not a file directly under tiles/",
-                                  t.key.name(), *file)));
-        names_ok = false;
-      } else if (!named.insert(*file).second) {
-        v.problems.push_back(problemOf(
-            store, kManifest, fmt::format("'{}' is named twice (tile {})", *file, t.key.name())));
-        names_ok = false;
-      }
-    }
     for (const std::string& s : t.surveys)
       if (!surveys.count(s))
         v.problems.push_back(
             problemOf(store, kManifest,
                       fmt::format("tile {} names survey '{}', which the manifest does not list",
                                   t.key.name(), s)));
-    if (!names_ok) continue;
     checkCells(store, t, v);
     checkDescriptors(store, t, v);
     store.dropCaches();  // one tile at a time in memory

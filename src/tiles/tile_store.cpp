@@ -16,6 +16,7 @@
 #include "gprmap/core/classes.h"
 #include "gprmap/core/file_checksum.h"
 #include "gprmap/core/json_schema.h"
+#include "gprmap/core/text.h"
 #include "gprmap/core/version.h"
 #include "store_files.h"
 #include "tile_content.h"
@@ -65,6 +66,15 @@ json fusionJson(const FusionOptions& f) {
           {"min_log_odds", f.min_log_odds},
           {"max_log_odds", f.max_log_odds},
           {"occupied_log_odds", f.occupied_log_odds}};
+}
+
+/// Whether a manifest's file name is one file directly under tiles/, as writers name them: any
+/// other spelling would read a file outside the store, or one that the next write takes for a
+/// leftover (unnamedFiles) and removes.
+bool isTileFileName(const std::string& file) {
+  const std::string prefix = std::string(kTileFolder) + "/";
+  return file.size() > prefix.size() && file.compare(0, prefix.size(), prefix) == 0 &&
+         text::isPlainName(file.substr(prefix.size()));
 }
 
 }  // namespace
@@ -126,6 +136,7 @@ struct TileStore::Impl {
     }
     revision = doc.at("revision");
     tiles.clear();
+    std::set<std::string> named;  // the tiles' files
     surveys.clear();
     for (const json& t : doc.at("tiles")) {
       TileInfo info;
@@ -142,6 +153,14 @@ struct TileStore::Impl {
       }
       if (!tiles.emplace(info.key, info).second) {
         throw FormatError(fmt::format("{}: tile {} listed twice", name, info.key.name()));
+      }
+      for (const std::string* file : {&info.file, &info.descriptor_file}) {
+        if (file->empty()) continue;
+        if (!isTileFileName(*file))
+          throw FormatError(fmt::format("{}: tile {} names '{}', not a file directly under {}/",
+                                        name, info.key.name(), *file, kTileFolder));
+        if (!named.insert(*file).second)
+          throw FormatError(fmt::format("{}: '{}' is named twice", name, *file));
       }
     }
     for (const json& s : doc.at("surveys")) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "../support/temp_folder.h"
@@ -120,48 +121,47 @@ void editManifest(const fs::path& dir, Edit edit) {
   std::ofstream(dir / "tileset.json") << manifest.dump();
 }
 
-TEST(VerifyStore, ManifestNamesOutsideTilesOrNamedTwiceAreProblems) {
+// The manifest's file names are checked on every open, so that no command reads a file outside
+// the store or runs over a live tile spelled another way (the next write would take the real
+// name for a leftover and remove it).
+TEST(TileStore, ManifestFileNamesOutsideTilesOrNamedTwiceAreRefused) {
   const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
   twoSurveyStore(dir);
-  const std::vector<TileInfo> tiles = TileStore::open(dir).tiles();
-  ASSERT_GE(tiles.size(), 2u);
-  // A live tile spelled another way (the next write would take the real name for a leftover),
-  // a tile read from outside the store (a copy with the right checksum), and a descriptor file
-  // named by two tiles.
-  fs::copy_file(dir / tiles[1].file, dir.parent_path() / "outside.vdb");
-  editManifest(dir, [&](nlohmann::json& m) {
-    for (nlohmann::json& t : m["tiles"]) {
-      const std::string file = t["file"];
-      if (file == tiles[0].file) t["file"] = "tiles/./" + file.substr(6);
-      if (file == tiles[1].file) t["file"] = (dir.parent_path() / "outside.vdb").string();
+  nlohmann::json original;
+  std::ifstream(dir / "tileset.json") >> original;
+  const std::string tile = original["tiles"][0]["file"];
+  std::string descriptors;
+  for (const nlohmann::json& t : original["tiles"])
+    if (t.contains("descriptors")) descriptors = t["descriptors"]["file"];
+  ASSERT_FALSE(descriptors.empty());
+  const auto refused = [&](const std::function<void(nlohmann::json&)>& edit) {
+    std::ofstream(dir / "tileset.json") << original.dump();
+    editManifest(dir, edit);
+    try {
+      TileStore::open(dir);
+    } catch (const FormatError& e) {
+      return std::string(e.what());
     }
+    return std::string();
+  };
+  const std::string dotted =
+      refused([&](nlohmann::json& m) { m["tiles"][0]["file"] = "tiles/./" + tile.substr(6); });
+  EXPECT_NE(dotted.find((dir / "tileset.json").string()), std::string::npos) << dotted;
+  EXPECT_NE(dotted.find("not a file directly under tiles/"), std::string::npos) << dotted;
+  const std::string outside = refused([&](nlohmann::json& m) {
+    m["tiles"][0]["file"] = (dir.parent_path() / "outside.vdb").string();
   });
-  StoreVerification v = verifyStore(TileStore::open(dir));
-  ASSERT_EQ(v.problems.size(), 2u);
-  for (const StoreProblem& p : v.problems) {
-    EXPECT_EQ(p.file, "tileset.json");
-    EXPECT_NE(p.problem.find("not a file directly under tiles/"), std::string::npos) << p.problem;
-  }
-  EXPECT_EQ(v.tiles, tiles.size() - 2);
-
-  const fs::path dir2 = gprmap::testing::freshTempFolder("verify") / "s2";
-  twoSurveyStore(dir2);
-  std::string shared;
-  editManifest(dir2, [&](nlohmann::json& m) {
-    for (nlohmann::json& t : m["tiles"])
-      if (t.contains("descriptors")) {
-        if (shared.empty())
-          shared = t["descriptors"]["file"];
-        else
-          t["descriptors"]["file"] = shared;
-      }
+  EXPECT_NE(outside.find("not a file directly under tiles/"), std::string::npos) << outside;
+  const std::string twice =
+      refused([&](nlohmann::json& m) { m["tiles"][1]["file"] = m["tiles"][0]["file"]; });
+  EXPECT_NE(twice.find("is named twice"), std::string::npos) << twice;
+  const std::string shared = refused([&](nlohmann::json& m) {
+    for (nlohmann::json& t : m["tiles"])  // every tile's records in one file
+      t["descriptors"] = {{"file", descriptors}, {"count", 1}, {"checksum", "crc32:00000000"}};
   });
-  ASSERT_FALSE(shared.empty());
-  v = verifyStore(TileStore::open(dir2));
-  const auto twice = std::find_if(v.problems.begin(), v.problems.end(), [&](const StoreProblem& p) {
-    return p.problem.find("'" + shared + "' is named twice") != std::string::npos;
-  });
-  EXPECT_NE(twice, v.problems.end()) << (v.problems.empty() ? "" : v.problems.front().problem);
+  EXPECT_NE(shared.find("'" + descriptors + "' is named twice"), std::string::npos) << shared;
+  std::ofstream(dir / "tileset.json") << original.dump();
+  EXPECT_TRUE(verifyStore(TileStore::open(dir)).ok());
 }
 
 TEST(VerifyStore, DescriptorCountsAreCheckedAndBorderRecordsPass) {

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// Checking a tile store's files against its manifest (`gprmap verify`): every file the manifest
-/// names must lie directly under tiles/ and be named once; every tile and descriptor file is read
+/// Checking a tile store's files against its manifest (`gprmap verify`; opening the store has
+/// checked the manifest itself, its file names among it): every tile and descriptor file is read
 /// (which checks its CRC-32 and its format), one at a time, its counts compared with the
 /// manifest's; every cell must lie in the tile that holds it and in the store's vertical range,
 /// every descriptor record in its tile, and every survey a tile names must be in the manifest.
