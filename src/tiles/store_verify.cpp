@@ -1,6 +1,7 @@
 #include "gprmap/tiles/store_verify.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -51,6 +52,16 @@ void checkCells(const TileStore& store, const TileInfo& t, StoreVerification& v)
     v.problems.push_back(problemOf(
         store, t.file,
         fmt::format("{} cell(s) outside tile {} or the store's heights", stray, t.key.name())));
+  // Writes find a survey's tiles by the manifest's lists: a tile missing from one would keep
+  // the survey's cells through its removal or re-ingest.
+  std::vector<std::string> recorded = store.surveysOfTile(t.key), listed = t.surveys;
+  std::sort(recorded.begin(), recorded.end());
+  std::sort(listed.begin(), listed.end());
+  if (recorded != listed)
+    v.problems.push_back(
+        problemOf(store, t.file,
+                  fmt::format("holds cells of survey(s) [{}], the manifest lists [{}]",
+                              fmt::join(recorded, ", "), fmt::join(listed, ", "))));
   if (v.problems.size() > before) return;
   ++v.tiles;
   v.cells += cells.size();

@@ -854,6 +854,14 @@ const std::vector<DescriptorRecord>& TileStore::descriptorsOfTile(const TileKey&
   return impl_->descriptors(key);
 }
 
+std::vector<std::string> TileStore::surveysOfTile(const TileKey& key) const {
+  std::vector<std::string> out;
+  if (!impl_->tiles.count(key)) return out;
+  for (const auto& [id, cells] : impl_->content(key).surveys)
+    if (!cells.empty()) out.push_back(id);
+  return out;
+}
+
 std::vector<fs::path> TileStore::unnamedFiles() const { return impl_->unnamedFiles(); }
 
 void TileStore::dropCaches() const {

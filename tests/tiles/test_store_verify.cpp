@@ -93,23 +93,30 @@ TEST(VerifyStore, EachDamagedFileIsOneProblemNamingIt) {
 TEST(VerifyStore, AManifestThatDisagreesWithItsFilesIsAProblem) {
   const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
   twoSurveyStore(dir);
-  // The manifest's cell count of one tile and the survey list of another edited by hand.
+  // By hand: one tile's cell count, another's survey list given a survey the manifest does not
+  // know, and a third's list without a survey whose cells its file holds (a removal of that
+  // survey would leave them).
   nlohmann::json manifest;
   std::ifstream(dir / "tileset.json") >> manifest;
-  ASSERT_GE(manifest.at("tiles").size(), 2u);
+  ASSERT_GE(manifest.at("tiles").size(), 3u);
   const std::size_t cells = manifest["tiles"][0].at("cells").get<std::size_t>();
   manifest["tiles"][0]["cells"] = cells + 1;
   manifest["tiles"][1]["surveys"].push_back("ghost");
+  nlohmann::json& third = manifest["tiles"][2]["surveys"];
+  ASSERT_FALSE(third.empty());
+  const std::string dropped = third.back();
+  third.erase(third.size() - 1);
   std::ofstream(dir / "tileset.json") << manifest.dump();
   const StoreVerification v = verifyStore(TileStore::open(dir));
-  ASSERT_EQ(v.problems.size(), 2u);
-  bool count = false, ghost = false;
-  for (const StoreProblem& p : v.problems) {
-    count |= p.problem.find(fmt::format("{} occupied cells, the manifest says {}", cells,
-                                        cells + 1)) != std::string::npos;
-    ghost |= p.file == "tileset.json" && p.problem.find("'ghost'") != std::string::npos;
-  }
-  EXPECT_TRUE(count && ghost) << v.problems[0].problem << " / " << v.problems[1].problem;
+  std::string all;
+  for (const StoreProblem& p : v.problems) all += p.problem + "\n";
+  EXPECT_EQ(v.problems.size(), 4u) << all;  // the ghost is unknown, and not in the tile's file
+  EXPECT_NE(all.find(fmt::format("{} occupied cells, the manifest says {}", cells, cells + 1)),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("names survey 'ghost', which the manifest does not list"), std::string::npos)
+      << all;
+  EXPECT_NE(all.find(dropped + "], the manifest lists ["), std::string::npos) << all;
 }
 
 /// The manifest of the store in `dir`, edited by `edit` and written back.

@@ -4,12 +4,13 @@
 /// checked the manifest itself, its file names among it): every tile and descriptor file is read
 /// (which checks its CRC-32 and its format), one at a time, its counts compared with the
 /// manifest's; every cell must lie in the tile that holds it and in the store's vertical range,
-/// every descriptor record in its tile, and every survey a tile names must be in the manifest.
+/// every descriptor record in its tile; the surveys whose cells a tile's file holds must be the
+/// ones its entry lists, and each must be in the manifest.
 /// Files under tiles/ that the manifest does not name (superseded versions within their grace
 /// period, leftovers of a writer that died) are counted, not reported as problems: a write
-/// removes those past the grace period. Not checked: which surveys a tile's cells record; and
-/// since cells and records are kept relative to their tile, and the manifest's entry carries the
-/// file's checksum, two tiles' entries swapped by hand read as valid tiles in the wrong places.
+/// removes those past the grace period. Not told apart: since cells and records are kept
+/// relative to their tile, and the manifest's entry carries the file's checksum, two tiles'
+/// entries swapped by hand read as valid tiles in the wrong places.
 
 #include <cstdint>
 #include <string>

@@ -169,6 +169,9 @@ class TileStore {
 
   /// Path of a tile's current OpenVDB file (for exporters and validators).
   std::filesystem::path tilePath(const TileKey& key) const;
+  /// The surveys whose cells a tile's file holds, by id (read from the file; the manifest's
+  /// TileInfo::surveys is what writes go by). Empty for a tile the store does not have.
+  std::vector<std::string> surveysOfTile(const TileKey& key) const;
   /// Files under tiles/ that the manifest does not name: superseded versions within their grace
   /// period and a dead writer's leftovers (a write removes those past the grace period).
   std::vector<std::filesystem::path> unnamedFiles() const;
