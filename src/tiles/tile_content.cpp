@@ -18,6 +18,13 @@ bool TileContent::empty() const {
   return true;
 }
 
+std::vector<std::string> TileContent::surveysWithCells() const {
+  std::vector<std::string> out;
+  for (const auto& [id, cells] : surveys)
+    if (!cells.empty()) out.push_back(id);
+  return out;
+}
+
 void addObservation(SurveyCells& cells, const CellIndex& cell, const Observation& o,
                     const FusionOptions& fusion) {
   CellEvidence& e = cells[cell];

@@ -25,6 +25,8 @@ struct TileContent {
   TileKey key;
   std::map<std::string, SurveyCells> surveys;  ///< by survey id (sorted: fusion order is fixed)
   bool empty() const;
+  /// The ids of the surveys with cells here (sorted), as the manifest lists them.
+  std::vector<std::string> surveysWithCells() const;
 };
 
 /// Adds one observation of a survey to its cell (log-odds clamped per survey).

@@ -390,9 +390,7 @@ struct TileStore::Impl {
           info.cells = detail::writeTileVdb(c, options, path);
           info.version = next;
           info.checksum = fileChecksum(path);
-          info.surveys.clear();
-          for (const auto& [id, cells] : c.surveys)
-            if (!cells.empty()) info.surveys.push_back(id);
+          info.surveys = c.surveysWithCells();
           ++report.tiles_written;
         }
         if (change.descriptors.count(key)) {
@@ -485,14 +483,18 @@ struct TileStore::Impl {
     return out;
   }
 
+  void clearCaches() const {
+    content_cache.clear();
+    descriptor_cache.clear();
+    fused_cache.clear();
+  }
+
   /// Takes the writer's lock and re-reads the manifest, which another writer may have changed
   /// since this store was opened.
   std::unique_ptr<detail::StoreLock> beginWrite() {
     auto lock = std::make_unique<detail::StoreLock>(folder);
     readManifest();
-    content_cache.clear();
-    descriptor_cache.clear();
-    fused_cache.clear();
+    clearCaches();
     removeLeftovers();
     return lock;
   }
@@ -855,20 +857,13 @@ const std::vector<DescriptorRecord>& TileStore::descriptorsOfTile(const TileKey&
 }
 
 std::vector<std::string> TileStore::surveysOfTile(const TileKey& key) const {
-  std::vector<std::string> out;
-  if (!impl_->tiles.count(key)) return out;
-  for (const auto& [id, cells] : impl_->content(key).surveys)
-    if (!cells.empty()) out.push_back(id);
-  return out;
+  if (!impl_->tiles.count(key)) return {};
+  return impl_->content(key).surveysWithCells();
 }
 
 std::vector<fs::path> TileStore::unnamedFiles() const { return impl_->unnamedFiles(); }
 
-void TileStore::dropCaches() const {
-  impl_->content_cache.clear();
-  impl_->descriptor_cache.clear();
-  impl_->fused_cache.clear();
-}
+void TileStore::dropCaches() const { impl_->clearCaches(); }
 
 fs::path TileStore::tilePath(const TileKey& key) const {
   const auto it = impl_->tiles.find(key);
