@@ -133,11 +133,11 @@ Trajectory readTrajectoryCsv(const std::filesystem::path& path, const ProjectedC
 Trajectory readTrajectoryNmea(const std::filesystem::path& path, const ProjectedCrs& crs) {
   const std::string name = path.string();
   std::istringstream in(readText(path));
-  std::vector<std::pair<io::GgaFix, std::optional<double>>> fixes;  // with RMC course
-  std::map<long, double> course_by_time_cs;                         // centiseconds of the day
+  std::vector<io::GgaFix> fixes;
+  std::map<long, double> course_by_time_cs;  // centiseconds of the day
   for (std::string line; std::getline(in, line);) {
     if (auto gga = io::parseGgaSentence(line)) {
-      if (gga->fix.time_of_day_s) fixes.push_back({*gga, std::nullopt});
+      if (gga->fix.time_of_day_s) fixes.push_back(*gga);
     } else if (auto rmc = io::parseRmcSentence(line)) {
       if (rmc->course_deg && rmc->speed_m_per_s > 0.1) {
         course_by_time_cs[std::lround(rmc->time_of_day_s * 100.0)] = *rmc->course_deg;
@@ -148,14 +148,14 @@ Trajectory readTrajectoryNmea(const std::filesystem::path& path, const Projected
     throw FormatError(fmt::format("{}: no GGA sentence with a fix and a time", name));
   Trajectory t;
   t.source = name;
-  t.has_attitude = !course_by_time_cs.empty();
   // NMEA times are times of day (UTC): a log that runs past midnight (an evening survey in the
   // Americas) starts again at 0. A time more than 12 hours before the previous one is the next
   // day's.
   constexpr double kDay_s = 86400.0;
   double day_offset_s = 0.0;
   std::optional<double> previous_s;
-  for (const auto& [gga, unused] : fixes) {
+  std::vector<std::optional<double>> course_deg;  // RMC's course at each fix's time of day
+  for (const io::GgaFix& gga : fixes) {
     TrajectorySample s;
     const double time_of_day_s = *gga.fix.time_of_day_s;
     if (previous_s && time_of_day_s + day_offset_s < *previous_s - 0.5 * kDay_s)
@@ -170,11 +170,19 @@ Trajectory readTrajectoryNmea(const std::filesystem::path& path, const Projected
       throw FormatError(fmt::format("{}: {}", name, e.what()));
     }
     const auto c = course_by_time_cs.find(std::lround(time_of_day_s * 100.0));
-    if (c != course_by_time_cs.end()) s.q_P_B = attitudeFromHeading(crs, g, c->second);
+    course_deg.push_back(c != course_by_time_cs.end() ? std::optional(c->second) : std::nullopt);
+    if (course_deg.back()) s.q_P_B = attitudeFromHeading(crs, g, *course_deg.back());
     t.samples.push_back(s);
   }
-  // Where RMC gave no course (standing still, or not logged) the track decides.
-  if (!t.has_attitude) attitudesFromTrack(t.samples);
+  // Where RMC gave no course for a fix (standing still, or not logged with it) the track decides.
+  std::vector<TrajectorySample> from_track = t.samples;
+  attitudesFromTrack(from_track);
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    if (course_deg[i])
+      t.has_attitude = true;
+    else
+      t.samples[i].q_P_B = from_track[i].q_P_B;
+  }
   return t;
 }
 

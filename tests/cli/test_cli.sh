@@ -135,8 +135,7 @@ check "dataset relabel of one survey folder" 'grep -q "1 survey(s)" "$WORK/log" 
 /usr/bin/python3 -c 'import json,sys; p=sys.argv[1]; d=json.load(open(p)); d["grid"]["spacing_m"]=0.2; json.dump(d,open(p,"w"))' "$WORK/ds_rl/scene_0000/plan.json"
 expect_error "dataset relabel: a plan that disagrees with the survey" "lines, but its plan has" dataset relabel "$WORK/ds_rl/scene_0000"
 expect_error "dataset relabel: neither a data set nor a survey" "dataset.json" dataset relabel "$WORK"
-"$GPRMAP" simulate "$WORK/scene_ok.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out" --mode slow >/dev/null 2>&1
-check "unknown survey mode refused" '[ $? -ne 0 ] && [ ! -e "$WORK/out.out" ]'
+expect_usage_error "unknown survey mode refused" "simulate: --mode: slow not in {full,fast}" simulate "$WORK/scene_ok.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out" --mode slow
 expect_error "scene without a plan" "needs --plan" simulate "$WORK/scene_ok.json" -o "$WORK/out.out"
 
 # --- bad input: one clear line, exit 1, no output ---
@@ -182,8 +181,7 @@ expect_error "3D domain" "20 cells thick in z" simulate "$WORK/threed.in" -o "$W
 model fine.in "$base
 #hertzian_dipole: z 0.2 0.3 0 w1"
 expect_error "output folder missing" "does not exist" simulate "$WORK/fine.in" -o "$WORK/no/such/out.out"
-"$GPRMAP" simulate "$WORK/fine.in" -o "$WORK/out.out" -n 0 >/dev/null 2>&1
-check "impossible trace count refused" '[ $? -ne 0 ] && [ ! -e "$WORK/out.out" ]'
+expect_usage_error "impossible trace count refused" "simulate: --traces: Value 0 not in range 1 to" simulate "$WORK/fine.in" -o "$WORK/out.out" -n 0
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

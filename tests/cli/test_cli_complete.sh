@@ -19,7 +19,7 @@ r=json.load(open(sys.argv[1])); m=r[\"methods\"]
 assert set(m) == {\"gprnet\", \"primitives\", \"sparse\"} and r[\"threshold_m\"] == 0.02 and r[\"examples\"] == 4
 for k in (\"cd_l2\", \"pred_gt\", \"gt_pred\", \"f_score\", \"miou\"): assert k in m[\"gprnet\"]
 assert abs(m[\"gprnet\"][\"cd_l2\"] - m[\"gprnet\"][\"pred_gt\"] - m[\"gprnet\"][\"gt_pred\"]) < 1e-6
-assert m[\"sparse\"][\"miou\"] is None and 0 <= m[\"gprnet\"][\"f_score\"] <= 1
+assert m[\"sparse\"][\"miou\"] is None and m[\"gprnet\"][\"f_score\"] > m[\"sparse\"][\"f_score\"]
 assert m[\"gprnet\"][\"gt_pred\"] < m[\"sparse\"][\"gt_pred\"]
 ' '$WORK/eval.json'"
 check "eval complete --json: each example's metrics, whose mean is the method's" "$JSON_PY -c '

@@ -10,15 +10,15 @@ PIPE="$REF/bscan_pipe_sand_merged.out"
 JSON_PY=/usr/bin/python3
 
 # --- detect on gprMax's pipe in dry sand (geometry from bscan_pipe_sand.in) ---
-# The classical detector finds it where the .in file puts it; the shipped ParNet does not yet
-# (models/parnet.md): for it only the output format is checked.
+# Both detectors find it where the .in file puts it (ParNet's figures are
+# GprMaxReference.ShippedParNetFindsThePipeInDrySand's).
 for method in parnet classical; do
   "$GPRMAP" detect "$PIPE" --method $method --trace-spacing-m 0.02 --offset-m 0.05 \
     --antenna-height-m 0.01 --json >"$WORK/$method.json" 2>"$WORK/stderr"
   check "detect --method $method exits 0" '[ $? -eq 0 ]'
 done
-check "detect --json: a list of detections" "$JSON_PY -c 'import json,sys; assert isinstance(json.load(open(sys.argv[1])), list)' '$WORK/parnet.json'"
-check "detect classical: the pipe, fields as documented" "$JSON_PY - '$WORK/classical.json' <<'PY'
+for method in parnet classical; do
+  check "detect $method: the pipe, fields as documented" "$JSON_PY - '$WORK/$method.json' <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 assert len(d) == 1, d
@@ -30,6 +30,7 @@ assert abs(h['x_m'] - 0.30) < 0.01, h['x_m']
 assert abs(h['depth_m'] - 0.21) < 0.02, h['depth_m']
 assert abs(h['velocity_m_per_ns'] - 0.1731) < 0.0174, h['velocity_m_per_ns']
 PY"
+done
 "$GPRMAP" detect "$PIPE" --method parnet --trace-spacing-m 0.02 --overlay "$WORK/overlay.png" >"$WORK/stdout" 2>&1
 check "detect --overlay writes a PNG" '[ "$(head -c 4 "$WORK/overlay.png" | tail -c 3)" = "PNG" ]'
 check "detect prints a summary" 'grep -q "hyperbola(s) by parnet (time zero" "$WORK/stdout"'
@@ -44,9 +45,8 @@ expect_error "detect: a frequency the samples cannot hold" "impossible here" det
 expect_usage_error "detect: a time zero that is not a number" "'nan' is not a finite number" detect "$PIPE" --trace-spacing-m 0.02 --time-zero-ns nan
 expect_usage_error "detect: a zero trace spacing" "must be > 0, got 0" detect "$PIPE" --trace-spacing-m 0
 expect_error "detect: an overlay not named .png" "name the file .png" detect "$PIPE" --trace-spacing-m 0.02 --overlay "$WORK/o.jpg"
-# Flag values CLI11 checks itself: non-zero exit, the flag named.
-check "detect: unknown method" '! "$GPRMAP" detect "$PIPE" --method hough 2>&1 | grep -q "^--method: hough not in"; [ ${PIPESTATUS[0]} -ne 0 ] && "$GPRMAP" detect "$PIPE" --method hough 2>&1 | grep -q -- "--method"'
-check "detect: impossible velocity" '! "$GPRMAP" detect "$PIPE" --trace-spacing-m 0.02 --velocity 3 >/dev/null 2>&1 && "$GPRMAP" detect "$PIPE" --velocity 3 2>&1 | grep -q -- "--velocity"' 
+expect_usage_error "detect: unknown method" "detect: --method: hough not in {parnet,classical}" detect "$PIPE" --method hough
+expect_usage_error "detect: impossible velocity" "detect: --velocity: Value 3 not in range" detect "$PIPE" --trace-spacing-m 0.02 --velocity 3
 
 # --- a tiny simulated survey: eval detect and train parnet ---
 printf '%s\n' '{"name": "one pipe", "extent": {"x_m": 1.2, "y_m": 1.2, "depth_m": 0.8},
@@ -74,7 +74,7 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 for m in ['parnet', 'classical']:
     s = d['methods'][m]
-    assert s['labels'] == 1 and 0 <= s['f1'] <= 1, (m, s)
+    assert s['labels'] == 1 and s['hits'] == 1 and s['f1'] == 1, (m, s)
 s = d['methods']['classical']
 # Found where it is; its depth is not yet within 2 cm here (a pipe multiple drags the line
 # velocity down: see the issue note), so only the position is held to the truth.

@@ -26,8 +26,19 @@ check "the store has its manifest and tiles" '[ -f "$WORK/store/tileset.json" ] 
 check "vdb_print reads every tile" 'for f in "$WORK/store/tiles/"*.vdb; do vdb_print -l "$f" | grep -q "Name: class" || exit 1; done'
 "$GPRMAP" run "$WORK/survey" --store "$WORK/store" --method truth --complete none --survey-id grid --out "$WORK/run" >"$WORK/rerun.txt"
 check "running again replaces the survey" 'grep -q "replacing the survey" "$WORK/rerun.txt"'
-"$GPRMAP" run "$WORK/survey" --store "$WORK/classical" --out "$WORK/run_c" --json >"$WORK/classical.json"
-check "run --json with the classical detector" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"detections\"] >= 4 and r[\"crs\"] == \"EPSG:32631\"' '$WORK/classical.json'"
+"$GPRMAP" run "$WORK/survey" --store "$WORK/detected" --out "$WORK/run_c" --json >"$WORK/detected.json"
+# The default detector (ParNet) and completion (GPRNet): the three objects of the scene, each on
+# most of the four lines (README: the cable on three), the velocity within 10 % of the sand's 0.172.
+check "run --json: ParNet and GPRNet map the main, the PVC pipe and the cable" "$JSON_PY - '$WORK/detected.json' <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r['crs'] == 'EPSG:32631' and r['completion'] == 'gprnet', r
+assert r['objects_per_class'] == {'pipe': 2, 'cable': 1}, r['objects_per_class']
+assert 9 <= r['detections'] <= 12, r['detections']
+assert abs(r['survey_velocity_m_per_ns'] - 0.172) < 0.0172, r['survey_velocity_m_per_ns']
+cells = r['store_cells_per_class']
+assert set(cells) == {'pipe', 'cable'} and cells['pipe'] > 1000 and cells['cable'] > 300, cells
+PY"
 
 # --- query ---
 "$GPRMAP" query "$WORK/store" --json >"$WORK/summary.json"
@@ -59,7 +70,19 @@ check "merged: the same cells, more evidence" "$JSON_PY -c 'import json,sys; c=j
 rc=$?
 check "verify: an intact store, one summary line, exit 0" "[ $rc -eq 0 ] && [ \$(wc -l <'$WORK/verify.txt') -eq 1 ] && grep -q 'descriptor record(s) read' '$WORK/verify.txt'"
 "$GPRMAP" verify "$WORK/merged" --json >"$WORK/verify.json"
-check "verify --json: counts as the store's" "$JSON_PY -c 'import json,sys; v=json.load(open(sys.argv[1])); assert v[\"ok\"] and v[\"problems\"] == [] and v[\"cells\"] >= 12 and v[\"descriptors\"] > 0' '$WORK/verify.json'"
+"$GPRMAP" query "$WORK/merged" --json >"$WORK/merged_summary.json"
+# Counted independently: the cells as query counts them, each of the two runs' 524 traces' records
+# (one descriptor each, NetVLAD for grid, correlation for repeat), the tiles the manifest names.
+check "verify --json: counts as the store's" "$JSON_PY - '$WORK/verify.json' '$WORK/merged_summary.json' '$WORK/merged/tileset.json' <<'PY'
+import json, sys
+v = json.load(open(sys.argv[1]))
+q = json.load(open(sys.argv[2]))
+m = json.load(open(sys.argv[3]))
+assert v['ok'] and v['problems'] == [], v
+assert v['cells'] == sum(q['cells_per_class'].values()) == 12, (v['cells'], q['cells_per_class'])
+assert v['descriptors'] == 2 * 524, v['descriptors']
+assert v['tiles'] == len(m['tiles']), (v['tiles'], len(m['tiles']))
+PY"
 cp -r "$WORK/merged" "$WORK/damaged"
 TILE=$($JSON_PY -c 'import json,sys; print(json.load(open(sys.argv[1]))["tiles"][0]["file"])' "$WORK/damaged/tileset.json")
 $JSON_PY -c 'import sys; f=open(sys.argv[1], "r+b"); f.seek(100); b=f.read(1)[0]; f.seek(100); f.write(bytes([b ^ 0x5a]))' "$WORK/damaged/$TILE"
@@ -117,10 +140,10 @@ check "draco_decoder (Debian's draco) decodes the tiles" 'for f in "$WORK/drc/"*
 check "export --stream: framed tiles on stdout" '[ "$(head -c 8 "$WORK/stream.bin")" = "GPRMDRC1" ] && grep -q "streamed" "$WORK/stream.err"'
 "$GPRMAP" export "$WORK/store" --format octomap -o "$WORK/octo" >/dev/null
 check "export octomap: convert_octree reads the .bt files" 'for f in "$WORK/octo/"*.bt; do convert_octree "$f" "$WORK/x.ot" >/dev/null 2>&1 || exit 1; done'
-# GIS vector export of a completed store (the classical run's, GPRNet-completed): GDAL's ogrinfo
+# GIS vector export of a completed store (the ParNet run's, GPRNet-completed): GDAL's ogrinfo
 # reads both files, with as many features as the export reports, the utilities as 3D lines.
-"$GPRMAP" export "$WORK/classical" --format gpkg -o "$WORK/objects.gpkg" >"$WORK/gpkg.txt"
-"$GPRMAP" export "$WORK/classical" --format geojson -o "$WORK/objects.geojson" >"$WORK/geojson.txt"
+"$GPRMAP" export "$WORK/detected" --format gpkg -o "$WORK/objects.gpkg" >"$WORK/gpkg.txt"
+"$GPRMAP" export "$WORK/detected" --format geojson -o "$WORK/objects.geojson" >"$WORK/geojson.txt"
 LINES=$(sed -n 's/.*: \([0-9]*\) utility line(s), \([0-9]*\) other.*/\1/p' "$WORK/gpkg.txt")
 POINTS=$(sed -n 's/.*: \([0-9]*\) utility line(s), \([0-9]*\) other.*/\2/p' "$WORK/gpkg.txt")
 check "export gpkg: utility lines found" '[ -n "$LINES" ] && [ "$LINES" -ge 2 ]'
@@ -129,12 +152,12 @@ ogrinfo -ro -so "$WORK/objects.gpkg" objects >"$WORK/ogr_points.txt" 2>&1
 check "ogrinfo reads the GeoPackage: each layer's geometry, count and CRS" 'grep -q "Geometry: 3D Line String" "$WORK/ogr_lines.txt" && grep -q "Feature Count: $LINES\$" "$WORK/ogr_lines.txt" && grep -q "EPSG\",32631" "$WORK/ogr_lines.txt" && grep -q "Geometry: 3D Point" "$WORK/ogr_points.txt" && grep -q "Feature Count: $POINTS\$" "$WORK/ogr_points.txt"'
 ogrinfo -ro -so -al "$WORK/objects.geojson" >"$WORK/ogr_geojson.txt" 2>&1
 check "ogrinfo reads the GeoJSON: every object, in WGS84" "grep -q \"Feature Count: \$((LINES + POINTS))\" '$WORK/ogr_geojson.txt' && grep -q 'EPSG\",4326' '$WORK/ogr_geojson.txt'"
-expect_error "export gpkg: a file not named .gpkg" "a GeoPackage is named .gpkg" export "$WORK/classical" --format gpkg -o "$WORK/objects.json"
+expect_error "export gpkg: a file not named .gpkg" "a GeoPackage is named .gpkg" export "$WORK/detected" --format gpkg -o "$WORK/objects.json"
 check "no file after the refused export" '[ ! -e "$WORK/objects.json" ]'
 
 # 3D Tiles for web viewers: a tileset.json of glTF point tiles, each valid by the Khronos
 # glTF-Validator; a tile store's folder (its manifest is also a tileset.json) is never replaced.
-"$GPRMAP" export "$WORK/classical" --format 3dtiles -o "$WORK/3dtiles" >"$WORK/3dtiles.txt"
+"$GPRMAP" export "$WORK/detected" --format 3dtiles -o "$WORK/3dtiles" >"$WORK/3dtiles.txt"
 GLBS=$(sed -n 's/.*tileset.json: \([0-9]*\) glTF tile(s).*/\1/p' "$WORK/3dtiles.txt")
 check "export 3dtiles: a 3D Tiles 1.1 tileset with a leaf per glTF tile" "$JSON_PY -c '
 import json, sys
@@ -149,19 +172,19 @@ node "$SRC/tests/export/cesium_check_tileset.js" "$WORK/3dtiles" "$SRC/.cache/no
   >"$WORK/cesium.json" 2>"$WORK/cesium.err"
 check "CesiumJS in headless Chromium loads and draws every point of the 3D Tiles export" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"ok\"] and r[\"statistics\"][\"numberOfPointsLoaded\"] == int(sys.argv[2]) and r[\"pixelsFromTileset\"] > 0 and not r[\"warnings\"] and abs(r[\"boundingSphere\"][\"lat\"] - 52.0116) < 1e-3, r' '$WORK/cesium.json' '$CELLS3D' || { cat '$WORK/cesium.err' | tail -5; false; }"
 expect_error "export 3dtiles: never over a tile store" "no gprmap_3dtiles.json of an earlier output" \
-  export "$WORK/classical" --format 3dtiles -o "$WORK/store"
+  export "$WORK/detected" --format 3dtiles -o "$WORK/store"
 check "the store is still a store" "\"$GPRMAP\" query \"$WORK/store\" >/dev/null"
 rm "$WORK/3dtiles/tiles/"*.glb
-"$GPRMAP" export "$WORK/classical" --format 3dtiles -o "$WORK/3dtiles" >/dev/null
+"$GPRMAP" export "$WORK/detected" --format 3dtiles -o "$WORK/3dtiles" >/dev/null
 REEXPORT=$?
 check "export 3dtiles: an earlier export is replaced" '[ "$REEXPORT" -eq 0 ] && [ "$(ls "$WORK/3dtiles/tiles/"*.glb | wc -l)" -eq "$GLBS" ]'
 
 # LAS 1.4 of the cells: vis.gl's reader (@loaders.gl/las) reads as many points as were written.
-"$GPRMAP" export "$WORK/classical" --format las -o "$WORK/cells.las" >"$WORK/las.txt"
+"$GPRMAP" export "$WORK/detected" --format las -o "$WORK/cells.las" >"$WORK/las.txt"
 LASPOINTS=$(sed -n 's/.*: \([0-9]*\) point(s), .*LAS 1.4.*/\1/p' "$WORK/las.txt")
 node "$SRC/tests/export/read_las.mjs" "$SRC/.cache/node/node_modules" "$WORK/cells.las" >"$WORK/las.json" 2>"$WORK/las.err"
 check "export las: a LAS 1.4 file that loaders.gl reads point for point" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"version\"] == \"1.4\" and r[\"points\"] == int(sys.argv[2]) > 0, r' '$WORK/las.json' '$LASPOINTS'"
-expect_error "export las: a file not named .las" "a LAS file is named .las" export "$WORK/classical" --format las -o "$WORK/cells.laz"
+expect_error "export las: a file not named .las" "a LAS file is named .las" export "$WORK/detected" --format las -o "$WORK/cells.laz"
 
 # --- localize: a sequence of line 1 against the store's descriptors ---
 PRIOR=$($JSON_PY -c "
@@ -196,7 +219,23 @@ expect_error "localize: a prior far outside the map" "no descriptor records with
 expect_error "localize: a scan of another time window" "another time window" localize --store "$WORK/store" \
   --scan "$REF/gprmax/bscan_pipe_sand_merged.out" --prior "$PRIOR" --radius-m 2 --traces 4 --spacing-m 0.02
 "$GPRMAP" eval localize --soil wet_clay --db 200 --queries 20 --seed 5 --json >"$WORK/eval_loc.json"
-check "eval localize --json: the four methods scored" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"]; assert set(m) == {\"netvlad\", \"correlation\", \"sequence\", \"netvlad_sequence\"} and r[\"soil\"] == \"wet_clay\" and all(0 <= v[\"recall_at_1\"] <= 1 for v in m.values())' '$WORK/eval_loc.json'"
+# Measured (2026-12-25): recall@1 0.95-1.0 for the four methods here; the floor leaves three of 20
+# queries. The paired counts must agree with the recalls: second_only - first_only = the recall
+# difference times the queries.
+check "eval localize --json: the four methods scored" "$JSON_PY - '$WORK/eval_loc.json' <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+m = r['methods']
+assert set(m) == {'netvlad', 'correlation', 'sequence', 'netvlad_sequence'} and r['soil'] == 'wet_clay', r
+assert r['queries'] == 20 and r['database'] == 200, r
+for name, v in m.items():
+    hits = v['recall_at_1'] * 20
+    assert abs(hits - round(hits)) < 1e-9 and v['recall_at_1'] >= 0.85, (name, v)
+    assert v['recall_at_5'] >= v['recall_at_1'], (name, v)
+for pair, c in r['paired'].items():
+    a, b = pair.split('_vs_')
+    assert round((m[b]['recall_at_1'] - m[a]['recall_at_1']) * 20) == c['second_only'] - c['first_only'], pair
+PY"
 "$GPRMAP" eval localize --soil dry_sand --db 100 --queries 10 --seeds 5,6 --method correlation --json >"$WORK/pooled.json"
 check "eval localize --seeds: two scenes pooled" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"][\"correlation\"]; s=r[\"scenes\"]; assert r[\"seeds\"] == [5, 6] and len(s) == 2 and abs(m[\"recall_at_1\"] - (s[0][\"methods\"][\"correlation\"][\"recall_at_1\"] + s[1][\"methods\"][\"correlation\"][\"recall_at_1\"]) / 2) < 1e-9' '$WORK/pooled.json'"
 expect_error "eval localize --seeds: not integers" "comma-separated integers" eval localize --soil dry_sand --seeds 5,x

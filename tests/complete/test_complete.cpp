@@ -104,18 +104,29 @@ TEST(SparseSynthesis, DetectorModelDropsJittersAndAddsFalseDetections) {
 
 TEST(SparseSynthesis, ExamplesAreReproducibleAndDataSetsRoundTrip) {
   CompletionExampleOptions o;
+  const auto expectSamePoints = [](const std::vector<io::LabelledPoint>& x,
+                                   const std::vector<io::LabelledPoint>& y, const char* what) {
+    ASSERT_EQ(x.size(), y.size()) << what;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      ASSERT_EQ(x[i].position_m, y[i].position_m) << what << " " << i;
+      ASSERT_EQ(x[i].class_id, y[i].class_id) << what << " " << i;
+      ASSERT_EQ(x[i].instance, y[i].instance) << what << " " << i;
+    }
+  };
   const CompletionExample a = makeCompletionExample(42, o), b = makeCompletionExample(42, o);
-  ASSERT_EQ(a.sparse.size(), b.sparse.size());
-  for (std::size_t i = 0; i < a.sparse.size(); ++i)
-    EXPECT_EQ(a.sparse[i].position_m, b.sparse[i].position_m);
+  ASSERT_FALSE(a.sparse.empty());
+  expectSamePoints(a.sparse, b.sparse, "sparse, same seed");
+  expectSamePoints(a.dense, b.dense, "dense, same seed");
   const fs::path dir = fs::temp_directory_path() / "gprmap_test_completion_set";
   fs::remove_all(dir);
   writeCompletionDataset(dir, 7, 2, o);
   const auto read = readCompletionDataset(dir);
   ASSERT_EQ(read.size(), 2u);
+  // The files hold what the seed makes: positions (float32 in the PLY, as in memory), classes and
+  // instances, point by point.
   const CompletionExample again = makeCompletionExample(7000, o);
-  EXPECT_EQ(read[0].sparse.size(), again.sparse.size());
-  EXPECT_EQ(read[0].dense.size(), again.dense.size());
+  expectSamePoints(read[0].sparse, again.sparse, "sparse, read back");
+  expectSamePoints(read[0].dense, again.dense, "dense, read back");
   EXPECT_THROW(readCompletionDataset(dir / "scene_0000" / "nothing"), IoError);
   fs::remove_all(dir);
 }

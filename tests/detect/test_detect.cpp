@@ -31,6 +31,23 @@ TEST(HyperbolaFit, RecoversTheParametersOfAnExactHyperbola) {
   EXPECT_THROW(fitHyperbola({pts.begin(), pts.begin() + 3}, o), ConfigError);
 }
 
+// The model's times against the formula written out here, not through the fit's code:
+// t(x) = (sqrt((x - x0 - s/2)^2 + (z + r)^2) + sqrt((x - x0 + s/2)^2 + (z + r)^2) - 2 r) / v + t0.
+TEST(HyperbolaFit, ModelTimesAreTheTwoLegsOfTheOffsetAntennasPlusTimeZero) {
+  HyperbolaFitOptions o;
+  o.offset_m = 0.05;
+  o.time_zero_s = 1.5e-9;
+  const double x0 = 0.8, z = 0.3, v = 0.12e9, r = 0.04, s = 0.05, t0 = 1.5e-9;
+  for (const double x : {0.8, 0.83, 1.1, 0.2}) {
+    const double h = z + r;
+    const double expected =
+        (std::hypot(x - x0 - s / 2, h) + std::hypot(x - x0 + s / 2, h) - 2 * r) / v + t0;
+    EXPECT_NEAR((HyperbolaFit{x0, z, 0.12, r}.timeAt(x, o)), expected, 1e-16) << x;
+    const double point = (std::hypot(x - x0 - s / 2, z) + std::hypot(x - x0 + s / 2, z)) / v + t0;
+    EXPECT_NEAR((HyperbolaFit{x0, z, 0.12, 0.0}.timeAt(x, o)), point, 1e-16) << x;
+  }
+}
+
 TEST(HyperbolaFit, RadiusAndAGivenVelocityWithNoise) {
   HyperbolaFitOptions o;
   o.offset_m = 0.0;

@@ -41,6 +41,38 @@ TEST(RefractedFit, VerticalRayAddsTheAirGapAtTheSpeedOfLight) {
   EXPECT_LT(f.timeAt(1.0, o), lower.timeAt(1.0, ground));
 }
 
+/// One leg's first arrival by Fermat's principle, found here by golden-section search over the
+/// point u where the ray crosses the ground: min over u of hypot(u, height) / c + hypot(d - u,
+/// depth) / v, for an antenna d away horizontally from the reflector.
+double fermatLeg_s(double d, double height, double depth, double v_m_per_s) {
+  const auto time = [&](double u) {
+    return std::hypot(u, height) / units::kSpeedOfLight_m_per_s +
+           std::hypot(d - u, depth) / v_m_per_s;
+  };
+  double lo = 0.0, hi = d;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (time(a) < time(b))
+      hi = b;
+    else
+      lo = a;
+  }
+  return time(0.5 * (lo + hi));
+}
+
+// The refracted model off the apex, with the offset and time zero, against that search: each
+// antenna's leg (Tx at x - s/2, Rx at x + s/2) refracted at the ground, plus t0.
+TEST(RefractedFit, FlankTimesAreFermatsFirstArrivalsOfBothLegs) {
+  const HyperbolaFitOptions o = lineAboveTheGround(HyperbolaFitOptions::AirGap::kRefracted);
+  const HyperbolaFit f{1.2, 0.4, 0.08, 0.0};
+  for (const double x : {1.2, 1.25, 1.4, 1.9, 0.7}) {
+    const double expected = fermatLeg_s(std::abs(x - 0.025 - 1.2), 0.02, 0.4, 0.08e9) +
+                            fermatLeg_s(std::abs(x + 0.025 - 1.2), 0.02, 0.4, 0.08e9) + 1.0e-9;
+    EXPECT_NEAR(f.timeAt(x, o), expected, 1e-15) << x;
+  }
+}
+
 TEST(RefractedFit, RecoversDepthAndVelocityWithTheAntennasAboveTheGround) {
   const HyperbolaFitOptions o = lineAboveTheGround(HyperbolaFitOptions::AirGap::kRefracted);
   const HyperbolaFit fit = fitHyperbola(exactPicks({1.2, 0.4, 0.08, 0.0}, o), o);

@@ -53,11 +53,16 @@ TEST(Draco, TilesDecodeWithTheDraco3dPackage) {
     EXPECT_EQ(d.at("tile_key"), t.key.name());
     std::map<std::string, int> classes;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = -lo;
+    float confidence_lo = 1e30f, confidence_hi = -1e30f, depth_lo = 1e30f, depth_hi = -1e30f;
     const Eigen::Vector3d origin = store.options().tiling.origin(t.key);
     for (const tiles::Cell& c : cells) {
       ++classes[std::to_string(c.class_id)];
       lo = lo.cwiseMin(c.centre_P - origin);
       hi = hi.cwiseMax(c.centre_P - origin);
+      confidence_lo = std::min(confidence_lo, c.confidence);
+      confidence_hi = std::max(confidence_hi, c.confidence);
+      depth_lo = std::min(depth_lo, c.depth_m);
+      depth_hi = std::max(depth_hi, c.depth_m);
     }
     const auto decoded_classes = d.at("classes").get<std::map<std::string, int>>();
     EXPECT_EQ(decoded_classes, classes);
@@ -65,6 +70,15 @@ TEST(Draco, TilesDecodeWithTheDraco3dPackage) {
       EXPECT_NEAR(d.at("min")[a].get<double>(), lo[a], kPositionTolerance_m);
       EXPECT_NEAR(d.at("max")[a].get<double>(), hi[a], kPositionTolerance_m);
     }
+    // The float attributes, quantized to 12 bits over each tile's range: within a step of it.
+    const auto step = [](float a, float b) { return std::max(b - a, 1e-3f) / 4095.0 + 1e-6; };
+    EXPECT_NEAR(d.at("confidence")[0].get<double>(), confidence_lo,
+                step(confidence_lo, confidence_hi));
+    EXPECT_NEAR(d.at("confidence")[1].get<double>(), confidence_hi,
+                step(confidence_lo, confidence_hi));
+    EXPECT_NEAR(d.at("depth_m")[0].get<double>(), depth_lo, step(depth_lo, depth_hi));
+    EXPECT_NEAR(d.at("depth_m")[1].get<double>(), depth_hi, step(depth_lo, depth_hi));
+    EXPECT_GT(confidence_lo, 0.0f);  // the fixture's cells carry evidence: not a zero attribute
   }
 }
 

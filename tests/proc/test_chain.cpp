@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -48,7 +49,15 @@ TEST(Chain, EveryRegisteredStepRunsWithItsDefaults) {
     rg.traceSpacing_m() = 0.05;
     const Chain chain = Chain::fromJson(json::array({item}), "chain.json");
     EXPECT_NO_THROW(chain.apply(rg)) << step.name;
-    EXPECT_GT(rg.samples(), 0u) << step.name;
+    // Every step keeps a finite, non-zero picture of the diagonal reflector.
+    ASSERT_GT(rg.samples(), 0u) << step.name;
+    float peak = 0.0f;
+    for (std::size_t t = 0; t < rg.traces(); ++t)
+      for (std::size_t s = 0; s < rg.samples(); ++s) {
+        ASSERT_TRUE(std::isfinite(rg.at(s, t))) << step.name << " at " << s << ", " << t;
+        peak = std::max(peak, std::abs(rg.at(s, t)));
+      }
+    EXPECT_GT(peak, 0.0f) << step.name;
   }
 }
 

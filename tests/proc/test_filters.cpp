@@ -76,9 +76,15 @@ TEST(Filters, DewowAndDcRemoveSlowComponents) {
   }
   Radargram dc = filled(100, 3, [](double t, std::size_t tr) { return 7.0 + tr + std::cos(t); });
   removeDc(dc);
+  // Each trace's constant goes, the cosine stays: what is left is cos(t) less its own mean.
+  double mean_cos = 0.0;
+  for (std::size_t s = 0; s < 100; ++s) mean_cos += std::cos(s * kDt * 1e9) / 100.0;
   for (std::size_t t = 0; t < 3; ++t) {
     double mean = 0.0;
-    for (std::size_t s = 0; s < 100; ++s) mean += dc.at(s, t);
+    for (std::size_t s = 0; s < 100; ++s) {
+      mean += dc.at(s, t);
+      EXPECT_NEAR(dc.at(s, t), std::cos(s * kDt * 1e9) - mean_cos, 1e-5) << s << " " << t;
+    }
     EXPECT_NEAR(mean / 100.0, 0.0, 1e-5);
   }
 }

@@ -19,6 +19,12 @@ namespace {
 // (raw and after mean-trace removal) and correlation at least 0.99.
 constexpr double kMaxRelativeDifference = 0.05;
 constexpr double kMinCorrelation = 0.99;
+// What gprmap reaches, with a margin for float32 round-off: the worst trace differs from gprMax's
+// by 6.5e-6 of the peak (mixed clay, background removed; 2026-12-25) and every correlation is 1 to
+// six digits. A broken discretization detail (dielectric averaging at boundaries, the source cell,
+// the PML) moves the traces far more than this and fails here long before the bound.
+constexpr double kReachedRelativeDifference = 1e-4;
+constexpr double kReachedCorrelation = 0.99999;
 
 const std::filesystem::path kReference = std::filesystem::path(GPRMAP_REFERENCE_DIR) / "gprmax";
 
@@ -46,9 +52,13 @@ void expectAgreement(const std::string& model_name, const std::string& output_na
   std::cout << "\n";
   EXPECT_LE(a.max_rel_diff, kMaxRelativeDifference);
   EXPECT_GE(a.min_correlation, kMinCorrelation);
+  EXPECT_LE(a.max_rel_diff, kReachedRelativeDifference);
+  EXPECT_GE(a.min_correlation, kReachedCorrelation);
   if (traces > 1) {
     EXPECT_LE(a.max_rel_diff_bg, kMaxRelativeDifference);
     EXPECT_GE(a.min_correlation_bg, kMinCorrelation);
+    EXPECT_LE(a.max_rel_diff_bg, kReachedRelativeDifference);
+    EXPECT_GE(a.min_correlation_bg, kReachedCorrelation);
   }
 }
 

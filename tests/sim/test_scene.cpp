@@ -42,8 +42,9 @@ std::string errorOf(const json& doc) {
   return "no error";
 }
 
-TEST(Scene, MaterialsAtPoints) {
-  const Scene s = Scene::fromJson(baseScene(), "scene.json");
+/// What baseScene() holds at known points: air, the soil, the PVC pipe's wall and water, the
+/// stone, the board turned by 90 degrees.
+void expectBaseSceneMaterials(const Scene& s) {
   EXPECT_TRUE(s.materialAt({1.0, 0.5, 0.1}).air);
   const PointMaterial soil = s.materialAt({1.8, 0.1, -0.2});
   EXPECT_EQ(soil.object, -1);
@@ -58,9 +59,16 @@ TEST(Scene, MaterialsAtPoints) {
   EXPECT_EQ(s.materialAt({1.15, 0.5, -0.6}).class_id, classId("soil"));
 }
 
+TEST(Scene, MaterialsAtPoints) {
+  expectBaseSceneMaterials(Scene::fromJson(baseScene(), "scene.json"));
+}
+
+// The scene written and read again is the same scene: the same materials where the input put
+// them (a field toJson dropped would move or remove one), and writing it again changes nothing.
 TEST(Scene, RoundTripsThroughJson) {
   const Scene s = Scene::fromJson(baseScene(), "scene.json");
   const Scene back = Scene::fromJson(s.toJson(), "again.json");
+  expectBaseSceneMaterials(back);
   EXPECT_EQ(back.toJson(), s.toJson());
 }
 

@@ -189,6 +189,11 @@ TEST(Trajectory, NmeaGgaAndRmc) {
   const Eigen::Vector3d expected = crs.toProjected({52.0116, 4.3571, 45.0});
   EXPECT_NEAR((t.samples[0].position_P - expected).norm(), 0.0, 1e-3);
   EXPECT_NEAR(t.samples[1].position_P.x() - t.samples[0].position_P.x(), 1.14, 0.02);
+  // The first fix's course is RMC's (90 deg from true north, in the grid minus the convergence).
+  EXPECT_TRUE(t.has_attitude);
+  EXPECT_LT(
+      t.samples[0].q_P_B.angularDistance(attitudeFromHeading(crs, {52.0116, 4.3571, 45.0}, 90.0)),
+      1e-9);
   PoseOptions o;
   o.trace_interval_s = 0.1;
   EXPECT_EQ(posesPerTrace(t, 11, o, "l").size(), 11u);
@@ -203,7 +208,7 @@ TEST(Trajectory, NmeaPastMidnightRunsOn) {
   writeText(path,
             "$GPGGA,235959.00,5200.6960,N,00421.4260,E,4,12,0.8,2.0,M,43.0,M,,\n"
             "$GPGGA,000000.00,5200.6960,N,00421.4265,E,4,12,0.8,2.0,M,43.0,M,,\n"
-            "$GPRMC,000000.00,A,5200.6960,N,00421.4265,E,1.94,90.0,151226,,,A\n"
+            "$GPRMC,000000.00,A,5200.6960,N,00421.4265,E,1.94,80.0,151226,,,A\n"
             "$GPGGA,000001.00,5200.6960,N,00421.4270,E,4,12,0.8,2.0,M,43.0,M,,\n");
   const ProjectedCrs crs(31, true);
   const Trajectory t = readTrajectoryNmea(path, crs);
@@ -212,6 +217,16 @@ TEST(Trajectory, NmeaPastMidnightRunsOn) {
   EXPECT_DOUBLE_EQ(*t.samples[1].time_s, 86400.0);
   EXPECT_DOUBLE_EQ(*t.samples[2].time_s, 86401.0);
   EXPECT_TRUE(t.has_attitude);
+  // The middle fix takes RMC's course (80 deg from true north, turned into the grid by the
+  // meridian convergence); the other two, without a course, the track's heading: due east along
+  // the parallel, i.e. grid azimuth 90 deg minus the convergence, 10 deg away from the course.
+  const Geodetic middle{52.0116, 4.357108333, 45.0};
+  EXPECT_LT(t.samples[1].q_P_B.angularDistance(attitudeFromHeading(crs, middle, 80.0)), 1e-9);
+  for (const std::size_t i : {0u, 2u}) {
+    const Eigen::Vector3d forward = t.samples[i].q_P_B * Eigen::Vector3d::UnitX();
+    const double grid_azimuth_deg = std::atan2(forward.x(), forward.y()) * 180.0 / M_PI;
+    EXPECT_NEAR(grid_azimuth_deg, 90.0 - crs.convergence_deg(middle), 0.05) << i;
+  }
   PoseOptions o;
   o.trace_interval_s = 0.1;
   EXPECT_EQ(posesPerTrace(t, 21, o, "l").size(), 21u);  // 2 s of traces over 2 s of fixes

@@ -2,6 +2,8 @@
 // Observations for tile-store tests: a pipe (a straight run of points) and a stone, in Delft
 // (EPSG:32631), with per-survey offsets so that two surveys overlap without coinciding.
 
+#include <gtest/gtest.h>
+
 #include <vector>
 
 #include "gprmap/core/classes.h"
@@ -45,6 +47,19 @@ inline std::vector<Cell> allCells(const TileStore& s) {
     out.insert(out.end(), c.begin(), c.end());
   }
   return out;
+}
+
+/// The same cells, in the same order: tile, index, class, evidence, confidence and depth.
+inline void expectSameCells(const std::vector<Cell>& a, const std::vector<Cell>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].tile, b[i].tile);
+    EXPECT_EQ(a[i].index, b[i].index);
+    EXPECT_EQ(a[i].class_id, b[i].class_id);
+    EXPECT_FLOAT_EQ(a[i].log_odds, b[i].log_odds);
+    EXPECT_FLOAT_EQ(a[i].confidence, b[i].confidence);
+    EXPECT_FLOAT_EQ(a[i].depth_m, b[i].depth_m);
+  }
 }
 
 }  // namespace gprmap::tiles::testing

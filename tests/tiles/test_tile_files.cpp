@@ -161,15 +161,10 @@ TEST(TileFiles, GoldenStoreReadsBack) {
   // What this version writes today holds the same cells as the golden files.
   TileStore now = TileStore::create(dir / "now", testing::delftStore());
   fillGolden(now);
-  for (const TileInfo& t : g.tiles()) {
-    const auto a = g.cellsOfTile(t.key);
-    const auto b = now.cellsOfTile(t.key);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(a[i].index, b[i].index);
-      EXPECT_FLOAT_EQ(a[i].log_odds, b[i].log_odds);
-    }
-  }
+  ASSERT_EQ(now.tiles().size(), g.tiles().size());
+  for (std::size_t k = 0; k < g.tiles().size(); ++k)
+    EXPECT_EQ(now.tiles()[k].key, g.tiles()[k].key);
+  testing::expectSameCells(testing::allCells(g), testing::allCells(now));
 }
 
 }  // namespace

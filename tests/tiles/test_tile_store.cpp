@@ -23,6 +23,7 @@ namespace {
 
 using testing::allCells;
 using testing::delftStore;
+using testing::expectSameCells;
 using testing::pipeAndStone;
 namespace fs = std::filesystem;
 
@@ -36,18 +37,6 @@ std::size_t regularFiles(const fs::path& dir) {
 void ageFiles(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     fs::last_write_time(e.path(), fs::file_time_type::clock::now() - std::chrono::minutes(11));
-}
-
-void expectSameCells(const std::vector<Cell>& a, const std::vector<Cell>& b) {
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].tile, b[i].tile);
-    EXPECT_EQ(a[i].index, b[i].index);
-    EXPECT_EQ(a[i].class_id, b[i].class_id);
-    EXPECT_FLOAT_EQ(a[i].log_odds, b[i].log_odds);
-    EXPECT_FLOAT_EQ(a[i].confidence, b[i].confidence);
-    EXPECT_FLOAT_EQ(a[i].depth_m, b[i].depth_m);
-  }
 }
 
 TEST(TileStore, ObjectLandsInTheTileAndCellGeographicLibPredicts) {

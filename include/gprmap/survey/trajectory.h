@@ -16,7 +16,8 @@
 ///   frame). Other columns (the scene-frame `x_m,y_m,z_m` of `gprmap simulate`) are ignored. With
 ///   no attitude column the heading follows the track. The trajectories `gprmap simulate` writes
 ///   are such files.
-/// - NMEA 0183 logs (GGA for position and time, RMC for course over ground; any talker), e.g. the
+/// - NMEA 0183 logs (GGA for position and time, RMC for course over ground where it was logged at
+///   a fix's time and moving, else the track's heading; any talker), e.g. the
 ///   GNSS log of a GSSI line. Heights are altitude above mean sea level plus the geoid separation
 ///   GGA reports, i.e. ellipsoidal.
 /// - The per-trace GNSS fixes a GPR file carries (io reads DZG beside DZT files).
@@ -43,7 +44,9 @@ struct TrajectorySample {
 struct Trajectory {
   std::string source;  ///< file it was read from, for messages
   std::vector<TrajectorySample> samples;
-  bool has_attitude = false;  ///< false: headings were derived from the track
+  /// false: every heading was derived from the track; true: at least one sample's came from the
+  /// file (an NMEA log's fixes without an RMC course take the track's).
+  bool has_attitude = false;
 };
 
 /// Body-to-grid rotation of a level cart heading `heading_deg` from true north at `position`,
