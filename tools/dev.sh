@@ -55,7 +55,7 @@ demo() {
   # from a prior 1.5 m east and 0.6 m north of the scene's origin (2 m radius); time zero from the
   # survey folder, as the run took it.
   "$BUILD/gprmap" localize --store "$out/store" --scan "$out/survey/line_001.out" \
-    --prior 52.011605390,4.357121892 --radius-m 2 --trace 40 --traces 8 --spacing-m 0.02 \
+    --prior 52.011605390,4.357121892 --radius-m 2 --trace 40 --traces 8 \
     | tee "$out/localize.txt"
   echo
   echo "Demo finished. Outputs:"

@@ -34,7 +34,24 @@ void requireOutputFolder(const fs::path& target) {
   fs::path folder = target.parent_path();
   if (folder.empty()) folder = ".";
   if (!fs::is_directory(folder)) {
-    throw IoError(fmt::format("{}: folder '{}' does not exist", target.string(), folder.string()));
+    throw IoError(fmt::format("{}: folder '{}' {}", target.string(), folder.string(),
+                              fs::exists(folder) ? "is not a folder" : "does not exist"));
+  }
+  if (fs::is_directory(target))
+    throw IoError(fmt::format("{}: is a folder, not a file", target.string()));
+}
+
+void requireCreatableFolder(const fs::path& folder) {
+  fs::path existing = fs::absolute(folder).lexically_normal();
+  while (!existing.empty() && !fs::exists(existing) && existing != existing.root_path())
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing)) {
+    throw IoError(fmt::format("{}: cannot create folder: '{}' is not a folder", folder.string(),
+                              existing.string()));
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+    throw IoError(fmt::format("{}: cannot create folder: '{}' is not writable", folder.string(),
+                              existing.string()));
   }
 }
 

@@ -10,11 +10,19 @@
 
 #include "embedded_schemas.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 
 namespace gprmap {
 namespace {
 
 using nlohmann::json;
+
+/// A value as an error message quotes it: its JSON, cut to 60 characters.
+std::string brief(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
 
 class Validator {
  public:
@@ -35,9 +43,9 @@ class Validator {
       } else if (key == "enum") {
         bool found = false;
         for (const json& v : value) found = found || v == doc;
-        if (!found) fail(ptr, fmt::format("must be one of {}, got {}", value.dump(), doc.dump()));
+        if (!found) fail(ptr, fmt::format("must be one of {}, got {}", value.dump(), brief(doc)));
       } else if (key == "const") {
-        if (doc != value) fail(ptr, fmt::format("must be {}, got {}", value.dump(), doc.dump()));
+        if (doc != value) fail(ptr, fmt::format("must be {}, got {}", value.dump(), brief(doc)));
       } else if (key == "properties") {
         if (!doc.is_object()) continue;
         for (const auto& [name, sub] : value.items()) {
@@ -141,14 +149,14 @@ class Validator {
   void checkType(const json& doc, const json& type, const std::string& ptr) const {
     if (type.is_string()) {
       if (!isType(doc, type.get<std::string>())) {
-        fail(ptr, fmt::format("must be of type {}, got {}", type.get<std::string>(), doc.dump()));
+        fail(ptr, fmt::format("must be of type {}, got {}", type.get<std::string>(), brief(doc)));
       }
       return;
     }
     for (const json& t : type) {
       if (isType(doc, t.get<std::string>())) return;
     }
-    fail(ptr, fmt::format("must be of type {}, got {}", type.dump(), doc.dump()));
+    fail(ptr, fmt::format("must be of type {}, got {}", type.dump(), brief(doc)));
   }
 
   const json& resolve(const std::string& ref) const {
@@ -182,12 +190,18 @@ const json& embeddedSchema(const std::string& name) {
   return it->second;
 }
 
-json readValidatedJson(const std::string& path, const std::string& schema_name) {
-  std::ifstream in(path);
-  if (!in) throw IoError(fmt::format("{}: no such file or not readable", path));
+json readJsonFile(const std::string& path) {
+  const std::string text = readWholeFile(path);
   json doc;
   try {
-    doc = json::parse(in);
+    bool too_deep = false;
+    const json::parser_callback_t limit_depth = [&](int depth, json::parse_event_t, json&) {
+      if (depth > kMaxJsonDepth) too_deep = true;
+      return !too_deep;
+    };
+    doc = json::parse(text, limit_depth);
+    if (too_deep)
+      throw FormatError(fmt::format("{}: JSON nested deeper than {} levels", path, kMaxJsonDepth));
   } catch (const json::parse_error& e) {
     std::string msg = e.what();
     const auto colon = msg.find("parse error");
@@ -199,6 +213,11 @@ json readValidatedJson(const std::string& path, const std::string& schema_name) 
     throw FormatError(fmt::format("{}: unreadable JSON: {}", path,
                                   bracket == std::string::npos ? msg : msg.substr(bracket + 2)));
   }
+  return doc;
+}
+
+json readValidatedJson(const std::string& path, const std::string& schema_name) {
+  json doc = readJsonFile(path);
   validateJson(doc, embeddedSchema(schema_name), path);
   return doc;
 }

@@ -41,4 +41,10 @@ bool isPlainName(const std::string& s) {
          });
 }
 
+std::string printable(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s;
+}
+
 }  // namespace gprmap::text

@@ -173,9 +173,14 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   out.trace_spacing_m = medianSpacing(out.x_m);
   out.antenna_height_m = options.antenna_height_m;
   out.pick_lag_s = options.pick_lag_periods / out.frequency_hz;
-  if (options.time_zero_ns)
+  if (options.time_zero_ns) {
     out.time_zero_s = units::nsToS(*options.time_zero_ns);
-  else if (raw.antenna().pulse_departure_s)
+    if (out.time_zero_s >= raw.timeWindow_s())
+      throw ConfigError(
+          fmt::format("{}: a time zero of {:g} ns (--time-zero-ns) lies beyond the "
+                      "record, which ends at {:.3g} ns",
+                      what, *options.time_zero_ns, units::sToNs(raw.timeWindow_s())));
+  } else if (raw.antenna().pulse_departure_s)
     out.time_zero_s = *raw.antenna().pulse_departure_s;
   else
     out.time_zero_s = directWaveTimeZero_s(raw, out.offset_m);

@@ -18,16 +18,6 @@
 namespace gprmap::detect {
 namespace {
 
-nlohmann::json readJson(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(fmt::format("{}: cannot open", path.string()));
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw FormatError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
-  }
-}
-
 ImagePoint keypoint(const nlohmann::json& k, double time_zero_ns) {
   return {k.at("trace").get<double>(), k.at("time_ns").get<double>() + time_zero_ns};
 }
@@ -41,7 +31,8 @@ void loadSurvey(const std::filesystem::path& folder, const std::string& soil,
                 std::vector<LabelledLine>& out) {
   const nlohmann::json manifest =
       readValidatedJson((folder / "manifest.json").string(), "survey_manifest.schema.json");
-  const nlohmann::json plan = readJson(folder / manifest.at("plan").get<std::string>());
+  const nlohmann::json plan =
+      readJsonFile((folder / manifest.at("plan").get<std::string>()).string());
   const double height_m = plan.value("antenna", nlohmann::json::object()).value("height_m", 0.02);
   for (const nlohmann::json& entry : manifest.at("lines")) {
     LabelledLine line;
@@ -132,6 +123,8 @@ std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder)
   std::vector<LabelledLine> out;
   for (const DatasetSurvey& survey : datasetSurveys(folder))
     loadSurvey(survey.folder, survey.soil, out);
+  if (out.empty())
+    throw FormatError(fmt::format("{}: holds no lines (its surveys list none)", folder.string()));
   return out;
 }
 

@@ -3,9 +3,12 @@
 #include <fstream>
 #include <iterator>
 
+#include "gprmap/core/input_file.h"
+
 namespace gprmap::io::detail {
 
 std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw IoError(fmt::format("{}: {}", path.string(),

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 #include "gprmap/core/text.h"
 #include "gprmap/io/gprmax_output.h"
 #include "readers.h"
@@ -74,9 +75,7 @@ GprFormat formatFromExtension(const fs::path& path) {
 }
 
 GprFile readGprFile(const fs::path& path) {
-  if (!fs::exists(path)) throw IoError(fmt::format("{}: no such file", path.string()));
-  if (fs::is_directory(path))
-    throw IoError(fmt::format("{}: is a folder, not a file", path.string()));
+  requireRegularFile(path);
   const GprFormat format = formatFromExtension(path);
   GprFile file;
   switch (format) {

@@ -90,7 +90,7 @@ AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
       std::floor(10.0 * (start_ns + units::sToNs(rg.timeWindow_s() - rg.dt_s()))) / 10.0;
   if (!(start_ns <= kGate_ns) || !(end_ns - kGate_ns >= 2.0)) {
     throw FormatError(fmt::format(
-        "{}: the trace ({:.2f}..{:.2f} ns after time zero) does not hold the image window", what,
+        "{}: the trace ({:.4g}..{:.4g} ns after time zero) does not hold the image window", what,
         start_ns, end_ns));
   }
   proc::BackProjectionGrid grid;

@@ -274,7 +274,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     throw ConfigError(fmt::format(
         "survey id '{}' is not a plain name (no '/', '\\', control characters or leading '.'; "
         "at most 200 characters): give --survey-id",
-        report.survey_id));
+        text::printable(report.survey_id)));
   }
   // The store's CRS wins; a new store takes the requested one or the survey's UTM zone.
   const bool store_exists = fs::exists(store_folder / "tileset.json");
@@ -284,6 +284,10 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   std::optional<StagedFolder> new_store;
   if (!existing) new_store.emplace(store_folder, "");
   const fs::path store_written = new_store ? new_store->path() : store_folder;
+  // The run's report is written after the store's commit: a folder it cannot be written to fails
+  // the run now, before the store changes.
+  requireCreatableFolder(options.output_folder.empty() ? store_written / "runs" / report.survey_id
+                                                       : options.output_folder);
   const ProjectedCrs crs =
       existing ? existing->options().crs : (options.crs ? *options.crs : crsForSurvey(in));
   if (existing && options.crs && *options.crs != crs) {
@@ -347,6 +351,9 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     io::GprFile file = io::readGprFile(line.bscan);
     if (file.channels.empty()) throw FormatError(fmt::format("{}: no channels", what));
     Radargram& rg = file.channels[0];
+    if (line.traces && *line.traces != rg.traces())
+      throw FormatError(fmt::format("{}: {} traces, but the survey's manifest.json lists {}", what,
+                                    rg.traces(), *line.traces));
     const survey::Trajectory trajectory = line.trajectory.empty()
                                               ? survey::trajectoryFromGnss(rg, crs, what)
                                               : survey::readTrajectory(line.trajectory, crs);

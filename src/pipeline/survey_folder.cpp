@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
@@ -48,12 +49,21 @@ SurveyInput readSimulated(const fs::path& folder) {
   in.frequency_hz = units::mhzToHz(plan.at("frequency_mhz").get<double>());
   in.time_zero_ns = units::sToNs(
       sim::Waveform{"pulse", sim::WaveformType::kRicker, 1.0, *in.frequency_hz}.onset_s());
+  std::set<int> ids;
+  std::set<fs::path> bscans;
   for (const nlohmann::json& l : manifest.at("lines")) {
     SurveyLineInput line;
     line.id = l.at("id");
     line.bscan = requireFile(folder, l.at("bscan"), manifest_path);
     line.trajectory = requireFile(folder, l.at("trajectory"), manifest_path);
     line.ground_truth = requireFile(folder, l.at("ground_truth"), manifest_path);
+    line.traces = l.at("traces").get<std::size_t>();
+    if (!ids.insert(line.id).second)
+      throw FormatError(
+          fmt::format("{}: two lines have the id {}", manifest_path.string(), line.id));
+    if (!bscans.insert(fs::weakly_canonical(line.bscan)).second)
+      throw FormatError(fmt::format("{}: two lines name the B-scan {}", manifest_path.string(),
+                                    line.bscan.string()));
     in.lines.push_back(line);
   }
   if (in.lines.empty())

@@ -63,6 +63,8 @@ class Parser {
     if (end == s.c_str() || *end != '\0' || errno == ERANGE || std::isnan(v)) {
       fail(c.line, fmt::format("#{}: argument {} ('{}') is not a number", c.name, i + 1, s));
     }
+    if (!std::isfinite(v))
+      fail(c.line, fmt::format("#{}: argument {} ('{}') is not a finite number", c.name, i + 1, s));
     return v;
   }
 
@@ -181,8 +183,10 @@ ModelSpec parseGprMaxInputText(const std::string& text, const std::string& name)
       w.amplitude = p.number(c, 1);
       w.frequency_hz = p.number(c, 2);
       w.id = c.args[3];
-      if (!(w.frequency_hz > 0.0))
-        p.fail(c.line, fmt::format("#waveform: frequency must be > 0, got {}", w.frequency_hz));
+      if (!(w.frequency_hz > 0.0 && w.frequency_hz <= 1e12))
+        p.fail(c.line,
+               fmt::format("#waveform: frequency must be > 0 and at most 1 THz, got {:g} Hz",
+                           w.frequency_hz));
       if (!waveform_ids.insert(w.id).second)
         p.fail(c.line, fmt::format("#waveform: '{}' is defined twice", w.id));
       m.waveforms.push_back(w);

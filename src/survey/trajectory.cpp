@@ -9,6 +9,7 @@
 
 #include "gprmap/core/csv_table.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 #include "gprmap/core/text.h"
 #include "gprmap/core/units.h"
 #include "gprmap/io/nmea.h"
@@ -20,14 +21,6 @@ constexpr double kDegToRad = units::kPi / 180.0;
 /// Track headings are taken over at least this distance, so GNSS jitter of a slow cart does not
 /// swing them.
 constexpr double kMinHeadingBaseline_m = 0.05;
-
-std::string readText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(fmt::format("{}: cannot open trajectory", path.string()));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 Eigen::Quaterniond yawPitchRoll(double yaw_rad, double pitch_rad, double roll_rad) {
   return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
@@ -68,7 +61,7 @@ Eigen::Quaterniond attitudeFromHeading(const ProjectedCrs& crs, const Geodetic& 
 
 Trajectory readTrajectoryCsv(const std::filesystem::path& path, const ProjectedCrs& crs) {
   const std::string name = path.string();
-  std::istringstream in(readText(path));
+  std::istringstream in(readWholeFile(path));
   std::string header_line;
   if (!std::getline(in, header_line)) throw FormatError(fmt::format("{}: empty trajectory", name));
   std::map<std::string, std::size_t> col;
@@ -132,7 +125,7 @@ Trajectory readTrajectoryCsv(const std::filesystem::path& path, const ProjectedC
 
 Trajectory readTrajectoryNmea(const std::filesystem::path& path, const ProjectedCrs& crs) {
   const std::string name = path.string();
-  std::istringstream in(readText(path));
+  std::istringstream in(readWholeFile(path));
   std::vector<io::GgaFix> fixes;
   std::map<long, double> course_by_time_cs;  // centiseconds of the day
   for (std::string line; std::getline(in, line);) {
@@ -220,7 +213,7 @@ Trajectory readTrajectory(const std::filesystem::path& path, const ProjectedCrs&
 
 std::optional<Geodetic> firstGeodeticPosition(const std::filesystem::path& path) {
   const std::string ext = text::toLower(path.extension().string());
-  std::istringstream in(readText(path));
+  std::istringstream in(readWholeFile(path));
   if (ext == ".csv") {
     std::string header_line, first;
     if (!std::getline(in, header_line) || !std::getline(in, first))

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -9,6 +11,7 @@
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 
 namespace gprmap::tiles::detail {
 namespace {
@@ -97,11 +100,7 @@ void writeDescriptorFile(const std::vector<DescriptorRecord>& records,
 std::vector<DescriptorRecord> readDescriptorFile(const std::filesystem::path& path,
                                                  const Eigen::Vector3d& origin_P) {
   const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(fmt::format("{}: cannot open descriptor file", name));
-  std::ostringstream s;
-  s << in.rdbuf();
-  Reader r(s.str(), name);
+  Reader r(readWholeFile(path), name);
   if (r.string(sizeof(kMagic)) != std::string(kMagic, sizeof(kMagic))) {
     throw FormatError(fmt::format("{}: not a gprmap descriptor file (bad magic)", name));
   }
@@ -127,6 +126,8 @@ std::vector<DescriptorRecord> readDescriptorFile(const std::filesystem::path& pa
   for (std::uint64_t i = 0; i < count; ++i) {
     DescriptorRecord d;
     const float x = r.get<float>(), y = r.get<float>(), z = r.get<float>();
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+      throw FormatError(fmt::format("{}: record {} has a position that is not finite", name, i));
     d.position_P = origin_P + Eigen::Vector3d(x, y, z);
     const auto si = r.get<std::uint32_t>();
     if (si >= surveys.size())
@@ -136,6 +137,11 @@ std::vector<DescriptorRecord> readDescriptorFile(const std::filesystem::path& pa
     d.trace = r.get<std::int32_t>();
     d.vector.resize(dims[si]);
     for (float& v : d.vector) v = r.get<float>();
+    if (!std::all_of(d.vector.begin(), d.vector.end(), [](float v) { return std::isfinite(v); }))
+      throw FormatError(
+          fmt::format("{}: record {} has a descriptor value that is not finite (a "
+                      "NaN or an infinity)",
+                      name, i));
     records.push_back(std::move(d));
   }
   if (!r.atEnd()) throw FormatError(fmt::format("{}: bytes after the last record", name));

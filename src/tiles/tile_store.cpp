@@ -455,6 +455,10 @@ struct TileStore::Impl {
                       const SurveyDescriptors& d) const {
     for (const DescriptorRecord& r : d.records) {
       if (!r.position_P.allFinite()) throw ConfigError("descriptor position is not finite");
+      if (!std::all_of(r.vector.begin(), r.vector.end(), [](float v) { return std::isfinite(v); }))
+        throw ConfigError(
+            fmt::format("the descriptor of line {} trace {} holds a value that is not finite",
+                        r.line, r.trace));
       const TileKey key = options.tiling.tileOf(r.position_P);
       auto it = change.descriptors.find(key);
       if (it == change.descriptors.end())

@@ -90,6 +90,11 @@ expect_error "malformed chain JSON" "broken.json: malformed JSON" process "$REF/
 EX="$(dirname "$0")/../../examples"
 "$GPRMAP" scene random --seed 7 --soil wet_clay --objects 2:4 -o "$WORK/s1.json" --plan-out "$WORK/p1.json" >/dev/null 2>&1
 "$GPRMAP" scene random --seed 7 --soil wet_clay --objects 2:4 -o "$WORK/s2.json" >/dev/null 2>&1
+expect_usage_error "scene random: --objects of another form" "scene random: --objects: must be MIN:MAX, got '2:6:7'" scene random --seed 7 --objects 2:6:7 -o "$WORK/out.out"
+expect_usage_error "scene random: an unknown soil" "scene random: --soil: unknown soil 'mud'" scene random --seed 7 --soil mud -o "$WORK/out.out"
+expect_usage_error "scene random: an extent of two numbers" "scene random: --extent: takes X,Y,DEPTH in metres" scene random --seed 7 --extent 4,4 -o "$WORK/out.out"
+expect_usage_error "dataset make: one line each way" "dataset make: --lines: Value 1 not in range 2 to 100" dataset make --scenes 1 --seed 1 --lines 1 -o "$WORK/out.out"
+expect_usage_error "an unknown log level" "--log-level: loud not in {debug,info,warning,error,off}" --log-level loud info "$REF/bscan_pipe_sand_merged.out"
 check "scene random is reproducible" 'cmp -s "$WORK/s1.json" "$WORK/s2.json" && grep -q "wet_clay" "$WORK/s1.json" && grep -q "grid" "$WORK/p1.json"'
 "$GPRMAP" simulate "$EX/scenes/two_parallel_pipes.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/survey" >"$WORK/log" 2>&1
 check "simulate a scene along a plan" 'grep -q "traces/s" "$WORK/log" && [ -f "$WORK/survey/manifest.json" ] && h5dump -H -d /rxs/rx1/Ez "$WORK/survey/line_000.out" | grep -q ", 41 )"'
@@ -182,6 +187,25 @@ model fine.in "$base
 #hertzian_dipole: z 0.2 0.3 0 w1"
 expect_error "output folder missing" "does not exist" simulate "$WORK/fine.in" -o "$WORK/no/such/out.out"
 expect_usage_error "impossible trace count refused" "simulate: --traces: Value 0 not in range 1 to" simulate "$WORK/fine.in" -o "$WORK/out.out" -n 0
+model infinite.in "${base/6 0.01 1 0 soil/inf 0.01 1 0 soil}
+#hertzian_dipole: z 0.2 0.3 0 w1"
+expect_error "an infinite permittivity" "infinite.in:4: #material: argument 1 ('inf') is not a finite number" simulate "$WORK/infinite.in" -o "$WORK/out.out"
+model terahertz.in "${base/ricker 1 1.5e9/ricker 1 1e300}
+#hertzian_dipole: z 0.2 0.3 0 w1"
+expect_error "a waveform beyond 1 THz" "frequency must be > 0 and at most 1 THz" simulate "$WORK/terahertz.in" -o "$WORK/out.out"
+# A picture named like a folder that exists: refused before the B-scan is written (no out.out).
+mkdir "$WORK/picture.png"
+expect_error "simulate --png onto a folder" "picture.png: is a folder, not a file" simulate "$WORK/fine.in" -o "$WORK/out.out" --png "$WORK/picture.png"
+expect_error "simulate: --mode is a scene's" "--mode is for scenes" simulate "$WORK/fine.in" -o "$WORK/out.out" --mode fast
+expect_error "simulate: --png is an input file's" "--png is for gprMax input files" simulate "$WORK/scene_ok.json" --plan "$EX/surveys/two_parallel_pipes_line.json" -o "$WORK/out.out" --png "$WORK/p.png"
+
+# --- inputs that are not files, or too deep to walk ---
+mkfifo "$WORK/pipe.out"
+expect_error "a named pipe is refused, not read for ever" "pipe.out: is not a regular file" info "$WORK/pipe.out"
+mkdir "$WORK/folder_chain.json"
+expect_error "a folder given as a chain" "folder_chain.json: is a folder, not a file" process "$REF/bscan_pipe_sand_merged.out" --chain "$WORK/folder_chain.json" -o "$WORK/out.out"
+/usr/bin/python3 -c 'import sys; open(sys.argv[1], "w").write("[{\"step\": \"dewow\", \"window_ns\": " + "[" * 100000 + "]" * 100000 + "}]")' "$WORK/deep.json"
+expect_error "JSON nested 100000 deep" "deep.json: JSON nested deeper than 64 levels" process "$REF/bscan_pipe_sand_merged.out" --chain "$WORK/deep.json" -o "$WORK/out.out"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -119,7 +119,7 @@ expect_error "eval complete: malformed --weights" "expected NAME=WEIGHTS" eval c
 expect_error "eval complete: weights that are not there" "no such weights file" eval complete --data "$WORK/data" --weights "x=$WORK/none.pt"
 printf 'not a network' >"$WORK/junk.pt"
 expect_error "eval complete: weights that are not a network" "junk.pt" eval complete --data "$WORK/data" --weights "x=$WORK/junk.pt"
-expect_error "train gprnet: unknown variant" "unknown GPRNet variant" train gprnet -o "$WORK/x.pt" --variant pointnet --steps 1
+expect_usage_error "train gprnet: unknown variant" "train gprnet: --variant: pointnet not in {gprnet,no_tnet,no_seg,no_concat}" train gprnet -o "$WORK/x.pt" --variant pointnet --steps 1
 expect_error "dataset completion: impossible object counts" "objects maximum" dataset completion -o "$WORK/d2" --objects 5:2
 expect_usage_error "dataset completion: --from-surveys with a random scene's option" "excludes" dataset completion -o "$WORK/d3" --from-surveys "$WORK/survey" --seed 4
 expect_error "dataset completion: --from-surveys of no survey" "neither a data set" dataset completion -o "$WORK/d3" --from-surveys "$WORK/nothing"

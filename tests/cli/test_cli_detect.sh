@@ -43,7 +43,9 @@ expect_error "detect: truncated file" "truncated.out" detect "$WORK/truncated.ou
 expect_error "detect: foreign weights" "not weights of the ParNet network" detect "$PIPE" --method parnet --trace-spacing-m 0.02 --weights "$PIPE"
 expect_error "detect: a frequency the samples cannot hold" "impossible here" detect "$PIPE" --trace-spacing-m 0.02 --frequency-mhz 1e6
 expect_usage_error "detect: a time zero that is not a number" "'nan' is not a finite number" detect "$PIPE" --trace-spacing-m 0.02 --time-zero-ns nan
-expect_usage_error "detect: a zero trace spacing" "must be > 0, got 0" detect "$PIPE" --trace-spacing-m 0
+expect_usage_error "detect: a zero trace spacing" "--trace-spacing-m: must be in [1e-05, 100] m, got 0" detect "$PIPE" --trace-spacing-m 0
+expect_error "detect: a time zero beyond the record" "a time zero of 100 ns (--time-zero-ns) lies beyond the record" detect "$PIPE" --trace-spacing-m 0.02 --time-zero-ns 100
+expect_usage_error "detect: a channel below 0" "detect: --channel: Value -1 not in range 0 to 1023" detect "$PIPE" --trace-spacing-m 0.02 --channel -1
 expect_error "detect: an overlay not named .png" "name the file .png" detect "$PIPE" --trace-spacing-m 0.02 --overlay "$WORK/o.jpg"
 expect_usage_error "detect: unknown method" "detect: --method: hough not in {parnet,classical}" detect "$PIPE" --method hough
 expect_usage_error "detect: impossible velocity" "detect: --velocity: Value 3 not in range" detect "$PIPE" --trace-spacing-m 0.02 --velocity 3
@@ -122,6 +124,11 @@ expect_error "detect: missing classifier weights" "no_such.pt" detect "$WORK/sur
 expect_error "train apex-classifier: no data" "neither a data set" train apex-classifier --data "$WORK" -o "$WORK/q.pt"
 expect_error "train: no data" "neither a data set" train parnet --data "$WORK" -o "$WORK/q.pt"
 expect_error "eval: not a survey" "neither a data set" eval detect --data "$WORK"
+cp -r "$WORK/survey" "$WORK/no_lines"
+$JSON_PY -c 'import json,sys; p=sys.argv[1]; m=json.load(open(p)); m["lines"]=[]; json.dump(m,open(p,"w"))' "$WORK/no_lines/manifest.json"
+expect_error "eval: a survey with no lines" "no_lines: holds no lines" eval detect --data "$WORK/no_lines"
+mkdir "$WORK/report_folder"
+expect_error "train: a report named like a folder, before any training" "report_folder: is a folder, not a file" train parnet --data "$WORK/survey" -o "$WORK/q.pt" --epochs 1 --steps-per-epoch 1 --report "$WORK/report_folder"
 check "train: no weights written on error" '[ ! -e "$WORK/q.pt" ]'
 
 echo "$passed passed, $failed failed"

@@ -209,11 +209,14 @@ check "localize: time zero from the simulated survey folder, as run takes it" "$
 mv "$WORK/survey/line_002_copy.sgy" "$WORK/lone_line.sgy"
 expect_error "localize: a line out of its folder, time zero from its (absent) direct wave" "--time-zero-ns" localize \
   --store "$WORK/store" --scan "$WORK/lone_line.sgy" --prior "$PRIOR" --radius-m 3 --method single
+# The sequence's spacing from the file (its traces' positions: 2 cm), not given.
 "$GPRMAP" localize --store "$WORK/merged" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
-  --trace 40 --traces 8 --spacing-m 0.02 --descriptors correlation --time-zero-ns 1.7677 --json >"$WORK/corr.json" 2>"$WORK/stderr"
+  --trace 40 --traces 8 --descriptors correlation --time-zero-ns 1.7677 --json >"$WORK/corr.json" 2>"$WORK/stderr"
 check "localize --descriptors correlation: the merged store's correlation survey" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"repeat\", \"line\": 1, \"trace\": 40} and r[\"descriptors\"] == \"correlation\", r' '$WORK/corr.json'"
 expect_error "localize: descriptors the store does not hold" "holds no correlation descriptors" localize \
   --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --descriptors correlation
+expect_usage_error "localize: an impossible trace spacing" "localize: --spacing-m: must be in [1e-05, 100] m, got 1e307" localize --store "$WORK/store" \
+  --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --traces 2 --spacing-m 1e307
 expect_error "localize: a prior far outside the map" "no descriptor records within" localize --store "$WORK/store" \
   --scan "$WORK/survey/line_001.out" --prior 52.1,4.4 --radius-m 2 --time-zero-ns 1.7677
 expect_error "localize: a scan of another time window" "another time window" localize --store "$WORK/store" \
@@ -239,7 +242,7 @@ PY"
 "$GPRMAP" eval localize --soil dry_sand --db 100 --queries 10 --seeds 5,6 --method correlation --json >"$WORK/pooled.json"
 check "eval localize --seeds: two scenes pooled" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"][\"correlation\"]; s=r[\"scenes\"]; assert r[\"seeds\"] == [5, 6] and len(s) == 2 and abs(m[\"recall_at_1\"] - (s[0][\"methods\"][\"correlation\"][\"recall_at_1\"] + s[1][\"methods\"][\"correlation\"][\"recall_at_1\"]) / 2) < 1e-9' '$WORK/pooled.json'"
 expect_error "eval localize --seeds: not integers" "comma-separated integers" eval localize --soil dry_sand --seeds 5,x
-expect_error "eval localize: unknown soil" "soil" eval localize --soil marble --db 200 --queries 5
+expect_usage_error "eval localize: unknown soil" "eval localize: --soil: unknown soil 'marble' (known: dry_sand," eval localize --soil marble --db 200 --queries 5
 
 # --- a real line: MALA RD3 from the EGRIP ice core site with its GNSS log (.cor), no trajectory file ---
 mkdir -p "$WORK/mala" && cp "$REF/realdata/ImpDAR_MALA/"ten_col.* "$WORK/mala/"
@@ -288,6 +291,15 @@ open(sys.argv[2], 'w').write('\n'.join(rows) + '\n')
 PY
 cp "$WORK/survey/line_002.csv" "$WORK/cut/line_002.csv"
 expect_error "run: trajectory out of order" "out of order" run "$WORK/cut" --store "$WORK/store"
+cp -r "$WORK/survey" "$WORK/inconsistent"
+$JSON_PY -c 'import json,sys; p=sys.argv[1]; m=json.load(open(p)); m["lines"][1]["traces"]=500; json.dump(m,open(p,"w"))' "$WORK/inconsistent/manifest.json"
+expect_error "run: a line with other traces than its manifest lists" "line_001.out: 131 traces, but the survey's manifest.json lists 500" run "$WORK/inconsistent" --store "$WORK/store"
+cp "$WORK/survey/manifest.json" "$WORK/inconsistent/manifest.json"
+$JSON_PY -c 'import json,sys; p=sys.argv[1]; m=json.load(open(p)); m["lines"][1]["id"]=0; json.dump(m,open(p,"w"))' "$WORK/inconsistent/manifest.json"
+expect_error "run: two lines with one id" "manifest.json: two lines have the id 0" run "$WORK/inconsistent" --store "$WORK/store"
+# The report folder is made after the store's commit: one that cannot be made fails the run first.
+touch "$WORK/a_file"
+expect_error "run: a report folder that cannot be made" "a_file/run: cannot create folder: '$WORK/a_file' is not a folder" run "$WORK/survey" --store "$WORK/store" --survey-id grid --method truth --complete none --out "$WORK/a_file/run"
 check "the store is unchanged after the failed runs" 'cmp -s "$WORK/store/tileset.json" "$WORK/manifest.before"'
 expect_error "run: a new store in an impossible CRS" "not a WGS84 / UTM code" run "$WORK/survey" --store "$WORK/s2" --crs EPSG:4326
 cp -r "$WORK/store" "$WORK/broken"

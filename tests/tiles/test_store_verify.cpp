@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "../support/temp_folder.h"
+#include "gprmap/core/file_checksum.h"
 #include "gprmap/tiles/store_verify.h"
 #include "store_fixtures.h"
 
@@ -88,6 +90,45 @@ TEST(VerifyStore, EachDamagedFileIsOneProblemNamingIt) {
   EXPECT_EQ(v.problems[0].problem.find('\n'), std::string::npos);  // one line each
   EXPECT_EQ(v.tiles, tiles.size() - 1);                            // the others still read
   EXPECT_FALSE(v.ok());
+}
+
+// A descriptor value that is not a number would match nothing (every distance NaN) and send a
+// localization anywhere: the store refuses to write one, and a file holding one (its checksum
+// right) is a problem naming it.
+TEST(VerifyStore, ADescriptorThatIsNotANumberIsAProblem) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  TileStore store = twoSurveyStore(dir);
+  DescriptorRecord bad;
+  bad.position_P = pipeAndStone(0.0).front().position_P;
+  bad.survey = "s1";
+  bad.vector = {1.0f, std::numeric_limits<float>::quiet_NaN()};
+  try {
+    store.putDescriptors("s1", {bad}, "test-vector/1");
+    ADD_FAILURE() << "a NaN descriptor was written";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+  nlohmann::json manifest;
+  std::ifstream(dir / "tileset.json") >> manifest;
+  nlohmann::json* entry = nullptr;
+  for (nlohmann::json& t : manifest.at("tiles"))
+    if (t.contains("descriptors")) entry = &t;
+  ASSERT_NE(entry, nullptr);
+  const std::string file = entry->at("descriptors").at("file");
+  {  // the last record's last value (the file's last 4 bytes) made a quiet NaN
+    std::fstream f(dir / file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(-4, std::ios::end);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    f.write(reinterpret_cast<const char*>(&nan), sizeof nan);
+  }
+  (*entry)["descriptors"]["checksum"] = fileChecksum(dir / file);
+  std::ofstream(dir / "tileset.json") << manifest.dump();
+  const StoreVerification v = verifyStore(TileStore::open(dir));
+  ASSERT_EQ(v.problems.size(), 1u);
+  EXPECT_EQ(v.problems[0].file, file);
+  EXPECT_NE(v.problems[0].problem.find("has a descriptor value that is not finite"),
+            std::string::npos)
+      << v.problems[0].problem;
 }
 
 TEST(VerifyStore, AManifestThatDisagreesWithItsFilesIsAProblem) {

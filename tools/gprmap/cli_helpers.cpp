@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "gprmap/core/error.h"
+#include "gprmap/sim/soil.h"
 
 namespace gprmap::cli {
 
@@ -27,6 +28,25 @@ const CLI::Validator kPositiveNumber = numberCheck(
     "POSITIVE", [](double v) { return v > 0; }, "> 0");
 const CLI::Validator kNonNegativeNumber = numberCheck(
     "NONNEGATIVE", [](double v) { return v >= 0; }, ">= 0");
+const CLI::Validator kTraceSpacing = numberCheck(
+    "METRES", [](double v) { return v >= 1e-5 && v <= 100.0; }, "in [1e-05, 100] m");
+
+const CLI::Validator kSoilPreset = CLI::Validator(
+    [](std::string& name) -> std::string {
+      std::string known;
+      for (const sim::SoilPreset& p : sim::soilPresets()) {
+        if (p.name == name) return {};
+        known += (known.empty() ? "" : ", ") + p.name;
+      }
+      return "unknown soil '" + name + "' (known: " + known + ")";
+    },
+    "SOIL");
+
+void addChannelOption(CLI::App* cmd, std::size_t& channel) {
+  cmd->add_option("--channel", channel, "channel of a multi-channel file (from 0)")
+      ->check(CLI::Range(0, 1023))
+      ->capture_default_str();
+}
 
 Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string& path) {
   if (channel >= file.channels.size()) {
@@ -49,13 +69,19 @@ std::vector<std::string> splitCommas(const std::string& text) {
 }
 
 std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag) {
+  const auto whole = [&](const std::string& part) {
+    std::size_t used = 0;
+    const int value = std::stoi(part, &used);
+    if (used != part.size()) throw std::invalid_argument(part);
+    return value;
+  };
   const auto colon = text.find(':');
   try {
-    const int lo = std::stoi(text.substr(0, colon));
-    const int hi = colon == std::string::npos ? lo : std::stoi(text.substr(colon + 1));
+    const int lo = whole(text.substr(0, colon));
+    const int hi = colon == std::string::npos ? lo : whole(text.substr(colon + 1));
     return {lo, hi};
   } catch (const std::exception&) {
-    throw ConfigError(fmt::format("{} must be MIN:MAX, got '{}'", flag, text));
+    throw CLI::ValidationError(flag, fmt::format("must be MIN:MAX, got '{}'", text));
   }
 }
 

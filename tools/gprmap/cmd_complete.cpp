@@ -206,7 +206,8 @@ void registerDatasetCompletion(CLI::App* dataset) {
       ->capture_default_str()
       ->check(kNonNegativeNumber);
   cmd->add_option("--objects", a->objects, "objects per scene MIN:MAX")->capture_default_str();
-  cmd->add_option("--soil", a->options.soil, "soil preset (default: drawn per scene)");
+  cmd->add_option("--soil", a->options.soil, "soil preset (default: drawn per scene)")
+      ->check(kSoilPreset);
   CLI::Option* surveys = cmd->add_option(
       "--from-surveys", a->surveys,
       "instead: the apexes a detector finds in these simulated surveys (gprmap dataset make)");
@@ -229,6 +230,7 @@ void registerTrainGprNet(CLI::App* train) {
       "gprnet", "Train GPRNet (segmentation and completion of sparse clouds) on synthetic scenes");
   cmd->add_option("-o,--output", o.output, "weights file (.pt)")->required();
   cmd->add_option("--variant", a->variant, "gprnet, or an ablation: no_tnet, no_seg, no_concat")
+      ->check(CLI::IsMember({"gprnet", "no_tnet", "no_seg", "no_concat"}))
       ->capture_default_str();
   cmd->add_option("--scenes", o.scenes, "training scenes")
       ->check(CLI::Range(1, 100000))

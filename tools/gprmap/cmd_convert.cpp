@@ -43,8 +43,7 @@ void registerConvert(CLI::App& app) {
   cmd->add_option("input", args->input, "GPR file in any readable format")->required();
   cmd->add_option("-o,--output", args->output, "output: .out/.h5 (gprMax HDF5) or .sgy/.segy")
       ->required();
-  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
-      ->capture_default_str();
+  addChannelOption(cmd, args->channel);
   cmd->callback([args] { runConvert(*args); });
 }
 

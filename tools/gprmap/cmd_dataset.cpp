@@ -17,7 +17,6 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/json_schema.h"
-#include "gprmap/core/options.h"
 #include "gprmap/core/staged_folder.h"
 #include "gprmap/core/version.h"
 #include "gprmap/detect/labelled_lines.h"
@@ -43,9 +42,6 @@ struct DatasetArgs {
 };
 
 void runDataset(const DatasetArgs& a) {
-  options::requireInRange("dataset", "scenes", a.scenes, 1, 1000000);
-  options::requireInRange("dataset", "lines", a.lines_per_direction, 2, 100);
-  options::requireInRange("dataset", "extent", a.extent_m, 1.0, 100.0);
   sim::RandomSceneOptions scene_options;
   scene_options.soil = a.soil;
   scene_options.extent_m = {a.extent_m, a.extent_m, 1.0};
@@ -119,23 +115,27 @@ void registerDataset(CLI::App& app) {
   auto args = std::make_shared<DatasetArgs>();
   CLI::App* make = dataset->add_subcommand(
       "make", "Random scenes and their simulated surveys with ground truth");
-  make->add_option("--scenes", args->scenes, "number of scenes")->required();
+  make->add_option("--scenes", args->scenes, "number of scenes")
+      ->required()
+      ->check(CLI::Range(1, 1000000));
   make->add_option("--seed", args->seed, "seed of the whole data set")
       ->required()
       ->check(kNonNegativeNumber);
   make->add_option("-o,--output", args->output, "folder to write")->required();
-  make->add_option("--soil", args->soil, "soil preset (default: drawn per scene)");
+  make->add_option("--soil", args->soil, "soil preset (default: drawn per scene)")
+      ->check(kSoilPreset);
   make->add_option("--objects", args->objects, "objects per scene, MIN:MAX")->capture_default_str();
   make->add_option("--heterogeneity-percent", args->heterogeneity_percent,
                    "soil permittivity std in per cent of it, MIN:MAX (drawn per soil)")
       ->capture_default_str();
-  make->add_option(
-          "--lines", args->lines_per_direction,
-          "lines each way, evenly from 0.2 m inside one edge to 0.2 m inside the other (>= 2)")
+  make->add_option("--lines", args->lines_per_direction,
+                   "lines each way, evenly from 0.2 m inside one edge to 0.2 m inside the other")
+      ->check(CLI::Range(2, 100))
       ->capture_default_str();
   make->add_option("--frequency-mhz", args->frequency_mhz, "antenna centre frequency")
       ->capture_default_str();
   make->add_option("--extent-m", args->extent_m, "scene size (square, 1 m deep)")
+      ->check(CLI::Range(1.0, 100.0))
       ->capture_default_str();
   make->add_option("--threads", args->threads, "worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))

@@ -125,7 +125,7 @@ void registerDetect(CLI::App& app) {
   addApexClassifierOptions(cmd, args->classifier_weights, args->no_classes);
   cmd->add_option("--trace-spacing-m", args->trace_spacing_m,
                   "trace spacing where the file has none (gprMax merged outputs)")
-      ->check(kPositiveNumber);
+      ->check(kTraceSpacing);
   cmd->add_option("--velocity", args->velocity_m_per_ns,
                   "known velocity [m/ns]: fit only position and depth")
       ->check(CLI::Range(0.01, 0.3));
@@ -151,8 +151,7 @@ void registerDetect(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   addKeepEchoesFlag(cmd, args->keep_echoes);
-  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
-      ->capture_default_str();
+  addChannelOption(cmd, args->channel);
   cmd->add_option("--threads", args->threads, "ParNet threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();

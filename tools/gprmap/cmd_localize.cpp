@@ -94,7 +94,9 @@ void runLocalize(const LocalizeArgs& a) {
   localize::LocalizeQuery q = describer.query(rg, a.trace, sequence ? a.traces : 1, time_zero_s,
                                               sequence ? 0.0 : a.time_search_ns, a.scan);
   localize::requireStoreKind(store, q.kind, a.scan);
-  q.spacing_m = a.spacing_m.value_or(rg.traceSpacing_m().value_or(0.0));
+  // The file's spacing: its header's, else its traces' positions' (gprMax files, simulated lines).
+  q.spacing_m =
+      a.spacing_m.value_or(rg.traceSpacing_m().value_or(file.info.trace_spacing_m.value_or(0.0)));
   q.prior_P = store.options().crs.toProjected({lat, lon, 0.0});
   q.radius_m = a.radius_m;
   const localize::LocalizeResult r = localize::localizeInStore(store, q, o);
@@ -326,7 +328,7 @@ void registerLocalize(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--spacing-m", a->spacing_m,
                   "distance between the query traces (default: the file's)")
-      ->check(kPositiveNumber);
+      ->check(kTraceSpacing);
   cmd->add_option("--method", a->method,
                   "sequence (the traces matched jointly along the track) or single (the first "
                   "trace alone; correlation is the same)")
@@ -365,7 +367,9 @@ void registerEvalLocalize(CLI::App* eval) {
   auto a = std::make_shared<EvalLocalizeArgs>();
   CLI::App* cmd =
       eval->add_subcommand("localize", "The paper's localization protocol on a simulated survey");
-  cmd->add_option("--soil", a->options.soil, "soil preset")->capture_default_str();
+  cmd->add_option("--soil", a->options.soil, "soil preset")
+      ->check(kSoilPreset)
+      ->capture_default_str();
   cmd->add_option("--db", a->options.database, "database locations")
       ->check(CLI::Range(20, 1000000))
       ->capture_default_str();

@@ -84,10 +84,10 @@ void registerPlot(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.3));
   cmd->add_option("--component", args->component, "field component of a gprMax file")
       ->capture_default_str();
-  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
-      ->capture_default_str();
+  addChannelOption(cmd, args->channel);
   cmd->add_option("--clip-percentile", args->image.clip_percentile,
                   "clip amplitudes at this percentile of |value|")
+      ->check(CLI::Range(1.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--title", args->image.title, "title (default: the file name)");
   cmd->add_option("--truth", args->truth,

@@ -63,8 +63,7 @@ void registerProcess(CLI::App& app) {
   cmd->add_option("input", args->input, "GPR file in any readable format");
   cmd->add_option("--chain", args->chain, "processing chain (JSON list of steps)");
   cmd->add_option("-o,--output", args->output, "output: .out/.h5 (gprMax HDF5) or .sgy/.segy");
-  cmd->add_option("--channel", args->channel, "channel of a multi-channel file (from 0)")
-      ->capture_default_str();
+  addChannelOption(cmd, args->channel);
   cmd->add_flag("--list", args->list, "list the steps and their options");
   cmd->add_flag("--schema", args->schema, "print the JSON Schema of chain files");
   cmd->callback([args] { runProcess(*args); });

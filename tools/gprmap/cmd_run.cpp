@@ -29,7 +29,7 @@ struct RunArgs {
 Eigen::Vector3d parseVector3(const std::string& text, const std::string& flag) {
   Eigen::Vector3d v;
   if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &v.x(), &v.y(), &v.z()) != 3 || !v.allFinite()) {
-    throw ConfigError(fmt::format("{} must be three numbers F,L,U, got '{}'", flag, text));
+    throw CLI::ValidationError(flag, fmt::format("must be three numbers F,L,U, got '{}'", text));
   }
   return v;
 }
@@ -129,7 +129,7 @@ void registerRun(CLI::App& app) {
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--trace-spacing-m", a->options.trace_spacing_m,
                   "trace spacing where files have none")
-      ->check(kPositiveNumber);
+      ->check(kTraceSpacing);
   cmd->add_option("--trace-interval-s", a->trace_interval_s,
                   "time between traces, for trajectories keyed by time only")
       ->check(kPositiveNumber);

@@ -26,7 +26,7 @@ struct SceneArgs {
 void runRandom(SceneArgs a) {
   std::tie(a.options.min_objects, a.options.max_objects) = parseMinMax(a.objects, "--objects");
   if (!a.extent.empty()) {
-    if (a.extent.size() != 3) throw ConfigError("--extent takes X,Y,DEPTH in metres");
+    if (a.extent.size() != 3) throw CLI::ValidationError("--extent", "takes X,Y,DEPTH in metres");
     a.options.extent_m = {a.extent[0], a.extent[1], a.extent[2]};
   }
   requireOutputFolder(a.output);
@@ -52,9 +52,11 @@ void registerScene(CLI::App& app) {
   random->add_option("--seed", args->options.seed, "random seed")
       ->required()
       ->check(kNonNegativeNumber);
-  random->add_option(
-      "--soil", args->options.soil,
-      "dry_sand, wet_sand, dry_clay, wet_clay, loamy_sand or wet_loamy_sand (default: drawn)");
+  random
+      ->add_option(
+          "--soil", args->options.soil,
+          "dry_sand, wet_sand, dry_clay, wet_clay, loamy_sand or wet_loamy_sand (default: drawn)")
+      ->check(kSoilPreset);
   random->add_option("--objects", args->objects, "number of objects, MIN:MAX")
       ->capture_default_str();
   random->add_option("--extent", args->extent, "X,Y,DEPTH in metres (default 4,4,1.5)")

@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -30,6 +32,7 @@ struct SimulateArgs {
   std::string mode = "full";
   std::string output;
   std::string png;
+  bool mode_given = false;  ///< --mode on the command line (a scene's choice, not an .in file's)
   int traces = 1;
   sim::SimulationOptions options;
 };
@@ -58,9 +61,17 @@ void runSurvey(const SimulateArgs& a) {
 }
 
 void runSimulate(const SimulateArgs& a) {
-  if (std::filesystem::path(a.model).extension() == ".json") return runSurvey(a);
+  if (std::filesystem::path(a.model).extension() == ".json") {
+    if (!a.png.empty())
+      throw ConfigError("--png is for gprMax input files; draw a survey's lines with gprmap plot");
+    return runSurvey(a);
+  }
   if (!a.plan.empty())
     throw ConfigError("--plan is for scenes (scene.json), not gprMax input files");
+  if (a.mode_given)
+    throw ConfigError(
+        "--mode is for scenes (scene.json); a gprMax input file is always solved "
+        "in full");
   requireOutputFolder(a.output);
   if (io::formatFromExtension(a.output) != io::GprFormat::kGprMax)
     throw ConfigError(fmt::format("{}: simulate writes gprMax HDF5 (.out, .h5)", a.output));
@@ -75,6 +86,15 @@ void runSimulate(const SimulateArgs& a) {
                     [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   const sim::SimulationResult result = sim::simulate(model, a.options, &progress);
   const io::GprMaxOutput out = sim::toGprMaxOutput(model, result);
+  // Values beyond single precision (an amplitude of 1e300, a permittivity of 1e300) overflow the
+  // fields: such a B-scan is refused, not written.
+  for (const io::GprMaxReceiver& rx : out.rxs)
+    for (const auto& [component, samples] : rx.components)
+      if (!std::all_of(samples.begin(), samples.end(), [](float v) { return std::isfinite(v); }))
+        throw ConfigError(
+            fmt::format("{}: the simulated {} at {} is not finite (values beyond "
+                        "single precision in the model)",
+                        a.model, component, rx.name));
   io::writeGprMaxOutput(out, a.output);
   fmt::print("wrote {}: {} trace(s) x {} iterations, grid {} x {} cells, dt {:.5g} ps\n", a.output,
              a.traces, model.iterations(), model.nx(), model.ny(), model.dt_s() * 1e12);
@@ -114,7 +134,10 @@ void registerSimulate(CLI::App& app) {
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd->add_option("--png", args->png, "also write a picture of the Ez B-scan");
-  cmd->callback([args] { runSimulate(*args); });
+  cmd->callback([args, cmd] {
+    args->mode_given = cmd->count("--mode") > 0;
+    runSimulate(*args);
+  });
 }
 
 }  // namespace gprmap::cli

@@ -41,11 +41,12 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t n, const s
       v.push_back(std::stod(part, &used));
       if (used != part.size() || !std::isfinite(v.back())) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw ConfigError(fmt::format("{}: '{}' is not a number", flag, part));
+      throw CLI::ValidationError(flag, fmt::format("'{}' is not a number", part));
     }
   }
   if (v.size() != n)
-    throw ConfigError(fmt::format("{} needs {} comma-separated numbers, got '{}'", flag, n, text));
+    throw CLI::ValidationError(flag,
+                               fmt::format("needs {} comma-separated numbers, got '{}'", n, text));
   return v;
 }
 
@@ -139,7 +140,7 @@ void runExport(const ExportArgs& e) {
                  r.bytes);
       return;
     }
-    if (e.out.empty()) throw ConfigError("export: give -o DIR or --stream");
+    if (e.out.empty()) throw CLI::ValidationError("-o", "give -o DIR or --stream");
     exporting::DracoExportReport r;
     StagedFolder(e.out, "draco_index.json").write([&](const std::filesystem::path& folder) {
       r = exporting::exportDraco(store, folder, e.draco);

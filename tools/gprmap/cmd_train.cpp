@@ -152,7 +152,9 @@ void registerTrain(CLI::App& app) {
   parnet->add_option("--data", args->data, "data set or survey folder (repeatable)")->required();
   parnet->add_option("-o,--output", o.output, "weights file to write")->required();
   parnet->add_option("--init", o.initial_weights, "start from these weights");
-  parnet->add_option("--epochs", o.epochs, "epochs")->capture_default_str();
+  parnet->add_option("--epochs", o.epochs, "epochs")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   parnet->add_option("--steps-per-epoch", o.steps_per_epoch, "steps per epoch (0 = lines / batch)")
       ->capture_default_str();
   parnet
@@ -160,12 +162,16 @@ void registerTrain(CLI::App& app) {
           "--max-steps", o.max_steps,
           "stop after this many steps, the learning-rate schedule unchanged (0 = no limit)")
       ->capture_default_str();
-  parnet->add_option("--batch", o.batch, "lines per step")->capture_default_str();
+  parnet->add_option("--batch", o.batch, "lines per step")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
   parnet
       ->add_option("--crop-traces", o.crop_traces,
                    "image columns per training window (traces at 2 cm and 800 MHz)")
+      ->check(CLI::Range(32, 4096))
       ->capture_default_str();
   parnet->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")
+      ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
   parnet->add_option("--seed", o.seed, "seed of batches, augmentation and initial weights")
       ->capture_default_str()

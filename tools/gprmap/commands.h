@@ -28,6 +28,12 @@ void addKeepEchoesFlag(CLI::App* cmd, bool& keep_echoes);
 /// number"), where CLI11's own print the whole range of a double.
 extern const CLI::Validator kPositiveNumber;
 extern const CLI::Validator kNonNegativeNumber;
+/// A trace spacing: finite, 1e-05 to 100 m (what detection's options accept).
+extern const CLI::Validator kTraceSpacing;
+/// A soil preset's name (sim/soil.h).
+extern const CLI::Validator kSoilPreset;
+/// --channel N of the commands that read one channel of a GPR file.
+void addChannelOption(CLI::App* cmd, std::size_t& channel);
 
 void registerSimulate(CLI::App& app);
 void registerPlot(CLI::App& app);

@@ -31,8 +31,14 @@ class AtomicFile {
 };
 
 /// Throws IoError("<target>: folder '<folder>' does not exist") unless the folder that will hold
-/// `target` exists; lets long jobs fail before the work rather than after it.
+/// `target` exists, and IoError if `target` is a folder; lets long jobs fail before the work
+/// rather than after it.
 void requireOutputFolder(const std::filesystem::path& target);
+
+/// Throws IoError naming `folder` unless it is a folder or could be made: the nearest part of it
+/// that exists must be a writable folder (checked before work that cannot be undone, such as a
+/// store's commit, whose report folder is made after it).
+void requireCreatableFolder(const std::filesystem::path& folder);
 
 /// Writes `content` to `target` atomically; throws IoError naming the file.
 void writeFileAtomically(const std::filesystem::path& target, const std::string& content);

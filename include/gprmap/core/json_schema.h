@@ -24,8 +24,17 @@ void validateJson(const nlohmann::json& document, const nlohmann::json& schema,
 /// is none of that name.
 const nlohmann::json& embeddedSchema(const std::string& name);
 
-/// Reads a JSON file, validates it against the embedded schema `schema_name` and returns it.
-/// Throws IoError (missing), FormatError (malformed JSON, with line and column, or invalid).
+/// Values nested deeper than this are refused (a FormatError, not a stack overflow in whatever
+/// walks the document next); gprmap's own files nest a few levels.
+constexpr int kMaxJsonDepth = 64;
+
+/// Reads a JSON file (core/input_file.h's checks first). Throws IoError (missing, a folder, not a
+/// regular file), FormatError (malformed JSON, with line and column; nesting beyond
+/// kMaxJsonDepth).
+nlohmann::json readJsonFile(const std::string& path);
+
+/// readJsonFile, then validated against the embedded schema `schema_name`; FormatError naming
+/// the file and the first violation.
 nlohmann::json readValidatedJson(const std::string& path, const std::string& schema_name);
 
 }  // namespace gprmap

@@ -18,5 +18,8 @@ std::vector<std::string> splitCsv(const std::string& line);
 /// 200 characters, no '/', '\\' or control characters, no leading '.' (so neither "." nor "..",
 /// nor a hidden name).
 bool isPlainName(const std::string& s);
+/// `s` with each control character (a newline, a tab, ...) shown as '?', so that an error
+/// message quoting it stays on one line.
+std::string printable(std::string s);
 
 }  // namespace gprmap::text

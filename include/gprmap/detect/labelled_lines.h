@@ -58,7 +58,8 @@ std::vector<DatasetSurvey> datasetSurveys(const std::filesystem::path& folder,
                                           std::uint64_t* dataset_seed = nullptr);
 
 /// Lines of a survey folder (manifest.json) or of a data set folder (dataset.json). Throws
-/// IoError / FormatError naming the file for anything missing or malformed.
+/// IoError / FormatError naming the file for anything missing or malformed, and FormatError for a
+/// folder that holds no lines.
 std::vector<LabelledLine> loadLabelledLines(const std::filesystem::path& folder);
 
 /// The line's dominant frequency [Hz]: its antenna's, else the spectrum's peak (bscan_prep.h).

@@ -22,6 +22,7 @@ struct SurveyLineInput {
   std::filesystem::path bscan;
   std::filesystem::path trajectory;    ///< empty: the line's own GNSS fixes
   std::filesystem::path ground_truth;  ///< simulated surveys only
+  std::optional<std::size_t> traces;   ///< what a simulated survey's manifest lists
 };
 
 struct SurveyInput {
