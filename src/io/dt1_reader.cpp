@@ -175,8 +175,13 @@ GprFile readDt1(const fs::path& path) {
   }
   rg.traceSpacing_m() = info.trace_spacing_m;
   if (info.frequency_mhz) rg.antenna().frequency_hz = *info.frequency_mhz * 1e6;
-  if (const auto sep = hd.optionalNumber("ANTENNA SEPARATION"))
+  if (const auto sep = hd.optionalNumber("ANTENNA SEPARATION")) {
+    // Antennas are centimetres to a few metres apart; 1e308 is a damaged header.
+    if (!(*sep >= 0 && *sep * unit <= 100.0))
+      throw FormatError(fmt::format("{}: ANTENNA SEPARATION = {} is impossible (0 to 100 m)",
+                                    hd_path.string(), *sep));
     rg.antenna().separation_m = *sep * unit;
+  }
   rg.antenna().name = info.frequency_mhz ? fmt::format("{:g} MHz", *info.frequency_mhz) : "";
   info.antenna = rg.antenna().name;
 

@@ -90,8 +90,13 @@ class Reader {
     if (rank < 1 || rank > 2) fail(fmt::format("dataset '{}' has rank {}", name, rank));
     dims.assign(static_cast<std::size_t>(rank), 0);
     H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
-    std::size_t n = 1;
-    for (hsize_t v : dims) n *= v;
+    // A damaged header can state dimensions of terabytes: no B-scan holds 2^31 values (8 GiB).
+    constexpr double kMaxValues = 2147483648.0;
+    double values = 1.0;
+    for (hsize_t v : dims) values *= static_cast<double>(v);
+    if (values > kMaxValues)
+      fail(fmt::format("dataset '{}' states {} values, more than any B-scan holds", name, values));
+    const std::size_t n = static_cast<std::size_t>(values);
     std::vector<float> out(n);
     if (n > 0 &&
         H5Dread(d.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
@@ -260,7 +265,8 @@ GprMaxOutput readInProcess(const fs::path& path) {
   out.iterations = r.numbers<std::int64_t>(root, "Iterations", 1)[0];
   out.dt_s = r.numbers<double>(root, "dt", 1)[0];
   if (out.iterations <= 0) r.fail(fmt::format("Iterations is {}", out.iterations));
-  if (!(out.dt_s > 0)) r.fail(fmt::format("dt is {}", out.dt_s));
+  // A GPR time step lies between femtoseconds and microseconds; inf or 1e300 s is a damaged file.
+  if (!(out.dt_s > 0 && out.dt_s < 1e-3)) r.fail(fmt::format("dt is {} s", out.dt_s));
   if (r.hasAttr(root, "PulseDeparture")) {
     out.pulse_departure_s = r.numbers<double>(root, "PulseDeparture", 1)[0];
     const double window_s = static_cast<double>(out.iterations) * out.dt_s;

@@ -4,11 +4,14 @@
 #include <openvdb/openvdb.h>
 
 #include <mutex>
+#include <new>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/text.h"
 #include "gprmap/core/version.h"
 
 namespace gprmap::tiles::detail {
@@ -137,6 +140,19 @@ std::size_t writeTileVdb(const TileContent& tile, const StoreOptions& options,
   return occupied;
 }
 
+namespace {
+/// OpenVDB's message about a damaged file, on one line and at most 120 characters (it can quote
+/// kilobytes of the file's bytes as a grid type's name).
+std::string brief(std::string message) {
+  message = text::printable(std::move(message));
+  std::string squeezed;
+  for (char c : message)
+    if (!(c == ' ' && !squeezed.empty() && squeezed.back() == ' ')) squeezed += c;
+  if (squeezed.size() > 120) squeezed = squeezed.substr(0, 117) + "...";
+  return squeezed;
+}
+}  // namespace
+
 TileContent readTileVdb(const std::filesystem::path& path, const StoreOptions& options,
                         const TileKey& key) {
   initializeOpenVdb();
@@ -196,7 +212,11 @@ TileContent readTileVdb(const std::filesystem::path& path, const StoreOptions& o
     }
     file.close();
   } catch (const openvdb::Exception& e) {
-    throw FormatError(fmt::format("{}: unreadable tile: {}", name, e.what()));
+    throw FormatError(fmt::format("{}: unreadable tile: {}", name, brief(e.what())));
+  } catch (const std::bad_alloc&) {  // a length field of a damaged file asks for gigabytes
+    throw FormatError(fmt::format("{}: unreadable tile: a length in it exceeds the memory", name));
+  } catch (const std::length_error&) {
+    throw FormatError(fmt::format("{}: unreadable tile: a length in it is impossible", name));
   }
   return tile;
 }

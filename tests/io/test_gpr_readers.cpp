@@ -287,6 +287,19 @@ TEST(Synthetic, Dt1FloatVariantAndRd7) {
   }
   const GprFile f = readGprFile(dir / "f.DT1");
   EXPECT_EQ(f.info.bits, 32);
+  {  // the same file with a damaged antenna separation (1e308 m) in its header
+    std::ofstream(dir / "f.HD") << "1234\nNUMBER OF TRACES = 2\nNUMBER OF PTS/TRC = 4\n"
+                                   "TOTAL TIME WINDOW = 10\nPOSITION UNITS = m\nSTEP SIZE USED = "
+                                   "0.25\nANTENNA SEPARATION = 1e308\n";
+    try {
+      readGprFile(dir / "f.DT1");
+      ADD_FAILURE() << "an antenna separation of 1e308 m was read";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("f.HD: ANTENNA SEPARATION = 1e+308 is impossible"),
+                std::string::npos)
+          << e.what();
+    }
+  }
   EXPECT_EQ(f.channels[0].at(3, 1), 1.5f - 1.0f);
   EXPECT_NEAR(f.info.dt_ns, 2.5, 1e-12);
   {

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "gprmap/core/error.h"
 #include "gprmap/io/gprmax_output.h"
@@ -129,6 +130,25 @@ TEST(GprMaxOutput, ThePulseDepartureRoundTripsAndIsChecked) {
   } catch (const FormatError& e) {
     EXPECT_NE(std::string(e.what()).find("late.out"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("PulseDeparture"), std::string::npos) << e.what();
+  }
+}
+
+// A time step of 1e300 s or inf (a damaged header) is refused naming the file, not carried into
+// a conversion as an infinite time window.
+TEST(GprMaxOutput, AnImpossibleTimeStepIsRefused) {
+  TempDir dir;
+  for (const double dt_s : {1e300, std::numeric_limits<double>::infinity()}) {
+    GprMaxOutput out = smallBscan();
+    out.dt_s = dt_s;
+    writeGprMaxOutput(out, dir / "dt.out");
+    try {
+      readGprMaxOutput(dir / "dt.out");
+      ADD_FAILURE() << "dt " << dt_s << " read";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("dt.out: not a gprMax output file: dt is"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 
