@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 #include "gprmap/core/text.h"
 
 namespace gprmap::csv {
@@ -41,6 +42,7 @@ void forEachRow(std::istream& in, const std::string& file, std::size_t header_fi
 std::vector<std::vector<double>> readColumns(const std::filesystem::path& csv,
                                              const std::vector<std::string>& names) {
   const std::string file = csv.string();
+  requireRegularFile(csv);
   std::ifstream in(csv);
   if (!in) throw IoError(fmt::format("{}: cannot open", file));
   std::string line;

@@ -5,12 +5,12 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 #include "gprmap/core/text.h"
 
 namespace gprmap::sim {
@@ -298,15 +298,7 @@ ModelSpec parseGprMaxInputText(const std::string& text, const std::string& name)
 }
 
 ModelSpec parseGprMaxInput(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw IoError(fmt::format("{}: {}", path.string(),
-                              std::filesystem::exists(path) ? "cannot read file" : "no such file"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  ModelSpec m = parseGprMaxInputText(text.str(), path.string());
-  return m;
+  return parseGprMaxInputText(readWholeFile(path), path.string());
 }
 
 }  // namespace gprmap::sim

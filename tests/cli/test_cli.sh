@@ -205,6 +205,11 @@ expect_error "a named pipe is refused, not read for ever" "pipe.out: is not a re
 mkdir "$WORK/folder_chain.json"
 expect_error "a folder given as a chain" "folder_chain.json: is a folder, not a file" process "$REF/bscan_pipe_sand_merged.out" --chain "$WORK/folder_chain.json" -o "$WORK/out.out"
 /usr/bin/python3 -c 'import sys; open(sys.argv[1], "w").write("[{\"step\": \"dewow\", \"window_ns\": " + "[" * 100000 + "]" * 100000 + "}]")' "$WORK/deep.json"
+mkdir "$WORK/folder.in"
+expect_error "a folder given as a gprMax input file" "folder.in: is a folder, not a file" simulate "$WORK/folder.in" -o "$WORK/out.out"
+expect_usage_error "a working folder that is a file" "eval localize: --work: '$WORK/fine.in' exists and is not a folder" eval localize --work "$WORK/fine.in"
+sed 's/"trace_spacing_m": [0-9.]*/"trace_spacing_m": 1e-9/' "$EX/surveys/two_parallel_pipes_line.json" >"$WORK/plan_fine.json"
+expect_error "a plan's trace spacing of a nanometre" "plan_fine.json: /trace_spacing_m: must be >= 0.0001" simulate "$WORK/scene_ok.json" --plan "$WORK/plan_fine.json" -o "$WORK/out.out"
 expect_error "JSON nested 100000 deep" "deep.json: JSON nested deeper than 64 levels" process "$REF/bscan_pipe_sand_merged.out" --chain "$WORK/deep.json" -o "$WORK/out.out"
 
 echo "$passed passed, $failed failed"

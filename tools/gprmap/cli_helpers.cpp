@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include "commands.h"
 #include "gprmap/core/error.h"
@@ -41,6 +42,15 @@ const CLI::Validator kSoilPreset = CLI::Validator(
       return "unknown soil '" + name + "' (known: " + known + ")";
     },
     "SOIL");
+
+const CLI::Validator kWorkFolder = CLI::Validator(
+    [](std::string& path) -> std::string {
+      std::error_code ec;
+      if (std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec))
+        return "'" + path + "' exists and is not a folder";
+      return {};
+    },
+    "FOLDER");
 
 void addChannelOption(CLI::App* cmd, std::size_t& channel) {
   cmd->add_option("--channel", channel, "channel of a multi-channel file (from 0)")

@@ -105,7 +105,8 @@ void registerEvalMap(CLI::App* eval) {
       ->check(CLI::Range(1e-3, 10.0))
       ->capture_default_str();
   cmd->add_option("--work", a->options.work,
-                  "folder for the temporary stores (default: a temporary folder)");
+                  "folder for the temporary stores (default: a temporary folder)")
+      ->check(kWorkFolder);
   cmd->add_flag("--json", a->json, "print the scores as JSON");
   cmd->callback([a] { runEvalMap(*a); });
 }

@@ -282,7 +282,8 @@ void registerTrainNetVlad(CLI::App* train) {
   cmd->add_option("--threads", a->training.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  cmd->add_option("--work", a->work, "folder for the simulated surveys (default: temporary)");
+  cmd->add_option("--work", a->work, "folder for the simulated surveys (default: temporary)")
+      ->check(kWorkFolder);
   cmd->add_flag("--reuse-simulations", a->data.reuse_simulations,
                 "read the passes an earlier run simulated into --work instead of simulating again");
   cmd->add_option("--negative-exclusion-m", a->training.negative_exclusion_m,
@@ -425,7 +426,8 @@ void registerEvalLocalize(CLI::App* eval) {
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
   cmd->add_option("--work", a->work,
-                  "folder for the simulated surveys and the store (default: temporary)");
+                  "folder for the simulated surveys and the store (default: temporary)")
+      ->check(kWorkFolder);
   cmd->add_flag("--json", a->json, "print JSON");
   cmd->callback([a] { runEvalLocalize(*a); });
 }

@@ -30,6 +30,8 @@ extern const CLI::Validator kPositiveNumber;
 extern const CLI::Validator kNonNegativeNumber;
 /// A trace spacing: finite, 1e-05 to 100 m (what detection's options accept).
 extern const CLI::Validator kTraceSpacing;
+/// A working folder: made if missing, refused if the path is a file.
+extern const CLI::Validator kWorkFolder;
 /// A soil preset's name (sim/soil.h).
 extern const CLI::Validator kSoilPreset;
 /// --channel N of the commands that read one channel of a GPR file.
