@@ -11,6 +11,7 @@
 #include "embedded_schemas.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/input_file.h"
+#include "gprmap/core/text.h"
 
 namespace gprmap {
 namespace {
@@ -18,11 +19,7 @@ namespace {
 using nlohmann::json;
 
 /// A value as an error message quotes it: its JSON, cut to 60 characters.
-std::string brief(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
-}
+std::string brief(const json& value) { return text::clipped(value.dump(), 60); }
 
 class Validator {
  public:

@@ -47,4 +47,9 @@ std::string printable(std::string s) {
   return s;
 }
 
+std::string clipped(std::string s, std::size_t max_size) {
+  if (s.size() > max_size) s = s.substr(0, max_size - 3) + "...";
+  return s;
+}
+
 }  // namespace gprmap::text

@@ -1,7 +1,6 @@
 #include "byte_reader.h"
 
 #include <fstream>
-#include <iterator>
 
 #include "gprmap/core/input_file.h"
 
@@ -10,10 +9,7 @@ namespace gprmap::io::detail {
 std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {
   requireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw IoError(fmt::format("{}: {}", path.string(),
-                              std::filesystem::exists(path) ? "cannot read file" : "no such file"));
-  }
+  if (!in) throw IoError(fmt::format("{}: cannot read file", path.string()));
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   in.seekg(0, std::ios::beg);
@@ -22,11 +18,6 @@ std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {
     throw IoError(fmt::format("{}: read failed", path.string()));
   }
   return bytes;
-}
-
-std::string readTextFile(const std::filesystem::path& path) {
-  const std::vector<std::uint8_t> bytes = readFileBytes(path);
-  return std::string(bytes.begin(), bytes.end());
 }
 
 }  // namespace gprmap::io::detail

@@ -16,8 +16,6 @@ namespace gprmap::io::detail {
 
 /// Reads a whole file; IoError if it is missing or unreadable.
 std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path);
-/// Reads a whole text file; IoError if it is missing or unreadable.
-std::string readTextFile(const std::filesystem::path& path);
 
 class ByteReader {
  public:

@@ -21,6 +21,7 @@
 
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 #include "gprmap/core/text.h"
 #include "nmea.h"
 #include "readers.h"
@@ -44,7 +45,7 @@ double unitToMetres(const std::string& unit, const std::string& name) {
 /// Projected x, y, z per trace from a GPS.xyz beside the line (comma or blank separated).
 std::vector<Eigen::Vector3d> readXyz(const fs::path& path) {
   std::vector<Eigen::Vector3d> out;
-  std::istringstream in(readTextFile(path));
+  std::istringstream in(readWholeFile(path));
   for (std::string line; std::getline(in, line);) {
     for (char& c : line) {
       if (c == ',' || c == ';' || c == '\t') c = ' ';
@@ -84,7 +85,7 @@ GprFile readDt1(const fs::path& path) {
     throw IoError(fmt::format("{}: companion header file {} is missing", name,
                               fs::path(path).replace_extension(".HD").filename().string()));
   }
-  const std::string hd_text = readTextFile(hd_path);
+  const std::string hd_text = readWholeFile(hd_path);
   const KeyValueText hd(hd_text, '=', hd_path.string());
   const double n_traces_d = hd.number("NUMBER OF TRACES");
   const double n_samples_d = hd.number("NUMBER OF PTS/TRC");
@@ -201,7 +202,7 @@ GprFile readDt1(const fs::path& path) {
   }
   const fs::path gps = companion(path, {".GPS", ".gps"});
   if (!gps.empty()) {
-    rg.gnss() = fixesPerTrace(parseTracedNmea(readTextFile(gps), gps.string()), traces);
+    rg.gnss() = fixesPerTrace(parseTracedNmea(readWholeFile(gps), gps.string()), traces);
   }
   info.has_gnss = !rg.gnss().empty() || utm.size() == traces;
   rg.provenance() = {name, "DT1", info.instrument.empty() ? "pulseEKKO" : info.instrument, ""};

@@ -20,6 +20,7 @@
 
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 #include "gprmap/core/logging.h"
 #include "nmea.h"
 #include "readers.h"
@@ -131,7 +132,8 @@ GprFile readDzt(const fs::path& path) {
 
   std::vector<GnssFix> fixes;
   const fs::path dzg = companion(path, {".DZG", ".dzg"});
-  if (!dzg.empty()) fixes = fixesPerTrace(parseTracedNmea(readTextFile(dzg), dzg.string()), traces);
+  if (!dzg.empty())
+    fixes = fixesPerTrace(parseTracedNmea(readWholeFile(dzg), dzg.string()), traces);
   info.has_gnss = !fixes.empty();
 
   const float centre = bits == 32 ? 0.0f : static_cast<float>(1u << (bits - 1));

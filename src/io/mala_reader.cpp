@@ -14,6 +14,7 @@
 
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 #include "nmea.h"
 #include "readers.h"
 
@@ -35,7 +36,7 @@ std::optional<double> frequencyFromName(const std::string& name) {
 
 std::vector<TracedFix> readCor(const fs::path& path) {
   std::vector<TracedFix> out;
-  std::istringstream in(readTextFile(path));
+  std::istringstream in(readWholeFile(path));
   for (std::string line; std::getline(in, line);) {
     for (char& ch : line) {
       if (ch == ',' || ch == ';') ch = ' ';  // some systems separate with commas
@@ -70,7 +71,7 @@ GprFile readMala(const fs::path& path, GprFormat format) {
     throw IoError(fmt::format("{}: companion header file {} is missing", name,
                               fs::path(path).replace_extension(".rad").filename().string()));
   }
-  const KeyValueText rad(readTextFile(rad_path), ':', rad_path.string());
+  const KeyValueText rad(readWholeFile(rad_path), ':', rad_path.string());
   const double samples_d = rad.number("SAMPLES");
   if (samples_d < 1 || samples_d > 1e6 || samples_d != std::floor(samples_d)) {
     throw FormatError(fmt::format("{}: SAMPLES must be a whole number from 1 to 1e6, got {}",

@@ -286,7 +286,8 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   const fs::path store_written = new_store ? new_store->path() : store_folder;
   // The run's report is written after the store's commit: a folder it cannot be written to fails
   // the run now, before the store changes.
-  requireCreatableFolder(options.output_folder.empty() ? store_written / "runs" / report.survey_id
+  const fs::path run_folder = fs::path("runs") / report.survey_id;
+  requireCreatableFolder(options.output_folder.empty() ? store_written / run_folder
                                                        : options.output_folder);
   const ProjectedCrs crs =
       existing ? existing->options().crs : (options.crs ? *options.crs : crsForSurvey(in));
@@ -478,7 +479,6 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   cloud.survey_id = report.survey_id;
   cloud.points = points;
   // The run's folder is made once the store holds the survey, so that a failed run leaves none.
-  const fs::path run_folder = fs::path("runs") / report.survey_id;
   const fs::path out_folder =
       options.output_folder.empty() ? store_folder / run_folder : options.output_folder;
   // An --out inside a new store is written into its staging folder, so that it moves with it.

@@ -147,7 +147,7 @@ Trajectory readTrajectoryNmea(const std::filesystem::path& path, const Projected
   constexpr double kDay_s = 86400.0;
   double day_offset_s = 0.0;
   std::optional<double> previous_s;
-  std::vector<std::optional<double>> course_deg;  // RMC's course at each fix's time of day
+  std::vector<std::optional<Eigen::Quaterniond>> from_course;  // RMC's course at the fix's time
   for (const io::GgaFix& gga : fixes) {
     TrajectorySample s;
     const double time_of_day_s = *gga.fix.time_of_day_s;
@@ -163,18 +163,18 @@ Trajectory readTrajectoryNmea(const std::filesystem::path& path, const Projected
       throw FormatError(fmt::format("{}: {}", name, e.what()));
     }
     const auto c = course_by_time_cs.find(std::lround(time_of_day_s * 100.0));
-    course_deg.push_back(c != course_by_time_cs.end() ? std::optional(c->second) : std::nullopt);
-    if (course_deg.back()) s.q_P_B = attitudeFromHeading(crs, g, *course_deg.back());
+    from_course.push_back(c != course_by_time_cs.end()
+                              ? std::optional(attitudeFromHeading(crs, g, c->second))
+                              : std::nullopt);
     t.samples.push_back(s);
   }
-  // Where RMC gave no course for a fix (standing still, or not logged with it) the track decides.
-  std::vector<TrajectorySample> from_track = t.samples;
-  attitudesFromTrack(from_track);
+  // The track's heading, kept where RMC gave no course for a fix (standing still, or not logged
+  // with it).
+  attitudesFromTrack(t.samples);
   for (std::size_t i = 0; i < t.samples.size(); ++i) {
-    if (course_deg[i])
-      t.has_attitude = true;
-    else
-      t.samples[i].q_P_B = from_track[i].q_P_B;
+    if (!from_course[i]) continue;
+    t.samples[i].q_P_B = *from_course[i];
+    t.has_attitude = true;
   }
   return t;
 }

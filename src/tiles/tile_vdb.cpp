@@ -55,6 +55,15 @@ typename GridT::Ptr contributionGrid(const std::string& survey, const std::strin
   return grid;
 }
 
+/// OpenVDB's message about a damaged file, on one line and at most 120 characters (it can quote
+/// kilobytes of the file's bytes as a grid type's name).
+std::string brief(const std::string& message) {
+  std::string squeezed;
+  for (char c : text::printable(message))
+    if (!(c == ' ' && !squeezed.empty() && squeezed.back() == ' ')) squeezed += c;
+  return text::clipped(std::move(squeezed), 120);
+}
+
 }  // namespace
 
 std::size_t writeTileVdb(const TileContent& tile, const StoreOptions& options,
@@ -139,19 +148,6 @@ std::size_t writeTileVdb(const TileContent& tile, const StoreOptions& options,
   out.commit();
   return occupied;
 }
-
-namespace {
-/// OpenVDB's message about a damaged file, on one line and at most 120 characters (it can quote
-/// kilobytes of the file's bytes as a grid type's name).
-std::string brief(std::string message) {
-  message = text::printable(std::move(message));
-  std::string squeezed;
-  for (char c : message)
-    if (!(c == ' ' && !squeezed.empty() && squeezed.back() == ' ')) squeezed += c;
-  if (squeezed.size() > 120) squeezed = squeezed.substr(0, 117) + "...";
-  return squeezed;
-}
-}  // namespace
 
 TileContent readTileVdb(const std::filesystem::path& path, const StoreOptions& options,
                         const TileKey& key) {

@@ -21,5 +21,7 @@ bool isPlainName(const std::string& s);
 /// `s` with each control character (a newline, a tab, ...) shown as '?', so that an error
 /// message quoting it stays on one line.
 std::string printable(std::string s);
+/// `s` cut to at most `max_size` characters, the last three "..." where it was cut (max_size > 3).
+std::string clipped(std::string s, std::size_t max_size);
 
 }  // namespace gprmap::text
