@@ -168,7 +168,7 @@ void GprNetTrainingOptions::validate() const {
   options::requireInRange(owner, "steps", steps, 1, 10000000);
   options::requireInRange(owner, "batch", batch, 2, 1024);
   options::requireInRange(owner, "learning rate", learning_rate, 1e-7, 1.0);
-  options::requireInRange(owner, "threads", threads, 0, 256);
+  options::requireInRange(owner, "threads", threads, 0, 1024);
   options::requireInRange(owner, "chamfer weight", chamfer_weight, 0.0, 1e6);
   options::requireInRange(owner, "segmentation weight", segmentation_weight, 0.0, 1e6);
   options::requireInRange(owner, "orthogonality weight", orthogonality_weight, 0.0, 1e6);

@@ -11,8 +11,10 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/input_file.h"
 #include "gprmap/core/text.h"
 #include "gprmap/core/version.h"
+#include "vdb_layout.h"
 
 namespace gprmap::tiles::detail {
 namespace {
@@ -155,6 +157,7 @@ TileContent readTileVdb(const std::filesystem::path& path, const StoreOptions& o
   const std::string name = path.string();
   TileContent tile;
   tile.key = key;
+  requireVdbLayout(name, readWholeFile(path));
   try {
     openvdb::io::File file(name);
     file.open(false);
@@ -209,7 +212,7 @@ TileContent readTileVdb(const std::filesystem::path& path, const StoreOptions& o
     file.close();
   } catch (const openvdb::Exception& e) {
     throw FormatError(fmt::format("{}: unreadable tile: {}", name, brief(e.what())));
-  } catch (const std::bad_alloc&) {  // a length field of a damaged file asks for gigabytes
+  } catch (const std::bad_alloc&) {  // a damaged length in a tree (vdb_layout.h checks the rest)
     throw FormatError(fmt::format("{}: unreadable tile: a length in it exceeds the memory", name));
   } catch (const std::length_error&) {
     throw FormatError(fmt::format("{}: unreadable tile: a length in it is impossible", name));

@@ -38,7 +38,7 @@ check "simulate reports speed" 'grep -q "million cell updates/s" "$WORK/log"'
 check "plot a gprMax file" '[ $? -eq 0 ] && [ "$(head -c 4 "$WORK/p.png" | tail -c 3)" = "PNG" ]'
 expect_error "plot a missing file" "no such file" plot "$WORK/none.out" -o "$WORK/out.png"
 # Command lines CLI11 rejects: one line naming the command and the option, exit code 2.
-expect_usage_error "usage: a value out of range" "eval complete: --corroboration-radius-m: Value -1 not in range" eval complete --data "$WORK" --corroboration-radius-m -1
+expect_usage_error "usage: a value out of range" "eval complete: --corroboration-radius-m: must be in [0, 100], got -1" eval complete --data "$WORK" --corroboration-radius-m -1
 expect_usage_error "usage: a name not among the choices" "train gprnet: --chamfer: l3 not in" train gprnet -o "$WORK/out.out" --chamfer l3
 expect_usage_error "usage: a required argument missing" "see gprmap detect --help" detect
 expect_usage_error "usage: no subcommand" "A subcommand is required (see gprmap --help)"
@@ -93,6 +93,13 @@ EX="$(dirname "$0")/../../examples"
 expect_usage_error "scene random: --objects of another form" "scene random: --objects: must be MIN:MAX, got '2:6:7'" scene random --seed 7 --objects 2:6:7 -o "$WORK/out.out"
 expect_usage_error "scene random: an unknown soil" "scene random: --soil: unknown soil 'mud'" scene random --seed 7 --soil mud -o "$WORK/out.out"
 expect_usage_error "scene random: an extent of two numbers" "scene random: --extent: takes X,Y,DEPTH in metres" scene random --seed 7 --extent 4,4 -o "$WORK/out.out"
+expect_usage_error "scene random: a seed of 2^64" "scene random: --seed: must be an integer from 0 to 18446744073709551615, got 18446744073709551616" scene random --seed 18446744073709551616 -o "$WORK/out.out"
+expect_usage_error "scene random: a seed in hexadecimal" "scene random: --seed: must be an integer from 0 to 18446744073709551615, got 0x10" scene random --seed 0x10 -o "$WORK/out.out"
+"$GPRMAP" scene random --seed 18446744073709551615 -o "$WORK/s_max.json" >/dev/null 2>&1
+check "scene random: the largest seed is taken" "test -s '$WORK/s_max.json'"
+expect_usage_error "train gprnet: a learning rate above 1" "train gprnet: --lr: must be in [1e-07, 1], got 2" train gprnet -o "$WORK/out.pt" --lr 2
+expect_usage_error "train apex-classifier: no augmented rounds" "train apex-classifier: --rounds: Value 0 not in range 1 to 1000" train apex-classifier --data "$WORK" -o "$WORK/out.pt" --rounds 0
+expect_usage_error "train apex-classifier: label smoothing above 0.5" "train apex-classifier: --label-smoothing: must be in [0, 0.5], got 0.7" train apex-classifier --data "$WORK" -o "$WORK/out.pt" --label-smoothing 0.7
 expect_usage_error "dataset make: one line each way" "dataset make: --lines: Value 1 not in range 2 to 100" dataset make --scenes 1 --seed 1 --lines 1 -o "$WORK/out.out"
 expect_usage_error "an unknown log level" "--log-level: loud not in {debug,info,warning,error,off}" --log-level loud info "$REF/bscan_pipe_sand_merged.out"
 check "scene random is reproducible" 'cmp -s "$WORK/s1.json" "$WORK/s2.json" && grep -q "wet_clay" "$WORK/s1.json" && grep -q "grid" "$WORK/p1.json"'

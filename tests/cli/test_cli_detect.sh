@@ -48,7 +48,7 @@ expect_error "detect: a time zero beyond the record" "a time zero of 100 ns (--t
 expect_usage_error "detect: a channel below 0" "detect: --channel: Value -1 not in range 0 to 1023" detect "$PIPE" --trace-spacing-m 0.02 --channel -1
 expect_error "detect: an overlay not named .png" "name the file .png" detect "$PIPE" --trace-spacing-m 0.02 --overlay "$WORK/o.jpg"
 expect_usage_error "detect: unknown method" "detect: --method: hough not in {parnet,classical}" detect "$PIPE" --method hough
-expect_usage_error "detect: impossible velocity" "detect: --velocity: Value 3 not in range" detect "$PIPE" --trace-spacing-m 0.02 --velocity 3
+expect_usage_error "detect: impossible velocity" "detect: --velocity: must be in [0.01, 0.3], got 3" detect "$PIPE" --trace-spacing-m 0.02 --velocity 3
 
 # --- a tiny simulated survey: eval detect and train parnet ---
 printf '%s\n' '{"name": "one pipe", "extent": {"x_m": 1.2, "y_m": 1.2, "depth_m": 0.8},

@@ -271,7 +271,8 @@ TMPDIR="$WORK/tmp" "$GPRMAP" eval map --data "$WORK/survey" --method truth --com
 check "eval map leaves no temporary folder" '[ -z "$(ls -A "$WORK/tmp")" ]' 
 check "eval map prints a table and the classes" 'grep -q "^none .* 3/3 .* 3/3 .* 3/3" "$WORK/eval_map.txt" && grep -q "pipe   2/2: pipe 2" "$WORK/eval_map.txt"'
 expect_error "eval map: no such data" "nowhere" eval map --data "$WORK/nowhere"
-expect_error "eval map: a completion twice" "given twice" eval map --data "$WORK/survey" --complete none,none
+expect_usage_error "eval map: a completion twice" "eval map: --complete: 'none' given twice" eval map --data "$WORK/survey" --complete none,none
+expect_usage_error "eval map: an unknown completion" "eval map: --complete: 'pcn' is not gprnet, primitives or none" eval map --data "$WORK/survey" --complete gprnet,pcn
 cp -r "$WORK/survey" "$WORK/no_truth"
 rm "$WORK/no_truth/objects_dense.ply"
 expect_error "eval map: a survey without dense truth" "objects_dense.ply" eval map --data "$WORK/no_truth" --method truth --complete none

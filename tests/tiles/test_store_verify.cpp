@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -90,6 +93,46 @@ TEST(VerifyStore, EachDamagedFileIsOneProblemNamingIt) {
   EXPECT_EQ(v.problems[0].problem.find('\n'), std::string::npos);  // one line each
   EXPECT_EQ(v.tiles, tiles.size() - 1);                            // the others still read
   EXPECT_FALSE(v.ok());
+}
+
+// OpenVDB allocates a string or a metadata value as long as the file says before reading it: one
+// damaged length byte (the fuzz file's: a metadata name of 16 made 3.9 G) took 19 GB and 100 s.
+// Each such length is refused before OpenVDB reads the tile, named, even with the checksum right.
+TEST(VerifyStore, ALengthBeyondTheTileIsRefusedBeforeOpenVdbReadsIt) {
+  struct Damage {
+    const char* follows;  // the field whose uint32 length prefix is overwritten
+    std::uint32_t length;
+    const char* named;
+  };
+  for (const Damage& d : {Damage{"origin_easting_m", 0xF0000000u, "metadata name"},
+                          Damage{"UniformScaleTranslateMap", 0x7FFFFFF0u, "transform type"},
+                          Damage{"Tree_float_5_4_3", 1000000u, "grid type"}}) {
+    SCOPED_TRACE(d.follows);
+    const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+    twoSurveyStore(dir);
+    nlohmann::json manifest;
+    std::ifstream(dir / "tileset.json") >> manifest;
+    nlohmann::json& entry = manifest.at("tiles").at(0);
+    const fs::path tile = dir / entry.at("file").get<std::string>();
+    std::string bytes;
+    {
+      std::ifstream f(tile, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(f), {});
+    }
+    const std::size_t at = bytes.find(d.follows);
+    ASSERT_NE(at, std::string::npos);
+    ASSERT_GE(at, sizeof d.length);
+    std::memcpy(&bytes[at - sizeof d.length], &d.length, sizeof d.length);
+    std::ofstream(tile, std::ios::binary | std::ios::trunc) << bytes;
+    entry["checksum"] = fileChecksum(tile);
+    std::ofstream(dir / "tileset.json") << manifest.dump();
+    const StoreVerification v = verifyStore(TileStore::open(dir));
+    ASSERT_EQ(v.problems.size(), 1u);
+    const std::string& problem = v.problems[0].problem;
+    EXPECT_NE(problem.find(tile.string() + ": unreadable tile: its " + d.named), std::string::npos)
+        << problem;
+    EXPECT_NE(problem.find(fmt::format("needs {} bytes", d.length)), std::string::npos) << problem;
+  }
 }
 
 // A descriptor value that is not a number would match nothing (every distance NaN) and send a

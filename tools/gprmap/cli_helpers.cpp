@@ -1,8 +1,12 @@
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <utility>
 
 #include "commands.h"
 #include "gprmap/core/error.h"
@@ -11,17 +15,18 @@
 namespace gprmap::cli {
 
 namespace {
-CLI::Validator numberCheck(const char* description, bool (*accept)(double), const char* rule) {
+CLI::Validator numberCheck(std::string description, std::function<bool(double)> accept,
+                           std::string rule) {
   return CLI::Validator(
       [accept, rule](std::string& text) -> std::string {
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
         if (text.empty() || *end != '\0') return "'" + text + "' is not a number";
         if (!std::isfinite(value)) return "'" + text + "' is not a finite number";
-        if (!accept(value)) return std::string("must be ") + rule + ", got " + text;
+        if (!accept(value)) return "must be " + rule + ", got " + text;
         return {};
       },
-      description);
+      std::move(description));
 }
 }  // namespace
 
@@ -31,6 +36,30 @@ const CLI::Validator kNonNegativeNumber = numberCheck(
     "NONNEGATIVE", [](double v) { return v >= 0; }, ">= 0");
 const CLI::Validator kTraceSpacing = numberCheck(
     "METRES", [](double v) { return v >= 1e-5 && v <= 100.0; }, "in [1e-05, 100] m");
+
+CLI::Validator numberIn(double low, double high) {
+  return numberCheck(
+      fmt::format("NUMBER in [{:g}, {:g}]", low, high),
+      [low, high](double v) { return v >= low && v <= high; },
+      fmt::format("in [{:g}, {:g}]", low, high));
+}
+
+std::optional<std::uint64_t> parseSeed(const std::string& text) {
+  if (text.empty() || text.size() > 20 ||
+      !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  errno = 0;
+  const unsigned long long value = std::strtoull(text.c_str(), nullptr, 10);
+  if (errno == ERANGE) return std::nullopt;
+  return static_cast<std::uint64_t>(value);
+}
+
+const CLI::Validator kSeed = CLI::Validator(
+    [](std::string& text) -> std::string {
+      if (parseSeed(text)) return {};
+      return "must be an integer from 0 to 18446744073709551615, got " + text;
+    },
+    "SEED");
 
 const CLI::Validator kSoilPreset = CLI::Validator(
     [](std::string& name) -> std::string {

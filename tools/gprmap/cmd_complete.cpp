@@ -171,7 +171,7 @@ void registerEvalComplete(CLI::App* eval) {
       "--weights", a->weights,
       "NAME=WEIGHTS of a network to score (repeatable; default gprnet=models/gprnet.pt)");
   cmd->add_option("--threshold-m", a->options.threshold_m, "F-score distance threshold")
-      ->check(CLI::Range(1e-4, 1.0))
+      ->check(numberIn(1e-4, 1.0))
       ->capture_default_str();
   cmd->add_option("--support-radius-m", a->options.support_radius_m,
                   "networks: keep a completed point only with an apex this near")
@@ -180,7 +180,7 @@ void registerEvalComplete(CLI::App* eval) {
   cmd->add_option("--corroboration-radius-m", a->options.corroboration_radius_m,
                   "networks and primitives: complete an apex with no other this near only within "
                   "5 cm of it (0 = off)")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(numberIn(0.0, 100.0))
       ->capture_default_str();
   cmd->add_flag("--no-primitives", a->no_primitives, "leave out the primitive-fitting baseline");
   cmd->add_flag("--no-sparse", a->no_sparse, "leave out the sparse input baseline");
@@ -204,7 +204,7 @@ void registerDatasetCompletion(CLI::App* dataset) {
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "data seed (example i is scene seed S * 1000 + i)")
       ->capture_default_str()
-      ->check(kNonNegativeNumber);
+      ->check(kSeed);
   cmd->add_option("--objects", a->objects, "objects per scene MIN:MAX")->capture_default_str();
   cmd->add_option("--soil", a->options.soil, "soil preset (default: drawn per scene)")
       ->check(kSoilPreset);
@@ -238,7 +238,7 @@ void registerTrainGprNet(CLI::App* train) {
   cmd->add_option("--data-seed", o.data_seed,
                   "seed of the training scenes (keep apart from eval seeds)")
       ->capture_default_str()
-      ->check(kNonNegativeNumber);
+      ->check(kSeed);
   cmd->add_option("--objects", a->objects, "objects per scene MIN:MAX")->capture_default_str();
   cmd->add_option("--detected-data", o.detected_data,
                   "completion set of detected apexes to mix in (dataset completion --from-surveys; "
@@ -246,7 +246,7 @@ void registerTrainGprNet(CLI::App* train) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--detected-share", o.detected_share,
                   "with --detected-data: the share of patches taken from it")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--detected-loss", a->detected_loss,
                   "with --detected-data: the losses its patches count in: all, segmentation only "
@@ -260,7 +260,7 @@ void registerTrainGprNet(CLI::App* train) {
       ->check(CLI::Range(2, 1024))
       ->capture_default_str();
   cmd->add_option("--lr", o.learning_rate, "Adam learning rate (cosine schedule)")
-      ->check(kPositiveNumber)
+      ->check(numberIn(1e-7, 1.0))
       ->capture_default_str();
   cmd->add_option(
          "--chamfer", a->chamfer,
@@ -272,11 +272,11 @@ void registerTrainGprNet(CLI::App* train) {
                   fmt::format("weight of the completion loss (0: {} for l2, {} for l1)",
                               complete::defaultChamferWeight(complete::ChamferLoss::kSquared),
                               complete::defaultChamferWeight(complete::ChamferLoss::kDistance)))
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(numberIn(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of the initialization, patches and augmentation")
       ->capture_default_str()
-      ->check(kNonNegativeNumber);
+      ->check(kSeed);
   cmd->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();

@@ -118,9 +118,7 @@ void registerDataset(CLI::App& app) {
   make->add_option("--scenes", args->scenes, "number of scenes")
       ->required()
       ->check(CLI::Range(1, 1000000));
-  make->add_option("--seed", args->seed, "seed of the whole data set")
-      ->required()
-      ->check(kNonNegativeNumber);
+  make->add_option("--seed", args->seed, "seed of the whole data set")->required()->check(kSeed);
   make->add_option("-o,--output", args->output, "folder to write")->required();
   make->add_option("--soil", args->soil, "soil preset (default: drawn per scene)")
       ->check(kSoilPreset);
@@ -135,7 +133,7 @@ void registerDataset(CLI::App& app) {
   make->add_option("--frequency-mhz", args->frequency_mhz, "antenna centre frequency")
       ->capture_default_str();
   make->add_option("--extent-m", args->extent_m, "scene size (square, 1 m deep)")
-      ->check(CLI::Range(1.0, 100.0))
+      ->check(numberIn(1.0, 100.0))
       ->capture_default_str();
   make->add_option("--threads", args->threads, "worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))

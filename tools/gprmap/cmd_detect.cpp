@@ -128,7 +128,7 @@ void registerDetect(CLI::App& app) {
       ->check(kTraceSpacing);
   cmd->add_option("--velocity", args->velocity_m_per_ns,
                   "known velocity [m/ns]: fit only position and depth")
-      ->check(CLI::Range(0.01, 0.3));
+      ->check(numberIn(0.01, 0.3));
   cmd->add_option(
          "--time-zero-ns", args->time_zero_ns,
          "time of the pulse's departure on the data's axis (default: the file's, else from the "
@@ -136,19 +136,19 @@ void registerDetect(CLI::App& app) {
       ->check(kNonNegativeNumber);
   cmd->add_option("--offset-m", args->offset_m,
                   "Tx-Rx separation (default: the file's antenna or positions, else 0)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(numberIn(0.0, 100.0));
   cmd->add_option("--antenna-height-m", args->antenna_height_m, "antenna height above the ground")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(numberIn(0.0, 10.0))
       ->capture_default_str();
   cmd->add_option("--pick-lag-periods", args->pick_lag_periods,
                   "how much later than a reflection's arrival its envelope peaks [periods]")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--frequency-mhz", args->frequency_mhz,
                   "dominant frequency (default: the file's antenna, else the spectrum's peak)")
       ->check(kPositiveNumber);
   cmd->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   addKeepEchoesFlag(cmd, args->keep_echoes);
   addChannelOption(cmd, args->channel);

@@ -134,7 +134,7 @@ void registerEval(CLI::App& app) {
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   detect->add_option("--score-threshold", args->score_threshold, "ParNet objectness threshold")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   addKeepEchoesFlag(detect, args->keep_echoes);
   detect
@@ -161,12 +161,12 @@ void registerEval(CLI::App& app) {
   detect
       ->add_option("--velocity-quantile", args->velocity_quantile,
                    "with --velocity-from survey: the quantile of the pooled fits' velocities")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   detect
       ->add_option("--pick-lag-periods", args->pick_lag_periods,
                    "how much later than a reflection's arrival its envelope peaks [periods]")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   detect->add_flag("--details", args->details,
                    "with --json: every line's missed labels and false alarms");

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -88,6 +89,19 @@ void registerEvalMap(CLI::App* eval) {
       ->required();
   cmd->add_option("--complete", a->completions,
                   "completion methods to run, comma-separated (gprnet, primitives, none)")
+      ->check(CLI::Validator(
+          [](std::string& list) -> std::string {
+            std::vector<std::string> seen;
+            for (const std::string& c : splitCommas(list)) {
+              if (c != "gprnet" && c != "primitives" && c != "none")
+                return "'" + c + "' is not gprnet, primitives or none";
+              if (std::find(seen.begin(), seen.end(), c) != seen.end())
+                return "'" + c + "' given twice";
+              seen.push_back(c);
+            }
+            return {};
+          },
+          "LIST"))
       ->capture_default_str();
   cmd->add_option("--method", a->options.run.method,
                   "detector; truth = the surveys' ground-truth hyperbolas (the mapping alone)")
@@ -98,11 +112,11 @@ void registerEvalMap(CLI::App* eval) {
   cmd->add_option("--gprnet-weights", a->options.run.gprnet_weights,
                   "GPRNet weights (default: models/gprnet.pt)");
   cmd->add_option("--threshold-m", a->options.threshold_m, "F-score distance threshold")
-      ->check(CLI::Range(1e-4, 1.0))
+      ->check(numberIn(1e-4, 1.0))
       ->capture_default_str();
   cmd->add_option("--found-within-m", a->options.found_within_m,
                   "an object is found when a cell lies this near its surface")
-      ->check(CLI::Range(1e-3, 10.0))
+      ->check(numberIn(1e-3, 10.0))
       ->capture_default_str();
   cmd->add_option("--work", a->options.work,
                   "folder for the temporary stores (default: a temporary folder)")

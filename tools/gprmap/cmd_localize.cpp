@@ -159,11 +159,11 @@ void printPairs(const std::map<std::string, pipeline::PairedComparison>& paired)
 std::vector<std::uint64_t> parseSeeds(const std::string& text) {
   std::vector<std::uint64_t> seeds;
   for (const std::string& item : splitCommas(text)) {
-    char* end = nullptr;
-    const unsigned long long v = std::strtoull(item.c_str(), &end, 10);
-    if (item.empty() || *end != '\0' || item[0] == '-')
-      throw ConfigError(fmt::format("--seeds must be comma-separated integers, got '{}'", text));
-    seeds.push_back(v);
+    const std::optional<std::uint64_t> seed = parseSeed(item);
+    if (!seed)
+      throw ConfigError(fmt::format(
+          "--seeds must be comma-separated integers from 0 to 2^64 - 1, got '{}'", text));
+    seeds.push_back(*seed);
   }
   if (seeds.empty()) throw ConfigError("--seeds: no seed given");
   return seeds;
@@ -263,7 +263,7 @@ void registerTrainNetVlad(CLI::App* train) {
   cmd->add_option("--data-seed", a->data.seed,
                   "seed of the training scenes (keep apart from eval seeds)")
       ->capture_default_str()
-      ->check(kNonNegativeNumber);
+      ->check(kSeed);
   cmd->add_option("--steps", a->training.steps, "optimizer steps")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
@@ -278,7 +278,7 @@ void registerTrainNetVlad(CLI::App* train) {
       ->capture_default_str();
   cmd->add_option("--seed", a->training.seed, "seed of the initialization and batches")
       ->capture_default_str()
-      ->check(kNonNegativeNumber);
+      ->check(kSeed);
   cmd->add_option("--threads", a->training.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
@@ -296,7 +296,7 @@ void registerTrainNetVlad(CLI::App* train) {
       ->capture_default_str();
   cmd->add_option("--time-shift-ns", a->training.max_time_shift_ns,
                   "image every positive with its time zero moved by up to this much either way")
-      ->check(CLI::Range(0.0, 1.5))
+      ->check(numberIn(0.0, 1.5))
       ->capture_default_str();
   cmd->callback([a] { runTrainNetVlad(*a); });
 }
@@ -346,7 +346,7 @@ void registerLocalize(CLI::App& app) {
   cmd->add_option("--time-search-ns", a->time_search_ns,
                   "a single NetVLAD A-scan also described with the time zero this much earlier "
                   "and later, the best match kept (0: not)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   cmd->add_flag("--no-whiten{false}", a->whiten,
                 "match NetVLAD's descriptors as they are, not whitened with the map's statistics");
@@ -379,7 +379,7 @@ void registerEvalLocalize(CLI::App* eval) {
       ->capture_default_str();
   cmd->add_option("--seed", a->options.seed, "seed of the scene, offsets and noise")
       ->capture_default_str()
-      ->check(kNonNegativeNumber);
+      ->check(kSeed);
   cmd->add_option("--seeds", a->seeds,
                   "several scenes, one per seed (comma-separated), each scored and then pooled "
                   "(--work: one folder per seed under it)")
@@ -401,7 +401,7 @@ void registerEvalLocalize(CLI::App* eval) {
   cmd->add_option("--netvlad-time-search-ns", a->options.netvlad_time_search_ns,
                   "NetVLAD's queries also described with the time zero this much earlier and "
                   "later, the best match kept (0: not)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   cmd->add_flag("--no-whiten{false}", a->options.whiten,
                 "match NetVLAD's descriptors as they are, not whitened with the map's statistics");
@@ -416,14 +416,14 @@ void registerEvalLocalize(CLI::App* eval) {
       ->capture_default_str();
   cmd->add_option("--along-offset", a->options.max_along_offset,
                   "largest along-line move of the query pass, in trace spacings")
-      ->check(CLI::Range(0.0, 0.5))
+      ->check(numberIn(0.0, 0.5))
       ->capture_default_str();
   cmd->add_option("--height-change-m", a->options.max_height_change_m,
                   "largest change of the antennas' height on the query pass")
-      ->check(CLI::Range(0.0, 0.05))
+      ->check(numberIn(0.0, 0.05))
       ->capture_default_str();
   cmd->add_option("--noise", a->options.noise, "query noise RMS relative to the data's")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(numberIn(0.0, 10.0))
       ->capture_default_str();
   cmd->add_option("--work", a->work,
                   "folder for the simulated surveys and the store (default: temporary)")

@@ -81,13 +81,13 @@ void registerPlot(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "picture to write (.png)")->required();
   cmd->add_option("--chain", args->chain, "process with this chain (JSON) before drawing");
   cmd->add_option("--velocity", args->velocity_m_per_ns, "velocity for a depth axis [m/ns]")
-      ->check(CLI::Range(0.0, 0.3));
+      ->check(numberIn(0.0, 0.3));
   cmd->add_option("--component", args->component, "field component of a gprMax file")
       ->capture_default_str();
   addChannelOption(cmd, args->channel);
   cmd->add_option("--clip-percentile", args->image.clip_percentile,
                   "clip amplitudes at this percentile of |value|")
-      ->check(CLI::Range(1.0, 100.0))
+      ->check(numberIn(1.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--title", args->image.title, "title (default: the file name)");
   cmd->add_option("--truth", args->truth,

@@ -121,12 +121,12 @@ void registerRun(CLI::App& app) {
                 "replace a survey of the same id from another folder (by default refused)");
   cmd->add_option("--antenna-height-m", a->options.antenna_height_m,
                   "antenna height above the ground (default: the survey plan's, else 0)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(numberIn(0.0, 10.0));
   cmd->add_option("--time-zero-ns", a->options.time_zero_ns,
                   "time of the pulse's departure (default: the plan's pulse, else the direct wave)")
       ->check(kNonNegativeNumber);
   cmd->add_option("--offset-m", a->options.offset_m, "Tx-Rx separation")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(numberIn(0.0, 100.0));
   cmd->add_option("--trace-spacing-m", a->options.trace_spacing_m,
                   "trace spacing where files have none")
       ->check(kTraceSpacing);
@@ -136,7 +136,7 @@ void registerRun(CLI::App& app) {
   cmd->add_option("--lever-arm-m", a->lever_arm,
                   "GNSS antenna to GPR antennas in the cart frame: forward,left,up [m]");
   cmd->add_option("--velocity", a->velocity_m_per_ns, "known soil velocity [m/ns]")
-      ->check(CLI::Range(0.01, 0.3));
+      ->check(numberIn(0.01, 0.3));
   cmd->add_option("--velocity-from", a->options.velocity_from,
                   "without --velocity: depths from the survey's velocity (the fits of all lines "
                   "pooled) or from each line's")

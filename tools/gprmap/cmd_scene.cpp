@@ -49,9 +49,7 @@ void registerScene(CLI::App& app) {
   scene->require_subcommand(1);
   auto args = std::make_shared<SceneArgs>();
   CLI::App* random = scene->add_subcommand("random", "Draw a reproducible random scene");
-  random->add_option("--seed", args->options.seed, "random seed")
-      ->required()
-      ->check(kNonNegativeNumber);
+  random->add_option("--seed", args->options.seed, "random seed")->required()->check(kSeed);
   random
       ->add_option(
           "--soil", args->options.soil,

@@ -317,11 +317,11 @@ void registerStoreCommands(CLI::App& app) {
       ->capture_default_str();
   exp->add_option("--link-distance-m", e->objects.link_distance_m,
                   "geojson, gpkg: cells of a class this close form one object")
-      ->check(CLI::Range(1e-3, 10.0))
+      ->check(numberIn(1e-3, 10.0))
       ->capture_default_str();
   exp->add_option("--vertex-spacing-m", e->objects.vertex_spacing_m,
                   "geojson, gpkg: between a utility line's vertices")
-      ->check(CLI::Range(1e-3, 1000.0))
+      ->check(numberIn(1e-3, 1000.0))
       ->capture_default_str();
   exp->callback([e] { runExport(*e); });
 

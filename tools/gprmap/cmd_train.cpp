@@ -115,13 +115,21 @@ void registerTrainApexClassifier(CLI::App* train) {
       "apex-classifier", "Train the network that classes each hyperbola from its B-scan patch");
   cmd->add_option("--data", args->data, "data set or survey folder (repeatable)")->required();
   cmd->add_option("-o,--output", o.output, "weights file to write")->required();
-  cmd->add_option("--rounds", o.rounds, "augmented copies of every line")->capture_default_str();
-  cmd->add_option("--steps", o.steps, "training steps")->capture_default_str();
-  cmd->add_option("--batch", o.batch, "patches per step")->capture_default_str();
-  cmd->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")->capture_default_str();
+  cmd->add_option("--rounds", o.rounds, "augmented copies of every line")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--steps", o.steps, "training steps")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  cmd->add_option("--batch", o.batch, "patches per step")
+      ->check(CLI::Range(2, 4096))
+      ->capture_default_str();
+  cmd->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")
+      ->check(numberIn(1e-6, 1.0))
+      ->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of augmentation, batches and initial weights")
       ->capture_default_str()
-      ->check(kNonNegativeNumber);
+      ->check(kSeed);
   cmd->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
@@ -131,9 +139,11 @@ void registerTrainApexClassifier(CLI::App* train) {
       ->check(kNonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--label-smoothing", o.label_smoothing, "of the cross-entropy")
+      ->check(numberIn(0.0, 0.5))
       ->capture_default_str();
   cmd->add_option("--velocity-jitter", o.velocity_jitter,
                   "relative standard deviation of the point-scatterer channel's velocity")
+      ->check(numberIn(0.0, 0.5))
       ->capture_default_str();
   cmd->add_option("--validate", args->validate,
                   "score the weights at the labelled apexes of these folders (repeatable)");
@@ -171,11 +181,11 @@ void registerTrain(CLI::App& app) {
       ->check(CLI::Range(32, 4096))
       ->capture_default_str();
   parnet->add_option("--lr", o.learning_rate, "initial learning rate (Adam)")
-      ->check(CLI::Range(1e-6, 1.0))
+      ->check(numberIn(1e-6, 1.0))
       ->capture_default_str();
   parnet->add_option("--seed", o.seed, "seed of batches, augmentation and initial weights")
       ->capture_default_str()
-      ->check(kNonNegativeNumber);
+      ->check(kSeed);
   parnet->add_option("--threads", o.threads, "libtorch threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();

@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +30,13 @@ void addKeepEchoesFlag(CLI::App* cmd, bool& keep_echoes);
 /// number"), where CLI11's own print the whole range of a double.
 extern const CLI::Validator kPositiveNumber;
 extern const CLI::Validator kNonNegativeNumber;
+/// A finite number from LOW to HIGH, the bounds printed as %g (CLI::Range prints 1e-07 as
+/// 0.000000).
+CLI::Validator numberIn(double low, double high);
+/// A seed: a decimal integer from 0 to 2^64 - 1 (CLI11 alone takes 2^64 and more as 2^64 - 1).
+extern const CLI::Validator kSeed;
+/// The seed TEXT names, or none when it is not a decimal integer below 2^64.
+std::optional<std::uint64_t> parseSeed(const std::string& text);
 /// A trace spacing: finite, 1e-05 to 100 m (what detection's options accept).
 extern const CLI::Validator kTraceSpacing;
 /// A working folder: made if missing, refused if the path is a file.
