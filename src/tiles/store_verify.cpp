@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <set>
 
+#include "store_manifest.h"
+
 namespace gprmap::tiles {
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kManifest = "tileset.json";
+using detail::kManifest;
 
 /// A problem of our own finding, its line naming the file as the store's readers' errors do.
 StoreProblem problemOf(const TileStore& store, const std::string& file, const std::string& what) {

@@ -8,17 +8,14 @@
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
 
 #include "descriptor_file.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/file_checksum.h"
-#include "gprmap/core/json_schema.h"
-#include "gprmap/core/text.h"
-#include "gprmap/core/version.h"
 #include "store_files.h"
+#include "store_manifest.h"
 #include "tile_content.h"
 #include "tile_vdb.h"
 
@@ -29,6 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using detail::kManifest;
+using detail::kTileFolder;
+
 /// `p` with its x moved into the tile's x range, so that a query reaching far beyond the tile
 /// (a radius of 1e9 m) asks for the tile's own cells rather than an index past int32.
 Eigen::Vector3d withinTileX(const TilingScheme& tiling, const TileKey& key, Eigen::Vector3d p) {
@@ -37,11 +37,9 @@ Eigen::Vector3d withinTileX(const TilingScheme& tiling, const TileKey& key, Eige
   return p;
 }
 
-constexpr const char* kManifest = "tileset.json";
 /// How long a superseded tile version stays for readers that opened the store before the commit
 /// that replaced it (tiles/README.md): longer than any export, query or merge takes.
 constexpr std::chrono::minutes kSupersededGrace{10};
-constexpr const char* kTileFolder = "tiles";
 
 /// Drops the records of one survey; returns how many there were.
 std::size_t eraseSurveyRecords(std::vector<DescriptorRecord>& records, const std::string& survey) {
@@ -61,22 +59,6 @@ std::string utcNow() {
   return buf;
 }
 
-json fusionJson(const FusionOptions& f) {
-  return {{"hit_log_odds", f.hit_log_odds},
-          {"min_log_odds", f.min_log_odds},
-          {"max_log_odds", f.max_log_odds},
-          {"occupied_log_odds", f.occupied_log_odds}};
-}
-
-/// Whether a manifest's file name is one file directly under tiles/, as writers name them: any
-/// other spelling would read a file outside the store, or one that the next write takes for a
-/// leftover (unnamedFiles) and removes.
-bool isTileFileName(const std::string& file) {
-  const std::string prefix = std::string(kTileFolder) + "/";
-  return file.size() > prefix.size() && file.compare(0, prefix.size(), prefix) == 0 &&
-         text::isPlainName(file.substr(prefix.size()));
-}
-
 }  // namespace
 
 void FusionOptions::validate() const {
@@ -92,12 +74,8 @@ void StoreOptions::validate() const {
   fusion.validate();
 }
 
-struct TileStore::Impl {
+struct TileStore::Impl : detail::StoreManifest {
   fs::path folder;
-  StoreOptions options;
-  std::int64_t revision = 0;
-  std::map<TileKey, TileInfo> tiles;
-  std::map<std::string, SurveyInfo> surveys;
   mutable std::map<TileKey, detail::TileContent> content_cache;
   mutable std::map<TileKey, std::vector<DescriptorRecord>> descriptor_cache;
   mutable std::map<TileKey, std::vector<Cell>> fused_cache;  ///< sorted by cell index
@@ -109,121 +87,7 @@ struct TileStore::Impl {
     const fs::path path = manifestPath();
     if (!fs::exists(path))
       throw IoError(fmt::format("{}: no tile store here (no {})", folder.string(), kManifest));
-    const json doc = readValidatedJson(path.string(), "tileset.schema.json");
-    const std::string name = path.string();
-    try {
-      options.crs = ProjectedCrs::fromEpsg(doc.at("crs").get<std::string>());
-      options.tiling.tile_size_m = doc.at("tile_size_m");
-      options.tiling.voxel_size_m = doc.at("voxel_size_m");
-      options.tiling.z_min_m = doc.at("vertical_range_m").at(0);
-      options.tiling.z_max_m = doc.at("vertical_range_m").at(1);
-      const json& f = doc.at("fusion");
-      options.fusion.hit_log_odds = f.at("hit_log_odds");
-      options.fusion.min_log_odds = f.at("min_log_odds");
-      options.fusion.max_log_odds = f.at("max_log_odds");
-      options.fusion.occupied_log_odds = f.at("occupied_log_odds");
-      options.validate();
-    } catch (const ConfigError& e) {
-      throw FormatError(fmt::format("{}: {}", name, e.what()));
-    }
-    for (const json& c : doc.at("classes")) {
-      const int id = c.at("id");
-      if (id >= static_cast<int>(classList().size()) ||
-          className(id) != c.at("name").get<std::string>()) {
-        throw FormatError(fmt::format("{}: class {} '{}' differs from this gprmap's classes", name,
-                                      id, c.at("name").get<std::string>()));
-      }
-    }
-    revision = doc.at("revision");
-    tiles.clear();
-    std::set<std::string> named;  // the tiles' files
-    surveys.clear();
-    for (const json& t : doc.at("tiles")) {
-      TileInfo info;
-      info.key = {t.at("key").at(0).get<std::int32_t>(), t.at("key").at(1).get<std::int32_t>()};
-      info.file = t.at("file");
-      info.version = t.at("version");
-      info.cells = t.at("cells");
-      info.checksum = t.at("checksum");
-      info.surveys = t.at("surveys").get<std::vector<std::string>>();
-      if (t.contains("descriptors")) {
-        info.descriptor_file = t["descriptors"].at("file");
-        info.descriptors = t["descriptors"].at("count");
-        info.descriptor_checksum = t["descriptors"].at("checksum");
-      }
-      if (!tiles.emplace(info.key, info).second) {
-        throw FormatError(fmt::format("{}: tile {} listed twice", name, info.key.name()));
-      }
-      for (const std::string* file : {&info.file, &info.descriptor_file}) {
-        if (file->empty()) continue;
-        if (!isTileFileName(*file))
-          throw FormatError(fmt::format("{}: tile {} names '{}', not a file directly under {}/",
-                                        name, info.key.name(), *file, kTileFolder));
-        if (!named.insert(*file).second)
-          throw FormatError(fmt::format("{}: '{}' is named twice", name, *file));
-      }
-    }
-    for (const json& s : doc.at("surveys")) {
-      SurveyInfo info{s.at("id"), s.at("source"), s.at("observations"), s.at("ingested_utc"),
-                      s.value("descriptor_kind", std::string())};
-      surveys[info.id] = info;
-    }
-  }
-
-  json manifestJson() const {
-    json classes = json::array();
-    for (const ClassInfo& c : classList()) classes.push_back({{"id", c.id}, {"name", c.name}});
-    json tile_list = json::array();
-    for (const auto& [key, t] : tiles) {
-      const Eigen::Vector3d o = options.tiling.origin(key);
-      const double size = options.tiling.tile_size_m;
-      const Geodetic sw = options.crs.toGeodetic({o.x(), o.y(), 0.0});
-      const Geodetic ne = options.crs.toGeodetic({o.x() + size, o.y() + size, 0.0});
-      const Geodetic nw = options.crs.toGeodetic({o.x(), o.y() + size, 0.0});
-      const Geodetic se = options.crs.toGeodetic({o.x() + size, o.y(), 0.0});
-      json entry = {{"key", {key.x, key.y}},
-                    {"file", t.file},
-                    {"version", t.version},
-                    {"cells", t.cells},
-                    {"checksum", t.checksum},
-                    {"bounds_m",
-                     {{"min", {o.x(), o.y(), options.tiling.z_min_m}},
-                      {"max", {o.x() + size, o.y() + size, options.tiling.z_max_m}}}},
-                    {"bounds_wgs84_deg",
-                     {{"west", std::min(sw.longitude_deg, nw.longitude_deg)},
-                      {"south", std::min(sw.latitude_deg, se.latitude_deg)},
-                      {"east", std::max(se.longitude_deg, ne.longitude_deg)},
-                      {"north", std::max(nw.latitude_deg, ne.latitude_deg)}}},
-                    {"surveys", t.surveys}};
-      if (!t.descriptor_file.empty()) {
-        entry["descriptors"] = {{"file", t.descriptor_file},
-                                {"count", t.descriptors},
-                                {"checksum", t.descriptor_checksum}};
-      }
-      tile_list.push_back(entry);
-    }
-    json survey_list = json::array();
-    for (const auto& [id, s] : surveys) {
-      json entry = {{"id", s.id},
-                    {"source", s.source},
-                    {"observations", s.observations},
-                    {"ingested_utc", s.ingested_utc}};
-      if (!s.descriptor_kind.empty()) entry["descriptor_kind"] = s.descriptor_kind;
-      survey_list.push_back(entry);
-    }
-    return {{"format", "gprmap tile store"},
-            {"format_version", 1},
-            {"writer", std::string("gprmap ") + versionString()},
-            {"revision", revision},
-            {"crs", options.crs.name()},
-            {"tile_size_m", options.tiling.tile_size_m},
-            {"voxel_size_m", options.tiling.voxel_size_m},
-            {"vertical_range_m", {options.tiling.z_min_m, options.tiling.z_max_m}},
-            {"heights", "ellipsoidal"},
-            {"fusion", fusionJson(options.fusion)},
-            {"classes", classes},
-            {"tiles", tile_list},
-            {"surveys", survey_list}};
+    static_cast<detail::StoreManifest&>(*this) = detail::readStoreManifest(path);
   }
 
   // ---- tiles ----
@@ -421,7 +285,7 @@ struct TileStore::Impl {
       }
       revision = next;
       try {
-        writeFileAtomically(manifestPath(), manifestJson().dump(1) + "\n");
+        writeFileAtomically(manifestPath(), detail::storeManifestJson(*this).dump(1) + "\n");
       } catch (...) {
         tiles = std::move(old_tiles);
         surveys = std::move(old_surveys);
@@ -526,7 +390,7 @@ TileStore TileStore::create(const fs::path& folder, const StoreOptions& options)
   if (fs::exists(folder / kManifest)) {
     throw ConfigError(fmt::format("{}: a tile store exists here already", folder.string()));
   }
-  writeFileAtomically(impl->manifestPath(), impl->manifestJson().dump(1) + "\n");
+  writeFileAtomically(impl->manifestPath(), detail::storeManifestJson(*impl).dump(1) + "\n");
   return TileStore(std::move(impl));
 }
 
