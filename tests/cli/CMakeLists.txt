@@ -12,3 +12,6 @@ add_test(NAME cli_complete
 set_tests_properties(cli_complete PROPERTIES TIMEOUT 300)
 add_test(NAME tools_ablation_seeds
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_ablation_seeds.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_reference
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_reference.sh $<TARGET_FILE:gprmap> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_reference PROPERTIES TIMEOUT 120)
