@@ -54,7 +54,7 @@ void writePrediction(const DenseCloud& cloud, const std::filesystem::path& path,
 
 void CompletionEvalOptions::validate() const {
   options::requireInRange("eval complete", "threshold", threshold_m, 1e-4, 1.0);
-  options::requireInRange("eval complete", "threads", threads, 0, 256);
+  options::requireInRange("eval complete", "threads", threads, 0, 1024);
   options::requirePositive("eval complete", "support_radius_m", support_radius_m);
   options::requireInRange("eval complete", "corroboration_radius_m", corroboration_radius_m, 0.0,
                           100.0);

@@ -2,10 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <map>
+#include <optional>
+#include <string>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/text.h"
 
 namespace gprmap::tiles::detail {
 namespace {
@@ -33,18 +38,31 @@ class LayoutReader {
     pos_ += count;
   }
   /// A string as OpenVDB writes it: a uint32 length, then the characters.
-  void string(const char* what) { skip(number<std::uint32_t>(what), what); }
-  /// A metadata map: an int32 count, then per entry a name, a type name and an int32-sized value.
-  void metadata(const char* owner) {
-    const std::int32_t count = number<std::int32_t>("metadata count");
-    if (count < 0 || static_cast<std::size_t>(count) > remaining() / 12)
-      fail(fmt::format("{} states {} metadata entries", owner, count));
-    for (std::int32_t i = 0; i < count; ++i) {
-      string("metadata name");
-      string("metadata type");
-      const std::int32_t size = number<std::int32_t>("metadata size");
-      if (size < 0) fail(fmt::format("{} states a metadata value of {} bytes", owner, size));
-      skip(static_cast<std::size_t>(size), "metadata value");
+  std::string string(const char* what) {
+    const auto length = number<std::uint32_t>(what);
+    require(length, what);
+    std::string text = bytes_.substr(pos_, length);
+    pos_ += length;
+    return text;
+  }
+  /// A metadata map: a uint32 count, then per entry a name, a type name and a uint32-sized value.
+  /// OpenVDB reads a value of a fixed-size type by its type's size, whatever size the file states,
+  /// and a `__delayedload` value by the counts inside it: both must agree with the stated size, or
+  /// the next length OpenVDB reads is one this walk never saw.
+  void metadata(const std::string& owner) {
+    const auto count = number<std::uint32_t>("metadata count");
+    if (count > remaining() / 12) fail(fmt::format("{} states {} metadata entries", owner, count));
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::string name = string("metadata name");
+      const std::string type = string("metadata type");
+      const auto size = number<std::uint32_t>("metadata size");
+      require(size, "metadata value");
+      const std::optional<std::size_t> fixed = fixedSize(type);
+      if (fixed && size != *fixed)
+        fail(fmt::format("{}'s metadata '{}' of type {} states {} bytes, not {}", owner,
+                         text::clipped(name, 40), type, size, *fixed));
+      if (type == "__delayedload") delayedLoad(owner, size);
+      skip(size, "metadata value");
     }
   }
   /// Moves to an offset the file states, which must lie within it.
@@ -59,6 +77,59 @@ class LayoutReader {
   }
 
  private:
+  /// The bytes OpenVDB 10 reads for a value of a fixed-size metadata type; none for a string, an
+  /// unknown type (both read by the stated size) or `__delayedload`.
+  static std::optional<std::size_t> fixedSize(const std::string& type) {
+    static const std::map<std::string, std::size_t> sizes = {
+        {"bool", 1},   {"int32", 4},  {"float", 4},  {"int64", 8},  {"double", 8}, {"vec2i", 8},
+        {"vec2s", 8},  {"vec2d", 16}, {"vec3i", 12}, {"vec3s", 12}, {"vec3d", 24}, {"vec4i", 16},
+        {"vec4s", 16}, {"vec4d", 32}, {"mat4s", 64}, {"mat4d", 128}};
+    const auto it = sizes.find(type);
+    if (it == sizes.end()) return std::nullopt;
+    return it->second;
+  }
+  /// A `__delayedload` value of `size` bytes (a leaf count, then the leaves' masks and compressed
+  /// sizes, each block raw or blosc-compressed): OpenVDB sizes its buffers by the count and the
+  /// block lengths inside, not by `size`. Leaves here are at most the file's bytes, and every
+  /// block lies within the value. Reads nothing (the caller skips the value).
+  void delayedLoad(const std::string& owner, std::uint32_t size) const {
+    if (size == 0) return;
+    std::size_t at = pos_;
+    const std::size_t end = pos_ + size;
+    const auto field = [&](std::size_t bytes) {
+      if (bytes > end - at)
+        fail(fmt::format("{}'s delayed-load metadata runs past its {} bytes", owner, size));
+      const std::size_t begin = at;
+      at += bytes;
+      return begin;
+    };
+    const auto uint32At = [&](std::size_t offset) {
+      std::uint32_t v;
+      std::memcpy(&v, bytes_.data() + offset, sizeof v);
+      return v;
+    };
+    const std::uint32_t leaves = uint32At(field(4));
+    if (leaves > bytes_.size())
+      fail(fmt::format("{}'s delayed-load metadata states {} leaves in a file of {} bytes", owner,
+                       leaves, bytes_.size()));
+    // A block: raw (length field 0: `leaves` entries of `entry` bytes) or blosc-compressed (its
+    // 16-byte header states the uncompressed bytes at offset 4: the entries' bytes, or up to 128
+    // when OpenVDB padded a short block before compressing it).
+    const auto block = [&](std::uint32_t compressed, std::size_t entry) {
+      if (compressed == 0) {
+        field(static_cast<std::size_t>(leaves) * entry);
+        return;
+      }
+      const std::size_t begin = field(compressed);
+      if (compressed < 16 ||
+          uint32At(begin + 4) > std::max<std::uint64_t>(std::uint64_t{leaves} * entry, 128))
+        fail(fmt::format("{}'s delayed-load metadata holds a damaged compressed block", owner));
+    };
+    block(uint32At(field(4)), 1);  // the masks, one byte a leaf
+    const std::uint32_t sizes = uint32At(field(4));
+    if (sizes != 0xFFFFFFFFu) block(sizes, 8);  // the compressed sizes, eight bytes a leaf
+  }
+
   std::size_t remaining() const { return bytes_.size() - pos_; }
   void require(std::size_t count, const char* what) const {
     if (count > remaining())
@@ -88,23 +159,25 @@ void requireVdbLayout(const std::string& name, const std::string& bytes) {
   const std::int32_t grids = in.number<std::int32_t>("grid count");
   if (grids < 0) in.fail(fmt::format("it states {} grids", grids));
   for (std::int32_t g = 0; g < grids; ++g) {
-    in.string("grid name");
+    const std::string grid = "grid '" + text::clipped(in.string("grid name"), 40) + "'";
     in.string("grid type");
-    in.string("instance parent");
+    // An instance shares its parent's tree: OpenVDB writes no block offset for it (0).
+    const bool instance = !in.string("instance parent").empty();
     const auto grid_pos = in.number<std::int64_t>("grid offset");
     const auto block_pos = in.number<std::int64_t>("block offset");
     const auto end_pos = in.number<std::int64_t>("end offset");
-    if (grid_pos != static_cast<std::int64_t>(in.position()) || block_pos < grid_pos ||
-        end_pos < block_pos)
-      in.fail(fmt::format("grid {}'s offsets ({}, {}, {}) are out of order", g, grid_pos, block_pos,
+    const std::int64_t data_pos = instance && block_pos == 0 ? end_pos : block_pos;
+    if (grid_pos != static_cast<std::int64_t>(in.position()) || data_pos < grid_pos ||
+        end_pos < data_pos)
+      in.fail(fmt::format("{}'s offsets ({}, {}, {}) are out of order", grid, grid_pos, block_pos,
                           end_pos));
     in.seek(end_pos, "grid end");
     in.seek(grid_pos, "grid offset");
     in.skip(sizeof(std::uint32_t), "grid compression");
-    in.metadata("a grid");
+    in.metadata(grid);
     in.string("transform type");
-    if (static_cast<std::int64_t>(in.position()) > block_pos)
-      in.fail(fmt::format("grid {}'s header runs into its data", g));
+    if (static_cast<std::int64_t>(in.position()) > data_pos)
+      in.fail(fmt::format("{}'s header runs into its data", grid));
     in.seek(end_pos, "grid end");
   }
 }

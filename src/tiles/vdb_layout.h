@@ -9,8 +9,10 @@ namespace gprmap::tiles::detail {
 
 /// Walks the file's header, its metadata, every grid descriptor and every grid's metadata and
 /// transform type, and throws FormatError ("NAME: unreadable tile: ...") where a length or an
-/// offset runs past the end of the file, or the file is not an OpenVDB file of the versions
-/// gprmap writes (222 to 224, with grid offsets). The trees themselves are OpenVDB's to check.
+/// offset runs past the end of the file, a fixed-size metadata value states another size than its
+/// type's, a delayed-load value's counts disagree with its size, or the file is not an OpenVDB
+/// file of the versions gprmap writes (222 to 224, with grid offsets). The trees themselves (their
+/// node masks and compressed buffers) are OpenVDB's to check.
 void requireVdbLayout(const std::string& name, const std::string& bytes);
 
 }  // namespace gprmap::tiles::detail

@@ -98,6 +98,9 @@ expect_usage_error "scene random: a seed in hexadecimal" "scene random: --seed: 
 "$GPRMAP" scene random --seed 18446744073709551615 -o "$WORK/s_max.json" >/dev/null 2>&1
 check "scene random: the largest seed is taken" "test -s '$WORK/s_max.json'"
 expect_usage_error "train gprnet: a learning rate above 1" "train gprnet: --lr: must be in [1e-07, 1], got 2" train gprnet -o "$WORK/out.pt" --lr 2
+expect_usage_error "train netvlad: a learning rate above 1" "train netvlad: --lr: must be in [1e-07, 1], got 2" train netvlad -o "$WORK/out.pt" --lr 2
+expect_usage_error "train parnet: a negative step limit" "train parnet: --max-steps: Value -1 not in range 0 to 100000000" train parnet --data "$WORK" -o "$WORK/out.pt" --max-steps -1
+expect_usage_error "dataset make: an antenna of 5 MHz" "dataset make: --frequency-mhz: must be in [10, 10000], got 5" dataset make --scenes 1 --seed 1 --frequency-mhz 5 -o "$WORK/out.out"
 expect_usage_error "train apex-classifier: no augmented rounds" "train apex-classifier: --rounds: Value 0 not in range 1 to 1000" train apex-classifier --data "$WORK" -o "$WORK/out.pt" --rounds 0
 expect_usage_error "train apex-classifier: label smoothing above 0.5" "train apex-classifier: --label-smoothing: must be in [0, 0.5], got 0.7" train apex-classifier --data "$WORK" -o "$WORK/out.pt" --label-smoothing 0.7
 expect_usage_error "dataset make: one line each way" "dataset make: --lines: Value 1 not in range 2 to 100" dataset make --scenes 1 --seed 1 --lines 1 -o "$WORK/out.out"

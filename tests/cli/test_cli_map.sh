@@ -241,7 +241,7 @@ for pair, c in r['paired'].items():
 PY"
 "$GPRMAP" eval localize --soil dry_sand --db 100 --queries 10 --seeds 5,6 --method correlation --json >"$WORK/pooled.json"
 check "eval localize --seeds: two scenes pooled" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r[\"methods\"][\"correlation\"]; s=r[\"scenes\"]; assert r[\"seeds\"] == [5, 6] and len(s) == 2 and abs(m[\"recall_at_1\"] - (s[0][\"methods\"][\"correlation\"][\"recall_at_1\"] + s[1][\"methods\"][\"correlation\"][\"recall_at_1\"]) / 2) < 1e-9' '$WORK/pooled.json'"
-expect_error "eval localize --seeds: not integers" "comma-separated integers" eval localize --soil dry_sand --seeds 5,x
+expect_usage_error "eval localize --seeds: not integers" "eval localize: --seeds: must be comma-separated integers from 0 to 2^64 - 1, got '5,x'" eval localize --soil dry_sand --seeds 5,x
 expect_usage_error "eval localize: unknown soil" "eval localize: --soil: unknown soil 'marble' (known: dry_sand," eval localize --soil marble --db 200 --queries 5
 
 # --- a real line: MALA RD3 from the EGRIP ice core site with its GNSS log (.cor), no trajectory file ---

@@ -97,17 +97,29 @@ TEST(VerifyStore, EachDamagedFileIsOneProblemNamingIt) {
 
 // OpenVDB allocates a string or a metadata value as long as the file says before reading it: one
 // damaged length byte (the fuzz file's: a metadata name of 16 made 3.9 G) took 19 GB and 100 s.
-// Each such length is refused before OpenVDB reads the tile, named, even with the checksum right.
+// Each such length is refused before OpenVDB reads the tile, named, even with the checksum right:
+// the length before a string; a fixed-size value's stated size (OpenVDB reads the type's size
+// and would take the next bytes for the next length); a delayed-load value's leaf count (2^32 - 1
+// made OpenVDB zero-fill 36 GB).
 TEST(VerifyStore, ALengthBeyondTheTileIsRefusedBeforeOpenVdbReadsIt) {
   struct Damage {
-    const char* follows;  // the field whose uint32 length prefix is overwritten
-    std::uint32_t length;
-    const char* named;
+    const char* anchor;     // a string in the file
+    std::ptrdiff_t offset;  // of the uint32 overwritten, from the anchor's first byte
+    std::uint32_t value;
+    std::string expected;
   };
-  for (const Damage& d : {Damage{"origin_easting_m", 0xF0000000u, "metadata name"},
-                          Damage{"UniformScaleTranslateMap", 0x7FFFFFF0u, "transform type"},
-                          Damage{"Tree_float_5_4_3", 1000000u, "grid type"}}) {
-    SCOPED_TRACE(d.follows);
+  const std::string delayed = "__delayedload";
+  const std::string format = "gprmap_tile_format";  // an int32: its type name, then its size
+  for (const Damage& d :
+       {Damage{"origin_easting_m", -4, 0xF0000000u,
+               "its metadata name at byte 179 needs 4026531840 bytes"},
+        Damage{"UniformScaleTranslateMap", -4, 0x7FFFFFF0u, "its transform type at byte"},
+        Damage{"Tree_float_5_4_3", -4, 1000000u, "its grid type at byte"},
+        Damage{"gprmap_tile_format", static_cast<std::ptrdiff_t>(format.size() + 4 + 5), 8u,
+               "the file's metadata 'gprmap_tile_format' of type int32 states 8 bytes, not 4"},
+        Damage{"__delayedload", static_cast<std::ptrdiff_t>(delayed.size() + 4), 0xFFFFFFFFu,
+               "grid 'occupancy''s delayed-load metadata states 4294967295 leaves"}}) {
+    SCOPED_TRACE(d.anchor);
     const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
     twoSurveyStore(dir);
     nlohmann::json manifest;
@@ -119,19 +131,20 @@ TEST(VerifyStore, ALengthBeyondTheTileIsRefusedBeforeOpenVdbReadsIt) {
       std::ifstream f(tile, std::ios::binary);
       bytes.assign(std::istreambuf_iterator<char>(f), {});
     }
-    const std::size_t at = bytes.find(d.follows);
+    const std::size_t at = bytes.find(d.anchor);
     ASSERT_NE(at, std::string::npos);
-    ASSERT_GE(at, sizeof d.length);
-    std::memcpy(&bytes[at - sizeof d.length], &d.length, sizeof d.length);
+    const std::ptrdiff_t field = static_cast<std::ptrdiff_t>(at) + d.offset;
+    ASSERT_GE(field, 0);
+    ASSERT_LE(static_cast<std::size_t>(field) + sizeof d.value, bytes.size());
+    std::memcpy(&bytes[static_cast<std::size_t>(field)], &d.value, sizeof d.value);
     std::ofstream(tile, std::ios::binary | std::ios::trunc) << bytes;
     entry["checksum"] = fileChecksum(tile);
     std::ofstream(dir / "tileset.json") << manifest.dump();
     const StoreVerification v = verifyStore(TileStore::open(dir));
     ASSERT_EQ(v.problems.size(), 1u);
     const std::string& problem = v.problems[0].problem;
-    EXPECT_NE(problem.find(tile.string() + ": unreadable tile: its " + d.named), std::string::npos)
+    EXPECT_NE(problem.find(tile.string() + ": unreadable tile: " + d.expected), std::string::npos)
         << problem;
-    EXPECT_NE(problem.find(fmt::format("needs {} bytes", d.length)), std::string::npos) << problem;
   }
 }
 

@@ -131,6 +131,7 @@ void registerDataset(CLI::App& app) {
       ->check(CLI::Range(2, 100))
       ->capture_default_str();
   make->add_option("--frequency-mhz", args->frequency_mhz, "antenna centre frequency")
+      ->check(numberIn(10.0, 10000.0))
       ->capture_default_str();
   make->add_option("--extent-m", args->extent_m, "scene size (square, 1 m deep)")
       ->check(numberIn(1.0, 100.0))

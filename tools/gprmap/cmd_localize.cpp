@@ -155,17 +155,15 @@ void printPairs(const std::map<std::string, pipeline::PairedComparison>& paired)
   }
 }
 
-/// The seeds of --seeds: a comma-separated list of integers.
-std::vector<std::uint64_t> parseSeeds(const std::string& text) {
+/// The seeds of --seeds (comma-separated decimal integers below 2^64), or none when the text is
+/// not such a list.
+std::optional<std::vector<std::uint64_t>> parseSeeds(const std::string& text) {
   std::vector<std::uint64_t> seeds;
   for (const std::string& item : splitCommas(text)) {
     const std::optional<std::uint64_t> seed = parseSeed(item);
-    if (!seed)
-      throw ConfigError(fmt::format(
-          "--seeds must be comma-separated integers from 0 to 2^64 - 1, got '{}'", text));
+    if (!seed) return std::nullopt;
     seeds.push_back(*seed);
   }
-  if (seeds.empty()) throw ConfigError("--seeds: no seed given");
   return seeds;
 }
 
@@ -188,7 +186,8 @@ void runEvalLocalize(EvalLocalizeArgs& a) {
   }
   // Several scenes of the soil, one per seed, pooled.
   std::vector<pipeline::LocalizationEvalReport> scenes;
-  for (const std::uint64_t seed : parseSeeds(*a.seeds)) {
+  const std::vector<std::uint64_t> seeds = parseSeeds(*a.seeds).value();  // checked by CLI11
+  for (const std::uint64_t seed : seeds) {
     pipeline::LocalizationEvalOptions o = a.options;
     o.seed = seed;
     if (!a.work.empty()) o.work = std::filesystem::path(a.work) / fmt::format("seed_{}", seed);
@@ -271,7 +270,7 @@ void registerTrainNetVlad(CLI::App* train) {
       ->check(CLI::Range(4, 4096))
       ->capture_default_str();
   cmd->add_option("--lr", a->training.learning_rate, "Adam learning rate")
-      ->check(kPositiveNumber & CLI::Range(0.0, 1.0))
+      ->check(numberIn(1e-7, 1.0))
       ->capture_default_str();
   cmd->add_option("--margin", a->training.margin, "triplet margin (cosine similarity)")
       ->check(kPositiveNumber)
@@ -383,6 +382,12 @@ void registerEvalLocalize(CLI::App* eval) {
   cmd->add_option("--seeds", a->seeds,
                   "several scenes, one per seed (comma-separated), each scored and then pooled "
                   "(--work: one folder per seed under it)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            if (parseSeeds(text)) return {};
+            return "must be comma-separated integers from 0 to 2^64 - 1, got '" + text + "'";
+          },
+          "SEED,SEED,..."))
       ->excludes("--seed");
   cmd->add_option("--method", a->method,
                   "all, netvlad, correlation, sequence (correlation descriptors) or "

@@ -166,11 +166,13 @@ void registerTrain(CLI::App& app) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   parnet->add_option("--steps-per-epoch", o.steps_per_epoch, "steps per epoch (0 = lines / batch)")
+      ->check(CLI::Range(0, 10000000))
       ->capture_default_str();
   parnet
       ->add_option(
           "--max-steps", o.max_steps,
           "stop after this many steps, the learning-rate schedule unchanged (0 = no limit)")
+      ->check(CLI::Range(0, 100000000))
       ->capture_default_str();
   parnet->add_option("--batch", o.batch, "lines per step")
       ->check(CLI::Range(1, 1024))
