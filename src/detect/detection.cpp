@@ -58,14 +58,18 @@ nlohmann::json toJson(const Detection& d) {
       probability[className(static_cast<int>(k) + 1)] = d.class_probability[k];
     classes = className(static_cast<int>(mostProbableIndex(d.class_probability)) + 1);
   }
+  // An unfitted detection has no fit of its own: no apparent velocity and no uncertainties.
+  const auto ownFit = [&](double value) {
+    return d.fitted ? nlohmann::json(value) : nlohmann::json(nullptr);
+  };
   return {{"apex_trace", d.apex_trace},
           {"apex_time_ns", d.apex_time_ns},
           {"x_m", d.x_m},
           {"depth_m", d.depth_m},
-          {"depth_sigma_m", d.depth_sigma_m},
+          {"depth_sigma_m", ownFit(d.depth_sigma_m)},
           {"velocity_m_per_ns", d.velocity_m_per_ns},
-          {"velocity_sigma_m_per_ns", d.velocity_sigma_m_per_ns},
-          {"apparent_velocity_m_per_ns", d.apparent_velocity_m_per_ns},
+          {"velocity_sigma_m_per_ns", ownFit(d.velocity_sigma_m_per_ns)},
+          {"apparent_velocity_m_per_ns", ownFit(d.apparent_velocity_m_per_ns)},
           {"velocity_source", velocitySourceName(d.velocity_source)},
           {"radius_m", d.radius_m ? nlohmann::json(*d.radius_m) : nlohmann::json(nullptr)},
           {"score", c.score},

@@ -55,7 +55,14 @@ std::vector<Candidate> ParNetDetector::detect(const PreparedBscan& b) const {
     if (c.apex().trace < -0.5 || c.apex().trace > last_trace + 0.5) continue;
     candidates.push_back(c);
   }
-  return suppressOverlaps(std::move(candidates), impl_->options.nms_iou);
+  std::vector<Candidate> kept = suppressOverlaps(std::move(candidates), impl_->options.nms_iou);
+  // Boxes reported within the record (a box may reach past its last sample; the suppression above
+  // compared them as the network drew them).
+  for (Candidate& c : kept) {
+    c.box.time_min_ns = std::max(c.box.time_min_ns, time_ns(0.5));
+    c.box.time_max_ns = std::min(c.box.time_max_ns, time_ns(double(b.rows) - 0.5));
+  }
+  return kept;
 }
 
 }  // namespace gprmap::detect

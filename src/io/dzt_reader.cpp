@@ -123,6 +123,8 @@ GprFile readDzt(const fs::path& path) {
   info.frequency_mhz = antennaFrequency(info.antenna);
   if (system == 14) info.frequency_mhz = 2700.0;  // StructureScan Mini XT: fixed 2.7 GHz
   if (spm > 0.0f && std::isfinite(spm)) info.trace_spacing_m = 1.0 / spm;
+  if (const auto epsr = r.le<float>(54, "rhf_epsr"); epsr >= 1.0f && epsr <= 100.0f)
+    info.relative_permittivity = epsr;
   const char* systems[] = {
       "",       "",       "SIR-2000",           "SIR-3000",       "TerraVision",
       "",       "SIR-20", "StructureScan Mini", "SIR-4000",       "SIR-30",

@@ -15,6 +15,7 @@
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/input_file.h"
+#include "gprmap/core/logging.h"
 #include "nmea.h"
 #include "readers.h"
 
@@ -81,6 +82,18 @@ GprFile readMala(const fs::path& path, GprFormat format) {
   double window_ns = 0.0;
   if (const auto tw = rad.optionalNumber("TIMEWINDOW")) {
     window_ns = *tw;
+    // Both given: they should agree (TIMEWINDOW = SAMPLES / FREQUENCY). Some files' do not, and
+    // one of the two times is then wrong by their ratio; the window is used, and the user told.
+    const auto sampling_mhz = rad.optionalNumber("FREQUENCY");
+    if (sampling_mhz && *sampling_mhz > 0.0 && std::isfinite(*sampling_mhz)) {
+      const double from_frequency_ns = samples_d / *sampling_mhz * 1e3;
+      if (std::abs(from_frequency_ns - window_ns) > 0.01 * window_ns)
+        log::warn(
+            "{}: TIMEWINDOW {:g} ns disagrees with SAMPLES / FREQUENCY ({:g} / {:g} MHz = {:.4g} "
+            "ns); the times use TIMEWINDOW, a sample every {:.4g} ns (by FREQUENCY: {:.4g} ns)",
+            rad.name(), window_ns, samples_d, *sampling_mhz, from_frequency_ns,
+            window_ns / samples_d, 1e3 / *sampling_mhz);
+    }
   } else {
     window_ns = samples_d / rad.number("FREQUENCY") * 1e3;  // MHz sampling frequency
   }

@@ -55,6 +55,25 @@ check "info --json DZT" 'grep -q "\"format\": \"DZT\"" "$WORK/info.json" && grep
 check "info --json DT1" 'grep -q "\"samples\": 1500" "$WORK/info.json" && grep -q "\"time_window_ns\": 1200.0" "$WORK/info.json"'
 "$GPRMAP" info "$REAL/ImpDAR_MALA/ten_col.rd3" >"$WORK/info.txt" 2>&1
 check "info text RD3" 'grep -q "500_shielded_egrip" "$WORK/info.txt" && grep -q "traces *10" "$WORK/info.txt"'
+"$GPRMAP" info "$REAL/GPRPy_GSSI/FILE____032.DZT" --json >"$WORK/info_dzt.json" 2>&1
+check "info: the DZT header's permittivity" 'grep -q "\"relative_permittivity\": 6.0" "$WORK/info_dzt.json"'
+check "info: the MALA header's time window and sampling frequency disagree, said" 'grep -q "TIMEWINDOW 422.061 ns disagrees with SAMPLES / FREQUENCY (512 / 2426.19 MHz = 211 ns)" "$WORK/info.txt"'
+# The GSSI line: every depth rests on one fit (0.20 m/ns) against the header's permittivity 6
+# (0.122 m/ns); detect says so. Boxes stay within the 48 ns record; unfitted detections have no
+# apparent velocity or uncertainty of their own.
+"$GPRMAP" detect "$REAL/GPRPy_GSSI/FILE____032.DZT" --json >"$WORK/dzt.json" 2>"$WORK/dzt.err"
+check "detect on the GSSI line: the header's velocity against the fitted one" 'grep -q "from the 0.1224 m/ns of the header.s permittivity 6; if the fit is wrong" "$WORK/dzt.err"'
+check "detect on the GSSI line: boxes within the record, unfitted fields null" "/usr/bin/python3 - '$WORK/dzt.json' <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d and all(0.0 <= h['box'][2] <= h['box'][3] <= 48.0 for h in d), [h['box'] for h in d]
+assert any(not h['fitted'] for h in d)
+for h in d:
+    if not h['fitted']:
+        assert h['apparent_velocity_m_per_ns'] is None and h['depth_sigma_m'] is None and h['velocity_sigma_m_per_ns'] is None, h
+    else:
+        assert h['apparent_velocity_m_per_ns'] > 0 and h['depth_sigma_m'] > 0, h
+PY"
 "$GPRMAP" convert "$REAL/GPRPy_GSSI/FILE____032.DZT" -o "$WORK/dzt.sgy" >/dev/null 2>&1 &&
   "$GPRMAP" convert "$WORK/dzt.sgy" -o "$WORK/dzt.out" >/dev/null 2>&1
 check "convert DZT -> SEG-Y -> HDF5" 'h5dump -H -d /rxs/rx1/Ez "$WORK/dzt.out" | grep -q "( 512, 1040 )"'

@@ -35,6 +35,36 @@ done
 check "detect --overlay writes a PNG" '[ "$(head -c 4 "$WORK/overlay.png" | tail -c 3)" = "PNG" ]'
 check "detect prints a summary" 'grep -q "hyperbola(s) by parnet (time zero" "$WORK/stdout"'
 
+# --- detect's times on the file's own axis ---
+# The same B-scan as SEG-Y whose text header puts its first sample at -5 ns (as a DT1's TIMEZERO
+# does): the apex, box and keypoint times move by -5 ns, the depth does not.
+"$GPRMAP" convert "$PIPE" -o "$WORK/axis.sgy" >/dev/null 2>&1
+for zero in -5e-09 5e-09; do
+  $JSON_PY - "$WORK/axis.sgy" "$WORK/axis$zero.sgy" "$zero" <<'PY'
+import sys
+b = bytearray(open(sys.argv[1], 'rb').read())
+text = bytes(b[:3200]).decode('cp037')
+i = text.index('GPRMAP TIME_ZERO_S 0 ')
+field = 'GPRMAP TIME_ZERO_S ' + sys.argv[3]
+b[:3200] = (text[:i] + field + text[i + len(field):]).encode('cp037')
+open(sys.argv[2], 'wb').write(b)
+PY
+done
+for f in axis axis-5e-09; do
+  "$GPRMAP" detect "$WORK/$f.sgy" --trace-spacing-m 0.02 --offset-m 0.05 --json >"$WORK/$f.json" 2>/dev/null
+done
+check "detect: times on the data's axis, depths unchanged" "$JSON_PY - '$WORK/axis.json' '$WORK/axis-5e-09.json' <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert len(a) == len(b) == 1, (a, b)
+a, b = a[0], b[0]
+assert abs(b['apex_time_ns'] - a['apex_time_ns'] + 5.0) < 1e-6, (a['apex_time_ns'], b['apex_time_ns'])
+assert all(abs(y - x + 5.0) < 1e-6 for x, y in zip(a['box'][2:], b['box'][2:])), (a['box'], b['box'])
+assert all(abs(q[1] - p[1] + 5.0) < 1e-6 for p, q in zip(a['keypoints'], b['keypoints']))
+assert abs(a['depth_m'] - b['depth_m']) < 1e-9
+PY"
+expect_error "detect: a time zero before the first sample" "a time zero of 2 ns (--time-zero-ns) lies before the record, which starts at 5 ns" detect "$WORK/axis5e-09.sgy" --trace-spacing-m 0.02 --time-zero-ns 2 --json
+
 # --- bad input ---
 expect_error "detect: merged gprMax file needs a spacing" "give --trace-spacing-m" detect "$PIPE"
 expect_error "detect: missing file" "no_such.out" detect "$WORK/no_such.out" --trace-spacing-m 0.02

@@ -6,12 +6,15 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
+#include "gprmap/core/error.h"
+#include "gprmap/core/logging.h"
 #include "gprmap/core/units.h"
 #include "gprmap/detect/detector.h"
 #include "gprmap/io/gpr_file.h"
@@ -53,6 +56,42 @@ std::vector<io::ImageMarker> detectionMarkers(const detect::DetectionResult& r,
   return markers;
 }
 
+/// The detections' times moved from the detector's axis (from the first sample) to the data's
+/// (the file's own, on which --time-zero-ns is given and the overlay is drawn): `zero_ns`, the
+/// recording time of the first sample, is added to each.
+nlohmann::json onDataAxis(nlohmann::json detections, double zero_ns) {
+  for (nlohmann::json& d : detections) {
+    d["apex_time_ns"] = d["apex_time_ns"].get<double>() + zero_ns;
+    for (const int k : {2, 3}) d["box"][k] = d["box"][k].get<double>() + zero_ns;
+    for (nlohmann::json& p : d["keypoints"]) p[1] = p[1].get<double>() + zero_ns;
+  }
+  return detections;
+}
+
+/// A warning when the velocity the depths use, fitted on this line, lies more than 30 % from the
+/// one the header's permittivity gives (GSSI files: the operator's setting). One fit to a dipping
+/// reflector or a flank can set a line's velocity; the header is no measurement either, so the
+/// user is told both and how to choose.
+void warnAgainstHeaderVelocity(const std::vector<detect::Detection>& detections,
+                               const io::GprFileInfo& info, const std::string& path) {
+  if (!info.relative_permittivity) return;
+  const double header =
+      units::kSpeedOfLight_m_per_s * 1e-9 / std::sqrt(*info.relative_permittivity);
+  for (const detect::Detection& d : detections) {
+    if (d.velocity_source != detect::VelocitySource::kLine &&
+        d.velocity_source != detect::VelocitySource::kOwnFit)
+      continue;
+    if (std::abs(d.velocity_m_per_ns - header) <= 0.3 * header) return;
+    log::warn(
+        "{}: the depths use the fitted velocity {:.4f} m/ns, {:+.0f} % from the {:.4f} m/ns of the "
+        "header's permittivity {:g}; if the fit is wrong (a dipping reflector, a flank), give "
+        "--velocity",
+        path, d.velocity_m_per_ns, 100.0 * (d.velocity_m_per_ns / header - 1.0), header,
+        *info.relative_permittivity);
+    return;
+  }
+}
+
 void runDetect(const DetectArgs& a) {
   if (!a.overlay.empty()) {
     requireOutputFolder(a.overlay);
@@ -72,12 +111,21 @@ void runDetect(const DetectArgs& a) {
   const detect::HyperbolaDetector detector(options);
   detect::BscanPrepOptions prep;
   prep.trace_spacing_m = a.trace_spacing_m;
-  prep.time_zero_ns = a.time_zero_ns;
+  const double zero_ns = units::sToNs(rg.timeZero_s());  // the data axis's time of sample 0
+  if (a.time_zero_ns) {
+    if (*a.time_zero_ns < zero_ns)
+      throw ConfigError(
+          fmt::format("{}: a time zero of {:g} ns (--time-zero-ns) lies before the "
+                      "record, which starts at {:.3g} ns",
+                      a.input, *a.time_zero_ns, zero_ns));
+    prep.time_zero_ns = *a.time_zero_ns - zero_ns;
+  }
   prep.offset_m = a.offset_m;
   prep.antenna_height_m = a.antenna_height_m;
   prep.pick_lag_periods = a.pick_lag_periods;
   if (a.frequency_mhz) prep.frequency_hz = units::mhzToHz(*a.frequency_mhz);
   const detect::DetectionResult r = detector.detect(rg, prep, a.input);
+  warnAgainstHeaderVelocity(r.detections, file.info, a.input);
   if (!a.overlay.empty()) {
     io::RadargramImageOptions image;
     image.markers = detectionMarkers(r, rg);
@@ -87,11 +135,11 @@ void runDetect(const DetectArgs& a) {
     io::writeRadargramPng(rg, a.overlay, image);
   }
   if (a.json) {
-    fmt::print("{}\n", detect::toJson(r.detections).dump(2));
+    fmt::print("{}\n", onDataAxis(detect::toJson(r.detections), zero_ns).dump(2));
     return;
   }
   fmt::print("{}: {} hyperbola(s) by {} (time zero {:.3f} ns, {:.0f} MHz, offset {:.3f} m)\n",
-             a.input, r.detections.size(), a.method, units::sToNs(r.bscan.time_zero_s),
+             a.input, r.detections.size(), a.method, units::sToNs(r.bscan.time_zero_s) + zero_ns,
              units::hzToMhz(r.bscan.frequency_hz), r.bscan.offset_m);
   if (!r.detections.empty())
     fmt::print("  #  apex trace  time ns     x m  depth m  v m/ns  radius m  score  class\n");
@@ -104,7 +152,7 @@ void runDetect(const DetectArgs& a) {
                         d.class_probability[best]);
     }
     fmt::print("{:3d}  {:10.2f}  {:7.3f}  {:6.3f}  {:7.3f}  {:6.4f}  {:>8}  {:5.2f}  {}\n", k + 1,
-               d.apex_trace, d.apex_time_ns, d.x_m, d.depth_m, d.velocity_m_per_ns,
+               d.apex_trace, d.apex_time_ns + zero_ns, d.x_m, d.depth_m, d.velocity_m_per_ns,
                d.radius_m ? fmt::format("{:.3f}", *d.radius_m) : "-", d.candidate.score, cls);
   }
   if (!a.overlay.empty()) fmt::print("wrote {}\n", a.overlay);

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "gprmap/core/units.h"
 #include "gprmap/io/gpr_file.h"
 
 namespace gprmap::cli {
@@ -36,6 +38,7 @@ void runInfo(const InfoArgs& a) {
                               {"frequency_mhz", orNull(i.frequency_mhz)},
                               {"trace_spacing_m", orNull(i.trace_spacing_m)},
                               {"scans_per_second", orNull(i.scans_per_second)},
+                              {"relative_permittivity", orNull(i.relative_permittivity)},
                               {"has_gnss", i.has_gnss},
                               {"antenna", i.antenna},
                               {"instrument", i.instrument},
@@ -59,6 +62,10 @@ void runInfo(const InfoArgs& a) {
   fmt::print("trace spacing    {}\n",
              i.trace_spacing_m ? fmt::format("{:g} m", *i.trace_spacing_m) : "unknown");
   if (i.scans_per_second) fmt::print("scans per second {:g}\n", *i.scans_per_second);
+  if (i.relative_permittivity)
+    fmt::print("permittivity     {:g} (the header's setting, {:.3f} m/ns)\n",
+               *i.relative_permittivity,
+               units::kSpeedOfLight_m_per_s * 1e-9 / std::sqrt(*i.relative_permittivity));
   fmt::print("GNSS             {}\n", i.has_gnss ? "yes" : "no");
 }
 

@@ -40,6 +40,9 @@ struct GprFileInfo {
   std::optional<double> frequency_mhz;  ///< antenna centre frequency
   std::optional<double> trace_spacing_m;
   std::optional<double> scans_per_second;  ///< time-triggered recording rate, when stated
+  /// The soil's relative permittivity as the header states it (GSSI's rhf_epsr): the operator's
+  /// setting for the depth scale, not a measurement; detect warns when its fit disagrees.
+  std::optional<double> relative_permittivity;
   bool has_gnss = false;
   std::string antenna;     ///< antenna name as the file gives it
   std::string instrument;  ///< recording system, when stated
