@@ -8,7 +8,7 @@ add_custom_command(
   DEPENDS ${GPRMAP_SCHEMA_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_schemas.cmake
   COMMENT "Embedding schemas/*.json")
 gprmap_add_module(core
-  SOURCES atomic_file.cpp input_file.cpp staged_folder.cpp temporary_folder.cpp interrupt.cpp classes.cpp file_checksum.cpp crs.cpp geodesy.cpp json_schema.cpp logging.cpp parallel.cpp progress.cpp random.cpp
+  SOURCES atomic_file.cpp replaceable_file.cpp input_file.cpp staged_folder.cpp temporary_folder.cpp interrupt.cpp classes.cpp file_checksum.cpp crs.cpp geodesy.cpp json_schema.cpp logging.cpp parallel.cpp progress.cpp random.cpp
           text.cpp csv_table.cpp
           radargram.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/version.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp

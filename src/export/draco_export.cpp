@@ -10,6 +10,7 @@
 #include "byte_writer.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/version.h"
 
 namespace gprmap::exporting {
@@ -39,6 +40,7 @@ DracoExportReport forEachTile(const tiles::TileStore& store, const DracoOptions&
   options.validate();
   DracoExportReport report;
   for (const tiles::TileInfo& info : store.tiles()) {
+    throwIfInterrupted("export draco");
     const std::vector<tiles::Cell> cells = store.cellsOfTile(info.key);
     if (cells.empty()) continue;
     const DracoTile tile = encodeDracoTile(cells, info.key, store.options().tiling.origin(info.key),

@@ -17,6 +17,7 @@
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/interrupt.h"
+#include "gprmap/core/replaceable_file.h"
 #include "gprmap/core/text.h"
 #include "gprmap/core/version.h"
 
@@ -124,6 +125,8 @@ int lasClassCode(int class_id) {
 LasExportReport exportLas(const tiles::TileStore& store, const fs::path& file) {
   if (text::toLower(file.extension().string()) != ".las")
     throw ConfigError(fmt::format("{}: a LAS file is named .las", file.string()));
+  requireReplaceableFile(file, "LAS",
+                         [](const std::string& head) { return head.rfind("LASF", 0) == 0; });
   const tiles::StoreOptions& options = store.options();
   std::string wkt;
   {

@@ -11,6 +11,7 @@
 
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/options.h"
 
 namespace gprmap::exporting {
@@ -181,9 +182,11 @@ std::vector<MappedObject> mappedObjects(const tiles::TileStore& store,
   options.validate();
   static const int soil = classId("soil");
   std::vector<tiles::Cell> cells;
-  for (const tiles::TileInfo& t : store.tiles())
+  for (const tiles::TileInfo& t : store.tiles()) {
+    throwIfInterrupted("export");
     for (const tiles::Cell& c : store.cellsOfTile(t.key))
       if (c.class_id != soil) cells.push_back(c);
+  }
   // Neighbouring cells, diagonal ones included (1.73 cells apart), are always linked: the link
   // distance is at least 1.8 cells in a store of coarse cells.
   const double voxel_m = store.options().tiling.voxel_size_m;

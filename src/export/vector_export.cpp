@@ -17,6 +17,8 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
+#include "gprmap/core/replaceable_file.h"
 
 namespace gprmap::exporting {
 namespace fs = std::filesystem;
@@ -117,6 +119,15 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
     throw ConfigError(fmt::format("{}: a GeoJSON file is named .geojson or .json", file.string()));
   if (format == VectorFormat::kGeoPackage && ext != ".gpkg")
     throw ConfigError(fmt::format("{}: a GeoPackage is named .gpkg", file.string()));
+  if (format == VectorFormat::kGeoJson)
+    requireReplaceableFile(file, "GeoJSON", [](const std::string& head) {
+      return head.find("\"FeatureCollection\"") != std::string::npos;
+    });
+  else  // a GeoPackage: an SQLite file whose application id is "GPKG"
+    requireReplaceableFile(file, "GeoPackage", [](const std::string& head) {
+      return head.size() >= 72 && head.compare(0, 16, std::string("SQLite format 3\0", 16)) == 0 &&
+             head.compare(68, 4, "GPKG") == 0;
+    });
   const std::vector<MappedObject> objects = mappedObjects(store, options);
   const ProjectedCrs& crs = store.options().crs;
   VectorExportReport report;
@@ -135,7 +146,8 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
       const char* layer_options[] = {"RFC7946=YES", "COORDINATE_PRECISION=9", nullptr};
       OGRLayerH layer = createLayer(ds.get(), "mapped_objects", wgs84, wkbUnknown,
                                     const_cast<char**>(layer_options), file);
-      for (const MappedObject& m : objects)
+      for (const MappedObject& m : objects) {
+        throwIfInterrupted("export geojson");
         writeFeature(
             layer, m,
             [&](const Eigen::Vector3d& p) {
@@ -143,6 +155,7 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
               return Eigen::Vector3d(g.longitude_deg, g.latitude_deg, g.height_m);
             },
             file);
+      }
       ds.close();
     }
     vsi_l_offset length = 0;
@@ -163,9 +176,11 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
     OGRLayerH points = createLayer(ds.get(), "objects", projected, wkbPoint25D, nullptr, file);
     if (GDALDatasetStartTransaction(ds.get(), FALSE) != OGRERR_NONE)
       gdalFail(file, "cannot start a transaction");
-    for (const MappedObject& m : objects)
+    for (const MappedObject& m : objects) {
+      throwIfInterrupted("export gpkg");
       writeFeature(
           m.line ? lines : points, m, [](const Eigen::Vector3d& p) { return p; }, file);
+    }
     if (GDALDatasetCommitTransaction(ds.get()) != OGRERR_NONE)
       gdalFail(file, "cannot commit the features");
     ds.close();

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gprmap/core/atomic_file.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/version.h"
 
 namespace gprmap::tiles {
@@ -52,6 +53,7 @@ OctomapExportReport exportOctomap(const TileStore& store, const std::filesystem:
   OctomapExportReport report;
   nlohmann::json tiles = nlohmann::json::array();
   for (const TileInfo& info : store.tiles()) {
+    throwIfInterrupted("export octomap");
     const std::vector<Cell> cells = store.cellsOfTile(info.key);
     if (cells.empty()) continue;
     // The tree's origin on a cell boundary (so that OctoMap's voxels are the store's cells): the

@@ -645,8 +645,15 @@ std::vector<Cell> TileStore::cellsInBox(const Geodetic& a, const Geodetic& b) co
   const ProjectedCrs& crs = impl_->options.crs;
   const double lat0 = std::min(a.latitude_deg, b.latitude_deg),
                lat1 = std::max(a.latitude_deg, b.latitude_deg);
-  const double lon0 = std::min(a.longitude_deg, b.longitude_deg),
-               lon1 = std::max(a.longitude_deg, b.longitude_deg);
+  // Longitudes as seen from the projection's central meridian (within 180 degrees of it), so that
+  // a box across the antimeridian (179.999 to -179.999, or to 180.001) is the narrow box it means
+  // in a zone there, not the band round the globe its sorted corners would be.
+  const double central_lon = crs.centralMeridian_deg();
+  const auto nearCentral = [&](double lon) {
+    return central_lon + std::remainder(lon - central_lon, 360.0);
+  };
+  const double lon0 = std::min(nearCentral(a.longitude_deg), nearCentral(b.longitude_deg)),
+               lon1 = std::max(nearCentral(a.longitude_deg), nearCentral(b.longitude_deg));
   const double h0 = std::min(a.height_m, b.height_m), h1 = std::max(a.height_m, b.height_m);
   // The projected box around the geodetic box's edges, then the exact test. The edges are curves
   // in the projection (a parallel bulges toward the equator at the central meridian, by about
@@ -660,7 +667,6 @@ std::vector<Cell> TileStore::cellsInBox(const Geodetic& a, const Geodetic& b) co
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   };
-  const double central_lon = crs.centralMeridian_deg();
   for (int k = 0; k <= kSamplesPerEdge; ++k) {
     const double f = double(k) / kSamplesPerEdge;
     for (double lat : {lat0, lat1}) include(lat, lon0 + f * (lon1 - lon0));
@@ -675,8 +681,8 @@ std::vector<Cell> TileStore::cellsInBox(const Geodetic& a, const Geodetic& b) co
   std::vector<Cell> out;
   for (const Cell& c : cellsInBox(lo, hi)) {
     const Geodetic g = crs.toGeodetic(c.centre_P);
-    if (g.latitude_deg >= lat0 && g.latitude_deg <= lat1 && g.longitude_deg >= lon0 &&
-        g.longitude_deg <= lon1) {
+    const double lon = nearCentral(g.longitude_deg);
+    if (g.latitude_deg >= lat0 && g.latitude_deg <= lat1 && lon >= lon0 && lon <= lon1) {
       out.push_back(c);
     }
   }

@@ -185,6 +185,22 @@ LASPOINTS=$(sed -n 's/.*: \([0-9]*\) point(s), .*LAS 1.4.*/\1/p' "$WORK/las.txt"
 node "$SRC/tests/export/read_las.mjs" "$SRC/.cache/node/node_modules" "$WORK/cells.las" >"$WORK/las.json" 2>"$WORK/las.err"
 check "export las: a LAS 1.4 file that loaders.gl reads point for point" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"version\"] == \"1.4\" and r[\"points\"] == int(sys.argv[2]) > 0, r' '$WORK/las.json' '$LASPOINTS'"
 expect_error "export las: a file not named .las" "a LAS file is named .las" export "$WORK/detected" --format las -o "$WORK/cells.laz"
+# A file export replaces only an earlier output of its kind: the store's own manifest, named as a
+# GeoJSON target, stays (it was overwritten, and the store lost).
+cp "$WORK/detected/tileset.json" "$WORK/tileset_before.json"
+expect_error "export geojson: not over the store's manifest" "tileset.json: exists and is not a GeoJSON file; not replaced" export "$WORK/detected" --format geojson -o "$WORK/detected/tileset.json"
+check "export geojson: the manifest left as it was" "cmp -s '$WORK/tileset_before.json' '$WORK/detected/tileset.json'"
+cp "$WORK/objects.gpkg" "$WORK/objects_gpkg.las"
+expect_error "export las: not over a GeoPackage" "objects_gpkg.las: exists and is not a LAS file" export "$WORK/detected" --format las -o "$WORK/objects_gpkg.las"
+"$GPRMAP" export "$WORK/detected" --format las -o "$WORK/cells.las" >/dev/null 2>&1
+check "export las: an earlier LAS file is replaced" '[ $? -eq 0 ]'
+"$GPRMAP" export "$WORK/detected" --format gpkg -o "$WORK/objects.gpkg" >/dev/null 2>&1
+check "export gpkg: an earlier GeoPackage is replaced" '[ $? -eq 0 ]'
+expect_usage_error "export: no -o" "export: -o: give -o FILE" export "$WORK/detected" --format geojson
+expect_usage_error "export: --stream for another format" "export: --stream: is for --format draco" export "$WORK/detected" --format las --stream
+expect_usage_error "query: an unknown class" "query: --class: unknown class 'tunnel' (known:" query "$WORK/detected" --class tunnel
+expect_usage_error "query: --at without --radius" "query: --at: needs --radius" query "$WORK/detected" --at 593140,5763190,44
+expect_usage_error "query: a latitude of 95" "query: --at-wgs84: latitude 95 is not in [-90, 90] degrees" query "$WORK/detected" --at-wgs84 95,4.35,44 --radius 1
 
 # --- localize: a sequence of line 1 against the store's descriptors ---
 PRIOR=$($JSON_PY -c "

@@ -160,6 +160,37 @@ TEST(TileStore, AWgs84BoxAcrossTheCentralMeridianFindsWhatItHolds) {
         << half_width_deg;
 }
 
+// A store in UTM zone 60 S (central meridian 177 E) holding a cell on each side of the
+// antimeridian: a box across it, its east corner written 180.001 or -179.999, is the narrow box
+// it means (before, the first found one side only and the second asked for a band round the
+// globe and failed).
+TEST(TileStore, AWgs84BoxAcrossTheAntimeridianFindsBothSides) {
+  const auto dir = gprmap::testing::freshTempFolder("antimeridian_box");
+  StoreOptions options;
+  options.crs = ProjectedCrs(60, false);
+  TileStore s = TileStore::create(dir / "s", options);
+  std::vector<Observation> obs;
+  for (double lon : {179.9995, -179.9995}) {
+    Observation o;
+    o.position_P = s.options().crs.toProjected({-17.0, lon, 44.0});
+    o.class_id = classId("pipe");
+    obs.push_back(o);
+  }
+  s.ingest("s", "test", obs);
+  ASSERT_EQ(allCells(s).size(), 2u);
+  for (double east : {180.001, -179.999})
+    EXPECT_EQ(s.cellsInBox(Geodetic{-17.001, 179.999, 0.0}, Geodetic{-16.999, east, 100.0}).size(),
+              2u)
+        << east;
+  const std::vector<Cell> west =
+      s.cellsInBox(Geodetic{-17.001, 179.999, 0.0}, Geodetic{-16.999, 179.9999, 100.0});
+  ASSERT_EQ(west.size(), 1u);
+  EXPECT_GT(s.options().crs.toGeodetic(west[0].centre_P).longitude_deg, 179.999);
+  EXPECT_EQ(
+      s.cellsInBox(Geodetic{-17.001, -179.9999, 0.0}, Geodetic{-16.999, -179.999, 100.0}).size(),
+      1u);
+}
+
 TEST(TileStore, ASurveyIdFromAnotherSourceIsRefusedNotReplaced) {
   const auto dir = gprmap::testing::freshTempFolder("same_id");
   TileStore a = TileStore::create(dir / "a", delftStore());

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -151,22 +152,22 @@ void runExport(const ExportArgs& e) {
         r.bytes ? static_cast<double>(r.raw_bytes) / static_cast<double>(r.bytes) : 0.0);
     return;
   }
-  if (e.stream) throw ConfigError("export: --stream is for --format draco");
+  if (e.stream) throw CLI::ValidationError("--stream", "is for --format draco");
   if (e.format == "geojson" || e.format == "gpkg") {
-    if (e.out.empty()) throw ConfigError("export: give -o FILE");
+    if (e.out.empty()) throw CLI::ValidationError("-o", "give -o FILE");
     const auto r =
         exporting::exportVector(store, e.out, exporting::vectorFormatFromName(e.format), e.objects);
     fmt::print("wrote {}: {} utility line(s), {} other object(s)\n", e.out, r.lines, r.points);
     return;
   }
   if (e.format == "las") {
-    if (e.out.empty()) throw ConfigError("export: give -o FILE.las");
+    if (e.out.empty()) throw CLI::ValidationError("-o", "give -o FILE.las");
     const auto r = exporting::exportLas(store, e.out);
     fmt::print("wrote {}: {} point(s), {} bytes (LAS 1.4, point format 6, {})\n", e.out, r.points,
                r.bytes, store.options().crs.name());
     return;
   }
-  if (e.out.empty()) throw ConfigError("export: give -o DIR");
+  if (e.out.empty()) throw CLI::ValidationError("-o", "give -o DIR");
   if (e.format == "3dtiles") {
     exporting::Tiles3dExportReport r;
     StagedFolder(e.out, "gprmap_3dtiles.json").write([&](const std::filesystem::path& folder) {
@@ -219,6 +220,15 @@ void printSummary(const tiles::TileStore& store, bool as_json) {
   for (const auto& [name, n] : per_class) fmt::print("  {:6s} {} cell(s)\n", name, n);
 }
 
+/// Latitudes of a WGS84 option: a usage error (exit 2) beyond +-90 degrees, which no place has;
+/// within them, the store's CRS says what it covers.
+void requireLatitudes(std::initializer_list<double> latitudes, const char* flag) {
+  for (const double lat : latitudes)
+    if (!(lat >= -90.0 && lat <= 90.0))
+      throw CLI::ValidationError(flag,
+                                 fmt::format("latitude {:g} is not in [-90, 90] degrees", lat));
+}
+
 void runQuery(const QueryArgs& q) {
   const tiles::TileStore store = tiles::TileStore::open(q.store);
   const bool spatial =
@@ -233,14 +243,17 @@ void runQuery(const QueryArgs& q) {
     cells = store.cellsInBox(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]));
   } else if (!q.box_wgs84.empty()) {
     const auto v = parseNumbers(q.box_wgs84, 6, "--box-wgs84");
+    requireLatitudes({v[0], v[3]}, "--box-wgs84");
     cells = store.cellsInBox(Geodetic{v[0], v[1], v[2]}, Geodetic{v[3], v[4], v[5]});
   } else if (!q.at.empty() || !q.at_wgs84.empty()) {
-    if (!q.radius_m) throw ConfigError("query: --at and --at-wgs84 need --radius");
+    if (!q.radius_m)
+      throw CLI::ValidationError(q.at.empty() ? "--at-wgs84" : "--at", "needs --radius");
     if (!q.at.empty()) {
       const auto v = parseNumbers(q.at, 3, "--at");
       cells = store.cellsInRadius(Eigen::Vector3d(v[0], v[1], v[2]), *q.radius_m);
     } else {
       const auto v = parseNumbers(q.at_wgs84, 3, "--at-wgs84");
+      requireLatitudes({v[0]}, "--at-wgs84");
       cells = store.cellsInRadius(Geodetic{v[0], v[1], v[2]}, *q.radius_m);
     }
   } else {
@@ -342,7 +355,17 @@ void registerStoreCommands(CLI::App& app) {
   box_wgs84->excludes(at)->excludes(at_wgs84);
   at->excludes(at_wgs84);
   query->add_option("--radius", q->radius_m, "search radius [m]")->check(kPositiveNumber);
-  query->add_option("--class", q->cls, "only cells of this class (pipe, cable, stone, ...)");
+  query->add_option("--class", q->cls, "only cells of this class (pipe, cable, stone, ...)")
+      ->check(CLI::Validator(
+          [](std::string& name) -> std::string {
+            std::string known;
+            for (const ClassInfo& c : classList()) {
+              if (c.name == name) return {};
+              known += (known.empty() ? "" : ", ") + c.name;
+            }
+            return "unknown class '" + name + "' (known: " + known + ")";
+          },
+          "CLASS"));
   query->add_flag("--json", q->json, "print JSON");
   query->callback([q] { runQuery(*q); });
 }
