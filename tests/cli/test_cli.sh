@@ -63,6 +63,8 @@ check "info: the MALA header's time window and sampling frequency disagree, said
 # apparent velocity or uncertainty of their own.
 "$GPRMAP" detect "$REAL/GPRPy_GSSI/FILE____032.DZT" --json >"$WORK/dzt.json" 2>"$WORK/dzt.err"
 check "detect on the GSSI line: the header's velocity against the fitted one" 'grep -q "from the 0.1224 m/ns of the header.s permittivity 6; if the fit is wrong" "$WORK/dzt.err"'
+"$GPRMAP" detect "$REAL/GPRPy_GSSI/FILE____032.DZT" --offset-m 5 >/dev/null 2>"$WORK/dzt5.err"
+check "detect: a time no depth explains with the offset given is said" 'grep -q "arrives no later than a reflection from the surface would with an offset of 5.000 m" "$WORK/dzt5.err"'
 check "detect on the GSSI line: boxes within the record, unfitted fields null" "/usr/bin/python3 - '$WORK/dzt.json' <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))

@@ -126,6 +126,14 @@ void runDetect(const DetectArgs& a) {
   if (a.frequency_mhz) prep.frequency_hz = units::mhzToHz(*a.frequency_mhz);
   const detect::DetectionResult r = detector.detect(rg, prep, a.input);
   warnAgainstHeaderVelocity(r.detections, file.info, a.input);
+  for (std::size_t k = 0; k < r.detections.size(); ++k)
+    if (r.detections[k].depth_m < 1e-6)  // the depth search's floor: no depth explains the time
+      log::warn(
+          "{}: detection {} (trace {:.1f}) arrives no later than a reflection from the surface "
+          "would with an offset of {:.3f} m at {:.4f} m/ns: depth 0; check --offset-m and "
+          "--time-zero-ns",
+          a.input, k + 1, r.detections[k].apex_trace, r.bscan.offset_m,
+          r.detections[k].velocity_m_per_ns);
   if (!a.overlay.empty()) {
     io::RadargramImageOptions image;
     image.markers = detectionMarkers(r, rg);
