@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <optional>
+#include <vector>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/geodesy.h"
 #include "gprmap/core/options.h"
 #include "gprmap/core/units.h"
 #include "gprmap/proc/filters.h"
@@ -14,6 +17,27 @@
 
 namespace gprmap::detect {
 namespace {
+
+/// The traces' distances along the line from their GNSS fixes (one a trace), each step the
+/// horizontal distance between consecutive fixes in the first fix's east-north-up frame; none
+/// when the fixes are missing, not one a trace, or all at one place.
+std::optional<std::vector<double>> distancesAlongGnssFixes(const Radargram& rg) {
+  const std::vector<GnssFix>& fixes = rg.gnss();
+  if (fixes.size() != rg.traces() || fixes.size() < 2) return std::nullopt;
+  const auto geodetic = [](const GnssFix& f) {
+    return Geodetic{f.latitude_deg, f.longitude_deg, f.height_m};
+  };
+  const Geodetic origin = geodetic(fixes.front());
+  std::vector<double> d(fixes.size(), 0.0);
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  for (std::size_t t = 1; t < fixes.size(); ++t) {
+    const Eigen::Vector3d p = geodeticToEnu(origin, geodetic(fixes[t]));
+    d[t] = d[t - 1] + (p - previous).head<2>().norm();
+    previous = p;
+  }
+  if (!(d.back() > 0.0) || !std::isfinite(d.back())) return std::nullopt;
+  return d;
+}
 
 constexpr std::size_t kMinTraces = 8;
 constexpr std::size_t kMinSamples = 16;
@@ -164,11 +188,17 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   } else if (!raw.positions().empty()) {
     out.offset_m = (raw.positions()[0].tx_m - raw.positions()[0].rx_m).norm();
   }
-  try {
-    out.x_m = proc::traceDistances_m(raw, options.trace_spacing_m);
-  } catch (const ConfigError&) {
-    throw ConfigError(fmt::format(
-        "{}: the file has no trace positions or spacing; give --trace-spacing-m", what));
+  if (const auto along_fixes = distancesAlongGnssFixes(raw);
+      along_fixes && !raw.alongLineDistances_m() && !options.trace_spacing_m) {
+    out.x_m = *along_fixes;  // a MALA line with its COR fixes, say: no spacing to give
+  } else {
+    try {
+      out.x_m = proc::traceDistances_m(raw, options.trace_spacing_m);
+    } catch (const ConfigError&) {
+      throw ConfigError(fmt::format(
+          "{}: the file has no trace positions, spacing or GNSS fixes; give --trace-spacing-m",
+          what));
+    }
   }
   out.trace_spacing_m = medianSpacing(out.x_m);
   out.antenna_height_m = options.antenna_height_m;

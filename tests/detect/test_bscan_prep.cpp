@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -45,6 +46,28 @@ TEST(BscanPrep, RejectsTooSmallNonFiniteAndSilentData) {
   expectFormatError(Radargram(100, 20, 1e-10), "every sample is zero");
   BscanPrepOptions no_spacing;
   EXPECT_THROW(prepareBscan(ripple(100, 20), no_spacing, "line.out"), ConfigError);
+}
+
+// A line with GNSS fixes and no positions or spacing (a MALA file with its COR fixes) takes its
+// distances from the fixes: here 0.5 m steps due north, then one 0.3 m east, at 52 N.
+TEST(BscanPrep, DistancesAlongTheGnssFixesWhereTheFileHasNoSpacing) {
+  Radargram rg = ripple(100, 20);
+  constexpr double kMetresPerDegreeLat = 111257.0;  // at 52 N (WGS84 meridian arc, 1 m here 1e-5)
+  for (std::size_t t = 0; t < 20; ++t) {
+    GnssFix f;
+    f.latitude_deg =
+        52.0 + 0.5 * static_cast<double>(std::min<std::size_t>(t, 18)) / kMetresPerDegreeLat;
+    f.longitude_deg =
+        4.0 + (t == 19 ? 0.3 / (kMetresPerDegreeLat * std::cos(52.0 * M_PI / 180.0)) : 0.0);
+    rg.gnss().push_back(f);
+  }
+  const PreparedBscan b = prepareBscan(rg, BscanPrepOptions{}, "line.rd3");
+  ASSERT_EQ(b.x_m.size(), 20u);
+  for (std::size_t t = 0; t <= 18; ++t) EXPECT_NEAR(b.x_m[t], 0.5 * double(t), 2e-3) << t;
+  EXPECT_NEAR(b.x_m[19] - b.x_m[18], 0.3, 2e-3);
+  BscanPrepOptions given;  // a spacing given still wins where the file has none of its own
+  given.trace_spacing_m = 0.1;
+  EXPECT_NEAR(prepareBscan(rg, given, "line.rd3").x_m[10], 1.0, 1e-12);
 }
 
 TEST(BscanPrep, TimeZeroAndFrequencyOfTheGprMaxReference) {
