@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "gprmap/core/error.h"
@@ -188,9 +189,11 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   } else if (!raw.positions().empty()) {
     out.offset_m = (raw.positions()[0].tx_m - raw.positions()[0].rx_m).norm();
   }
-  if (const auto along_fixes = distancesAlongGnssFixes(raw);
-      along_fixes && !raw.alongLineDistances_m() && !options.trace_spacing_m) {
-    out.x_m = *along_fixes;  // a MALA line with its COR fixes, say: no spacing to give
+  std::optional<std::vector<double>> along_fixes;  // a MALA line with its COR fixes, say
+  if (!options.trace_spacing_m && !raw.alongLineDistances_m())
+    along_fixes = distancesAlongGnssFixes(raw);
+  if (along_fixes) {
+    out.x_m = std::move(*along_fixes);
   } else {
     try {
       out.x_m = proc::traceDistances_m(raw, options.trace_spacing_m);

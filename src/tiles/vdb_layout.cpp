@@ -94,40 +94,32 @@ class LayoutReader {
   /// block lies within the value. Reads nothing (the caller skips the value).
   void delayedLoad(const std::string& owner, std::uint32_t size) const {
     if (size == 0) return;
-    std::size_t at = pos_;
-    const std::size_t end = pos_ + size;
-    const auto field = [&](std::size_t bytes) {
-      if (bytes > end - at)
-        fail(fmt::format("{}'s delayed-load metadata runs past its {} bytes", owner, size));
-      const std::size_t begin = at;
-      at += bytes;
-      return begin;
-    };
-    const auto uint32At = [&](std::size_t offset) {
-      std::uint32_t v;
-      std::memcpy(&v, bytes_.data() + offset, sizeof v);
-      return v;
-    };
-    const std::uint32_t leaves = uint32At(field(4));
+    const std::string bytes = bytes_.substr(pos_, size);  // require()d by the caller
+    LayoutReader value(name_, bytes);
+    const auto leaves = value.number<std::uint32_t>("delayed-load leaf count");
     if (leaves > bytes_.size())
       fail(fmt::format("{}'s delayed-load metadata states {} leaves in a file of {} bytes", owner,
                        leaves, bytes_.size()));
     // A block: raw (length field 0: `leaves` entries of `entry` bytes) or blosc-compressed (its
     // 16-byte header states the uncompressed bytes at offset 4: the entries' bytes, or up to 128
     // when OpenVDB padded a short block before compressing it).
-    const auto block = [&](std::uint32_t compressed, std::size_t entry) {
+    const auto block = [&](std::uint32_t compressed, std::size_t entry, const char* what) {
       if (compressed == 0) {
-        field(static_cast<std::size_t>(leaves) * entry);
+        value.skip(std::size_t{leaves} * entry, what);
         return;
       }
-      const std::size_t begin = field(compressed);
-      if (compressed < 16 ||
-          uint32At(begin + 4) > std::max<std::uint64_t>(std::uint64_t{leaves} * entry, 128))
+      if (compressed < 16)
         fail(fmt::format("{}'s delayed-load metadata holds a damaged compressed block", owner));
+      value.skip(4, what);
+      if (value.number<std::uint32_t>(what) >
+          std::max<std::uint64_t>(std::uint64_t{leaves} * entry, 128))
+        fail(fmt::format("{}'s delayed-load metadata holds a damaged compressed block", owner));
+      value.skip(compressed - 8, what);
     };
-    block(uint32At(field(4)), 1);  // the masks, one byte a leaf
-    const std::uint32_t sizes = uint32At(field(4));
-    if (sizes != 0xFFFFFFFFu) block(sizes, 8);  // the compressed sizes, eight bytes a leaf
+    block(value.number<std::uint32_t>("delayed-load mask length"), 1, "delayed-load masks");
+    const auto sizes = value.number<std::uint32_t>("delayed-load sizes length");
+    if (sizes != 0xFFFFFFFFu)  // else no compressed sizes stored
+      block(sizes, 8, "delayed-load compressed sizes");
   }
 
   std::size_t remaining() const { return bytes_.size() - pos_; }
