@@ -189,19 +189,18 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
   } else if (!raw.positions().empty()) {
     out.offset_m = (raw.positions()[0].tx_m - raw.positions()[0].rx_m).norm();
   }
-  std::optional<std::vector<double>> along_fixes;  // a MALA line with its COR fixes, say
-  if (!options.trace_spacing_m && !raw.alongLineDistances_m())
-    along_fixes = distancesAlongGnssFixes(raw);
-  if (along_fixes) {
-    out.x_m = std::move(*along_fixes);
+  if (options.trace_spacing_m) {  // given: it replaces the file's own (a miscalibrated wheel)
+    out.x_m.resize(raw.traces());
+    for (std::size_t t = 0; t < raw.traces(); ++t)
+      out.x_m[t] = static_cast<double>(t) * *options.trace_spacing_m;
+  } else if (auto own = raw.alongLineDistances_m()) {
+    out.x_m = std::move(*own);
+  } else if (auto fixes = distancesAlongGnssFixes(raw)) {  // a MALA line with its COR fixes
+    out.x_m = std::move(*fixes);
   } else {
-    try {
-      out.x_m = proc::traceDistances_m(raw, options.trace_spacing_m);
-    } catch (const ConfigError&) {
-      throw ConfigError(fmt::format(
-          "{}: the file has no trace positions, spacing or GNSS fixes; give --trace-spacing-m",
-          what));
-    }
+    throw ConfigError(fmt::format(
+        "{}: the file has no trace positions, spacing or GNSS fixes; give --trace-spacing-m",
+        what));
   }
   out.trace_spacing_m = medianSpacing(out.x_m);
   out.antenna_height_m = options.antenna_height_m;

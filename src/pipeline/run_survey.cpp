@@ -375,7 +375,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       d.result.detections = truthDetections(line.ground_truth, radii);
     } else if (!silent) {
       detect::BscanPrepOptions prep;
-      prep.trace_spacing_m = options.trace_spacing_m;
+      if (!rg.alongLineDistances_m()) prep.trace_spacing_m = options.trace_spacing_m;
       prep.time_zero_ns = options.time_zero_ns ? options.time_zero_ns : in.time_zero_ns;
       prep.offset_m = options.offset_m ? options.offset_m : in.offset_m;
       prep.frequency_hz = in.frequency_hz;

@@ -65,9 +65,30 @@ TEST(BscanPrep, DistancesAlongTheGnssFixesWhereTheFileHasNoSpacing) {
   ASSERT_EQ(b.x_m.size(), 20u);
   for (std::size_t t = 0; t <= 18; ++t) EXPECT_NEAR(b.x_m[t], 0.5 * double(t), 2e-3) << t;
   EXPECT_NEAR(b.x_m[19] - b.x_m[18], 0.3, 2e-3);
-  BscanPrepOptions given;  // a spacing given still wins where the file has none of its own
+  BscanPrepOptions given;  // a spacing given wins over the fixes
   given.trace_spacing_m = 0.1;
   EXPECT_NEAR(prepareBscan(rg, given, "line.rd3").x_m[10], 1.0, 1e-12);
+}
+
+// A spacing given replaces the file's own, stated or from positions (a miscalibrated wheel);
+// without one the file's is used.
+TEST(BscanPrep, AGivenSpacingReplacesTheFilesOwn) {
+  Radargram stated = ripple(100, 20);
+  stated.traceSpacing_m() = 0.02;
+  Radargram placed = ripple(100, 20);
+  for (std::size_t t = 0; t < 20; ++t) {
+    const Eigen::Vector3d at(0.03 * static_cast<double>(t), 0.0, 0.0);
+    placed.positions().push_back({at, at});
+  }
+  EXPECT_NEAR(prepareBscan(stated, BscanPrepOptions{}, "line.dzt").x_m[10], 0.2, 1e-12);
+  EXPECT_NEAR(prepareBscan(placed, BscanPrepOptions{}, "line.sgy").x_m[10], 0.3, 1e-12);
+  BscanPrepOptions given;
+  given.trace_spacing_m = 0.05;
+  for (const Radargram* rg : {&stated, &placed}) {
+    const PreparedBscan b = prepareBscan(*rg, given, "line");
+    EXPECT_NEAR(b.x_m[10], 0.5, 1e-12);
+    EXPECT_NEAR(b.trace_spacing_m, 0.05, 1e-12);
+  }
 }
 
 TEST(BscanPrep, TimeZeroAndFrequencyOfTheGprMaxReference) {

@@ -92,6 +92,16 @@ void warnAgainstHeaderVelocity(const std::vector<detect::Detection>& detections,
   }
 }
 
+/// Tells the user when --trace-spacing-m replaces a spacing the file gives (its header's or its
+/// positions' median step) that differs from it by more than 1 %.
+void noteReplacedSpacing(const Radargram& rg, double given_m, const std::string& path) {
+  const std::optional<std::vector<double>> own = rg.alongLineDistances_m();
+  if (!own) return;
+  const double median = detect::medianSpacing(*own);
+  if (median > 0.0 && std::abs(given_m - median) > 0.01 * median)
+    log::info("{}: --trace-spacing-m {:g} m replaces the file's {:.4g} m", path, given_m, median);
+}
+
 void runDetect(const DetectArgs& a) {
   if (!a.overlay.empty()) {
     requireOutputFolder(a.overlay);
@@ -99,6 +109,7 @@ void runDetect(const DetectArgs& a) {
   }
   io::GprFile file = io::readGprFile(a.input);
   const Radargram rg = takeChannel(file, a.channel, a.input);
+  if (a.trace_spacing_m) noteReplacedSpacing(rg, *a.trace_spacing_m, a.input);
   detect::DetectorOptions options;
   options.method = detect::detectMethodFromName(a.method);
   options.parnet_weights = a.weights;
@@ -180,7 +191,8 @@ void registerDetect(CLI::App& app) {
   cmd->add_option("--weights", args->weights, "ParNet weights (default: models/parnet.pt)");
   addApexClassifierOptions(cmd, args->classifier_weights, args->no_classes);
   cmd->add_option("--trace-spacing-m", args->trace_spacing_m,
-                  "trace spacing where the file has none (gprMax merged outputs)")
+                  "trace spacing, replacing the file's (default: the file's positions or "
+                  "spacing, else its GNSS fixes; gprMax merged outputs have none)")
       ->check(kTraceSpacing);
   cmd->add_option("--velocity", args->velocity_m_per_ns,
                   "known velocity [m/ns]: fit only position and depth")

@@ -26,7 +26,7 @@
 namespace gprmap::detect {
 
 struct BscanPrepOptions {
-  std::optional<double> trace_spacing_m;  ///< used where the file has no positions or spacing
+  std::optional<double> trace_spacing_m;  ///< replaces the file's positions, spacing and fixes
   std::optional<double> frequency_hz;     ///< else the antenna's, else the spectrum's peak
   std::optional<double> offset_m;         ///< Tx-Rx separation; else the antenna's, else positions
   /// Time of the pulse's departure on the data's time axis [ns]; else the file's statement
@@ -96,6 +96,9 @@ bool hasSignal(const Radargram& rg);
 /// traces or 16 samples, non-finite samples, or all zeros (no signal at all).
 PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options,
                            const std::string& what);
+
+/// Median of the steps between consecutive distances in `x_m` (absolute); 0 for fewer than two.
+double medianSpacing(const std::vector<double>& x_m);
 
 /// Distance along the line at a fractional trace index (linear between traces, clamped to the
 /// line's ends); `x_m` holds one distance per trace, at least two.
