@@ -10,6 +10,7 @@
 #include <random>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/logging.h"
 
 namespace gprmap {
 namespace fs = std::filesystem;
@@ -78,17 +79,27 @@ void AtomicFile::commit() {
                               ec.message()));
   }
   committed_ = true;
-  fs::path folder = target_.parent_path();
-  fsyncPath(folder.empty() ? fs::path(".") : folder, true);
+  // The file is in place: a folder that cannot be synced is no failure to undo (a caller rolling
+  // back would delete what the new file names), only a rename that may not survive a power loss.
+  const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
+  try {
+    fsyncPath(folder, true);
+  } catch (const IoError& e) {
+    log::warn("{} (written; the rename may not survive a power loss)", e.what());
+  }
 }
 
 void writeFileAtomically(const fs::path& target, const std::string& content) {
   AtomicFile file(target);
   {
+    errno = 0;
     std::ofstream out(file.tempPath(), std::ios::binary);
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.close();
-    if (!out) throw IoError(fmt::format("{}: write failed", target.string()));
+    if (!out) {
+      throw IoError(fmt::format("{}: write failed{}", target.string(),
+                                errno ? fmt::format(": {}", std::strerror(errno)) : ""));
+    }
   }
   file.commit();
 }

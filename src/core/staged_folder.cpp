@@ -104,9 +104,10 @@ void StagedFolder::requireReplaceable() const {
   for (const auto& entry : fs::directory_iterator(target_, ec)) {
     if (entry.path() == staging_) continue;
     if (!marker_.empty() && fs::exists(target_ / marker_, ec)) return;  // an earlier output
-    throw IoError(fmt::format(
-        "{}: folder exists and holds other files{}; give a new folder", target_.string(),
-        marker_.empty() ? "" : fmt::format(" (no {} of an earlier output)", marker_)));
+    throw IoError(
+        fmt::format("{}: folder exists and holds other files ({}, ...){}; give a new folder",
+                    target_.string(), entry.path().filename().string(),
+                    marker_.empty() ? "" : fmt::format(", no {} of an earlier output", marker_)));
   }
 }
 

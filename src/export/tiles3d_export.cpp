@@ -369,6 +369,13 @@ GlbTile encodeGlbTile(const std::vector<tiles::Cell>& cells, const tiles::TileKe
 Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
                                   const std::filesystem::path& folder) {
   const tiles::StoreOptions& options = store.options();
+  const std::vector<tiles::TileInfo> store_tiles = store.tiles();
+  if (std::all_of(store_tiles.begin(), store_tiles.end(),
+                  [](const tiles::TileInfo& t) { return t.cells == 0; })) {
+    throw ConfigError(
+        fmt::format("{}: the store has no occupied cells: a 3D Tiles tileset needs at least one",
+                    store.folder().string()));
+  }
   std::error_code ec;
   if (std::filesystem::exists(folder / "tileset.json", ec) &&
       !std::filesystem::exists(folder / "gprmap_3dtiles.json", ec)) {
@@ -383,7 +390,7 @@ Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
   const double reference_deg = options.crs.centralMeridian_deg();
   std::vector<Leaf> leaves;
   json index_tiles = json::array();
-  for (const tiles::TileInfo& info : store.tiles()) {
+  for (const tiles::TileInfo& info : store_tiles) {
     throwIfInterrupted("export 3dtiles");
     const std::vector<tiles::Cell> cells = store.cellsOfTile(info.key);
     if (cells.empty()) continue;
@@ -406,9 +413,9 @@ Tiles3dExportReport exportTiles3d(const tiles::TileStore& store,
     report.points += tile.points;
     report.bytes += tile.bytes.size();
   }
-  if (report.tiles == 0) {
-    throw ConfigError("the store has no occupied cells: a 3D Tiles tileset needs at least one");
-  }
+  if (report.tiles == 0)  // the manifest counted cells its tiles do not hold
+    throw FormatError(fmt::format("{}: its tiles hold none of the cells the manifest counts",
+                                  store.folder().string()));
   std::int64_t x_min = leaves.front().key.x, x_max = x_min, y_min = leaves.front().key.y,
                y_max = y_min;
   for (const Leaf& l : leaves) {

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 #include "gprmap/core/error.h"
 #include "gprmap/core/units.h"
@@ -45,7 +48,8 @@ AscanDescriptors correlationDescriptors(const Radargram& line, double time_zero_
                                                             dt - start_s)) /
                              10.0);
   const double first = (start_s - rg.timeZero_s()) / dt, last = (end_s - rg.timeZero_s()) / dt;
-  if (!(first >= 0.0) || !(last <= static_cast<double>(rg.samples()) - 1.0) ||
+  const double overrun = options.window_ns > 0.0 ? units::nsToS(kWindowOverrun_ns) / dt : 0.0;
+  if (!(first >= 0.0) || !(last <= static_cast<double>(rg.samples()) - 1.0 + overrun) ||
       !(last - first >= 8.0)) {
     throw FormatError(fmt::format(
         "{}: the descriptor window {:.2f}..{:.2f} ns does not fit the trace's {:.2f}..{:.2f} ns",
@@ -64,7 +68,8 @@ AscanDescriptors correlationDescriptors(const Radargram& line, double time_zero_
     d.resize(static_cast<std::size_t>(options.length));
     double mean = 0.0;
     for (int i = 0; i < options.length; ++i) {
-      const double s = first + (last - first) * i / (options.length - 1);
+      const double s = std::min(first + (last - first) * i / (options.length - 1),
+                                static_cast<double>(rg.samples() - 1));  // an overrun: the last
       const auto s0 = static_cast<std::size_t>(s);
       const std::size_t s1 = std::min(s0 + 1, rg.samples() - 1);
       const double w = s - static_cast<double>(s0);
@@ -85,6 +90,17 @@ AscanDescriptors correlationDescriptors(const Radargram& line, double time_zero_
       for (float& v : d) v = static_cast<float>(v / norm);
   }
   return result;
+}
+
+std::optional<double> descriptorWindow_ns(const std::string& kind) {
+  constexpr const char* kKey = "window_ns=";
+  const std::size_t at = kind.find(kKey);
+  if (at == std::string::npos) return std::nullopt;
+  const char* begin = kind.c_str() + at + std::strlen(kKey);
+  char* end = nullptr;
+  const double window = std::strtod(begin, &end);
+  if (end == begin || !(window > 0.0) || !std::isfinite(window)) return std::nullopt;
+  return window;
 }
 
 double bestCorrelation(const std::vector<float>& a, const std::vector<float>& b, int max_lag) {

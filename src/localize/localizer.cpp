@@ -96,16 +96,33 @@ const tiles::DescriptorRecord& nearestRecord(
   return *best;
 }
 
-/// The records within a query's prior of the query's kind, gathered one at a time.
+/// A single A-scan match (the correlation method, or a query of one trace) rather than a sequence.
+bool matchesOneScan(const LocalizeQuery& query, const LocalizeOptions& options) {
+  return options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1;
+}
+
+/// How far from the prior a record a hypothesis uses may lie: the prior's radius bounds the
+/// first trace, a sequence's last may lie (traces - 1) spacings further on.
+double reach_m(const LocalizeQuery& query, const LocalizeOptions& options) {
+  if (matchesOneScan(query, options) || !(query.spacing_m > 0.0)) return query.radius_m;
+  return query.radius_m + query.spacing_m * static_cast<double>(query.descriptors.size() - 1);
+}
+
+bool withinPrior(const Eigen::Vector3d& p, const LocalizeQuery& query, double radius_m) {
+  return (p - query.prior_P).head<2>().norm() <= radius_m;
+}
+
+/// The records within a query's reach of the query's kind, gathered one at a time.
 struct PriorRecords {
   std::vector<const tiles::DescriptorRecord*> records;
-  std::string other_kind;  ///< a kind seen within the prior that is not the query's
-  std::size_t seen = 0;    ///< records within the prior, any kind
+  std::string other_kind;  ///< a kind seen within the reach that is not the query's
+  std::size_t seen = 0;    ///< records within the reach, any kind
+  double reach_m = 0.0;
 
-  /// Takes `r` if it lies within the prior and is of the query's kind; its index in `records`
+  /// Takes `r` if it lies within the reach and is of the query's kind; its index in `records`
   /// or -1.
   long offer(const tiles::DescriptorRecord& r, const LocalizeQuery& query) {
-    if ((r.position_P - query.prior_P).head<2>().norm() > query.radius_m) return -1;
+    if (!withinPrior(r.position_P, query, reach_m)) return -1;
     ++seen;
     if (!query.kind.empty() && !r.kind.empty() && r.kind != query.kind) {
       other_kind = r.kind;  // a map may hold several kinds (surveys described differently)
@@ -192,7 +209,8 @@ std::vector<Hypothesis> coarseHypotheses(const std::vector<const tiles::Descript
     const double step = query.spacing_m / lines[l].spacing_m;
     Hypothesis h{l, start, dir};
     h.score = scoreHypothesis(lines[l], h, query, step);
-    if (h.score > -2.0) coarse.push_back(h);
+    if (h.score > -2.0 && withinPrior(positionAt(lines[l], start), query, query.radius_m))
+      coarse.push_back(h);
   };
   const auto usable = [&](std::size_t l) {
     return lines[l].records.size() >= 2 && lines[l].spacing_m > 0.0;
@@ -232,7 +250,8 @@ LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& r
   std::vector<Hypothesis> coarse = coarseHypotheses(records, lines, candidates, query);
   if (coarse.empty())
     throw FormatError(
-        "localize: no database line within the prior is long enough for the sequence");
+        "localize: no database line near the prior is long enough for the sequence from a "
+        "first trace within the prior");
   LocalizeResult result;
   result.scored = coarse.size();
   // The best coarse hypotheses refined at the fine step.
@@ -250,7 +269,8 @@ LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& r
       Hypothesis h = coarse[i];
       h.start = coarse[i].start + u;
       h.score = scoreHypothesis(line, h, query, step);
-      if (h.score > best.score) best = h;
+      if (h.score > best.score && withinPrior(positionAt(line, h.start), query, query.radius_m))
+        best = h;
     }
     refined.push_back(best);
   }
@@ -269,11 +289,6 @@ LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& r
     if (result.top.size() == kTop) break;
   }
   return result;
-}
-
-/// A single A-scan match (the correlation method, or a query of one trace) rather than a sequence.
-bool matchesOneScan(const LocalizeQuery& query, const LocalizeOptions& options) {
-  return options.method == LocalizeMethod::kCorrelation || query.descriptors.size() == 1;
 }
 
 /// Whitening needs statistics: a prior holding a single record is matched as it is.
@@ -355,6 +370,7 @@ LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& all, const L
                         const LocalizeOptions& options) {
   checkQuery(query, options);
   PriorRecords prior;
+  prior.reach_m = reach_m(query, options);
   for (const auto& r : all) prior.offer(r, query);
   checkRecords(prior, query);
   if (!whitens(prior, options)) return scan(prior, nullptr, query, options);
@@ -441,8 +457,9 @@ LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const Localize
     impl_->revision = store.revision();
     impl_->built_with = options.index;
   }
-  const std::vector<tiles::TileKey> keys = store.tilesNear(query.prior_P, query.radius_m);
   PriorRecords prior;
+  prior.reach_m = reach_m(query, options);
+  const std::vector<tiles::TileKey> keys = store.tilesNear(query.prior_P, prior.reach_m);
   std::vector<std::vector<long>> in_prior(keys.size());  // per tile record: index in prior or -1
   for (std::size_t t = 0; t < keys.size(); ++t) {
     const auto& records = store.descriptorsOfTile(keys[t]);

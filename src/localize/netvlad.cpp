@@ -82,16 +82,20 @@ std::vector<std::vector<float>> freshPositives(const NetVladTrainingSet& data,
 
 std::filesystem::path defaultNetVladWeights() { return nn::shippedWeights("netvlad.pt"); }
 
-AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
-                                 const std::string& what) {
+AscanImages backProjectionImages(const Radargram& line, double time_zero_s, const std::string& what,
+                                 std::optional<double> window_ns) {
   const Radargram rg = conditionedForDescriptors(line);
   const double start_ns = units::sToNs(rg.timeZero_s() - time_zero_s);
-  const double end_ns =
-      std::floor(10.0 * (start_ns + units::sToNs(rg.timeWindow_s() - rg.dt_s()))) / 10.0;
-  if (!(start_ns <= kGate_ns) || !(end_ns - kGate_ns >= 2.0)) {
+  const double record_end_ns = start_ns + units::sToNs(rg.timeWindow_s() - rg.dt_s());
+  const double end_ns = window_ns ? kGate_ns + *window_ns : std::floor(10.0 * record_end_ns) / 10.0;
+  if (!(start_ns <= kGate_ns) || !(end_ns - kGate_ns >= 2.0) ||
+      !(end_ns <= record_end_ns + kWindowOverrun_ns)) {
     throw FormatError(fmt::format(
-        "{}: the trace ({:.4g}..{:.4g} ns after time zero) does not hold the image window", what,
-        start_ns, end_ns));
+        "{}: the record runs {:.4g}..{:.4g} ns from time zero {:.4g} ns; the descriptor's image "
+        "needs {:.4g} ns to {} (check the time zero)",
+        what, start_ns, record_end_ns, units::sToNs(time_zero_s), kGate_ns,
+        window_ns ? fmt::format("{:.4g} ns", end_ns)
+                  : fmt::format("at least {:.4g} ns", kGate_ns + 2.0)));
   }
   proc::BackProjectionGrid grid;
   grid.nx = netvlad::kImageWidth;
@@ -162,8 +166,9 @@ AscanDescriptors NetVladDescriptor::describeImages(const AscanImages& images) co
 }
 
 AscanDescriptors NetVladDescriptor::describe(const Radargram& line, double time_zero_s,
-                                             const std::string& what) const {
-  return describeImages(backProjectionImages(line, time_zero_s, what));
+                                             const std::string& what,
+                                             std::optional<double> window_ns) const {
+  return describeImages(backProjectionImages(line, time_zero_s, what, window_ns));
 }
 
 void NetVladTrainingOptions::validate() const {

@@ -88,14 +88,31 @@ ScanDescriber::~ScanDescriber() = default;
 ScanDescriber::ScanDescriber(ScanDescriber&&) noexcept = default;
 
 AscanDescriptors ScanDescriber::describe(const Radargram& line, double time_zero_s,
-                                         const std::string& what) const {
-  return netvlad_ ? netvlad_->describe(line, time_zero_s, what)
-                  : correlationDescriptors(line, time_zero_s, {}, what);
+                                         const std::string& what,
+                                         std::optional<double> window_ns) const {
+  if (netvlad_) return netvlad_->describe(line, time_zero_s, what, window_ns);
+  AscanDescriptorOptions options;
+  if (window_ns) options.window_ns = *window_ns;
+  return correlationDescriptors(line, time_zero_s, options, what);
+}
+
+AscanDescriptors ScanDescriber::describeAs(const Radargram& line, double time_zero_s,
+                                           const std::string& what, const std::string& kind) const {
+  AscanDescriptors own = describe(line, time_zero_s, what);
+  if (own.kind == kind) return own;
+  if (const std::optional<double> window = descriptorWindow_ns(kind)) {
+    try {
+      AscanDescriptors aligned = describe(line, time_zero_s, what, window);
+      if (aligned.kind == kind) return aligned;
+    } catch (const FormatError&) {  // the trace does not hold that window: its own kind stands
+    }
+  }
+  return own;
 }
 
 LocalizeQuery ScanDescriber::query(const Radargram& line, std::size_t first, std::size_t count,
                                    double time_zero_s, double time_search_ns,
-                                   const std::string& what) const {
+                                   const std::string& what, std::optional<double> window_ns) const {
   if (count == 0 || first + count > line.traces()) {
     throw ConfigError(fmt::format("{}: traces {}..{} asked for, it has {}", what, first,
                                   first + count - 1, line.traces()));
@@ -104,15 +121,36 @@ LocalizeQuery ScanDescriber::query(const Radargram& line, std::size_t first, std
     throw ConfigError(fmt::format("time search must be 0..1 ns, got {}", time_search_ns));
   const Radargram window =
       first == 0 && count == line.traces() ? line : line.tracesCopy(first, count);
-  AscanDescriptors described = describe(window, time_zero_s, what);
+  AscanDescriptors described = describe(window, time_zero_s, what, window_ns);
   LocalizeQuery q;
   q.kind = std::move(described.kind);
   q.descriptors = std::move(described.vectors);
   if (netvlad_ && time_search_ns > 0.0) {
     for (double sign : {-1.0, 1.0})
       q.alternatives.push_back(
-          describe(window, time_zero_s + sign * units::nsToS(time_search_ns), what).vectors);
+          describe(window, time_zero_s + sign * units::nsToS(time_search_ns), what, window_ns)
+              .vectors);
   }
+  return q;
+}
+
+LocalizeQuery queryInStoreKind(const ScanDescriber& describer, const tiles::TileStore& store,
+                               const Radargram& line, std::size_t first, std::size_t count,
+                               double time_zero_s, double time_search_ns, const std::string& what) {
+  LocalizeQuery q = describer.query(line, first, count, time_zero_s, time_search_ns, what);
+  const std::vector<std::string> kinds = storeKinds(store);
+  if (std::find(kinds.begin(), kinds.end(), q.kind) != kinds.end()) return q;
+  for (const std::string& kind : kinds) {
+    const std::optional<double> window = descriptorWindow_ns(kind);
+    if (!window || descriptorFamilyOfKind(kind) != descriptorFamilyOfKind(q.kind)) continue;
+    try {
+      LocalizeQuery aligned =
+          describer.query(line, first, count, time_zero_s, time_search_ns, what, window);
+      if (aligned.kind == kind) return aligned;
+    } catch (const FormatError&) {  // the trace does not hold that window
+    }
+  }
+  requireStoreKind(store, q.kind, what);  // throws, naming the kinds
   return q;
 }
 

@@ -308,8 +308,9 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
   tiles::StoreOptions store_options;
   store_options.crs = passes.crs;
   tiles::TileStore store = tiles::TileStore::create(work / "store", store_options);
-  store.ingest("database", "eval localize", {});
-  if (netvlad) store.ingest("database-netvlad", "eval localize", {});
+  // One database described two ways: two sources, as one source under two ids is refused.
+  store.ingest("database", "eval localize: correlation", {});
+  if (netvlad) store.ingest("database-netvlad", "eval localize: netvlad", {});
   std::vector<tiles::DescriptorRecord> records, netvlad_records;
   std::string kind, netvlad_kind;
   int kept = 0;

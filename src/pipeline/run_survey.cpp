@@ -287,6 +287,16 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   // The run's report is written after the store's commit: a folder it cannot be written to fails
   // the run now, before the store changes.
   const fs::path run_folder = fs::path("runs") / report.survey_id;
+  if (!options.output_folder.empty()) {
+    const fs::path inside = fs::absolute(options.output_folder)
+                                .lexically_normal()
+                                .lexically_relative(fs::absolute(store_folder / "tiles"));
+    if (!inside.empty() && *inside.begin() != "..")
+      throw ConfigError(fmt::format(
+          "{}: lies in the store's tiles/ folder, whose files the manifest does not name are "
+          "removed by a later write; give another --out",
+          options.output_folder.string()));
+  }
   requireCreatableFolder(options.output_folder.empty() ? store_written / run_folder
                                                        : options.output_folder);
   const ProjectedCrs crs =
@@ -314,8 +324,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   const fs::path canonical = fs::canonical(survey_folder, canonical_error);
   const std::string source =
       (canonical_error ? fs::absolute(survey_folder).lexically_normal() : canonical).string();
-  if (existing && !options.replace_other_source)
-    existing->requireSameSource(report.survey_id, source);
+  if (existing) existing->requireSameSource(report.survey_id, source, options.replace_other_source);
   report.crs = crs.name();
   report.times.read_s += clock.lap_s();
 
@@ -392,7 +401,10 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     report.times.detect_s += clock.lap_s();
 
     if (describer && !silent) {
-      const auto described = describer->describe(rg, time_zero_s, what);
+      // In the first line's kind where this line can be (its time zero a little otherwise).
+      const auto described = descriptor_kind.empty()
+                                 ? describer->describe(rg, time_zero_s, what)
+                                 : describer->describeAs(rg, time_zero_s, what, descriptor_kind);
       if (!descriptor_kind.empty() && described.kind != descriptor_kind) {
         throw FormatError(
             fmt::format("{}: its A-scan descriptors ({}) differ from the survey's first line ({})",
@@ -456,6 +468,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
                             report.corroboration_radius_m, report.classes_from_apexes);
   if (options.complete != "none") report.dense_points = observations.size();
   report.times.complete_s += clock.lap_s();
+  stopIfAsked();  // the store is not touched yet
   tiles::StoreOptions store_options;
   store_options.crs = crs;
   store_options.tiling = tiling;
@@ -496,7 +509,16 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   survey::writeSparseCloud(cloud, out_written / "sparse.ply");
   report.report_file = out_folder / "report.json";
   writeFileAtomically(out_written / "report.json", report.toJson().dump(2) + "\n");
+  if (new_store && fs::exists(store_folder / "tileset.json"))
+    throw IoError(fmt::format(
+        "{}: another job made a store here while this run worked; run again to add survey {} to "
+        "it",
+        store_folder.string(), report.survey_id));
   if (new_store) new_store->commit();
+  // A report the store kept of this survey's earlier ingest describes what it no longer holds.
+  std::error_code same;
+  if (existing && !fs::equivalent(out_folder, store_folder / run_folder, same))
+    fs::remove_all(store_folder / run_folder, ec);
   return report;
 }
 

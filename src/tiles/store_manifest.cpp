@@ -92,7 +92,8 @@ StoreManifest readStoreManifest(const std::filesystem::path& path) {
   for (const json& s : doc.at("surveys")) {
     SurveyInfo info{s.at("id"), s.at("source"), s.at("observations"), s.at("ingested_utc"),
                     s.value("descriptor_kind", std::string())};
-    m.surveys[info.id] = info;
+    if (!m.surveys.emplace(info.id, info).second)
+      throw FormatError(fmt::format("{}: survey '{}' listed twice", name, info.id));
   }
   return m;
 }

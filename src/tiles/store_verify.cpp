@@ -69,7 +69,8 @@ void checkCells(const TileStore& store, const TileInfo& t, StoreVerification& v)
   v.cells += cells.size();
 }
 
-void checkDescriptors(const TileStore& store, const TileInfo& t, StoreVerification& v) {
+void checkDescriptors(const TileStore& store, const TileInfo& t,
+                      const std::set<std::string>& surveys, StoreVerification& v) {
   if (t.descriptor_file.empty()) return;
   try {
     const std::vector<DescriptorRecord>& records = store.descriptorsOfTile(t.key);
@@ -86,6 +87,16 @@ void checkDescriptors(const TileStore& store, const TileInfo& t, StoreVerificati
       v.problems.push_back(
           problemOf(store, t.descriptor_file,
                     fmt::format("{} descriptor record(s) outside tile {}", stray, t.key.name())));
+    // Records of a survey the manifest does not list are never matched, nor removed by a write.
+    std::set<std::string> unlisted;
+    for (const DescriptorRecord& r : records)
+      if (!surveys.count(r.survey)) unlisted.insert(r.survey);
+    if (!unlisted.empty())
+      v.problems.push_back(problemOf(
+          store, t.descriptor_file,
+          fmt::format(
+              "holds descriptor records of survey(s) [{}], which the manifest does not list",
+              fmt::join(unlisted, ", "))));
     if (v.problems.size() == before) v.descriptors += records.size();
   } catch (const std::exception& e) {
     v.problems.push_back({t.descriptor_file, e.what()});
@@ -106,7 +117,7 @@ StoreVerification verifyStore(const TileStore& store) {
                       fmt::format("tile {} names survey '{}', which the manifest does not list",
                                   t.key.name(), s)));
     checkCells(store, t, v);
-    checkDescriptors(store, t, v);
+    checkDescriptors(store, t, surveys, v);
     store.dropCaches();  // one tile at a time in memory
   }
   for (const fs::path& path : store.unnamedFiles()) {

@@ -59,6 +59,15 @@ std::string utcNow() {
   return buf;
 }
 
+/// Whether two recorded sources are one (the same text, or one folder under two names: a trailing
+/// slash, a link, a mount); an empty source is never the same as another.
+bool sameSource(const std::string& a, const std::string& b) {
+  if (a.empty() || b.empty()) return false;
+  if (a == b) return true;
+  std::error_code ec;
+  return fs::equivalent(a, b, ec) && !ec;
+}
+
 }  // namespace
 
 void FusionOptions::validate() const {
@@ -223,7 +232,10 @@ struct TileStore::Impl : detail::StoreManifest {
     fs::create_directories(folder / kTileFolder);
     try {
       for (const TileKey& key : keys) {
-        if (progress) progress->checkCancelled();
+        if (progress)
+          progress->checkCancelled();
+        else
+          throwIfInterrupted(folder.string());
         const detail::TileContent& c =
             change.contents.count(key) ? change.contents.at(key) : content(key);
         const std::vector<DescriptorRecord>& d =
@@ -435,7 +447,7 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
                                const SurveyDescriptors* descriptors, bool replace_other_source) {
   if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
   const auto lock = impl_->beginWrite();
-  if (!replace_other_source) requireSameSource(survey_id, source);
+  requireSameSource(survey_id, source, replace_other_source);
   const StoreOptions& o = impl_->options;
   Impl::Change change;
   IngestReport counts;
@@ -480,14 +492,19 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
   return report;
 }
 
-void TileStore::requireSameSource(const std::string& survey_id, const std::string& source) const {
+void TileStore::requireSameSource(const std::string& survey_id, const std::string& source,
+                                  bool replace_other_source) const {
+  for (const auto& [id, s] : impl_->surveys) {
+    if (id != survey_id && sameSource(s.source, source))
+      throw ConfigError(fmt::format(
+          "{}: {} is already in the store as survey '{}'; ingest it under that id (it replaces "
+          "the earlier ingest) or remove that survey first (gprmap remove --survey {})",
+          impl_->folder.string(), source, id, id));
+  }
   const auto it = impl_->surveys.find(survey_id);
-  if (it == impl_->surveys.end() || it->second.source.empty() || source.empty() ||
-      it->second.source == source)
+  if (replace_other_source || it == impl_->surveys.end() || it->second.source.empty() ||
+      source.empty() || sameSource(it->second.source, source))
     return;
-  // One folder under two names (a trailing slash, a link, a mount) is one source.
-  std::error_code ec;
-  if (fs::equivalent(it->second.source, source, ec) && !ec) return;
   throw ConfigError(fmt::format(
       "{}: survey '{}' in the store came from {}; {} is another survey under the same id (give it "
       "its own id, or replace the earlier one on purpose: --replace-survey)",
@@ -511,8 +528,7 @@ bool TileStore::removeSurvey(const std::string& survey_id) {
   return true;
 }
 
-IngestReport TileStore::merge(const TileStore& other, Progress* progress,
-                              bool replace_other_source) {
+void TileStore::requireMergeable(const TileStore& other) const {
   const StoreOptions& o = impl_->options;
   const StoreOptions& theirs = other.options();
   const auto describe = [](const StoreOptions& s) {
@@ -530,9 +546,14 @@ IngestReport TileStore::merge(const TileStore& other, Progress* progress,
     throw ConfigError(fmt::format("{} and {} cannot be merged: their fusion settings differ",
                                   other.folder().string(), impl_->folder.string()));
   }
+}
+
+IngestReport TileStore::merge(const TileStore& other, Progress* progress,
+                              bool replace_other_source) {
+  requireMergeable(other);
   const auto lock = impl_->beginWrite();
-  if (!replace_other_source)
-    for (const SurveyInfo& s : other.surveys()) requireSameSource(s.id, s.source);
+  for (const SurveyInfo& s : other.surveys())
+    requireSameSource(s.id, s.source, replace_other_source);
   Impl::Change change;
   IngestReport counts;
   auto contentFor = [&](const TileKey& key) -> detail::TileContent& {
@@ -556,6 +577,7 @@ IngestReport TileStore::merge(const TileStore& other, Progress* progress,
     counts.observations += s.observations;
   }
   for (const auto& [key, info] : other.impl_->tiles) {
+    throwIfInterrupted(impl_->folder.string());
     const detail::TileContent& theirs = other.impl_->content(key);
     for (const auto& [id, cells] : theirs.surveys) contentFor(key).surveys[id] = cells;
     const auto& their_descriptors = other.impl_->descriptors(key);

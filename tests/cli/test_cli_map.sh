@@ -58,9 +58,15 @@ check "query --at-wgs84 finds the main as pipe" "$JSON_PY -c 'import json,sys; c
 check "query --class cable" 'grep -q "^4 cell(s)" "$WORK/cable.txt"'
 
 # --- merge ---
-"$GPRMAP" run "$WORK/survey" --store "$WORK/other" --method truth --complete none --survey-id repeat \
+# A repeated survey of the street: the same data in another folder (one folder under two ids
+# would be fused twice: refused).
+cp -r "$WORK/survey" "$WORK/survey_again"
+expect_error "run: one folder under a second id" "is already in the store as survey 'grid'" \
+  run "$WORK/survey" --store "$WORK/store" --method truth --complete none --survey-id twice
+"$GPRMAP" run "$WORK/survey_again" --store "$WORK/other" --method truth --complete none --survey-id repeat \
   --descriptors correlation --out "$WORK/run2" >/dev/null
-"$GPRMAP" merge "$WORK/store" "$WORK/other" -o "$WORK/merged" >/dev/null
+"$GPRMAP" merge "$WORK/store" "$WORK/other" -o "$WORK/merged" >"$WORK/merge.txt"
+check "merge -o: one commit, no superseded tiles, C's tiles counted" "$JSON_PY -c 'import json,sys; n=len(json.load(open(sys.argv[1]))[\"tiles\"]); assert \"{} tile(s) written\".format(n) in open(sys.argv[2]).read()' '$WORK/merged/tileset.json' '$WORK/merge.txt' && '$GPRMAP' verify '$WORK/merged' --json | $JSON_PY -c 'import json,sys; v=json.load(sys.stdin); assert v[\"unnamed_files\"] == 0, v'"
 check "merge -o: a new store with both surveys" "[ \"\$('$GPRMAP' query '$WORK/merged' --json | $JSON_PY -c 'import json,sys; print(len(json.load(sys.stdin)[\"surveys\"]))')\" = 2 ]"
 "$GPRMAP" query "$WORK/merged" --class pipe --json >"$WORK/merged_pipe.json"
 check "merged: the same cells, more evidence" "$JSON_PY -c 'import json,sys; c=json.load(open(sys.argv[1])); assert len(c) == 8 and all(x[\"occupancy_log_odds\"] > 1.6 for x in c)' '$WORK/merged_pipe.json'"
@@ -90,17 +96,17 @@ $JSON_PY -c 'import sys; f=open(sys.argv[1], "r+b"); f.seek(100); b=f.read(1)[0]
 rc=$?
 check "verify: a damaged tile is a problem naming it, exit 1" "[ $rc -eq 1 ] && grep -q '$TILE: tile file is corrupted' '$WORK/damaged.txt' && grep -q '1 problem(s) found' '$WORK/damaged.err'"
 # Two surveys whose run reports the store keeps (no --out: STORE/runs/ID).
-for id in grid repeat; do
-  "$GPRMAP" run "$WORK/survey" --store "$WORK/pruned" --method truth --complete none --survey-id $id \
-    --no-descriptors >/dev/null
-done
+"$GPRMAP" run "$WORK/survey" --store "$WORK/pruned" --method truth --complete none --survey-id grid \
+  --no-descriptors >/dev/null
+"$GPRMAP" run "$WORK/survey_again" --store "$WORK/pruned" --method truth --complete none \
+  --survey-id repeat --no-descriptors >/dev/null
 [ -d "$WORK/pruned/runs/repeat" ] && [ -d "$WORK/pruned/runs/grid" ] && had_reports=1 || had_reports=0
 "$GPRMAP" remove "$WORK/pruned" --survey repeat >"$WORK/remove.txt"
 check "remove: the survey and its run report are gone, the other stays" "[ $had_reports = 1 ] && [ ! -e '$WORK/pruned/runs/repeat' ] && [ -d '$WORK/pruned/runs/grid' ] && $JSON_PY -c 'import json,sys; s=json.load(sys.stdin); assert s[\"surveys\"] == [\"grid\"] and s[\"cells_per_class\"][\"pipe\"] == 8' < <('$GPRMAP' query '$WORK/pruned' --json) && '$GPRMAP' verify '$WORK/pruned' >/dev/null"
 expect_error "remove: a survey the store does not hold" "no survey 'nope' (the store holds: grid)" \
   remove "$WORK/pruned" --survey nope
-"$GPRMAP" run "$WORK/survey" --store "$WORK/pruned" --method truth --complete none --survey-id repeat \
-  --no-descriptors >/dev/null
+"$GPRMAP" run "$WORK/survey_again" --store "$WORK/pruned" --method truth --complete none \
+  --survey-id repeat --no-descriptors >/dev/null
 exec 9>"$WORK/pruned/.lock" && flock -n 9
 expect_error "remove: a store another writer holds is left as it is" "another process is writing" \
   remove "$WORK/pruned" --survey repeat
@@ -129,8 +135,20 @@ ln -s "$WORK/survey" "$WORK/survey_link"
 "$GPRMAP" run "$WORK/survey_link/" --store "$WORK/with_runs" --method truth --complete none \
   --survey-id third --no-descriptors --voxel-size-m 0.02 >"$WORK/same.txt"
 check "run: the same folder through a link and a slash is the same survey" 'grep -q "replacing the survey" "$WORK/same.txt"'
-"$GPRMAP" merge "$WORK/with_runs" "$WORK/with_runs" >/dev/null
-check "merge of a store with itself keeps its run reports" '[ -s "$WORK/with_runs/runs/third/report.json" ]'
+expect_error "merge: a store with itself" "are the same store: nothing to merge" \
+  merge "$WORK/with_runs" "$WORK/with_runs/"
+check "merge of a store with itself leaves its run reports" '[ -s "$WORK/with_runs/runs/third/report.json" ]'
+# A survey replaced by one without a run report loses the report that described the earlier one.
+cp -r "$WORK/with_runs" "$WORK/stale_runs"
+mkdir -p "$WORK/elsewhere" && cp -r "$WORK/survey" "$WORK/elsewhere/third"
+"$GPRMAP" run "$WORK/elsewhere/third" --store "$WORK/no_report" --method truth --complete none \
+  --no-descriptors --voxel-size-m 0.02 --out "$WORK/no_report_run" >/dev/null
+rm -rf "$WORK/no_report/runs"
+"$GPRMAP" merge "$WORK/stale_runs" "$WORK/no_report" --replace-survey >/dev/null
+check "merge --replace-survey: no stale run report of the replaced survey" '[ ! -e "$WORK/stale_runs/runs/third" ] && grep -q "elsewhere/third" "$WORK/stale_runs/tileset.json"'
+expect_error "run: --out inside the store's tiles folder" "lies in the store's tiles/ folder" \
+  run "$WORK/survey" --store "$WORK/with_runs" --method truth --complete none --survey-id third \
+  --no-descriptors --out "$WORK/with_runs/tiles/report"
 
 # --- export ---
 "$GPRMAP" export "$WORK/store" --format draco -o "$WORK/drc" >"$WORK/export.txt"
@@ -209,10 +227,17 @@ R = 6378137.0
 print(f'{52.0116 + math.degrees(0.6 / R):.9f},{4.3571 + math.degrees(1.5 / (R * math.cos(math.radians(52.0116)))):.9f}')")
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --traces 8 --spacing-m 0.02 --time-zero-ns 1.7677 --json >"$WORK/where.json" 2>"$WORK/stderr"
-check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"grid\", \"line\": 1, \"trace\": 40} and r[\"method\"] == \"sequence\" and r[\"score\"] > 0.99, r' '$WORK/where.json'"
+check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"grid\", \"line\": 1, \"trace\": 40} and r[\"method\"] == \"sequence\" and r[\"score\"] > 0.99 and r[\"alternatives\"][0][\"trace\"] == 40 and 1 <= len(r[\"alternatives\"]) <= 5, r' '$WORK/where.json'"
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --method single --time-zero-ns 1.7677 --json >"$WORK/single.json" 2>"$WORK/stderr"
 check "localize: a single A-scan by its NetVLAD descriptor" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"][\"trace\"] == 40 and r[\"record\"][\"line\"] == 1 and r[\"method\"] == \"single\" and r[\"descriptors\"] == \"netvlad\", r' '$WORK/single.json'"
+# Time zeros 0.07 and 0.06 ns from the map's 1.7678 end the trace's own window another tenth of a
+# nanosecond (12.80, 12.60 ns): described in the store's 12.70 ns instead of refused.
+for tz in 1.70 1.83; do
+  "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
+    --trace 40 --method single --time-zero-ns $tz --json >"$WORK/tz_$tz.json" 2>"$WORK/stderr"
+  check "localize: a time zero of $tz ns is described in the store's window" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"][\"line\"] == 1 and abs(r[\"record\"][\"trace\"] - 40) <= 1, r' '$WORK/tz_$tz.json'"
+done
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_002.out" --prior "$PRIOR" --radius-m 3 \
   --trace 10 --method single --json >"$WORK/own_t0.json" 2>"$WORK/stderr"
 check "localize: time zero from the fast-mode file itself" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"time_zero_from\"] == \"file\" and abs(r[\"time_zero_ns\"] - 1.7678) < 1e-3 and r[\"record\"][\"line\"] == 2 and r[\"record\"][\"trace\"] == 10, r' '$WORK/own_t0.json'"
@@ -225,6 +250,16 @@ check "localize: time zero from the simulated survey folder, as run takes it" "$
 mv "$WORK/survey/line_002_copy.sgy" "$WORK/lone_line.sgy"
 expect_error "localize: a line out of its folder, time zero from its (absent) direct wave" "--time-zero-ns" localize \
   --store "$WORK/store" --scan "$WORK/lone_line.sgy" --prior "$PRIOR" --radius-m 3 --method single
+mkdir -p "$WORK/field_folder" && cp "$WORK/lone_line.sgy" "$WORK/field_folder/"
+echo '{"hello": 1}' >"$WORK/field_folder/manifest.json"  # another tool's manifest
+expect_error "localize: another tool's manifest beside the scan is not a survey folder" "--time-zero-ns" \
+  localize --store "$WORK/store" --scan "$WORK/field_folder/lone_line.sgy" --prior "$PRIOR" --radius-m 3 --method single
+expect_error "localize: a sequence from a file without a spacing" "bscan_pipe_sand_merged.out: the file states no trace spacing; give --spacing-m" \
+  localize --store "$WORK/store" --scan "$REF/gprmax/bscan_pipe_sand_merged.out" --prior "$PRIOR" --traces 4
+expect_error "localize: a first trace past the file, however large" "--trace 18446744073709551610 --traces 8 asks for traces beyond the file's" \
+  localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --trace 18446744073709551610 --traces 8
+expect_error "localize: a prior outside the store's UTM zone" "--prior -33.8,151.2 lies outside store" \
+  localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior -33.8,151.2 --time-zero-ns 1.7677
 # The sequence's spacing from the file (its traces' positions: 2 cm), not given.
 "$GPRMAP" localize --store "$WORK/merged" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --traces 8 --descriptors correlation --time-zero-ns 1.7677 --json >"$WORK/corr.json" 2>"$WORK/stderr"

@@ -28,7 +28,7 @@ TEST(Draco, TilesDecodeWithTheDraco3dPackage) {
   ASSERT_TRUE(fs::exists(node_modules / "draco3d")) << "tools/install_deps.sh installs draco3d";
   const auto dir = gprmap::testing::freshTempFolder("draco");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   const DracoExportReport r = exportDraco(store, dir / "drc", {});
   EXPECT_EQ(r.tiles, store.tiles().size());
   EXPECT_LT(r.bytes, r.raw_bytes);
@@ -92,7 +92,7 @@ std::uint32_t u32(const std::string& s, std::size_t at) {
 TEST(Draco, StreamFramesEveryTileThenAnEnd) {
   const auto dir = gprmap::testing::freshTempFolder("stream");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   std::ostringstream out;
   const DracoExportReport r = streamDraco(store, out, {});
   const std::string s = out.str();

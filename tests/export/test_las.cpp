@@ -104,7 +104,7 @@ const Vlr* findVlr(const LasFile& f, const std::string& user, std::uint16_t reco
 TEST(LasExport, EveryCellAtItsCentreWithItsClassAndAttributes) {
   const auto dir = gprmap::testing::freshTempFolder("las");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   const LasExportReport r = exportLas(store, dir / "cells.las");
   const LasFile f = readLas(dir / "cells.las");
 
@@ -192,7 +192,7 @@ TEST(LasExport, CoarseCellsGetACommonScaleThatKeepsCentresExact) {
   o.tiling.voxel_size_m = 0.03;
   o.tiling.tile_size_m = 25.8;
   tiles::TileStore store = tiles::TileStore::create(dir / "s", o);
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   exportLas(store, dir / "coarse.las");
   const LasFile f = readLas(dir / "coarse.las");
   EXPECT_DOUBLE_EQ(f.scale.x(), 0.005);
@@ -217,7 +217,7 @@ TEST(LasExport, VisGlsReaderReadsTheSamePoints) {
       << "tools/install_deps.sh installs @loaders.gl/las";
   const auto dir = gprmap::testing::freshTempFolder("las_read");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   const LasExportReport r = exportLas(store, dir / "cells.las");
   int status = 0;
   const std::string out = gprmap::testing::runCommand(
@@ -241,7 +241,7 @@ TEST(LasExport, VisGlsReaderReadsTheSamePoints) {
 TEST(LasExport, BadNamesAndFoldersWriteNothing) {
   const auto dir = gprmap::testing::freshTempFolder("las_bad");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   EXPECT_THROW(exportLas(store, dir / "cells.laz"), ConfigError);
   EXPECT_THROW(exportLas(store, dir / "missing" / "cells.las"), IoError);
   EXPECT_FALSE(fs::exists(dir / "cells.laz"));

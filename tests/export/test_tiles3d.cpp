@@ -179,7 +179,7 @@ bool insideBox(const json& box, const Eigen::Vector3d& local) {
 TEST(Tiles3d, EveryCellIsWhereGeographicLibPutsIt) {
   const auto dir = gprmap::testing::freshTempFolder("tiles3d");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   const Tiles3dExportReport r = exportTiles3d(store, dir / "3d");
 
   readValidatedJson((dir / "3d" / "gprmap_3dtiles.json").string(), "tiles3d_index.schema.json");
@@ -251,7 +251,7 @@ TEST(Tiles3d, ARegionAcrossTheAntimeridianRunsEastOverIt) {
   std::vector<tiles::Observation> obs;
   for (double lon : {179.9998, -179.9998})
     obs.push_back(pipeCell(o.crs.toProjected({-16.8, lon, 10.0})));
-  store.ingest("fiji", "test", obs);
+  store.ingest("fiji", "test/fiji", obs);
   exportTiles3d(store, dir / "3d");
   json tileset;
   std::vector<const json*> leaves;
@@ -323,7 +323,7 @@ void fillFortyOneTiles(tiles::TileStore& store) {
   stone.position_P = start + Eigen::Vector3d(100.0, 300.0, -0.5);
   stone.class_id = classId("stone");
   obs.push_back(stone);
-  store.ingest("long", "test", obs);
+  store.ingest("long", "test/long", obs);
 }
 
 // A quadtree of the 41 tiles: every leaf a tile, every inner node holding what lies below it.
@@ -355,7 +355,7 @@ TEST(Tiles3d, TheKhronosValidatorFindsNoErrorOrWarning) {
       << "tools/install_deps.sh installs gltf-validator";
   const auto dir = gprmap::testing::freshTempFolder("tiles3d_valid");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   exportTiles3d(store, dir / "3d");
   std::string files;
   for (const auto& e : fs::directory_iterator(dir / "3d" / "tiles"))
@@ -442,7 +442,7 @@ TEST(Tiles3d, RegionsHoldTheCellsOfBigTilesFarNorth) {
   for (int i = 0; i <= 4; ++i)
     for (int j = 0; j <= 4; ++j)
       obs.push_back(pipeCell(corner + Eigen::Vector3d(1.0 + 327.17 * i, 1.0 + 327.17 * j, 10.0)));
-  store.ingest("north", "test", obs);
+  store.ingest("north", "test/north", obs);
   exportTiles3d(store, dir / "3d");
   json tileset;
   std::vector<const json*> leaves;
@@ -457,7 +457,7 @@ TEST(Tiles3d, RegionsHoldTheCellsOfBigTilesFarNorth) {
 TEST(Tiles3d, AnInterruptedExportStopsAndWritesNoTileset) {
   const auto dir = gprmap::testing::freshTempFolder("tiles3d_stop");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   // Threadsafe: the child runs this test anew rather than a fork of a process with threads.
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
@@ -476,7 +476,7 @@ TEST(Tiles3d, AnInterruptedExportStopsAndWritesNoTileset) {
 TEST(Tiles3d, ATileStoresFolderIsNeverWrittenInto) {
   const auto dir = gprmap::testing::freshTempFolder("tiles3d_store");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   EXPECT_THROW(exportTiles3d(store, dir / "s"), IoError);
   EXPECT_EQ(tiles::TileStore::open(dir / "s").tiles().size(), store.tiles().size());
   EXPECT_FALSE(fs::exists(dir / "s" / "gprmap_3dtiles.json"));
@@ -487,9 +487,16 @@ TEST(Tiles3d, ATileStoresFolderIsNeverWrittenInto) {
 TEST(Tiles3d, AnEmptyStoreOrAStrayCellIsRefused) {
   const auto dir = gprmap::testing::freshTempFolder("tiles3d_bad");
   tiles::TileStore store = tiles::TileStore::create(dir / "s", tiles::testing::delftStore());
-  EXPECT_THROW(exportTiles3d(store, dir / "3d"), ConfigError);
-  EXPECT_FALSE(fs::exists(dir / "3d" / "tileset.json"));
-  store.ingest("s1", "test", tiles::testing::pipeAndStone());
+  try {
+    exportTiles3d(store, dir / "3d");
+    ADD_FAILURE() << "an empty store was exported";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "s").string() + ": the store has no occupied"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "3d"));  // refused before anything is made
+  store.ingest("s1", "test/s1", tiles::testing::pipeAndStone());
   const auto tiles = store.tiles();
   std::vector<tiles::Cell> cells = store.cellsOfTile(tiles.front().key);
   EXPECT_THROW(encodeGlbTile({}, tiles.front().key, store.options()), ConfigError);

@@ -102,7 +102,7 @@ class VectorExport : public ::testing::Test {
     dir_ = gprmap::testing::freshTempFolder("vector_export");
     scene_ = knownScene();
     store_.emplace(tiles::TileStore::create(dir_ / "store", tiles::testing::delftStore()));
-    store_->ingest("s1", "test", scene_.observations);
+    store_->ingest("s1", "test/s1", scene_.observations);
   }
   fs::path dir_;
   Scene scene_;
@@ -177,7 +177,7 @@ TEST(VectorExportCoarseCells, NeighbouringCellsAreAlwaysOneObject) {
   addTube(s, s.origin_P, Eigen::Vector3d(1.5, 1.5, 0.0), 0.0, "cable", 0.5);  // diagonal cells
   addCable(s);
   tiles::TileStore store = tiles::TileStore::create(dir / "s", o);
-  store.ingest("s1", "test", s.observations);
+  store.ingest("s1", "test/s1", s.observations);
   const std::vector<MappedObject> objects = mappedObjects(store);
   ASSERT_EQ(objects.size(), 2u);
   for (const MappedObject& m : objects) EXPECT_TRUE(m.line);

@@ -119,7 +119,7 @@ tiles::TileStore storeWithLines(const std::filesystem::path& folder,
   so.crs = ProjectedCrs(31, true);
   so.tiling.tile_size_m = 2.56;
   tiles::TileStore store = tiles::TileStore::create(folder, so);
-  store.ingest("db", "test", {});
+  store.ingest("db", "test/db", {});
   const Eigen::Vector3d origin = so.crs.toProjected({52.0116, 4.3571, 44.6});
   std::vector<tiles::DescriptorRecord> records;
   Rng rng(21);

@@ -87,6 +87,29 @@ TEST(Localizer, SequenceFindsAPositionBetweenTraces) {
   EXPECT_NEAR(localize(db, back, {}).position_P.x(), start_m, 0.01);
 }
 
+// The prior bounds the first trace, the one reported: a sequence running out of the circle is
+// still placed right, and a first trace outside it is not taken.
+TEST(Localizer, ThePriorBoundsTheSequencesFirstTrace) {
+  const auto db = database(4, 80);
+  LocalizeQuery q;
+  const double start_m = 1.0;  // trace 20 of line 1; the sequence's last trace 1.6 m further on
+  for (int k = 0; k < 17; ++k) q.descriptors.push_back(fieldAt(start_m + k * 0.1, 1));
+  q.spacing_m = 0.1;
+  q.prior_P = {0.9, 0.5, 45.0};
+  q.radius_m = 0.2;  // holds the first trace, not the last
+  LocalizeResult r = localize(db, q, {});
+  EXPECT_NEAR(r.position_P.x(), start_m, 0.01);
+  EXPECT_NEAR(r.position_P.y(), 0.5, 1e-9);
+  // A prior beside the first trace: the true start lies outside, so is not the answer.
+  q.prior_P = {0.5, 0.5, 45.0};
+  q.radius_m = 0.3;
+  try {
+    r = localize(db, q, {});
+    EXPECT_LE((r.position_P - q.prior_P).head<2>().norm(), 0.3 + 1e-9);
+  } catch (const FormatError&) {  // or no hypothesis at all
+  }
+}
+
 TEST(Localizer, CorrelationFindsTheNearestRecord) {
   const auto db = database(3, 60);
   LocalizeQuery q;

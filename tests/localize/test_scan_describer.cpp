@@ -79,12 +79,12 @@ TEST(ScanDescriber, AQueryIsDescribedInTheFamilyTheStoreHolds) {
   so.crs = ProjectedCrs(31, true);
   tiles::TileStore store =
       tiles::TileStore::create(gprmap::testing::freshTempFolder("describer") / "store", so);
-  store.ingest("cells-only", "test", {});
+  store.ingest("cells-only", "test/cells-only", {});
   EXPECT_THROW(queryFamilyFor(store, std::nullopt), FormatError);
 
   const Eigen::Vector3d at = so.crs.toProjected({52.0116, 4.3571, 44.6});
   const auto put = [&](const std::string& survey, const std::string& kind) {
-    store.ingest(survey, "test", {});
+    store.ingest(survey, "test/" + survey, {});
     tiles::DescriptorRecord r;
     r.position_P = at;
     r.vector = {1.0f, 0.0f};

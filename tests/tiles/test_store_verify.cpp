@@ -30,8 +30,8 @@ namespace fs = std::filesystem;
 /// Two surveys whose pipe crosses a tile border, and descriptor records along the first.
 TileStore twoSurveyStore(const fs::path& folder) {
   TileStore s = TileStore::create(folder, delftStore());
-  s.ingest("s1", "test", pipeAndStone(0.0));
-  s.ingest("s2", "test", pipeAndStone(0.5));
+  s.ingest("s1", "test/s1", pipeAndStone(0.0));
+  s.ingest("s2", "test/s2", pipeAndStone(0.5));
   std::vector<DescriptorRecord> records;
   const std::vector<Observation> obs = pipeAndStone(0.0);
   for (std::size_t i = 0; i < obs.size(); i += 100) {
@@ -225,6 +225,31 @@ void editManifest(const fs::path& dir, Edit edit) {
   std::ofstream(dir / "tileset.json") << manifest.dump();
 }
 
+// Records of a survey the manifest does not list are never matched and no write removes them.
+TEST(VerifyStore, DescriptorsOfASurveyTheManifestDoesNotListAreAProblem) {
+  const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
+  twoSurveyStore(dir);  // s1's records; both surveys' cells
+  editManifest(dir, [](nlohmann::json& m) {
+    nlohmann::json kept = nlohmann::json::array();
+    for (const nlohmann::json& s : m["surveys"])
+      if (s["id"] != "s1") kept.push_back(s);
+    m["surveys"] = kept;
+  });
+  const StoreVerification v = verifyStore(TileStore::open(dir));
+  std::string all;
+  std::size_t of_records = 0;
+  for (const StoreProblem& p : v.problems) {
+    all += p.file + ": " + p.problem + "\n";
+    if (p.problem.find("descriptor records of survey(s) [s1], which the manifest does not list") !=
+        std::string::npos) {
+      ++of_records;
+      EXPECT_NE(p.file.find(".desc"), std::string::npos) << p.file;
+    }
+  }
+  EXPECT_GE(of_records, 1u) << all;
+  EXPECT_FALSE(v.ok());
+}
+
 // The manifest's file names are checked on every open, so that no command reads a file outside
 // the store or runs over a live tile spelled another way (the next write would take the real
 // name for a leftover and remove it).
@@ -264,6 +289,9 @@ TEST(TileStore, ManifestFileNamesOutsideTilesOrNamedTwiceAreRefused) {
       t["descriptors"] = {{"file", descriptors}, {"count", 1}, {"checksum", "crc32:00000000"}};
   });
   EXPECT_NE(shared.find("'" + descriptors + "' is named twice"), std::string::npos) << shared;
+  const std::string survey_twice =  // the last entry would win silently
+      refused([&](nlohmann::json& m) { m["surveys"].push_back(m["surveys"][0]); });
+  EXPECT_NE(survey_twice.find("survey 's1' listed twice"), std::string::npos) << survey_twice;
   std::ofstream(dir / "tileset.json") << original.dump();
   EXPECT_TRUE(verifyStore(TileStore::open(dir)).ok());
 }
@@ -272,7 +300,7 @@ TEST(VerifyStore, DescriptorCountsAreCheckedAndBorderRecordsPass) {
   const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
   {
     TileStore s = TileStore::create(dir, delftStore());
-    s.ingest("s1", "test", pipeAndStone(0.0));
+    s.ingest("s1", "test/s1", pipeAndStone(0.0));
     // Records on a tile's west border and a micrometre inside its east one: float offsets
     // from the origin bring them back a little across, and they are still the tile's.
     const TileKey key = s.tiles().front().key;
@@ -322,9 +350,9 @@ TEST(VerifyStore, AnEmptyStoreHasNothingToRead) {
 TEST(VerifyStore, FilesTheManifestDoesNotNameAreCountedNotReported) {
   const fs::path dir = gprmap::testing::freshTempFolder("verify") / "s";
   TileStore s = TileStore::create(dir, delftStore());
-  s.ingest("s1", "test", pipeAndStone(0.0));
+  s.ingest("s1", "test/s1", pipeAndStone(0.0));
   const std::size_t before = verifyStore(s).unnamed_files;
-  s.ingest("s1", "test", pipeAndStone(0.2));  // supersedes every tile: old versions stay a while
+  s.ingest("s1", "test/s1", pipeAndStone(0.2));  // supersedes every tile: old versions stay a while
   std::ofstream(dir / "tiles" / "stray.bin") << "12345";
   const StoreVerification v = verifyStore(TileStore::open(dir));
   EXPECT_TRUE(v.ok());

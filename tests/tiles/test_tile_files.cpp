@@ -29,8 +29,10 @@ const fs::path kGolden = fs::path(GPRMAP_SOURCE_DIR) / "tiles" / "golden" / "v1"
 void fillGolden(TileStore& s) {
   auto obs = testing::pipeAndStone();
   obs.erase(obs.begin() + 100, obs.end() - 1);  // 1 m of pipe and the stone
-  s.ingest("golden-1", "tests/tiles/test_tile_files.cpp", obs);
-  s.ingest("golden-2", "tests/tiles/test_tile_files.cpp", {obs.back()});
+  // (The golden files name this file as both surveys' source: written before one source under
+  // two ids was refused; a store's reader does not check it.)
+  s.ingest("golden-1", "tests/tiles/test_tile_files.cpp: golden-1", obs);
+  s.ingest("golden-2", "tests/tiles/test_tile_files.cpp: golden-2", {obs.back()});
   DescriptorRecord r;
   r.position_P = obs.front().position_P;
   r.line = 1;
@@ -42,7 +44,7 @@ void fillGolden(TileStore& s) {
 TEST(TileFiles, VdbPrintListsTheGridsAndMetadata) {
   const auto dir = gprmap::testing::freshTempFolder("vdb");
   TileStore s = TileStore::create(dir / "s", testing::delftStore());
-  s.ingest("s1", "test", testing::pipeAndStone());
+  s.ingest("s1", "test/s1", testing::pipeAndStone());
   for (const TileInfo& t : s.tiles()) {
     int status = -1;
     const std::string out = gprmap::testing::runCommand(
@@ -65,7 +67,7 @@ TEST(TileFiles, VdbPrintListsTheGridsAndMetadata) {
 TEST(TileFiles, OctomapTreesReadBackInOctomap) {
   const auto dir = gprmap::testing::freshTempFolder("octomap");
   TileStore s = TileStore::create(dir / "s", testing::delftStore());
-  s.ingest("s1", "test", testing::pipeAndStone());
+  s.ingest("s1", "test/s1", testing::pipeAndStone());
   const OctomapExportReport r = exportOctomap(s, dir / "bt", OctomapFormat::kBinary);
   EXPECT_EQ(r.tiles, s.tiles().size());
   std::size_t occupied = 0;
@@ -120,7 +122,7 @@ TEST(TileFiles, OctomapVoxelsAreTheStoresCellsForAnyTiling) {
     o.tiling.voxel_size_m = voxel_m;
     const fs::path store = dir / fmt::format("s{}", voxel_m);
     TileStore s = TileStore::create(store, o);
-    s.ingest("s1", "test", testing::pipeAndStone());
+    s.ingest("s1", "test/s1", testing::pipeAndStone());
     const fs::path out = dir / fmt::format("bt{}", voxel_m);
     const OctomapExportReport r = exportOctomap(s, out, OctomapFormat::kBinary);
     std::size_t leaves = 0;

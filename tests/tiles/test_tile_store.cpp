@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/temp_folder.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/json_schema.h"
 #include "store_fixtures.h"
 
@@ -85,20 +86,20 @@ TEST(TileStore, ObjectLandsInTheTileAndCellGeographicLibPredicts) {
 TEST(TileStore, ReingestReplacesAndMergeEqualsIngestingBoth) {
   const auto dir = gprmap::testing::freshTempFolder("merge");
   TileStore a = TileStore::create(dir / "a", delftStore());
-  a.ingest("s1", "test", pipeAndStone(0.0));
+  a.ingest("s1", "test/s1", pipeAndStone(0.0));
   const auto once = allCells(a);
   ASSERT_GT(once.size(), 1000u);
   EXPECT_EQ(a.tiles().size(), 3u);  // the 30 m run crosses two tile borders
-  const IngestReport again = a.ingest("s1", "test", pipeAndStone(0.0));
+  const IngestReport again = a.ingest("s1", "test/s1", pipeAndStone(0.0));
   EXPECT_TRUE(again.replaced);
   expectSameCells(allCells(a), once);
   EXPECT_EQ(a.surveys().size(), 1u);
 
   TileStore b = TileStore::create(dir / "b", delftStore());
-  b.ingest("s2", "test", pipeAndStone(0.01));  // one cell east: overlapping cells on the border
+  b.ingest("s2", "test/s2", pipeAndStone(0.01));  // one cell east: overlapping cells on the border
   TileStore both = TileStore::create(dir / "both", delftStore());
-  both.ingest("s1", "test", pipeAndStone(0.0));
-  both.ingest("s2", "test", pipeAndStone(0.01));
+  both.ingest("s1", "test/s1", pipeAndStone(0.0));
+  both.ingest("s2", "test/s2", pipeAndStone(0.01));
   a.merge(b);
   expectSameCells(allCells(a), allCells(both));
   EXPECT_EQ(a.surveys().size(), 2u);
@@ -151,7 +152,7 @@ TEST(TileStore, AWgs84BoxAcrossTheCentralMeridianFindsWhatItHolds) {
     o.class_id = classId("pipe");
     obs.push_back(o);
   }
-  s.ingest("s", "test", obs);
+  s.ingest("s", "test/s", obs);
   for (double half_width_deg : {0.001, 0.1, 1.0})
     EXPECT_EQ(s.cellsInBox(Geodetic{51.99, 3.0 - half_width_deg, 0.0},
                            Geodetic{52.0, 3.0 + half_width_deg, 100.0})
@@ -176,7 +177,7 @@ TEST(TileStore, AWgs84BoxAcrossTheAntimeridianFindsBothSides) {
     o.class_id = classId("pipe");
     obs.push_back(o);
   }
-  s.ingest("s", "test", obs);
+  s.ingest("s", "test/s", obs);
   ASSERT_EQ(allCells(s).size(), 2u);
   for (double east : {180.001, -179.999})
     EXPECT_EQ(s.cellsInBox(Geodetic{-17.001, 179.999, 0.0}, Geodetic{-16.999, east, 100.0}).size(),
@@ -218,11 +219,53 @@ TEST(TileStore, ASurveyIdFromAnotherSourceIsRefusedNotReplaced) {
   EXPECT_THROW(a.merge(c), ConfigError);
 }
 
+// One folder under a second id would be fused twice: its evidence counted twice, its A-scans
+// matched twice. Refused by ingest and merge, whether or not another source may take an id.
+TEST(TileStore, ASourceUnderASecondIdIsRefused) {
+  const auto dir = gprmap::testing::freshTempFolder("same_source");
+  TileStore a = TileStore::create(dir / "a", delftStore());
+  a.ingest("survey", "/data/2024/survey", pipeAndStone(0.0));
+  const auto before = allCells(a);
+  for (const bool replace : {false, true}) {
+    try {
+      a.ingest("again", "/data/2024/survey", pipeAndStone(0.0), nullptr, nullptr, replace);
+      FAIL() << "a second id for one folder was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("already in the store as survey 'survey'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  TileStore b = TileStore::create(dir / "b", delftStore());
+  b.ingest("again", "/data/2024/survey", pipeAndStone(0.0));
+  EXPECT_THROW(a.merge(b), ConfigError);
+  expectSameCells(allCells(TileStore::open(dir / "a")), before);
+  EXPECT_EQ(a.surveys().size(), 1u);
+}
+
+// Ctrl-C during a write with no Progress to poll (gprmap run's commit, merge) stops it before the
+// manifest: the store keeps its revision. This test's own process (gtest_discover_tests).
+TEST(TileStore, AnInterruptedCommitLeavesTheStoreAsItWas) {
+  const auto dir = gprmap::testing::freshTempFolder("interrupted_commit");
+  TileStore a = TileStore::create(dir / "a", delftStore());
+  a.ingest("s1", "test/s1", pipeAndStone(0.0));
+  TileStore b = TileStore::create(dir / "b", delftStore());
+  b.ingest("s2", "test/s2", pipeAndStone(0.5));
+  const auto before = allCells(a);
+  const std::int64_t revision = a.revision();
+  requestInterrupt(2);
+  EXPECT_THROW(a.ingest("s3", "test/s3", pipeAndStone(1.0)), CancelledError);
+  EXPECT_THROW(a.merge(b), CancelledError);
+  const TileStore reopened = TileStore::open(dir / "a");
+  EXPECT_EQ(reopened.revision(), revision);
+  expectSameCells(allCells(reopened), before);
+}
+
 TEST(TileStore, QueriesByBoxRadiusAndClass) {
   const auto dir = gprmap::testing::freshTempFolder("query");
   TileStore s = TileStore::create(dir / "s", delftStore());
   const auto obs = pipeAndStone();
-  s.ingest("s1", "test", obs);
+  s.ingest("s1", "test/s1", obs);
   const Eigen::Vector3d stone = obs.back().position_P;
   const auto near = s.cellsInRadius(stone, 0.05);
   ASSERT_EQ(near.size(), 1u);
@@ -247,7 +290,7 @@ TEST(TileStore, DescriptorsNearAPosition) {
   const auto dir = gprmap::testing::freshTempFolder("desc");
   TileStore s = TileStore::create(dir / "s", delftStore());
   const auto obs = pipeAndStone();
-  s.ingest("s1", "test", obs);
+  s.ingest("s1", "test/s1", obs);
   std::vector<DescriptorRecord> records;
   for (int i = 0; i < 40; ++i) {
     DescriptorRecord r;
@@ -275,7 +318,7 @@ TEST(TileStore, DescriptorsNearAPosition) {
   // Re-ingesting with descriptors replaces cells and records in one commit.
   const auto revision = s.revision();
   SurveyDescriptors fewer{{records.front()}, "test-vector/2"};
-  s.ingest("s1", "test", obs, nullptr, &fewer);
+  s.ingest("s1", "test/s1", obs, nullptr, &fewer);
   EXPECT_EQ(s.revision(), revision + 1);
   const auto again = s.descriptorsNear(obs.front().position_P, 100.0);
   ASSERT_EQ(again.size(), 1u);
@@ -290,8 +333,8 @@ TEST(TileStore, SurveysWithDescriptorsOfDifferentLengthsShareATile) {
   const auto dir = gprmap::testing::freshTempFolder("desc_lengths");
   TileStore s = TileStore::create(dir / "s", delftStore());
   const auto obs = pipeAndStone();
-  s.ingest("ncc", "test", {});
-  s.ingest("learned", "test", {});
+  s.ingest("ncc", "test/ncc", {});
+  s.ingest("learned", "test/learned", {});
   std::vector<DescriptorRecord> short_records, long_records;
   for (int i = 0; i < 5; ++i) {
     DescriptorRecord r;
@@ -321,7 +364,7 @@ TEST(TileStore, KilledWriterLeavesThePreviousStore) {
   const auto dir = gprmap::testing::freshTempFolder("kill");
   {
     TileStore s = TileStore::create(dir / "s", delftStore());
-    s.ingest("s1", "test", pipeAndStone(0.0));
+    s.ingest("s1", "test/s1", pipeAndStone(0.0));
   }
   const auto before = allCells(TileStore::open(dir / "s"));
   const auto revision = TileStore::open(dir / "s").revision();
@@ -333,7 +376,7 @@ TEST(TileStore, KilledWriterLeavesThePreviousStore) {
     Progress progress("tiles", 2, [](std::size_t done, std::size_t) {
       if (done == 1) ::raise(SIGKILL);
     });
-    s.ingest("s1", "test", pipeAndStone(0.5), &progress);
+    s.ingest("s1", "test/s1", pipeAndStone(0.5), &progress);
     _exit(0);
   }
   int status = 0;
@@ -347,27 +390,27 @@ TEST(TileStore, KilledWriterLeavesThePreviousStore) {
   expectSameCells(allCells(s), before);
   // A writer clears leftovers (the lock died with the killed process) once they are older than
   // a superseded version's grace period: a fresh one could be a version a reader still reads.
-  s.ingest("s2", "test", {});
+  s.ingest("s2", "test/s2", {});
   EXPECT_EQ(regularFiles(dir / "s" / "tiles"), 4u);
   ageFiles(dir / "s" / "tiles");
-  s.ingest("s3", "test", {});
+  s.ingest("s3", "test/s3", {});
   EXPECT_EQ(regularFiles(dir / "s" / "tiles"), 3u);
 }
 
 TEST(TileStore, AReaderReadsOnWhileAWriterCommits) {
   const auto dir = gprmap::testing::freshTempFolder("reader");
-  TileStore::create(dir / "s", delftStore()).ingest("s1", "test", pipeAndStone(0.0));
+  TileStore::create(dir / "s", delftStore()).ingest("s1", "test/s1", pipeAndStone(0.0));
   const TileStore reader = TileStore::open(dir / "s");
   const auto before = allCells(TileStore::open(dir / "s"));
   // Another process rewrites every tile (a second survey over the same cells).
-  TileStore::open(dir / "s").ingest("s2", "test", pipeAndStone(0.0));
+  TileStore::open(dir / "s").ingest("s2", "test/s2", pipeAndStone(0.0));
   expectSameCells(allCells(reader), before);  // the versions it opened are still there
   // Once the grace period has passed, the next write removes them; a reader that stayed open
   // that long is told to open the store again.
   const TileStore late = TileStore::open(dir / "s");
-  TileStore::open(dir / "s").ingest("s3", "test", pipeAndStone(0.0));  // supersedes late's files
+  TileStore::open(dir / "s").ingest("s3", "test/s3", pipeAndStone(0.0));  // supersedes late's files
   ageFiles(dir / "s" / "tiles");
-  TileStore::open(dir / "s").ingest("s4", "test", {});  // removes them
+  TileStore::open(dir / "s").ingest("s4", "test/s4", {});  // removes them
   try {
     allCells(late);
     FAIL() << "a removed version was read";
@@ -383,16 +426,16 @@ TEST(TileStore, SecondWriterIsRefused) {
   const int fd = ::open((dir / "s" / ".lock").c_str(), O_RDWR);
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // another writer
-  EXPECT_THROW(s.ingest("s1", "test", pipeAndStone()), StoreLockedError);
+  EXPECT_THROW(s.ingest("s1", "test/s1", pipeAndStone()), StoreLockedError);
   ::close(fd);
-  EXPECT_NO_THROW(s.ingest("s1", "test", pipeAndStone()));
+  EXPECT_NO_THROW(s.ingest("s1", "test/s1", pipeAndStone()));
 }
 
 TEST(TileStore, CorruptedFilesAreClearErrors) {
   const auto dir = gprmap::testing::freshTempFolder("corrupt");
   {
     TileStore s = TileStore::create(dir / "s", delftStore());
-    s.ingest("s1", "test", pipeAndStone());
+    s.ingest("s1", "test/s1", pipeAndStone());
   }
   TileStore s = TileStore::open(dir / "s");
   const fs::path tile = s.tilePath(s.tiles().front().key);
@@ -411,7 +454,7 @@ TEST(TileStore, CorruptedFilesAreClearErrors) {
   // An ingest touching the corrupted tile fails and leaves the manifest as it was.
   std::ifstream m0(dir / "s" / "tileset.json");
   const std::string manifest((std::istreambuf_iterator<char>(m0)), {});
-  EXPECT_THROW(TileStore::open(dir / "s").ingest("s1", "test", pipeAndStone()), FormatError);
+  EXPECT_THROW(TileStore::open(dir / "s").ingest("s1", "test/s1", pipeAndStone()), FormatError);
   std::ifstream m1(dir / "s" / "tileset.json");
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(m1)), {}), manifest);
   // A malformed or invalid manifest.

@@ -17,6 +17,7 @@
 #include "commands.h"
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/logging.h"
 #include "gprmap/core/temporary_folder.h"
 #include "gprmap/core/units.h"
 #include "gprmap/detect/bscan_prep.h"
@@ -52,9 +53,15 @@ TimeZero queryTimeZero(const LocalizeArgs& a, const Radargram& rg) {
   if (a.time_zero_ns) return {units::nsToS(*a.time_zero_ns), "given"};
   if (rg.antenna().pulse_departure_s) return {*rg.antenna().pulse_departure_s, "file"};
   const std::filesystem::path folder = std::filesystem::path(a.scan).parent_path();
+  // A field folder may hold another tool's manifest: only a survey folder's is taken.
   if (std::filesystem::exists(folder / "manifest.json")) {
-    const pipeline::SurveyInput survey = pipeline::readSurveyFolder(folder);
-    if (survey.time_zero_ns) return {units::nsToS(*survey.time_zero_ns), "survey folder"};
+    try {
+      const pipeline::SurveyInput survey = pipeline::readSurveyFolder(folder);
+      if (survey.time_zero_ns) return {units::nsToS(*survey.time_zero_ns), "survey folder"};
+    } catch (const Error& e) {
+      log::debug("{}: no survey folder, time zero from the direct wave ({})", folder.string(),
+                 e.what());
+    }
   }
   return {detect::directWaveTimeZero_s(rg, rg.antenna().separation_m.value_or(0.0)), "direct wave"};
 }
@@ -78,9 +85,10 @@ void runLocalize(const LocalizeArgs& a) {
                  : std::optional(localize::descriptorFamilyFromName(a.descriptors)));
   io::GprFile file = io::readGprFile(a.scan);
   const Radargram rg = takeChannel(file, 0, a.scan);
-  if (a.trace + a.traces > rg.traces()) {
-    throw ConfigError(fmt::format("{}: traces {}..{} requested, the file has {}", a.scan, a.trace,
-                                  a.trace + a.traces - 1, rg.traces()));
+  if (a.trace >= rg.traces() ||
+      a.traces > rg.traces() - a.trace) {  // no overflow of trace + traces
+    throw ConfigError(fmt::format("{}: --trace {} --traces {} asks for traces beyond the file's {}",
+                                  a.scan, a.trace, a.traces, rg.traces()));
   }
   const TimeZero time_zero = queryTimeZero(a, rg);
   const double time_zero_s = time_zero.s;
@@ -90,18 +98,36 @@ void runLocalize(const LocalizeArgs& a) {
   o.search = localize::descriptorSearchFromName(a.search);
   o.whiten = a.whiten;
   const bool sequence = o.method == localize::LocalizeMethod::kSequence;
-  const localize::ScanDescriber describer(family, a.netvlad_weights);
-  localize::LocalizeQuery q = describer.query(rg, a.trace, sequence ? a.traces : 1, time_zero_s,
-                                              sequence ? 0.0 : a.time_search_ns, a.scan);
-  localize::requireStoreKind(store, q.kind, a.scan);
   // The file's spacing: its header's, else its traces' positions' (gprMax files, simulated lines).
-  q.spacing_m =
+  const double spacing_m =
       a.spacing_m.value_or(rg.traceSpacing_m().value_or(file.info.trace_spacing_m.value_or(0.0)));
-  q.prior_P = store.options().crs.toProjected({lat, lon, 0.0});
+  if (sequence && !(spacing_m > 0.0))
+    throw ConfigError(fmt::format(
+        "{}: the file states no trace spacing; give --spacing-m for a sequence of {} traces",
+        a.scan, a.traces));
+  const localize::ScanDescriber describer(family, a.netvlad_weights);
+  localize::LocalizeQuery q =
+      localize::queryInStoreKind(describer, store, rg, a.trace, sequence ? a.traces : 1,
+                                 time_zero_s, sequence ? 0.0 : a.time_search_ns, a.scan);
+  q.spacing_m = spacing_m;
+  try {
+    q.prior_P = store.options().crs.toProjected({lat, lon, 0.0});
+  } catch (const ConfigError& e) {
+    throw ConfigError(
+        fmt::format("--prior {} lies outside store {}: {}", a.prior, a.store, e.what()));
+  }
   q.radius_m = a.radius_m;
   const localize::LocalizeResult r = localize::localizeInStore(store, q, o);
   const Geodetic g = store.options().crs.toGeodetic(r.position_P);
   if (a.json) {
+    // The best distinct matches, best first: far apart, the answer is ambiguous.
+    nlohmann::json alternatives = nlohmann::json::array();
+    for (const tiles::DescriptorRecord& t : r.top)
+      alternatives.push_back({{"survey", t.survey},
+                              {"line", t.line},
+                              {"trace", t.trace},
+                              {"x_m", t.position_P.x()},
+                              {"y_m", t.position_P.y()}});
     fmt::print(
         "{}\n",
         nlohmann::json{
@@ -118,7 +144,8 @@ void runLocalize(const LocalizeArgs& a) {
             {"searched", r.searched},
             {"indexed", r.indexed},
             {"record",
-             {{"survey", r.record.survey}, {"line", r.record.line}, {"trace", r.record.trace}}}}
+             {{"survey", r.record.survey}, {"line", r.record.line}, {"trace", r.record.trace}}},
+            {"alternatives", alternatives}}
             .dump(2));
     return;
   }
@@ -317,7 +344,9 @@ void registerLocalize(CLI::App& app) {
             return {};
           },
           "LAT,LON"));
-  cmd->add_option("--radius-m", a->radius_m, "prior uncertainty: search this far around it")
+  cmd->add_option(
+         "--radius-m", a->radius_m,
+         "prior uncertainty of the first query trace (the one placed): search this far around it")
       ->check(kPositiveNumber)
       ->capture_default_str();
   cmd->add_option("--trace", a->trace, "first query trace of the file (from 0)")

@@ -61,17 +61,19 @@ struct MergeArgs {
 /// `into`, replacing a report of the same survey there: they are not part of the store's format,
 /// but a merged store should keep them beside the surveys they describe.
 /// The copy is made beside the target and renamed onto it, so that a failed copy leaves the
-/// earlier report; ids that are not plain names (another tool's store) are left out.
+/// earlier report; ids that are not plain names (another tool's store) are left out. A survey of
+/// `from` without a report removes the one `into` has: it described an ingest now replaced.
 void copyRunReports(const tiles::TileStore& from, const std::filesystem::path& into) {
   namespace fs = std::filesystem;
-  std::error_code same_error;
-  if (fs::equivalent(from.folder(), into, same_error)) return;  // a store merged into itself
   for (const tiles::SurveyInfo& s : from.surveys()) {
     if (!text::isPlainName(s.id)) continue;
     const fs::path report = from.folder() / "runs" / s.id;
-    std::error_code ec;
-    if (!fs::is_directory(report, ec)) continue;
     const fs::path target = into / "runs" / s.id;
+    std::error_code ec;
+    if (!fs::is_directory(report, ec)) {  // the one there describes an ingest now replaced
+      fs::remove_all(target, ec);
+      continue;
+    }
     const fs::path partial = into / "runs" / ("." + s.id + ".partial");
     fs::create_directories(target.parent_path(), ec);
     fs::remove_all(partial, ec);
@@ -92,15 +94,19 @@ void copyRunReports(const tiles::TileStore& from, const std::filesystem::path& i
 void runMerge(const MergeArgs& m) {
   tiles::TileStore b = tiles::TileStore::open(m.b);
   tiles::TileStore a = tiles::TileStore::open(m.a);
+  std::error_code same_error;
+  if (std::filesystem::equivalent(a.folder(), b.folder(), same_error))
+    throw ConfigError(fmt::format("{} and {} are the same store: nothing to merge", m.a, m.b));
+  a.requireMergeable(b);              // before C is begun
   std::vector<std::string> replaced;  // surveys of A that B's ingest of the same source replaces
   const std::vector<tiles::SurveyInfo> ours = a.surveys();
   for (const tiles::SurveyInfo& s : b.surveys())
     if (std::any_of(ours.begin(), ours.end(),
                     [&](const tiles::SurveyInfo& x) { return x.id == s.id; }))
       replaced.push_back(s.id);
-  tiles::IngestReport r;
+  std::size_t tiles_written = 0;
   if (m.out.empty()) {
-    r = a.merge(b, nullptr, m.replace_survey);
+    tiles_written = a.merge(b, nullptr, m.replace_survey).tiles_written;
     try {  // the merge is committed: a report that cannot follow is worth a warning, not a failure
       copyRunReports(b, a.folder());
     } catch (const IoError& e) {
@@ -111,13 +117,17 @@ void runMerge(const MergeArgs& m) {
     StagedFolder(m.out, "").write([&](const std::filesystem::path& folder) {
       tiles::TileStore c = tiles::TileStore::create(folder, a.options());
       c.merge(a);
-      r = c.merge(b, nullptr, m.replace_survey);
+      c.merge(b, nullptr, m.replace_survey);
+      // No reader has seen C: the tiles of A that B's replaced are removed now, not kept for
+      // the readers of an earlier revision.
+      for (const std::filesystem::path& p : c.unnamedFiles()) std::filesystem::remove(p);
+      tiles_written = c.tiles().size();
       copyRunReports(a, folder);
       copyRunReports(b, folder);
     });
   }
   fmt::print("merged {} survey(s) of {} into {}: {} tile(s) written{}\n", b.surveys().size(), m.b,
-             m.out.empty() ? m.a : m.out, r.tiles_written,
+             m.out.empty() ? m.a : m.out, tiles_written,
              replaced.empty()
                  ? ""
                  : fmt::format(" (replacing the earlier ingest of {})", fmt::join(replaced, ", ")));

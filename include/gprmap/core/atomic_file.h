@@ -21,7 +21,8 @@ class AtomicFile {
 
   const std::filesystem::path& tempPath() const { return temp_; }
   const std::filesystem::path& target() const { return target_; }
-  /// fsyncs the temporary file, renames it onto the target and fsyncs the folder; throws IoError.
+  /// fsyncs the temporary file, renames it onto the target and fsyncs the folder; throws IoError
+  /// when the file is not in place (a folder that cannot be synced after the rename only warns).
   void commit();
 
  private:

@@ -7,6 +7,8 @@
 /// cross-correlation.
 
 #include <cstddef>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "gprmap/core/radargram.h"
@@ -35,9 +37,18 @@ struct AscanDescriptors {
   std::string kind;
 };
 
+/// How far a window given (AscanDescriptorOptions::window_ns, a NetVLAD image's window) may reach
+/// past a trace's last sample, the trace's last value standing for what follows: a time zero
+/// picked a little later than the map's leaves a trace up to a tenth of a nanosecond short of the
+/// window that rounding its end down gave the map.
+constexpr double kWindowOverrun_ns = 0.2;
+
+/// The window a descriptor kind states ("... window_ns=12.70 ..."); nullopt when it states none.
+std::optional<double> descriptorWindow_ns(const std::string& kind);
+
 /// Descriptors of every trace of a line, `time_zero_s` being the pulse's departure on the data's
 /// time axis (Radargram::timeZero_s is the recording time of sample 0). Throws FormatError naming
-/// `what` when the gated window does not fit the trace.
+/// `what` when the gated window does not fit the trace (a given window: within kWindowOverrun_ns).
 AscanDescriptors correlationDescriptors(const Radargram& line, double time_zero_s,
                                         const AscanDescriptorOptions& options,
                                         const std::string& what);

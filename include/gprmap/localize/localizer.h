@@ -64,6 +64,8 @@ struct LocalizeQuery {
       kind;  ///< what they are (ascan_descriptor.h); must match the records' when both are set
   double spacing_m = 0.0;  ///< distance travelled between consecutive traces (sequences)
   Eigen::Vector3d prior_P = Eigen::Vector3d::Zero();
+  /// Bounds the first trace's position (the one returned); a sequence's later traces may lie up
+  /// to (traces - 1) x spacing_m beyond it.
   double radius_m = 1.0;
   /// Other descriptions of the same traces, each like `descriptors` (NetVLAD's with the time zero
   /// moved a little, since that descriptor has no lags to absorb a shift): the result is the

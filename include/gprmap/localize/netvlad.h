@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,14 +25,16 @@ namespace gprmap::localize {
 std::filesystem::path defaultNetVladWeights();
 
 /// The back-projection images of every trace of a line (64 x 16 floats each, row-major), and
-/// their kind (method, gate and window). Throws FormatError naming `what` when the window does not
-/// fit the trace.
+/// their kind (method, gate and window). The window runs from the gate to the trace's end rounded
+/// down to 0.1 ns, or for `window_ns` after the gate (another line's or the map's window; the
+/// trace may end up to kWindowOverrun_ns before it). Throws FormatError naming `what` when the
+/// window does not fit the trace.
 struct AscanImages {
   std::vector<std::vector<float>> images;
   std::string kind;
 };
-AscanImages backProjectionImages(const Radargram& line, double time_zero_s,
-                                 const std::string& what);
+AscanImages backProjectionImages(const Radargram& line, double time_zero_s, const std::string& what,
+                                 std::optional<double> window_ns = std::nullopt);
 
 class NetVladDescriptor {
  public:
@@ -42,8 +45,8 @@ class NetVladDescriptor {
   NetVladDescriptor(NetVladDescriptor&&) noexcept;
   /// Descriptors of every trace of a line; kind "netvlad/2 ..." with the images' window and the
   /// weights file's checksum (descriptors of other weights are not comparable).
-  AscanDescriptors describe(const Radargram& line, double time_zero_s,
-                            const std::string& what) const;
+  AscanDescriptors describe(const Radargram& line, double time_zero_s, const std::string& what,
+                            std::optional<double> window_ns = std::nullopt) const;
   AscanDescriptors describeImages(const AscanImages& images) const;
 
  private:

@@ -52,18 +52,33 @@ class ScanDescriber {
 
   /// Every trace of `line`, `time_zero_s` being the pulse's departure on its time axis. Throws
   /// FormatError naming `what` when the trace does not hold the descriptor's window.
-  AscanDescriptors describe(const Radargram& line, double time_zero_s,
-                            const std::string& what) const;
+  /// With `window_ns`, the window after the gate is that (another line's, the map's) rather
+  /// than the trace's own end rounded down to 0.1 ns.
+  AscanDescriptors describe(const Radargram& line, double time_zero_s, const std::string& what,
+                            std::optional<double> window_ns = std::nullopt) const;
+  /// As describe, in `kind` where the line can be (its own kind, else with the window `kind`
+  /// states: a time zero picked a little otherwise ends a line's own window a tenth of a
+  /// nanosecond off), else in its own kind.
+  AscanDescriptors describeAs(const Radargram& line, double time_zero_s, const std::string& what,
+                              const std::string& kind) const;
 
   /// A query of `count` traces of `line` from `first`: its kind and descriptors and, for NetVLAD
   /// with `time_search_ns` > 0, the alternative descriptions at time zero -time_search_ns and
   /// +time_search_ns (for every trace; a sequence matcher does without them). Prior, radius and
   /// spacing are left to the caller. Throws ConfigError when the traces are not in the line.
   LocalizeQuery query(const Radargram& line, std::size_t first, std::size_t count,
-                      double time_zero_s, double time_search_ns, const std::string& what) const;
+                      double time_zero_s, double time_search_ns, const std::string& what,
+                      std::optional<double> window_ns = std::nullopt) const;
 
  private:
   std::unique_ptr<NetVladDescriptor> netvlad_;  ///< empty: the correlation's descriptors
 };
+
+/// describer.query(...) in a kind `store` holds: with the traces' own window, else with a window
+/// the store's descriptors of the same family state (their time zero was picked a little
+/// otherwise). Throws ConfigError as requireStoreKind when the store holds neither.
+LocalizeQuery queryInStoreKind(const ScanDescriber& describer, const tiles::TileStore& store,
+                               const Radargram& line, std::size_t first, std::size_t count,
+                               double time_zero_s, double time_search_ns, const std::string& what);
 
 }  // namespace gprmap::localize

@@ -126,8 +126,11 @@ class TileStore {
                       const SurveyDescriptors* descriptors = nullptr,
                       bool replace_other_source = false);
   /// ConfigError naming both sources when the store holds `survey_id` from a source other than
-  /// `source` (either empty counts as the same: a source not recorded).
-  void requireSameSource(const std::string& survey_id, const std::string& source) const;
+  /// `source` (either empty counts as the same: a source not recorded), unless
+  /// `replace_other_source`; and always when it holds `source` under another id (the same folder
+  /// fused twice, its evidence counted twice).
+  void requireSameSource(const std::string& survey_id, const std::string& source,
+                         bool replace_other_source = false) const;
   /// Removes a survey's contribution (cells, descriptors, record); false if it was not there.
   bool removeSurvey(const std::string& survey_id);
   /// Brings every survey of `other` into this store (a survey present in both, from the same
@@ -136,6 +139,9 @@ class TileStore {
   /// takes its place). Same CRS, tiling and fusion settings required (ConfigError).
   IngestReport merge(const TileStore& other, Progress* progress = nullptr,
                      bool replace_other_source = false);
+  /// ConfigError naming both stores unless `other` has this store's CRS, tiling and fusion
+  /// settings (what merge requires).
+  void requireMergeable(const TileStore& other) const;
   /// Replaces the descriptor records of `survey_id` with `records` (each kept in the tile that
   /// holds its position); `kind` says what the vectors are (kept in the manifest's survey entry and
   /// handed back with every record). All vectors must have the same length.
