@@ -49,9 +49,15 @@ DescriptorFamily queryFamilyFor(const tiles::TileStore& store,
                                 std::optional<DescriptorFamily> wanted) {
   const std::vector<std::string> kinds = storeKinds(store);
   if (kinds.empty()) {
+    const std::vector<tiles::TileInfo> tiles = store.tiles();
+    const bool unkinded = std::any_of(tiles.begin(), tiles.end(),
+                                      [](const tiles::TileInfo& t) { return t.descriptors > 0; });
     throw FormatError(fmt::format(
-        "{}: no survey of the store kept A-scan descriptors (ingested with --descriptors none?)",
-        store.folder().string()));
+        "{}: {}", store.folder().string(),
+        unkinded ? "its descriptor records have no recorded kind (an older gprmap's survey): run "
+                   "the survey again to describe its traces"
+                 : "no survey of the store kept A-scan descriptors (ingested with --descriptors "
+                   "none?)"));
   }
   const auto holds = [&](DescriptorFamily family) {
     return std::any_of(kinds.begin(), kinds.end(),
@@ -66,6 +72,17 @@ DescriptorFamily queryFamilyFor(const tiles::TileStore& store,
                                   quotedList(kinds)));
   }
   return *wanted;
+}
+
+std::optional<DescriptorFamily> familyNear(const tiles::TileStore& store,
+                                           const Eigen::Vector3d& centre_P, double radius_m) {
+  std::optional<DescriptorFamily> found;
+  for (const tiles::DescriptorRecord& r : store.descriptorsNear(centre_P, radius_m)) {
+    if (r.kind.empty()) continue;
+    found = descriptorFamilyOfKind(r.kind);
+    if (*found == DescriptorFamily::kNetVlad) break;
+  }
+  return found;
 }
 
 void requireStoreKind(const tiles::TileStore& store, const std::string& kind,

@@ -218,6 +218,7 @@ expect_usage_error "export: no -o" "export: -o: give -o FILE" export "$WORK/dete
 expect_usage_error "export: --stream for another format" "export: --stream: is for --format draco" export "$WORK/detected" --format las --stream
 expect_usage_error "query: an unknown class" "query: --class: unknown class 'tunnel' (known:" query "$WORK/detected" --class tunnel
 expect_usage_error "query: --at without --radius" "query: --at: needs --radius" query "$WORK/detected" --at 593140,5763190,44
+expect_usage_error "query: --radius without a centre" "query: --radius: needs --at or --at-wgs84" query "$WORK/detected" --class pipe --radius 0.1
 expect_usage_error "query: a latitude of 95" "query: --at-wgs84: latitude 95 is not in [-90, 90] degrees" query "$WORK/detected" --at-wgs84 95,4.35,44 --radius 1
 
 # --- localize: a sequence of line 1 against the store's descriptors ---

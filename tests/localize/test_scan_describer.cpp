@@ -64,6 +64,44 @@ TEST(ScanDescriber, AQueryIsTheLinesOwnDescriptorsAndNetVladsAreTimeSearched) {
   expectSameVectors(c.descriptors, correlationDescriptors(rg, kTimeZero_s, {}, "x").vectors, 0);
 }
 
+// --descriptors auto takes the family of the records near the prior: a store may hold NetVLAD
+// surveys in one place and a correlation survey in another.
+TEST(ScanDescriber, TheFamilyNearThePriorIsTheOneItsRecordsHave) {
+  tiles::StoreOptions so;
+  so.crs = ProjectedCrs(31, true);
+  tiles::TileStore store =
+      tiles::TileStore::create(gprmap::testing::freshTempFolder("family_near") / "store", so);
+  const Eigen::Vector3d here = so.crs.toProjected({52.0116, 4.3571, 44.6});
+  const Eigen::Vector3d north = so.crs.toProjected({52.0126, 4.3571, 44.6});  // 111 m on
+  const auto put = [&](const std::string& survey, const std::string& kind,
+                       const Eigen::Vector3d& at) {
+    store.ingest(survey, "test/" + survey, {});
+    tiles::DescriptorRecord r;
+    r.position_P = at;
+    r.vector = {1.0f, 0.0f};
+    store.putDescriptors(survey, {r}, kind);
+  };
+  put("learned", "netvlad/2 gate_ns=1.50 window_ns=12.70 image=64x16 v=0.1 weights=crc32:0", here);
+  put("ncc", "ncc-ascan/1 gate_ns=1.50 window_ns=10.70 length=256 gain=1.00", north);
+  EXPECT_EQ(familyNear(store, here, 2.0), DescriptorFamily::kNetVlad);
+  EXPECT_EQ(familyNear(store, north, 2.0), DescriptorFamily::kCorrelation);
+  EXPECT_FALSE(familyNear(store, so.crs.toProjected({52.02, 4.3571, 44.6}), 2.0));
+  EXPECT_EQ(queryFamilyFor(store, familyNear(store, north, 2.0)), DescriptorFamily::kCorrelation);
+}
+
+// The golden v1 store's record predates recorded kinds: said so, not "no descriptors".
+TEST(ScanDescriber, RecordsWithoutARecordedKindAreNamedSo) {
+  const auto dir = gprmap::testing::freshTempFolder("unkinded");
+  std::filesystem::copy(std::filesystem::path(GPRMAP_SOURCE_DIR) / "tiles" / "golden" / "v1",
+                        dir / "g", std::filesystem::copy_options::recursive);
+  try {
+    queryFamilyFor(tiles::TileStore::open(dir / "g"), std::nullopt);
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("have no recorded kind"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScanDescriber, ImpossibleQueriesAreConfigErrors) {
   const Radargram rg = noiseLine();
   const ScanDescriber correlation(DescriptorFamily::kCorrelation);

@@ -79,9 +79,17 @@ std::optional<std::pair<double, double>> parseLatLon(const std::string& text) {
 void runLocalize(const LocalizeArgs& a) {
   const auto [lat, lon] = *parseLatLon(a.prior);  // checked by the option's validator
   const tiles::TileStore store = tiles::TileStore::open(a.store);
+  Eigen::Vector3d prior_P;
+  try {
+    prior_P = store.options().crs.toProjected({lat, lon, 0.0});
+  } catch (const ConfigError& e) {
+    throw ConfigError(
+        fmt::format("--prior {} lies outside store {}: {}", a.prior, a.store, e.what()));
+  }
+  // auto: the family of the records near the prior (a store may hold both, in other places).
   const localize::DescriptorFamily family = localize::queryFamilyFor(
       store, a.descriptors == "auto"
-                 ? std::nullopt
+                 ? localize::familyNear(store, prior_P, a.radius_m)
                  : std::optional(localize::descriptorFamilyFromName(a.descriptors)));
   io::GprFile file = io::readGprFile(a.scan);
   const Radargram rg = takeChannel(file, 0, a.scan);
@@ -110,12 +118,7 @@ void runLocalize(const LocalizeArgs& a) {
       localize::queryInStoreKind(describer, store, rg, a.trace, sequence ? a.traces : 1,
                                  time_zero_s, sequence ? 0.0 : a.time_search_ns, a.scan);
   q.spacing_m = spacing_m;
-  try {
-    q.prior_P = store.options().crs.toProjected({lat, lon, 0.0});
-  } catch (const ConfigError& e) {
-    throw ConfigError(
-        fmt::format("--prior {} lies outside store {}: {}", a.prior, a.store, e.what()));
-  }
+  q.prior_P = prior_P;
   q.radius_m = a.radius_m;
   const localize::LocalizeResult r = localize::localizeInStore(store, q, o);
   const Geodetic g = store.options().crs.toGeodetic(r.position_P);
@@ -365,7 +368,8 @@ void registerLocalize(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--descriptors", a->descriptors,
                   "how the scan is described: netvlad, correlation, or auto (NetVLAD where the "
-                  "store holds its descriptors)")
+                  "records within the prior include NetVLAD's, else the correlation's where they "
+                  "are; with none there, as the store holds)")
       ->check(CLI::IsMember({"auto", "netvlad", "correlation"}))
       ->capture_default_str();
   cmd->add_option("--netvlad-weights", a->netvlad_weights,

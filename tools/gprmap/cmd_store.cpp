@@ -243,6 +243,8 @@ void runQuery(const QueryArgs& q) {
   const tiles::TileStore store = tiles::TileStore::open(q.store);
   const bool spatial =
       !q.box.empty() || !q.box_wgs84.empty() || !q.at.empty() || !q.at_wgs84.empty();
+  if (q.radius_m && q.at.empty() && q.at_wgs84.empty())
+    throw CLI::ValidationError("--radius", "needs --at or --at-wgs84 (the radius is around it)");
   if (!spatial && q.cls.empty()) {
     printSummary(store, q.json);
     return;

@@ -35,6 +35,12 @@ constexpr double kDefaultNetVladTimeSearch_ns = 0.1;
 DescriptorFamily queryFamilyFor(const tiles::TileStore& store,
                                 std::optional<DescriptorFamily> wanted);
 
+/// The family of the descriptor records within `radius_m` of `centre_P` (in the store's CRS):
+/// NetVLAD's where any is, else the correlation's; nullopt where there are none. What
+/// `--descriptors auto` takes, so that a prior over a correlation survey of a store that also
+/// holds NetVLAD surveys elsewhere is described as its records are.
+std::optional<DescriptorFamily> familyNear(const tiles::TileStore& store,
+                                           const Eigen::Vector3d& centre_P, double radius_m);
 /// Throws ConfigError naming `what` when no survey of `store` kept descriptors of `kind` (another
 /// time window, antenna setting or, for NetVLAD, other weights).
 void requireStoreKind(const tiles::TileStore& store, const std::string& kind,
