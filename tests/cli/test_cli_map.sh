@@ -218,6 +218,7 @@ expect_usage_error "export: no -o" "export: -o: give -o FILE" export "$WORK/dete
 expect_usage_error "export: --stream for another format" "export: --stream: is for --format draco" export "$WORK/detected" --format las --stream
 expect_usage_error "query: an unknown class" "query: --class: unknown class 'tunnel' (known:" query "$WORK/detected" --class tunnel
 expect_usage_error "query: --at without --radius" "query: --at: needs --radius" query "$WORK/detected" --at 593140,5763190,44
+expect_error "query: a place in another UTM zone names the option" "--at-wgs84 52.0116,190,45 lies outside store" query "$WORK/detected" --at-wgs84 52.0116,190,45 --radius 5
 expect_usage_error "query: --radius without a centre" "query: --radius: needs --at or --at-wgs84" query "$WORK/detected" --class pipe --radius 0.1
 expect_usage_error "query: a latitude of 95" "query: --at-wgs84: latitude 95 is not in [-90, 90] degrees" query "$WORK/detected" --at-wgs84 95,4.35,44 --radius 1
 
@@ -259,6 +260,8 @@ expect_error "localize: a sequence from a file without a spacing" "bscan_pipe_sa
   localize --store "$WORK/store" --scan "$REF/gprmax/bscan_pipe_sand_merged.out" --prior "$PRIOR" --traces 4
 expect_error "localize: a first trace past the file, however large" "--trace 18446744073709551610 --traces 8 asks for traces beyond the file's" \
   localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --trace 18446744073709551610 --traces 8
+expect_usage_error "localize: one A-scan's method with a sequence's traces" "--method single matches one A-scan: give --method sequence for 8 traces" \
+  localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --trace 40 --traces 8 --method single
 expect_error "localize: a prior outside the store's UTM zone" "--prior -33.8,151.2 lies outside store" \
   localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior -33.8,151.2 --time-zero-ns 1.7677
 # The sequence's spacing from the file (its traces' positions: 2 cm), not given.

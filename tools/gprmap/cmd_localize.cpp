@@ -78,6 +78,10 @@ std::optional<std::pair<double, double>> parseLatLon(const std::string& text) {
 
 void runLocalize(const LocalizeArgs& a) {
   const auto [lat, lon] = *parseLatLon(a.prior);  // checked by the option's validator
+  if (a.method != "sequence" && a.traces > 1)
+    throw CLI::ValidationError("--traces", fmt::format("--method {} matches one A-scan: give "
+                                                       "--method sequence for {} traces",
+                                                       a.method, a.traces));
   const tiles::TileStore store = tiles::TileStore::open(a.store);
   Eigen::Vector3d prior_P;
   try {
@@ -113,6 +117,8 @@ void runLocalize(const LocalizeArgs& a) {
     throw ConfigError(fmt::format(
         "{}: the file states no trace spacing; give --spacing-m for a sequence of {} traces",
         a.scan, a.traces));
+  if (!a.netvlad_weights.empty() && family != localize::DescriptorFamily::kNetVlad)
+    log::warn("--netvlad-weights ignored: the scan is described by the correlation's descriptors");
   const localize::ScanDescriber describer(family, a.netvlad_weights);
   localize::LocalizeQuery q =
       localize::queryInStoreKind(describer, store, rg, a.trace, sequence ? a.traces : 1,
