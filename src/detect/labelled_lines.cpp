@@ -136,7 +136,8 @@ double lineFrequency_hz(const LabelledLine& line) {
 BscanPrepOptions prepOptions(const LabelledLine& line) {
   BscanPrepOptions prep;
   prep.time_zero_ns = line.time_zero_ns;
-  prep.trace_spacing_m = line.radargram.traceSpacing_m().value_or(0.02);
+  // A spacing given replaces the line's own distances: given only where the line has none.
+  if (!line.radargram.alongLineDistances_m()) prep.trace_spacing_m = 0.02;
   prep.antenna_height_m = line.antenna_height_m;
   return prep;
 }

@@ -37,6 +37,18 @@ std::vector<std::string> storeKinds(const tiles::TileStore& store) {
   return kinds;
 }
 
+/// The distinct kinds of the records within `radius_m` (horizontally) of `centre_P`.
+std::vector<std::string> kindsNear(const tiles::TileStore& store, const Eigen::Vector3d& centre_P,
+                                   double radius_m) {
+  std::vector<std::string> kinds;
+  for (const tiles::TileKey& key : store.tilesNear(centre_P, radius_m))
+    for (const tiles::DescriptorRecord& r : store.descriptorsOfTile(key))
+      if (!r.kind.empty() && (r.position_P - centre_P).head<2>().norm() <= radius_m &&
+          std::find(kinds.begin(), kinds.end(), r.kind) == kinds.end())
+        kinds.push_back(r.kind);
+  return kinds;
+}
+
 std::string quotedList(const std::vector<std::string>& items) {
   std::string out;
   for (const auto& item : items) out += (out.empty() ? "\"" : ", \"") + item + "\"";
@@ -77,9 +89,8 @@ DescriptorFamily queryFamilyFor(const tiles::TileStore& store,
 std::optional<DescriptorFamily> familyNear(const tiles::TileStore& store,
                                            const Eigen::Vector3d& centre_P, double radius_m) {
   std::optional<DescriptorFamily> found;
-  for (const tiles::DescriptorRecord& r : store.descriptorsNear(centre_P, radius_m)) {
-    if (r.kind.empty()) continue;
-    found = descriptorFamilyOfKind(r.kind);
+  for (const std::string& kind : kindsNear(store, centre_P, radius_m)) {
+    found = descriptorFamilyOfKind(kind);
     if (*found == DescriptorFamily::kNetVlad) break;
   }
   return found;
@@ -143,19 +154,26 @@ LocalizeQuery ScanDescriber::query(const Radargram& line, std::size_t first, std
   q.kind = std::move(described.kind);
   q.descriptors = std::move(described.vectors);
   if (netvlad_ && time_search_ns > 0.0) {
-    for (double sign : {-1.0, 1.0})
-      q.alternatives.push_back(
-          describe(window, time_zero_s + sign * units::nsToS(time_search_ns), what, window_ns)
-              .vectors);
+    for (double sign : {-1.0, 1.0}) {
+      try {
+        q.alternatives.push_back(
+            describe(window, time_zero_s + sign * units::nsToS(time_search_ns), what, window_ns)
+                .vectors);
+      } catch (const FormatError&) {  // moved later, the trace no longer holds a window given
+        if (!window_ns) throw;
+      }
+    }
   }
   return q;
 }
 
 LocalizeQuery queryInStoreKind(const ScanDescriber& describer, const tiles::TileStore& store,
+                               const Eigen::Vector3d& prior_P, double radius_m,
                                const Radargram& line, std::size_t first, std::size_t count,
                                double time_zero_s, double time_search_ns, const std::string& what) {
   LocalizeQuery q = describer.query(line, first, count, time_zero_s, time_search_ns, what);
-  const std::vector<std::string> kinds = storeKinds(store);
+  std::vector<std::string> kinds = kindsNear(store, prior_P, radius_m);
+  if (kinds.empty()) kinds = storeKinds(store);
   if (std::find(kinds.begin(), kinds.end(), q.kind) != kinds.end()) return q;
   for (const std::string& kind : kinds) {
     const std::optional<double> window = descriptorWindow_ns(kind);

@@ -75,6 +75,16 @@ std::vector<detect::Detection> truthDetections(const fs::path& truth_path,
   return out;
 }
 
+/// Whether `path` is `folder` or lies inside it, after links, `.` and `..` (parts that do not
+/// exist yet are taken as written).
+bool isWithin(const fs::path& path, const fs::path& folder) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+  const fs::path f = fs::weakly_canonical(fs::absolute(folder), ec);
+  const fs::path relative = p.lexically_relative(f);
+  return !relative.empty() && *relative.begin() != "..";
+}
+
 /// A line whose file states neither positions nor a trace spacing (a MALA line with only its GNSS
 /// log) gets its trace positions from the poses, in metres from the first trace, so that the
 /// detector knows the distances along the line.
@@ -287,16 +297,11 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   // The run's report is written after the store's commit: a folder it cannot be written to fails
   // the run now, before the store changes.
   const fs::path run_folder = fs::path("runs") / report.survey_id;
-  if (!options.output_folder.empty()) {
-    const fs::path inside = fs::absolute(options.output_folder)
-                                .lexically_normal()
-                                .lexically_relative(fs::absolute(store_folder / "tiles"));
-    if (!inside.empty() && *inside.begin() != "..")
-      throw ConfigError(fmt::format(
-          "{}: lies in the store's tiles/ folder, whose files the manifest does not name are "
-          "removed by a later write; give another --out",
-          options.output_folder.string()));
-  }
+  if (!options.output_folder.empty() && isWithin(options.output_folder, store_folder / "tiles"))
+    throw ConfigError(fmt::format(
+        "{}: lies in the store's tiles/ folder, whose files the manifest does not name are "
+        "removed by a later write; give another --out",
+        options.output_folder.string()));
   requireCreatableFolder(options.output_folder.empty() ? store_written / run_folder
                                                        : options.output_folder);
   const ProjectedCrs crs =
@@ -516,8 +521,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
         store_folder.string(), report.survey_id));
   if (new_store) new_store->commit();
   // A report the store kept of this survey's earlier ingest describes what it no longer holds.
-  std::error_code same;
-  if (existing && !fs::equivalent(out_folder, store_folder / run_folder, same))
+  if (existing && !isWithin(out_folder, store_folder / run_folder))
     fs::remove_all(store_folder / run_folder, ec);
   return report;
 }

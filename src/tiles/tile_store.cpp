@@ -14,6 +14,8 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/classes.h"
 #include "gprmap/core/file_checksum.h"
+#include "gprmap/core/interrupt.h"
+#include "gprmap/core/logging.h"
 #include "store_files.h"
 #include "store_manifest.h"
 #include "tile_content.h"
@@ -66,6 +68,21 @@ bool sameSource(const std::string& a, const std::string& b) {
   if (a == b) return true;
   std::error_code ec;
   return fs::equivalent(a, b, ec) && !ec;
+}
+
+/// Warns where `surveys` hold `source` under an id other than `survey_id`: the same data fused
+/// twice counts its evidence twice (a folder refilled with new data, a card's mount, is no repeat:
+/// paths alone cannot tell).
+void warnIfSourceUnderAnotherId(const std::map<std::string, SurveyInfo>& surveys,
+                                const std::string& survey_id, const std::string& source,
+                                const fs::path& folder) {
+  for (const auto& [id, s] : surveys) {
+    if (id != survey_id && sameSource(s.source, source))
+      log::warn(
+          "{}: {} is also in the store as survey '{}': if it holds the same data, its evidence now "
+          "counts twice (gprmap remove {} --survey {})",
+          folder.string(), source, id, folder.string(), id);
+  }
 }
 
 }  // namespace
@@ -448,6 +465,7 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
   if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
   const auto lock = impl_->beginWrite();
   requireSameSource(survey_id, source, replace_other_source);
+  warnIfSourceUnderAnotherId(impl_->surveys, survey_id, source, impl_->folder);
   const StoreOptions& o = impl_->options;
   Impl::Change change;
   IngestReport counts;
@@ -494,13 +512,6 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
 
 void TileStore::requireSameSource(const std::string& survey_id, const std::string& source,
                                   bool replace_other_source) const {
-  for (const auto& [id, s] : impl_->surveys) {
-    if (id != survey_id && sameSource(s.source, source))
-      throw ConfigError(fmt::format(
-          "{}: {} is already in the store as survey '{}'; ingest it under that id (it replaces "
-          "the earlier ingest) or remove that survey first (gprmap remove --survey {})",
-          impl_->folder.string(), source, id, id));
-  }
   const auto it = impl_->surveys.find(survey_id);
   if (replace_other_source || it == impl_->surveys.end() || it->second.source.empty() ||
       source.empty() || sameSource(it->second.source, source))
@@ -552,8 +563,10 @@ IngestReport TileStore::merge(const TileStore& other, Progress* progress,
                               bool replace_other_source) {
   requireMergeable(other);
   const auto lock = impl_->beginWrite();
-  for (const SurveyInfo& s : other.surveys())
+  for (const SurveyInfo& s : other.surveys()) {
     requireSameSource(s.id, s.source, replace_other_source);
+    warnIfSourceUnderAnotherId(impl_->surveys, s.id, s.source, impl_->folder);
+  }
   Impl::Change change;
   IngestReport counts;
   auto contentFor = [&](const TileKey& key) -> detail::TileContent& {

@@ -58,11 +58,13 @@ check "query --at-wgs84 finds the main as pipe" "$JSON_PY -c 'import json,sys; c
 check "query --class cable" 'grep -q "^4 cell(s)" "$WORK/cable.txt"'
 
 # --- merge ---
-# A repeated survey of the street: the same data in another folder (one folder under two ids
-# would be fused twice: refused).
+# A repeated survey of the street: the same data in another folder. One folder under a second
+# id is fused again (the path may hold new data), with a warning naming the first.
 cp -r "$WORK/survey" "$WORK/survey_again"
-expect_error "run: one folder under a second id" "is already in the store as survey 'grid'" \
-  run "$WORK/survey" --store "$WORK/store" --method truth --complete none --survey-id twice
+cp -r "$WORK/store" "$WORK/twice"
+"$GPRMAP" run "$WORK/survey" --store "$WORK/twice" --method truth --complete none --survey-id twice \
+  --no-descriptors >/dev/null 2>"$WORK/twice.err"
+check "run: one folder under a second id warns, naming the first" "grep -q \"is also in the store as survey 'grid'\" '$WORK/twice.err'"
 "$GPRMAP" run "$WORK/survey_again" --store "$WORK/other" --method truth --complete none --survey-id repeat \
   --descriptors correlation --out "$WORK/run2" >/dev/null
 "$GPRMAP" merge "$WORK/store" "$WORK/other" -o "$WORK/merged" >"$WORK/merge.txt"

@@ -102,6 +102,66 @@ TEST(ScanDescriber, RecordsWithoutARecordedKindAreNamedSo) {
   }
 }
 
+// A time zero picked 0.06 ns later ends the trace's own window a tenth of a nanosecond earlier
+// (19.45 -> 19.39 ns after time zero, rounded down to 19.4 and 19.3): the line is still described
+// in the first's kind, its window reaching 0.01 ns past the record; 0.3 ns later it cannot be.
+TEST(ScanDescriber, ALineIsDescribedInAnotherLinesKindWhereItHoldsItsWindow) {
+  const Radargram rg = noiseLine();
+  for (const DescriptorFamily family :
+       {DescriptorFamily::kCorrelation, DescriptorFamily::kNetVlad}) {
+    const ScanDescriber describer(family);
+    const AscanDescriptors first = describer.describe(rg, kTimeZero_s, "line 1");
+    const double later_s = kTimeZero_s + 0.06e-9;
+    const AscanDescriptors own = describer.describe(rg, later_s, "line 2");
+    EXPECT_NE(own.kind, first.kind);
+    ASSERT_TRUE(descriptorWindow_ns(first.kind)) << first.kind;
+    EXPECT_NEAR(*descriptorWindow_ns(first.kind), 17.9, 1e-9) << first.kind;
+    EXPECT_NEAR(*descriptorWindow_ns(own.kind), 17.8, 1e-9) << own.kind;
+    const AscanDescriptors aligned = describer.describeAs(rg, later_s, "line 2", first.kind);
+    EXPECT_EQ(aligned.kind, first.kind);
+    EXPECT_EQ(aligned.vectors.size(), 10u);
+    const double much_later_s = kTimeZero_s + 0.3e-9;
+    EXPECT_EQ(describer.describeAs(rg, much_later_s, "line 3", first.kind).kind,
+              describer.describe(rg, much_later_s, "line 3").kind);
+  }
+  EXPECT_FALSE(descriptorWindow_ns("netvlad/2 gate_ns=1.50 image=64x16"));
+  EXPECT_FALSE(descriptorWindow_ns("ncc-ascan/1 window_ns=x"));
+}
+
+// A query is described in the window of the records near its prior, not of a survey elsewhere
+// whose shorter window would fit too; a trace that holds none of them is refused.
+TEST(ScanDescriber, AQueryTakesTheWindowOfTheRecordsNearItsPrior) {
+  tiles::StoreOptions so;
+  so.crs = ProjectedCrs(31, true);
+  tiles::TileStore store =
+      tiles::TileStore::create(gprmap::testing::freshTempFolder("query_window") / "store", so);
+  const Radargram rg = noiseLine();
+  const ScanDescriber correlation(DescriptorFamily::kCorrelation);
+  const Eigen::Vector3d here = so.crs.toProjected({52.0116, 4.3571, 44.6});
+  const Eigen::Vector3d north = so.crs.toProjected({52.0126, 4.3571, 44.6});
+  const auto put = [&](const std::string& survey, const std::string& kind,
+                       const Eigen::Vector3d& at) {
+    store.ingest(survey, "test/" + survey, {});
+    tiles::DescriptorRecord r;
+    r.position_P = at;
+    r.vector = std::vector<float>(256, 0.0f);
+    store.putDescriptors(survey, {r}, kind);
+  };
+  // An earlier survey elsewhere (north) with a shorter window (a later time zero), sorting first.
+  put("a_elsewhere", correlation.describe(rg, kTimeZero_s + 0.5e-9, "elsewhere").kind, north);
+  const std::string here_kind = correlation.describe(rg, kTimeZero_s, "map").kind;
+  put("b_here", here_kind, here);
+  const double later_s = kTimeZero_s + 0.06e-9;
+  ASSERT_NE(correlation.query(rg, 2, 3, later_s, 0.0, "scan").kind, here_kind);
+  const LocalizeQuery q =
+      queryInStoreKind(correlation, store, here, 2.0, rg, 2, 3, later_s, 0.0, "scan");
+  EXPECT_EQ(q.kind, here_kind);
+  EXPECT_EQ(q.descriptors.size(), 3u);
+  EXPECT_THROW(
+      queryInStoreKind(correlation, store, here, 2.0, rg, 2, 3, kTimeZero_s + 0.4e-9, 0.0, "scan"),
+      ConfigError);
+}
+
 TEST(ScanDescriber, ImpossibleQueriesAreConfigErrors) {
   const Radargram rg = noiseLine();
   const ScanDescriber correlation(DescriptorFamily::kCorrelation);

@@ -219,28 +219,26 @@ TEST(TileStore, ASurveyIdFromAnotherSourceIsRefusedNotReplaced) {
   EXPECT_THROW(a.merge(c), ConfigError);
 }
 
-// One folder under a second id would be fused twice: its evidence counted twice, its A-scans
-// matched twice. Refused by ingest and merge, whether or not another source may take an id.
-TEST(TileStore, ASourceUnderASecondIdIsRefused) {
+// One folder under a second id is fused again (its path may hold new data: a card's mount), with
+// a warning naming the other survey: the same data would count its evidence twice.
+TEST(TileStore, ASourceUnderASecondIdIsFusedWithAWarning) {
   const auto dir = gprmap::testing::freshTempFolder("same_source");
   TileStore a = TileStore::create(dir / "a", delftStore());
-  a.ingest("survey", "/data/2024/survey", pipeAndStone(0.0));
-  const auto before = allCells(a);
-  for (const bool replace : {false, true}) {
-    try {
-      a.ingest("again", "/data/2024/survey", pipeAndStone(0.0), nullptr, nullptr, replace);
-      FAIL() << "a second id for one folder was accepted";
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("already in the store as survey 'survey'"),
-                std::string::npos)
-          << e.what();
-    }
-  }
+  a.ingest("survey", "/data/incoming", pipeAndStone(0.0));
+  ::testing::internal::CaptureStderr();
+  a.ingest("next_day", "/data/incoming", pipeAndStone(0.5));
+  const std::string warned = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(warned.find("/data/incoming is also in the store as survey 'survey'"),
+            std::string::npos)
+      << warned;
+  EXPECT_EQ(a.surveys().size(), 2u);
   TileStore b = TileStore::create(dir / "b", delftStore());
-  b.ingest("again", "/data/2024/survey", pipeAndStone(0.0));
-  EXPECT_THROW(a.merge(b), ConfigError);
-  expectSameCells(allCells(TileStore::open(dir / "a")), before);
-  EXPECT_EQ(a.surveys().size(), 1u);
+  b.ingest("third", "/data/incoming", pipeAndStone(1.0));
+  ::testing::internal::CaptureStderr();
+  a.merge(b);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find("as survey 'next_day'"),
+            std::string::npos);
+  EXPECT_EQ(a.surveys().size(), 3u);
 }
 
 // Ctrl-C during a write with no Progress to poll (gprmap run's commit, merge) stops it before the

@@ -120,9 +120,9 @@ void runLocalize(const LocalizeArgs& a) {
   if (!a.netvlad_weights.empty() && family != localize::DescriptorFamily::kNetVlad)
     log::warn("--netvlad-weights ignored: the scan is described by the correlation's descriptors");
   const localize::ScanDescriber describer(family, a.netvlad_weights);
-  localize::LocalizeQuery q =
-      localize::queryInStoreKind(describer, store, rg, a.trace, sequence ? a.traces : 1,
-                                 time_zero_s, sequence ? 0.0 : a.time_search_ns, a.scan);
+  localize::LocalizeQuery q = localize::queryInStoreKind(
+      describer, store, prior_P, a.radius_m, rg, a.trace, sequence ? a.traces : 1, time_zero_s,
+      sequence ? 0.0 : a.time_search_ns, a.scan);
   q.spacing_m = spacing_m;
   q.prior_P = prior_P;
   q.radius_m = a.radius_m;

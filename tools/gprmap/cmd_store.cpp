@@ -70,8 +70,10 @@ void copyRunReports(const tiles::TileStore& from, const std::filesystem::path& i
     const fs::path report = from.folder() / "runs" / s.id;
     const fs::path target = into / "runs" / s.id;
     std::error_code ec;
-    if (!fs::is_directory(report, ec)) {  // the one there describes an ingest now replaced
-      fs::remove_all(target, ec);
+    if (!fs::is_directory(report, ec)) {
+      // None: the one there describes an ingest now replaced (not when B's could not be read).
+      std::error_code missing;
+      if (!fs::exists(report, missing) && !missing) fs::remove_all(target, ec);
       continue;
     }
     const fs::path partial = into / "runs" / ("." + s.id + ".partial");

@@ -38,9 +38,9 @@ struct AscanDescriptors {
 };
 
 /// How far a window given (AscanDescriptorOptions::window_ns, a NetVLAD image's window) may reach
-/// past a trace's last sample, the trace's last value standing for what follows: a time zero
-/// picked a little later than the map's leaves a trace up to a tenth of a nanosecond short of the
-/// window that rounding its end down gave the map.
+/// past a trace's last sample (the correlation repeats the last value, back projection sees none
+/// there): a time zero picked a little later than the map's leaves a trace up to a tenth of a
+/// nanosecond short of the window that rounding its end down gave the map.
 constexpr double kWindowOverrun_ns = 0.2;
 
 /// The window a descriptor kind states ("... window_ns=12.70 ..."); nullopt when it states none.

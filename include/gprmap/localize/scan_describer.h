@@ -80,10 +80,12 @@ class ScanDescriber {
   std::unique_ptr<NetVladDescriptor> netvlad_;  ///< empty: the correlation's descriptors
 };
 
-/// describer.query(...) in a kind `store` holds: with the traces' own window, else with a window
-/// the store's descriptors of the same family state (their time zero was picked a little
-/// otherwise). Throws ConfigError as requireStoreKind when the store holds neither.
+/// describer.query(...) in a kind of the records within `radius_m` of `prior_P` (where there are
+/// none, of the store's): with the traces' own window, else with a window those kinds of the same
+/// family state (their time zero was picked a little otherwise). Throws ConfigError as
+/// requireStoreKind when none fits.
 LocalizeQuery queryInStoreKind(const ScanDescriber& describer, const tiles::TileStore& store,
+                               const Eigen::Vector3d& prior_P, double radius_m,
                                const Radargram& line, std::size_t first, std::size_t count,
                                double time_zero_s, double time_search_ns, const std::string& what);
 

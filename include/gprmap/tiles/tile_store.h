@@ -127,8 +127,8 @@ class TileStore {
                       bool replace_other_source = false);
   /// ConfigError naming both sources when the store holds `survey_id` from a source other than
   /// `source` (either empty counts as the same: a source not recorded), unless
-  /// `replace_other_source`; and always when it holds `source` under another id (the same folder
-  /// fused twice, its evidence counted twice).
+  /// `replace_other_source`. (ingest and merge warn where the store holds `source` under another
+  /// id: one folder's data fused twice, unless the folder was refilled, as a card's mount is.)
   void requireSameSource(const std::string& survey_id, const std::string& source,
                          bool replace_other_source = false) const;
   /// Removes a survey's contribution (cells, descriptors, record); false if it was not there.
