@@ -195,7 +195,10 @@ LocalizeResult singleScan(const std::vector<const tiles::DescriptorRecord*>& rec
   result.position_P = scored.front().second->position_P;
   result.score = scored.front().first;
   result.record = *scored.front().second;
-  for (std::size_t i = 0; i < k; ++i) result.top.push_back(*scored[i].second);
+  for (std::size_t i = 0; i < k; ++i) {
+    result.top.push_back(*scored[i].second);
+    result.top_scores.push_back(scored[i].first);
+  }
   return result;
 }
 
@@ -285,7 +288,10 @@ LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& r
         std::any_of(result.top.begin(), result.top.end(), [&](const tiles::DescriptorRecord& t) {
           return t.survey == r.survey && t.line == r.line && t.trace == r.trace;
         });
-    if (!seen) result.top.push_back(r);
+    if (!seen) {
+      result.top.push_back(r);
+      result.top_scores.push_back(h.score);
+    }
     if (result.top.size() == kTop) break;
   }
   return result;

@@ -231,7 +231,7 @@ R = 6378137.0
 print(f'{52.0116 + math.degrees(0.6 / R):.9f},{4.3571 + math.degrees(1.5 / (R * math.cos(math.radians(52.0116)))):.9f}')")
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --traces 8 --spacing-m 0.02 --time-zero-ns 1.7677 --json >"$WORK/where.json" 2>"$WORK/stderr"
-check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"grid\", \"line\": 1, \"trace\": 40} and r[\"method\"] == \"sequence\" and r[\"score\"] > 0.99 and r[\"alternatives\"][0][\"trace\"] == 40 and 1 <= len(r[\"alternatives\"]) <= 5, r' '$WORK/where.json'"
+check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"grid\", \"line\": 1, \"trace\": 40} and r[\"method\"] == \"sequence\" and r[\"score\"] > 0.99 and r[\"alternatives\"][0][\"trace\"] == 40 and r[\"alternatives\"][0][\"score\"] == r[\"score\"] and 1 <= len(r[\"alternatives\"]) <= 5, r' '$WORK/where.json'"
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --method single --time-zero-ns 1.7677 --json >"$WORK/single.json" 2>"$WORK/stderr"
 check "localize: a single A-scan by its NetVLAD descriptor" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"][\"trace\"] == 40 and r[\"record\"][\"line\"] == 1 and r[\"method\"] == \"single\" and r[\"descriptors\"] == \"netvlad\", r' '$WORK/single.json'"

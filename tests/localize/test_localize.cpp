@@ -87,6 +87,15 @@ TEST(Localizer, SequenceFindsAPositionBetweenTraces) {
   EXPECT_NEAR(localize(db, back, {}).position_P.x(), start_m, 0.01);
 }
 
+/// The alternatives' scores: one each, best first, the first the answer's.
+void expectRankedScores(const LocalizeResult& r) {
+  ASSERT_EQ(r.top_scores.size(), r.top.size());
+  ASSERT_FALSE(r.top_scores.empty());
+  EXPECT_DOUBLE_EQ(r.top_scores.front(), r.score);
+  for (std::size_t k = 1; k < r.top_scores.size(); ++k)
+    EXPECT_LE(r.top_scores[k], r.top_scores[k - 1]) << k;
+}
+
 // The prior bounds the first trace, the one reported: a sequence running out of the circle is
 // still placed right, and a first trace outside it is not taken.
 TEST(Localizer, ThePriorBoundsTheSequencesFirstTrace) {
@@ -100,6 +109,7 @@ TEST(Localizer, ThePriorBoundsTheSequencesFirstTrace) {
   LocalizeResult r = localize(db, q, {});
   EXPECT_NEAR(r.position_P.x(), start_m, 0.01);
   EXPECT_NEAR(r.position_P.y(), 0.5, 1e-9);
+  expectRankedScores(r);
   // A prior beside the first trace: the true start lies outside, so is not the answer.
   q.prior_P = {0.5, 0.5, 45.0};
   q.radius_m = 0.3;
@@ -122,6 +132,7 @@ TEST(Localizer, CorrelationFindsTheNearestRecord) {
   EXPECT_EQ(r.record.line, 1);
   EXPECT_EQ(r.record.trace, 31);
   ASSERT_EQ(r.top.size(), 5u);
+  expectRankedScores(r);
   EXPECT_EQ(r.searched, db.size());
 }
 

@@ -131,12 +131,15 @@ void runLocalize(const LocalizeArgs& a) {
   if (a.json) {
     // The best distinct matches, best first: far apart, the answer is ambiguous.
     nlohmann::json alternatives = nlohmann::json::array();
-    for (const tiles::DescriptorRecord& t : r.top)
+    for (std::size_t k = 0; k < r.top.size(); ++k) {
+      const tiles::DescriptorRecord& t = r.top[k];
       alternatives.push_back({{"survey", t.survey},
                               {"line", t.line},
                               {"trace", t.trace},
                               {"x_m", t.position_P.x()},
-                              {"y_m", t.position_P.y()}});
+                              {"y_m", t.position_P.y()},
+                              {"score", r.top_scores.at(k)}});
+    }
     fmt::print(
         "{}\n",
         nlohmann::json{

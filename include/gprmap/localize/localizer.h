@@ -77,8 +77,10 @@ struct LocalizeResult {
   Eigen::Vector3d position_P = Eigen::Vector3d::Zero();
   double score = 0.0;              ///< mean normalized cross-correlation, -1..1
   tiles::DescriptorRecord record;  ///< the database record nearest the position
-  /// The records of the best distinct matches, best first (at most 5; the first is `record`).
+  /// The records of the best distinct matches, best first (at most 5; the first is `record`),
+  /// and their scores: a second match far away scoring near the first is an ambiguous answer.
   std::vector<tiles::DescriptorRecord> top;
+  std::vector<double> top_scores;
   std::size_t searched = 0;  ///< records within the prior radius
   std::size_t scored = 0;    ///< records (or hypotheses' first records) scored exactly
   bool indexed = false;      ///< found through the tiles' indexes (kIndex)
