@@ -49,6 +49,21 @@ std::vector<std::string> kindsNear(const tiles::TileStore& store, const Eigen::V
   return kinds;
 }
 
+/// `describeWith(window)` (AscanDescriptors or a LocalizeQuery) with the window `kind` states,
+/// where that describes in `kind`; none where the kind states no window, the trace does not hold
+/// it, or the result is another kind (other settings or weights).
+template <typename Described, typename DescribeWith>
+std::optional<Described> inKind(const std::string& kind, DescribeWith describeWith) {
+  const std::optional<double> window = descriptorWindow_ns(kind);
+  if (!window) return std::nullopt;
+  try {
+    Described described = describeWith(*window);
+    if (described.kind == kind) return described;
+  } catch (const FormatError&) {  // the trace does not hold that window
+  }
+  return std::nullopt;
+}
+
 std::string quotedList(const std::vector<std::string>& items) {
   std::string out;
   for (const auto& item : items) out += (out.empty() ? "\"" : ", \"") + item + "\"";
@@ -128,22 +143,17 @@ AscanDescriptors ScanDescriber::describeAs(const Radargram& line, double time_ze
                                            const std::string& what, const std::string& kind) const {
   AscanDescriptors own = describe(line, time_zero_s, what);
   if (own.kind == kind) return own;
-  if (const std::optional<double> window = descriptorWindow_ns(kind)) {
-    try {
-      AscanDescriptors aligned = describe(line, time_zero_s, what, window);
-      if (aligned.kind == kind) return aligned;
-    } catch (const FormatError&) {  // the trace does not hold that window: its own kind stands
-    }
-  }
-  return own;
+  std::optional<AscanDescriptors> aligned = inKind<AscanDescriptors>(
+      kind, [&](double window) { return describe(line, time_zero_s, what, window); });
+  return aligned ? std::move(*aligned) : std::move(own);
 }
 
 LocalizeQuery ScanDescriber::query(const Radargram& line, std::size_t first, std::size_t count,
                                    double time_zero_s, double time_search_ns,
                                    const std::string& what, std::optional<double> window_ns) const {
-  if (count == 0 || first + count > line.traces()) {
-    throw ConfigError(fmt::format("{}: traces {}..{} asked for, it has {}", what, first,
-                                  first + count - 1, line.traces()));
+  if (count == 0 || first >= line.traces() || count > line.traces() - first) {  // no overflow
+    throw ConfigError(fmt::format("{}: {} trace(s) from trace {} asked for, it has {}", what, count,
+                                  first, line.traces()));
   }
   if (!(time_search_ns >= 0.0 && time_search_ns <= 1.0))
     throw ConfigError(fmt::format("time search must be 0..1 ns, got {}", time_search_ns));
@@ -176,14 +186,11 @@ LocalizeQuery queryInStoreKind(const ScanDescriber& describer, const tiles::Tile
   if (kinds.empty()) kinds = storeKinds(store);
   if (std::find(kinds.begin(), kinds.end(), q.kind) != kinds.end()) return q;
   for (const std::string& kind : kinds) {
-    const std::optional<double> window = descriptorWindow_ns(kind);
-    if (!window || descriptorFamilyOfKind(kind) != descriptorFamilyOfKind(q.kind)) continue;
-    try {
-      LocalizeQuery aligned =
-          describer.query(line, first, count, time_zero_s, time_search_ns, what, window);
-      if (aligned.kind == kind) return aligned;
-    } catch (const FormatError&) {  // the trace does not hold that window
-    }
+    if (descriptorFamilyOfKind(kind) != descriptorFamilyOfKind(q.kind)) continue;
+    if (std::optional<LocalizeQuery> aligned = inKind<LocalizeQuery>(kind, [&](double window) {
+          return describer.query(line, first, count, time_zero_s, time_search_ns, what, window);
+        }))
+      return std::move(*aligned);
   }
   requireStoreKind(store, q.kind, what);  // throws, naming the kinds
   return q;

@@ -107,6 +107,15 @@ std::vector<std::string> splitCommas(const std::string& text) {
   }
 }
 
+void inStoreCrs(const char* flag, const std::string& text, const std::string& store,
+                const std::function<void()>& project) {
+  try {
+    project();
+  } catch (const ConfigError& e) {
+    throw ConfigError(fmt::format("{} {} lies outside store {}: {}", flag, text, store, e.what()));
+  }
+}
+
 std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag) {
   const auto whole = [&](const std::string& part) {
     std::size_t used = 0;

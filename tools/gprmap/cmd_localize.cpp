@@ -84,12 +84,9 @@ void runLocalize(const LocalizeArgs& a) {
                                                        a.method, a.traces));
   const tiles::TileStore store = tiles::TileStore::open(a.store);
   Eigen::Vector3d prior_P;
-  try {
+  inStoreCrs("--prior", a.prior, a.store, [&] {
     prior_P = store.options().crs.toProjected({lat, lon, 0.0});
-  } catch (const ConfigError& e) {
-    throw ConfigError(
-        fmt::format("--prior {} lies outside store {}: {}", a.prior, a.store, e.what()));
-  }
+  });
   // auto: the family of the records near the prior (a store may hold both, in other places).
   const localize::DescriptorFamily family = localize::queryFamilyFor(
       store, a.descriptors == "auto"

@@ -241,19 +241,6 @@ void requireLatitudes(std::initializer_list<double> latitudes, const char* flag)
                                  fmt::format("latitude {:g} is not in [-90, 90] degrees", lat));
 }
 
-/// `query()`'s cells; a place the store's CRS cannot project (another UTM zone) is named with
-/// the option that gave it.
-template <typename Query>
-std::vector<tiles::Cell> inStore(const tiles::TileStore& store, const char* flag,
-                                 const std::string& text, Query query) {
-  try {
-    return query();
-  } catch (const ConfigError& e) {
-    throw ConfigError(fmt::format("{} {} lies outside store {}: {}", flag, text,
-                                  store.folder().string(), e.what()));
-  }
-}
-
 void runQuery(const QueryArgs& q) {
   const tiles::TileStore store = tiles::TileStore::open(q.store);
   const bool spatial =
@@ -271,8 +258,8 @@ void runQuery(const QueryArgs& q) {
   } else if (!q.box_wgs84.empty()) {
     const auto v = parseNumbers(q.box_wgs84, 6, "--box-wgs84");
     requireLatitudes({v[0], v[3]}, "--box-wgs84");
-    cells = inStore(store, "--box-wgs84", q.box_wgs84, [&] {
-      return store.cellsInBox(Geodetic{v[0], v[1], v[2]}, Geodetic{v[3], v[4], v[5]});
+    inStoreCrs("--box-wgs84", q.box_wgs84, q.store, [&] {
+      cells = store.cellsInBox(Geodetic{v[0], v[1], v[2]}, Geodetic{v[3], v[4], v[5]});
     });
   } else if (!q.at.empty() || !q.at_wgs84.empty()) {
     if (!q.radius_m)
@@ -283,8 +270,8 @@ void runQuery(const QueryArgs& q) {
     } else {
       const auto v = parseNumbers(q.at_wgs84, 3, "--at-wgs84");
       requireLatitudes({v[0]}, "--at-wgs84");
-      cells = inStore(store, "--at-wgs84", q.at_wgs84, [&] {
-        return store.cellsInRadius(Geodetic{v[0], v[1], v[2]}, *q.radius_m);
+      inStoreCrs("--at-wgs84", q.at_wgs84, q.store, [&] {
+        cells = store.cellsInRadius(Geodetic{v[0], v[1], v[2]}, *q.radius_m);
       });
     }
   } else {

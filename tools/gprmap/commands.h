@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -20,6 +21,11 @@ Radargram takeChannel(io::GprFile& file, std::size_t channel, const std::string&
 std::vector<std::string> splitCommas(const std::string& text);
 /// "MIN:MAX" (or "N" for N:N) of option `flag`; ConfigError naming the flag otherwise.
 std::pair<int, int> parseMinMax(const std::string& text, const std::string& flag);
+/// Runs `project`, work that projects a place given by option `flag` (as `text`) into the CRS of
+/// the store at `store`; its ConfigError (a place in another UTM zone) comes back naming the
+/// option and the store.
+void inStoreCrs(const char* flag, const std::string& text, const std::string& store,
+                const std::function<void()>& project);
 /// --classifier-weights W and --no-classes of the commands that detect: the apex classifier's
 /// weights (detect/apex_classifier.h) and whether it runs.
 void addApexClassifierOptions(CLI::App* cmd, std::string& weights, bool& no_classes);
