@@ -169,6 +169,22 @@ void checkRecords(const PriorRecords& prior, const LocalizeQuery& query) {
   for (const auto& alternative : query.alternatives) check(alternative);
 }
 
+/// The best of the scores offered at least `distinct_m` (horizontally) from the answer.
+struct RunnerUp {
+  Eigen::Vector3d answer_P;
+  double distinct_m;
+  std::optional<double> score;
+  Eigen::Vector3d at_P = Eigen::Vector3d::Zero();
+  void offer(double s, const Eigen::Vector3d& p) {
+    if ((p - answer_P).head<2>().norm() < distinct_m) return;
+    if (!score || s > *score) score = s, at_P = p;
+  }
+  void into(LocalizeResult& result) const {
+    result.runner_up_score = score;
+    result.runner_up_P = at_P;
+  }
+};
+
 /// Candidates per query trace: indices into the prior's records.
 using Candidates = std::vector<std::vector<std::size_t>>;
 
@@ -199,6 +215,9 @@ LocalizeResult singleScan(const std::vector<const tiles::DescriptorRecord*>& rec
     result.top.push_back(*scored[i].second);
     result.top_scores.push_back(scored[i].first);
   }
+  RunnerUp runner_up{result.position_P, options.distinct_m};
+  for (const auto& [s, r] : scored) runner_up.offer(s, r->position_P);
+  runner_up.into(result);
   return result;
 }
 
@@ -294,6 +313,10 @@ LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& r
     }
     if (result.top.size() == kTop) break;
   }
+  RunnerUp runner_up{result.position_P, options.distinct_m};
+  for (const std::vector<Hypothesis>* set : {&coarse, &refined})
+    for (const Hypothesis& h : *set) runner_up.offer(h.score, positionAt(lines[h.line], h.start));
+  runner_up.into(result);
   return result;
 }
 
@@ -323,18 +346,30 @@ LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
     return matchesOneScan(q, options) ? singleScan(prior.records, candidates, q, options)
                                       : sequenceScan(prior.records, candidates, q, options);
   };
-  LocalizeResult result = match(query);
-  std::size_t scored = result.scored;
-  if (!query.alternatives.empty()) {
-    LocalizeQuery q = query;
-    q.alternatives.clear();
-    for (const auto& alternative : query.alternatives) {
-      q.descriptors = alternative;
-      LocalizeResult other = match(q);
-      scored += other.scored;
-      if (other.score > result.score) result = std::move(other);
-    }
+  std::vector<LocalizeResult> results{match(query)};
+  LocalizeQuery q = query;
+  q.alternatives.clear();
+  for (const auto& alternative : query.alternatives) {
+    q.descriptors = alternative;
+    results.push_back(match(q));
   }
+  std::size_t scored = 0;
+  for (const LocalizeResult& r : results) scored += r.scored;
+  LocalizeResult result = *std::max_element(
+      results.begin(), results.end(),
+      [](const LocalizeResult& a, const LocalizeResult& b) { return a.score < b.score; });
+  // The runner-up over every description: another's answer or runner-up may be a distinct place.
+  RunnerUp runner_up{result.position_P, options.distinct_m};
+  for (const LocalizeResult& r : results) {
+    runner_up.offer(r.score, r.position_P);
+    if (r.runner_up_score) runner_up.offer(*r.runner_up_score, r.runner_up_P);
+  }
+  runner_up.into(result);
+  const DoubtThresholds doubt =
+      doubtThresholds(prior.records.front()->kind, matchesOneScan(query, options));
+  result.doubtful =
+      result.score < doubt.score ||
+      (result.runner_up_score && result.score - *result.runner_up_score < doubt.margin);
   result.scored = scored;
   result.searched = prior.records.size();
   result.indexed = candidates != nullptr;
@@ -342,6 +377,14 @@ LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
 }
 
 }  // namespace
+
+DoubtThresholds doubtThresholds(const std::string& kind, bool one_scan) {
+  // Chosen on seeds 1-3 of every soil (18 000 queries per method) by the rule of
+  // models/netvlad.md, "Doubtful answers".
+  if (isLearnedDescriptorKind(kind))
+    return one_scan ? DoubtThresholds{0.4, 0.05} : DoubtThresholds{0.3, 0.1};
+  return one_scan ? DoubtThresholds{0.4, 0.01} : DoubtThresholds{0.4, 0.05};
+}
 
 DescriptorSearch descriptorSearchFromName(const std::string& name) {
   if (name == "auto") return DescriptorSearch::kAuto;
@@ -369,6 +412,7 @@ void LocalizeOptions::validate() const {
     throw ConfigError("sub-trace step must be in (0, 1]");
   if (refine_best < 1) throw ConfigError("refine_best must be >= 1");
   if (candidates < 1) throw ConfigError("candidates must be >= 1");
+  if (!(distinct_m > 0.0)) throw ConfigError("the distance of a distinct match must be > 0 m");
   index.validate();
 }
 

@@ -130,6 +130,42 @@ json pairedJson(const std::map<std::string, PairedComparison>& paired) {
 
 }  // namespace
 
+void DoubtCounts::add(AnswerKind kind, const localize::LocalizeResult& r) {
+  Answers& a = kind == AnswerKind::kRight ? right : kind == AnswerKind::kNear ? near : far;
+  a.count += 1;
+  a.flagged += r.doubtful;
+  for (std::size_t i = 0; i < kMarginThresholds.size(); ++i)
+    if (r.runner_up_score && r.score - *r.runner_up_score < kMarginThresholds[i])
+      a.margin_below[i] += 1;
+  for (std::size_t i = 0; i < kScoreThresholds.size(); ++i)
+    if (r.score < kScoreThresholds[i]) a.score_below[i] += 1;
+}
+
+DoubtCounts& DoubtCounts::operator+=(const DoubtCounts& o) {
+  for (auto [a, b] : {std::pair{&right, &o.right}, {&near, &o.near}, {&far, &o.far}}) {
+    a->count += b->count;
+    a->flagged += b->flagged;
+    for (std::size_t i = 0; i < a->margin_below.size(); ++i)
+      a->margin_below[i] += b->margin_below[i];
+    for (std::size_t i = 0; i < a->score_below.size(); ++i) a->score_below[i] += b->score_below[i];
+  }
+  return *this;
+}
+
+json DoubtCounts::toJson() const {
+  const auto answers = [](const Answers& a) {
+    return json{{"count", a.count},
+                {"flagged", a.flagged},
+                {"margin_below", a.margin_below},
+                {"score_below", a.score_below}};
+  };
+  return {{"margin_thresholds", kMarginThresholds},
+          {"score_thresholds", kScoreThresholds},
+          {"right", answers(right)},
+          {"near", answers(near)},
+          {"far", answers(far)}};
+}
+
 json LocalizationEvalReport::toJson() const {
   json m = json::object();
   for (const auto& [name, s] : methods) {
@@ -137,7 +173,8 @@ json LocalizationEvalReport::toJson() const {
                {"recall_at_5", s.recall_at_5},
                {"median_error_cm", s.median_error_cm},
                {"p95_error_cm", s.p95_error_cm},
-               {"query_ms", s.query_ms}};
+               {"query_ms", s.query_ms},
+               {"doubts", s.doubts.toJson()}};
   }
   return {{"soil", soil},     {"seed", seed}, {"database", database},        {"queries", queries},
           {"search", search}, {"methods", m}, {"paired", pairedJson(paired)}};
@@ -169,6 +206,7 @@ PooledLocalizationReport poolLocalizationReports(std::vector<LocalizationEvalRep
       p.recall_at_5 += s.recall_at_5 / n;
       p.query_ms += s.query_ms / n;
       p.worst_median_error_cm = std::max(p.worst_median_error_cm, s.median_error_cm);
+      p.doubts += s.doubts;
       if (s.recall_at_1 < p.worst_recall_at_1) {
         p.worst_recall_at_1 = s.recall_at_1;
         p.worst_seed = r.seed;
@@ -199,7 +237,8 @@ json PooledLocalizationReport::toJson() const {
                {"worst_recall_at_1", s.worst_recall_at_1},
                {"worst_seed", s.worst_seed},
                {"worst_median_error_cm", s.worst_median_error_cm},
-               {"query_ms", s.query_ms}};
+               {"query_ms", s.query_ms},
+               {"doubts", s.doubts.toJson()}};
   }
   json seeds = json::array(), per_scene = json::array();
   for (const auto& r : scenes) {
@@ -403,6 +442,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     std::vector<bool>& right = right_at_1[method];
     int hits1 = 0, hits5 = 0;
     std::vector<double> errors_cm;
+    DoubtCounts doubts;
     double seconds = 0.0;
     for (const Query& q : queries) {
       localize::LocalizeQuery query = learned ? q.learned : q.q;
@@ -418,9 +458,14 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
       const tiles::DescriptorRecord& truth = records[nearest(q.truth_P)];
       right.push_back(same(records[nearest(r.position_P)], truth));
       hits1 += right.back();
+      const double error_m = (r.position_P - q.truth_P).head<2>().norm();
+      doubts.add(right.back()              ? AnswerKind::kRight
+                 : error_m < lo.distinct_m ? AnswerKind::kNear
+                                           : AnswerKind::kFar,
+                 r);
       hits5 +=
           std::any_of(r.top.begin(), r.top.end(), [&](const auto& t) { return same(t, truth); });
-      errors_cm.push_back(100.0 * (r.position_P - q.truth_P).head<2>().norm());
+      errors_cm.push_back(100.0 * error_m);
     }
     LocalizationScore s;
     s.recall_at_1 = double(hits1) / queries.size();
@@ -428,6 +473,7 @@ LocalizationEvalReport evaluateLocalization(const LocalizationEvalOptions& o) {
     s.median_error_cm = quantile(errors_cm, 0.5);
     s.p95_error_cm = quantile(errors_cm, 0.95);
     s.query_ms = 1000.0 * seconds / queries.size();
+    s.doubts = doubts;
     report.methods[method] = s;
   }
   for (std::size_t a = 0; a < o.methods.size(); ++a)

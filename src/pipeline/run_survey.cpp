@@ -327,8 +327,9 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
   }
   std::error_code canonical_error;  // the folder was read above: it exists
   const fs::path canonical = fs::canonical(survey_folder, canonical_error);
-  const std::string source =
-      (canonical_error ? fs::absolute(survey_folder).lexically_normal() : canonical).string();
+  const tiles::SurveySource source{
+      (canonical_error ? fs::absolute(survey_folder).lexically_normal() : canonical).string(),
+      surveyFingerprint(in)};
   if (existing) existing->requireSameSource(report.survey_id, source, options.replace_other_source);
   report.crs = crs.name();
   report.times.read_s += clock.lap_s();

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/file_checksum.h"
 #include "gprmap/core/json_schema.h"
 #include "gprmap/core/text.h"
 #include "gprmap/core/units.h"
@@ -106,6 +107,14 @@ SurveyInput readSurveyFolder(const fs::path& folder) {
         folder.string()));
   }
   return in;
+}
+
+std::string surveyFingerprint(const SurveyInput& survey) {
+  std::vector<fs::path> files;
+  for (const SurveyLineInput& line : survey.lines)
+    for (const fs::path& f : {line.bscan, line.trajectory, line.ground_truth})
+      if (!f.empty()) files.push_back(f);
+  return filesFingerprint(files);
 }
 
 }  // namespace gprmap::pipeline

@@ -90,8 +90,9 @@ StoreManifest readStoreManifest(const std::filesystem::path& path) {
     }
   }
   for (const json& s : doc.at("surveys")) {
-    SurveyInfo info{s.at("id"), s.at("source"), s.at("observations"), s.at("ingested_utc"),
-                    s.value("descriptor_kind", std::string())};
+    SurveyInfo info{
+        s.at("id"),           s.at("source"),       s.value("fingerprint", std::string()),
+        s.at("observations"), s.at("ingested_utc"), s.value("descriptor_kind", std::string())};
     if (!m.surveys.emplace(info.id, info).second)
       throw FormatError(fmt::format("{}: survey '{}' listed twice", name, info.id));
   }
@@ -136,6 +137,7 @@ json storeManifestJson(const StoreManifest& m) {
                   {"source", s.source},
                   {"observations", s.observations},
                   {"ingested_utc", s.ingested_utc}};
+    if (!s.fingerprint.empty()) entry["fingerprint"] = s.fingerprint;
     if (!s.descriptor_kind.empty()) entry["descriptor_kind"] = s.descriptor_kind;
     survey_list.push_back(entry);
   }

@@ -70,18 +70,30 @@ bool sameSource(const std::string& a, const std::string& b) {
   return fs::equivalent(a, b, ec) && !ec;
 }
 
-/// Warns where `surveys` hold `source` under an id other than `survey_id`: the same data fused
-/// twice counts its evidence twice (a folder refilled with new data, a card's mount, is no repeat:
-/// paths alone cannot tell).
-void warnIfSourceUnderAnotherId(const std::map<std::string, SurveyInfo>& surveys,
-                                const std::string& survey_id, const std::string& source,
-                                const fs::path& folder) {
+/// Whether two fingerprints say one data set (both known and equal).
+bool sameData(const std::string& a, const std::string& b) { return !a.empty() && a == b; }
+
+/// Warns where `surveys` hold `source`'s data under an id other than `survey_id`: the same data
+/// fused twice counts its evidence twice. The fingerprints tell (any path); where either is not
+/// known, the same path is taken for the same data (a folder refilled with new data, as a card's
+/// mount is, would then be warned about too).
+void warnIfDataUnderAnotherId(const std::map<std::string, SurveyInfo>& surveys,
+                              const std::string& survey_id, const SurveySource& source,
+                              const fs::path& folder) {
   for (const auto& [id, s] : surveys) {
-    if (id != survey_id && sameSource(s.source, source))
+    if (id == survey_id) continue;
+    const bool known = !s.fingerprint.empty() && !source.fingerprint.empty();
+    if (known && sameData(s.fingerprint, source.fingerprint)) {
+      log::warn(
+          "{}: {} holds the same data as survey '{}' (from {}): its evidence now counts twice "
+          "(gprmap remove {} --survey {})",
+          folder.string(), source.path, id, s.source, folder.string(), id);
+    } else if (!known && sameSource(s.source, source.path)) {
       log::warn(
           "{}: {} is also in the store as survey '{}': if it holds the same data, its evidence now "
           "counts twice (gprmap remove {} --survey {})",
-          folder.string(), source, id, folder.string(), id);
+          folder.string(), source.path, id, folder.string(), id);
+    }
   }
 }
 
@@ -459,13 +471,13 @@ std::vector<SurveyInfo> TileStore::surveys() const {
   return out;
 }
 
-IngestReport TileStore::ingest(const std::string& survey_id, const std::string& source,
+IngestReport TileStore::ingest(const std::string& survey_id, const SurveySource& source,
                                const std::vector<Observation>& observations, Progress* progress,
                                const SurveyDescriptors* descriptors, bool replace_other_source) {
   if (survey_id.empty()) throw ConfigError("a survey needs a non-empty id");
   const auto lock = impl_->beginWrite();
   requireSameSource(survey_id, source, replace_other_source);
-  warnIfSourceUnderAnotherId(impl_->surveys, survey_id, source, impl_->folder);
+  warnIfDataUnderAnotherId(impl_->surveys, survey_id, source, impl_->folder);
   const StoreOptions& o = impl_->options;
   Impl::Change change;
   IngestReport counts;
@@ -495,7 +507,8 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
   }
   SurveyInfo info;
   info.id = survey_id;
-  info.source = source;
+  info.source = source.path;
+  info.fingerprint = source.fingerprint;
   info.observations = counts.observations;
   info.ingested_utc = utcNow();  // its old descriptors went with the old contribution
   if (descriptors) {
@@ -510,16 +523,17 @@ IngestReport TileStore::ingest(const std::string& survey_id, const std::string& 
   return report;
 }
 
-void TileStore::requireSameSource(const std::string& survey_id, const std::string& source,
+void TileStore::requireSameSource(const std::string& survey_id, const SurveySource& source,
                                   bool replace_other_source) const {
   const auto it = impl_->surveys.find(survey_id);
   if (replace_other_source || it == impl_->surveys.end() || it->second.source.empty() ||
-      source.empty() || sameSource(it->second.source, source))
+      source.path.empty() || sameSource(it->second.source, source.path) ||
+      sameData(it->second.fingerprint, source.fingerprint))
     return;
   throw ConfigError(fmt::format(
       "{}: survey '{}' in the store came from {}; {} is another survey under the same id (give it "
       "its own id, or replace the earlier one on purpose: --replace-survey)",
-      impl_->folder.string(), survey_id, it->second.source, source));
+      impl_->folder.string(), survey_id, it->second.source, source.path));
 }
 
 bool TileStore::removeSurvey(const std::string& survey_id) {
@@ -564,8 +578,8 @@ IngestReport TileStore::merge(const TileStore& other, Progress* progress,
   requireMergeable(other);
   const auto lock = impl_->beginWrite();
   for (const SurveyInfo& s : other.surveys()) {
-    requireSameSource(s.id, s.source, replace_other_source);
-    warnIfSourceUnderAnotherId(impl_->surveys, s.id, s.source, impl_->folder);
+    requireSameSource(s.id, {s.source, s.fingerprint}, replace_other_source);
+    warnIfDataUnderAnotherId(impl_->surveys, s.id, {s.source, s.fingerprint}, impl_->folder);
   }
   Impl::Change change;
   IngestReport counts;

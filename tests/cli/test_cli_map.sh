@@ -58,16 +58,19 @@ check "query --at-wgs84 finds the main as pipe" "$JSON_PY -c 'import json,sys; c
 check "query --class cable" 'grep -q "^4 cell(s)" "$WORK/cable.txt"'
 
 # --- merge ---
-# A repeated survey of the street: the same data in another folder. One folder under a second
-# id is fused again (the path may hold new data), with a warning naming the first.
+# A repeated survey of the street: the same data in another folder. Data already in the store
+# under another id is fused again, with a warning naming the survey that holds it; the data's
+# fingerprint tells, whatever the folder.
 cp -r "$WORK/survey" "$WORK/survey_again"
 cp -r "$WORK/store" "$WORK/twice"
 "$GPRMAP" run "$WORK/survey" --store "$WORK/twice" --method truth --complete none --survey-id twice \
   --no-descriptors >/dev/null 2>"$WORK/twice.err"
-check "run: one folder under a second id warns, naming the first" "grep -q \"is also in the store as survey 'grid'\" '$WORK/twice.err'"
+check "run: the same data under a second id warns, naming the first" "grep -q \"holds the same data as survey 'grid'\" '$WORK/twice.err'"
+check "run: the store keeps each survey's fingerprint" "$JSON_PY -c 'import json,sys; s=json.load(open(sys.argv[1]))[\"surveys\"]; f={x[\"id\"]: x[\"fingerprint\"] for x in s}; assert f[\"grid\"] == f[\"twice\"] and f[\"grid\"].startswith(\"crc32:\"), f' '$WORK/twice/tileset.json'"
 "$GPRMAP" run "$WORK/survey_again" --store "$WORK/other" --method truth --complete none --survey-id repeat \
   --descriptors correlation --out "$WORK/run2" >/dev/null
-"$GPRMAP" merge "$WORK/store" "$WORK/other" -o "$WORK/merged" >"$WORK/merge.txt"
+"$GPRMAP" merge "$WORK/store" "$WORK/other" -o "$WORK/merged" >"$WORK/merge.txt" 2>"$WORK/merge.err"
+check "merge: a copy of a survey's data under another id and folder warns" "grep -q \"survey_again holds the same data as survey 'grid'\" '$WORK/merge.err'"
 check "merge -o: one commit, no superseded tiles, C's tiles counted" "$JSON_PY -c 'import json,sys; n=len(json.load(open(sys.argv[1]))[\"tiles\"]); assert \"{} tile(s) written\".format(n) in open(sys.argv[2]).read()' '$WORK/merged/tileset.json' '$WORK/merge.txt' && '$GPRMAP' verify '$WORK/merged' --json | $JSON_PY -c 'import json,sys; v=json.load(sys.stdin); assert v[\"unnamed_files\"] == 0, v'"
 check "merge -o: a new store with both surveys" "[ \"\$('$GPRMAP' query '$WORK/merged' --json | $JSON_PY -c 'import json,sys; print(len(json.load(sys.stdin)[\"surveys\"]))')\" = 2 ]"
 "$GPRMAP" query "$WORK/merged" --class pipe --json >"$WORK/merged_pipe.json"
@@ -115,8 +118,15 @@ expect_error "remove: a store another writer holds is left as it is" "another pr
 exec 9>&-
 check "remove: the locked store still holds the survey and its report" "[ -d '$WORK/pruned/runs/repeat' ] && '$GPRMAP' query '$WORK/pruned' --json | $JSON_PY -c 'import json,sys; assert sorted(json.load(sys.stdin)[\"surveys\"]) == [\"grid\", \"repeat\"]'"
 
-# A survey is its id and its folder: another folder under the same id is refused, unless asked.
+# A survey is its id and its folder: another folder under the same id is refused, unless asked
+# (its data another survey's: one trajectory value differs), or unless it holds the same data.
 mkdir -p "$WORK/copy" && cp -r "$WORK/survey" "$WORK/copy/survey"
+sed -i '2s/^0,0.000000,0.300000,0.400000,0.025000,/0,0.000000,0.300000,0.400000,0.025001,/' "$WORK/copy/survey/line_000.csv"
+check "the copied survey's data differs" "! cmp -s '$WORK/survey/line_000.csv' '$WORK/copy/survey/line_000.csv'"
+cp -r "$WORK/store" "$WORK/moved"
+"$GPRMAP" run "$WORK/survey_again" --store "$WORK/moved" --method truth --complete none --survey-id grid \
+  --no-descriptors >"$WORK/moved.txt" 2>"$WORK/stderr"
+check "run: the same data in another folder under its id is the survey moved" "grep -q 'replacing the survey' '$WORK/moved.txt' && grep -q 'survey_again' '$WORK/moved/tileset.json'"
 expect_error "run: another survey under a stored survey's id" "another survey under the same id" \
   run "$WORK/copy/survey" --store "$WORK/store" --method truth --complete none --survey-id grid
 cp -r "$WORK/other" "$WORK/other_copy"
@@ -235,6 +245,21 @@ check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import jso
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
   --trace 40 --method single --time-zero-ns 1.7677 --json >"$WORK/single.json" 2>"$WORK/stderr"
 check "localize: a single A-scan by its NetVLAD descriptor" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"][\"trace\"] == 40 and r[\"record\"][\"line\"] == 1 and r[\"method\"] == \"single\" and r[\"descriptors\"] == \"netvlad\", r' '$WORK/single.json'"
+# The answer stands out: its runner-up (the best match 0.25 m or more away) scores far lower.
+for f in where single; do
+  check "localize: $f's answer is not doubtful, its runner-up 0.25 m or more away" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); u=r[\"runner_up\"]; assert not r[\"doubtful\"] and u[\"distance_m\"] >= 0.25 and u[\"margin\"] > 0.3 and abs(r[\"score\"] - u[\"score\"] - u[\"margin\"]) < 1e-9, r' '$WORK/$f.json'"
+done
+check "localize: no doubt, no warning" '! grep -q "doubtful" "$WORK/stderr"'
+# A scan of another scene (two parallel pipes) over the same ground: placed somewhere, but doubtful.
+sed 's/"trace_spacing_m": 0.04/"trace_spacing_m": 0.02/; s/"time_window_ns": 14/"time_window_ns": 16/' \
+  "$SRC/examples/surveys/two_parallel_pipes_line.json" >"$WORK/foreign_plan.json"
+"$GPRMAP" simulate "$SRC/examples/scenes/two_parallel_pipes.json" --plan "$WORK/foreign_plan.json" \
+  --mode fast -o "$WORK/foreign" >/dev/null
+for traces in 1 8; do
+  "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/foreign/line_000.out" --prior "$PRIOR" --radius-m 2 \
+    --trace 30 --traces $traces --json >"$WORK/foreign_$traces.json" 2>"$WORK/stderr"
+  check "localize: a scan of another scene is doubtful ($traces trace(s))" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"doubtful\"] and r[\"score\"] < 0.5, r' '$WORK/foreign_$traces.json' && grep -q 'line_000.out: the position is doubtful: its score' '$WORK/stderr'"
+done
 # Time zeros 0.07 and 0.06 ns from the map's 1.7678 end the trace's own window another tenth of a
 # nanosecond (12.80, 12.60 ns): described in the store's 12.70 ns instead of refused.
 for tz in 1.70 1.83; do

@@ -10,6 +10,7 @@
 #include "gprmap/core/atomic_file.h"
 #include "gprmap/core/csv_table.h"
 #include "gprmap/core/error.h"
+#include "gprmap/core/file_checksum.h"
 #include "gprmap/core/logging.h"
 #include "gprmap/core/options.h"
 #include "gprmap/core/progress.h"
@@ -87,6 +88,35 @@ TEST(AtomicFile, ReplacesTheTargetOnlyOnCommit) {
   EXPECT_EQ(content, "first");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), {}), 1);
   EXPECT_THROW(writeFileAtomically(dir / "missing_folder" / "x", "y"), IoError);
+  fs::remove_all(dir);
+}
+
+// A data set's fingerprint: its files' bytes in order and their total size. A copy elsewhere has
+// the same one; a changed byte or another order does not.
+TEST(FileChecksum, AFingerprintFollowsTheBytesNotThePaths) {
+  const fs::path dir = fs::temp_directory_path() / "gprmap_fingerprint_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "copy");
+  const auto write = [](const fs::path& p, const std::string& text) { std::ofstream(p) << text; };
+  write(dir / "a.dzt", "line one");
+  write(dir / "b.dzt", "line two");
+  write(dir / "copy" / "a.dzt", "line one");
+  write(dir / "copy" / "b.dzt", "line two");
+  const std::string fp = filesFingerprint({dir / "a.dzt", dir / "b.dzt"});
+  EXPECT_EQ(fp.rfind("crc32:", 0), 0u) << fp;
+  EXPECT_EQ(fp.substr(fp.find('/')), "/16");
+  EXPECT_EQ(filesFingerprint({dir / "copy" / "a.dzt", dir / "copy" / "b.dzt"}), fp);
+  EXPECT_NE(filesFingerprint({dir / "b.dzt", dir / "a.dzt"}), fp);
+  write(dir / "copy" / "b.dzt", "line twO");
+  EXPECT_NE(filesFingerprint({dir / "copy" / "a.dzt", dir / "copy" / "b.dzt"}), fp);
+  // One file's CRC is the checksum's.
+  EXPECT_EQ(filesFingerprint({dir / "a.dzt"}), fileChecksum(dir / "a.dzt") + "/8");
+  try {
+    filesFingerprint({dir / "a.dzt", dir / "missing.dzt"});
+    ADD_FAILURE() << "a missing file was fingerprinted";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.dzt: cannot open"), std::string::npos);
+  }
   fs::remove_all(dir);
 }
 

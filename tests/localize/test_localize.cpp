@@ -181,6 +181,56 @@ TEST(Localizer, TheBestOfTheQuerysAlternativeDescriptionsWins) {
   EXPECT_NEAR(r.position_P.y(), 0.5, 1e-9);
   EXPECT_GT(r.score, alone.score);
   EXPECT_EQ(r.scored, 2 * alone.scored);  // both descriptions scored every record
+  // The runner-up is taken over both descriptions, but never within distinct_m of the answer.
+  ASSERT_TRUE(r.runner_up_score.has_value());
+  EXPECT_GE((r.runner_up_P - r.position_P).head<2>().norm(), o.distinct_m - 1e-9);
+  EXPECT_LE(*r.runner_up_score, r.score);
+}
+
+// The runner-up: the best match at least distinct_m from the answer. A place whose descriptors
+// repeat elsewhere (a copy of line 1, 1 m beside it) has the copy as its runner-up, nearly level;
+// a place found once has a clear margin over the rest.
+TEST(Localizer, ARepeatedPlaceHasItsCopyAsTheRunnerUp) {
+  auto db = database(3, 60);
+  LocalizeQuery q;
+  q.prior_P = {1.5, 0.5, 45.0};
+  q.radius_m = 5.0;
+  LocalizeOptions single;
+  single.method = LocalizeMethod::kCorrelation;
+  LocalizeOptions sequence;  // the default
+  const auto describe = [&](int traces) {
+    q.descriptors.clear();
+    for (int k = 0; k < traces; ++k) q.descriptors.push_back(fieldAt((31 + k) * kSpacing_m, 1));
+    q.spacing_m = kSpacing_m;
+  };
+  for (const LocalizeOptions& o : {single, sequence}) {
+    describe(o.method == LocalizeMethod::kCorrelation ? 1 : 8);
+    const LocalizeResult once = localize(db, q, o);
+    EXPECT_NEAR(once.position_P.x(), 31 * kSpacing_m, 1e-6);
+    ASSERT_TRUE(once.runner_up_score.has_value());
+    EXPECT_GE((once.runner_up_P - once.position_P).head<2>().norm(), o.distinct_m - 1e-9);
+    EXPECT_GT(once.score - *once.runner_up_score, 0.05) << "a unique place is distinct";
+    auto repeated = db;
+    for (const auto& r : db) {
+      if (r.line != 1) continue;
+      tiles::DescriptorRecord copy = r;
+      copy.line = 7;
+      copy.position_P.y() += 1.0;
+      repeated.push_back(copy);
+    }
+    const LocalizeResult twice = localize(repeated, q, o);
+    ASSERT_TRUE(twice.runner_up_score.has_value());
+    EXPECT_NEAR(twice.score - *twice.runner_up_score, 0.0, 1e-6);
+    EXPECT_NEAR(twice.runner_up_P.x(), 31 * kSpacing_m, 1e-6);
+    EXPECT_NEAR(std::abs(twice.runner_up_P.y() - twice.position_P.y()), 1.0, 1e-6);
+    // Nothing far enough away to be another place: no runner-up.
+    LocalizeOptions wide = o;
+    wide.distinct_m = 10.0;
+    EXPECT_FALSE(localize(db, q, wide).runner_up_score.has_value());
+  }
+  LocalizeOptions bad;
+  bad.distinct_m = 0.0;
+  EXPECT_THROW(bad.validate(), ConfigError);
 }
 
 TEST(AscanDescriptor, UnitNormZeroMeanAndWindowChecks) {
@@ -233,6 +283,20 @@ TEST(LocalizationProtocol, ShippedNetVladAndTheBaselinesOnDrySand) {
   EXPECT_NEAR(netvlad.recall_at_1 - correlation.recall_at_1,
               double(c.first_only - c.second_only) / o.queries, 1e-12);
   EXPECT_GT(c.p_value, 0.0);
+  // The doubts are counted over the same answers, a lower threshold flagging no more of them.
+  for (const auto& [name, score] : r.methods) {
+    const pipeline::DoubtCounts& d = score.doubts;
+    EXPECT_EQ(d.right.count + d.near.count + d.far.count, o.queries) << name;
+    EXPECT_NEAR(double(d.right.count) / o.queries, score.recall_at_1, 1e-12) << name;
+    for (const pipeline::DoubtCounts::Answers* a : {&d.right, &d.near, &d.far}) {
+      for (const std::vector<int>* below : {&a->margin_below, &a->score_below}) {
+        for (std::size_t i = 1; i < below->size(); ++i)
+          EXPECT_LE((*below)[i - 1], (*below)[i]) << name;
+        EXPECT_LE(below->back(), a->count) << name;
+      }
+      EXPECT_LE(a->flagged, a->count) << name;
+    }
+  }
   EXPECT_LE(c.p_value, 1.0);
 }
 
@@ -258,6 +322,15 @@ TEST(LocalizationProtocol, ScenesArePooledByMeansAndSummedSplits) {
     r.methods["netvlad"].median_error_cm = 0.5 * seed;
     r.methods["correlation"].recall_at_1 = correlation;
     r.paired["netvlad_vs_correlation"] = pipeline::mcNemar(a, b);
+    // One right answer scoring 0.85 with a margin of 0.004 (flagged), one far wrong one scoring
+    // 0.35 without a runner-up, per scene.
+    LocalizeResult right, far;
+    right.score = 0.85;
+    right.runner_up_score = 0.846;
+    right.doubtful = true;
+    far.score = 0.35;
+    r.methods["netvlad"].doubts.add(pipeline::AnswerKind::kRight, right);
+    r.methods["netvlad"].doubts.add(pipeline::AnswerKind::kFar, far);
     return r;
   };
   const pipeline::PooledLocalizationReport p =
@@ -272,6 +345,17 @@ TEST(LocalizationProtocol, ScenesArePooledByMeansAndSummedSplits) {
   EXPECT_EQ(c.first_only, 15);
   EXPECT_EQ(c.second_only, 15);
   EXPECT_DOUBLE_EQ(c.p_value, 1.0);
+  const pipeline::DoubtCounts& d = p.methods.at("netvlad").doubts;
+  EXPECT_EQ(d.right.count, 2);
+  EXPECT_EQ(d.right.flagged, 2);
+  EXPECT_EQ(d.far.count, 2);
+  EXPECT_EQ(d.near.count, 0);
+  EXPECT_EQ(d.right.margin_below, (std::vector<int>{0, 0, 2, 2, 2, 2, 2, 2}));  // 0.004 < 0.005
+  EXPECT_EQ(d.right.score_below, (std::vector<int>{0, 0, 0, 0, 0, 0, 0, 2}));   // 0.85 < 0.9
+  EXPECT_EQ(d.far.margin_below, (std::vector<int>(8, 0)));  // no runner-up: never below
+  EXPECT_EQ(d.far.score_below, (std::vector<int>{0, 0, 2, 2, 2, 2, 2, 2}));  // 0.35 < 0.4
+  EXPECT_EQ(
+      p.toJson().at("methods").at("netvlad").at("doubts").at("right").at("margin_below").at(2), 2);
   EXPECT_EQ(p.toJson().at("seeds"), nlohmann::json::array({1, 2}));
   // Scenes of another soil, or none, are not pooled.
   auto other = scene(3, 0.9, 0.9, 0, 0);

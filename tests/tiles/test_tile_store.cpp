@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "../support/temp_folder.h"
@@ -219,8 +220,9 @@ TEST(TileStore, ASurveyIdFromAnotherSourceIsRefusedNotReplaced) {
   EXPECT_THROW(a.merge(c), ConfigError);
 }
 
-// One folder under a second id is fused again (its path may hold new data: a card's mount), with
-// a warning naming the other survey: the same data would count its evidence twice.
+// Without fingerprints (older stores), one folder under a second id is fused again (its path may
+// hold new data: a card's mount), with a warning naming the other survey: the same data would
+// count its evidence twice.
 TEST(TileStore, ASourceUnderASecondIdIsFusedWithAWarning) {
   const auto dir = gprmap::testing::freshTempFolder("same_source");
   TileStore a = TileStore::create(dir / "a", delftStore());
@@ -239,6 +241,45 @@ TEST(TileStore, ASourceUnderASecondIdIsFusedWithAWarning) {
   EXPECT_NE(::testing::internal::GetCapturedStderr().find("as survey 'next_day'"),
             std::string::npos);
   EXPECT_EQ(a.surveys().size(), 3u);
+}
+
+// With fingerprints of the data, the store tells: the same data under another id and path (a
+// copied card) is warned about, merged too; new data at a path another survey used is not; the
+// same id with the same data at another path is the survey moved, not another one.
+TEST(TileStore, FingerprintsTellTheSameDataFromNewDataAtAPath) {
+  const auto dir = gprmap::testing::freshTempFolder("fingerprints");
+  TileStore a = TileStore::create(dir / "a", delftStore());
+  a.ingest("monday", {"/mnt/card", "crc32:0badf00d/1000"}, pipeAndStone(0.0));
+  ::testing::internal::CaptureStderr();
+  a.ingest("tuesday", {"/mnt/card", "crc32:12345678/1000"}, pipeAndStone(0.5));
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << "new data at a used path";
+  ::testing::internal::CaptureStderr();
+  a.ingest("copy", {"/home/me/card_copy", "crc32:0badf00d/1000"}, pipeAndStone(0.0));
+  std::string warned = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(warned.find("/home/me/card_copy holds the same data as survey 'monday' (from "
+                        "/mnt/card): its evidence now counts twice"),
+            std::string::npos)
+      << warned;
+  // The survey moved: its id with its data at another path replaces it, no error.
+  EXPECT_NO_THROW(a.requireSameSource("monday", {"/archive/monday", "crc32:0badf00d/1000"}));
+  EXPECT_THROW(a.requireSameSource("monday", {"/archive/monday", "crc32:00000000/1000"}),
+               ConfigError);
+  // The fingerprint is kept in the manifest and travels with a merge.
+  const TileStore reopened = TileStore::open(dir / "a");
+  std::map<std::string, std::string> fingerprints;
+  for (const SurveyInfo& s : reopened.surveys()) fingerprints[s.id] = s.fingerprint;
+  EXPECT_EQ(fingerprints.at("tuesday"), "crc32:12345678/1000");
+  TileStore b = TileStore::create(dir / "b", delftStore());
+  b.ingest("wednesday", {"/elsewhere", "crc32:12345678/1000"}, pipeAndStone(1.0));
+  TileStore c = TileStore::create(dir / "c", delftStore());
+  ::testing::internal::CaptureStderr();
+  c.merge(a);
+  c.merge(b);
+  warned = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(warned.find("/elsewhere holds the same data as survey 'tuesday'"), std::string::npos)
+      << warned;
+  for (const SurveyInfo& s : c.surveys())
+    if (s.id == "wednesday") EXPECT_EQ(s.fingerprint, "crc32:12345678/1000");
 }
 
 // Ctrl-C during a write with no Progress to poll (gprmap run's commit, merge) stops it before the

@@ -76,6 +76,36 @@ std::optional<std::pair<double, double>> parseLatLon(const std::string& text) {
   return std::pair{lat, lon};
 }
 
+/// How far the runner-up lies from the answer (horizontally).
+double runnerUpDistance_m(const localize::LocalizeResult& r) {
+  return (r.runner_up_P - r.position_P).head<2>().norm();
+}
+
+/// The best match at least `LocalizeOptions::distinct_m` from the answer, or null.
+nlohmann::json runnerUpJson(const localize::LocalizeResult& r) {
+  if (!r.runner_up_score) return nullptr;
+  return {{"x_m", r.runner_up_P.x()},
+          {"y_m", r.runner_up_P.y()},
+          {"distance_m", runnerUpDistance_m(r)},
+          {"score", *r.runner_up_score},
+          {"margin", r.score - *r.runner_up_score}};
+}
+
+/// Why the localizer flagged `r` (LocalizeResult::doubtful).
+std::string whyDoubtful(const localize::LocalizeResult& r, const localize::LocalizeQuery& q,
+                        const localize::LocalizeOptions& o) {
+  const bool one_scan =
+      o.method == localize::LocalizeMethod::kCorrelation || q.descriptors.size() == 1;
+  const localize::DoubtThresholds doubt = localize::doubtThresholds(r.record.kind, one_scan);
+  if (r.score < doubt.score)
+    return fmt::format(
+        "its score {:.3f} is below {:.2f}: the scan matches no place of the map well", r.score,
+        doubt.score);
+  return fmt::format("a place {:.2f} m away scores {:.3f}, within {:.3f} of the answer's {:.3f}",
+                     runnerUpDistance_m(r), r.runner_up_score.value_or(0.0),
+                     r.score - r.runner_up_score.value_or(0.0), r.score);
+}
+
 void runLocalize(const LocalizeArgs& a) {
   const auto [lat, lon] = *parseLatLon(a.prior);  // checked by the option's validator
   if (a.method != "sequence" && a.traces > 1)
@@ -125,6 +155,7 @@ void runLocalize(const LocalizeArgs& a) {
   q.radius_m = a.radius_m;
   const localize::LocalizeResult r = localize::localizeInStore(store, q, o);
   const Geodetic g = store.options().crs.toGeodetic(r.position_P);
+  if (r.doubtful) log::warn("{}: the position is doubtful: {}", a.scan, whyDoubtful(r, q, o));
   if (a.json) {
     // The best distinct matches, best first: far apart, the answer is ambiguous.
     nlohmann::json alternatives = nlohmann::json::array();
@@ -154,7 +185,9 @@ void runLocalize(const LocalizeArgs& a) {
             {"indexed", r.indexed},
             {"record",
              {{"survey", r.record.survey}, {"line", r.record.line}, {"trace", r.record.trace}}},
-            {"alternatives", alternatives}}
+            {"alternatives", alternatives},
+            {"runner_up", runnerUpJson(r)},
+            {"doubtful", r.doubtful}}
             .dump(2));
     return;
   }

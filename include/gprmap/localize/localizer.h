@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,9 @@ struct LocalizeOptions {
   /// candidates from the raw descriptors and scores them whitened. A prior holding a single record
   /// is matched unwhitened.
   bool whiten = true;
+  /// A match at least this far (horizontally) from the answer is another place: the best of those
+  /// is the result's runner-up, and the answer's margin over it says how distinct the answer is.
+  double distinct_m = 0.25;
   void validate() const;  ///< throws ConfigError
 };
 
@@ -81,10 +85,25 @@ struct LocalizeResult {
   /// and their scores: a second match far away scoring near the first is an ambiguous answer.
   std::vector<tiles::DescriptorRecord> top;
   std::vector<double> top_scores;
+  /// The best match at least `LocalizeOptions::distinct_m` from the answer, if any was scored:
+  /// a small margin (score - runner_up_score) means another place fits about as well.
+  std::optional<double> runner_up_score;
+  Eigen::Vector3d runner_up_P = Eigen::Vector3d::Zero();
+  /// The score or the margin is below doubtThresholds() of the records' kind and the method.
+  bool doubtful = false;
   std::size_t searched = 0;  ///< records within the prior radius
   std::size_t scored = 0;    ///< records (or hypotheses' first records) scored exactly
   bool indexed = false;      ///< found through the tiles' indexes (kIndex)
 };
+
+/// When an answer is doubtful, for descriptors of `kind` matched as one A-scan or as a sequence: a
+/// score below `score` (the scan matches nothing well: not the map's ground, or changed ground)
+/// or a margin over the runner-up below `margin` (another place fits nearly as well). Chosen on
+/// the localization protocol (models/netvlad.md, "Doubtful answers").
+struct DoubtThresholds {
+  double score = 0.0, margin = 0.0;
+};
+DoubtThresholds doubtThresholds(const std::string& kind, bool one_scan);
 
 /// Searches `records` exactly (those within the prior radius are used; `options.search` is not
 /// looked at). Throws ConfigError for an empty query, descriptors of another kind or length than

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,10 +61,33 @@ struct LocalizationEvalOptions {
   void validate() const;  ///< throws ConfigError
 };
 
+/// How well two signals flag doubtful answers (localizer.h): the margin (the answer's score less
+/// its runner-up's) and the score itself. Answers are right (recall@1's), near (wrong, but within
+/// `LocalizeOptions::distinct_m` of the truth: a neighbouring trace) or far (another place, what a
+/// flag is for); per kind, how many fall below each threshold of either signal, and how many the
+/// localizer flagged (`LocalizeResult::doubtful`). An answer without a runner-up (nothing
+/// scored far enough away) is never below a margin.
+inline const std::vector<double> kMarginThresholds = {0.001, 0.002, 0.005, 0.01,
+                                                      0.02,  0.03,  0.05,  0.1};
+inline const std::vector<double> kScoreThresholds = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+enum class AnswerKind { kRight, kNear, kFar };
+struct DoubtCounts {
+  struct Answers {
+    int count = 0, flagged = 0;
+    std::vector<int> margin_below = std::vector<int>(kMarginThresholds.size(), 0);
+    std::vector<int> score_below = std::vector<int>(kScoreThresholds.size(), 0);
+  };
+  Answers right, near, far;
+  void add(AnswerKind kind, const localize::LocalizeResult& result);
+  DoubtCounts& operator+=(const DoubtCounts& other);
+  nlohmann::json toJson() const;
+};
+
 struct LocalizationScore {
   double recall_at_1 = 0.0, recall_at_5 = 0.0;
   double median_error_cm = 0.0, p95_error_cm = 0.0;
   double query_ms = 0.0;
+  DoubtCounts doubts;
 };
 
 /// Two methods on the same queries (McNemar's exact test): the queries only one of them placed
@@ -98,6 +122,7 @@ struct PooledLocalizationScore {
   double worst_recall_at_1 = 0.0;
   std::uint64_t worst_seed = 0;        ///< the scene of worst_recall_at_1
   double worst_median_error_cm = 0.0;  ///< the largest of the scenes' medians
+  DoubtCounts doubts;                  ///< the scenes' summed
 };
 
 struct PooledLocalizationReport {

@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gprmap/core/crs.h"
@@ -77,9 +78,22 @@ struct TileInfo {
 struct SurveyInfo {
   std::string id;
   std::string source;  ///< where it came from (a survey folder, another store)
+  /// Of its data (`gprmap run`: the lines' files, surveyFingerprint in survey_folder.h); empty:
+  /// not known (older stores, or a caller that does not say).
+  std::string fingerprint;
   std::size_t observations = 0;
   std::string ingested_utc;     ///< ISO 8601
   std::string descriptor_kind;  ///< of its descriptor records; empty when it has none
+};
+
+/// Where a survey's data came from: its path (as SurveyInfo::source) and, if known, a fingerprint
+/// of the data, which tells one data set at two paths, or two at one path, apart.
+struct SurveySource {
+  std::string path;
+  std::string fingerprint;
+  SurveySource(std::string p = {}, std::string f = {})
+      : path(std::move(p)), fingerprint(std::move(f)) {}
+  SurveySource(const char* p) : path(p) {}
 };
 
 struct IngestReport {
@@ -120,16 +134,17 @@ class TileStore {
   /// putDescriptors), so that a killed writer never leaves cells without their descriptors.
   /// A survey is known by its id and its source: the same id from another (non-empty) source is
   /// another survey that would take the first one's place, a ConfigError unless
-  /// `replace_other_source` (requireSameSource).
-  IngestReport ingest(const std::string& survey_id, const std::string& source,
+  /// `replace_other_source` (requireSameSource). Data already in the store under another id (the
+  /// same fingerprint, or the same path where a fingerprint is not known) is fused with a warning:
+  /// its evidence counts twice.
+  IngestReport ingest(const std::string& survey_id, const SurveySource& source,
                       const std::vector<Observation>& observations, Progress* progress = nullptr,
                       const SurveyDescriptors* descriptors = nullptr,
                       bool replace_other_source = false);
   /// ConfigError naming both sources when the store holds `survey_id` from a source other than
-  /// `source` (either empty counts as the same: a source not recorded), unless
-  /// `replace_other_source`. (ingest and merge warn where the store holds `source` under another
-  /// id: one folder's data fused twice, unless the folder was refilled, as a card's mount is.)
-  void requireSameSource(const std::string& survey_id, const std::string& source,
+  /// `source` (either empty counts as the same: a source not recorded; the same fingerprint at
+  /// another path is the same data moved), unless `replace_other_source`.
+  void requireSameSource(const std::string& survey_id, const SurveySource& source,
                          bool replace_other_source = false) const;
   /// Removes a survey's contribution (cells, descriptors, record); false if it was not there.
   bool removeSurvey(const std::string& survey_id);
