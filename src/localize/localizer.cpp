@@ -169,28 +169,21 @@ void checkRecords(const PriorRecords& prior, const LocalizeQuery& query) {
   for (const auto& alternative : query.alternatives) check(alternative);
 }
 
-/// The best of the scores offered at least `distinct_m` (horizontally) from the answer.
-struct RunnerUp {
-  Eigen::Vector3d answer_P;
-  double distinct_m;
-  std::optional<double> score;
-  Eigen::Vector3d at_P = Eigen::Vector3d::Zero();
-  void offer(double s, const Eigen::Vector3d& p) {
-    if ((p - answer_P).head<2>().norm() < distinct_m) return;
-    if (!score || s > *score) score = s, at_P = p;
-  }
-  void into(LocalizeResult& result) const {
-    result.runner_up_score = score;
-    result.runner_up_P = at_P;
-  }
+/// A place a match scored (a record, or a hypothesis's first trace): where and how well.
+struct ScoredPlace {
+  double score;
+  Eigen::Vector3d position_P;
 };
+using ScoredPlaces = std::vector<ScoredPlace>;
 
 /// Candidates per query trace: indices into the prior's records.
 using Candidates = std::vector<std::vector<std::size_t>>;
 
+/// `places` gets every record scored (for the runner-up, which scan() takes over every
+/// description of the query).
 LocalizeResult singleScan(const std::vector<const tiles::DescriptorRecord*>& records,
                           const Candidates* candidates, const LocalizeQuery& query,
-                          const LocalizeOptions& options) {
+                          const LocalizeOptions& options, ScoredPlaces& places) {
   std::vector<std::pair<double, const tiles::DescriptorRecord*>> scored;
   // A learned descriptor is no time series: shifting its values means nothing.
   const int max_lag = isLearnedDescriptorKind(records.front()->kind) ? 0 : options.max_lag;
@@ -215,9 +208,7 @@ LocalizeResult singleScan(const std::vector<const tiles::DescriptorRecord*>& rec
     result.top.push_back(*scored[i].second);
     result.top_scores.push_back(scored[i].first);
   }
-  RunnerUp runner_up{result.position_P, options.distinct_m};
-  for (const auto& [s, r] : scored) runner_up.offer(s, r->position_P);
-  runner_up.into(result);
+  for (const auto& [score, r] : scored) places.push_back({score, r->position_P});
   return result;
 }
 
@@ -263,9 +254,10 @@ std::vector<Hypothesis> coarseHypotheses(const std::vector<const tiles::Descript
   return coarse;
 }
 
+/// `places` gets every hypothesis scored, coarse and refined, at its first trace.
 LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& records,
                             const Candidates* candidates, const LocalizeQuery& query,
-                            const LocalizeOptions& options) {
+                            const LocalizeOptions& options, ScoredPlaces& places) {
   if (!(query.spacing_m > 0.0))
     throw ConfigError("localize: a sequence needs the spacing between its traces");
   const std::vector<LineRecords> lines = byLine(records);
@@ -313,10 +305,9 @@ LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& r
     }
     if (result.top.size() == kTop) break;
   }
-  RunnerUp runner_up{result.position_P, options.distinct_m};
   for (const std::vector<Hypothesis>* set : {&coarse, &refined})
-    for (const Hypothesis& h : *set) runner_up.offer(h.score, positionAt(lines[h.line], h.start));
-  runner_up.into(result);
+    for (const Hypothesis& h : *set)
+      places.push_back({h.score, positionAt(lines[h.line], h.start)});
   return result;
 }
 
@@ -340,11 +331,30 @@ LocalizeQuery whitened(LocalizeQuery query, const DescriptorWhitening& w) {
   return query;
 }
 
+/// The best place scored at least `distinct_m` (horizontally) from `result`'s answer, into
+/// `result`; then whether the answer is doubtful.
+void judge(LocalizeResult& result, const ScoredPlaces& places, const DoubtThresholds& doubt,
+           double distinct_m) {
+  for (const ScoredPlace& p : places) {
+    if ((p.position_P - result.position_P).head<2>().norm() < distinct_m) continue;
+    if (!result.runner_up_score || p.score > *result.runner_up_score) {
+      result.runner_up_score = p.score;
+      result.runner_up_P = p.position_P;
+    }
+  }
+  result.doubt_thresholds = doubt;
+  result.low_score = result.score < doubt.score;
+  result.small_margin =
+      result.runner_up_score && result.score - *result.runner_up_score < doubt.margin;
+  result.doubtful = result.low_score || result.small_margin;
+}
+
 LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
                     const LocalizeQuery& query, const LocalizeOptions& options) {
+  ScoredPlaces places;  // over every description: another's second peak may be a distinct place
   const auto match = [&](const LocalizeQuery& q) {
-    return matchesOneScan(q, options) ? singleScan(prior.records, candidates, q, options)
-                                      : sequenceScan(prior.records, candidates, q, options);
+    return matchesOneScan(q, options) ? singleScan(prior.records, candidates, q, options, places)
+                                      : sequenceScan(prior.records, candidates, q, options, places);
   };
   std::vector<LocalizeResult> results{match(query)};
   LocalizeQuery q = query;
@@ -358,18 +368,9 @@ LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
   LocalizeResult result = *std::max_element(
       results.begin(), results.end(),
       [](const LocalizeResult& a, const LocalizeResult& b) { return a.score < b.score; });
-  // The runner-up over every description: another's answer or runner-up may be a distinct place.
-  RunnerUp runner_up{result.position_P, options.distinct_m};
-  for (const LocalizeResult& r : results) {
-    runner_up.offer(r.score, r.position_P);
-    if (r.runner_up_score) runner_up.offer(*r.runner_up_score, r.runner_up_P);
-  }
-  runner_up.into(result);
-  const DoubtThresholds doubt =
-      doubtThresholds(prior.records.front()->kind, matchesOneScan(query, options));
-  result.doubtful =
-      result.score < doubt.score ||
-      (result.runner_up_score && result.score - *result.runner_up_score < doubt.margin);
+  judge(result, places,
+        doubtThresholds(prior.records.front()->kind, matchesOneScan(query, options)),
+        options.distinct_m);
   result.scored = scored;
   result.searched = prior.records.size();
   result.indexed = candidates != nullptr;

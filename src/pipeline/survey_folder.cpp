@@ -111,9 +111,24 @@ SurveyInput readSurveyFolder(const fs::path& folder) {
 
 std::string surveyFingerprint(const SurveyInput& survey) {
   std::vector<fs::path> files;
-  for (const SurveyLineInput& line : survey.lines)
-    for (const fs::path& f : {line.bscan, line.trajectory, line.ground_truth})
-      if (!f.empty()) files.push_back(f);
+  std::set<fs::path> taken;
+  const auto take = [&](const fs::path& f) {
+    if (!f.empty() && taken.insert(f).second) files.push_back(f);
+  };
+  for (const SurveyLineInput& line : survey.lines) {
+    // The B-scan and its companions of the same stem, which the readers take with it (a DZT's
+    // DZG fixes, a DT1's HD header and GPS, an RD3's RAD and COR), in name order.
+    std::vector<fs::path> same_stem;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(line.bscan.parent_path(), ec))
+      if (entry.is_regular_file(ec) && entry.path().stem() == line.bscan.stem())
+        same_stem.push_back(entry.path());
+    std::sort(same_stem.begin(), same_stem.end());
+    take(line.bscan);
+    for (const fs::path& f : same_stem) take(f);
+    take(line.trajectory);
+    take(line.ground_truth);
+  }
   return filesFingerprint(files);
 }
 

@@ -70,9 +70,6 @@ bool sameSource(const std::string& a, const std::string& b) {
   return fs::equivalent(a, b, ec) && !ec;
 }
 
-/// Whether two fingerprints say one data set (both known and equal).
-bool sameData(const std::string& a, const std::string& b) { return !a.empty() && a == b; }
-
 /// Warns where `surveys` hold `source`'s data under an id other than `survey_id`: the same data
 /// fused twice counts its evidence twice. The fingerprints tell (any path); where either is not
 /// known, the same path is taken for the same data (a folder refilled with new data, as a card's
@@ -83,7 +80,7 @@ void warnIfDataUnderAnotherId(const std::map<std::string, SurveyInfo>& surveys,
   for (const auto& [id, s] : surveys) {
     if (id == survey_id) continue;
     const bool known = !s.fingerprint.empty() && !source.fingerprint.empty();
-    if (known && sameData(s.fingerprint, source.fingerprint)) {
+    if (known && s.fingerprint == source.fingerprint) {
       log::warn(
           "{}: {} holds the same data as survey '{}' (from {}): its evidence now counts twice "
           "(gprmap remove {} --survey {})",
@@ -527,9 +524,20 @@ void TileStore::requireSameSource(const std::string& survey_id, const SurveySour
                                   bool replace_other_source) const {
   const auto it = impl_->surveys.find(survey_id);
   if (replace_other_source || it == impl_->surveys.end() || it->second.source.empty() ||
-      source.path.empty() || sameSource(it->second.source, source.path) ||
-      sameData(it->second.fingerprint, source.fingerprint))
+      source.path.empty())
     return;
+  const std::string& stored = it->second.fingerprint;
+  if (!stored.empty() && !source.fingerprint.empty()) {
+    if (stored == source.fingerprint) return;  // the same data, wherever it now lies
+    if (sameSource(it->second.source, source.path))
+      throw ConfigError(fmt::format(
+          "{}: {} holds other data than when it was ingested as survey '{}' (a folder refilled, "
+          "or its files changed): another survey under the same id (give it its own id, or "
+          "replace the earlier one on purpose: --replace-survey)",
+          impl_->folder.string(), source.path, survey_id));
+  } else if (sameSource(it->second.source, source.path)) {
+    return;
+  }
   throw ConfigError(fmt::format(
       "{}: survey '{}' in the store came from {}; {} is another survey under the same id (give it "
       "its own id, or replace the earlier one on purpose: --replace-survey)",

@@ -240,16 +240,16 @@ import math
 R = 6378137.0
 print(f'{52.0116 + math.degrees(0.6 / R):.9f},{4.3571 + math.degrees(1.5 / (R * math.cos(math.radians(52.0116)))):.9f}')")
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
-  --trace 40 --traces 8 --spacing-m 0.02 --time-zero-ns 1.7677 --json >"$WORK/where.json" 2>"$WORK/stderr"
+  --trace 40 --traces 8 --spacing-m 0.02 --time-zero-ns 1.7677 --json >"$WORK/where.json" 2>"$WORK/where.err"
 check "localize: line 1 trace 40 found by the sequence" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"] == {\"survey\": \"grid\", \"line\": 1, \"trace\": 40} and r[\"method\"] == \"sequence\" and r[\"score\"] > 0.99 and r[\"alternatives\"][0][\"trace\"] == 40 and r[\"alternatives\"][0][\"score\"] == r[\"score\"] and 1 <= len(r[\"alternatives\"]) <= 5, r' '$WORK/where.json'"
 "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/survey/line_001.out" --prior "$PRIOR" --radius-m 2 \
-  --trace 40 --method single --time-zero-ns 1.7677 --json >"$WORK/single.json" 2>"$WORK/stderr"
+  --trace 40 --method single --time-zero-ns 1.7677 --json >"$WORK/single.json" 2>"$WORK/single.err"
 check "localize: a single A-scan by its NetVLAD descriptor" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"record\"][\"trace\"] == 40 and r[\"record\"][\"line\"] == 1 and r[\"method\"] == \"single\" and r[\"descriptors\"] == \"netvlad\", r' '$WORK/single.json'"
 # The answer stands out: its runner-up (the best match 0.25 m or more away) scores far lower.
 for f in where single; do
   check "localize: $f's answer is not doubtful, its runner-up 0.25 m or more away" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); u=r[\"runner_up\"]; assert not r[\"doubtful\"] and u[\"distance_m\"] >= 0.25 and u[\"margin\"] > 0.3 and abs(r[\"score\"] - u[\"score\"] - u[\"margin\"]) < 1e-9, r' '$WORK/$f.json'"
 done
-check "localize: no doubt, no warning" '! grep -q "doubtful" "$WORK/stderr"'
+check "localize: no doubt, no warning" '! grep -q "doubtful" "$WORK/where.err" "$WORK/single.err"'
 # A scan of another scene (two parallel pipes) over the same ground: placed somewhere, but doubtful.
 sed 's/"trace_spacing_m": 0.04/"trace_spacing_m": 0.02/; s/"time_window_ns": 14/"time_window_ns": 16/' \
   "$SRC/examples/surveys/two_parallel_pipes_line.json" >"$WORK/foreign_plan.json"
@@ -258,7 +258,7 @@ sed 's/"trace_spacing_m": 0.04/"trace_spacing_m": 0.02/; s/"time_window_ns": 14/
 for traces in 1 8; do
   "$GPRMAP" localize --store "$WORK/store" --scan "$WORK/foreign/line_000.out" --prior "$PRIOR" --radius-m 2 \
     --trace 30 --traces $traces --json >"$WORK/foreign_$traces.json" 2>"$WORK/stderr"
-  check "localize: a scan of another scene is doubtful ($traces trace(s))" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"doubtful\"] and r[\"score\"] < 0.5, r' '$WORK/foreign_$traces.json' && grep -q 'line_000.out: the position is doubtful: its score' '$WORK/stderr'"
+  check "localize: a scan of another scene is doubtful ($traces trace(s))" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); d=r[\"doubt\"]; assert r[\"doubtful\"] and d[\"low_score\"] and r[\"score\"] < d[\"score_below\"], r' '$WORK/foreign_$traces.json' && grep -q 'line_000.out: the position is doubtful: its score' '$WORK/stderr'"
 done
 # Time zeros 0.07 and 0.06 ns from the map's 1.7678 end the trace's own window another tenth of a
 # nanosecond (12.80, 12.60 ns): described in the store's 12.70 ns instead of refused.

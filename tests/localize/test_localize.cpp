@@ -181,10 +181,21 @@ TEST(Localizer, TheBestOfTheQuerysAlternativeDescriptionsWins) {
   EXPECT_NEAR(r.position_P.y(), 0.5, 1e-9);
   EXPECT_GT(r.score, alone.score);
   EXPECT_EQ(r.scored, 2 * alone.scored);  // both descriptions scored every record
-  // The runner-up is taken over both descriptions, but never within distinct_m of the answer.
+  // The runner-up is the best match at least distinct_m from the answer over both descriptions:
+  // each record far enough away scored alone by each description.
   ASSERT_TRUE(r.runner_up_score.has_value());
   EXPECT_GE((r.runner_up_P - r.position_P).head<2>().norm(), o.distinct_m - 1e-9);
-  EXPECT_LE(*r.runner_up_score, r.score);
+  double expected = -2.0;
+  for (const auto& record : db) {
+    if ((record.position_P - r.position_P).head<2>().norm() < o.distinct_m) continue;
+    for (const auto& description : {q.descriptors, q.alternatives.front()}) {
+      LocalizeQuery one = q;
+      one.descriptors = description;
+      one.alternatives.clear();
+      expected = std::max(expected, localize({record}, one, o).score);
+    }
+  }
+  EXPECT_NEAR(*r.runner_up_score, expected, 1e-9);
 }
 
 // The runner-up: the best match at least distinct_m from the answer. A place whose descriptors
@@ -210,6 +221,7 @@ TEST(Localizer, ARepeatedPlaceHasItsCopyAsTheRunnerUp) {
     ASSERT_TRUE(once.runner_up_score.has_value());
     EXPECT_GE((once.runner_up_P - once.position_P).head<2>().norm(), o.distinct_m - 1e-9);
     EXPECT_GT(once.score - *once.runner_up_score, 0.05) << "a unique place is distinct";
+    EXPECT_FALSE(once.doubtful);
     auto repeated = db;
     for (const auto& r : db) {
       if (r.line != 1) continue;
@@ -223,6 +235,7 @@ TEST(Localizer, ARepeatedPlaceHasItsCopyAsTheRunnerUp) {
     EXPECT_NEAR(twice.score - *twice.runner_up_score, 0.0, 1e-6);
     EXPECT_NEAR(twice.runner_up_P.x(), 31 * kSpacing_m, 1e-6);
     EXPECT_NEAR(std::abs(twice.runner_up_P.y() - twice.position_P.y()), 1.0, 1e-6);
+    EXPECT_TRUE(twice.doubtful && twice.small_margin && !twice.low_score);
     // Nothing far enough away to be another place: no runner-up.
     LocalizeOptions wide = o;
     wide.distinct_m = 10.0;
@@ -231,6 +244,79 @@ TEST(Localizer, ARepeatedPlaceHasItsCopyAsTheRunnerUp) {
   LocalizeOptions bad;
   bad.distinct_m = 0.0;
   EXPECT_THROW(bad.validate(), ConfigError);
+}
+
+/// `v` made zero-mean, orthogonal to every vector of `basis` (zero-mean unit vectors) and unit.
+std::vector<float> orthonormal(std::vector<float> v, const std::vector<std::vector<float>>& basis) {
+  v = normalized(v);
+  for (const auto& b : basis) {
+    double dot = 0;
+    for (int k = 0; k < kDim; ++k) dot += double(v[k]) * b[k];
+    for (int k = 0; k < kDim; ++k) v[k] = static_cast<float>(v[k] - dot * b[k]);
+  }
+  return normalized(v);
+}
+
+/// a * x + b * y (x, y orthonormal, a^2 + b^2 = 1: a unit vector whose correlation with x is a).
+std::vector<float> mix(double a, const std::vector<float>& x, double b,
+                       const std::vector<float>& y) {
+  std::vector<float> out(kDim);
+  for (int k = 0; k < kDim; ++k) out[k] = static_cast<float>(a * x[k] + b * y[k]);
+  return out;
+}
+
+// An answer is doubtful when its score is below the floor (the scan matches nothing well) or its
+// margin over the runner-up below the threshold (another place nearly as good). Vectors built
+// with known correlations: the query correlates 0.3 or 0.9 with place A, 0 with place B, and
+// place C is made to correlate 0.005 less than A does.
+TEST(Localizer, ADoubtfulAnswerIsFlaggedByItsScoreOrItsMargin) {
+  Rng rng(11);
+  const auto random = [&] {
+    std::vector<float> v(kDim);
+    for (float& x : v) x = static_cast<float>(rng.normal());
+    return v;
+  };
+  const std::vector<float> u = orthonormal(random(), {});
+  const std::vector<float> w = orthonormal(random(), {u});
+  const std::vector<float> z = orthonormal(random(), {u, w});
+  const auto record = [](double x_m, std::vector<float> v, int trace) {
+    tiles::DescriptorRecord r;
+    r.position_P = {x_m, 0.0, 45.0};
+    r.survey = "db";
+    r.trace = trace;
+    r.vector = std::move(v);
+    return r;
+  };
+  LocalizeOptions o;
+  o.method = LocalizeMethod::kCorrelation;
+  o.max_lag = 0;  // correlations as built
+  const DoubtThresholds doubt = doubtThresholds("", true);
+  ASSERT_GT(doubt.score, 0.3);
+  ASSERT_LT(doubt.score, 0.9);
+  ASSERT_GT(doubt.margin, 0.005);
+  LocalizeQuery q;
+  q.prior_P = {2.0, 0.0, 45.0};
+  q.radius_m = 5.0;
+  std::vector<tiles::DescriptorRecord> db = {record(0.0, u, 0), record(2.0, z, 1)};
+  q.descriptors = {mix(0.9, u, std::sqrt(1 - 0.81), w)};
+  LocalizeResult r = localize(db, q, o);
+  EXPECT_NEAR(r.score, 0.9, 1e-5);
+  EXPECT_NEAR(*r.runner_up_score, 0.0, 1e-5);
+  EXPECT_FALSE(r.doubtful);
+  q.descriptors = {mix(0.3, u, std::sqrt(1 - 0.09), w)};  // A, but scoring low
+  r = localize(db, q, o);
+  EXPECT_EQ(r.record.trace, 0);
+  EXPECT_NEAR(r.score, 0.3, 1e-5);
+  EXPECT_TRUE(r.doubtful && r.low_score && !r.small_margin);
+  EXPECT_DOUBLE_EQ(r.doubt_thresholds.score, doubt.score);
+  // C, 4 m away, correlates 0.295 with the query: the margin is 0.005.
+  const std::vector<float> query = normalized(q.descriptors.front());
+  db.push_back(record(4.0, mix(0.295, query, std::sqrt(1 - 0.295 * 0.295), z), 2));
+  r = localize(db, q, o);
+  EXPECT_EQ(r.record.trace, 0);
+  EXPECT_NEAR(*r.runner_up_score, 0.295, 1e-5);
+  EXPECT_NEAR(r.runner_up_P.x(), 4.0, 1e-9);
+  EXPECT_TRUE(r.doubtful && r.low_score && r.small_margin);
 }
 
 TEST(AscanDescriptor, UnitNormZeroMeanAndWindowChecks) {

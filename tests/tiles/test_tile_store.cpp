@@ -245,7 +245,8 @@ TEST(TileStore, ASourceUnderASecondIdIsFusedWithAWarning) {
 
 // With fingerprints of the data, the store tells: the same data under another id and path (a
 // copied card) is warned about, merged too; new data at a path another survey used is not; the
-// same id with the same data at another path is the survey moved, not another one.
+// same id with the same data at another path is the survey moved, not another one; the same id
+// and path with other data is another survey.
 TEST(TileStore, FingerprintsTellTheSameDataFromNewDataAtAPath) {
   const auto dir = gprmap::testing::freshTempFolder("fingerprints");
   TileStore a = TileStore::create(dir / "a", delftStore());
@@ -264,6 +265,19 @@ TEST(TileStore, FingerprintsTellTheSameDataFromNewDataAtAPath) {
   EXPECT_NO_THROW(a.requireSameSource("monday", {"/archive/monday", "crc32:0badf00d/1000"}));
   EXPECT_THROW(a.requireSameSource("monday", {"/archive/monday", "crc32:00000000/1000"}),
                ConfigError);
+  // Its folder refilled with other data under its id: another survey, refused unless asked.
+  try {
+    a.ingest("monday", {"/mnt/card", "crc32:00000000/1000"}, pipeAndStone(1.0));
+    ADD_FAILURE() << "other data in monday's folder replaced monday";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/mnt/card holds other data than when it was ingested as "
+                                         "survey 'monday'"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(a.requireSameSource("monday", {"/mnt/card", "crc32:00000000/1000"}, true));
+  EXPECT_NO_THROW(a.requireSameSource("monday", {"/mnt/card", ""}))  // not known: the path decides
+      << "a caller without a fingerprint";
   // The fingerprint is kept in the manifest and travels with a merge.
   const TileStore reopened = TileStore::open(dir / "a");
   std::map<std::string, std::string> fingerprints;

@@ -91,19 +91,20 @@ nlohmann::json runnerUpJson(const localize::LocalizeResult& r) {
           {"margin", r.score - *r.runner_up_score}};
 }
 
-/// Why the localizer flagged `r` (LocalizeResult::doubtful).
-std::string whyDoubtful(const localize::LocalizeResult& r, const localize::LocalizeQuery& q,
-                        const localize::LocalizeOptions& o) {
-  const bool one_scan =
-      o.method == localize::LocalizeMethod::kCorrelation || q.descriptors.size() == 1;
-  const localize::DoubtThresholds doubt = localize::doubtThresholds(r.record.kind, one_scan);
-  if (r.score < doubt.score)
-    return fmt::format(
-        "its score {:.3f} is below {:.2f}: the scan matches no place of the map well", r.score,
-        doubt.score);
-  return fmt::format("a place {:.2f} m away scores {:.3f}, within {:.3f} of the answer's {:.3f}",
-                     runnerUpDistance_m(r), r.runner_up_score.value_or(0.0),
-                     r.score - r.runner_up_score.value_or(0.0), r.score);
+/// Why the localizer flagged `r` (LocalizeResult::doubtful): each signal that fired.
+std::string whyDoubtful(const localize::LocalizeResult& r) {
+  std::vector<std::string> why;
+  if (r.low_score)
+    why.push_back(
+        fmt::format("its score {:.3f} is below {:.2f}: the scan matches no place of "
+                    "the map well",
+                    r.score, r.doubt_thresholds.score));
+  if (r.small_margin)
+    why.push_back(fmt::format(
+        "a place {:.2f} m away scores {:.3f}, within {:.3f} of the answer's {:.3f} (below {:.3f})",
+        runnerUpDistance_m(r), *r.runner_up_score, r.score - *r.runner_up_score, r.score,
+        r.doubt_thresholds.margin));
+  return fmt::format("{}", fmt::join(why, "; "));
 }
 
 void runLocalize(const LocalizeArgs& a) {
@@ -155,7 +156,7 @@ void runLocalize(const LocalizeArgs& a) {
   q.radius_m = a.radius_m;
   const localize::LocalizeResult r = localize::localizeInStore(store, q, o);
   const Geodetic g = store.options().crs.toGeodetic(r.position_P);
-  if (r.doubtful) log::warn("{}: the position is doubtful: {}", a.scan, whyDoubtful(r, q, o));
+  if (r.doubtful) log::warn("{}: the position is doubtful: {}", a.scan, whyDoubtful(r));
   if (a.json) {
     // The best distinct matches, best first: far apart, the answer is ambiguous.
     nlohmann::json alternatives = nlohmann::json::array();
@@ -187,7 +188,12 @@ void runLocalize(const LocalizeArgs& a) {
              {{"survey", r.record.survey}, {"line", r.record.line}, {"trace", r.record.trace}}},
             {"alternatives", alternatives},
             {"runner_up", runnerUpJson(r)},
-            {"doubtful", r.doubtful}}
+            {"doubtful", r.doubtful},
+            {"doubt",
+             {{"low_score", r.low_score},
+              {"small_margin", r.small_margin},
+              {"score_below", r.doubt_thresholds.score},
+              {"margin_below", r.doubt_thresholds.margin}}}}
             .dump(2));
     return;
   }

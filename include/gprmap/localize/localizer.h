@@ -77,25 +77,6 @@ struct LocalizeQuery {
   std::vector<std::vector<std::vector<float>>> alternatives;
 };
 
-struct LocalizeResult {
-  Eigen::Vector3d position_P = Eigen::Vector3d::Zero();
-  double score = 0.0;              ///< mean normalized cross-correlation, -1..1
-  tiles::DescriptorRecord record;  ///< the database record nearest the position
-  /// The records of the best distinct matches, best first (at most 5; the first is `record`),
-  /// and their scores: a second match far away scoring near the first is an ambiguous answer.
-  std::vector<tiles::DescriptorRecord> top;
-  std::vector<double> top_scores;
-  /// The best match at least `LocalizeOptions::distinct_m` from the answer, if any was scored:
-  /// a small margin (score - runner_up_score) means another place fits about as well.
-  std::optional<double> runner_up_score;
-  Eigen::Vector3d runner_up_P = Eigen::Vector3d::Zero();
-  /// The score or the margin is below doubtThresholds() of the records' kind and the method.
-  bool doubtful = false;
-  std::size_t searched = 0;  ///< records within the prior radius
-  std::size_t scored = 0;    ///< records (or hypotheses' first records) scored exactly
-  bool indexed = false;      ///< found through the tiles' indexes (kIndex)
-};
-
 /// When an answer is doubtful, for descriptors of `kind` matched as one A-scan or as a sequence: a
 /// score below `score` (the scan matches nothing well: not the map's ground, or changed ground)
 /// or a margin over the runner-up below `margin` (another place fits nearly as well). Chosen on
@@ -104,6 +85,30 @@ struct DoubtThresholds {
   double score = 0.0, margin = 0.0;
 };
 DoubtThresholds doubtThresholds(const std::string& kind, bool one_scan);
+
+struct LocalizeResult {
+  Eigen::Vector3d position_P = Eigen::Vector3d::Zero();
+  double score = 0.0;              ///< mean normalized cross-correlation, -1..1
+  tiles::DescriptorRecord record;  ///< the database record nearest the position
+  /// The records of the best distinct matches, best first (at most 5; the first is `record`),
+  /// and their scores: a second match far away scoring near the first is an ambiguous answer.
+  std::vector<tiles::DescriptorRecord> top;
+  std::vector<double> top_scores;
+  /// The best match at least `LocalizeOptions::distinct_m` from the answer over every description
+  /// of the query, if any was scored: a small margin (score - runner_up_score) means another
+  /// place fits about as well. (A sequence's places are its hypotheses' first traces; those not
+  /// refined score a little lower than they would.)
+  std::optional<double> runner_up_score;
+  Eigen::Vector3d runner_up_P = Eigen::Vector3d::Zero();
+  /// The thresholds applied (doubtThresholds of the records' kind and the method), and which
+  /// fired: the score below its floor, the margin below its threshold (never without a runner-up).
+  DoubtThresholds doubt_thresholds;
+  bool low_score = false, small_margin = false;
+  bool doubtful = false;     ///< low_score || small_margin
+  std::size_t searched = 0;  ///< records within the prior radius
+  std::size_t scored = 0;    ///< records (or hypotheses' first records) scored exactly
+  bool indexed = false;      ///< found through the tiles' indexes (kIndex)
+};
 
 /// Searches `records` exactly (those within the prior radius are used; `options.search` is not
 /// looked at). Throws ConfigError for an empty query, descriptors of another kind or length than

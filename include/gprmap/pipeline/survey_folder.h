@@ -40,9 +40,10 @@ struct SurveyInput {
 /// lines, a listed file missing), naming the file.
 SurveyInput readSurveyFolder(const std::filesystem::path& folder);
 
-/// The fingerprint of a survey's data (filesFingerprint of its lines' files: B-scans, trajectories,
-/// ground truth, in line order): the same data copied elsewhere has the same one, a folder refilled
-/// with other data another. Throws IoError naming an unreadable file.
+/// The fingerprint of a survey's data (filesFingerprint of its lines' files in line order: each
+/// B-scan, the files beside it of the same stem (headers, GNSS fixes), its trajectory and ground
+/// truth): the same data copied elsewhere has the same one, a folder refilled with other data
+/// another. Throws IoError naming an unreadable file.
 std::string surveyFingerprint(const SurveyInput& survey);
 
 }  // namespace gprmap::pipeline

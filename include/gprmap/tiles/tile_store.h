@@ -142,8 +142,10 @@ class TileStore {
                       const SurveyDescriptors* descriptors = nullptr,
                       bool replace_other_source = false);
   /// ConfigError naming both sources when the store holds `survey_id` from a source other than
-  /// `source` (either empty counts as the same: a source not recorded; the same fingerprint at
-  /// another path is the same data moved), unless `replace_other_source`.
+  /// `source` (either path empty counts as the same: a source not recorded), unless
+  /// `replace_other_source`. Where both fingerprints are known they decide: the same data at
+  /// another path is the survey moved (accepted), other data at the same path (a folder refilled,
+  /// files changed) another survey (refused).
   void requireSameSource(const std::string& survey_id, const SurveySource& source,
                          bool replace_other_source = false) const;
   /// Removes a survey's contribution (cells, descriptors, record); false if it was not there.
