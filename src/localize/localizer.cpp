@@ -169,12 +169,14 @@ void checkRecords(const PriorRecords& prior, const LocalizeQuery& query) {
   for (const auto& alternative : query.alternatives) check(alternative);
 }
 
-/// A place a match scored (a record, or a hypothesis's first trace): where and how well.
-struct ScoredPlace {
-  double score;
-  Eigen::Vector3d position_P;
+/// Where and how well a match scored: the records a single A-scan scored (each description's
+/// list moved in whole, not copied: it may hold every record of a wide prior), and the
+/// hypotheses a sequence scored, at their first traces.
+struct ScoredPlaces {
+  using Scored = std::vector<std::pair<double, const tiles::DescriptorRecord*>>;
+  std::vector<Scored> records;
+  std::vector<std::pair<double, Eigen::Vector3d>> points;
 };
-using ScoredPlaces = std::vector<ScoredPlace>;
 
 /// Candidates per query trace: indices into the prior's records.
 using Candidates = std::vector<std::vector<std::size_t>>;
@@ -208,7 +210,7 @@ LocalizeResult singleScan(const std::vector<const tiles::DescriptorRecord*>& rec
     result.top.push_back(*scored[i].second);
     result.top_scores.push_back(scored[i].first);
   }
-  for (const auto& [score, r] : scored) places.push_back({score, r->position_P});
+  places.records.push_back(std::move(scored));
   return result;
 }
 
@@ -307,7 +309,7 @@ LocalizeResult sequenceScan(const std::vector<const tiles::DescriptorRecord*>& r
   }
   for (const std::vector<Hypothesis>* set : {&coarse, &refined})
     for (const Hypothesis& h : *set)
-      places.push_back({h.score, positionAt(lines[h.line], h.start)});
+      places.points.emplace_back(h.score, positionAt(lines[h.line], h.start));
   return result;
 }
 
@@ -335,13 +337,15 @@ LocalizeQuery whitened(LocalizeQuery query, const DescriptorWhitening& w) {
 /// `result`; then whether the answer is doubtful.
 void judge(LocalizeResult& result, const ScoredPlaces& places, const DoubtThresholds& doubt,
            double distinct_m) {
-  for (const ScoredPlace& p : places) {
-    if ((p.position_P - result.position_P).head<2>().norm() < distinct_m) continue;
-    if (!result.runner_up_score || p.score > *result.runner_up_score) {
-      result.runner_up_score = p.score;
-      result.runner_up_P = p.position_P;
-    }
-  }
+  const auto offer = [&](double score, const Eigen::Vector3d& p) {
+    if (result.runner_up_score && score <= *result.runner_up_score) return;
+    if ((p - result.position_P).head<2>().norm() < distinct_m) return;
+    result.runner_up_score = score;
+    result.runner_up_P = p;
+  };
+  for (const auto& list : places.records)
+    for (const auto& [score, r] : list) offer(score, r->position_P);
+  for (const auto& [score, p] : places.points) offer(score, p);
   result.doubt_thresholds = doubt;
   result.low_score = result.score < doubt.score;
   result.small_margin =
