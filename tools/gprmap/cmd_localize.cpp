@@ -213,12 +213,19 @@ struct EvalLocalizeArgs {
   bool json = false;
 };
 
+/// `n` of `of` as a percentage, or "-" when there are none.
+std::string percentOf(int n, int of) {
+  return of > 0 ? fmt::format("{:.1f}", 100.0 * n / of) : "-";
+}
+
 void printScores(const std::map<std::string, pipeline::LocalizationScore>& methods) {
-  fmt::print("{:<16} {:>8} {:>8} {:>10} {:>10} {:>9}\n", "method", "R@1", "R@5", "median cm",
-             "p95 cm", "query ms");
+  fmt::print("{:<16} {:>8} {:>8} {:>10} {:>10} {:>9} {:>15} {:>13}\n", "method", "R@1", "R@5",
+             "median cm", "p95 cm", "query ms", "right doubted %", "far doubted %");
   for (const auto& [name, s] : methods) {
-    fmt::print("{:<16} {:8.3f} {:8.3f} {:10.2f} {:10.2f} {:9.2f}\n", name, s.recall_at_1,
-               s.recall_at_5, s.median_error_cm, s.p95_error_cm, s.query_ms);
+    fmt::print("{:<16} {:8.3f} {:8.3f} {:10.2f} {:10.2f} {:9.2f} {:>15} {:>13}\n", name,
+               s.recall_at_1, s.recall_at_5, s.median_error_cm, s.p95_error_cm, s.query_ms,
+               percentOf(s.doubts.right.flagged, s.doubts.right.count),
+               percentOf(s.doubts.far.flagged, s.doubts.far.count));
   }
 }
 
@@ -280,12 +287,15 @@ void runEvalLocalize(EvalLocalizeArgs& a) {
     return;
   }
   fmt::print("{} pooled over {} scenes:\n", pooled.soil, pooled.scenes.size());
-  fmt::print("{:<16} {:>8} {:>8} {:>16} {:>16} {:>9}\n", "method", "R@1", "R@5", "worst R@1",
-             "worst median cm", "query ms");
+  fmt::print("{:<16} {:>8} {:>8} {:>16} {:>16} {:>9} {:>15} {:>13}\n", "method", "R@1", "R@5",
+             "worst R@1", "worst median cm", "query ms", "right doubted %", "far doubted %");
   for (const auto& [name, s] : pooled.methods) {
-    fmt::print("{:<16} {:8.3f} {:8.3f} {:>16} {:16.2f} {:9.2f}\n", name, s.recall_at_1,
-               s.recall_at_5, fmt::format("{:.3f} (seed {})", s.worst_recall_at_1, s.worst_seed),
-               s.worst_median_error_cm, s.query_ms);
+    fmt::print("{:<16} {:8.3f} {:8.3f} {:>16} {:16.2f} {:9.2f} {:>15} {:>13}\n", name,
+               s.recall_at_1, s.recall_at_5,
+               fmt::format("{:.3f} (seed {})", s.worst_recall_at_1, s.worst_seed),
+               s.worst_median_error_cm, s.query_ms,
+               percentOf(s.doubts.right.flagged, s.doubts.right.count),
+               percentOf(s.doubts.far.flagged, s.doubts.far.count));
   }
   printPairs(pooled.paired);
 }
