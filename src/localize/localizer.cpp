@@ -114,10 +114,11 @@ bool withinPrior(const Eigen::Vector3d& p, const LocalizeQuery& query, double ra
 
 /// The records within a query's reach of the query's kind, gathered one at a time.
 struct PriorRecords {
+  explicit PriorRecords(double reach) : reach_m(reach) {}
   std::vector<const tiles::DescriptorRecord*> records;
   std::string other_kind;  ///< a kind seen within the reach that is not the query's
   std::size_t seen = 0;    ///< records within the reach, any kind
-  double reach_m = 0.0;
+  double reach_m;
 
   /// Takes `r` if it lies within the reach and is of the query's kind; its index in `records`
   /// or -1.
@@ -350,7 +351,6 @@ void judge(LocalizeResult& result, const ScoredPlaces& places, const DoubtThresh
   result.low_score = result.score < doubt.score;
   result.small_margin =
       result.runner_up_score && result.score - *result.runner_up_score < doubt.margin;
-  result.doubtful = result.low_score || result.small_margin;
 }
 
 LocalizeResult scan(const PriorRecords& prior, const Candidates* candidates,
@@ -424,8 +424,7 @@ void LocalizeOptions::validate() const {
 LocalizeResult localize(const std::vector<tiles::DescriptorRecord>& all, const LocalizeQuery& query,
                         const LocalizeOptions& options) {
   checkQuery(query, options);
-  PriorRecords prior;
-  prior.reach_m = reach_m(query, options);
+  PriorRecords prior(reach_m(query, options));
   for (const auto& r : all) prior.offer(r, query);
   checkRecords(prior, query);
   if (!whitens(prior, options)) return scan(prior, nullptr, query, options);
@@ -512,8 +511,7 @@ LocalizeResult StoreLocalizer::locate(const LocalizeQuery& query, const Localize
     impl_->revision = store.revision();
     impl_->built_with = options.index;
   }
-  PriorRecords prior;
-  prior.reach_m = reach_m(query, options);
+  PriorRecords prior(reach_m(query, options));
   const std::vector<tiles::TileKey> keys = store.tilesNear(query.prior_P, prior.reach_m);
   std::vector<std::vector<long>> in_prior(keys.size());  // per tile record: index in prior or -1
   for (std::size_t t = 0; t < keys.size(); ++t) {

@@ -133,7 +133,7 @@ json pairedJson(const std::map<std::string, PairedComparison>& paired) {
 void DoubtCounts::add(AnswerKind kind, const localize::LocalizeResult& r) {
   Answers& a = kind == AnswerKind::kRight ? right : kind == AnswerKind::kNear ? near : far;
   a.count += 1;
-  a.flagged += r.doubtful;
+  a.flagged += r.doubtful();
   for (std::size_t i = 0; i < kMarginThresholds.size(); ++i)
     if (r.runner_up_score && r.score - *r.runner_up_score < kMarginThresholds[i])
       a.margin_below[i] += 1;

@@ -70,22 +70,33 @@ bool sameSource(const std::string& a, const std::string& b) {
   return fs::equivalent(a, b, ec) && !ec;
 }
 
+/// Whether both fingerprints are known, so that they, not the paths, say whether `source` holds
+/// `stored`'s data.
+bool fingerprintsKnown(const SurveyInfo& stored, const SurveySource& source) {
+  return !stored.fingerprint.empty() && !source.fingerprint.empty();
+}
+
+/// Whether `source` holds the data survey `stored` was ingested from: the same fingerprint (any
+/// path) where both are known, else the same path.
+bool sameData(const SurveyInfo& stored, const SurveySource& source) {
+  return fingerprintsKnown(stored, source) ? stored.fingerprint == source.fingerprint
+                                           : sameSource(stored.source, source.path);
+}
+
 /// Warns where `surveys` hold `source`'s data under an id other than `survey_id`: the same data
-/// fused twice counts its evidence twice. The fingerprints tell (any path); where either is not
-/// known, the same path is taken for the same data (a folder refilled with new data, as a card's
-/// mount is, would then be warned about too).
+/// fused twice counts its evidence twice. Without fingerprints the same path is taken for the same
+/// data (a folder refilled with new data, as a card's mount is, is then warned about too).
 void warnIfDataUnderAnotherId(const std::map<std::string, SurveyInfo>& surveys,
                               const std::string& survey_id, const SurveySource& source,
                               const fs::path& folder) {
   for (const auto& [id, s] : surveys) {
-    if (id == survey_id) continue;
-    const bool known = !s.fingerprint.empty() && !source.fingerprint.empty();
-    if (known && s.fingerprint == source.fingerprint) {
+    if (id == survey_id || !sameData(s, source)) continue;
+    if (fingerprintsKnown(s, source)) {
       log::warn(
           "{}: {} holds the same data as survey '{}' (from {}): its evidence now counts twice "
           "(gprmap remove {} --survey {})",
           folder.string(), source.path, id, s.source, folder.string(), id);
-    } else if (!known && sameSource(s.source, source.path)) {
+    } else {
       log::warn(
           "{}: {} is also in the store as survey '{}': if it holds the same data, its evidence now "
           "counts twice (gprmap remove {} --survey {})",
@@ -526,18 +537,13 @@ void TileStore::requireSameSource(const std::string& survey_id, const SurveySour
   if (replace_other_source || it == impl_->surveys.end() || it->second.source.empty() ||
       source.path.empty())
     return;
-  const std::string& stored = it->second.fingerprint;
-  if (!stored.empty() && !source.fingerprint.empty()) {
-    if (stored == source.fingerprint) return;  // the same data, wherever it now lies
-    if (sameSource(it->second.source, source.path))
-      throw ConfigError(fmt::format(
-          "{}: {} holds other data than when it was ingested as survey '{}' (a folder refilled, "
-          "or its files changed): another survey under the same id (give it its own id, or "
-          "replace the earlier one on purpose: --replace-survey)",
-          impl_->folder.string(), source.path, survey_id));
-  } else if (sameSource(it->second.source, source.path)) {
-    return;
-  }
+  if (sameData(it->second, source)) return;        // with fingerprints, wherever the data now lies
+  if (sameSource(it->second.source, source.path))  // so the fingerprints differ
+    throw ConfigError(fmt::format(
+        "{}: {} holds other data than when it was ingested as survey '{}' (a folder refilled, "
+        "or its files changed): another survey under the same id (give it its own id, or "
+        "replace the earlier one on purpose: --replace-survey)",
+        impl_->folder.string(), source.path, survey_id));
   throw ConfigError(fmt::format(
       "{}: survey '{}' in the store came from {}; {} is another survey under the same id (give it "
       "its own id, or replace the earlier one on purpose: --replace-survey)",

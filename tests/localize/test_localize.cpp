@@ -221,7 +221,7 @@ TEST(Localizer, ARepeatedPlaceHasItsCopyAsTheRunnerUp) {
     ASSERT_TRUE(once.runner_up_score.has_value());
     EXPECT_GE((once.runner_up_P - once.position_P).head<2>().norm(), o.distinct_m - 1e-9);
     EXPECT_GT(once.score - *once.runner_up_score, 0.05) << "a unique place is distinct";
-    EXPECT_FALSE(once.doubtful);
+    EXPECT_FALSE(once.doubtful());
     auto repeated = db;
     for (const auto& r : db) {
       if (r.line != 1) continue;
@@ -235,7 +235,7 @@ TEST(Localizer, ARepeatedPlaceHasItsCopyAsTheRunnerUp) {
     EXPECT_NEAR(twice.score - *twice.runner_up_score, 0.0, 1e-6);
     EXPECT_NEAR(twice.runner_up_P.x(), 31 * kSpacing_m, 1e-6);
     EXPECT_NEAR(std::abs(twice.runner_up_P.y() - twice.position_P.y()), 1.0, 1e-6);
-    EXPECT_TRUE(twice.doubtful && twice.small_margin && !twice.low_score);
+    EXPECT_TRUE(twice.doubtful() && twice.small_margin && !twice.low_score);
     // Nothing far enough away to be another place: no runner-up.
     LocalizeOptions wide = o;
     wide.distinct_m = 10.0;
@@ -302,12 +302,12 @@ TEST(Localizer, ADoubtfulAnswerIsFlaggedByItsScoreOrItsMargin) {
   LocalizeResult r = localize(db, q, o);
   EXPECT_NEAR(r.score, 0.9, 1e-5);
   EXPECT_NEAR(*r.runner_up_score, 0.0, 1e-5);
-  EXPECT_FALSE(r.doubtful);
+  EXPECT_FALSE(r.doubtful());
   q.descriptors = {mix(0.3, u, std::sqrt(1 - 0.09), w)};  // A, but scoring low
   r = localize(db, q, o);
   EXPECT_EQ(r.record.trace, 0);
   EXPECT_NEAR(r.score, 0.3, 1e-5);
-  EXPECT_TRUE(r.doubtful && r.low_score && !r.small_margin);
+  EXPECT_TRUE(r.doubtful() && r.low_score && !r.small_margin);
   EXPECT_DOUBLE_EQ(r.doubt_thresholds.score, doubt.score);
   // C, 4 m away, correlates 0.295 with the query: the margin is 0.005.
   const std::vector<float> query = normalized(q.descriptors.front());
@@ -316,7 +316,7 @@ TEST(Localizer, ADoubtfulAnswerIsFlaggedByItsScoreOrItsMargin) {
   EXPECT_EQ(r.record.trace, 0);
   EXPECT_NEAR(*r.runner_up_score, 0.295, 1e-5);
   EXPECT_NEAR(r.runner_up_P.x(), 4.0, 1e-9);
-  EXPECT_TRUE(r.doubtful && r.low_score && r.small_margin);
+  EXPECT_TRUE(r.doubtful() && r.low_score && r.small_margin);
 }
 
 TEST(AscanDescriptor, UnitNormZeroMeanAndWindowChecks) {
@@ -413,7 +413,7 @@ TEST(LocalizationProtocol, ScenesArePooledByMeansAndSummedSplits) {
     LocalizeResult right, far;
     right.score = 0.85;
     right.runner_up_score = 0.846;
-    right.doubtful = true;
+    right.small_margin = true;
     far.score = 0.35;
     r.methods["netvlad"].doubts.add(pipeline::AnswerKind::kRight, right);
     r.methods["netvlad"].doubts.add(pipeline::AnswerKind::kFar, far);

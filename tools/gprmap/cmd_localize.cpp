@@ -156,7 +156,7 @@ void runLocalize(const LocalizeArgs& a) {
   q.radius_m = a.radius_m;
   const localize::LocalizeResult r = localize::localizeInStore(store, q, o);
   const Geodetic g = store.options().crs.toGeodetic(r.position_P);
-  if (r.doubtful) log::warn("{}: the position is doubtful: {}", a.scan, whyDoubtful(r));
+  if (r.doubtful()) log::warn("{}: the position is doubtful: {}", a.scan, whyDoubtful(r));
   if (a.json) {
     // The best distinct matches, best first: far apart, the answer is ambiguous.
     nlohmann::json alternatives = nlohmann::json::array();
@@ -188,7 +188,7 @@ void runLocalize(const LocalizeArgs& a) {
              {{"survey", r.record.survey}, {"line", r.record.line}, {"trace", r.record.trace}}},
             {"alternatives", alternatives},
             {"runner_up", runnerUpJson(r)},
-            {"doubtful", r.doubtful},
+            {"doubtful", r.doubtful()},
             {"doubt",
              {{"low_score", r.low_score},
               {"small_margin", r.small_margin},

@@ -104,7 +104,7 @@ struct LocalizeResult {
   /// fired: the score below its floor, the margin below its threshold (never without a runner-up).
   DoubtThresholds doubt_thresholds;
   bool low_score = false, small_margin = false;
-  bool doubtful = false;     ///< low_score || small_margin
+  bool doubtful() const { return low_score || small_margin; }
   std::size_t searched = 0;  ///< records within the prior radius
   std::size_t scored = 0;    ///< records (or hypotheses' first records) scored exactly
   bool indexed = false;      ///< found through the tiles' indexes (kIndex)
