@@ -7,9 +7,10 @@
 // then the samples: int16, or float32 in the variant whose trace length says 4 bytes per point.
 // Header words used (1-based): 1 trace number, 2 position, 3 points per trace, 7 time window [ns].
 // GPS: "<stem>.GPS" (pulseEKKO: "Trace #N ..." lines each followed by NMEA $GPGGA) gives per-trace
-// fixes. A "GPS.xyz" beside the line (projected x, y, z rows of the GNSS track, as GPRPy keeps
-// them) gives trace positions: one row per trace, or else a track that the traces are spread along
-// by their distance from the line's start (its length scaled to the line's).
+// fixes. A "GPS.xyz" beside the folder's only DT1 line (projected x, y, z rows of the GNSS track,
+// as GPRPy keeps them; one line per folder) gives trace positions: one row per trace, or else a
+// track that the traces are spread along by their distance from the line's start (its length
+// scaled to the line's). Beside several DT1 lines it could be any one's track and is not used.
 
 #include <fmt/format.h>
 
@@ -42,19 +43,44 @@ double unitToMetres(const std::string& unit, const std::string& name) {
   throw FormatError(fmt::format("{}: POSITION UNITS '{}' is not a length unit", name, unit));
 }
 
-/// Projected x, y, z per trace from a GPS.xyz beside the line (comma or blank separated).
+/// The projected x, y, z rows of a GPS.xyz (comma, semicolon, tab or blank separated; blank lines
+/// skipped). FormatError naming the file and line for a row that is not three finite numbers, and
+/// for a track of fewer than two rows.
 std::vector<Eigen::Vector3d> readXyz(const fs::path& path) {
   std::vector<Eigen::Vector3d> out;
   std::istringstream in(readWholeFile(path));
+  int number = 0;
   for (std::string line; std::getline(in, line);) {
+    ++number;
     for (char& c : line) {
       if (c == ',' || c == ';' || c == '\t') c = ' ';
     }
+    if (text::trim(line).empty()) continue;
     std::istringstream fields(line);
     double x, y, z;
-    if (fields >> x >> y >> z) out.emplace_back(x, y, z);
+    if (!(fields >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+      throw FormatError(fmt::format("{}: line {}: expected x, y, z (three numbers), got '{}'",
+                                    path.string(), number, text::printable(text::trim(line))));
+    }
+    out.emplace_back(x, y, z);
+  }
+  if (out.size() < 2) {
+    throw FormatError(
+        fmt::format("{}: {} position(s); a track needs at least two", path.string(), out.size()));
   }
   return out;
+}
+
+/// Whether `path` is the only DT1 file of its folder.
+bool onlyDt1OfFolder(const fs::path& path) {
+  std::error_code ec;
+  for (const auto& entry :
+       fs::directory_iterator(path.parent_path().empty() ? "." : path.parent_path(), ec)) {
+    if (entry.path() != path && text::toLower(entry.path().extension().string()) == ".dt1" &&
+        entry.is_regular_file(ec))
+      return false;
+  }
+  return true;
 }
 
 /// Points at the given fractions (0..1) of the track's horizontal length, linearly interpolated.
@@ -187,24 +213,30 @@ GprFile readDt1(const fs::path& path) {
   info.antenna = rg.antenna().name;
 
   // Positions along the line from the trace headers; projected x, y, z from GPS.xyz if present.
-  const fs::path xyz = path.parent_path() / "GPS.xyz";
-  std::vector<Eigen::Vector3d> utm;
-  if (fs::is_regular_file(xyz)) utm = readXyz(xyz);
-  const double length = distance_m.back() - distance_m.front();
-  if (utm.size() >= 2 && utm.size() != traces && length > 0.0) {
-    std::vector<double> fractions;
-    for (double d : distance_m) fractions.push_back((d - distance_m.front()) / length);
-    utm = alongTrack(utm, fractions);
-  }
   rg.positions() = positionsAlongLine(distance_m, rg.antenna().separation_m.value_or(0.0));
-  if (utm.size() == traces) {
-    for (std::size_t t = 0; t < traces; ++t) rg.positions()[t] = {utm[t], utm[t]};
+  const fs::path xyz = path.parent_path() / "GPS.xyz";
+  if (fs::is_regular_file(xyz) && onlyDt1OfFolder(path)) {
+    std::vector<Eigen::Vector3d> track = readXyz(xyz);
+    if (track.size() != traces) {
+      const double length = distance_m.back() - distance_m.front();
+      if (!(length > 0.0)) {
+        throw FormatError(fmt::format(
+            "{}: {} positions for {} traces, and the traces' positions in {} do not say how far "
+            "along the track each lies",
+            xyz.string(), track.size(), traces, name));
+      }
+      std::vector<double> fractions;
+      for (double d : distance_m) fractions.push_back((d - distance_m.front()) / length);
+      track = alongTrack(track, fractions);
+    }
+    for (std::size_t t = 0; t < traces; ++t) rg.positions()[t] = {track[t], track[t]};
+    info.projected_track = xyz;
   }
   const fs::path gps = companion(path, {".GPS", ".gps"});
   if (!gps.empty()) {
     rg.gnss() = fixesPerTrace(parseTracedNmea(readWholeFile(gps), gps.string()), traces);
   }
-  info.has_gnss = !rg.gnss().empty() || utm.size() == traces;
+  info.has_gnss = !rg.gnss().empty() || !info.projected_track.empty();
   rg.provenance() = {name, "DT1", info.instrument.empty() ? "pulseEKKO" : info.instrument, ""};
   file.channels.push_back(std::move(rg));
   return file;

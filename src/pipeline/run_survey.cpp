@@ -107,6 +107,11 @@ ProjectedCrs crsForSurvey(const SurveyInput& in) {
   }
   io::GprFile file = io::readGprFile(first.bscan);
   if (file.channels.empty() || file.channels[0].gnss().empty()) {
+    if (!file.info.projected_track.empty())
+      throw FormatError(fmt::format(
+          "{}: positions are projected in a CRS the file does not state; give the store's CRS "
+          "(--crs EPSG:326zz)",
+          file.info.projected_track.string()));
     throw FormatError(fmt::format("{}: the line has no trajectory beside it and no GNSS fixes",
                                   first.bscan.string()));
   }
@@ -370,9 +375,13 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     if (line.traces && *line.traces != rg.traces())
       throw FormatError(fmt::format("{}: {} traces, but the survey's manifest.json lists {}", what,
                                     rg.traces(), *line.traces));
-    const survey::Trajectory trajectory = line.trajectory.empty()
-                                              ? survey::trajectoryFromGnss(rg, crs, what)
-                                              : survey::readTrajectory(line.trajectory, crs);
+    // A trajectory file beside the line, else its own fixes, else its projected positions (taken
+    // to be in the store's CRS).
+    const survey::Trajectory trajectory =
+        !line.trajectory.empty() ? survey::readTrajectory(line.trajectory, crs)
+        : rg.gnss().empty() && !file.info.projected_track.empty()
+            ? survey::trajectoryFromProjectedPositions(rg, file.info.projected_track.string())
+            : survey::trajectoryFromGnss(rg, crs, what);
     std::vector<survey::Pose> poses =
         survey::posesPerTrace(trajectory, rg.traces(), options.poses, what);
     if (!rg.alongLineDistances_m()) giveTracePositionsFromPoses(rg, poses);

@@ -126,6 +126,10 @@ std::string surveyFingerprint(const SurveyInput& survey) {
     std::sort(same_stem.begin(), same_stem.end());
     take(line.bscan);
     for (const fs::path& f : same_stem) take(f);
+    // A DT1's track in projected coordinates, which its reader takes from the folder.
+    const fs::path xyz = line.bscan.parent_path() / "GPS.xyz";
+    if (text::toLower(line.bscan.extension().string()) == ".dt1" && fs::is_regular_file(xyz, ec))
+      take(xyz);
     take(line.trajectory);
     take(line.ground_truth);
   }

@@ -200,6 +200,22 @@ Trajectory trajectoryFromGnss(const Radargram& line, const ProjectedCrs& crs,
   return t;
 }
 
+Trajectory trajectoryFromProjectedPositions(const Radargram& line, const std::string& what) {
+  if (line.positions().empty())
+    throw FormatError(fmt::format("{}: the line has no trace positions", what));
+  Trajectory t;
+  t.source = what;
+  for (std::size_t i = 0; i < line.positions().size(); ++i) {
+    const TracePosition& p = line.positions()[i];
+    TrajectorySample s;
+    s.trace = static_cast<double>(i);
+    s.position_P = 0.5 * (p.tx_m + p.rx_m);
+    t.samples.push_back(s);
+  }
+  attitudesFromTrack(t.samples);
+  return t;
+}
+
 Trajectory readTrajectory(const std::filesystem::path& path, const ProjectedCrs& crs) {
   const std::string ext = text::toLower(path.extension().string());
   if (ext == ".csv") return readTrajectoryCsv(path, crs);

@@ -331,6 +331,38 @@ mkdir -p "$WORK/mala" && cp "$REF/realdata/ImpDAR_MALA/"ten_col.* "$WORK/mala/"
 "$GPRMAP" run "$WORK/mala" --store "$WORK/mala_store" --json >"$WORK/mala.json" 2>"$WORK/stderr"
 check "run on a real MALA line georeferences it by its GNSS (Greenland: UTM 25N) and describes its traces" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"crs\"] == \"EPSG:32625\" and r[\"lines\"] == 1 and r[\"traces\"] == 10 and r[\"descriptors\"] == 10 and r[\"descriptor_kind\"].startswith(\"netvlad/2 \")' '$WORK/mala.json'"
 
+# --- a real line: Sensors & Software DT1 with its projected GNSS track (GPS.xyz), no trajectory file ---
+mkdir -p "$WORK/sns" && cp "$REF/realdata/GPRPy_SnS_ComOffs/"* "$WORK/sns/"
+expect_error "run: a projected track needs the store's CRS" \
+  "GPS.xyz: positions are projected in a CRS the file does not state; give the store's CRS (--crs EPSG:326zz)" \
+  run "$WORK/sns" --store "$WORK/sns_store"
+check "run: the refused survey left no store" '[ ! -e "$WORK/sns_store" ]'
+"$GPRMAP" run "$WORK/sns" --store "$WORK/sns_store" --crs EPSG:32613 --json >"$WORK/sns.json" 2>"$WORK/stderr"
+check "run on a real DT1 line places its traces on the GPS.xyz track (Colorado: UTM 13N) and describes them" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"crs\"] == \"EPSG:32613\" and r[\"lines\"] == 1 and r[\"traces\"] == 531 and r[\"descriptors\"] == 531, r' '$WORK/sns.json'"
+# Trace 265 of 531 (its header positions 2 ft apart) lies half way along the track's 338 m: the
+# store's record for it is there, and a sequence from it is placed on it.
+"$GPRMAP" localize --store "$WORK/sns_store" --scan "$WORK/sns/XLINE00.DT1" --trace 265 --traces 8 \
+  --prior 37.7256,-107.6324 --radius-m 200 --json >"$WORK/sns_localize.json" 2>/dev/null
+check "localize: the DT1's trace is found where its GPS.xyz track puts it" "$JSON_PY -c '
+import json, math, sys
+rows = [[float(v) for v in l.split(\",\")] for l in open(sys.argv[2]) if l.strip()]
+along = [0.0]
+for a, b in zip(rows, rows[1:]): along.append(along[-1] + math.hypot(b[0] - a[0], b[1] - a[1]))
+half = along[-1] / 2
+k = max(i for i in range(len(rows) - 1) if along[i] <= half)
+w = (half - along[k]) / (along[k + 1] - along[k])
+x, y = (rows[k][j] + w * (rows[k + 1][j] - rows[k][j]) for j in range(2))
+r = json.load(open(sys.argv[1]))
+assert r[\"record\"][\"trace\"] == 265 and not r[\"doubtful\"], r
+best = r[\"alternatives\"][0]
+assert best[\"trace\"] == 265 and math.hypot(best[\"x_m\"] - x, best[\"y_m\"] - y) < 0.01, (best, x, y)
+assert math.hypot(r[\"x_m\"] - x, r[\"y_m\"] - y) < 0.5, (r, x, y)
+' '$WORK/sns_localize.json' '$WORK/sns/GPS.xyz'"
+# The track is part of the survey's data: the same folder with another track is other data.
+sed -i '1s/^267918.654/267919.654/' "$WORK/sns/GPS.xyz"
+expect_error "run: a changed GPS.xyz is other data under the same id" "holds other data than when it was ingested as survey 'sns'" \
+  run "$WORK/sns" --store "$WORK/sns_store"
+
 # --- eval map: the whole job scored against the survey's dense truth ---
 "$GPRMAP" eval map --data "$WORK/survey" --method truth --complete none,primitives \
   --work "$WORK/eval_map" --json >"$WORK/eval_map.json" 2>/dev/null

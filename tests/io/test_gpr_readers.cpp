@@ -112,6 +112,7 @@ TEST(RealFiles, SensorsAndSoftwareDt1) {
   EXPECT_DOUBLE_EQ(*rg.antenna().separation_m, 3.0 * 0.3048);
   EXPECT_NEAR(rg.timeZero_s(), -(3.18 - 1.0) * 0.8e-9, 1e-15);
   EXPECT_TRUE(f.info.has_gnss);  // GPS.xyz track
+  EXPECT_EQ(f.info.projected_track, kReal / "GPRPy_SnS_ComOffs" / "GPS.xyz");
   ASSERT_EQ(rg.positions().size(), 531u);
   EXPECT_NEAR(rg.positions().front().rx_m.x(), 267918.654, 1e-6);  // track start
   EXPECT_NEAR(rg.positions().back().rx_m.y(), 4178786.927, 1e-6);  // track end
@@ -267,6 +268,49 @@ TEST(Synthetic, GnssCompanionsGiveAFixPerTrace) {
   ASSERT_EQ(p.channels[0].gnss().size(), 3u);
   EXPECT_NEAR(p.channels[0].gnss()[2].latitude_deg, -(48.0 + 7.0 / 60.0), 1e-9);
   EXPECT_NEAR(p.channels[0].gnss()[2].height_m, 10.0, 1e-9);  // the second fix was refused
+}
+
+TEST(Synthetic, Dt1GpsXyzTrackIsTheFoldersOnlyLine) {
+  TempDir dir;
+  // Three traces 1 m apart by their headers, a two-row track 10 m long: spread along it.
+  std::ofstream(dir / "x.HD") << "NUMBER OF TRACES = 3\nNUMBER OF PTS/TRC = 2\n"
+                                 "TOTAL TIME WINDOW = 4\nPOSITION UNITS = m\n";
+  std::vector<std::uint8_t> b(3 * (128 + 4), 0);
+  for (int t = 0; t < 3; ++t) {
+    putLe<float>(b, t * 132 + 4, static_cast<float>(t));
+    putLe<float>(b, t * 132 + 8, 2.0f);
+  }
+  writeBytes(dir / "x.DT1", b);
+  std::ofstream(dir / "GPS.xyz") << "500000.0, 4000000.0, 100.0\n\n500006.0, 4000008.0, 104.0\n";
+  const GprFile x = readGprFile(dir / "x.DT1");
+  EXPECT_EQ(x.info.projected_track, dir / "GPS.xyz");
+  EXPECT_TRUE(x.info.has_gnss);
+  ASSERT_EQ(x.channels[0].positions().size(), 3u);
+  EXPECT_NEAR(x.channels[0].positions()[1].tx_m.x(), 500003.0, 1e-9);  // half way
+  EXPECT_NEAR(x.channels[0].positions()[1].rx_m.y(), 4000004.0, 1e-9);
+  EXPECT_NEAR(x.channels[0].positions()[2].tx_m.z(), 104.0, 1e-9);
+
+  // A row that is not three numbers, and a track of one row: errors naming the file.
+  std::ofstream(dir / "GPS.xyz") << "500000.0 4000000.0 100.0\n500006.0 north 104.0\n";
+  EXPECT_NE(
+      errorOf([&] {
+        readGprFile(dir / "x.DT1");
+      }).find("GPS.xyz: line 2: expected x, y, z (three numbers), got '500006.0 north 104.0'"),
+      std::string::npos);
+  std::ofstream(dir / "GPS.xyz") << "500000.0 4000000.0 100.0\n";
+  EXPECT_NE(errorOf([&] {
+              readGprFile(dir / "x.DT1");
+            }).find("GPS.xyz: 1 position(s); a track needs at least two"),
+            std::string::npos);
+
+  // Beside a second DT1 line the track could be either's: neither takes it.
+  std::ofstream(dir / "GPS.xyz") << "500000.0, 4000000.0, 100.0\n500006.0, 4000008.0, 104.0\n";
+  fs::copy_file(dir / "x.HD", dir / "y.HD");
+  fs::copy_file(dir / "x.DT1", dir / "y.DT1");
+  const GprFile two = readGprFile(dir / "x.DT1");
+  EXPECT_TRUE(two.info.projected_track.empty());
+  EXPECT_FALSE(two.info.has_gnss);
+  EXPECT_NEAR(two.channels[0].positions()[2].tx_m.x(), 2.0, 1e-9);  // along the line
 }
 
 TEST(Synthetic, Dt1FloatVariantAndRd7) {

@@ -106,7 +106,8 @@ void registerRun(CLI::App& app) {
   cmd->add_option("--survey-id", a->options.survey_id,
                   "the survey's id in the store (default: folder name)");
   cmd->add_option("--crs", a->crs,
-                  "CRS of a new store, EPSG:326zz / EPSG:327zz (default: UTM zone of the survey)");
+                  "CRS of a new store, EPSG:326zz / EPSG:327zz (default: UTM zone of the survey; "
+                  "a DT1 line's GPS.xyz track is projected and needs it)");
   cmd->add_option("--tile-size-m", a->options.tile_size_m,
                   fmt::format("tile side of a new store (default {}; an existing store's must be "
                               "this)",

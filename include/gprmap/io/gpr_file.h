@@ -44,6 +44,9 @@ struct GprFileInfo {
   /// setting for the depth scale, not a measurement; detect warns when its fit disagrees.
   std::optional<double> relative_permittivity;
   bool has_gnss = false;
+  /// The file that gave the traces projected positions (easting, northing, height: a DT1's
+  /// GPS.xyz), empty if none. It does not state its CRS: whoever places the line must know it.
+  std::filesystem::path projected_track;
   std::string antenna;     ///< antenna name as the file gives it
   std::string instrument;  ///< recording system, when stated
   /// Bytes after the last whole trace (a recording cut short), left out of the data.

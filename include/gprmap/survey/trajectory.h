@@ -20,7 +20,8 @@
 ///   a fix's time and moving, else the track's heading; any talker), e.g. the
 ///   GNSS log of a GSSI line. Heights are altitude above mean sea level plus the geoid separation
 ///   GGA reports, i.e. ellipsoidal.
-/// - The per-trace GNSS fixes a GPR file carries (io reads DZG beside DZT files).
+/// - The per-trace GNSS fixes a GPR file carries (io reads DZG beside DZT files), or its
+///   projected trace positions (a DT1's GPS.xyz).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -60,6 +61,10 @@ Trajectory readTrajectoryNmea(const std::filesystem::path& path, const Projected
 /// From a line's own per-trace fixes (Radargram::gnss()); FormatError naming `what` if it has none.
 Trajectory trajectoryFromGnss(const Radargram& line, const ProjectedCrs& crs,
                               const std::string& what);
+/// From a line's own trace positions, taken as already in the project CRS (a DT1's GPS.xyz:
+/// io::GprFileInfo::projected_track), the position of trace t the midpoint of its antennas.
+/// FormatError naming `what` if the line has no positions.
+Trajectory trajectoryFromProjectedPositions(const Radargram& line, const std::string& what);
 /// By extension: .csv, .nmea/.gps/.dzg/.txt (NMEA). Throws ConfigError for anything else.
 Trajectory readTrajectory(const std::filesystem::path& path, const ProjectedCrs& crs);
 
