@@ -10,6 +10,7 @@
 #include <random>
 
 #include "gprmap/core/error.h"
+#include "gprmap/core/interrupt.h"
 #include "gprmap/core/logging.h"
 
 namespace gprmap {
@@ -61,6 +62,7 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
   std::random_device rd;
   temp_ = folder / fmt::format(".{}.tmp-{:08x}", target_.filename().string(), rd());
+  registerForRemovalOnInterrupt(temp_);
 }
 
 AtomicFile::~AtomicFile() {
@@ -68,6 +70,7 @@ AtomicFile::~AtomicFile() {
     std::error_code ec;
     fs::remove(temp_, ec);
   }
+  unregisterForRemovalOnInterrupt(temp_);
 }
 
 void AtomicFile::commit() {

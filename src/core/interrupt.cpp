@@ -24,8 +24,8 @@ std::mutex& registryMutex() {
   return m;
 }
 std::set<std::filesystem::path>& registry() {
-  static std::set<std::filesystem::path> folders;
-  return folders;
+  static std::set<std::filesystem::path> paths;
+  return paths;
 }
 }  // namespace
 
@@ -46,14 +46,14 @@ void throwIfInterrupted(const std::string& task) {
     throw CancelledError(task.empty() ? "interrupted" : task + ": interrupted");
 }
 
-void registerForRemovalOnInterrupt(const std::filesystem::path& folder) {
+void registerForRemovalOnInterrupt(const std::filesystem::path& path) {
   const std::lock_guard<std::mutex> lock(registryMutex());
-  registry().insert(folder);
+  registry().insert(path);
 }
 
-void unregisterForRemovalOnInterrupt(const std::filesystem::path& folder) {
+void unregisterForRemovalOnInterrupt(const std::filesystem::path& path) {
   const std::lock_guard<std::mutex> lock(registryMutex());
-  registry().erase(folder);
+  registry().erase(path);
 }
 
 void startInterruptWatchdog(double grace_s) {
@@ -62,9 +62,9 @@ void startInterruptWatchdog(double grace_s) {
     std::this_thread::sleep_for(std::chrono::duration<double>(grace_s));
     {
       const std::lock_guard<std::mutex> lock(registryMutex());
-      for (const auto& folder : registry()) {
+      for (const auto& path : registry()) {
         std::error_code ec;
-        std::filesystem::remove_all(folder, ec);
+        std::filesystem::remove_all(path, ec);
       }
     }
     std::fputs(

@@ -12,6 +12,7 @@
 #include <cctype>
 #include <cstdint>
 #include <memory>
+#include <utility>
 
 #include "gdal_support.h"
 #include "gprmap/core/atomic_file.h"
@@ -46,6 +47,21 @@ class Dataset {
 
  private:
   GDALDatasetH h_ = nullptr;
+};
+
+/// While it lives, `path` is removed should the interrupt watchdog end the process: SQLite's
+/// rollback journal beside a GeoPackage being written, which the AtomicFile does not know of.
+class RemovedIfInterrupted {
+ public:
+  explicit RemovedIfInterrupted(fs::path path) : path_(std::move(path)) {
+    registerForRemovalOnInterrupt(path_);
+  }
+  ~RemovedIfInterrupted() { unregisterForRemovalOnInterrupt(path_); }
+  RemovedIfInterrupted(const RemovedIfInterrupted&) = delete;
+  RemovedIfInterrupted& operator=(const RemovedIfInterrupted&) = delete;
+
+ private:
+  fs::path path_;
 };
 
 constexpr const char* kRealFields[] = {"length_m",         "depth_min_m",    "depth_max_m",
@@ -168,6 +184,7 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
     return report;
   }
   AtomicFile out(file);
+  const RemovedIfInterrupted journal(out.tempPath().string() + "-journal");
   {
     Dataset ds("GPKG", out.tempPath(), file);
     const SpatialReference projected(crs.epsg(), file);

@@ -2,14 +2,18 @@
 // interruption request that unwinds long work.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "gprmap/core/atomic_file.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/interrupt.h"
 #include "gprmap/core/progress.h"
@@ -45,6 +49,30 @@ TEST_F(StagedFolderTest, TheTargetAppearsOnlyOnCommit) {
   }
   EXPECT_EQ(entries(root()), std::vector<std::string>{"survey"});
   EXPECT_EQ(entries(target), std::vector<std::string>{"line_000.out"});
+}
+
+// Work that does not stop after an interruption is ended by the watchdog, which first removes its
+// unfinished outputs: a staged folder and the temporary file of an atomic write (a death test: the
+// watchdog ends the forked child, not this process).
+TEST(InterruptWatchdog, EndsStuckWorkAndRemovesItsUnfinishedOutputs) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gprmap_watchdog_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "earlier.txt") << "kept";
+  EXPECT_EXIT(
+      {
+        StagedFolder staged(dir / "survey", "manifest.json");
+        std::ofstream(staged.path() / "line_000.out") << "half";
+        AtomicFile pending(dir / "tileset.json");
+        std::ofstream(pending.tempPath()) << "half";
+        requestInterrupt(15);
+        startInterruptWatchdog(0.0);
+        std::this_thread::sleep_for(std::chrono::seconds(30));  // work that does not stop
+      },
+      ::testing::ExitedWithCode(143), "unfinished outputs removed");
+  EXPECT_EQ(entries(dir), std::vector<std::string>{"earlier.txt"});
+  fs::remove_all(dir);
 }
 
 TEST_F(StagedFolderTest, AFailureLeavesNothing) {

@@ -4,7 +4,8 @@
 /// `requestInterrupt()`; long work polls it through `throwIfInterrupted()`, every
 /// CancellationToken and Progress, and unwinds with a CancelledError, so that staged outputs are
 /// removed on the way out. Work that does not stop soon enough is ended by the watchdog, which
-/// first removes the folders registered for removal (staging and temporary folders).
+/// first removes the paths registered for removal (staging and temporary folders, the temporary
+/// files of atomic writes).
 
 #include <filesystem>
 #include <string>
@@ -20,12 +21,13 @@ int interruptExitCode() noexcept;
 /// Throws CancelledError("<task>: interrupted") once an interruption was requested.
 void throwIfInterrupted(const std::string& task);
 
-/// Folders to remove should the watchdog end the process (registered while they are unfinished).
-void registerForRemovalOnInterrupt(const std::filesystem::path& folder);
-void unregisterForRemovalOnInterrupt(const std::filesystem::path& folder);
+/// Folders or files to remove should the watchdog end the process (registered while they are
+/// unfinished).
+void registerForRemovalOnInterrupt(const std::filesystem::path& path);
+void unregisterForRemovalOnInterrupt(const std::filesystem::path& path);
 
 /// Starts a thread that, `grace_s` seconds after an interruption was requested and the process
-/// has not ended, removes the registered folders and ends the process (interruptExitCode()).
+/// has not ended, removes the registered paths and ends the process (interruptExitCode()).
 void startInterruptWatchdog(double grace_s);
 
 }  // namespace gprmap
