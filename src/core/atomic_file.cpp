@@ -69,8 +69,8 @@ AtomicFile::~AtomicFile() {
   if (!committed_) {
     std::error_code ec;
     fs::remove(temp_, ec);
+    unregisterForRemovalOnInterrupt(temp_);
   }
-  unregisterForRemovalOnInterrupt(temp_);
 }
 
 void AtomicFile::commit() {
@@ -82,6 +82,7 @@ void AtomicFile::commit() {
                               ec.message()));
   }
   committed_ = true;
+  unregisterForRemovalOnInterrupt(temp_);
   // The file is in place: a folder that cannot be synced is no failure to undo (a caller rolling
   // back would delete what the new file names), only a rename that may not survive a power loss.
   const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();

@@ -19,13 +19,15 @@ std::atomic<int> interrupt_signal{0};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
               "the signal handler needs lock-free flags");
 
+// Never destroyed: the detached watchdog and objects destroyed late at exit may still use them.
 std::mutex& registryMutex() {
-  static std::mutex m;
-  return m;
+  static auto* m = new std::mutex;
+  return *m;
 }
-std::set<std::filesystem::path>& registry() {
-  static std::set<std::filesystem::path> paths;
-  return paths;
+/// A multiset: the same path registered twice stays registered until both owners let it go.
+std::multiset<std::filesystem::path>& registry() {
+  static auto* paths = new std::multiset<std::filesystem::path>;
+  return *paths;
 }
 }  // namespace
 
@@ -53,19 +55,19 @@ void registerForRemovalOnInterrupt(const std::filesystem::path& path) {
 
 void unregisterForRemovalOnInterrupt(const std::filesystem::path& path) {
   const std::lock_guard<std::mutex> lock(registryMutex());
-  registry().erase(path);
+  const auto it = registry().find(path);
+  if (it != registry().end()) registry().erase(it);
 }
 
 void startInterruptWatchdog(double grace_s) {
   std::thread([grace_s] {
     while (!interruptRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     std::this_thread::sleep_for(std::chrono::duration<double>(grace_s));
-    {
-      const std::lock_guard<std::mutex> lock(registryMutex());
-      for (const auto& path : registry()) {
-        std::error_code ec;
-        std::filesystem::remove_all(path, ec);
-      }
+    // Held to the end: nothing registers a new unfinished output after the sweep.
+    const std::lock_guard<std::mutex> lock(registryMutex());
+    for (const auto& path : registry()) {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
     }
     std::fputs(
         "gprmap: interrupted (the work did not stop by itself; unfinished outputs removed)\n",

@@ -50,7 +50,8 @@ class Dataset {
 };
 
 /// While it lives, `path` is removed should the interrupt watchdog end the process: SQLite's
-/// rollback journal beside a GeoPackage being written, which the AtomicFile does not know of.
+/// files beside a GeoPackage being written (rollback journal, or write-ahead log and its shared
+/// memory where GDAL is set to WAL), which the AtomicFile does not know of.
 class RemovedIfInterrupted {
  public:
   explicit RemovedIfInterrupted(fs::path path) : path_(std::move(path)) {
@@ -184,7 +185,8 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
     return report;
   }
   AtomicFile out(file);
-  const RemovedIfInterrupted journal(out.tempPath().string() + "-journal");
+  const RemovedIfInterrupted journal(out.tempPath().string() + "-journal"),
+      wal(out.tempPath().string() + "-wal"), shm(out.tempPath().string() + "-shm");
   {
     Dataset ds("GPKG", out.tempPath(), file);
     const SpatialReference projected(crs.epsg(), file);

@@ -10,7 +10,8 @@
 // fixes. A "GPS.xyz" beside the folder's only DT1 line (projected x, y, z rows of the GNSS track,
 // as GPRPy keeps them; one line per folder) gives trace positions: one row per trace, or else a
 // track that the traces are spread along by their distance from the line's start (its length
-// scaled to the line's). Beside several DT1 lines it could be any one's track and is not used.
+// scaled to the line's). Beside several DT1 lines it could be any one's track and is not used; a
+// malformed one is warned about and not used (GprFileInfo::projected_track_problem).
 
 #include <fmt/format.h>
 
@@ -23,6 +24,7 @@
 #include "byte_reader.h"
 #include "gprmap/core/error.h"
 #include "gprmap/core/input_file.h"
+#include "gprmap/core/logging.h"
 #include "gprmap/core/text.h"
 #include "nmea.h"
 #include "readers.h"
@@ -43,30 +45,49 @@ double unitToMetres(const std::string& unit, const std::string& name) {
   throw FormatError(fmt::format("{}: POSITION UNITS '{}' is not a length unit", name, unit));
 }
 
-/// The projected x, y, z rows of a GPS.xyz (comma, semicolon, tab or blank separated; blank lines
-/// skipped). FormatError naming the file and line for a row that is not three finite numbers, and
-/// for a track of fewer than two rows.
-std::vector<Eigen::Vector3d> readXyz(const fs::path& path) {
-  std::vector<Eigen::Vector3d> out;
-  std::istringstream in(readWholeFile(path));
+/// A GPS.xyz's rows, or why they cannot be the line's track (naming the file).
+struct XyzTrack {
+  std::vector<Eigen::Vector3d> rows;
+  std::string problem;
+};
+
+/// The projected x, y, z rows of a GPS.xyz: three numbers a row, comma, semicolon, tab or blank
+/// separated; blank lines, '#' comments, a byte-order mark and CR line ends are passed over. A
+/// row that is not three finite numbers, fewer than two rows, or rows all at one place are a
+/// problem.
+XyzTrack readXyz(const fs::path& path) {
+  XyzTrack out;
+  std::string content = readWholeFile(path);
+  if (content.rfind("\xEF\xBB\xBF", 0) == 0) content.erase(0, 3);
+  std::istringstream in(content);
   int number = 0;
   for (std::string line; std::getline(in, line);) {
     ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string shown = text::trim(line);
+    if (shown.empty() || shown.front() == '#') continue;
     for (char& c : line) {
       if (c == ',' || c == ';' || c == '\t') c = ' ';
     }
-    if (text::trim(line).empty()) continue;
     std::istringstream fields(line);
     double x, y, z;
-    if (!(fields >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-      throw FormatError(fmt::format("{}: line {}: expected x, y, z (three numbers), got '{}'",
-                                    path.string(), number, text::printable(text::trim(line))));
+    std::string more;
+    if (!(fields >> x >> y >> z) || (fields >> more) || !std::isfinite(x) || !std::isfinite(y) ||
+        !std::isfinite(z)) {
+      out.problem = fmt::format("{}: line {}: expected x, y, z (three numbers), got '{}'",
+                                path.string(), number, text::printable(shown.substr(0, 80)));
+      return out;
     }
-    out.emplace_back(x, y, z);
+    out.rows.emplace_back(x, y, z);
   }
-  if (out.size() < 2) {
-    throw FormatError(
-        fmt::format("{}: {} position(s); a track needs at least two", path.string(), out.size()));
+  if (out.rows.size() < 2) {
+    out.problem = fmt::format("{}: {} position(s); a track needs at least two", path.string(),
+                              out.rows.size());
+  } else if (std::all_of(out.rows.begin(), out.rows.end(), [&](const Eigen::Vector3d& p) {
+               return (p - out.rows.front()).head<2>().norm() == 0.0;
+             })) {
+    out.problem =
+        fmt::format("{}: every position is the same place; a track must move", path.string());
   }
   return out;
 }
@@ -76,14 +97,15 @@ bool onlyDt1OfFolder(const fs::path& path) {
   std::error_code ec;
   for (const auto& entry :
        fs::directory_iterator(path.parent_path().empty() ? "." : path.parent_path(), ec)) {
-    if (entry.path() != path && text::toLower(entry.path().extension().string()) == ".dt1" &&
-        entry.is_regular_file(ec))
+    if (text::toLower(entry.path().extension().string()) == ".dt1" && entry.is_regular_file(ec) &&
+        !fs::equivalent(entry.path(), path, ec))
       return false;
   }
   return true;
 }
 
-/// Points at the given fractions (0..1) of the track's horizontal length, linearly interpolated.
+/// Points at the given fractions (0..1) of the track's horizontal length, linearly interpolated
+/// (fractions in any order).
 std::vector<Eigen::Vector3d> alongTrack(const std::vector<Eigen::Vector3d>& track,
                                         const std::vector<double>& fractions) {
   std::vector<double> cumulative(track.size(), 0.0);
@@ -91,15 +113,45 @@ std::vector<Eigen::Vector3d> alongTrack(const std::vector<Eigen::Vector3d>& trac
     cumulative[k] = cumulative[k - 1] + (track[k] - track[k - 1]).head<2>().norm();
   }
   std::vector<Eigen::Vector3d> out;
-  std::size_t k = 0;
   for (double f : fractions) {
     const double d = std::clamp(f, 0.0, 1.0) * cumulative.back();
-    while (k + 2 < track.size() && cumulative[k + 1] < d) ++k;
+    // The segment [k, k + 1] holding d: the last k with cumulative[k] <= d, below the last row.
+    const auto after = std::upper_bound(cumulative.begin(), cumulative.end(), d);
+    const std::size_t k = std::min<std::size_t>(
+        static_cast<std::size_t>(std::max<std::ptrdiff_t>(after - cumulative.begin() - 1, 0)),
+        track.size() - 2);
     const double span = cumulative[k + 1] - cumulative[k];
     const double w = span > 0.0 ? std::clamp((d - cumulative[k]) / span, 0.0, 1.0) : 0.0;
     out.push_back(track[k] + w * (track[k + 1] - track[k]));
   }
   return out;
+}
+
+/// The traces' projected positions from the GPS.xyz `xyz`: a row per trace, or else the track
+/// with the traces spread along it by their header positions' distance from the first trace's
+/// (its length scaled to the line's). Sets `problem` instead where it cannot.
+std::optional<std::vector<Eigen::Vector3d>> tracePositionsOnTrack(
+    const fs::path& xyz, const std::vector<double>& distance_m, const std::string& name,
+    std::string& problem) {
+  XyzTrack track = readXyz(xyz);
+  if (!track.problem.empty()) {
+    problem = track.problem;
+    return std::nullopt;
+  }
+  if (track.rows.size() == distance_m.size()) return track.rows;
+  const auto [lo, hi] = std::minmax_element(distance_m.begin(), distance_m.end());
+  if (!(*hi > *lo)) {
+    problem = fmt::format(
+        "{}: {} positions for {} traces, and the traces' header positions in {} do not say how "
+        "far along the track each lies",
+        xyz.string(), track.rows.size(), distance_m.size(), name);
+    return std::nullopt;
+  }
+  // Along the line from its first trace, which lies at the track's start.
+  const double first = distance_m.front(), length = std::max(*hi - first, first - *lo);
+  std::vector<double> fractions;
+  for (double d : distance_m) fractions.push_back(std::abs(d - first) / length);
+  return alongTrack(track.rows, fractions);
 }
 
 }  // namespace
@@ -216,21 +268,12 @@ GprFile readDt1(const fs::path& path) {
   rg.positions() = positionsAlongLine(distance_m, rg.antenna().separation_m.value_or(0.0));
   const fs::path xyz = path.parent_path() / "GPS.xyz";
   if (fs::is_regular_file(xyz) && onlyDt1OfFolder(path)) {
-    std::vector<Eigen::Vector3d> track = readXyz(xyz);
-    if (track.size() != traces) {
-      const double length = distance_m.back() - distance_m.front();
-      if (!(length > 0.0)) {
-        throw FormatError(fmt::format(
-            "{}: {} positions for {} traces, and the traces' positions in {} do not say how far "
-            "along the track each lies",
-            xyz.string(), track.size(), traces, name));
-      }
-      std::vector<double> fractions;
-      for (double d : distance_m) fractions.push_back((d - distance_m.front()) / length);
-      track = alongTrack(track, fractions);
+    if (auto track = tracePositionsOnTrack(xyz, distance_m, name, info.projected_track_problem)) {
+      for (std::size_t t = 0; t < traces; ++t) rg.positions()[t] = {(*track)[t], (*track)[t]};
+      info.projected_track = xyz;
+    } else {
+      log::warn("{} (the line keeps its header positions)", info.projected_track_problem);
     }
-    for (std::size_t t = 0; t < traces; ++t) rg.positions()[t] = {track[t], track[t]};
-    info.projected_track = xyz;
   }
   const fs::path gps = companion(path, {".GPS", ".gps"});
   if (!gps.empty()) {

@@ -96,6 +96,28 @@ void giveTracePositionsFromPoses(Radargram& line, const std::vector<survey::Pose
   }
 }
 
+/// A line to be placed by its own positions whose GPS.xyz the reader did not use stops the run
+/// with the reason: the file's problem (the reader only warned), or the folder's other DT1 lines.
+void requireNoTrackProblem(const io::GprFileInfo& info, const fs::path& bscan) {
+  if (!info.projected_track_problem.empty()) throw FormatError(info.projected_track_problem);
+  const fs::path xyz = bscan.parent_path() / "GPS.xyz";
+  if (info.format == io::GprFormat::kDt1 && info.projected_track.empty() &&
+      fs::is_regular_file(xyz)) {
+    fs::path own = bscan;
+    throw FormatError(fmt::format(
+        "{}: the line has no trajectory beside it and no GNSS fixes; {} is not used, the folder "
+        "holding other DT1 lines too (give the line its own {})",
+        bscan.string(), xyz.string(), own.replace_extension(".csv").filename().string()));
+  }
+}
+
+std::string projectedTrackNeedsCrs(const fs::path& track) {
+  return fmt::format(
+      "{}: positions are projected in a CRS the file does not state; give it (--crs EPSG:326zz, "
+      "for an existing store the store's)",
+      track.string());
+}
+
 /// The CRS for a new store: the UTM zone where the survey starts.
 ProjectedCrs crsForSurvey(const SurveyInput& in) {
   const SurveyLineInput& first = in.lines.front();
@@ -107,11 +129,9 @@ ProjectedCrs crsForSurvey(const SurveyInput& in) {
   }
   io::GprFile file = io::readGprFile(first.bscan);
   if (file.channels.empty() || file.channels[0].gnss().empty()) {
+    requireNoTrackProblem(file.info, first.bscan);
     if (!file.info.projected_track.empty())
-      throw FormatError(fmt::format(
-          "{}: positions are projected in a CRS the file does not state; give the store's CRS "
-          "(--crs EPSG:326zz)",
-          file.info.projected_track.string()));
+      throw ConfigError(projectedTrackNeedsCrs(file.info.projected_track));
     throw FormatError(fmt::format("{}: the line has no trajectory beside it and no GNSS fixes",
                                   first.bscan.string()));
   }
@@ -375,11 +395,17 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     if (line.traces && *line.traces != rg.traces())
       throw FormatError(fmt::format("{}: {} traces, but the survey's manifest.json lists {}", what,
                                     rg.traces(), *line.traces));
-    // A trajectory file beside the line, else its own fixes, else its projected positions (taken
-    // to be in the store's CRS).
+    // A trajectory file beside the line, else its own fixes, else its projected positions, in the
+    // CRS --crs states (an existing store refuses another than its own, above).
+    const bool by_projected_track = line.trajectory.empty() && rg.gnss().empty();
+    if (by_projected_track) {
+      requireNoTrackProblem(file.info, line.bscan);
+      if (!file.info.projected_track.empty() && !options.crs)
+        throw ConfigError(projectedTrackNeedsCrs(file.info.projected_track));
+    }
     const survey::Trajectory trajectory =
         !line.trajectory.empty() ? survey::readTrajectory(line.trajectory, crs)
-        : rg.gnss().empty() && !file.info.projected_track.empty()
+        : by_projected_track && !file.info.projected_track.empty()
             ? survey::trajectoryFromProjectedPositions(rg, file.info.projected_track.string())
             : survey::trajectoryFromGnss(rg, crs, what);
     std::vector<survey::Pose> poses =

@@ -334,15 +334,15 @@ check "run on a real MALA line georeferences it by its GNSS (Greenland: UTM 25N)
 # --- a real line: Sensors & Software DT1 with its projected GNSS track (GPS.xyz), no trajectory file ---
 mkdir -p "$WORK/sns" && cp "$REF/realdata/GPRPy_SnS_ComOffs/"* "$WORK/sns/"
 expect_error "run: a projected track needs the store's CRS" \
-  "GPS.xyz: positions are projected in a CRS the file does not state; give the store's CRS (--crs EPSG:326zz)" \
+  "GPS.xyz: positions are projected in a CRS the file does not state; give it (--crs EPSG:326zz" \
   run "$WORK/sns" --store "$WORK/sns_store"
 check "run: the refused survey left no store" '[ ! -e "$WORK/sns_store" ]'
-"$GPRMAP" run "$WORK/sns" --store "$WORK/sns_store" --crs EPSG:32613 --json >"$WORK/sns.json" 2>"$WORK/stderr"
-check "run on a real DT1 line places its traces on the GPS.xyz track (Colorado: UTM 13N) and describes them" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"crs\"] == \"EPSG:32613\" and r[\"lines\"] == 1 and r[\"traces\"] == 531 and r[\"descriptors\"] == 531, r' '$WORK/sns.json'"
+"$GPRMAP" run "$WORK/sns" --store "$WORK/sns_store" --crs EPSG:32611 --json >"$WORK/sns.json" 2>"$WORK/stderr"
+check "run on a real DT1 line places its traces on the GPS.xyz track (Yosemite Valley: UTM 11N) and describes them" "$JSON_PY -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"crs\"] == \"EPSG:32611\" and r[\"lines\"] == 1 and r[\"traces\"] == 531 and r[\"descriptors\"] == 531, r' '$WORK/sns.json'"
 # Trace 265 of 531 (its header positions 2 ft apart) lies half way along the track's 338 m: the
 # store's record for it is there, and a sequence from it is placed on it.
 "$GPRMAP" localize --store "$WORK/sns_store" --scan "$WORK/sns/XLINE00.DT1" --trace 265 --traces 8 \
-  --prior 37.7256,-107.6324 --radius-m 200 --json >"$WORK/sns_localize.json" 2>/dev/null
+  --prior 37.7256,-119.6338 --radius-m 200 --json >"$WORK/sns_localize.json" 2>/dev/null
 check "localize: the DT1's trace is found where its GPS.xyz track puts it" "$JSON_PY -c '
 import json, math, sys
 rows = [[float(v) for v in l.split(\",\")] for l in open(sys.argv[2]) if l.strip()]
@@ -358,10 +358,20 @@ best = r[\"alternatives\"][0]
 assert best[\"trace\"] == 265 and math.hypot(best[\"x_m\"] - x, best[\"y_m\"] - y) < 0.01, (best, x, y)
 assert math.hypot(r[\"x_m\"] - x, r[\"y_m\"] - y) < 0.5, (r, x, y)
 ' '$WORK/sns_localize.json' '$WORK/sns/GPS.xyz'"
+# The track's CRS is stated on every run, so that a store in another CRS refuses it.
+expect_error "run: a projected track into an existing store still needs --crs" \
+  "positions are projected in a CRS the file does not state" run "$WORK/sns" --store "$WORK/sns_store"
+expect_error "run: a projected track in another CRS than the store's" "the store is in EPSG:32611, not EPSG:32610" \
+  run "$WORK/sns" --store "$WORK/sns_store" --crs EPSG:32610
 # The track is part of the survey's data: the same folder with another track is other data.
 sed -i '1s/^267918.654/267919.654/' "$WORK/sns/GPS.xyz"
 expect_error "run: a changed GPS.xyz is other data under the same id" "holds other data than when it was ingested as survey 'sns'" \
-  run "$WORK/sns" --store "$WORK/sns_store"
+  run "$WORK/sns" --store "$WORK/sns_store" --crs EPSG:32611
+# Beside a second DT1 line the track could be either's: run says why it places neither.
+cp "$WORK/sns/XLINE00.DT1" "$WORK/sns/XLINE01.DT1" && cp "$WORK/sns/XLINE00.HD" "$WORK/sns/XLINE01.HD"
+expect_error "run: GPS.xyz beside two DT1 lines is not used, and run says so" \
+  "is not used, the folder holding other DT1 lines too (give the line its own XLINE00.csv)" \
+  run "$WORK/sns" --store "$WORK/sns_store2" --crs EPSG:32611
 
 # --- eval map: the whole job scored against the survey's dense truth ---
 "$GPRMAP" eval map --data "$WORK/survey" --method truth --complete none,primitives \

@@ -52,8 +52,8 @@ TEST_F(StagedFolderTest, TheTargetAppearsOnlyOnCommit) {
 }
 
 // Work that does not stop after an interruption is ended by the watchdog, which first removes its
-// unfinished outputs: a staged folder and the temporary file of an atomic write (a death test: the
-// watchdog ends the forked child, not this process).
+// unfinished outputs: a staged folder and the temporary file of an atomic write, not the files
+// already committed (a death test: the watchdog ends the forked child, not this process).
 TEST(InterruptWatchdog, EndsStuckWorkAndRemovesItsUnfinishedOutputs) {
   const fs::path dir =
       fs::temp_directory_path() / ("gprmap_watchdog_test_" + std::to_string(::getpid()));
@@ -66,12 +66,15 @@ TEST(InterruptWatchdog, EndsStuckWorkAndRemovesItsUnfinishedOutputs) {
         std::ofstream(staged.path() / "line_000.out") << "half";
         AtomicFile pending(dir / "tileset.json");
         std::ofstream(pending.tempPath()) << "half";
+        AtomicFile done(dir / "done.json");  // committed, still in scope: it stays
+        std::ofstream(done.tempPath()) << "whole";
+        done.commit();
         requestInterrupt(15);
         startInterruptWatchdog(0.0);
         std::this_thread::sleep_for(std::chrono::seconds(30));  // work that does not stop
       },
       ::testing::ExitedWithCode(143), "unfinished outputs removed");
-  EXPECT_EQ(entries(dir), std::vector<std::string>{"earlier.txt"});
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{"done.json", "earlier.txt"}));
   fs::remove_all(dir);
 }
 

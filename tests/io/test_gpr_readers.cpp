@@ -270,47 +270,85 @@ TEST(Synthetic, GnssCompanionsGiveAFixPerTrace) {
   EXPECT_NEAR(p.channels[0].gnss()[2].height_m, 10.0, 1e-9);  // the second fix was refused
 }
 
-TEST(Synthetic, Dt1GpsXyzTrackIsTheFoldersOnlyLine) {
-  TempDir dir;
-  // Three traces 1 m apart by their headers, a two-row track 10 m long: spread along it.
-  std::ofstream(dir / "x.HD") << "NUMBER OF TRACES = 3\nNUMBER OF PTS/TRC = 2\n"
-                                 "TOTAL TIME WINDOW = 4\nPOSITION UNITS = m\n";
-  std::vector<std::uint8_t> b(3 * (128 + 4), 0);
-  for (int t = 0; t < 3; ++t) {
-    putLe<float>(b, t * 132 + 4, static_cast<float>(t));
+/// A DT1 of three traces of two points at the header positions `positions` [m], with its HD.
+void writeSmallDt1(const fs::path& dt1, const std::vector<float>& positions) {
+  fs::path hd = dt1;
+  hd.replace_extension(".HD");
+  std::ofstream(hd) << "NUMBER OF TRACES = " << positions.size()
+                    << "\nNUMBER OF PTS/TRC = 2\nTOTAL TIME WINDOW = 4\nPOSITION UNITS = m\n";
+  std::vector<std::uint8_t> b(positions.size() * (128 + 4), 0);
+  for (std::size_t t = 0; t < positions.size(); ++t) {
+    putLe<float>(b, t * 132 + 4, positions[t]);
     putLe<float>(b, t * 132 + 8, 2.0f);
   }
-  writeBytes(dir / "x.DT1", b);
-  std::ofstream(dir / "GPS.xyz") << "500000.0, 4000000.0, 100.0\n\n500006.0, 4000008.0, 104.0\n";
+  writeBytes(dt1, b);
+}
+
+TEST(Synthetic, Dt1GpsXyzTrackIsTheFoldersOnlyLine) {
+  TempDir dir;
+  // Three traces 1 m apart by their headers, a two-row track 10 m long: spread along it. A
+  // byte-order mark, CR line ends, a comment and a blank line are passed over.
+  writeSmallDt1(dir / "x.DT1", {0.0f, 1.0f, 2.0f});
+  std::ofstream(dir / "GPS.xyz")
+      << "\xEF\xBB\xBF# easting, northing, elevation\r\n"
+         "500000.0, 4000000.0, 100.0\r\n\r\n500006.0, 4000008.0, 104.0\r\n";
   const GprFile x = readGprFile(dir / "x.DT1");
   EXPECT_EQ(x.info.projected_track, dir / "GPS.xyz");
+  EXPECT_TRUE(x.info.projected_track_problem.empty()) << x.info.projected_track_problem;
   EXPECT_TRUE(x.info.has_gnss);
   ASSERT_EQ(x.channels[0].positions().size(), 3u);
   EXPECT_NEAR(x.channels[0].positions()[1].tx_m.x(), 500003.0, 1e-9);  // half way
   EXPECT_NEAR(x.channels[0].positions()[1].rx_m.y(), 4000004.0, 1e-9);
   EXPECT_NEAR(x.channels[0].positions()[2].tx_m.z(), 104.0, 1e-9);
 
-  // A row that is not three numbers, and a track of one row: errors naming the file.
-  std::ofstream(dir / "GPS.xyz") << "500000.0 4000000.0 100.0\n500006.0 north 104.0\n";
-  EXPECT_NE(
-      errorOf([&] {
-        readGprFile(dir / "x.DT1");
-      }).find("GPS.xyz: line 2: expected x, y, z (three numbers), got '500006.0 north 104.0'"),
-      std::string::npos);
-  std::ofstream(dir / "GPS.xyz") << "500000.0 4000000.0 100.0\n";
-  EXPECT_NE(errorOf([&] {
-              readGprFile(dir / "x.DT1");
-            }).find("GPS.xyz: 1 position(s); a track needs at least two"),
+  // Header positions counting down (the line walked from its far end): the first trace is still
+  // at the track's start. A row per trace is taken as it is.
+  writeSmallDt1(dir / "x.DT1", {4.0f, 3.0f, 0.0f});
+  const GprFile down = readGprFile(dir / "x.DT1");
+  EXPECT_NEAR(down.channels[0].positions()[0].tx_m.x(), 500000.0, 1e-9);
+  EXPECT_NEAR(down.channels[0].positions()[1].tx_m.x(), 500001.5, 1e-9);  // a quarter
+  EXPECT_NEAR(down.channels[0].positions()[2].tx_m.y(), 4000008.0, 1e-9);
+  std::ofstream(dir / "GPS.xyz") << "1 2 3\n4 5 6\n7 8 9\n";
+  EXPECT_NEAR(readGprFile(dir / "x.DT1").channels[0].positions()[1].tx_m.y(), 5.0, 1e-12);
+
+  // Read by a bare name from inside the folder: the same line, not a second one.
+  const fs::path was = fs::current_path();
+  fs::current_path(dir / "");
+  const GprFile bare = readGprFile("x.DT1");
+  fs::current_path(was);
+  EXPECT_EQ(bare.info.projected_track, fs::path("GPS.xyz"));
+
+  // A row that is not three numbers, a track of one row, rows at one place: the line still reads,
+  // on its header positions, with the problem named (run refuses to place it by the track).
+  const auto problemOf = [&](const std::string& content) {
+    std::ofstream(dir / "GPS.xyz") << content;
+    const GprFile f = readGprFile(dir / "x.DT1");
+    EXPECT_TRUE(f.info.projected_track.empty());
+    EXPECT_FALSE(f.info.has_gnss);
+    EXPECT_NEAR(f.channels[0].positions()[0].tx_m.x(), 4.0, 1e-9);
+    return f.info.projected_track_problem;
+  };
+  EXPECT_NE(problemOf("500000.0 4000000.0 100.0\n500006.0 north 104.0\n")
+                .find("GPS.xyz: line 2: expected x, y, z (three numbers), got '500006.0 north "
+                      "104.0'"),
+            std::string::npos);
+  EXPECT_NE(problemOf("1 2 3 4\n5 6 7 8\n").find("GPS.xyz: line 1: expected x, y, z"),
+            std::string::npos);
+  EXPECT_NE(problemOf("500000.0 4000000.0 100.0\n")
+                .find("GPS.xyz: 1 position(s); a track needs "
+                      "at least two"),
+            std::string::npos);
+  EXPECT_NE(problemOf("5 5 1\n5 5 2\n").find("GPS.xyz: every position is the same place"),
             std::string::npos);
 
-  // Beside a second DT1 line the track could be either's: neither takes it.
+  // Beside a second DT1 line (of either case) the track could be either's: neither takes it.
   std::ofstream(dir / "GPS.xyz") << "500000.0, 4000000.0, 100.0\n500006.0, 4000008.0, 104.0\n";
-  fs::copy_file(dir / "x.HD", dir / "y.HD");
-  fs::copy_file(dir / "x.DT1", dir / "y.DT1");
+  writeSmallDt1(dir / "y.dt1", {0.0f, 1.0f, 2.0f});
   const GprFile two = readGprFile(dir / "x.DT1");
   EXPECT_TRUE(two.info.projected_track.empty());
+  EXPECT_TRUE(two.info.projected_track_problem.empty());
   EXPECT_FALSE(two.info.has_gnss);
-  EXPECT_NEAR(two.channels[0].positions()[2].tx_m.x(), 2.0, 1e-9);  // along the line
+  EXPECT_NEAR(two.channels[0].positions()[2].tx_m.x(), 0.0, 1e-9);  // along the line
 }
 
 TEST(Synthetic, Dt1FloatVariantAndRd7) {

@@ -27,22 +27,25 @@ void runInfo(const InfoArgs& a) {
   const io::GprFile file = io::readGprFile(a.input);
   const io::GprFileInfo& i = file.info;
   if (a.json) {
-    const nlohmann::json j = {{"file", a.input},
-                              {"format", std::string(io::formatName(i.format))},
-                              {"samples", i.samples},
-                              {"traces", i.traces},
-                              {"channels", i.channels},
-                              {"bits", i.bits},
-                              {"time_window_ns", i.time_window_ns},
-                              {"dt_ns", i.dt_ns},
-                              {"frequency_mhz", orNull(i.frequency_mhz)},
-                              {"trace_spacing_m", orNull(i.trace_spacing_m)},
-                              {"scans_per_second", orNull(i.scans_per_second)},
-                              {"relative_permittivity", orNull(i.relative_permittivity)},
-                              {"has_gnss", i.has_gnss},
-                              {"antenna", i.antenna},
-                              {"instrument", i.instrument},
-                              {"trailing_bytes", i.trailing_bytes}};
+    const nlohmann::json j = {
+        {"file", a.input},
+        {"format", std::string(io::formatName(i.format))},
+        {"samples", i.samples},
+        {"traces", i.traces},
+        {"channels", i.channels},
+        {"bits", i.bits},
+        {"time_window_ns", i.time_window_ns},
+        {"dt_ns", i.dt_ns},
+        {"frequency_mhz", orNull(i.frequency_mhz)},
+        {"trace_spacing_m", orNull(i.trace_spacing_m)},
+        {"scans_per_second", orNull(i.scans_per_second)},
+        {"relative_permittivity", orNull(i.relative_permittivity)},
+        {"has_gnss", i.has_gnss},
+        {"projected_track", i.projected_track.empty() ? nlohmann::json(nullptr)
+                                                      : nlohmann::json(i.projected_track.string())},
+        {"antenna", i.antenna},
+        {"instrument", i.instrument},
+        {"trailing_bytes", i.trailing_bytes}};
     fmt::print("{}\n", j.dump(2));
     return;
   }
@@ -66,7 +69,11 @@ void runInfo(const InfoArgs& a) {
     fmt::print("permittivity     {:g} (the header's setting, {:.3f} m/ns)\n",
                *i.relative_permittivity,
                units::kSpeedOfLight_m_per_s * 1e-9 / std::sqrt(*i.relative_permittivity));
-  fmt::print("GNSS             {}\n", i.has_gnss ? "yes" : "no");
+  if (!i.projected_track.empty())
+    fmt::print("GNSS             projected track {} (its CRS not stated)\n",
+               i.projected_track.string());
+  else
+    fmt::print("GNSS             {}\n", i.has_gnss ? "yes" : "no");
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 /// \file
 /// Reading any supported GPR line file into Radargrams, and writing the open formats.
 ///
-/// Formats in: GSSI DZT (+ DZG), Sensors & Software DT1 + HD (+ GPS), MALA RD3/RD7 + RAD (+ COR),
+/// Formats in: GSSI DZT (+ DZG), Sensors & Software DT1 + HD (+ GPS, or a GPS.xyz track beside a
+/// folder's only DT1), MALA RD3/RD7 + RAD (+ COR),
 /// SEG-Y (rev 1), gprMax HDF5 output. Formats out: gprMax HDF5 and SEG-Y. Every reader fills the
 /// same Radargram: float32 samples (unsigned formats centred by subtracting 2^(bits-1), nothing
 /// else scaled), dt, time zero, trace positions or distances when the file knows them, antenna
@@ -47,6 +48,9 @@ struct GprFileInfo {
   /// The file that gave the traces projected positions (easting, northing, height: a DT1's
   /// GPS.xyz), empty if none. It does not state its CRS: whoever places the line must know it.
   std::filesystem::path projected_track;
+  /// Why a GPS.xyz beside the line was not used (its file and the problem: a malformed row, too
+  /// few rows), empty if there was none or it was used; reading the line does not fail on it.
+  std::string projected_track_problem;
   std::string antenna;     ///< antenna name as the file gives it
   std::string instrument;  ///< recording system, when stated
   /// Bytes after the last whole trace (a recording cut short), left out of the data.
