@@ -3,6 +3,8 @@
 //
 // BM_RawRead: the baseline, reading the file's bytes into memory (page cache) and nothing else.
 // BM_Read<Format>: the reader on the same file; bytes/s comparable with the baseline.
+// BM_Fingerprint<Format>: the survey fingerprint's read of the same line's files (the B-scan and
+//   the companions the reader takes: DZT alone, DT1 + HD + GPS.xyz), `run`'s extra pass over them.
 // BM_ConvertDztToSegy: read the DZT and write it as SEG-Y (to /tmp).
 // BM_Chain1000x512: dewow, background removal, band-pass, SEC gain and Kirchhoff migration of a
 //   synthetic 1000-trace x 512-sample line with point diffractors; BM_Stolt1000x512 alone.
@@ -12,7 +14,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
+#include "gprmap/core/file_checksum.h"
 #include "gprmap/io/gpr_file.h"
 #include "gprmap/proc/filters.h"
 #include "gprmap/proc/migration.h"
@@ -49,6 +54,20 @@ void BM_Read(benchmark::State& state, fs::path path) {
 }
 BENCHMARK_CAPTURE(BM_Read, dzt, kDzt);
 BENCHMARK_CAPTURE(BM_Read, dt1, kDt1);
+
+void BM_Fingerprint(benchmark::State& state, std::vector<fs::path> files) {
+  std::uintmax_t size = 0;
+  for (const fs::path& f : files) size += fs::file_size(f);
+  for (auto _ : state) {
+    std::string fingerprint = filesFingerprint(files);
+    benchmark::DoNotOptimize(fingerprint.data());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * size));
+}
+BENCHMARK_CAPTURE(BM_Fingerprint, dzt, std::vector<fs::path>{kDzt});
+BENCHMARK_CAPTURE(BM_Fingerprint, dt1,
+                  std::vector<fs::path>{kDt1, kReal / "GPRPy_SnS_ComOffs" / "XLINE00.HD",
+                                        kReal / "GPRPy_SnS_ComOffs" / "GPS.xyz"});
 
 void BM_ConvertDztToSegy(benchmark::State& state) {
   const auto size = fs::file_size(kDzt);
