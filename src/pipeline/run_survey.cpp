@@ -166,6 +166,19 @@ int fusedClass(int completed, const survey::SparsePoint& apex, bool apex_classes
 /// where the classifier's are.
 constexpr double kSparseLineSpacing_m = 0.5;
 
+/// Parallel lines this far apart or more [m] cross a utility a spacing or more apart, beyond the
+/// link classifier's default reach (1 m): there the link reaches kWideLinkSpacings spacings, so
+/// that a utility crossing them is one object, not one a line. Chosen under a rule written first on
+/// simulated surveys with lines 1.3 m apart, and kept off nearer lines, where a longer link merged
+/// neighbouring objects (models/apex_classifier.md, "Linking across lines a metre apart").
+constexpr double kWideLineSpacing_m = 0.95;
+constexpr double kWideLinkSpacings = 1.2;
+
+double linkDistanceFor(double link_distance_m, const std::optional<double>& spacing_m) {
+  if (!spacing_m || *spacing_m < kWideLineSpacing_m) return link_distance_m;
+  return std::max(link_distance_m, kWideLinkSpacings * *spacing_m);
+}
+
 /// How far completion looks for another apex to corroborate one (complete/corroboration.h): an
 /// object crossed by a survey whose parallel lines are `spacing` apart is seen by neighbouring
 /// lines within about twice that, and never nearer than the data sets the rule was chosen on
@@ -493,6 +506,7 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
       classify.apex_classes_for_all ||
       (report.line_spacing_m && *report.line_spacing_m > kSparseLineSpacing_m);
   report.classes_from_apexes = classify.apex_classes_for_all;
+  classify.link_distance_m = linkDistanceFor(classify.link_distance_m, report.line_spacing_m);
   survey::classifyByLinking(points, classify);
   std::map<std::string, std::set<int>> objects;
   for (const survey::SparsePoint& p : points) objects[className(p.class_id)].insert(p.object);

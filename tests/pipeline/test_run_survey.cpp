@@ -367,6 +367,34 @@ TEST(RunSurvey, SparseLinesTakeEveryClassFromTheApexes) {
     EXPECT_TRUE(r.objects_per_class.count(name)) << name << ": a class no apex has";
 }
 
+// Lines a metre apart cross each utility about a metre apart: the link reaches 1.2 spacings there
+// (run_survey.cpp, kWideLinkSpacings), so the oracle's six apexes of the main, the PVC pipe and the
+// cable on two lines are three objects. With the 1 m link of nearer lines they were four.
+TEST(RunSurvey, LinesAMetreApartLinkEachUtilityIntoOneObject) {
+  const sim::Scene scene = sim::Scene::load(kExamples / "scenes" / "street_crossing.json");
+  nlohmann::json plan_json;
+  std::ifstream(kExamples / "surveys" / "street_crossing_grid.json") >> plan_json;
+  plan_json["lines"] = nlohmann::json::array();
+  for (double y : {0.45, 1.45})
+    plan_json["lines"].push_back({{"start_m", {0.3, y}}, {"end_m", {2.9, y}}});
+  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "metre plan");
+  const auto dir = gprmap::testing::freshTempFolder("run_metre_lines");
+  sim::SurveySimulationOptions sim_options;
+  sim_options.mode = sim::SurveySimulationOptions::Mode::kFast;
+  sim::simulateSurvey(scene, plan, plan_json, dir / "survey", sim_options);
+  RunOptions o;
+  o.method = "truth";
+  o.complete = "none";
+  o.descriptors = "none";
+  const RunReport r = runSurvey(dir / "survey", dir / "store", o);
+  ASSERT_TRUE(r.line_spacing_m);
+  EXPECT_NEAR(*r.line_spacing_m, 1.0, 0.005);
+  EXPECT_EQ(r.detections, 6u);
+  int objects = 0;
+  for (const auto& [name, n] : r.objects_per_class) objects += n;
+  EXPECT_EQ(objects, 3);
+}
+
 // The main job as a user runs it (ParNet, GPRNet). Measured: every cell near each object of its
 // class (main 588 pipe, PVC 550 pipe, cable 345 cable): the runs' classes, from the apex
 // classifier's votes (detect/apex_classifier.h), decide between pipe and cable where GPRNet's
