@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <vector>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -332,23 +333,28 @@ TEST(RunSurvey, CompletionMapsDenseLabelledPipesAroundTheirSurfaces) {
   EXPECT_FALSE(fs::exists(dir / "store3" / "tileset.json"));
 }
 
+/// The street crossing surveyed (fast mode) by lines across the utilities, x from 0.3 to 2.9 m, at
+/// each of `ys` [m], into `folder`.
+void simulateStreetCrossingAcross(const std::vector<double>& ys, const fs::path& folder) {
+  const sim::Scene scene = sim::Scene::load(kExamples / "scenes" / "street_crossing.json");
+  nlohmann::json plan_json;
+  std::ifstream(kExamples / "surveys" / "street_crossing_grid.json") >> plan_json;
+  plan_json["lines"] = nlohmann::json::array();
+  for (double y : ys) plan_json["lines"].push_back({{"start_m", {0.3, y}}, {"end_m", {2.9, y}}});
+  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "plan across");
+  sim::SurveySimulationOptions sim_options;
+  sim_options.mode = sim::SurveySimulationOptions::Mode::kFast;
+  sim::simulateSurvey(scene, plan, plan_json, folder, sim_options);
+}
+
 // Lines farther apart than 0.5 m (here three, 0.8 m apart) cross each object once or twice:
 // every class comes from the apex classifier (kSparseLineSpacing_m in run_survey.cpp), so every
 // dense cell has the class of an apex, whatever GPRNet's segmentation says. Measured: a pipe, a
 // cable and a void (the water-filled PVC pipe, which the classifier often takes for a water-filled
 // cavity: models/apex_classifier.md); 607, 282 and 442 cells.
 TEST(RunSurvey, SparseLinesTakeEveryClassFromTheApexes) {
-  const sim::Scene scene = sim::Scene::load(kExamples / "scenes" / "street_crossing.json");
-  nlohmann::json plan_json;
-  std::ifstream(kExamples / "surveys" / "street_crossing_grid.json") >> plan_json;
-  plan_json["lines"] = nlohmann::json::array();
-  for (double y : {0.4, 1.2, 2.0})
-    plan_json["lines"].push_back({{"start_m", {0.3, y}}, {"end_m", {2.9, y}}});
-  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "sparse plan");
   const auto dir = gprmap::testing::freshTempFolder("run_sparse_lines");
-  sim::SurveySimulationOptions sim_options;
-  sim_options.mode = sim::SurveySimulationOptions::Mode::kFast;
-  sim::simulateSurvey(scene, plan, plan_json, dir / "survey", sim_options);
+  simulateStreetCrossingAcross({0.4, 1.2, 2.0}, dir / "survey");
   RunOptions o;
   o.descriptors = "none";
   const RunReport r = runSurvey(dir / "survey", dir / "store", o);
@@ -371,17 +377,8 @@ TEST(RunSurvey, SparseLinesTakeEveryClassFromTheApexes) {
 // (run_survey.cpp, kWideLinkSpacings), so the oracle's six apexes of the main, the PVC pipe and the
 // cable on two lines are three objects. With the 1 m link of nearer lines they were four.
 TEST(RunSurvey, LinesAMetreApartLinkEachUtilityIntoOneObject) {
-  const sim::Scene scene = sim::Scene::load(kExamples / "scenes" / "street_crossing.json");
-  nlohmann::json plan_json;
-  std::ifstream(kExamples / "surveys" / "street_crossing_grid.json") >> plan_json;
-  plan_json["lines"] = nlohmann::json::array();
-  for (double y : {0.45, 1.45})
-    plan_json["lines"].push_back({{"start_m", {0.3, y}}, {"end_m", {2.9, y}}});
-  const sim::SurveyPlan plan = sim::SurveyPlan::fromJson(plan_json, scene, "metre plan");
   const auto dir = gprmap::testing::freshTempFolder("run_metre_lines");
-  sim::SurveySimulationOptions sim_options;
-  sim_options.mode = sim::SurveySimulationOptions::Mode::kFast;
-  sim::simulateSurvey(scene, plan, plan_json, dir / "survey", sim_options);
+  simulateStreetCrossingAcross({0.45, 1.45}, dir / "survey");
   RunOptions o;
   o.method = "truth";
   o.complete = "none";
