@@ -127,31 +127,27 @@ std::vector<Eigen::Vector3d> alongTrack(const std::vector<Eigen::Vector3d>& trac
   return out;
 }
 
-/// The traces' projected positions from the GPS.xyz `xyz`: a row per trace, or else the track
-/// with the traces spread along it by their header positions' distance from the first trace's
-/// (its length scaled to the line's). Sets `problem` instead where it cannot.
-std::optional<std::vector<Eigen::Vector3d>> tracePositionsOnTrack(
-    const fs::path& xyz, const std::vector<double>& distance_m, const std::string& name,
-    std::string& problem) {
+/// The traces' projected positions from the GPS.xyz `xyz` (as `rows`): a row per trace, or else
+/// the track with the traces spread along it by their header positions' distance from the first
+/// trace's (its length scaled to the line's); or the problem that keeps them from it.
+XyzTrack tracePositionsOnTrack(const fs::path& xyz, const std::vector<double>& distance_m,
+                               const std::string& name) {
   XyzTrack track = readXyz(xyz);
-  if (!track.problem.empty()) {
-    problem = track.problem;
-    return std::nullopt;
-  }
-  if (track.rows.size() == distance_m.size()) return track.rows;
+  if (!track.problem.empty() || track.rows.size() == distance_m.size()) return track;
   const auto [lo, hi] = std::minmax_element(distance_m.begin(), distance_m.end());
   if (!(*hi > *lo)) {
-    problem = fmt::format(
+    track.problem = fmt::format(
         "{}: {} positions for {} traces, and the traces' header positions in {} do not say how "
         "far along the track each lies",
         xyz.string(), track.rows.size(), distance_m.size(), name);
-    return std::nullopt;
+    return track;
   }
   // Along the line from its first trace, which lies at the track's start.
   const double first = distance_m.front(), length = std::max(*hi - first, first - *lo);
   std::vector<double> fractions;
   for (double d : distance_m) fractions.push_back(std::abs(d - first) / length);
-  return alongTrack(track.rows, fractions);
+  track.rows = alongTrack(track.rows, fractions);
+  return track;
 }
 
 }  // namespace
@@ -268,11 +264,13 @@ GprFile readDt1(const fs::path& path) {
   rg.positions() = positionsAlongLine(distance_m, rg.antenna().separation_m.value_or(0.0));
   const fs::path xyz = path.parent_path() / "GPS.xyz";
   if (fs::is_regular_file(xyz) && onlyDt1OfFolder(path)) {
-    if (auto track = tracePositionsOnTrack(xyz, distance_m, name, info.projected_track_problem)) {
-      for (std::size_t t = 0; t < traces; ++t) rg.positions()[t] = {(*track)[t], (*track)[t]};
+    const XyzTrack track = tracePositionsOnTrack(xyz, distance_m, name);
+    if (track.problem.empty()) {
+      for (std::size_t t = 0; t < traces; ++t) rg.positions()[t] = {track.rows[t], track.rows[t]};
       info.projected_track = xyz;
     } else {
-      log::warn("{} (the line keeps its header positions)", info.projected_track_problem);
+      info.projected_track_problem = track.problem;
+      log::warn("{} (the line keeps its header positions)", track.problem);
     }
   }
   const fs::path gps = companion(path, {".GPS", ".gps"});

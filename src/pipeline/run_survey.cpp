@@ -96,9 +96,12 @@ void giveTracePositionsFromPoses(Radargram& line, const std::vector<survey::Pose
   }
 }
 
-/// A line to be placed by its own positions whose GPS.xyz the reader did not use stops the run
-/// with the reason: the file's problem (the reader only warned), or the folder's other DT1 lines.
-void requireNoTrackProblem(const io::GprFileInfo& info, const fs::path& bscan) {
+/// Checks a line with neither a trajectory file nor GNSS fixes, which only its own projected
+/// positions can place: the reason its GPS.xyz was not used (the file's problem, which the reader
+/// only warned about, or the folder's other DT1 lines), and, where it was, that the CRS it is in
+/// was given (`crs_given`).
+void requirePlaceableByOwnPositions(const io::GprFileInfo& info, const fs::path& bscan,
+                                    bool crs_given) {
   if (!info.projected_track_problem.empty()) throw FormatError(info.projected_track_problem);
   const fs::path xyz = bscan.parent_path() / "GPS.xyz";
   if (info.format == io::GprFormat::kDt1 && info.projected_track.empty() &&
@@ -109,13 +112,11 @@ void requireNoTrackProblem(const io::GprFileInfo& info, const fs::path& bscan) {
         "holding other DT1 lines too (give the line its own {})",
         bscan.string(), xyz.string(), own.replace_extension(".csv").filename().string()));
   }
-}
-
-std::string projectedTrackNeedsCrs(const fs::path& track) {
-  return fmt::format(
-      "{}: positions are projected in a CRS the file does not state; give it (--crs EPSG:326zz, "
-      "for an existing store the store's)",
-      track.string());
+  if (!info.projected_track.empty() && !crs_given)
+    throw ConfigError(
+        fmt::format("{}: positions are projected in a CRS the file does not state; give it (--crs "
+                    "EPSG:326zz, for an existing store the store's)",
+                    info.projected_track.string()));
 }
 
 /// The CRS for a new store: the UTM zone where the survey starts.
@@ -129,9 +130,7 @@ ProjectedCrs crsForSurvey(const SurveyInput& in) {
   }
   io::GprFile file = io::readGprFile(first.bscan);
   if (file.channels.empty() || file.channels[0].gnss().empty()) {
-    requireNoTrackProblem(file.info, first.bscan);
-    if (!file.info.projected_track.empty())
-      throw ConfigError(projectedTrackNeedsCrs(file.info.projected_track));
+    requirePlaceableByOwnPositions(file.info, first.bscan, /*crs_given=*/false);
     throw FormatError(fmt::format("{}: the line has no trajectory beside it and no GNSS fixes",
                                   first.bscan.string()));
   }
@@ -411,11 +410,8 @@ RunReport runSurvey(const fs::path& survey_folder, const fs::path& store_folder,
     // A trajectory file beside the line, else its own fixes, else its projected positions, in the
     // CRS --crs states (an existing store refuses another than its own, above).
     const bool by_projected_track = line.trajectory.empty() && rg.gnss().empty();
-    if (by_projected_track) {
-      requireNoTrackProblem(file.info, line.bscan);
-      if (!file.info.projected_track.empty() && !options.crs)
-        throw ConfigError(projectedTrackNeedsCrs(file.info.projected_track));
-    }
+    if (by_projected_track)
+      requirePlaceableByOwnPositions(file.info, line.bscan, options.crs.has_value());
     const survey::Trajectory trajectory =
         !line.trajectory.empty() ? survey::readTrajectory(line.trajectory, crs)
         : by_projected_track && !file.info.projected_track.empty()
