@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -86,9 +87,17 @@ OGRLayerH createLayer(GDALDatasetH ds, const char* name, const SpatialReference&
   return layer;
 }
 
-/// `to_output` maps a store position to the file's coordinates.
-template <class ToOutput>
-void writeFeature(OGRLayerH layer, const MappedObject& m, const ToOutput& to_output,
+/// A feature's geometry in the file's coordinates: a point, a line, or a line in parts (cut at
+/// the antimeridian).
+using GeometryParts = std::vector<std::vector<Eigen::Vector3d>>;
+
+OGRGeometryH lineString(const std::vector<Eigen::Vector3d>& points) {
+  OGRGeometryH g = OGR_G_CreateGeometry(wkbLineString25D);
+  for (const Eigen::Vector3d& p : points) OGR_G_AddPoint(g, p.x(), p.y(), p.z());
+  return g;
+}
+
+void writeFeature(OGRLayerH layer, const MappedObject& m, const GeometryParts& parts,
                   const fs::path& shown) {
   const std::unique_ptr<void, decltype(&OGR_F_Destroy)> owned(
       OGR_F_Create(OGR_L_GetLayerDefn(layer)), &OGR_F_Destroy);
@@ -101,17 +110,48 @@ void writeFeature(OGRLayerH layer, const MappedObject& m, const ToOutput& to_out
                           m.extent_along_m, m.extent_across_m, m.extent_vertical_m};
   for (std::size_t k = 0; k < std::size(kRealFields); ++k)
     OGR_F_SetFieldDouble(f, field(kRealFields[k]), reals[k]);
-  OGRGeometryH g = OGR_G_CreateGeometry(m.line ? wkbLineString25D : wkbPoint25D);
-  OGR_F_SetGeometryDirectly(f, g);  // the feature owns it from here
-  for (const Eigen::Vector3d& v : m.vertices_P) {
-    const Eigen::Vector3d out = to_output(v);
-    if (m.line)
-      OGR_G_AddPoint(g, out.x(), out.y(), out.z());
-    else
-      OGR_G_SetPoint(g, 0, out.x(), out.y(), out.z());
+  OGRGeometryH g = nullptr;
+  if (!m.line) {
+    const Eigen::Vector3d& p = parts.front().front();
+    g = OGR_G_CreateGeometry(wkbPoint25D);
+    OGR_G_SetPoint(g, 0, p.x(), p.y(), p.z());
+  } else if (parts.size() == 1) {
+    g = lineString(parts.front());
+  } else {
+    g = OGR_G_CreateGeometry(wkbMultiLineString25D);
+    for (const auto& part : parts) OGR_G_AddGeometryDirectly(g, lineString(part));
   }
+  OGR_F_SetGeometryDirectly(f, g);  // the feature owns it from here
   if (OGR_L_CreateFeature(layer, f) != OGRERR_NONE)
     gdalFail(shown, fmt::format("cannot write object {}", m.id));
+}
+
+/// A line of [longitude, latitude, height] vertices cut where it crosses the antimeridian, as
+/// RFC 7946 (section 3.1.9) asks: each part ends at 180 or -180 and the next begins on the other
+/// side, latitude and height interpolated at the cut. GDAL 3.6 cuts lines itself but gives the
+/// cut vertices their latitude as height, so the cut is made here and GDAL leaves it be.
+GeometryParts cutAtAntimeridian(const std::vector<Eigen::Vector3d>& line) {
+  GeometryParts parts(1);
+  const auto append = [&](const Eigen::Vector3d& p) {
+    if (parts.back().empty() || parts.back().back() != p) parts.back().push_back(p);
+  };
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    if (k > 0 && std::abs(line[k].x() - line[k - 1].x()) > 180.0) {
+      const Eigen::Vector3d& a = line[k - 1];
+      const double side = a.x() > 0.0 ? 1.0 : -1.0;  // the antimeridian's longitude on a's side
+      const double b_lon = line[k].x() + 360.0 * side;
+      const double t = (180.0 * side - a.x()) / (b_lon - a.x());
+      const Eigen::Vector3d cut = a + t * (Eigen::Vector3d(b_lon, line[k].y(), line[k].z()) - a);
+      append(Eigen::Vector3d(180.0 * side, cut.y(), cut.z()));
+      parts.emplace_back();
+      append(Eigen::Vector3d(-180.0 * side, cut.y(), cut.z()));
+    }
+    append(line[k]);
+  }
+  parts.erase(
+      std::remove_if(parts.begin(), parts.end(), [](const auto& part) { return part.size() < 2; }),
+      parts.end());
+  return parts.empty() ? GeometryParts{line} : parts;
 }
 
 std::string lowerExtension(const fs::path& file) {
@@ -165,13 +205,13 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
                                     const_cast<char**>(layer_options), file);
       for (const MappedObject& m : objects) {
         throwIfInterrupted("export geojson");
-        writeFeature(
-            layer, m,
-            [&](const Eigen::Vector3d& p) {
-              const Geodetic g = crs.toGeodetic(p);
-              return Eigen::Vector3d(g.longitude_deg, g.latitude_deg, g.height_m);
-            },
-            file);
+        std::vector<Eigen::Vector3d> lon_lat_h;
+        for (const Eigen::Vector3d& p : m.vertices_P) {
+          const Geodetic g = crs.toGeodetic(p);
+          lon_lat_h.emplace_back(g.longitude_deg, g.latitude_deg, g.height_m);
+        }
+        writeFeature(layer, m, m.line ? cutAtAntimeridian(lon_lat_h) : GeometryParts{lon_lat_h},
+                     file);
       }
       ds.close();
     }
@@ -197,8 +237,7 @@ VectorExportReport exportVector(const tiles::TileStore& store, const fs::path& f
       gdalFail(file, "cannot start a transaction");
     for (const MappedObject& m : objects) {
       throwIfInterrupted("export gpkg");
-      writeFeature(
-          m.line ? lines : points, m, [](const Eigen::Vector3d& p) { return p; }, file);
+      writeFeature(m.line ? lines : points, m, GeometryParts{m.vertices_P}, file);
     }
     if (GDALDatasetCommitTransaction(ds.get()) != OGRERR_NONE)
       gdalFail(file, "cannot commit the features");

@@ -211,6 +211,64 @@ TEST_F(VectorExport, GeoJsonIsRfc7946InWgs84) {
   EXPECT_TRUE(found_start);
 }
 
+// Fiji lies across the antimeridian. A cable laid due east over it, in a store in zone 60, is one
+// line in the store's CRS and two parts in the GeoJSON (RFC 7946 3.1.9): one ending at 180, one
+// beginning at -180, at the same latitude and height there. Every vertex keeps the cable's
+// height (GDAL 3.6, left to cut the line itself, gave the cut vertices their latitude as height).
+TEST(VectorExportAntimeridian, ALineOverItIsCutThereAndKeepsItsHeights) {
+  const auto dir = gprmap::testing::freshTempFolder("vector_antimeridian");
+  tiles::StoreOptions o;
+  o.crs = ProjectedCrs(60, false);
+  constexpr double kHeight_m = 10.0, kLatitude_deg = -16.8;
+  const Eigen::Vector3d west = o.crs.toProjected({kLatitude_deg, 179.99998, kHeight_m});
+  const Eigen::Vector3d east = o.crs.toProjected({kLatitude_deg, -179.99998, kHeight_m});
+  Scene s;
+  addTube(s, west, east - west, 0.0, "cable", 0.5);
+  tiles::TileStore store = tiles::TileStore::create(dir / "s", o);
+  store.ingest("fiji", "test/fiji", s.observations);
+  ASSERT_EQ(mappedObjects(store).size(), 1u);
+  ASSERT_TRUE(mappedObjects(store).front().line);
+
+  const fs::path file = dir / "objects.geojson";
+  exportVector(store, file, VectorFormat::kGeoJson);
+  std::ifstream in(file);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc.at("features").size(), 1u);
+  const auto& g = doc.at("features").at(0).at("geometry");
+  ASSERT_EQ(g.at("type"), "MultiLineString");
+  const auto& parts = g.at("coordinates");
+  ASSERT_EQ(parts.size(), 2u);
+  const auto& west_end = parts.at(0).back();
+  const auto& east_start = parts.at(1).front();
+  EXPECT_EQ(west_end.at(0).get<double>(), 180.0);
+  EXPECT_EQ(east_start.at(0).get<double>(), -180.0);
+  EXPECT_NEAR(west_end.at(1).get<double>(), east_start.at(1).get<double>(), 1e-12);
+  EXPECT_NEAR(west_end.at(2).get<double>(), east_start.at(2).get<double>(), 1e-9);
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    for (const auto& v : parts.at(k)) {
+      const double lon = v.at(0).get<double>();
+      EXPECT_TRUE(k == 0 ? lon > 179.9999 : lon < -179.9999) << lon;
+      EXPECT_NEAR(v.at(1).get<double>(), kLatitude_deg, kPositionTolerance_m * 1e-5);
+      EXPECT_NEAR(v.at(2).get<double>(), kHeight_m, kPositionTolerance_m) << "part " << k;
+    }
+
+  // The GeoPackage, in zone 60's metres, has no antimeridian: one line.
+  const fs::path gpkg = dir / "objects.gpkg";
+  exportVector(store, gpkg, VectorFormat::kGeoPackage);
+  GDALAllRegister();
+  GDALDatasetH ds =
+      GDALOpenEx(gpkg.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
+  ASSERT_NE(ds, nullptr);
+  OGRLayerH lines = GDALDatasetGetLayerByName(ds, "utility_lines");
+  ASSERT_NE(lines, nullptr);
+  OGR_L_ResetReading(lines);
+  OGRFeatureH f = OGR_L_GetNextFeature(lines);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(wkbFlatten(OGR_G_GetGeometryType(OGR_F_GetGeometryRef(f))), wkbLineString);
+  OGR_F_Destroy(f);
+  GDALClose(ds);
+}
+
 TEST_F(VectorExport, GeoPackageReadsBackThroughGdalInTheStoresCrs) {
   const fs::path file = dir_ / "objects.gpkg";
   exportVector(*store_, file, VectorFormat::kGeoPackage);
