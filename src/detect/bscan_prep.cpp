@@ -111,6 +111,11 @@ double directWaveTimeZero_s(const Radargram& raw, double offset_m) {
   return (s + frac) * raw.dt_s() - offset_m / units::kSpeedOfLight_m_per_s;
 }
 
+std::optional<std::vector<double>> fileAlongLineDistances_m(const Radargram& raw) {
+  if (auto own = raw.alongLineDistances_m()) return own;
+  return distancesAlongGnssFixes(raw);  // a MALA line with its COR fixes
+}
+
 double medianSpacing(const std::vector<double>& x) {
   std::vector<double> d;
   for (std::size_t i = 1; i < x.size(); ++i) d.push_back(std::abs(x[i] - x[i - 1]));
@@ -193,10 +198,8 @@ PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options
     out.x_m.resize(raw.traces());
     for (std::size_t t = 0; t < raw.traces(); ++t)
       out.x_m[t] = static_cast<double>(t) * *options.trace_spacing_m;
-  } else if (auto own = raw.alongLineDistances_m()) {
+  } else if (auto own = fileAlongLineDistances_m(raw)) {
     out.x_m = std::move(*own);
-  } else if (auto fixes = distancesAlongGnssFixes(raw)) {  // a MALA line with its COR fixes
-    out.x_m = std::move(*fixes);
   } else {
     throw ConfigError(fmt::format(
         "{}: the file has no trace positions, spacing or GNSS fixes; give --trace-spacing-m",

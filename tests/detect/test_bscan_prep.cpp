@@ -65,6 +65,12 @@ TEST(BscanPrep, DistancesAlongTheGnssFixesWhereTheFileHasNoSpacing) {
   ASSERT_EQ(b.x_m.size(), 20u);
   for (std::size_t t = 0; t <= 18; ++t) EXPECT_NEAR(b.x_m[t], 0.5 * double(t), 2e-3) << t;
   EXPECT_NEAR(b.x_m[19] - b.x_m[18], 0.3, 2e-3);
+  // The same distances are the file's own to detect's note on a replaced spacing.
+  const std::optional<std::vector<double>> own = fileAlongLineDistances_m(rg);
+  ASSERT_TRUE(own);
+  EXPECT_EQ(*own, b.x_m);
+  EXPECT_NEAR(medianSpacing(*own), 0.5, 2e-3);
+  EXPECT_FALSE(fileAlongLineDistances_m(ripple(100, 20)));
   BscanPrepOptions given;  // a spacing given wins over the fixes
   given.trace_spacing_m = 0.1;
   EXPECT_NEAR(prepareBscan(rg, given, "line.rd3").x_m[10], 1.0, 1e-12);

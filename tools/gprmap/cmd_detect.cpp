@@ -92,10 +92,10 @@ void warnAgainstHeaderVelocity(const std::vector<detect::Detection>& detections,
   }
 }
 
-/// Tells the user when --trace-spacing-m replaces a spacing the file gives (its header's or its
-/// positions' median step) that differs from it by more than 1 %.
+/// Tells the user when --trace-spacing-m replaces a spacing the file gives (its header's, or the
+/// median step of its positions or GNSS fixes) that differs from it by more than 1 %.
 void noteReplacedSpacing(const Radargram& rg, double given_m, const std::string& path) {
-  const std::optional<std::vector<double>> own = rg.alongLineDistances_m();
+  const std::optional<std::vector<double>> own = detect::fileAlongLineDistances_m(rg);
   if (!own) return;
   const double median = detect::medianSpacing(*own);
   if (median > 0.0 && std::abs(given_m - median) > 0.01 * median)

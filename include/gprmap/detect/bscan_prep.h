@@ -97,6 +97,11 @@ bool hasSignal(const Radargram& rg);
 PreparedBscan prepareBscan(const Radargram& raw, const BscanPrepOptions& options,
                            const std::string& what);
 
+/// The traces' distances along the line as the file gives them: its positions or stated spacing,
+/// else its GNSS fixes (one a trace; each step the horizontal distance between consecutive fixes);
+/// none where it gives neither. What prepareBscan uses when no spacing is given.
+std::optional<std::vector<double>> fileAlongLineDistances_m(const Radargram& raw);
+
 /// Median of the steps between consecutive distances in `x_m` (absolute); 0 for fewer than two.
 double medianSpacing(const std::vector<double>& x_m);
 
