@@ -11,6 +11,7 @@
 
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
+#include "run_tracking.h"
 
 namespace gprmap::survey {
 namespace {
@@ -76,6 +77,7 @@ void LinkClassifierOptions::validate() const {
   if (!(link_distance_m > 0.0)) throw ConfigError("link distance must be > 0 m");
   if (!(depth_tolerance_m >= 0.0)) throw ConfigError("depth tolerance must be >= 0 m");
   if (min_points_for_run < 2) throw ConfigError("a utility run needs at least 2 points");
+  if (!(run_width_m > 0.0)) throw ConfigError("run width must be > 0 m");
   if (!(max_run_width_ratio > 0.0 && max_run_width_ratio < 1.0)) {
     throw ConfigError("run width ratio must be in (0, 1)");
   }
@@ -85,12 +87,28 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
   options.validate();
   const int stone = classId("stone"), pipe = classId("pipe"), cable = classId("cable");
   const std::size_t n = points.size();
-  // For every point, its nearest point on each other line (within the link distance and the
-  // depth tolerance); mutual nearest neighbours are linked.
+  DisjointSets sets(n);
+  // Straight runs tracked line to line first, then the apexes left over: for every one, its
+  // nearest left-over point on each other line (within the link distance and the depth
+  // tolerance); mutual nearest neighbours are linked.
+  std::vector<bool> in_run(n, false);
+  if (options.track_runs) {
+    RunTrackingOptions tracking;
+    tracking.link_distance_m = options.link_distance_m;
+    tracking.depth_tolerance_m = options.depth_tolerance_m;
+    tracking.width_m = options.run_width_m;
+    tracking.min_points = static_cast<std::size_t>(options.min_points_for_run);
+    for (const std::vector<std::size_t>& run : trackStraightRuns(points, tracking))
+      for (std::size_t k : run) {
+        in_run[k] = true;
+        sets.unite(k, run.front());
+      }
+  }
   std::vector<std::map<int, std::pair<std::size_t, double>>> nearest(n);
   for (std::size_t i = 0; i < n; ++i) {
+    if (in_run[i]) continue;
     for (std::size_t j = 0; j < n; ++j) {
-      if (points[j].line == points[i].line) continue;
+      if (in_run[j] || points[j].line == points[i].line) continue;
       const double d = horizontalDistance(points[i], points[j]);
       const double dz = std::abs(points[i].position_P.z() - points[j].position_P.z());
       if (d > options.link_distance_m || dz > options.depth_tolerance_m + 0.1 * d) continue;
@@ -98,7 +116,6 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
       if (it == nearest[i].end() || d < it->second.second) nearest[i][points[j].line] = {j, d};
     }
   }
-  DisjointSets sets(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (const auto& [line, best] : nearest[i]) {
       const auto back = nearest[best.first].find(points[i].line);

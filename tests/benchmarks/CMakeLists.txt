@@ -22,3 +22,6 @@ target_link_libraries(bench_complete PRIVATE gprmap::complete benchmark::benchma
 add_executable(bench_objects bench_objects.cpp)
 target_link_libraries(bench_objects PRIVATE gprmap::export gprmap::tiles gprmap_pcl
                       benchmark::benchmark gprmap_warnings gprmap_arch)
+add_executable(bench_classify bench_classify.cpp)
+target_link_libraries(bench_classify PRIVATE gprmap::survey benchmark::benchmark gprmap_warnings
+                      gprmap_arch)

@@ -122,6 +122,27 @@ TEST(LinkClassifier, AllApexClassesDecideGroupsThatAreNoRunWhereAsked) {
   EXPECT_EQ(pts[4].class_id, classId("stone"));
 }
 
+// A pipe crossing four lines 0.87 m apart obliquely, and a stone on line 2 a little nearer to the
+// pipe's apex on line 1 than the pipe's own apex on line 2 is. Nearest neighbours alone link the
+// stone into the pipe and split the pipe in two; tracked, the pipe's run predicts its crossing of
+// line 2 and finds its own apex there.
+TEST(LinkClassifier, ARunIsTrackedPastAnApexNearerThanItsNext) {
+  std::vector<SparsePoint> pts;
+  for (int l = 0; l < 4; ++l) pts.push_back(at(1.0 + 0.25 * l, 0.87 * l, -0.40, l));
+  pts.push_back(at(1.2, 0.87 * 2, -0.45, 2));  // the stone
+  std::vector<SparsePoint> untracked = pts;
+  EXPECT_EQ(classifyByLinking(pts, {}), 1);
+  for (int l = 1; l < 4; ++l) EXPECT_EQ(pts[l].object, pts[0].object) << l;
+  for (int l = 0; l < 4; ++l) EXPECT_EQ(pts[l].class_id, classId("pipe")) << l;
+  EXPECT_NE(pts[4].object, pts[0].object);
+  EXPECT_EQ(pts[4].class_id, classId("stone"));
+  LinkClassifierOptions nearest_only;
+  nearest_only.track_runs = false;
+  classifyByLinking(untracked, nearest_only);
+  EXPECT_EQ(untracked[4].object, untracked[1].object);  // what tracking mends
+  EXPECT_NE(untracked[2].object, untracked[1].object);
+}
+
 TEST(LinkClassifier, ParallelPipesStayApartAndCompactGroupsAreStones) {
   std::vector<SparsePoint> pts;
   for (int l = 0; l < 3; ++l) {

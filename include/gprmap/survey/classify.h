@@ -1,9 +1,12 @@
 #pragma once
 /// \file
 /// Classes for sparse apex points before GPRNet segments them (complete module): the way a GPR
-/// interpreter traces utilities, by linking the hyperbolas of neighbouring lines. Points of
-/// different lines that are mutual nearest neighbours within `link_distance_m` (and at similar
-/// depth) are linked; a linked group whose points lie along a straight run is a utility. A
+/// interpreter traces utilities, by linking the hyperbolas of neighbouring lines. Straight runs
+/// are tracked first, line to line (a run predicts where its utility crosses the next line and
+/// takes the apex found there; survey/run_tracking.h), the longest first; the points left over
+/// are linked where they are mutual nearest neighbours of different lines within
+/// `link_distance_m` (and at similar depth). A group whose points lie along a straight run is a
+/// utility. A
 /// utility is a pipe or a cable by its points' apex classes (detect/apex_classifier.h: the larger
 /// product of the two probabilities over the run), or where no point carries them by its median
 /// fitted radius (a cable when small; a pipe when unknown). Any other group is a stone, unless
@@ -28,6 +31,11 @@ struct LinkClassifierOptions {
   double max_run_width_ratio = 0.25;
   /// Runs whose median fitted radius is below this are cables [m].
   double cable_radius_m = 0.03;
+  /// Straight runs are first tracked line to line (each line's apex found where the run so far
+  /// predicts it, within `run_width_m` of its plan line and the depth tolerance of its depth),
+  /// longest first; the apexes left over are then linked as mutual nearest neighbours.
+  bool track_runs = true;
+  double run_width_m = 0.15;
   /// A group that is no run takes the class of the largest product of its apexes' probabilities
   /// over all five classes (where they carry them), instead of being a utility or a stone.
   /// `gprmap run` sets it for surveys whose lines are far apart (pipeline/run_survey.cpp).
