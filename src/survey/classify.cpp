@@ -111,7 +111,7 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
       if (in_run[j] || points[j].line == points[i].line) continue;
       const double d = horizontalDistance(points[i], points[j]);
       const double dz = std::abs(points[i].position_P.z() - points[j].position_P.z());
-      if (d > options.link_distance_m || dz > options.depth_tolerance_m + 0.1 * d) continue;
+      if (!(d <= options.link_distance_m && dz <= options.depth_tolerance_m + 0.1 * d)) continue;
       auto it = nearest[i].find(points[j].line);
       if (it == nearest[i].end() || d < it->second.second) nearest[i][points[j].line] = {j, d};
     }

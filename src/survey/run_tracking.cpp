@@ -58,8 +58,9 @@ RunFit fitRun(const std::vector<SparsePoint>& points, const std::vector<std::siz
 class PlanGrid {
  public:
   PlanGrid(const std::vector<SparsePoint>& points, double cell_m) : cell_m_(cell_m) {
-    for (std::size_t i = 0; i < points.size(); ++i)
-      cells_[key(points[i].position_P.head<2>())].push_back(i);
+    for (std::size_t i = 0; i < points.size(); ++i)  // a point without a place is in no run
+      if (points[i].position_P.allFinite())
+        cells_[key(points[i].position_P.head<2>())].push_back(i);
   }
   /// Every apex in the cells within `reach_m` of the segment from `a` to `b`, each once.
   std::vector<std::size_t> near(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
@@ -186,6 +187,7 @@ std::vector<std::vector<std::size_t>> trackStraightRuns(const std::vector<Sparse
   };
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector2d p = points[i].position_P.head<2>();
+    if (!p.allFinite()) continue;
     for (std::size_t j : grid.near(p, p, options.link_distance_m)) {
       if (j <= i || !seedPair(points[i], points[j], options) || grown_pairs.count(pairKey(i, j)))
         continue;

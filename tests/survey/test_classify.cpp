@@ -143,6 +143,20 @@ TEST(LinkClassifier, ARunIsTrackedPastAnApexNearerThanItsNext) {
   EXPECT_NE(untracked[2].object, untracked[1].object);
 }
 
+// An apex without a place (a NaN coordinate) links to nothing and is in no run.
+TEST(LinkClassifier, AnApexWithoutAPlaceLinksToNothing) {
+  std::vector<SparsePoint> pts;
+  for (int l = 0; l < 3; ++l) pts.push_back(at(1.0, 0.5 * l, -0.5, l));
+  pts.push_back(at(std::nan(""), 1.5, -0.5, 3));
+  for (const bool track : {true, false}) {
+    LinkClassifierOptions o;
+    o.track_runs = track;
+    std::vector<SparsePoint> p = pts;
+    EXPECT_EQ(classifyByLinking(p, o), 1) << track;
+    EXPECT_NE(p[3].object, p[0].object) << track;
+  }
+}
+
 TEST(LinkClassifier, ParallelPipesStayApartAndCompactGroupsAreStones) {
   std::vector<SparsePoint> pts;
   for (int l = 0; l < 3; ++l) {
