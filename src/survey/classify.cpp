@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -88,30 +87,34 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
   const int stone = classId("stone"), pipe = classId("pipe"), cable = classId("cable");
   const std::size_t n = points.size();
   DisjointSets sets(n);
-  // Straight runs tracked line to line first, then the apexes left over: for every one, its
-  // nearest left-over point on each other line (within the link distance and the depth
-  // tolerance); mutual nearest neighbours are linked.
-  std::vector<bool> in_run(n, false);
+  // Straight runs tracked line to line first; a left-over apex that goes on from a run's end in
+  // its direction joins it (a utility that bends). Then every left-over apex (those that joined a
+  // run included, so that a bent tail links on) finds its nearest apex on each other line (within
+  // the link distance and the depth tolerance; a run's apex too, which then blocks the link), and
+  // left-over mutual nearest neighbours are linked.
+  std::vector<bool> linkable(n, true);
   if (options.track_runs) {
     RunTrackingOptions tracking;
     tracking.link_distance_m = options.link_distance_m;
     tracking.depth_tolerance_m = options.depth_tolerance_m;
     tracking.width_m = options.run_width_m;
     tracking.min_points = static_cast<std::size_t>(options.min_points_for_run);
-    for (const std::vector<std::size_t>& run : trackStraightRuns(points, tracking))
+    const std::vector<std::vector<std::size_t>> runs = trackStraightRuns(points, tracking);
+    for (const std::vector<std::size_t>& run : runs)
       for (std::size_t k : run) {
-        in_run[k] = true;
+        linkable[k] = false;
         sets.unite(k, run.front());
       }
+    for (const RunContinuation& c : runContinuations(points, runs, tracking))
+      sets.unite(c.apex, c.end);
   }
   std::vector<std::map<int, std::pair<std::size_t, double>>> nearest(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (in_run[i]) continue;
+    if (!linkable[i]) continue;
     for (std::size_t j = 0; j < n; ++j) {
-      if (in_run[j] || points[j].line == points[i].line) continue;
+      if (!linkableApexes(points[i], points[j], options.link_distance_m, options.depth_tolerance_m))
+        continue;
       const double d = horizontalDistance(points[i], points[j]);
-      const double dz = std::abs(points[i].position_P.z() - points[j].position_P.z());
-      if (!(d <= options.link_distance_m && dz <= options.depth_tolerance_m + 0.1 * d)) continue;
       auto it = nearest[i].find(points[j].line);
       if (it == nearest[i].end() || d < it->second.second) nearest[i][points[j].line] = {j, d};
     }
@@ -134,18 +137,8 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
               : votes->utility > votes->other ? votes->pipeOrCable()
                                               : stone;
     if (static_cast<int>(members.size()) >= options.min_points_for_run) {
-      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-      for (std::size_t i : members) mean += points[i].position_P.head<2>();
-      mean /= static_cast<double>(members.size());
-      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-      for (std::size_t i : members) {
-        const Eigen::Vector2d d = points[i].position_P.head<2>() - mean;
-        cov += d * d.transpose();
-      }
-      cov /= static_cast<double>(members.size());
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-      const double along = std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
-      const double across = std::sqrt(std::max(eig.eigenvalues()(0), 0.0));
+      const PlanAxis axis = planAxis(points, members);
+      const double along = axis.along_sd_m, across = axis.across_sd_m;
       // The extent along the run: a uniform spread of length L has a standard deviation L/sqrt(12).
       const double length_m = along * std::sqrt(12.0);
       if (length_m >= options.min_run_length_m && across <= options.max_run_width_ratio * along) {

@@ -6,6 +6,9 @@
 //   400 stones, each seen by one line: about 2400 apexes. Tracked runs, then nearest neighbours
 //   (the default).
 // BM_ClassifyByLinking/nearest_only: the same apexes, mutual nearest neighbours alone (before).
+// BM_LongRun/tracked and /nearest_only: the worst case of a run's growth, one utility crossing
+//   2000 lines 0.5 m apart (2000 apexes in one run).
+// BM_Clutter/tracked and /nearest_only: 1600 apexes on 8 lines within one square metre.
 
 #include <benchmark/benchmark.h>
 
@@ -44,8 +47,31 @@ std::vector<SparsePoint> largeSurvey() {
   return points;
 }
 
-void BM_ClassifyByLinking(benchmark::State& state, bool track_runs) {
-  const std::vector<SparsePoint> survey = largeSurvey();
+std::vector<SparsePoint> longRun() {
+  std::vector<SparsePoint> points;
+  for (int l = 0; l < 2000; ++l) {
+    SparsePoint p;
+    p.position_P = {3.0 + 0.2 * l, 0.5 * l, -0.6};
+    p.line = l;
+    points.push_back(p);
+  }
+  return points;
+}
+
+std::vector<SparsePoint> clutter() {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<SparsePoint> points;
+  for (int k = 0; k < 1600; ++k) {
+    SparsePoint p;
+    p.position_P = {unit(rng), unit(rng), -0.5 - 0.1 * unit(rng)};
+    p.line = k % 8;
+    points.push_back(p);
+  }
+  return points;
+}
+
+void classifyAll(benchmark::State& state, const std::vector<SparsePoint>& survey, bool track_runs) {
   gprmap::survey::LinkClassifierOptions options;
   options.track_runs = track_runs;
   int runs = 0;
@@ -57,12 +83,25 @@ void BM_ClassifyByLinking(benchmark::State& state, bool track_runs) {
   state.counters["apexes"] = static_cast<double>(survey.size());
   state.counters["runs"] = runs;
 }
+void BM_ClassifyByLinking(benchmark::State& state, bool track_runs) {
+  classifyAll(state, largeSurvey(), track_runs);
+}
+void BM_LongRun(benchmark::State& state, bool track_runs) {
+  classifyAll(state, longRun(), track_runs);
+}
+void BM_Clutter(benchmark::State& state, bool track_runs) {
+  classifyAll(state, clutter(), track_runs);
+}
 BENCHMARK_CAPTURE(BM_ClassifyByLinking, tracked, true)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_ClassifyByLinking, nearest_only, false)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK_CAPTURE(BM_LongRun, tracked, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_LongRun, nearest_only, false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Clutter, tracked, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Clutter, nearest_only, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

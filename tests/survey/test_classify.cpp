@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numeric>
+
 #include "gprmap/core/classes.h"
 #include "gprmap/core/error.h"
 #include "gprmap/survey/classify.h"
@@ -141,6 +144,52 @@ TEST(LinkClassifier, ARunIsTrackedPastAnApexNearerThanItsNext) {
   classifyByLinking(untracked, nearest_only);
   EXPECT_EQ(untracked[4].object, untracked[1].object);  // what tracking mends
   EXPECT_NE(untracked[2].object, untracked[1].object);
+}
+
+// A pipe over six lines 0.8 m apart that turns 30 degrees after the fourth: the straight run
+// covers four apexes, and the two after the bend link on from the run's end, one pipe.
+TEST(LinkClassifier, AUtilityThatBendsGoesOnFromItsRunsEnd) {
+  std::vector<SparsePoint> pts;
+  for (int l = 0; l < 6; ++l) {
+    const double y = 0.8 * l, x = 1.0 + std::max(0.0, y - 2.4) * std::tan(30.0 * M_PI / 180.0);
+    pts.push_back(at(x, y, -0.5, l));
+  }
+  EXPECT_EQ(classifyByLinking(pts, {}), 1);
+  for (const SparsePoint& p : pts) {
+    EXPECT_EQ(p.object, pts[0].object) << p.line;
+    EXPECT_EQ(p.class_id, classId("pipe")) << p.line;
+  }
+}
+
+// Two utilities crossing on line 2 at one apex, lines 0.45 m apart: V over six lines takes it,
+// U's other four apexes (from lines 0, 1, 3, 4) are still one run, and a stone beside U's apex on
+// line 1 stays alone, whatever order the apexes come in.
+TEST(LinkClassifier, CrossingUtilitiesComeOutTheSameInAnyOrder) {
+  std::vector<SparsePoint> pts;
+  pts.push_back(at(1.0, 0.9, -0.5, 2));  // the crossing, shared
+  for (int l : {0, 1, 3, 4}) pts.push_back(at(1.0, 0.45 * l, -0.5, l));            // U
+  for (int l : {0, 1, 3, 4, 5}) pts.push_back(at(0.1 + 0.45 * l, 0.45 * l, -0.5, l));  // V
+  pts.push_back(at(1.25, 0.45, -0.52, 1));                                          // the stone
+  const auto objectsOf = [](std::vector<SparsePoint> p, const std::vector<std::size_t>& order) {
+    std::vector<SparsePoint> shuffled;
+    for (std::size_t k : order) shuffled.push_back(p[k]);
+    classifyByLinking(shuffled, {});
+    std::vector<int> object(p.size());
+    for (std::size_t k = 0; k < order.size(); ++k) object[order[k]] = shuffled[k].object;
+    return object;
+  };
+  std::vector<std::size_t> forward(pts.size()), backward;
+  std::iota(forward.begin(), forward.end(), 0);
+  backward.assign(forward.rbegin(), forward.rend());
+  for (const auto& order : {forward, backward}) {
+    const std::vector<int> object = objectsOf(pts, order);
+    for (std::size_t k = 2; k <= 4; ++k) EXPECT_EQ(object[k], object[1]) << "U " << k;
+    for (std::size_t k = 6; k <= 9; ++k) EXPECT_EQ(object[k], object[5]) << "V " << k;
+    EXPECT_EQ(object[0], object[5]) << "the crossing goes to the longer V";
+    EXPECT_NE(object[1], object[5]);
+    EXPECT_NE(object[10], object[1]) << "the stone";
+    EXPECT_NE(object[10], object[5]) << "the stone";
+  }
 }
 
 // An apex without a place (a NaN coordinate) links to nothing and is in no run.

@@ -2,11 +2,12 @@
 /// \file
 /// Classes for sparse apex points before GPRNet segments them (complete module): the way a GPR
 /// interpreter traces utilities, by linking the hyperbolas of neighbouring lines. Straight runs
-/// are tracked first, line to line (a run predicts where its utility crosses the next line and
-/// takes the apex found there; survey/run_tracking.h), the longest first; the points left over
-/// are linked where they are mutual nearest neighbours of different lines within
-/// `link_distance_m` (and at similar depth). A group whose points lie along a straight run is a
-/// utility. A
+/// are tracked first, line to line (the run's fitted plan line is extended and the apex nearest
+/// along it, on a line not yet crossed, joins; survey/run_tracking.h), the longest first; an
+/// apex left over that goes on from a run's end in its direction (a bend) joins its object; the
+/// points left over are linked where they are mutual nearest neighbours of different lines
+/// within `link_distance_m` (and at similar depth). A group whose points lie along a straight
+/// run is a utility. A
 /// utility is a pipe or a cable by its points' apex classes (detect/apex_classifier.h: the larger
 /// product of the two probabilities over the run), or where no point carries them by its median
 /// fitted radius (a cable when small; a pipe when unknown). Any other group is a stone, unless
@@ -31,9 +32,9 @@ struct LinkClassifierOptions {
   double max_run_width_ratio = 0.25;
   /// Runs whose median fitted radius is below this are cables [m].
   double cable_radius_m = 0.03;
-  /// Straight runs are first tracked line to line (each line's apex found where the run so far
-  /// predicts it, within `run_width_m` of its plan line and the depth tolerance of its depth),
-  /// longest first; the apexes left over are then linked as mutual nearest neighbours.
+  /// Straight runs are first tracked line to line (each next apex within `run_width_m` of the
+  /// run's plan line and the depth tolerance of its depth), longest first, and continued past a
+  /// bend; the apexes left over are then linked as mutual nearest neighbours.
   bool track_runs = true;
   double run_width_m = 0.15;
   /// A group that is no run takes the class of the largest product of its apexes' probabilities
