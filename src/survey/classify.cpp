@@ -66,6 +66,9 @@ std::optional<ApexVotes> apexVotes(const std::vector<SparsePoint>& points,
   return v;
 }
 
+/// Runs of this many apexes or fewer are no utility where their apexes' classes say so.
+constexpr std::size_t kLongestRunVotedDown = 3;
+
 double horizontalDistance(const SparsePoint& a, const SparsePoint& b) {
   return (a.position_P - b.position_P).head<2>().norm();
 }
@@ -141,7 +144,13 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
       const double along = axis.along_sd_m, across = axis.across_sd_m;
       // The extent along the run: a uniform spread of length L has a standard deviation L/sqrt(12).
       const double length_m = along * std::sqrt(12.0);
-      if (length_m >= options.min_run_length_m && across <= options.max_run_width_ratio * along) {
+      // A short run whose apexes vote against a utility is not one: three stones, boards or
+      // voids in a row, as crowded grids line them up (models/apex_classifier.md, "Runs tracked
+      // line to line").
+      const bool voted_down =
+          votes && members.size() <= kLongestRunVotedDown && votes->other > votes->utility;
+      if (!voted_down && length_m >= options.min_run_length_m &&
+          across <= options.max_run_width_ratio * along) {
         if (votes) {
           cls = votes->pipeOrCable();
         } else {

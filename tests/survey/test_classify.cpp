@@ -106,7 +106,7 @@ TEST(LinkClassifier, AllApexClassesDecideGroupsThatAreNoRunWhereAsked) {
   std::vector<SparsePoint> pts;
   for (int l = 0; l < 3; ++l) {  // a run: a cable by its apexes' pipe-or-cable vote, a board
     pts.push_back(at(1.0, 0.5 * l, -0.4, l));  // by their most likely class, which runs ignore
-    pts.back().class_probability = probabilities(0.1f, 0.3f, 0.05f, 0.5f, 0.05f);
+    pts.back().class_probability = probabilities(0.25f, 0.3f, 0.05f, 0.35f, 0.05f);
   }
   pts.push_back(at(4.0, 0.0, -0.4, 0));  // a board by its apex
   pts.back().class_probability = probabilities(0.05f, 0.05f, 0.1f, 0.7f, 0.1f);
@@ -166,10 +166,10 @@ TEST(LinkClassifier, AUtilityThatBendsGoesOnFromItsRunsEnd) {
 // line 1 stays alone, whatever order the apexes come in.
 TEST(LinkClassifier, CrossingUtilitiesComeOutTheSameInAnyOrder) {
   std::vector<SparsePoint> pts;
-  pts.push_back(at(1.0, 0.9, -0.5, 2));  // the crossing, shared
-  for (int l : {0, 1, 3, 4}) pts.push_back(at(1.0, 0.45 * l, -0.5, l));            // U
+  pts.push_back(at(1.0, 0.9, -0.5, 2));                                  // the crossing, shared
+  for (int l : {0, 1, 3, 4}) pts.push_back(at(1.0, 0.45 * l, -0.5, l));  // U
   for (int l : {0, 1, 3, 4, 5}) pts.push_back(at(0.1 + 0.45 * l, 0.45 * l, -0.5, l));  // V
-  pts.push_back(at(1.25, 0.45, -0.52, 1));                                          // the stone
+  pts.push_back(at(1.25, 0.45, -0.52, 1));                                             // the stone
   const auto objectsOf = [](std::vector<SparsePoint> p, const std::vector<std::size_t>& order) {
     std::vector<SparsePoint> shuffled;
     for (std::size_t k : order) shuffled.push_back(p[k]);
@@ -190,6 +190,29 @@ TEST(LinkClassifier, CrossingUtilitiesComeOutTheSameInAnyOrder) {
     EXPECT_NE(object[10], object[1]) << "the stone";
     EXPECT_NE(object[10], object[5]) << "the stone";
   }
+}
+
+// Three apexes in a row whose classes vote against a utility (stones lined up, as crowded grids
+// make them) are no run; four are a run whatever they vote, and three voting for a utility too.
+TEST(LinkClassifier, AShortRunVotedDownByItsApexesIsNoUtility) {
+  const auto row = [](int apexes, std::vector<float> p) {
+    std::vector<SparsePoint> pts;
+    for (int l = 0; l < apexes; ++l) {
+      pts.push_back(at(1.0 + 0.05 * l, 0.5 * l, -0.4, l));
+      pts.back().class_probability = p;
+    }
+    return pts;
+  };
+  const std::vector<float> stone_like{0.1f, 0.1f, 0.6f, 0.1f, 0.1f};
+  std::vector<SparsePoint> three = row(3, stone_like), four = row(4, stone_like),
+                           utility = row(3, {0.5f, 0.2f, 0.2f, 0.05f, 0.05f});
+  EXPECT_EQ(classifyByLinking(three, {}), 0);
+  for (const SparsePoint& p : three) EXPECT_EQ(p.class_id, classId("stone"));
+  EXPECT_EQ(three[0].object, three[2].object);  // still one object
+  EXPECT_EQ(classifyByLinking(four, {}), 1);
+  EXPECT_EQ(four[0].class_id, classId("pipe"));
+  EXPECT_EQ(classifyByLinking(utility, {}), 1);
+  EXPECT_EQ(utility[0].class_id, classId("pipe"));
 }
 
 // An apex without a place (a NaN coordinate) links to nothing and is in no run.

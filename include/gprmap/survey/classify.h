@@ -7,10 +7,10 @@
 /// apex left over that goes on from a run's end in its direction (a bend) joins its object; the
 /// points left over are linked where they are mutual nearest neighbours of different lines
 /// within `link_distance_m` (and at similar depth). A group whose points lie along a straight
-/// run is a utility. A
-/// utility is a pipe or a cable by its points' apex classes (detect/apex_classifier.h: the larger
-/// product of the two probabilities over the run), or where no point carries them by its median
-/// fitted radius (a cable when small; a pipe when unknown). Any other group is a stone, unless
+/// run is a utility, unless it has three points or fewer and their apex classes vote against a
+/// utility (as below). A utility is a pipe or a cable by its points' apex classes
+/// (detect/apex_classifier.h: the larger product of the two probabilities over the run), or where
+/// no point carries them by its median fitted radius (a cable when small; a pipe when unknown). Any other group is a stone, unless
 /// its points' apex classes call it a utility (the product of p(pipe) + p(cable) over its points
 /// beats that of p(stone) + p(board) + p(void)): a pipe or a cable as a run would be, crossed by
 /// too few lines, or lines too far apart, to link into a run (models/apex_classifier.md, "Groups
