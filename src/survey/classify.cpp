@@ -102,14 +102,13 @@ int classifyByLinking(std::vector<SparsePoint>& points, const LinkClassifierOpti
     tracking.depth_tolerance_m = options.depth_tolerance_m;
     tracking.width_m = options.run_width_m;
     tracking.min_points = static_cast<std::size_t>(options.min_points_for_run);
-    const std::vector<std::vector<std::size_t>> runs = trackStraightRuns(points, tracking);
-    for (const std::vector<std::size_t>& run : runs)
+    const TrackedRuns tracked = trackRuns(points, tracking);
+    for (const std::vector<std::size_t>& run : tracked.runs)
       for (std::size_t k : run) {
         linkable[k] = false;
         sets.unite(k, run.front());
       }
-    for (const RunContinuation& c : runContinuations(points, runs, tracking))
-      sets.unite(c.apex, c.end);
+    for (const RunContinuation& c : tracked.continuations) sets.unite(c.apex, c.end);
   }
   std::vector<std::map<int, std::pair<std::size_t, double>>> nearest(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -176,12 +176,10 @@ struct Candidate {
   }
 };
 
-}  // namespace
-
-std::vector<std::vector<std::size_t>> trackStraightRuns(const std::vector<SparsePoint>& points,
-                                                        const RunTrackingOptions& options) {
+std::vector<std::vector<std::size_t>> straightRuns(const std::vector<SparsePoint>& points,
+                                                   const PlanGrid& grid,
+                                                   const RunTrackingOptions& options) {
   const std::size_t min_points = std::max<std::size_t>(options.min_points, 3);
-  const PlanGrid grid(points, options.link_distance_m);
   std::vector<bool> taken(points.size(), false), in_run(points.size(), false);
   const auto pairKey = [&](std::size_t a, std::size_t b) {
     return static_cast<std::uint64_t>(std::min(a, b)) * points.size() + std::max(a, b);
@@ -267,9 +265,9 @@ std::vector<std::vector<std::size_t>> trackStraightRuns(const std::vector<Sparse
 }
 
 std::vector<RunContinuation> runContinuations(const std::vector<SparsePoint>& points,
+                                              const PlanGrid& grid,
                                               const std::vector<std::vector<std::size_t>>& runs,
                                               const RunTrackingOptions& options) {
-  const PlanGrid grid(points, options.link_distance_m);
   std::vector<bool> in_run(points.size(), false);
   for (const auto& run : runs)
     for (std::size_t k : run) in_run[k] = true;
@@ -314,6 +312,16 @@ std::vector<RunContinuation> runContinuations(const std::vector<SparsePoint>& po
       gone_on[f.c.apex] = true;
       out.push_back(f.c);
     }
+  return out;
+}
+
+}  // namespace
+
+TrackedRuns trackRuns(const std::vector<SparsePoint>& points, const RunTrackingOptions& options) {
+  const PlanGrid grid(points, options.link_distance_m);
+  TrackedRuns out;
+  out.runs = straightRuns(points, grid, options);
+  out.continuations = runContinuations(points, grid, out.runs, options);
   return out;
 }
 

@@ -29,7 +29,8 @@ struct RunTrackingOptions {
   double depth_tolerance_m = 0.15;
   double width_m = 0.15;       ///< farthest an apex may lie from the run's plan line
   std::size_t min_points = 3;  ///< fewer than 3 are taken as 3: two apexes make no run to follow
-  /// Half angle of the cone in which a left-over apex goes on from a run's end (runContinuations).
+  /// Half angle of the cone in which a left-over apex goes on from a run's end
+  /// (TrackedRuns::continuations).
   double continuation_cone_deg = 35.0;
 };
 
@@ -48,24 +49,24 @@ struct PlanAxis {
 };
 PlanAxis planAxis(const std::vector<SparsePoint>& points, const std::vector<std::size_t>& members);
 
-/// The runs of `points` (indices into it, one apex per survey line each, sorted along the run so
-/// that front() and back() are its ends) with at least `min_points` apexes, in the order they
-/// were taken.
-std::vector<std::vector<std::size_t>> trackStraightRuns(const std::vector<SparsePoint>& points,
-                                                        const RunTrackingOptions& options);
-
 /// A left-over apex that goes on from a run's end: `apex` joins the object of `end`.
 struct RunContinuation {
   std::size_t end = 0, apex = 0;
 };
 
-/// Where a utility bends, its run stops; the apexes after the bend are left over. For each end of
-/// each run, the nearest left-over apex beyond it along the run (at most the link distance on), on
-/// a line the run has not crossed, within the depth tolerance of the end's depth and within the
-/// cone of `continuation_cone_deg` about the run's direction (widened by the run's width); each
-/// apex goes on from one end, the nearest.
-std::vector<RunContinuation> runContinuations(const std::vector<SparsePoint>& points,
-                                              const std::vector<std::vector<std::size_t>>& runs,
-                                              const RunTrackingOptions& options);
+struct TrackedRuns {
+  /// Indices into the points, one apex per survey line each, sorted along the run so that
+  /// front() and back() are its ends; at least `min_points` apexes; in the order they were taken.
+  std::vector<std::vector<std::size_t>> runs;
+  /// Where a utility bends, its run stops and the apexes after the bend are left over. For each
+  /// end of each run, the nearest left-over apex beyond it along the run (at most the link
+  /// distance on), on a line the run has not crossed, within the depth tolerance of the end's
+  /// depth and within the cone of `continuation_cone_deg` about the run's direction (widened by
+  /// the run's width); each apex goes on from one end, the nearest.
+  std::vector<RunContinuation> continuations;
+};
+
+/// The straight runs of `points` and the apexes that go on from their ends.
+TrackedRuns trackRuns(const std::vector<SparsePoint>& points, const RunTrackingOptions& options);
 
 }  // namespace gprmap::survey
